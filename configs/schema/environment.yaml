@@ -1,0 +1,50 @@
+# Schema of configs/environment.yaml: seawater, gravity, hull compression, current, seabed.
+gravity: {type: float, unit: m/s^2, min: 9.7, max: 9.9, doc: "Acceleration due to gravity (Eq. 4.10: 9.81)"}
+density:
+  model: {type: str, choices: [teos10, constant], doc: "teos10: in-situ density from the T/S profile with gsw; constant: one density everywhere (Appendix A/B runs)"}
+  constant: {type: float, unit: kg/m^3, min: 990.0, max: 1100.0, doc: "Density used by the constant model (Appendix A: 1022.7)"}
+  latitude_deg: {type: float, unit: deg, min: -90.0, max: 90.0, doc: "Latitude of the profile (pressure from depth, absolute salinity)"}
+  longitude_deg: {type: float, unit: deg, min: -180.0, max: 360.0, doc: "Longitude of the profile (absolute salinity anomaly)"}
+  max_depth: {type: float, unit: m, min: 10.0, max: 11000.0, doc: "Deepest depth tabulated (the vehicle may not go deeper)"}
+  profile:
+    type: table
+    min_rows: 2
+    increasing: true
+    doc: "Temperature and practical salinity against depth; interpolated linearly, held beyond its ends"
+    columns:
+      - {name: depth, unit: m, min: 0.0, max: 11000.0}
+      - {name: temperature_c, unit: degC, min: -2.5, max: 40.0}
+      - {name: practical_salinity, unit: psu, min: 0.0, max: 42.0}
+hull_compressibility: {type: float, unit: 1/m, min: 0.0, max: 1.0e-4, doc: "Relative hull volume lost per metre of depth (STAR II: 2.63e-6; 5.5e-6 gives the shape of Fig. 2.7, see docs)"}
+current_ned: {type: vec3, unit: m/s, min: -5.0, max: 5.0, doc: "Constant water current in the earth frame (north, east, down)"}
+seabed:
+  azimuth_deg: {type: float, unit: deg, min: -360.0, max: 360.0, doc: "Direction (from north) along which the profile varies; the seabed is uniform across it"}
+  components:
+    type: list
+    min_length: 1
+    max_length: 16
+    doc: "Seabed depth is the sum of these components, each a function of along-track distance s"
+    items:
+      type: union
+      variants:
+        flat:
+          depth: {type: float, unit: m, min: -100.0, max: 11000.0, doc: "Constant depth"}
+        incline:
+          slope_deg: {type: float, unit: deg, min: -60.0, max: 60.0, doc: "Rise of the seabed (positive: shallower ahead)"}
+          start: {type: float, unit: m, min: -1.0e7, max: 1.0e7, doc: "Along-track distance where the slope begins"}
+          end: {type: float, unit: m, min: -1.0e7, max: 1.0e7, doc: "Along-track distance where it ends (level after)"}
+        sinusoid:
+          amplitude: {type: float, unit: m, min: 0.0, max: 1000.0, doc: "Amplitude (Section 6.2: 2 m)"}
+          wavelength: {type: float, unit: m, min: 0.1, max: 1.0e6, doc: "Wavelength (Section 6.2: 75 m)"}
+          phase_deg: {type: float, unit: deg, min: -360.0, max: 360.0, doc: "Phase at s = 0"}
+        piecewise:
+          points:
+            type: table
+            min_rows: 2
+            increasing: true
+            doc: "Along-track distance and depth, linear between, held beyond the ends"
+            columns:
+              - {name: distance, unit: m, min: -1.0e7, max: 1.0e7}
+              - {name: depth, unit: m, min: -100.0, max: 11000.0}
+        csv:
+          file: {type: path, doc: "CSV with columns distance_m, depth_m (header line required), linear between points"}

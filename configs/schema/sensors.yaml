@@ -1,0 +1,18 @@
+# Schema of configs/sensors.yaml: noise, bias, latency and dropouts per sensor, all from one seed.
+seed: {type: int, min: 0, max: 4294967295, doc: "Seed of the sensor noise generator"}
+altimeter_max_range: {type: float, unit: m, min: 1.0, max: 1000.0, doc: "Altimeter range; beyond it the altitude is invalid"}
+altimeter_beam: {type: str, choices: [body_down, vertical], doc: "body_down: the beam follows the hull's z axis; vertical: gimballed"}
+channels:
+  depth: &chan
+    noise_std: {type: float, unit: SI unit of the channel, min: 0.0, max: 1000.0, doc: "Standard deviation of white Gaussian noise (depth m, altitude m, attitude rad, rates rad/s, velocity m/s, position m, pressure Pa, volume m^3, flow m^3/s)"}
+    bias: {type: float, unit: SI unit of the channel, min: -1.0e6, max: 1.0e6, doc: "Constant bias"}
+    latency_ms: {type: float, unit: ms, min: 0.0, max: 5000.0, doc: "Delay from the true value to the frame"}
+    dropout: {type: float, unit: "-", min: 0.0, max: 1.0, doc: "Probability that one sample is invalid"}
+  altitude: *chan
+  attitude: *chan
+  rates: *chan
+  velocity: *chan
+  position: *chan
+  tank_pressure: *chan
+  water_volume: *chan
+  flow: *chan

@@ -1,0 +1,113 @@
+"""Sensor models: white noise, bias, latency and dropouts per channel, from one seeded generator.
+
+All imperfections are zero in the shipped config, in which case a channel returns the true
+value unchanged and costs one attribute test. Latency is a ring buffer of past true values
+sized once at start; nothing is allocated per sample.
+"""
+
+from __future__ import annotations
+
+import random
+
+
+class Channel:
+    """One measured quantity (or a fixed-size group of them, e.g. three rates)."""
+
+    __slots__ = ("ideal", "noise", "bias", "delay", "dropout", "_rng", "_buf", "_head", "_width",
+                 "_filled", "valid")
+
+    def __init__(self, cfg: dict, width: int, dt_us: int, rng: random.Random) -> None:
+        self.noise = cfg["noise_std"]
+        self.bias = cfg["bias"]
+        self.dropout = cfg["dropout"]
+        self.delay = int(round(cfg["latency_ms"] * 1000.0 / dt_us))
+        self.ideal = self.noise == 0.0 and self.bias == 0.0 and self.delay == 0 and self.dropout == 0.0
+        self._rng = rng
+        self._width = width
+        self._buf = [[0.0] * width for _ in range(self.delay + 1)]
+        self._head = 0
+        self._filled = 0
+        self.valid = True
+
+    def sample(self, true: list[float], out: list[float]) -> bool:
+        """Fill ``out`` with the measurement of ``true``; returns (and stores) validity."""
+        if self.ideal:
+            for i in range(self._width):
+                out[i] = true[i]
+            self.valid = True
+            return True
+        src = true
+        if self.delay:
+            buf = self._buf
+            slot = buf[self._head]
+            for i in range(self._width):
+                slot[i] = true[i]
+            self._head = (self._head + 1) % len(buf)
+            if self._filled < self.delay:
+                self._filled += 1
+                self.valid = False
+                return False
+            src = buf[self._head]
+        rng = self._rng
+        for i in range(self._width):
+            v = src[i] + self.bias
+            if self.noise:
+                v += rng.gauss(0.0, self.noise)
+            out[i] = v
+        self.valid = not (self.dropout and rng.random() < self.dropout)
+        return self.valid
+
+
+class SensorFrame:
+    """The plant's measurements at one time, as the bus frames carry them (SI units)."""
+
+    __slots__ = ("t_us", "pressure", "depth", "depth_valid", "altitude", "altitude_valid",
+                 "roll", "pitch", "yaw", "attitude_valid", "p", "q", "r", "rates_valid",
+                 "u", "v", "w", "velocity_valid", "north", "east", "down", "position_valid",
+                 "tank_p_air", "tank_p_charge", "tank_water", "tank_flow", "tank_valid",
+                 "energy_used", "power")
+
+    def __init__(self, n_tanks: int) -> None:
+        self.t_us = 0
+        self.pressure = self.depth = self.altitude = 0.0
+        self.roll = self.pitch = self.yaw = 0.0
+        self.p = self.q = self.r = 0.0
+        self.u = self.v = self.w = 0.0
+        self.north = self.east = self.down = 0.0
+        self.depth_valid = self.altitude_valid = self.attitude_valid = True
+        self.rates_valid = self.velocity_valid = self.position_valid = True
+        self.tank_p_air = [0.0] * n_tanks
+        self.tank_p_charge = [0.0] * n_tanks
+        self.tank_water = [0.0] * n_tanks
+        self.tank_flow = [0.0] * n_tanks
+        self.tank_valid = [True] * n_tanks
+        self.energy_used = 0.0
+        self.power = 0.0
+
+
+class SensorSuite:
+    """Every sensor channel of the vehicle, sampled once per plant step."""
+
+    __slots__ = ("depth", "altitude", "attitude", "rates", "velocity", "position", "tank_pressure",
+                 "water_volume", "flow", "max_range", "beam_vertical", "all_ideal", "_t1", "_t2", "_t3", "_o1",
+                 "_o2", "_o3")
+
+    def __init__(self, cfg: dict, n_tanks: int, dt_us: int) -> None:
+        rng = random.Random(cfg["seed"])
+        ch = cfg["channels"]
+        self.depth = Channel(ch["depth"], 1, dt_us, rng)
+        self.altitude = Channel(ch["altitude"], 1, dt_us, rng)
+        self.attitude = Channel(ch["attitude"], 3, dt_us, rng)
+        self.rates = Channel(ch["rates"], 3, dt_us, rng)
+        self.velocity = Channel(ch["velocity"], 3, dt_us, rng)
+        self.position = Channel(ch["position"], 3, dt_us, rng)
+        self.tank_pressure = [Channel(ch["tank_pressure"], 2, dt_us, rng) for _ in range(n_tanks)]
+        self.water_volume = [Channel(ch["water_volume"], 1, dt_us, rng) for _ in range(n_tanks)]
+        self.flow = [Channel(ch["flow"], 1, dt_us, rng) for _ in range(n_tanks)]
+        self.max_range = cfg["altimeter_max_range"]
+        self.beam_vertical = cfg["altimeter_beam"] == "vertical"
+        self.all_ideal = all(c.ideal for c in (self.depth, self.altitude, self.attitude, self.rates,
+                                                self.velocity, self.position, *self.tank_pressure,
+                                                *self.water_volume, *self.flow))
+        self._t1, self._t2, self._t3 = [0.0], [0.0, 0.0], [0.0, 0.0, 0.0]
+        self._o1, self._o2, self._o3 = [0.0], [0.0, 0.0], [0.0, 0.0, 0.0]
