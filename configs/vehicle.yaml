@@ -10,6 +10,7 @@ hull:
   cd_x: 0.003
   cd_y: 0.025
   cd_z: 0.025
+  surface_damping: 12000.0      # N s/m: ~0.3 of critical for the heave of the floating hull
 trim:
   depth: 0.0                    # m: ballasted neutral at the surface ...
   tank_water_l: [30.0, 30.0]    # ... with both VBS tanks half full (Section 5.2.3 start state)

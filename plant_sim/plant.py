@@ -109,6 +109,8 @@ class Plant:
         self._dm = 0.5 * hull["cd_z"] * s_z * L ** 3 / 32.0                    # Eq. 2.38
         self._dn = 0.5 * hull["cd_y"] * s_y * L ** 3 / 32.0                    # Eq. 2.36
         self.r_b = tuple(hull["cob"])
+        self._surf_b = hull["surface_damping"]
+        self._surf_bq = hull["surface_damping"] * L * L / 12.0
 
         # Dry mass and inertia about its CoG (Eqs. 2.5-2.7)
         self.m_dry = veh["mass"]
@@ -385,6 +387,15 @@ class Plant:
                     M -= bp * (pz * kx - px * kz)
                     N -= bp * (px * ky - py * kx)
 
+        if 0.0 < fsub < 1.0 and self._surf_b:
+            # wave-radiation damping of the hull piercing the surface (earth-vertical velocity)
+            fz = -self._surf_b * (r20 * u + r21 * v + r22 * w)
+            X += fz * r20
+            Y += fz * r21
+            Z += fz * r22
+            M -= self._surf_bq * q
+            K -= self._surf_bq * 0.01 * p
+
         ext = self.external
         X += ext[0]
         Y += ext[1]
@@ -482,7 +493,14 @@ class Plant:
             self.plane_rate_now[i] = (new - old) / dt
 
     def step(self) -> None:
-        """Advance the plant by one step of ``dt_us``."""
+        """Advance the plant by one step of ``dt_us``; a non-finite state raises PlantDiverged."""
+        try:
+            self._step()
+        except (ValueError, OverflowError, ZeroDivisionError) as exc:
+            raise PlantDiverged(self._diverged_message([*self.pos, *self.quat, *self.nu])
+                                + f" ({type(exc).__name__}: {exc})") from exc
+
+    def _step(self) -> None:
         dt = self.dt
         # Exact mass and first moment of mass for gravity, one pass, no allocation
         mt = self.m_dry
@@ -685,6 +703,12 @@ class Plant:
         return f
 
     # ------------------------------------------------------------------ helpers
+    def accelerations(self) -> tuple[float, float, float, float, float, float]:
+        """Body accelerations (u_dot .. r_dot) at the present state and actuator positions."""
+        self._m_tot = self.total_mass()
+        d = self._forces_and_accel(self.pos[2], *self.quat, *self.nu, self.thrust, self.plane_angle, False)
+        return d[7], d[8], d[9], d[10], d[11], d[12]
+
     def euler(self) -> tuple[float, float, float]:
         return quat_to_euler(*self.quat)
 

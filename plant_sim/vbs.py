@@ -25,6 +25,22 @@ from __future__ import annotations
 import math
 
 
+def pump_flow(par: VbsParams, level: float, load: float) -> float:
+    """Delivered pump flow (m^3/s) at load level 0..1 against ``load`` Pa (Eqs. 4.5-4.6)."""
+    eta = par.eta0 - par.eta_drop * (load if load > 0.0 else 0.0)
+    return (eta if eta > 0.0 else 0.0) * par.q100 * level
+
+
+def orifice_water_flow(par: VbsParams, opening: float, dp: float, rho: float) -> float:
+    """Free flow (m^3/s) through the free-flow valve, ``dp`` > 0 Pa, upstream density ``rho``."""
+    return par.cd * par.a_water * opening * math.sqrt(2.0 * dp / rho)
+
+
+def orifice_air_flow(par: VbsParams, dp: float, rho_up: float) -> float:
+    """Air mass flow (kg/s) through a charge, regen or vent valve (Eqs. 4.13, 4.16-4.17)."""
+    return par.cd * par.y_air * par.a_air * math.sqrt(2.0 * rho_up * dp)
+
+
 class VbsCommand:
     """What the hardware of one VBS is told to do (the DBC's per-tank actuator frame)."""
 
@@ -155,11 +171,8 @@ class VbsTank:
             if n > 1.0:
                 n = 1.0
             load = (p_a - p_sw) if d > 0 else (p_sw - p_a)
-            eta = par.eta0 - par.eta_drop * (load if load > 0.0 else 0.0)
-            if eta <= 0.0:
-                eta = 0.0
-                stalled = True
-            q_pump = eta * par.q100 * n
+            q_pump = pump_flow(par, n, load)
+            stalled = q_pump <= 0.0
             if d < 0:
                 q_pump = -q_pump
             hyd = par.q100 * n * (load if load > 0.0 else 0.0) / par.pump_eff  # Eq. 4.24
@@ -184,7 +197,7 @@ class VbsTank:
             dp = p_sw - p_a
             v_a_eq = m_a * rt / p_sw if p_sw > 0.0 else v_t
             if dp > 0.0 and v_w < v_w_max:  # free fill
-                dv = par.cd * par.a_water * ff * math.sqrt(2.0 * dp / rho_sw) * dt
+                dv = orifice_water_flow(par, ff, dp, rho_sw) * dt
                 room = v_a - v_a_eq
                 if dv > room:
                     dv = room
@@ -195,7 +208,7 @@ class VbsTank:
                     m_w += dv * rho_sw
                     q_ff = dv / dt
             elif dp < 0.0 and v_w > 0.0:  # free empty
-                dv = par.cd * par.a_water * ff * math.sqrt(-2.0 * dp / rho_t) * dt
+                dv = orifice_water_flow(par, ff, -dp, rho_t) * dt
                 room = v_a_eq - v_a
                 if dv > room:
                     dv = room
@@ -210,11 +223,10 @@ class VbsTank:
 
         # Air side (Eqs. 4.16-4.17), each flow limited to what equalises its two pressures.
         v_c = par.v_charge
-        k_air = par.cd * par.y_air * par.a_air
         mdot_charge = mdot_regen = mdot_vent = mdot_relief = 0.0
         p_c = m_c * rt / v_c
         if cmd.charge and p_c > p_a:
-            dm = k_air * math.sqrt(2.0 * (m_c / v_c) * (p_c - p_a)) * dt
+            dm = orifice_air_flow(par, p_c - p_a, m_c / v_c) * dt
             eq = (m_c * v_a - m_a * v_c) / (v_a + v_c)
             if dm > eq:
                 dm = eq
@@ -222,7 +234,7 @@ class VbsTank:
             m_a += dm
             mdot_charge = dm / dt
         elif cmd.regen and p_a > p_c:
-            dm = k_air * math.sqrt(2.0 * (m_a / v_a) * (p_a - p_c)) * dt
+            dm = orifice_air_flow(par, p_a - p_c, m_a / v_a) * dt
             eq = (m_a * v_c - m_c * v_a) / (v_a + v_c)
             if dm > eq:
                 dm = eq
@@ -231,7 +243,7 @@ class VbsTank:
             mdot_regen = dm / dt
         p_a = m_a * rt / v_a
         if cmd.vent and p_a > p_sw:
-            dm = k_air * math.sqrt(2.0 * (m_a / v_a) * (p_a - p_sw)) * dt
+            dm = orifice_air_flow(par, p_a - p_sw, m_a / v_a) * dt
             eq = m_a - p_sw * v_a / rt
             if dm > eq:
                 dm = eq

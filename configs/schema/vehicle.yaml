@@ -10,6 +10,7 @@ hull:
   cd_x: {type: float, unit: "-", min: 0.0, max: 2.0, doc: "Streamlined-body drag coefficient on the wetted area S_x = 2 pi r (r + L) (Table 2.2)"}
   cd_y: {type: float, unit: "-", min: 0.0, max: 3.0, doc: "Cross-flow drag coefficient on S_y = 2 r L (Table 2.2)"}
   cd_z: {type: float, unit: "-", min: 0.0, max: 3.0, doc: "Cross-flow drag coefficient on S_z = 2 r L (Table 2.2)"}
+  surface_damping: {type: float, unit: N s/m, min: 0.0, max: 1.0e6, doc: "Linear heave damping (wave radiation) while the hull pierces the surface; pitch gets it times L^2/12. Not in the thesis, which never surfaces"}
 trim:
   depth: {type: float, unit: m, min: 0.0, max: 11000.0, doc: "Depth at which the vehicle was trimmed; the hull volume is sized so it is neutral there"}
   tank_water_l: {type: floats, length: 2, unit: L, min: 0.0, max: 1000.0, doc: "Water in the fore and aft VBS tanks at the trim point"}

@@ -1,0 +1,3 @@
+from plant_sim.cli import main
+
+raise SystemExit(main())

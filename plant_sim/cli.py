@@ -1,0 +1,93 @@
+"""Command line of the plant simulator: ``python -m plant_sim {validate,bench,node}``."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+
+from configs import ConfigError
+
+
+def _fmt(v: float | None) -> str:
+    if v is None:
+        return "-"
+    if isinstance(v, float) and math.isnan(v):
+        return "none"
+    return f"{v:.5g}"
+
+
+def cmd_validate(args: argparse.Namespace) -> int:
+    from plant_sim import validate
+
+    report = validate.run_all(args.config)
+    if args.json:
+        print(json.dumps(report, indent=2, allow_nan=False, default=str))
+        return 0 if all(r["holds"] is not False for r in report["results"]) else 1
+    print(f"{'id':22} {'thesis':>9} {'ours':>10} {'unit':8} {'error':>8} {'tol':>6}  holds")
+    for r in report["results"]:
+        err = "-" if r["rel_error"] is None else f"{100 * r['rel_error']:.2f}%"
+        tol = "-" if r["tolerance"] is None else f"{100 * r['tolerance']:.0f}%"
+        holds = {True: "yes", False: "NO", None: "reported"}[r["holds"]]
+        print(f"{r['id']:22} {_fmt(r['thesis']):>9} {_fmt(r['ours']):>10} {r['unit']:8} {err:>8} {tol:>6}  {holds}")
+    notes = {r["note"] for r in report["results"] if r["note"]}
+    if notes:
+        print("\nnotes:")
+        for n in sorted(notes):
+            print(f"  - {n}")
+    print("\nnet buoyancy change vs depth (default profile and hull):")
+    print("  " + "  ".join(f"{c['depth_m']:.0f} m: {c['net_buoyancy_pct']:+.3f} %" for c in report["buoyancy_curve"]))
+    s = report["buoyancy_star_ii"]
+    print(f"  with the STAR II hull ({s['compressibility']:g} /m): peak at {s['peak_depth']:.0f} m, "
+          f"zero crossing: {'none above 5000 m' if s['zero_depth'] is None else s['zero_depth']}")
+    c = report["convergence"]
+    print(f"\nintegrator: halving dt from {c['dt_us']} us over a {c['duration_s']:.0f} s manoeuvre changes "
+          f"the final state by at most {100 * c['max_relative_change']:.4f} % "
+          f"({', '.join(f'{k} {100 * v:.4f} %' for k, v in c['relative_change'].items())})")
+    failed = [r["id"] for r in report["results"] if r["holds"] is False]
+    if failed:
+        print(f"\nFAILED: {', '.join(failed)}")
+        return 1
+    return 0
+
+
+def cmd_bench(args: argparse.Namespace) -> int:
+    from plant_sim import bench
+
+    res = bench.run(steps=args.steps, hour_s=args.memory_sim_s)
+    if args.json:
+        print(json.dumps(res))
+        return 0
+    s = res["plant_step_us"]
+    print(f"plant step (dt {res['dt_us']} us): median {s['median']:.1f} us, p99 {s['p99']:.1f} us")
+    print(f"cost of one simulated second: {res['ms_per_sim_s']:.3f} ms "
+          f"({res['ms_per_sim_s_with_driver']:.3f} ms with the benchmark's command driver)")
+    print(f"memory growth from minute 1 to {res['memory_run_sim_s']:.0f} s simulated: "
+          f"{res['memory_growth_kb']} kB resident, {res['memory_growth_blocks']} Python blocks")
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    ap = argparse.ArgumentParser(prog="python -m plant_sim", description="AUV plant simulator")
+    sub = ap.add_subparsers(dest="cmd", required=True)
+    v = sub.add_parser("validate", help="rerun the thesis' validation experiments")
+    v.add_argument("--json", action="store_true", help="machine-readable report")
+    v.add_argument("--config", default=None, help="plant config (default configs/plant.yaml)")
+    v.set_defaults(func=cmd_validate)
+    b = sub.add_parser("bench", help="time one plant step and check memory growth")
+    b.add_argument("--json", action="store_true")
+    b.add_argument("--steps", type=int, default=20000, help="steps to time (default 20000)")
+    b.add_argument("--memory-sim-s", type=float, default=3600.0, help="simulated seconds for the memory check")
+    b.set_defaults(func=cmd_bench)
+    return ap
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = build_parser()
+    args = ap.parse_args(argv)
+    try:
+        return args.func(args)
+    except ConfigError as exc:
+        print(f"configuration error: {exc}", file=sys.stderr)
+        return 2

@@ -1,0 +1,213 @@
+"""Physics of the assembled plant: signs, hydrostatics, actuators, energy, time, failure."""
+
+import math
+
+import numpy as np
+import pytest
+
+from plant_sim.plant import PlantDiverged, euler_to_quat, quat_to_euler
+
+AT_50M = {"position_ned": [0.0, 0.0, 50.0]}
+
+
+def forward(make_plant, u=2.0, **plant_initial):
+    ini = dict(AT_50M, body_velocity=[u, 0.0, 0.0], **plant_initial)
+    return make_plant(plant={"initial": ini})
+
+
+def test_time_is_integer_steps(make_plant):
+    p = make_plant()
+    for _ in range(7):
+        p.step()
+    assert p.t_us == 7 * p.dt_us and isinstance(p.t_us, int)
+
+
+def test_quaternion_euler_roundtrip():
+    for angles in [(0.1, -0.3, 2.0), (-1.0, 0.7, -2.5), (0.0, 1.2, 0.0)]:
+        assert quat_to_euler(*euler_to_quat(*angles)) == pytest.approx(angles, abs=1e-12)
+
+
+def test_positive_fore_plane_lifts_and_pitches_nose_up(make_plant):
+    p = forward(make_plant)
+    i = p.fin_names.index("fore_0")
+    p.plane_angle[i] = math.radians(10.0)
+    p.plane_angle[p.fin_names.index("fore_180")] = math.radians(10.0)
+    acc_up = p.accelerations()
+    p.plane_angle[:] = [0.0] * len(p.plane_angle)
+    acc_0 = p.accelerations()
+    assert acc_up[2] < acc_0[2] - 1e-3   # up force: w_dot more negative
+    assert acc_up[4] > acc_0[4] + 1e-4   # nose-up pitch acceleration (fore planes ahead of CoG)
+
+
+def test_aft_pitch_share_pitches_nose_down_and_heading_share_yaws(make_plant):
+    p = forward(make_plant)
+    a1 = [i for i, n in enumerate(p.fin_names) if n.startswith("aft_1")]
+    a2 = [i for i, n in enumerate(p.fin_names) if n.startswith("aft_2")]
+    base = p.accelerations()
+    for i in a1 + a2:
+        p.plane_angle[i] = math.radians(5.0)          # Eq. 3.1: same angle, net vertical force
+    pitch = p.accelerations()
+    assert pitch[4] < base[4] - 1e-4 and abs(pitch[5] - base[5]) < 1e-9 and abs(pitch[1] - base[1]) < 1e-9
+    for i in a2:
+        p.plane_angle[i] = math.radians(-5.0)         # Eq. 3.2: opposite angles, net side force
+    yaw = p.accelerations()
+    assert abs(yaw[5] - base[5]) > 1e-4
+    # what is left in pitch is the fins' extra drag acting through the CoG offset (M_RB couples
+    # surge and pitch): under 1 % of the pitch share's effect
+    assert abs(yaw[4] - base[4]) < 0.01 * abs(pitch[4] - base[4])
+
+
+def test_plane_drag_symmetric_and_damping(make_plant):
+    """A fin moving up through the water is pushed down (lift opposes the cross-flow)."""
+    p = forward(make_plant)
+    p.nu[2] = 0.2   # sinking: planes see flow from below and resist it
+    with_planes = p.accelerations()[2]
+    p.use_planes = False
+    without = p.accelerations()[2]
+    assert with_planes < without
+
+
+def test_added_mass_matrix(make_plant):
+    p = make_plant()
+    ma = p.m_a
+    assert np.allclose(ma, ma.T)
+    assert np.all(np.linalg.eigvalsh(ma) > 0)
+    rho = p.sea.density(p.pos[2])
+    bare = rho * math.pi * 0.37 ** 2 * 7.4
+    assert bare < ma[1, 1] < 1.5 * bare and bare < ma[2, 2] < 1.5 * bare
+    assert ma[0, 0] == pytest.approx(0.1 * 2200.0)
+    # aft fins put the added-mass centroid aft of O: sway-yaw coupling negative
+    assert ma[1, 5] < 0
+
+
+def test_trim_neutral_at_trim_depth(make_plant):
+    at300 = {"plant": {"initial": {"position_ned": [0.0, 0.0, 300.0]}}}
+    p = make_plant(vehicle={"trim": {"depth": 300.0, "tank_water_l": [30.0, 30.0], "net_buoyancy": 0.0}}, **at300)
+    # with the initial tank water equal to the trim water the vehicle is neutral at 300 m
+    assert abs(p.net_buoyancy(300.0)) < 1e-6
+    p2 = make_plant(vehicle={"trim": {"depth": 300.0, "tank_water_l": [30.0, 30.0], "net_buoyancy": 50.0}},
+                    **at300)
+    assert p2.net_buoyancy(300.0) == pytest.approx(50.0, abs=1e-6)
+
+
+def test_pitch_restoring_from_cog_below_cob(make_plant):
+    p = make_plant(plant={"initial": dict(AT_50M, euler_deg=[0.0, 10.0, 0.0])})
+    assert p.accelerations()[4] < 0.0   # nose-up -> pitched back down
+    p = make_plant(plant={"initial": dict(AT_50M, euler_deg=[15.0, 0.0, 0.0])})
+    assert p.accelerations()[3] < 0.0   # rolled -> rights itself
+
+
+def test_vbs_water_forward_pitches_nose_down(make_plant):
+    p = make_plant(plant={"initial": AT_50M})
+    p.tanks[0].set_state(water_l=50.0, sea_density=p.sea.density(50.0))
+    p.tanks[1].set_state(water_l=10.0, sea_density=p.sea.density(50.0))
+    p._refresh_mass()
+    p._m_tot = p.total_mass()
+    p._h_grav = p._h
+    assert p.accelerations()[4] < 0.0
+
+
+def test_floats_at_surface_when_buoyant(make_plant):
+    p = make_plant(plant={"initial": {"position_ned": [0.0, 0.0, 5.0]}},
+                   vehicle={"trim": {"depth": 0.0, "tank_water_l": [30.0, 30.0], "net_buoyancy": 300.0}})
+    for _ in range(int(300 / p.dt)):
+        p.step()
+    assert -p.radius < p.pos[2] < p.radius   # floating, partly emerged
+    assert abs(p.nu[2]) < 0.01
+    assert p.altitude_true() > 0
+
+
+def test_thrust_lag_and_limits(make_plant):
+    p = make_plant()
+    p.commands.thrust = 1000.0
+    steps = round(0.1 / p.dt)
+    for _ in range(steps):
+        p.step()
+    assert p.thrust == pytest.approx(400.0 * (1 - math.exp(-1.0)), rel=1e-9)   # exact lag, tau 0.1 s
+    for _ in range(200):
+        p.step()
+    assert p.thrust == pytest.approx(400.0, rel=1e-6)
+    p.commands.thrust = -50.0
+    for _ in range(300):
+        p.step()
+    assert p.thrust == pytest.approx(0.0, abs=1e-6)
+
+
+def test_plane_rate_limit_lag_and_saturation(make_plant):
+    p = make_plant()
+    p.commands.planes[:] = [math.radians(30.0)] * len(p.commands.planes)
+    for _ in range(round(1.0 / p.dt)):
+        p.step()
+    assert max(p.plane_angle) <= math.radians(1.0) + 1e-12      # 1 deg/s rate limit
+    assert max(p.plane_rate_now) <= math.radians(1.0) + 1e-12
+    for _ in range(round(40.0 / p.dt)):
+        p.step()
+    assert max(p.plane_angle) == pytest.approx(math.radians(20.0), rel=1e-4)   # +-20 deg
+
+
+def test_nonfinite_command_is_ignored(make_plant):
+    p = make_plant()
+    p.commands.thrust = float("nan")
+    p.commands.planes[0] = float("inf")
+    p.step()
+    assert math.isfinite(p.thrust) and all(math.isfinite(a) for a in p.plane_angle)
+
+
+def test_divergence_reports_time_and_state(make_plant):
+    p = make_plant()
+    p.step()
+    p.nu[0] = float("nan")
+    with pytest.raises(PlantDiverged) as e:
+        p.step()
+    msg = str(e.value)
+    assert f"t = {2 * p.dt_us} us" in msg and "u=nan" in msg and "north=" in msg
+
+
+def test_thrust_energy_eq_2_52(make_plant):
+    p = forward(make_plant, u=2.0, thrust=200.0)
+    p.commands.thrust = 200.0
+    n = round(10.0 / p.dt)
+    expected = 0.0
+    for _ in range(n):
+        u0 = p.nu[0]
+        p.step()
+        expected += 0.5 * (u0 + p.nu[0]) * p.thrust / 0.6 * p.dt
+    assert p.energy["thrust"] == pytest.approx(expected, rel=1e-12)
+    # the vehicle speeds up from 2 m/s (200 N is more than the drag there): bounds from u
+    assert 2.0 * 200.0 / 0.6 * 10.0 < p.energy["thrust"] < p.nu[0] * 200.0 / 0.6 * 10.0
+
+
+def test_plane_hold_power(make_plant):
+    p = forward(make_plant)
+    p.commands.planes[0] = math.radians(5.0)
+    for _ in range(round(60.0 / p.dt)):
+        p.step()
+    # after settling: only the 5 W hold power of the one deflected fin
+    assert p.power["planes_fore"] == pytest.approx(5.0, abs=0.05)
+    assert p.power["planes_aft"] == 0.0
+
+
+def test_payload_mass_loss(make_plant):
+    p = make_plant(vehicle={"payload": [{"name": "cable", "mass": 80.0, "volume_l": 0.0,
+                                         "position": [0.0, 0.0, 0.0]}]})
+    m0 = p.total_mass()
+    p.payload_rate[0] = -0.09
+    for _ in range(round(100.0 / p.dt)):
+        p.step()
+    assert m0 - p.total_mass() == pytest.approx(9.0, rel=1e-6)
+    for _ in range(round(900.0 / p.dt)):
+        p.step()
+    assert p.payload_mass[0] == 0.0 and p.payload_rate[0] == 0.0
+
+
+def test_current_acts_through_relative_velocity(make_plant):
+    cur = {"current_ned": [0.5, 0.0, 0.0]}
+    p = make_plant(plant={"initial": AT_50M}, environment=cur)
+    assert p.accelerations()[0] > 0.0          # at rest in a current: dragged along
+    # drifting with the water: no relative flow, so no hydrodynamic force at all
+    p = make_plant(plant={"initial": dict(AT_50M, body_velocity=[0.5, 0.0, 0.0])}, environment=cur,
+                   vehicle={"hull": {"cog": [0.0, 0.0, 0.0]}})
+    p.use_hydrostatics = False
+    for _ in range(round(60.0 / p.dt)):
+        p.step()
+    assert p.nu[0] == pytest.approx(0.5, abs=1e-9) and p.pos[0] == pytest.approx(30.0, rel=1e-9)
