@@ -10,6 +10,7 @@ Leaf types::
     str                       with optional ``choices``
     vec3                      three floats, optional min / max applied to each
     floats                    list of floats, optional ``length``, min / max for each
+    ints                      list of integers, optional ``min_length``, min / max for each
     path                      file name, resolved relative to the YAML file it is in
     table                     list of rows, ``columns: [{name, unit, min, max}]``
     list                      list of mappings, each validated against ``items``
@@ -176,6 +177,11 @@ def _leaf(ctx: _Ctx, key: str, value: Any, spec: Mapping) -> Any:
         if t == "floats" and spec.get("min_length") and len(value) < spec["min_length"]:
             raise ctx.fail(key, f"needs at least {spec['min_length']} numbers; got {len(value)}")
         return [_number(ctx, f"{key}[{i}]", v, spec, integer=False) for i, v in enumerate(value)]
+    if t == "ints":
+        if not isinstance(value, list) or len(value) < spec.get("min_length", 0):
+            raise ctx.fail(key, f"must be a list of at least {spec.get('min_length', 0)} integers "
+                                f"in {_range_text(spec)}; got {value!r}")
+        return [_number(ctx, f"{key}[{i}]", v, spec, integer=True) for i, v in enumerate(value)]
     if t == "path":
         if not isinstance(value, str) or not value:
             raise ctx.fail(key, f"must be a file name; got {value!r}")
@@ -253,7 +259,7 @@ def _describe(spec: Any) -> str:
     if _is_leaf(spec):
         doc = spec.get("doc", "")
         t = spec["type"]
-        rng = _range_text(spec) if t in ("float", "int", "vec3", "floats") else t
+        rng = _range_text(spec) if t in ("float", "int", "vec3", "floats", "ints") else t
         return f"{rng}: {doc}" if doc else rng
     return "a section with keys " + ", ".join(spec)
 
@@ -319,7 +325,7 @@ def describe_schema(kind: str) -> list[tuple[str, str, str, str]]:
     def walk(prefix: str, spec: Any) -> None:
         if _is_leaf(spec):
             t = spec["type"]
-            rng = _range_text(spec) if t in ("float", "int", "vec3", "floats") else spec.get("unit", "")
+            rng = _range_text(spec) if t in ("float", "int", "vec3", "floats", "ints") else spec.get("unit", "")
             rows.append((prefix, t, rng, spec.get("doc", "")))
             return
         for k, v in spec.items():

@@ -46,5 +46,6 @@ power:
 model:
   added_mass: true
   coriolis: true
+  added_mass_coriolis: false    # the thesis' model; true is the complete potential-flow model (README)
   planes: true
   hydrostatics: true

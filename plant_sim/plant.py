@@ -86,6 +86,7 @@ class Plant:
         mdl = veh["model"]
         self.use_added_mass = mdl["added_mass"]
         self.use_coriolis = mdl["coriolis"]
+        self.use_added_mass_coriolis = mdl["added_mass_coriolis"]
         self.use_planes = mdl["planes"]
         self.use_hydrostatics = mdl["hydrostatics"]
 
@@ -421,20 +422,20 @@ class Plant:
             K -= q * p2z - r * p2y + v * p1z - w * p1y
             M -= r * p2x - p * p2z + w * p1x - u * p1z
             N -= p * p2y - q * p2x + u * p1y - v * p1x
-            if self.use_added_mass:
-                a11, a22, a33, a44, a55, a66, a26, a35 = self._ma
-                p1x = a11 * ur
-                p1y = a22 * vr + a26 * r
-                p1z = a33 * wr + a35 * q
-                p2x = a44 * p
-                p2y = a35 * wr + a55 * q
-                p2z = a26 * vr + a66 * r
-                X -= q * p1z - r * p1y
-                Y -= r * p1x - p * p1z
-                Z -= p * p1y - q * p1x
-                K -= q * p2z - r * p2y + vr * p1z - wr * p1y
-                M -= r * p2x - p * p2z + wr * p1x - ur * p1z
-                N -= p * p2y - q * p2x + ur * p1y - vr * p1x
+        if self.use_added_mass_coriolis and self.use_added_mass:
+            a11, a22, a33, a44, a55, a66, a26, a35 = self._ma
+            p1x = a11 * ur
+            p1y = a22 * vr + a26 * r
+            p1z = a33 * wr + a35 * q
+            p2x = a44 * p
+            p2y = a35 * wr + a55 * q
+            p2z = a26 * vr + a66 * r
+            X -= q * p1z - r * p1y
+            Y -= r * p1x - p * p1z
+            Z -= p * p1y - q * p1x
+            K -= q * p2z - r * p2y + vr * p1z - wr * p1y
+            M -= r * p2x - p * p2z + wr * p1x - ur * p1z
+            N -= p * p2y - q * p2x + ur * p1y - vr * p1x
 
         if self.use_added_mass and (ucb or vcb or wcb):
             # M_A nu_r_dot = M_A nu_dot - M_A [vc_dot; 0], vc_dot = -w x vc (constant NED current)

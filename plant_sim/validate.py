@@ -220,17 +220,20 @@ def speed_and_buoyancy(config: str | None = None) -> list[dict]:
     return rows
 
 
-def convergence(duration: float = 60.0, dt_us: int = 20000, config: str | None = None) -> dict:
+def convergence(duration: float = 60.0, dt_us: int = 20000, config: str | None = None,
+                vehicle_overrides: dict | None = None) -> dict:
     """Final-state change when dt is halved, on a manoeuvre that exercises every part."""
     finals = []
     for d in (dt_us, dt_us // 2):
         ov = {"plant": {"dt_us": d, "initial": {"position_ned": [0.0, 0.0, 50.0],
                                                   "body_velocity": [1.5, 0.0, 0.0], "thrust": 150.0}}}
+        if vehicle_overrides:
+            ov["vehicle"] = vehicle_overrides
         plant = Plant(load_plant_config(config, overrides=ov))
         c = plant.commands
         c.thrust = 300.0
         for i, name in enumerate(plant.fin_names):
-            c.planes[i] = math.radians(3.0 if name.startswith("fore") else (2.5 if "aft_1" in name else 1.5))
+            c.planes[i] = math.radians(3.0 if name.startswith("fore") else (3.0 if "aft_1" in name else 1.0))
         c.vbs[0].pump_dir, c.vbs[0].pump_level = 1, 1.0
         c.vbs[1].ff_open = 0.5
         for _ in range(int(round(duration * 1e6 / d))):

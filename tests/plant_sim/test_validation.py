@@ -83,8 +83,13 @@ def test_buoyancy_shape():
     assert validate.buoyancy_features(star)[1] is None
 
 
-def test_convergence_halving_dt():
-    c = validate.convergence()
+FULL = {"model": {"added_mass": True, "coriolis": True, "added_mass_coriolis": True, "planes": True,
+                  "hydrostatics": True}}
+
+
+@pytest.mark.parametrize("vehicle", [None, FULL], ids=["default", "with_munk"])
+def test_convergence_halving_dt(vehicle):
+    c = validate.convergence(vehicle_overrides=vehicle)
     assert c["max_relative_change"] < 1e-3, c["relative_change"]
     # the manoeuvre really moved: dived, turned, changed speed
     north, east, down, roll, pitch, yaw, u = c["final_state"][:7]

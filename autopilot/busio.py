@@ -1,0 +1,118 @@
+"""The autopilot's side of the wire contract: decode sensor frames, encode actuator frames.
+
+Everything is compiled at start-up (configs.dbc); per frame the work is one struct unpack or
+pack into preallocated buffers and value lists. Unknown ids, wrong lengths and non-finite
+values are counted and ignored; the last good value is kept.
+"""
+
+from __future__ import annotations
+
+import math
+
+from autopilot.clock import LockstepClock
+from autopilot.state import N_TANKS, Actuators, Sensors
+from configs.dbc import Contract
+
+RX = ("PLANT_TIME", "NAV_DEPTH", "NAV_ALTITUDE", "NAV_ATTITUDE", "NAV_RATES", "NAV_VELOCITY", "NAV_POSITION",
+      "VBS_FORE_STATE", "VBS_AFT_STATE", "POWER_STATE", "PLANE_FB_1", "PLANE_FB_2", "PLANT_HEARTBEAT")
+TX = ("ACT_PLANES_1", "ACT_PLANES_2", "VBS_FORE_CMD", "VBS_AFT_CMD", "AP_SYNC", "AP_HEARTBEAT")
+
+
+class BusIO:
+    def __init__(self, contract: Contract, port: object, sensors: Sensors, clock: LockstepClock | None) -> None:
+        self.c = contract
+        self.port = port
+        self.s = sensors
+        self.clock = clock
+        self._dispatch = {}
+        for i, name in enumerate(RX):
+            cod = contract[name]
+            self._dispatch[cod.frame_id] = (i, cod, cod.new_values())
+        self._tx = {name: (contract[name], contract[name].new_buffer(), contract[name].new_values()) for name in TX}
+        self.encode_errors = 0
+        self.rx_nonfinite = 0
+        self.sync_step = -1
+        self.now_us = 0
+
+    def handle(self, frame_id: int, data: bytes | bytearray, now_us: int) -> bool:
+        """Apply one frame; returns True when it was PLANT_TIME (the batch is complete)."""
+        s = self.s
+        entry = self._dispatch.get(frame_id)
+        if entry is None:
+            s.unknown_frames += 1
+            return False
+        kind, cod, v = entry
+        if not cod.decode_into(data, v):
+            s.bad_frames += 1
+            return False
+        s.frames += 1
+        if kind == 0:  # PLANT_TIME
+            s.step = int(v[0])
+            s.time_us = int(v[1])
+            if self.clock is not None:
+                self.now_us = self.clock.set_wire(s.time_us)
+            return True
+        if kind == 1:
+            s.pressure, s.depth = v[0], v[1]
+            s.t_depth = now_us
+        elif kind == 2:
+            s.altitude_range, s.invalid, s.leak = v[0], int(v[1]), int(v[2])
+            s.t_altitude = now_us
+        elif kind == 3:
+            s.roll, s.pitch, s.yaw = v[0], v[1], v[2]
+            s.t_attitude = now_us
+        elif kind == 4:
+            s.p, s.q, s.r = v[0], v[1], v[2]
+        elif kind == 5:
+            s.u, s.v, s.w = v[0], v[1], v[2]
+        elif kind == 6:
+            s.north, s.east = v[0], v[1]
+            s.t_position = now_us
+        elif kind in (7, 8):
+            i = kind - 7
+            s.tank_p_air[i], s.tank_p_charge[i], s.tank_water[i], s.tank_flow[i] = v[0], v[1], v[2], v[3]
+            s.t_tanks = now_us
+        elif kind == 9:
+            s.energy_used, s.power, s.battery = v[0], v[1], v[2]
+        elif kind == 10:
+            f = s.fin
+            f[0], f[1], f[2], f[3] = v[0], v[1], v[2], v[3]
+        elif kind == 11:
+            s.fin[4], s.fin[5], s.thrust = v[0], v[1], v[2]
+        elif kind == 12:
+            s.plant_state, s.plant_faults = int(v[0]), int(v[1])
+            s.t_plant = now_us
+        return False
+
+    def _put(self, name: str) -> None:
+        cod, buf, vals = self._tx[name]
+        if not cod.encode_into(vals, buf):
+            self.encode_errors += 1
+        self.port.send(cod.frame_id, buf)
+
+    def send_actuators(self, a: Actuators, with_vbs: bool) -> None:
+        v = self._tx["ACT_PLANES_1"][2]
+        f = a.fin
+        v[0], v[1], v[2], v[3] = a.thrust, f[0], f[1], f[2]
+        self._put("ACT_PLANES_1")
+        v = self._tx["ACT_PLANES_2"][2]
+        v[0], v[1], v[2] = f[3], f[4], f[5]
+        self._put("ACT_PLANES_2")
+        if with_vbs:
+            for i, name in enumerate(("VBS_FORE_CMD", "VBS_AFT_CMD")[:N_TANKS]):
+                v = self._tx[name][2]
+                v[0], v[1], v[2], v[3] = a.pump_level[i], a.pump_dir[i], a.ff_open[i], a.valves[i]
+                self._put(name)
+
+    def send_sync(self, step: int, mode: int, flags: int, load_pct: float) -> None:
+        v = self._tx["AP_SYNC"][2]
+        v[0], v[1], v[2], v[3] = step & 0xFFFFFFFF, mode, flags, load_pct if math.isfinite(load_pct) else 0.0
+        self._put("AP_SYNC")
+
+    def send_heartbeat(self, mode: int, state: int, failsafe: int, faults: int, load_pct: float, counter: int) -> None:
+        v = self._tx["AP_HEARTBEAT"][2]
+        v[0], v[1], v[2], v[3], v[4], v[5] = mode, state, failsafe, faults, load_pct, counter & 0xFF
+        self._put("AP_HEARTBEAT")
+
+    def flush(self) -> None:
+        self.port.flush()

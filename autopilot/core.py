@@ -1,0 +1,258 @@
+"""The autopilot: task table, shared controllers, thin modes, and its lockstep and real-time loops.
+
+The loop never allocates per tick: state, targets, outputs and wire buffers are built here once;
+events (mode changes, notes) go to bounded rings.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections import deque
+
+import configs
+from autopilot import modes as M
+from autopilot.busio import BusIO
+from autopilot.clock import LockstepClock, MonotonicClock
+from autopilot.controllers import HydroplaneControl
+from autopilot.guidance import MissionItem, WaypointFollower
+from autopilot.scheduler import Scheduler, Task
+from autopilot.state import Actuators, Sensors, Targets
+from configs.dbc import Contract
+
+PLANT_TIMEOUT_US = 500_000
+
+
+def load_config(path: str | None = None, overrides: dict | None = None, source: str | None = None) -> dict:
+    return configs.load("autopilot", path or configs.path("autopilot.yaml"), overrides, source)
+
+
+class Autopilot:
+    def __init__(self, cfg: dict, port: object, contract: Contract | None = None, lockstep: bool = True) -> None:
+        self.cfg = cfg
+        self.contract = contract or Contract()
+        self.lockstep = lockstep
+        self.clock = LockstepClock() if lockstep else MonotonicClock()
+        self.sensors = Sensors()
+        self.act = Actuators()
+        self.targets = Targets()
+        self.ctl = HydroplaneControl(cfg)
+        L = cfg["vehicle_length"]
+        wp = cfg["waypoints"]
+        self.waypoints = WaypointFollower(wp["hit_radius_lengths"] * L, wp["close_radius_lengths"] * L)
+        self.io = BusIO(self.contract, port, self.sensors, self.clock if lockstep else None)
+        self.port = port
+        self.idle_mode = M.Mode(self)
+        self.manual_mode = M.ManualMode(self)
+        self.depth_mode = M.DepthHoldMode(self)
+        self.altitude_mode = M.AltitudeHoldMode(self)
+        self.mission_mode = M.MissionMode(self)
+        self.surface_mode = M.SurfaceMode(self)
+        self.modes = {m.number: m for m in (self.idle_mode, self.manual_mode, self.depth_mode, self.altitude_mode,
+                                            self.mission_mode, self.surface_mode)}
+        self.mode = self.idle_mode
+        self.mode_log: deque = deque(maxlen=256)     # (time_us, from, to, reason)
+        self.notes: deque = deque(maxlen=256)        # (time_us, text)
+        self.items_reached: deque = deque(maxlen=1024)
+        self._pending_mode: tuple[int, str] | None = None
+        self.armed = True
+        self.failsafe = 0
+        self.faults = 0
+        self.hb_counter = 0
+        self._out_count = 0
+        self.now_us = 0
+        self.tick_lateness_us: deque = deque(maxlen=100_000)
+
+        fns = {"nav": self._task_nav, "failsafe": self._task_failsafe, "mode": self._task_mode,
+               "attitude": self._task_attitude, "thrust": self._task_thrust, "output": self._task_output,
+               "heartbeat": self._task_heartbeat, "vbs": self._task_vbs, "telemetry": self._task_telemetry}
+        tick_us = int(round(1e6 / cfg["tick_hz"]))
+        tasks = []
+        for t in cfg["tasks"]:
+            period = 1e6 / t["rate_hz"]
+            if abs(period / tick_us - round(period / tick_us)) > 1e-9:
+                raise configs.ConfigError("autopilot config", f"tasks.{t['name']}.rate_hz",
+                                          f"{t['rate_hz']} Hz does not divide the tick rate {cfg['tick_hz']} Hz")
+            tasks.append(Task(t["name"], t["rate_hz"], t["budget_us"], t["priority"], fns[t["name"]]))
+        self.scheduler = Scheduler(tasks, tick_us)
+        self._dt = {t.name: t.period_us * 1e-6 for t in self.scheduler.tasks}
+
+    # ------------------------------------------------------------------ modes and events
+    def set_mode(self, number: int, reason: str) -> bool:
+        new = self.modes[number]
+        why_not = new.can_enter()
+        if why_not is not None:
+            self.note(f"cannot enter {new.name}: {why_not}")
+            return False
+        old = self.mode
+        old.exit()
+        new.enter(self.now_us)
+        self.mode = new
+        self.mode_log.append((self.now_us, old.name, new.name, reason))
+        return True
+
+    def request_mode(self, number: int, reason: str) -> None:
+        """Change mode after the running mode's step (safe to call from inside a mode)."""
+        self._pending_mode = (number, reason)
+
+    def note(self, text: str) -> None:
+        self.notes.append((self.now_us, text))
+
+    def on_item_reached(self, index: int) -> None:
+        self.items_reached.append((self.now_us, index))
+
+    # set-point helpers used by the CLI, the harness and (later) the ground link
+    def hold_depth(self, depth: float, heading: float | None = None, speed: float | None = None,
+                   reason: str = "command") -> bool:
+        m = self.depth_mode
+        m.depth = depth
+        m.heading = self.sensors.yaw if heading is None else heading
+        m.speed = self.cfg["cruise_speed"] if speed is None else speed
+        return self.mode is m or self.set_mode(M.DEPTH_HOLD, reason)
+
+    def hold_altitude(self, altitude: float, heading: float | None = None, speed: float | None = None,
+                      reason: str = "command") -> bool:
+        m = self.altitude_mode
+        m.altitude = altitude
+        m.heading = self.sensors.yaw if heading is None else heading
+        m.speed = self.cfg["cruise_speed"] if speed is None else speed
+        return self.mode is m or self.set_mode(M.ALTITUDE_HOLD, reason)
+
+    def manual(self, speed: float, pitch: float = 0.0, heading: float | None = None, fore: float = 0.0,
+               reason: str = "command") -> bool:
+        m = self.manual_mode
+        m.speed, m.pitch, m.fore = speed, pitch, fore
+        m.hold_heading = True
+        m.heading = self.sensors.yaw if heading is None else heading
+        return self.mode is m or self.set_mode(M.MANUAL, reason)
+
+    def start_mission(self, items: list[MissionItem], reason: str = "command") -> bool:
+        self.waypoints.load(items)
+        return self.set_mode(M.MISSION, reason)
+
+    # ------------------------------------------------------------------ tasks
+    def _task_nav(self, now_us: int) -> None:
+        self.sensors.derive()
+
+    def _task_failsafe(self, now_us: int) -> None:
+        s = self.sensors
+        lost = s.t_depth < 0 or now_us - s.t_depth >= PLANT_TIMEOUT_US
+        self.faults = (self.faults | 1) if lost else (self.faults & ~1)
+
+    def _task_mode(self, now_us: int) -> None:
+        self.mode.run(now_us, self._dt["mode"])
+        if self._pending_mode is not None:
+            number, reason = self._pending_mode
+            self._pending_mode = None
+            self.set_mode(number, reason)
+            self.mode.run(now_us, self._dt["mode"])
+
+    def _task_attitude(self, now_us: int) -> None:
+        s = self.sensors
+        t = self.targets
+        ctl = self.ctl
+        dt = self._dt["attitude"]
+        if t.use_depth:
+            af = ctl.depth(t.depth, s.depth, s.z_rate, dt)
+        else:
+            af = t.fore_fixed if t.use_fore_fixed else 0.0
+            ctl.depth_pid.reset(-af, s.depth)
+        ap = ctl.pitch(t.pitch, s.pitch, s.q, dt)
+        ah = ctl.heading(t.heading, s.yaw, s.r, dt) if t.use_heading else 0.0
+        if not t.use_heading:
+            ctl.heading_pid.reset(0.0, s.yaw)
+        if self.mode is self.idle_mode:
+            af = ap = ah = 0.0
+        ctl.mix(self.act.fin, af, ap, ah)
+
+    def _task_thrust(self, now_us: int) -> None:
+        t = self.targets
+        if t.thrust_off or self.mode is self.idle_mode:
+            self.act.thrust = 0.0
+            self.ctl.thrust_pid.reset(0.0)
+        else:
+            self.act.thrust = self.ctl.thrust(t.speed, self.sensors.u, self._dt["thrust"])
+
+    def _task_vbs(self, now_us: int) -> None:
+        pass   # the VBS controllers come with the VBS control issue
+
+    def _task_telemetry(self, now_us: int) -> None:
+        pass   # the ground link comes with its own issue
+
+    def _task_output(self, now_us: int) -> None:
+        self._out_count += 1
+        self.io.send_actuators(self.act, with_vbs=(self._out_count % 5 == 1))
+
+    def _task_heartbeat(self, now_us: int) -> None:
+        self.hb_counter += 1
+        self.io.send_heartbeat(self.mode.number, 1 if self.armed else 0, self.failsafe, self.faults,
+                               100.0 * self.scheduler.load, self.hb_counter)
+
+    # ------------------------------------------------------------------ loops
+    def tick(self, now_us: int) -> None:
+        self.now_us = now_us
+        self.scheduler.run(now_us)
+
+    def lockstep_once(self, timeout_s: float = 5.0) -> bool:
+        """Wait for the next PLANT_TIME, run the due tasks, answer with AP_SYNC. False on timeout."""
+        recv = self.port.recv
+        io = self.io
+        deadline = time.monotonic() + timeout_s
+        while True:
+            got = recv(0.0)
+            if got is None:
+                left = deadline - time.monotonic()
+                if left <= 0.0:
+                    return False
+                got = recv(min(left, 0.5))
+                if got is None:
+                    continue
+            if io.handle(got[0], got[1], self.now_us):
+                break
+        self.tick(io.now_us)
+        flags = (1 if self.armed else 0) | (2 if self.failsafe else 0)
+        io.send_sync(self.sensors.step, self.mode.number, flags, 100.0 * self.scheduler.load)
+        io.flush()
+        return True
+
+    def run_lockstep(self, max_steps: int | None = None, timeout_s: float = 5.0) -> int:
+        n = 0
+        while max_steps is None or n < max_steps:
+            if not self.lockstep_once(timeout_s):
+                break
+            n += 1
+        return n
+
+    def run_realtime(self, duration_s: float | None = None, stop: object = None) -> None:
+        """Tick on the monotonic clock at the table's base rate; frames are read in between."""
+        period = self.scheduler.tick_us
+        clock = self.clock
+        next_tick = clock() + period
+        end = None if duration_s is None else clock() + int(duration_s * 1e6)
+        recv = self.port.recv
+        while end is None or clock() < end:
+            if stop is not None and stop():
+                break
+            now = clock()
+            if now >= next_tick:
+                self.tick_lateness_us.append(now - next_tick)
+                self.tick(now)
+                self.io.flush()
+                next_tick += period
+                if clock() - next_tick > 10 * period:   # fell far behind: resynchronise, counted as slips
+                    next_tick = clock() + period
+                continue
+            got = recv(min(0.002, (next_tick - now) / 1e6))
+            while got is not None:
+                self.io.handle(got[0], got[1], clock())
+                got = recv(0.0)
+
+    def status(self) -> dict:
+        return {"mode": self.mode.name, "time_us": self.now_us, "load": self.scheduler.load,
+                "tasks": self.scheduler.stats(), "mode_log": list(self.mode_log), "notes": list(self.notes),
+                "frames": self.sensors.frames, "bad_frames": self.sensors.bad_frames,
+                "unknown_frames": self.sensors.unknown_frames}
+
+
+def finite(x: float) -> bool:
+    return math.isfinite(x)

@@ -1,0 +1,119 @@
+"""Waypoint following (Section 3.5) and the lawnmower mission generator.
+
+A waypoint is acquired when the vehicle is within the hit radius r0 (Eq. 3.18), or when it is
+within the close-enough radius r1 and moving away, having come as close as it will (Eqs. 3.20-3.21).
+Heading is the line of sight to the active waypoint (Eq. 3.15, NED: atan2(dE, dN)).
+"""
+
+from __future__ import annotations
+
+import math
+
+DEPTH, ALTITUDE = 0, 1
+MAX_ITEMS = 256
+
+
+class MissionItem:
+    __slots__ = ("north", "east", "kind", "value", "speed")
+
+    def __init__(self, north: float, east: float, kind: int, value: float, speed: float = 0.0) -> None:
+        if kind not in (DEPTH, ALTITUDE):
+            raise ValueError("kind must be DEPTH or ALTITUDE")
+        vals = (north, east, value, speed)
+        if not all(math.isfinite(x) for x in vals):
+            raise ValueError("mission item values must be finite")
+        self.north, self.east, self.kind, self.value, self.speed = float(north), float(east), kind, float(value), \
+            float(speed)
+
+    def __repr__(self) -> str:
+        k = "depth" if self.kind == DEPTH else "altitude"
+        return f"MissionItem(N {self.north:.1f}, E {self.east:.1f}, {k} {self.value:.1f}, speed {self.speed:.2f})"
+
+
+class WaypointFollower:
+    __slots__ = ("r0", "r1", "items", "index", "d_min", "reached", "last_reason", "distance", "_events",
+                 "_n_events")
+
+    def __init__(self, hit_radius: float, close_radius: float) -> None:
+        if hit_radius <= 0 or close_radius < hit_radius:
+            raise ValueError("need 0 < hit radius <= close-enough radius")
+        self.r0 = hit_radius
+        self.r1 = close_radius
+        self.items: list[MissionItem] = []
+        self.index = 0
+        self.d_min = math.inf
+        self.reached = 0
+        self.last_reason = ""
+        self.distance = math.inf
+        self._events = [(0, 0, 0.0)] * 64      # (index, 0 hit / 1 close enough, closest distance) ring
+        self._n_events = 0
+
+    def load(self, items: list[MissionItem]) -> None:
+        if len(items) > MAX_ITEMS:
+            raise ValueError(f"at most {MAX_ITEMS} mission items")
+        self.items = list(items)
+        self.index = 0
+        self.d_min = math.inf
+        self.reached = 0
+        self.distance = math.inf
+
+    @property
+    def active(self) -> MissionItem | None:
+        return self.items[self.index] if self.index < len(self.items) else None
+
+    @property
+    def done(self) -> bool:
+        return self.index >= len(self.items)
+
+    def update(self, north: float, east: float) -> float:
+        """Advance if the active waypoint is acquired; returns the heading to the active one (rad)."""
+        while self.index < len(self.items):
+            wp = self.items[self.index]
+            dn = wp.north - north
+            de = wp.east - east
+            d = math.hypot(dn, de)
+            self.distance = d
+            if d <= self.r0:
+                self._advance(0, d)
+                continue
+            if d > self.d_min and d <= self.r1:      # came as close as it will: moving away
+                self._advance(1, self.d_min)
+                continue
+            if d < self.d_min:
+                self.d_min = d
+            return math.atan2(de, dn)
+        return math.nan
+
+    def _advance(self, how: int, d: float) -> None:
+        self._events[self._n_events & 63] = (self.index, how, d)
+        self._n_events += 1
+        self.last_reason = "hit" if how == 0 else "close enough"
+        self.index += 1
+        self.reached += 1
+        self.d_min = math.inf
+
+    def events(self) -> list[tuple[int, int, float]]:
+        """Acquisitions so far (oldest first, the last 64): (index, 0 hit / 1 close enough, distance)."""
+        n = self._n_events
+        if n <= 64:
+            return self._events[:n]
+        k = n & 63
+        return self._events[k:] + self._events[:k]
+
+
+def lawnmower(north0: float, east0: float, heading_deg: float, leg_length: float, spacing: float, legs: int,
+              kind: int = DEPTH, value: float = 20.0, speed: float = 0.0) -> list[MissionItem]:
+    """A grid survey: ``legs`` parallel legs of ``leg_length`` along ``heading_deg``, ``spacing`` apart,
+    turning to starboard first. Two waypoints per leg."""
+    if legs < 1 or leg_length <= 0 or spacing <= 0:
+        raise ValueError("need legs >= 1, leg_length > 0, spacing > 0")
+    h = math.radians(heading_deg)
+    an, ae = math.cos(h), math.sin(h)          # along track
+    cn, ce = -math.sin(h), math.cos(h)         # cross track (starboard)
+    out = []
+    for k in range(legs):
+        off = k * spacing
+        start, end = (0.0, leg_length) if k % 2 == 0 else (leg_length, 0.0)
+        for s in (start, end):
+            out.append(MissionItem(north0 + s * an + off * cn, east0 + s * ae + off * ce, kind, value, speed))
+    return out

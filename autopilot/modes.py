@@ -1,0 +1,285 @@
+"""Thin modes over shared controllers (ArduSub's manner): a mode turns its set points into
+controller targets; the controllers are shared. Modes are built once; a change checks the new
+mode can be entered, exits the old one, enters the new one and records the reason.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import TYPE_CHECKING
+
+from autopilot.guidance import ALTITUDE
+
+if TYPE_CHECKING:
+    from autopilot.core import Autopilot
+
+DEG = math.pi / 180.0
+
+IDLE, DEPTH_HOLD, ALTITUDE_HOLD, MISSION, SURFACE, MANUAL = range(6)
+NAMES = {IDLE: "idle", DEPTH_HOLD: "depth", ALTITUDE_HOLD: "altitude", MISSION: "mission", SURFACE: "surface",
+         MANUAL: "manual"}
+BY_NAME = {v: k for k, v in NAMES.items()}
+
+
+class Mode:
+    number = IDLE
+
+    def __init__(self, ap: Autopilot) -> None:
+        self.ap = ap
+
+    @property
+    def name(self) -> str:
+        return NAMES[self.number]
+
+    def can_enter(self) -> str | None:
+        """None if the mode can be entered now, else the reason it cannot."""
+        return None
+
+    def enter(self, now_us: int) -> None:
+        pass
+
+    def exit(self) -> None:
+        pass
+
+    def run(self, now_us: int, dt: float) -> None:
+        t = self.ap.targets
+        t.thrust_off = True
+        t.use_depth = False
+        t.use_fore_fixed = True
+        t.fore_fixed = 0.0
+        t.pitch = 0.0
+        t.use_heading = False
+
+
+class ManualMode(Mode):
+    """Speed, pitch and heading set points; bow planes held at a fixed angle (Figs. 3.4, 3.14, 3.15)."""
+
+    number = MANUAL
+
+    def __init__(self, ap: Autopilot) -> None:
+        super().__init__(ap)
+        self.speed = 0.0
+        self.pitch = 0.0
+        self.heading = 0.0
+        self.fore = 0.0
+        self.hold_heading = True
+
+    def run(self, now_us: int, dt: float) -> None:
+        t = self.ap.targets
+        t.thrust_off = False
+        t.speed = self.speed
+        t.use_depth = False
+        t.use_fore_fixed = True
+        t.fore_fixed = self.fore
+        t.pitch = self.pitch
+        t.use_heading = self.hold_heading
+        t.heading = self.heading
+
+
+class DepthHoldMode(Mode):
+    """Depth on the bow planes, level pitch and heading on the stern planes (Sections 3.2-3.4).
+
+    Beyond the large-depth-change threshold the bow planes go neutral and the vehicle is
+    pointed at the depth with +-45 deg of pitch (Section 3.4).
+    """
+
+    number = DEPTH_HOLD
+
+    def __init__(self, ap: Autopilot) -> None:
+        super().__init__(ap)
+        c = ap.cfg["large_depth_change"]
+        self.threshold = c["threshold_m"]
+        self.hysteresis = c["hysteresis_m"]
+        self.dive_pitch = c["pitch_deg"] * DEG
+        lim = ap.cfg["limits"]
+        self.max_depth = lim["max_depth_m"]
+        self.min_depth = lim["min_depth_m"]
+        self.depth = 0.0
+        self.heading = 0.0
+        self.speed = ap.cfg["cruise_speed"]
+        self.large_change = False
+
+    def enter(self, now_us: int) -> None:
+        self.large_change = False
+
+    def clamp_depth(self, d: float) -> float:
+        return min(max(d, self.min_depth), self.max_depth)
+
+    def depth_target(self, now_us: int, dt: float) -> float:
+        """The depth set point; subclasses derive it (altitude keeping)."""
+        return self.clamp_depth(self.depth)
+
+    def control_depth(self, depth_set: float) -> None:
+        ap = self.ap
+        t = ap.targets
+        err = depth_set - ap.sensors.depth
+        if self.large_change:
+            if abs(err) < self.threshold - self.hysteresis:
+                self.large_change = False
+        elif abs(err) > self.threshold:
+            self.large_change = True
+        if self.large_change:
+            t.use_depth = False
+            t.use_fore_fixed = True
+            t.fore_fixed = 0.0
+            t.pitch = -self.dive_pitch if err > 0.0 else self.dive_pitch
+        else:
+            t.use_depth = True
+            t.use_fore_fixed = False
+            t.depth = depth_set
+            t.pitch = 0.0
+
+    def run(self, now_us: int, dt: float) -> None:
+        t = self.ap.targets
+        t.thrust_off = False
+        t.speed = self.speed
+        t.use_heading = True
+        t.heading = self.heading
+        self.control_depth(self.depth_target(now_us, dt))
+
+
+class AltitudeHoldMode(DepthHoldMode):
+    """Holds a commanded altitude over the seabed from the altimeter: the depth set point is the
+    seabed's depth (depth + vertical altitude) less the altitude wanted. Below the floor it
+    climbs; if the altimeter drops out it keeps the last depth set point, and after the timeout
+    takes the configured action."""
+
+    number = ALTITUDE_HOLD
+
+    def __init__(self, ap: Autopilot) -> None:
+        super().__init__(ap)
+        a = ap.cfg["altitude"]
+        self.altitude = 10.0
+        self.floor = a["floor_m"]
+        self.floor_pitch = a["floor_pitch_deg"] * DEG
+        self.dropout_us = int(a["dropout_timeout_s"] * 1e6)
+        self.dropout_action = a["dropout_action"]
+        self.max_rate = a["max_step_m"]
+        self.depth_set = 0.0
+        self.have_set = False
+        self.last_valid_us = 0
+        self.below_floor = False
+        self.dropouts = 0
+        self.floor_events = 0
+        self.in_dropout = False
+
+    def enter(self, now_us: int) -> None:
+        super().enter(now_us)
+        self.have_set = False
+        self.last_valid_us = now_us
+        self.in_dropout = False
+
+    def depth_target(self, now_us: int, dt: float) -> float:
+        ap = self.ap
+        s = ap.sensors
+        if s.altitude_valid:
+            self.last_valid_us = now_us
+            if self.in_dropout:
+                self.in_dropout = False
+                ap.note("altimeter back")
+            h = s.altitude
+            want = s.depth + h - self.altitude
+            if not self.have_set:
+                self.depth_set = want
+                self.have_set = True
+            step = self.max_rate * dt
+            d = want - self.depth_set
+            self.depth_set += step if d > step else (-step if d < -step else d)
+            below = h < self.floor
+            if below and not self.below_floor:
+                self.floor_events += 1
+                ap.note("below altitude floor")
+            self.below_floor = below
+            if below:   # climb now: a set point above us by what is missing, unlimited by the rate
+                self.depth_set = min(self.depth_set, s.depth - (self.floor - h) - 1.0)
+        else:
+            if not self.have_set:
+                self.depth_set = s.depth
+                self.have_set = True
+            if not self.in_dropout:
+                self.in_dropout = True
+                self.dropouts += 1
+                ap.note("altimeter lost: holding depth")
+            if now_us - self.last_valid_us >= self.dropout_us and self.dropout_action == "surface":
+                ap.request_mode(SURFACE, "altimeter lost")
+        return self.clamp_depth(self.depth_set)
+
+
+class MissionMode(AltitudeHoldMode):
+    """Waypoints in order, each with a depth or an altitude; heading by line of sight."""
+
+    number = MISSION
+
+    def can_enter(self) -> str | None:
+        return None if self.ap.waypoints.items and not self.ap.waypoints.done else "no mission loaded"
+
+    def enter(self, now_us: int) -> None:
+        super().enter(now_us)
+        self._reported = self.ap.waypoints.reached
+
+    def depth_target(self, now_us: int, dt: float) -> float:
+        wp = self.ap.waypoints.active
+        if wp is None:
+            return self.clamp_depth(self.ap.sensors.depth)
+        if wp.kind == ALTITUDE:
+            self.altitude = wp.value
+            return super().depth_target(now_us, dt)
+        self.have_set = False
+        return self.clamp_depth(wp.value)
+
+    def run(self, now_us: int, dt: float) -> None:
+        ap = self.ap
+        s = ap.sensors
+        wpf = ap.waypoints
+        hdg = wpf.update(s.north, s.east)
+        while self._reported < wpf.reached:
+            ap.on_item_reached(self._reported)
+            self._reported += 1
+        if wpf.done:
+            ap.depth_mode.depth = s.depth
+            ap.depth_mode.heading = s.yaw
+            ap.request_mode(DEPTH_HOLD, "mission complete")
+            return
+        self.heading = hdg
+        wp = wpf.active
+        self.speed = wp.speed if wp.speed > 0.0 else ap.cfg["cruise_speed"]
+        super().run(now_us, dt)
+
+
+class SurfaceMode(Mode):
+    """Go up: pitch up, bow planes full up, thrust as configured. Surfaced below the done depth."""
+
+    number = SURFACE
+
+    def __init__(self, ap: Autopilot) -> None:
+        super().__init__(ap)
+        c = ap.cfg["surface"]
+        self.pitch = c["pitch_deg"] * DEG
+        self.speed = c["speed"]
+        self.done_depth = c["done_depth_m"]
+        self.surfaced = False
+
+    def enter(self, now_us: int) -> None:
+        self.surfaced = False
+
+    def run(self, now_us: int, dt: float) -> None:
+        ap = self.ap
+        t = ap.targets
+        if ap.sensors.depth <= self.done_depth:
+            if not self.surfaced:
+                self.surfaced = True
+                ap.note("surfaced")
+            t.thrust_off = True
+            t.use_fore_fixed = True
+            t.fore_fixed = 0.0
+            t.use_depth = False
+            t.pitch = 0.0
+            t.use_heading = False
+            return
+        t.thrust_off = self.speed <= 0.0
+        t.speed = self.speed
+        t.use_depth = False
+        t.use_fore_fixed = True
+        t.fore_fixed = ap.ctl.fin_limit
+        t.pitch = self.pitch
+        t.use_heading = False

@@ -1,0 +1,117 @@
+"""A static task table in the ArduPilot manner (AP_Scheduler).
+
+Each task: name, rate (Hz), budget (us), priority (lower runs first), and a callable taking the
+integer time in microseconds. Per tick, due tasks run in priority order; a task whose budget no
+longer fits the time left in the tick is skipped this tick (counted) and stays due. Per task:
+runs, min/avg/max execution time, overruns (execution over budget), slips (started two or more
+periods late), skips. Load is an exponential average of busy time over the tick period.
+Counters are preallocated integers; an overrun is counted and reported, never raised.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+
+
+class Task:
+    __slots__ = ("name", "rate_hz", "period_us", "budget_us", "priority", "fn", "last_us", "runs",
+                 "t_min_ns", "t_max_ns", "t_sum_ns", "overruns", "slips", "skips", "_hist", "_hist_i")
+
+    def __init__(self, name: str, rate_hz: float, budget_us: int, priority: int, fn: Callable[[int], None]) -> None:
+        if rate_hz <= 0 or budget_us <= 0:
+            raise ValueError(f"task {name}: rate and budget must be positive")
+        self.name = name
+        self.rate_hz = rate_hz
+        self.period_us = int(round(1e6 / rate_hz))
+        self.budget_us = int(budget_us)
+        self.priority = int(priority)
+        self.fn = fn
+        self.last_us: int | None = None
+        self.runs = 0
+        self.t_min_ns = 0
+        self.t_max_ns = 0
+        self.t_sum_ns = 0
+        self.overruns = 0
+        self.slips = 0
+        self.skips = 0
+        self._hist = [0] * 1024          # ring of recent execution times (ns) for percentiles
+        self._hist_i = 0
+
+    def stats(self) -> dict:
+        n = min(self.runs, len(self._hist))
+        recent = sorted(self._hist[:n]) if n else [0]
+        return {"name": self.name, "rate_hz": self.rate_hz, "budget_us": self.budget_us, "runs": self.runs,
+                "min_us": self.t_min_ns / 1000.0, "avg_us": (self.t_sum_ns / self.runs / 1000.0) if self.runs else 0.0,
+                "max_us": self.t_max_ns / 1000.0, "p99_us": recent[int(0.99 * (len(recent) - 1))] / 1000.0,
+                "overruns": self.overruns, "slips": self.slips, "skips": self.skips}
+
+
+class Scheduler:
+    """Runs the table once per tick. ``tick_us`` is the base period the load is measured against."""
+
+    def __init__(self, tasks: list[Task] | tuple[Task, ...], tick_us: int,
+                 timer: Callable[[], int] = time.perf_counter_ns) -> None:
+        self.tasks = tuple(sorted(tasks, key=lambda t: t.priority))
+        names = [t.name for t in self.tasks]
+        if len(set(names)) != len(names):
+            raise ValueError("task names must be unique")
+        self.tick_us = int(tick_us)
+        self.timer = timer
+        self.ticks = 0
+        self.load = 0.0
+        self.last_tick_ns = 0
+        self.max_tick_ns = 0
+        self.tick_overruns = 0
+
+    def run(self, now_us: int) -> int:
+        """Run the tasks due at ``now_us``; returns the number run."""
+        timer = self.timer
+        t_start = timer()
+        limit_ns = self.tick_us * 1000
+        ran = 0
+        for task in self.tasks:
+            last = task.last_us
+            if last is not None and now_us - last < task.period_us:
+                continue
+            elapsed_ns = timer() - t_start
+            if elapsed_ns + task.budget_us * 1000 > limit_ns and ran:
+                task.skips += 1
+                continue
+            if last is not None and now_us - last >= 2 * task.period_us:
+                task.slips += 1
+            t0 = timer()
+            task.fn(now_us)
+            dt = timer() - t0
+            task.last_us = now_us if last is None else (last + task.period_us
+                                                        if now_us - last < 2 * task.period_us else now_us)
+            task.runs += 1
+            task.t_sum_ns += dt
+            if task.runs == 1 or dt < task.t_min_ns:
+                task.t_min_ns = dt
+            if dt > task.t_max_ns:
+                task.t_max_ns = dt
+            if dt > task.budget_us * 1000:
+                task.overruns += 1
+            h = task._hist
+            h[task._hist_i] = dt
+            task._hist_i = (task._hist_i + 1) & 1023
+            ran += 1
+        busy = timer() - t_start
+        self.last_tick_ns = busy
+        if busy > self.max_tick_ns:
+            self.max_tick_ns = busy
+        if busy > limit_ns:
+            self.tick_overruns += 1
+        self.load += 0.05 * (busy / limit_ns - self.load)
+        self.ticks += 1
+        return ran
+
+    def stats(self) -> list[dict]:
+        return [t.stats() for t in self.tasks]
+
+    def task(self, name: str) -> Task:
+        for t in self.tasks:
+            if t.name == name:
+                return t
+        raise KeyError(name)

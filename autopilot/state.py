@@ -1,0 +1,98 @@
+"""The autopilot's view of the vehicle and its outputs: preallocated, filled in place."""
+
+from __future__ import annotations
+
+import math
+
+N_FINS = 6
+N_TANKS = 2
+
+
+class Sensors:
+    """Latest decoded measurements (SI) and when each group last arrived (us, internal time)."""
+
+    __slots__ = ("pressure", "depth", "altitude_range", "altitude", "invalid", "leak", "roll", "pitch", "yaw",
+                 "p", "q", "r", "u", "v", "w", "north", "east", "z_rate", "fin", "thrust", "tank_p_air",
+                 "tank_p_charge", "tank_water", "tank_flow", "energy_used", "power", "battery", "plant_state",
+                 "plant_faults", "t_depth", "t_altitude", "t_attitude", "t_position", "t_tanks", "t_plant",
+                 "step", "time_us", "frames", "bad_frames", "unknown_frames")
+
+    def __init__(self) -> None:
+        self.pressure = self.depth = 0.0
+        self.altitude_range = self.altitude = -1.0
+        self.invalid = 0xFF
+        self.leak = 0
+        self.roll = self.pitch = self.yaw = 0.0
+        self.p = self.q = self.r = 0.0
+        self.u = self.v = self.w = 0.0
+        self.north = self.east = 0.0
+        self.z_rate = 0.0
+        self.fin = [0.0] * N_FINS
+        self.thrust = 0.0
+        self.tank_p_air = [0.0] * N_TANKS
+        self.tank_p_charge = [0.0] * N_TANKS
+        self.tank_water = [0.0] * N_TANKS
+        self.tank_flow = [0.0] * N_TANKS
+        self.energy_used = self.power = 0.0
+        self.battery = 100.0
+        self.plant_state = 0
+        self.plant_faults = 0
+        self.t_depth = self.t_altitude = self.t_attitude = self.t_position = self.t_tanks = self.t_plant = -1
+        self.step = -1
+        self.time_us = 0
+        self.frames = self.bad_frames = self.unknown_frames = 0
+
+    @property
+    def altitude_valid(self) -> bool:
+        return not (self.invalid & 2) and self.altitude >= 0.0
+
+    def derive(self) -> None:
+        """Vertical speed and vertical altitude from the body measurements."""
+        sp, cp = math.sin(self.pitch), math.cos(self.pitch)
+        sr, cr = math.sin(self.roll), math.cos(self.roll)
+        self.z_rate = -self.u * sp + self.v * sr * cp + self.w * cr * cp
+        # the beam follows the hull's z axis: vertical distance is range * cos(roll) cos(pitch)
+        self.altitude = self.altitude_range * cr * cp if self.altitude_range >= 0.0 else -1.0
+
+
+class Actuators:
+    """Commands to send: thrust (N), fins (rad), and per VBS the hardware commands."""
+
+    __slots__ = ("thrust", "fin", "pump_level", "pump_dir", "ff_open", "valves")
+
+    def __init__(self) -> None:
+        self.thrust = 0.0
+        self.fin = [0.0] * N_FINS
+        self.pump_level = [0.0] * N_TANKS
+        self.pump_dir = [0] * N_TANKS
+        self.ff_open = [0.0] * N_TANKS
+        self.valves = [0] * N_TANKS
+
+    def neutral(self) -> None:
+        self.thrust = 0.0
+        for i in range(N_FINS):
+            self.fin[i] = 0.0
+        for i in range(N_TANKS):
+            self.pump_level[i] = 0.0
+            self.pump_dir[i] = 0
+            self.ff_open[i] = 0.0
+            self.valves[i] = 0
+
+
+class Targets:
+    """What the active mode asks the controllers for (SI; None-free: flags say what is used)."""
+
+    __slots__ = ("speed", "depth", "use_depth", "pitch", "heading", "use_heading", "fore_fixed", "use_fore_fixed",
+                 "thrust_off", "climb")
+
+    def __init__(self) -> None:
+        self.speed = 0.0
+        self.depth = 0.0
+        self.use_depth = False
+        self.pitch = 0.0
+        self.heading = 0.0
+        self.use_heading = True
+        self.fore_fixed = 0.0
+        self.use_fore_fixed = True
+        self.thrust_off = True
+        self.climb = False

@@ -1,0 +1,54 @@
+"""Integer time helpers. Internal time is an unbounded int of microseconds; 32-bit wire
+fields wrap, and every comparison of them goes through these wrap-safe helpers."""
+
+U32 = 1 << 32
+HALF = 1 << 31
+
+
+def u32(t: int) -> int:
+    """The 32-bit wire value of an integer time."""
+    return t & 0xFFFFFFFF
+
+
+def u32_diff(a: int, b: int) -> int:
+    """Signed difference a - b of two wrapping 32-bit values, in -2^31 .. 2^31 - 1."""
+    d = (a - b) & 0xFFFFFFFF
+    return d - U32 if d >= HALF else d
+
+
+def u32_after(a: int, b: int) -> bool:
+    """True if wrapping value a is strictly later than b (within half the range)."""
+    return u32_diff(a, b) > 0
+
+
+def elapsed(now: int, since: int) -> int:
+    """now - since for internal (unbounded) times; defined for symmetry with u32_diff."""
+    return now - since
+
+
+class Unwrapper:
+    """Turns a wrapping 32-bit time stream into an unbounded monotonic integer time."""
+
+    __slots__ = ("_last", "_total", "_started")
+
+    def __init__(self) -> None:
+        self._last = 0
+        self._total = 0
+        self._started = False
+
+    def update(self, wire: int) -> int:
+        wire &= 0xFFFFFFFF
+        if not self._started:
+            self._started = True
+            self._last = wire
+            self._total = wire
+            return wire
+        d = u32_diff(wire, self._last)
+        self._last = wire
+        if d > 0:
+            self._total += d
+        return self._total
+
+    @property
+    def value(self) -> int:
+        return self._total

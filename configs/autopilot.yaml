@@ -1,0 +1,32 @@
+# The autopilot: task table, the thesis' gains (Chapter 3) and limits. Schema: configs/schema/autopilot.yaml.
+tick_hz: 50.0
+tasks:
+  #   name       rate Hz  budget us  priority
+  - {name: nav,       rate_hz: 50.0, budget_us: 300,  priority: 0}
+  - {name: failsafe,  rate_hz: 10.0, budget_us: 300,  priority: 1}
+  - {name: mode,      rate_hz: 10.0, budget_us: 1000, priority: 2}
+  - {name: attitude,  rate_hz: 50.0, budget_us: 800,  priority: 3}
+  - {name: thrust,    rate_hz: 50.0, budget_us: 200,  priority: 4}
+  - {name: output,    rate_hz: 50.0, budget_us: 500,  priority: 6}
+  - {name: heartbeat, rate_hz: 1.0,  budget_us: 500,  priority: 9}
+vehicle_length: 7.4             # m
+fins:
+  fore: [0, 1]                  # DBC fin0 fore_0, fin1 fore_180
+  aft_1: [2, 3]                 # fin2 aft_1_45, fin3 aft_1_225
+  aft_2: [4, 5]                 # fin4 aft_2_135, fin5 aft_2_315
+  limit_deg: 20.0
+thrust: {kp: 1000.0, ki: 200.0, min: 0.0, max: 400.0}
+depth: {kp_deg_per_m: 4.0, ki_deg_per_m_s: 0.05, kd_deg_s_per_m: 4.0}
+pitch: {kp: 1.5, ki: 0.05, kd: 4.0}
+heading: {kp: 3.0, ki: 0.1, kd: 3.0}
+large_depth_change: {threshold_m: 50.0, hysteresis_m: 2.0, pitch_deg: 45.0}
+waypoints: {hit_radius_lengths: 2.0, close_radius_lengths: 4.0}
+altitude:
+  floor_m: 3.0
+  floor_pitch_deg: 15.0
+  dropout_timeout_s: 2.0
+  dropout_action: hold_depth
+  max_step_m: 2.0
+limits: {max_depth_m: 6000.0, min_depth_m: 1.0}
+cruise_speed: 1.5               # m/s
+surface: {pitch_deg: 20.0, speed: 1.0, done_depth_m: 0.5}

@@ -1,0 +1,185 @@
+"""One bus spec string chooses the bus everywhere (CLI, configs, environment).
+
+    socketcan:vcan0                 kernel SocketCAN (vcan or a real interface)
+    socketcand:HOST:PORT[/CHANNEL]  the socketcand protocol (the project's software bus, or the real daemon)
+    auvbus:HOST:PORT[/CHANNEL]      the software bus' fast binary protocol (python-can plugin of this project)
+    virtual:NAME                    python-can's in-process virtual bus
+    slcan:/dev/ttyACM0@500000       any other python-can interface: IFACE:CHANNEL[@BITRATE]
+"""
+
+from __future__ import annotations
+
+import os
+
+FORMS = ("socketcan:IFACE", "socketcand:HOST:PORT[/CHANNEL]", "auvbus:HOST:PORT[/CHANNEL]", "virtual:NAME",
+         "IFACE:CHANNEL[@BITRATE]")
+ENV_VAR = "AUV_BUS"
+
+
+class BusSpecError(ValueError):
+    """A bus spec string is malformed."""
+
+
+def _host_port(spec: str, rest: str) -> tuple[str, int, str]:
+    channel = "vcan0"
+    if "/" in rest:
+        rest, channel = rest.split("/", 1)
+    host, sep, port = rest.rpartition(":")
+    if not sep or not host:
+        raise BusSpecError(f"bus spec {spec!r}: expected HOST:PORT after the interface; allowed: {', '.join(FORMS)}")
+    host = host.strip("[]")
+    try:
+        p = int(port)
+    except ValueError:
+        raise BusSpecError(f"bus spec {spec!r}: port {port!r} is not a number") from None
+    if not 0 < p < 65536:
+        raise BusSpecError(f"bus spec {spec!r}: port {p} out of range 1..65535")
+    return host, p, channel
+
+
+def parse(spec: str) -> dict:
+    """The python-can keyword arguments for ``spec`` (``interface``, ``channel``, ...)."""
+    if not isinstance(spec, str) or ":" not in spec:
+        raise BusSpecError(f"bus spec {spec!r}: expected INTERFACE:..., one of {', '.join(FORMS)}")
+    iface, rest = spec.split(":", 1)
+    if not iface or not rest:
+        raise BusSpecError(f"bus spec {spec!r}: empty interface or channel; allowed: {', '.join(FORMS)}")
+    if iface in ("socketcand", "auvbus"):
+        host, port, channel = _host_port(spec, rest)
+        kw = {"interface": iface, "host": host, "port": port, "channel": channel}
+        if iface == "socketcand":
+            kw["tcp_tune"] = True
+        return kw
+    if iface == "virtual":
+        return {"interface": "virtual", "channel": rest}
+    if iface == "socketcan":
+        return {"interface": "socketcan", "channel": rest}
+    kw: dict = {"interface": iface}
+    if "@" in rest:
+        rest, rate = rest.rsplit("@", 1)
+        try:
+            kw["bitrate"] = int(rate)
+        except ValueError:
+            raise BusSpecError(f"bus spec {spec!r}: bitrate {rate!r} is not a number") from None
+    kw["channel"] = rest
+    return kw
+
+
+def open_bus(spec: str, **extra: object):  # noqa: ANN201 - returns can.BusABC
+    """Open the python-can bus that ``spec`` names."""
+    import can
+
+    kw = parse(spec)
+    kw.update(extra)
+    return can.Bus(**kw)
+
+
+def default_spec() -> str:
+    """The bus from $AUV_BUS, else the software bus on its default loopback port."""
+    return os.environ.get(ENV_VAR, "auvbus:127.0.0.1:29537")
+
+
+class CanPort:
+    """Frame I/O over a python-can bus, with preallocated outgoing messages.
+
+    ``send`` queues a frame of the current batch; ``flush`` puts the batch on the bus in order
+    (one system call where the bus supports ``send_many``). ``recv`` returns ``(id, data)``.
+    """
+
+    def __init__(self, bus: object, frame_ids: list[int] | tuple[int, ...] = ()) -> None:
+        import can
+
+        self.bus = bus
+        self._msgs = {fid: can.Message(arbitration_id=fid, is_extended_id=False, data=bytearray(8), check=False)
+                      for fid in frame_ids}
+        self._batch: list = []
+        self._send_many = getattr(bus, "send_many", None)
+        self.sent = 0
+        self.received = 0
+        self.errors = 0
+
+    def send(self, frame_id: int, data: bytes | bytearray) -> None:
+        m = self._msgs.get(frame_id)
+        if m is None:
+            import can
+
+            m = self._msgs[frame_id] = can.Message(arbitration_id=frame_id, is_extended_id=False,
+                                                   data=bytearray(8), check=False)
+        m.data = data
+        m.dlc = len(data)
+        self._batch.append(m)
+
+    def flush(self) -> None:
+        batch = self._batch
+        if not batch:
+            return
+        try:
+            if self._send_many is not None:
+                self._send_many(batch)
+            else:
+                for m in batch:
+                    self.bus.send(m)
+            self.sent += len(batch)
+        except Exception:  # python-can raises CanOperationError and OS errors; count, never crash
+            self.errors += 1
+            raise
+        finally:
+            batch.clear()
+
+    def recv(self, timeout: float | None) -> tuple[int, bytes | bytearray] | None:
+        m = self.bus.recv(timeout)
+        if m is None:
+            return None
+        self.received += 1
+        if m.is_error_frame or m.is_remote_frame or m.is_extended_id:
+            return (-1, m.data)
+        return (m.arbitration_id, m.data)
+
+    def close(self) -> None:
+        self.bus.shutdown()
+
+
+class LocalLink:
+    """Two ends of an in-process lockstep link: frames are handed over in bounded rings.
+
+    No python-can in between, so a whole closed loop runs in one process at the speed of the
+    plant and the autopilot themselves. Same frames and codec as on a real bus.
+    """
+
+    class End:
+        def __init__(self, inbox: object, outbox: object, capacity: int) -> None:
+            self._in = inbox
+            self._out = outbox
+            self._cap = capacity
+            self._pending: list = []
+            self.sent = self.received = self.errors = self.dropped = 0
+
+        def send(self, frame_id: int, data: bytes | bytearray) -> None:
+            self._pending.append((frame_id, bytes(data)))
+
+        def flush(self) -> None:
+            room = self._cap - len(self._out)
+            n = len(self._pending)
+            if n > room:
+                self.dropped += n - room
+                del self._pending[room:]
+            self._out.extend(self._pending)
+            self.sent += len(self._pending)
+            self._pending.clear()
+
+        def recv(self, timeout: float | None) -> tuple[int, bytes] | None:
+            if self._in:
+                self.received += 1
+                return self._in.popleft()
+            return None
+
+        def close(self) -> None:
+            self._in.clear()
+
+    def __init__(self, capacity: int = 4096) -> None:
+        from collections import deque
+
+        a_to_b: deque = deque()
+        b_to_a: deque = deque()
+        self.a = LocalLink.End(b_to_a, a_to_b, capacity)
+        self.b = LocalLink.End(a_to_b, b_to_a, capacity)

@@ -1,0 +1,154 @@
+"""The wire contract (``configs/can/auv.dbc``) compiled for allocation-free encode and decode.
+
+cantools loads and checks the DBC once; each frame is then compiled to one precompiled
+``struct.Struct`` over its byte-aligned little-endian signals, with the scale, offset and raw
+range of every signal. In the loop, ``encode_into`` writes a preallocated ``bytearray`` and
+``decode_into`` fills a preallocated list: no dicts, no new containers per frame.
+
+Both the autopilot and the plant import this module (they never import each other).
+"""
+
+from __future__ import annotations
+
+import math
+import struct
+from pathlib import Path
+
+DBC_PATH = Path(__file__).resolve().parent / "can" / "auv.dbc"
+
+_CODES = {(8, False): "B", (8, True): "b", (16, False): "H", (16, True): "h", (32, False): "I", (32, True): "i"}
+
+
+class ContractError(ValueError):
+    """The DBC file breaks a rule of the compiled codec."""
+
+
+class FrameCodec:
+    """One frame of the contract: name, id, length and its signals in wire order."""
+
+    __slots__ = ("name", "frame_id", "length", "names", "index", "scales", "offsets", "raw_min", "raw_max",
+                 "units", "_struct", "_raw", "sender", "comment", "_fast_encode", "_fast_decode")
+
+    def __init__(self, message: object) -> None:
+        m = message
+        self.name = m.name
+        self.frame_id = m.frame_id
+        self.length = m.length
+        self.sender = m.senders[0] if m.senders else ""
+        self.comment = m.comment or ""
+        if m.is_extended_frame:
+            raise ContractError(f"{m.name}: extended ids are not used on this bus")
+        sigs = sorted(m.signals, key=lambda s: s.start)
+        fmt = "<"
+        pos = 0
+        names, scales, offsets, lo, hi, units = [], [], [], [], [], []
+        for s in sigs:
+            if s.byte_order != "little_endian" or s.start % 8 or (s.length, s.is_signed) not in _CODES:
+                raise ContractError(f"{m.name}.{s.name}: signals must be byte-aligned little-endian 8/16/32 bit")
+            if s.is_multiplexer or s.multiplexer_ids:
+                raise ContractError(f"{m.name}.{s.name}: multiplexed signals are not supported")
+            if s.start < pos:
+                raise ContractError(f"{m.name}.{s.name}: overlaps the previous signal")
+            fmt += "x" * ((s.start - pos) // 8) + _CODES[(s.length, s.is_signed)]
+            pos = s.start + s.length
+            names.append(s.name)
+            scales.append(float(s.scale))
+            offsets.append(float(s.offset))
+            if s.is_signed:
+                lo.append(-(1 << (s.length - 1)))
+                hi.append((1 << (s.length - 1)) - 1)
+            else:
+                lo.append(0)
+                hi.append((1 << s.length) - 1)
+            units.append(s.unit or "")
+        if pos > 8 * m.length:
+            raise ContractError(f"{m.name}: signals run past its length {m.length}")
+        fmt += "x" * (m.length - pos // 8)
+        self._struct = struct.Struct(fmt)
+        self.names = tuple(names)
+        self.index = {n: i for i, n in enumerate(names)}
+        self.scales = tuple(scales)
+        self.offsets = tuple(offsets)
+        self.raw_min = tuple(lo)
+        self.raw_max = tuple(hi)
+        self.units = tuple(units)
+        self._raw = [0] * len(names)
+        self._fast_encode, self._fast_decode = self._compile()
+
+    def _compile(self) -> tuple:
+        """Straight-line encode/decode functions with this frame's constants inlined.
+
+        Only numbers (``repr`` of floats) go into the generated source; names stay out.
+        """
+        n = len(self.names)
+        enc_terms = ", ".join(f"_r((v[{i}] - {self.offsets[i]!r}) / {self.scales[i]!r})" for i in range(n))
+        dec_terms = ", ".join(f"u[{i}] * {self.scales[i]!r} + {self.offsets[i]!r}" for i in range(n))
+        src = (f"def enc(v, buf, _p=pack_into, _r=round):\n    _p(buf, 0, {enc_terms})\n"
+               f"def dec(data, out, _u=unpack_from):\n    u = _u(data)\n    out[:] = ({dec_terms},)\n")
+        ns: dict = {"pack_into": self._struct.pack_into, "unpack_from": self._struct.unpack_from}
+        exec(compile(src, f"<codec {self.name}>", "exec"), ns)  # noqa: S102 - numeric constants only
+        return ns["enc"], ns["dec"]
+
+    def encode_into(self, values: list[float], buf: bytearray) -> bool:
+        """Write ``values`` (physical units, wire order) into ``buf``; clamps to the wire range.
+
+        Returns False if a value was non-finite (sent as 0) so the caller can count it.
+        """
+        try:
+            self._fast_encode(values, buf)
+            return True
+        except (ValueError, OverflowError, struct.error):
+            return self._encode_checked(values, buf)
+
+    def _encode_checked(self, values: list[float], buf: bytearray) -> bool:
+        raw = self._raw
+        ok = True
+        lo, hi, sc, off = self.raw_min, self.raw_max, self.scales, self.offsets
+        for i in range(len(raw)):
+            v = values[i]
+            if v != v or v in (math.inf, -math.inf):
+                raw[i] = 0
+                ok = False
+                continue
+            r = round((v - off[i]) / sc[i])
+            raw[i] = lo[i] if r < lo[i] else (hi[i] if r > hi[i] else r)
+        self._struct.pack_into(buf, 0, *raw)
+        return ok
+
+    def decode_into(self, data: bytes | bytearray | memoryview, out: list[float]) -> bool:
+        """Fill ``out`` (wire order) from ``data``; False (and ``out`` untouched) on a wrong length."""
+        if len(data) != self.length:
+            return False
+        self._fast_decode(data, out)
+        return True
+
+    def new_buffer(self) -> bytearray:
+        return bytearray(self.length)
+
+    def new_values(self) -> list[float]:
+        return [0.0] * len(self.names)
+
+
+class Contract:
+    """Every frame of the DBC, by name and by id."""
+
+    def __init__(self, path: str | Path = DBC_PATH) -> None:
+        import cantools  # loaded once at start-up; the loop uses the compiled codecs only
+
+        self.path = Path(path)
+        try:
+            db = cantools.database.load_file(str(self.path), strict=True)
+        except Exception as exc:  # cantools raises several types for a bad file
+            raise ContractError(f"{self.path}: {exc}") from exc
+        self.db = db
+        self.frames = {m.name: FrameCodec(m) for m in db.messages}
+        self.by_id = {c.frame_id: c for c in self.frames.values()}
+        if len(self.by_id) != len(self.frames):
+            raise ContractError(f"{self.path}: two frames share an id")
+
+    def __getitem__(self, name: str) -> FrameCodec:
+        return self.frames[name]
+
+    def ids_sent_by(self, node: str) -> frozenset[int]:
+        """Frame ids whose sender is ``node`` (allow-lists and bridge filters)."""
+        return frozenset(c.frame_id for c in self.frames.values() if c.sender == node)

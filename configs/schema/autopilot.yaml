@@ -1,0 +1,56 @@
+# Schema of configs/autopilot.yaml: the task table, gains and limits of the autopilot.
+tick_hz: {type: float, unit: Hz, min: 1.0, max: 1000.0, doc: "Base rate of the executive; load and skips are measured against its period"}
+tasks:
+  type: list
+  min_length: 1
+  max_length: 32
+  doc: "The static task table (ArduPilot SCHED_TASK): name, rate, budget, priority (lower runs first)"
+  items:
+    name: {type: str, choices: [nav, failsafe, mode, attitude, thrust, vbs, output, heartbeat, telemetry], doc: "Task name"}
+    rate_hz: {type: float, unit: Hz, min: 0.1, max: 1000.0, doc: "Rate; must divide the tick rate"}
+    budget_us: {type: int, unit: us, min: 1, max: 1000000, doc: "Execution budget; over it counts an overrun"}
+    priority: {type: int, min: 0, max: 255, doc: "Lower runs first"}
+vehicle_length: {type: float, unit: m, min: 0.3, max: 50.0, doc: "L, for the waypoint radii (Section 3.5: r0 = 2 L)"}
+fins:
+  fore: {type: ints, unit: "-", min: 0, max: 5, min_length: 1, doc: "Bus fin indices of the bow planes (DBC fin0..fin5)"}
+  aft_1: {type: ints, unit: "-", min: 0, max: 5, min_length: 1, doc: "Fins of the first X diagonal (alpha_a1 = pitch + heading, Eq. 3.3)"}
+  aft_2: {type: ints, unit: "-", min: 0, max: 5, min_length: 1, doc: "Fins of the second X diagonal (alpha_a2 = pitch - heading, Eq. 3.4)"}
+  limit_deg: {type: float, unit: deg, min: 1.0, max: 60.0, doc: "Commanded deflection limit (Section 3.2: 20 deg)"}
+thrust:
+  kp: {type: float, unit: N/(m/s), min: 0.0, max: 100000.0, doc: "Surge PI proportional gain (Section 3.1: 1000)"}
+  ki: {type: float, unit: N/m, min: 0.0, max: 100000.0, doc: "Surge PI integral gain (Section 3.1: 200)"}
+  min: {type: float, unit: N, min: -5000.0, max: 0.0, doc: "Lowest thrust command"}
+  max: {type: float, unit: N, min: 1.0, max: 20000.0, doc: "Highest thrust command (Section 3.1: 400 N)"}
+depth:
+  kp_deg_per_m: {type: float, unit: deg/m, min: 0.0, max: 1000.0, doc: "Bow-plane depth PID (Section 3.2: 4)"}
+  ki_deg_per_m_s: {type: float, unit: deg/(m s), min: 0.0, max: 1000.0, doc: "Integral gain (Section 3.2: 0.05)"}
+  kd_deg_s_per_m: {type: float, unit: deg s/m, min: 0.0, max: 1000.0, doc: "Derivative gain on the vertical speed (Section 3.2: 4)"}
+pitch:
+  kp: {type: float, unit: rad/rad, min: 0.0, max: 1000.0, doc: "Stern-plane pitch PID (Section 3.3: 1.5)"}
+  ki: {type: float, unit: 1/s, min: 0.0, max: 1000.0, doc: "Integral gain (Section 3.3: 0.05)"}
+  kd: {type: float, unit: s, min: 0.0, max: 1000.0, doc: "Derivative gain on the pitch rate (Section 3.3: 4)"}
+heading:
+  kp: {type: float, unit: rad/rad, min: 0.0, max: 1000.0, doc: "Stern-plane heading PID (Section 3.3: 3)"}
+  ki: {type: float, unit: 1/s, min: 0.0, max: 1000.0, doc: "Integral gain (Section 3.3: 0.1)"}
+  kd: {type: float, unit: s, min: 0.0, max: 1000.0, doc: "Derivative gain on the yaw rate (Section 3.3: 3)"}
+large_depth_change:
+  threshold_m: {type: float, unit: m, min: 1.0, max: 10000.0, doc: "Depth error beyond which the vehicle points at the depth (Section 3.4: 50 m)"}
+  hysteresis_m: {type: float, unit: m, min: 0.0, max: 100.0, doc: "The strategy ends when the error is below threshold - hysteresis"}
+  pitch_deg: {type: float, unit: deg, min: 1.0, max: 80.0, doc: "Pitch held meanwhile, bow planes neutral (Section 3.4: 45 deg)"}
+waypoints:
+  hit_radius_lengths: {type: float, unit: L, min: 0.1, max: 100.0, doc: "r0 in vehicle lengths (Section 3.5: 2)"}
+  close_radius_lengths: {type: float, unit: L, min: 0.1, max: 1000.0, doc: "r1, the close-enough radius with the moving-away test, in vehicle lengths"}
+altitude:
+  floor_m: {type: float, unit: m, min: 0.0, max: 1000.0, doc: "Never go closer to the seabed than this: below it the vehicle climbs"}
+  floor_pitch_deg: {type: float, unit: deg, min: 0.0, max: 60.0, doc: "Pitch-up held while below the floor"}
+  dropout_timeout_s: {type: float, unit: s, min: 0.0, max: 600.0, doc: "Altimeter invalid this long: the dropout action is taken"}
+  dropout_action: {type: str, choices: [hold_depth, surface], doc: "hold_depth: keep the last depth set point until the altimeter returns; surface: go up"}
+  max_step_m: {type: float, unit: m, min: 0.01, max: 100.0, doc: "Largest change of the derived depth set point per second (rejects altimeter spikes)"}
+limits:
+  max_depth_m: {type: float, unit: m, min: 1.0, max: 11000.0, doc: "Depth set points are clamped to this"}
+  min_depth_m: {type: float, unit: m, min: 0.0, max: 100.0, doc: "Shallowest submerged set point"}
+cruise_speed: {type: float, unit: m/s, min: 0.0, max: 5.0, doc: "Speed of depth/altitude hold and missions unless an item says otherwise"}
+surface:
+  pitch_deg: {type: float, unit: deg, min: 0.0, max: 60.0, doc: "Pitch-up held while surfacing"}
+  speed: {type: float, unit: m/s, min: 0.0, max: 5.0, doc: "Speed while surfacing (0: thrust off)"}
+  done_depth_m: {type: float, unit: m, min: 0.0, max: 10.0, doc: "Depth at which the vehicle counts as surfaced"}

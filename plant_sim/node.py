@@ -1,0 +1,221 @@
+"""The plant as a node on the vehicle bus.
+
+Lockstep (default): publish the sensor frames of step k, then ``PLANT_TIME(k)``; wait for the
+autopilot's actuator frames closed by ``AP_SYNC(k)``; apply them; step. Results are then the
+same on a fast or a slow machine. Real time: step on the wall clock, publish, and apply whatever
+commands have arrived (the last ones are held if the autopilot goes quiet).
+
+Frames with unknown ids, wrong lengths or non-finite contents are counted and ignored.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+
+from configs.dbc import Contract
+from plant_sim.plant import Plant
+
+FAST = ("NAV_DEPTH", "NAV_ALTITUDE", "NAV_ATTITUDE", "NAV_RATES", "NAV_VELOCITY")
+SLOW = ("NAV_POSITION", "VBS_FORE_STATE", "VBS_AFT_STATE", "POWER_STATE", "PLANE_FB_1", "PLANE_FB_2")
+TANK_STATE = ("VBS_FORE_STATE", "VBS_AFT_STATE")
+TANK_CMD = ("VBS_FORE_CMD", "VBS_AFT_CMD")
+
+
+class AutopilotLost(RuntimeError):
+    """No AP_SYNC for the current step within the lockstep timeout."""
+
+
+class PlantNode:
+    """Wire adapter of one :class:`Plant`: sensors out, commands in."""
+
+    def __init__(self, plant: Plant, port: object, contract: Contract | None = None, slow_every: int = 5,
+                 sync_timeout_s: float = 5.0) -> None:
+        self.plant = plant
+        self.port = port
+        self.c = contract or Contract()
+        self.slow_every = max(1, slow_every)
+        self.sync_timeout_s = sync_timeout_s
+        self.codec = {n: self.c[n] for n in self.c.frames}
+        self.buf = {n: cod.new_buffer() for n, cod in self.codec.items()}
+        self.val = {n: cod.new_values() for n, cod in self.codec.items()}
+        self._ids = {n: cod.frame_id for n, cod in self.codec.items()}
+        self._rx = {self._ids[n]: n for n in ("ACT_PLANES_1", "ACT_PLANES_2", *TANK_CMD, "AP_SYNC", "AP_HEARTBEAT")}
+        self.heartbeat_counter = 0
+        self.last_sync_step = -1
+        self.ap_mode = 0
+        self.ap_flags = 0
+        self.rx_unknown = 0
+        self.rx_bad = 0
+        self.rx_frames = 0
+        self.faults = 0
+        self.leak = 0
+        n_fins = len(plant.fins)
+        if n_fins != 6:
+            raise ValueError(f"the DBC carries six fins; this plant has {n_fins}")
+
+    # ------------------------------------------------------------------ out
+    def _put(self, name: str) -> None:
+        self.codec[name].encode_into(self.val[name], self.buf[name])
+        self.port.send(self._ids[name], self.buf[name])
+
+    def publish(self) -> None:
+        """Send the sensor frames of the present step, closed by PLANT_TIME."""
+        p = self.plant
+        f = p.frame
+        v = self.val
+        d = v["NAV_DEPTH"]
+        d[0], d[1] = f.pressure, f.depth
+        a = v["NAV_ALTITUDE"]
+        inv = (0 if f.depth_valid else 1) | (0 if f.altitude_valid else 2) | (0 if f.attitude_valid else 4) \
+            | (0 if f.rates_valid else 8) | (0 if f.velocity_valid else 16) | (0 if f.position_valid else 32)
+        for i, ok in enumerate(f.tank_valid[:2]):
+            if not ok:
+                inv |= 64 << i
+        a[0], a[1], a[2] = (f.altitude if f.altitude_valid else -1.0), inv, self.leak
+        x = v["NAV_ATTITUDE"]
+        x[0], x[1], x[2] = f.roll, f.pitch, f.yaw
+        x = v["NAV_RATES"]
+        x[0], x[1], x[2] = f.p, f.q, f.r
+        x = v["NAV_VELOCITY"]
+        x[0], x[1], x[2] = f.u, f.v, f.w
+        for name in FAST:
+            self._put(name)
+        k = p.step_index
+        if k % self.slow_every == 0:
+            x = v["NAV_POSITION"]
+            x[0], x[1] = f.north, f.east
+            for i, name in enumerate(TANK_STATE):
+                if i < len(p.tanks):
+                    x = v[name]
+                    x[0], x[1], x[2], x[3] = f.tank_p_air[i], f.tank_p_charge[i], f.tank_water[i], f.tank_flow[i]
+            ang = p.plane_angle
+            x = v["PLANE_FB_1"]
+            x[0], x[1], x[2], x[3] = ang[0], ang[1], ang[2], ang[3]
+            x = v["PLANE_FB_2"]
+            x[0], x[1], x[2] = ang[4], ang[5], p.thrust
+            x = v["POWER_STATE"]
+            used = f.energy_used
+            x[0], x[1] = used, f.power
+            x[2] = max(0.0, 100.0 * (1.0 - used / p.battery_capacity))
+            for name in SLOW:
+                self._put(name)
+        if k % max(1, round(1e6 / p.dt_us)) == 0:
+            self._heartbeat(1)
+        t = v["PLANT_TIME"]
+        t[0], t[1] = k & 0xFFFFFFFF, p.t_us & 0xFFFFFFFF
+        self._put("PLANT_TIME")
+        self.port.flush()
+
+    def _heartbeat(self, state: int) -> None:
+        p = self.plant
+        faults = self.faults
+        for i, t in enumerate(p.tanks[:2]):
+            if t.pump_stalled:
+                faults |= 2 << i
+            if t.mdot_relief:
+                faults |= 8
+        hb = self.val["PLANT_HEARTBEAT"]
+        hb[0], hb[1], hb[2] = state, faults, self.heartbeat_counter & 0xFF
+        self.heartbeat_counter += 1
+        self._put("PLANT_HEARTBEAT")
+
+    # ------------------------------------------------------------------ in
+    def handle(self, frame_id: int, data: bytes | bytearray) -> int | None:
+        """Apply one received frame; returns the step of an AP_SYNC, else None."""
+        name = self._rx.get(frame_id)
+        if name is None:
+            self.rx_unknown += 1
+            return None
+        vals = self.val[name]
+        if not self.codec[name].decode_into(data, vals):
+            self.rx_bad += 1
+            return None
+        self.rx_frames += 1
+        cmd = self.plant.commands
+        if name == "ACT_PLANES_1":
+            if not all(math.isfinite(x) for x in vals):
+                self.rx_bad += 1
+                return None
+            cmd.thrust = vals[0]
+            cmd.planes[0], cmd.planes[1], cmd.planes[2] = vals[1], vals[2], vals[3]
+        elif name == "ACT_PLANES_2":
+            cmd.planes[3], cmd.planes[4], cmd.planes[5] = vals[0], vals[1], vals[2]
+        elif name in TANK_CMD:
+            i = TANK_CMD.index(name)
+            if i < len(cmd.vbs):
+                tc = cmd.vbs[i]
+                tc.pump_level = min(max(vals[0], 0.0), 1.0)
+                d = int(vals[1])
+                tc.pump_dir = 1 if d > 0 else (-1 if d < 0 else 0)
+                tc.ff_open = min(max(vals[2], 0.0), 1.0)
+                bits = int(vals[3])
+                tc.vent, tc.charge, tc.regen = bool(bits & 1), bool(bits & 2), bool(bits & 4)
+        elif name == "AP_SYNC":
+            self.ap_mode, self.ap_flags = int(vals[1]), int(vals[2])
+            return int(vals[0])
+        return None
+
+    def wait_sync(self, step: int) -> None:
+        """Apply frames until AP_SYNC(step) arrives; raise AutopilotLost after the timeout."""
+        deadline = time.monotonic() + self.sync_timeout_s
+        want = step & 0xFFFFFFFF
+        recv = self.port.recv
+        while True:
+            left = deadline - time.monotonic()
+            if left <= 0.0:
+                raise AutopilotLost(f"no AP_SYNC for step {step} within {self.sync_timeout_s:.1f} s")
+            got = recv(min(left, 0.5))
+            if got is None:
+                continue
+            s = self.handle(*got)
+            if s is not None and s == want:
+                self.last_sync_step = step
+                return
+
+    def poll(self) -> None:
+        """Apply every frame already waiting (real time)."""
+        while True:
+            got = self.port.recv(0.0)
+            if got is None:
+                return
+            self.handle(*got)
+
+    # ------------------------------------------------------------------ loops
+    def step_lockstep(self) -> None:
+        """One lockstep exchange: publish step k, wait for AP_SYNC(k), step to k+1."""
+        self.publish()
+        self.wait_sync(self.plant.step_index)
+        self.plant.step()
+
+    def run_lockstep(self, steps: int, on_step: object = None) -> None:
+        for _ in range(steps):
+            self.step_lockstep()
+            if on_step is not None:
+                on_step(self)
+        self.publish()
+
+    def run_realtime(self, steps: int, on_step: object = None, clock: object = time.monotonic_ns) -> dict:
+        """Step on the wall clock; returns lateness statistics of the step starts (us)."""
+        dt_ns = self.plant.dt_us * 1000
+        t0 = clock()
+        late = []
+        for k in range(steps):
+            target = t0 + k * dt_ns
+            now = clock()
+            if target > now:
+                time.sleep((target - now) / 1e9)
+            late.append((clock() - target) / 1000.0)
+            self.poll()
+            self.publish()
+            self.plant.step()
+            if on_step is not None:
+                on_step(self)
+        late.sort()
+        return {"steps": steps, "late_us_median": late[len(late) // 2] if late else 0.0,
+                "late_us_p99": late[int(0.99 * (len(late) - 1))] if late else 0.0}
+
+    def stop(self) -> None:
+        """Tell the bus the plant has stopped (heartbeat state 3)."""
+        self._heartbeat(3)
+        self.port.flush()

@@ -1,0 +1,123 @@
+"""Closed loop in one process: plant node and autopilot joined by a bus, stepped in lockstep.
+
+Transport ``local`` hands frames over in memory (configs.bus.LocalLink); ``virtual:NAME`` and
+any other bus spec go through python-can. Either way the frames and codecs are the contract's,
+so the trajectory is the one two processes produce over the software bus.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+
+import numpy as np
+
+from autopilot.core import Autopilot
+from autopilot.core import load_config as load_ap_config
+from configs.bus import CanPort, LocalLink, open_bus
+from configs.dbc import Contract
+from plant_sim.node import PlantNode
+from plant_sim.plant import Plant, load_plant_config
+
+COLUMNS = ("t", "north", "east", "depth", "roll", "pitch", "yaw", "u", "v", "w", "p", "q", "r",
+           "fin0", "fin1", "fin2", "fin3", "fin4", "fin5", "thrust", "altitude", "seabed", "energy",
+           "mass_fore", "mass_aft", "mode")
+
+
+class Recorder:
+    """Time series in preallocated arrays (one row per plant step)."""
+
+    def __init__(self, n: int) -> None:
+        self.data = np.zeros((n + 1, len(COLUMNS)))
+        self.n = 0
+
+    def record(self, plant: Plant, ap: Autopilot | None) -> None:
+        if self.n >= len(self.data):
+            return
+        row = self.data[self.n]
+        x, y, z = plant.pos
+        roll, pitch, yaw = plant.euler()
+        row[0] = plant.t_us * 1e-6
+        row[1:4] = (x, y, z)
+        row[4:7] = (roll, pitch, yaw)
+        row[7:13] = plant.nu
+        row[13:19] = plant.plane_angle
+        row[19] = plant.thrust
+        row[20] = plant.altitude_true()
+        row[21] = plant.seabed.depth(x, y)
+        row[22] = plant.energy_total()
+        row[23] = plant.tanks[0].mass if plant.tanks else 0.0
+        row[24] = plant.tanks[1].mass if len(plant.tanks) > 1 else 0.0
+        row[25] = ap.mode.number if ap is not None else -1
+        self.n += 1
+
+    def col(self, name: str) -> np.ndarray:
+        return self.data[: self.n, COLUMNS.index(name)]
+
+
+class InProcessLoop:
+    def __init__(self, plant_overrides: dict | None = None, ap_overrides: dict | None = None,
+                 transport: str = "local", contract: Contract | None = None) -> None:
+        self.contract = contract or Contract()
+        self.plant = Plant(load_plant_config(overrides=plant_overrides))
+        if transport == "local":
+            link = LocalLink()
+            p_port, a_port = link.a, link.b
+            self._buses = ()
+        else:
+            b1, b2 = open_bus(transport), open_bus(transport)
+            ids = list(self.contract.by_id)
+            p_port, a_port = CanPort(b1, ids), CanPort(b2, ids)
+            self._buses = (b1, b2)
+        self.node = PlantNode(self.plant, p_port, self.contract)
+        self.ap = Autopilot(load_ap_config(overrides=ap_overrides), a_port, self.contract, lockstep=True)
+        self.events: list[tuple[int, Callable[[InProcessLoop], None]]] = []
+
+    def at(self, t_s: float, fn: Callable[[InProcessLoop], None]) -> None:
+        """Run ``fn(loop)`` before the plant step at time ``t_s``."""
+        self.events.append((int(round(t_s * 1e6)), fn))
+        self.events.sort(key=lambda e: e[0])
+
+    def prime(self) -> None:
+        """One exchange without stepping the plant, so the autopilot knows the state at t = 0."""
+        self.node.publish()
+        self.ap.lockstep_once()
+        self.node.wait_sync(self.plant.step_index)
+
+    def run(self, duration_s: float, record: bool = True) -> Recorder:
+        steps = int(round(duration_s * 1e6 / self.plant.dt_us))
+        rec = Recorder(steps if record else 0)
+        node, ap, plant = self.node, self.ap, self.plant
+        ev = list(self.events)
+        if record:
+            rec.record(plant, ap)
+        for _ in range(steps):
+            while ev and ev[0][0] <= plant.t_us:
+                ev.pop(0)[1](self)
+            node.publish()
+            if not ap.lockstep_once(timeout_s=1.0):
+                raise RuntimeError("autopilot did not answer in lockstep")
+            node.wait_sync(plant.step_index)
+            plant.step()
+            if record:
+                rec.record(plant, ap)
+        return rec
+
+    def close(self) -> None:
+        for b in self._buses:
+            b.shutdown()
+
+
+def settle_time(t: np.ndarray, y: np.ndarray, target: float, band: float, t0: float = 0.0) -> float:
+    """First time after t0 from which y stays within +-band of target (inf if never)."""
+    inside = np.abs(y - target) <= band
+    mask = t >= t0
+    idx = np.where(mask)[0]
+    if len(idx) == 0:
+        return math.inf
+    ins = inside[idx]
+    if not ins[-1]:
+        return math.inf
+    bad = np.where(~ins)[0]
+    first = idx[bad[-1] + 1] if len(bad) else idx[0]
+    return float(t[first])
