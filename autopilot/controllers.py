@@ -47,9 +47,11 @@ class HydroplaneControl:
     def thrust(self, speed_set: float, u: float, dt: float) -> float:
         return self.thrust_pid.step(speed_set - u, u, dt, meas_rate=0.0)
 
-    def depth(self, depth_set: float, depth: float, z_rate: float, dt: float) -> float:
-        # the PID's output is a downward-force demand; the planes' sign is the opposite
-        self.alpha_f = -self.depth_pid.step(depth_set - depth, depth, dt, meas_rate=z_rate)
+    def depth(self, depth_set: float, depth: float, z_rate: float, dt: float, depth_rate_set: float = 0.0) -> float:
+        # the PID's output is a downward-force demand; the planes' sign is the opposite. The D
+        # term acts on the vertical speed relative to the set point's own rate (zero for a
+        # fixed depth, the seabed's rate when following it).
+        self.alpha_f = -self.depth_pid.step(depth_set - depth, depth, dt, meas_rate=z_rate - depth_rate_set)
         return self.alpha_f
 
     def pitch(self, pitch_set: float, pitch: float, q: float, dt: float) -> float:

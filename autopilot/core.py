@@ -153,7 +153,7 @@ class Autopilot:
         ctl = self.ctl
         dt = self._dt["attitude"]
         if t.use_depth:
-            af = ctl.depth(t.depth, s.depth, s.z_rate, dt)
+            af = ctl.depth(t.depth, s.depth, s.z_rate, dt, t.depth_rate)
         else:
             af = t.fore_fixed if t.use_fore_fixed else 0.0
             ctl.depth_pid.reset(-af, s.depth)

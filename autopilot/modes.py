@@ -109,6 +109,10 @@ class DepthHoldMode(Mode):
         """The depth set point; subclasses derive it (altitude keeping)."""
         return self.clamp_depth(self.depth)
 
+    def depth_rate(self) -> float:
+        """Rate of the depth set point (m/s); a fixed depth has none."""
+        return 0.0
+
     def control_depth(self, depth_set: float) -> None:
         ap = self.ap
         t = ap.targets
@@ -127,6 +131,7 @@ class DepthHoldMode(Mode):
             t.use_depth = True
             t.use_fore_fixed = False
             t.depth = depth_set
+            t.depth_rate = self.depth_rate()
             t.pitch = 0.0
 
     def run(self, now_us: int, dt: float) -> None:
@@ -162,10 +167,17 @@ class AltitudeHoldMode(DepthHoldMode):
         self.dropouts = 0
         self.floor_events = 0
         self.in_dropout = False
+        self.seabed_rate = 0.0
+        self._last_seabed = 0.0
+        self._rate_tau = a["seabed_rate_tau_s"]
+
+    def depth_rate(self) -> float:
+        return self.seabed_rate if self.have_set and not self.in_dropout else 0.0
 
     def enter(self, now_us: int) -> None:
         super().enter(now_us)
         self.have_set = False
+        self.seabed_rate = 0.0
         self.last_valid_us = now_us
         self.in_dropout = False
 
@@ -178,10 +190,17 @@ class AltitudeHoldMode(DepthHoldMode):
                 self.in_dropout = False
                 ap.note("altimeter back")
             h = s.altitude
-            want = s.depth + h - self.altitude
+            seabed = s.depth + h
+            want = seabed - self.altitude
             if not self.have_set:
                 self.depth_set = want
                 self.have_set = True
+                self._last_seabed = seabed
+            # seabed rate under the vehicle, low-passed (first order, tau from the config)
+            raw = (seabed - self._last_seabed) / dt
+            self._last_seabed = seabed
+            k = dt / (self._rate_tau + dt)
+            self.seabed_rate += k * (raw - self.seabed_rate)
             step = self.max_rate * dt
             d = want - self.depth_set
             self.depth_set += step if d > step else (-step if d < -step else d)

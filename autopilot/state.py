@@ -82,12 +82,13 @@ class Actuators:
 class Targets:
     """What the active mode asks the controllers for (SI; None-free: flags say what is used)."""
 
-    __slots__ = ("speed", "depth", "use_depth", "pitch", "heading", "use_heading", "fore_fixed", "use_fore_fixed",
+    __slots__ = ("speed", "depth", "depth_rate", "use_depth", "pitch", "heading", "use_heading", "fore_fixed", "use_fore_fixed",
                  "thrust_off", "climb")
 
     def __init__(self) -> None:
         self.speed = 0.0
         self.depth = 0.0
+        self.depth_rate = 0.0          # rate of the depth set point (m/s): feed-forward for the D term
         self.use_depth = False
         self.pitch = 0.0
         self.heading = 0.0

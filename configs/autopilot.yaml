@@ -27,6 +27,7 @@ altitude:
   dropout_timeout_s: 2.0
   dropout_action: hold_depth
   max_step_m: 2.0
+  seabed_rate_tau_s: 2.0
 limits: {max_depth_m: 6000.0, min_depth_m: 1.0}
 cruise_speed: 1.5               # m/s
 surface: {pitch_deg: 20.0, speed: 1.0, done_depth_m: 0.5}

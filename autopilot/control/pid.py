@@ -36,11 +36,13 @@ class Pid:
         else:
             self._have_last = False
 
-    def step(self, error: float, measurement: float, dt: float, meas_rate: float | None = None) -> float:
+    def step(self, error: float, measurement: float, dt: float, meas_rate: float | None = None,
+             hold_integrator: bool = False) -> float:
         """One update. ``error`` = set point - measurement (wrapped by the caller for angles).
 
         The derivative acts on the measurement: ``-kd * meas_rate`` if given (a gyro, a
-        vertical speed), else the difference quotient of ``measurement``.
+        vertical speed), else the difference quotient of ``measurement``. ``hold_integrator``
+        freezes the integrator for this step (the actuator downstream is rate-limited).
         """
         if not (math.isfinite(error) and math.isfinite(measurement) and dt > 0.0) or (
                 meas_rate is not None and not math.isfinite(meas_rate)):
@@ -58,7 +60,7 @@ class Pid:
         u = p + i + d
         # integrate only if that does not drive a saturated output further out
         di = self.ki * error * dt
-        if not ((u >= self.out_max and di > 0.0) or (u <= self.out_min and di < 0.0)):
+        if not (hold_integrator or (u >= self.out_max and di > 0.0) or (u <= self.out_min and di < 0.0)):
             i = min(max(i + di, self.i_min), self.i_max)
         u = p + i + d
         sat = u > self.out_max or u < self.out_min

@@ -46,6 +46,7 @@ altitude:
   dropout_timeout_s: {type: float, unit: s, min: 0.0, max: 600.0, doc: "Altimeter invalid this long: the dropout action is taken"}
   dropout_action: {type: str, choices: [hold_depth, surface], doc: "hold_depth: keep the last depth set point until the altimeter returns; surface: go up"}
   max_step_m: {type: float, unit: m, min: 0.01, max: 100.0, doc: "Largest change of the derived depth set point per second (rejects altimeter spikes)"}
+  seabed_rate_tau_s: {type: float, unit: s, min: 0.01, max: 100.0, doc: "Time constant of the low-pass on the seabed's rate under the vehicle, fed forward to the depth D term"}
 limits:
   max_depth_m: {type: float, unit: m, min: 1.0, max: 11000.0, doc: "Depth set points are clamped to this"}
   min_depth_m: {type: float, unit: m, min: 0.0, max: 100.0, doc: "Shallowest submerged set point"}
