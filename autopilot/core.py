@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import math
 import time
+from array import array
 from collections import deque
 
 import configs
@@ -61,7 +62,8 @@ class Autopilot:
         self.hb_counter = 0
         self._out_count = 0
         self.now_us = 0
-        self.tick_lateness_us: deque = deque(maxlen=100_000)
+        self.tick_lateness_us = array("q", bytes(8 * 65536))   # ring of tick start lateness (real time)
+        self.tick_count_rt = 0
 
         fns = {"nav": self._task_nav, "failsafe": self._task_failsafe, "mode": self._task_mode,
                "attitude": self._task_attitude, "thrust": self._task_thrust, "output": self._task_output,
@@ -209,6 +211,8 @@ class Autopilot:
                     continue
             if io.handle(got[0], got[1], self.now_us):
                 break
+            if self.sensors.plant_state == 3:     # the plant has stopped
+                return False
         self.tick(io.now_us)
         flags = (1 if self.armed else 0) | (2 if self.failsafe else 0)
         io.send_sync(self.sensors.step, self.mode.number, flags, 100.0 * self.scheduler.load)
@@ -235,7 +239,8 @@ class Autopilot:
                 break
             now = clock()
             if now >= next_tick:
-                self.tick_lateness_us.append(now - next_tick)
+                self.tick_lateness_us[self.tick_count_rt & 0xFFFF] = now - next_tick
+                self.tick_count_rt += 1
                 self.tick(now)
                 self.io.flush()
                 next_tick += period
@@ -246,6 +251,14 @@ class Autopilot:
             while got is not None:
                 self.io.handle(got[0], got[1], clock())
                 got = recv(0.0)
+
+    def lateness_stats(self) -> dict:
+        """Tick start lateness in real time (us): median, p99, max over the last 65536 ticks."""
+        n = min(self.tick_count_rt, len(self.tick_lateness_us))
+        if n == 0:
+            return {"ticks": 0, "median_us": 0, "p99_us": 0, "max_us": 0}
+        v = sorted(self.tick_lateness_us[:n])
+        return {"ticks": self.tick_count_rt, "median_us": v[n // 2], "p99_us": v[int(0.99 * (n - 1))], "max_us": v[-1]}
 
     def status(self) -> dict:
         return {"mode": self.mode.name, "time_us": self.now_us, "load": self.scheduler.load,

@@ -3,6 +3,7 @@
     socketcan:vcan0                 kernel SocketCAN (vcan or a real interface)
     socketcand:HOST:PORT[/CHANNEL]  the socketcand protocol (the project's software bus, or the real daemon)
     auvbus:HOST:PORT[/CHANNEL]      the software bus' fast binary protocol (python-can plugin of this project)
+    auvbus:/PATH[#CHANNEL]          the same over a Unix socket (lowest latency on one machine)
     virtual:NAME                    python-can's in-process virtual bus
     slcan:/dev/ttyACM0@500000       any other python-can interface: IFACE:CHANNEL[@BITRATE]
 """
@@ -11,7 +12,8 @@ from __future__ import annotations
 
 import os
 
-FORMS = ("socketcan:IFACE", "socketcand:HOST:PORT[/CHANNEL]", "auvbus:HOST:PORT[/CHANNEL]", "virtual:NAME",
+FORMS = ("socketcan:IFACE", "socketcand:HOST:PORT[/CHANNEL]", "auvbus:HOST:PORT[/CHANNEL]", "auvbus:/PATH",
+         "virtual:NAME",
          "IFACE:CHANNEL[@BITRATE]")
 ENV_VAR = "AUV_BUS"
 
@@ -44,6 +46,9 @@ def parse(spec: str) -> dict:
     iface, rest = spec.split(":", 1)
     if not iface or not rest:
         raise BusSpecError(f"bus spec {spec!r}: empty interface or channel; allowed: {', '.join(FORMS)}")
+    if iface == "auvbus" and rest.startswith("/"):
+        path, _, channel = rest.partition("#")
+        return {"interface": "auvbus", "path": path, "channel": channel or "vcan0"}
     if iface in ("socketcand", "auvbus"):
         host, port, channel = _host_port(spec, rest)
         kw = {"interface": iface, "host": host, "port": port, "channel": channel}
@@ -94,6 +99,7 @@ class CanPort:
                       for fid in frame_ids}
         self._batch: list = []
         self._send_many = getattr(bus, "send_many", None)
+        self._recv_raw = getattr(bus, "recv_raw", None)
         self.sent = 0
         self.received = 0
         self.errors = 0
@@ -127,6 +133,11 @@ class CanPort:
             batch.clear()
 
     def recv(self, timeout: float | None) -> tuple[int, bytes | bytearray] | None:
+        if self._recv_raw is not None:
+            got = self._recv_raw(timeout)
+            if got is not None:
+                self.received += 1
+            return got
         m = self.bus.recv(timeout)
         if m is None:
             return None
@@ -183,3 +194,49 @@ class LocalLink:
         b_to_a: deque = deque()
         self.a = LocalLink.End(b_to_a, a_to_b, capacity)
         self.b = LocalLink.End(a_to_b, b_to_a, capacity)
+
+
+class LoggingPort:
+    """Wraps a port and writes every frame sent and received to a python-can log file
+    (``.asc``, ``.blf`` or candump ``.log``, chosen by the extension), stamped with ``clock()``
+    seconds (simulation time in lockstep, so the log is the same on every machine)."""
+
+    def __init__(self, port: object, path: str, clock: object, channel: str = "vcan0") -> None:
+        import can
+
+        self.port = port
+        self.path = path
+        self._can = can
+        self._writer = can.Logger(path)
+        self._clock = clock
+        self._channel = channel
+        self._batch: list = []
+
+    def _log(self, frame_id: int, data: bytes | bytearray, rx: bool) -> None:
+        if frame_id < 0:
+            return
+        self._writer.on_message_received(self._can.Message(
+            timestamp=self._clock(), arbitration_id=frame_id, is_extended_id=False, data=bytes(data),
+            is_rx=rx, channel=self._channel))
+
+    def send(self, frame_id: int, data: bytes | bytearray) -> None:
+        self._batch.append((frame_id, bytes(data)))
+        self.port.send(frame_id, data)
+
+    def flush(self) -> None:
+        for fid, data in self._batch:
+            self._log(fid, data, False)
+        self._batch.clear()
+        self.port.flush()
+
+    def recv(self, timeout: float | None) -> tuple[int, bytes | bytearray] | None:
+        got = self.port.recv(timeout)
+        if got is not None:
+            self._log(got[0], got[1], True)
+        return got
+
+    def close(self) -> None:
+        try:
+            self._writer.stop()
+        finally:
+            self.port.close()

@@ -8,6 +8,7 @@ import math
 import sys
 
 from configs import ConfigError
+from configs.bus import BusSpecError
 
 
 def _fmt(v: float | None) -> str:
@@ -68,6 +69,82 @@ def cmd_bench(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_node(args: argparse.Namespace) -> int:
+    import signal
+
+    from configs import read_yaml
+    from configs.bus import CanPort, LoggingPort, open_bus
+    from configs.dbc import Contract
+    from plant_sim.node import AutopilotLost, PlantNode
+    from plant_sim.plant import Plant, PlantDiverged, load_plant_config
+
+    overrides = None
+    if args.overrides:
+        overrides = read_yaml(args.overrides)
+        if not isinstance(overrides, dict):
+            raise ConfigError(args.overrides, "", "overrides must be a mapping of plant/vehicle/vbs/environment/sensors")
+    plant = Plant(load_plant_config(args.config, overrides, args.overrides))
+    contract = Contract()
+    port = CanPort(open_bus(args.bus), list(contract.by_id))
+    if args.log:
+        port = LoggingPort(port, args.log, lambda: plant.t_us * 1e-6)
+    node = PlantNode(plant, port, contract, sync_timeout_s=args.timeout)
+    stop = {"flag": False}
+
+    def _stop(*_: object) -> None:
+        stop["flag"] = True
+
+    signal.signal(signal.SIGTERM, _stop)
+    signal.signal(signal.SIGINT, _stop)
+    steps = int(round(args.duration * 1e6 / plant.dt_us))
+    rec = None
+    if args.record:
+        from sil.lockstep import Recorder
+
+        rec = Recorder(steps)
+        rec.record(plant, None)
+    status = 0
+    import time
+
+    t0 = time.perf_counter()
+    info = {}
+    try:
+        if args.realtime:
+            info = node.run_realtime(steps, on_step=(lambda n: rec.record(n.plant, None)) if rec else None)
+        else:
+            for _ in range(steps):
+                if stop["flag"]:
+                    break
+                node.step_lockstep()
+                if rec is not None:
+                    rec.record(plant, None)
+            node.publish()
+    except AutopilotLost as exc:
+        print(f"plant: {exc} (t = {plant.t_us} us)", file=sys.stderr)
+        status = 3
+    except PlantDiverged as exc:
+        print(f"plant: {exc}", file=sys.stderr)
+        status = 4
+    finally:
+        wall = time.perf_counter() - t0
+        try:
+            node.stop()
+        except Exception as exc:  # the bus may be gone already; the result still gets written
+            print(f"plant: could not send the stop heartbeat: {exc}", file=sys.stderr)
+        port.close()
+        if rec is not None:
+            import numpy as np
+
+            from sil.lockstep import COLUMNS
+
+            np.savetxt(args.record, rec.data[: rec.n], delimiter=",", header=",".join(COLUMNS), comments="")
+        summary = {"steps": plant.step_index, "sim_s": plant.t_us * 1e-6, "wall_s": wall,
+                   "rt_factor": (plant.t_us * 1e-6 / wall) if wall > 0 else None, "rx_frames": node.rx_frames,
+                   "rx_bad": node.rx_bad, "rx_unknown": node.rx_unknown, "status": status, **info}
+        print(json.dumps(summary), flush=True)
+    return status
+
+
 def build_parser() -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(prog="python -m plant_sim", description="AUV plant simulator")
     sub = ap.add_subparsers(dest="cmd", required=True)
@@ -80,6 +157,16 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--steps", type=int, default=20000, help="steps to time (default 20000)")
     b.add_argument("--memory-sim-s", type=float, default=3600.0, help="simulated seconds for the memory check")
     b.set_defaults(func=cmd_bench)
+    n = sub.add_parser("node", help="run the plant as a node on a bus")
+    n.add_argument("--bus", required=True, help="bus spec (see README): auvbus:127.0.0.1:29537, socketcan:vcan0, ...")
+    n.add_argument("--config", default=None, help="plant config (default configs/plant.yaml)")
+    n.add_argument("--overrides", default=None, help="YAML with plant/vehicle/vbs/environment/sensors overrides")
+    n.add_argument("--realtime", action="store_true", help="step on the wall clock instead of in lockstep")
+    n.add_argument("--duration", type=float, default=60.0, help="simulated seconds to run")
+    n.add_argument("--timeout", type=float, default=5.0, help="lockstep: seconds to wait for the autopilot")
+    n.add_argument("--log", default=None, help="CAN log file (.asc, .blf or .log)")
+    n.add_argument("--record", default=None, help="write the trajectory here (CSV)")
+    n.set_defaults(func=cmd_node)
     return ap
 
 
@@ -88,6 +175,6 @@ def main(argv: list[str] | None = None) -> int:
     args = ap.parse_args(argv)
     try:
         return args.func(args)
-    except ConfigError as exc:
+    except (ConfigError, BusSpecError) as exc:
         print(f"configuration error: {exc}", file=sys.stderr)
         return 2

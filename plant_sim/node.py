@@ -50,6 +50,7 @@ class PlantNode:
         self.rx_frames = 0
         self.faults = 0
         self.leak = 0
+        self.resends = 0
         n_fins = len(plant.fins)
         if n_fins != 6:
             raise ValueError(f"the DBC carries six fins; this plant has {n_fins}")
@@ -156,16 +157,27 @@ class PlantNode:
             return int(vals[0])
         return None
 
-    def wait_sync(self, step: int) -> None:
-        """Apply frames until AP_SYNC(step) arrives; raise AutopilotLost after the timeout."""
-        deadline = time.monotonic() + self.sync_timeout_s
+    def wait_sync(self, step: int, resend_s: float = 0.5) -> None:
+        """Apply frames until AP_SYNC(step) arrives; raise AutopilotLost after the timeout.
+
+        If nothing answers within ``resend_s`` the batch is sent again (an autopilot that joined
+        late, or a lost frame); an autopilot answering the same step twice changes nothing.
+        """
+        now = time.monotonic()
+        deadline = now + self.sync_timeout_s
+        resend = now + resend_s
         want = step & 0xFFFFFFFF
         recv = self.port.recv
         while True:
-            left = deadline - time.monotonic()
+            now = time.monotonic()
+            left = deadline - now
             if left <= 0.0:
                 raise AutopilotLost(f"no AP_SYNC for step {step} within {self.sync_timeout_s:.1f} s")
-            got = recv(min(left, 0.5))
+            if now >= resend:
+                self.resends += 1
+                self.publish()
+                resend = now + resend_s
+            got = recv(min(left, resend - now, 0.5))
             if got is None:
                 continue
             s = self.handle(*got)

@@ -30,7 +30,8 @@ MAX_PENDING = 4 * 1024 * 1024
 
 
 class _Client:
-    __slots__ = ("sock", "kind", "channel", "inbuf", "out", "state", "name", "dropped", "frames_in", "frames_out")
+    __slots__ = ("sock", "kind", "channel", "inbuf", "out", "state", "name", "dropped", "frames_in", "frames_out",
+                 "want_write")
 
     def __init__(self, sock: socket.socket, kind: str, name: str) -> None:
         self.sock = sock
@@ -43,6 +44,7 @@ class _Client:
         self.dropped = 0
         self.frames_in = 0
         self.frames_out = 0
+        self.want_write = False
 
 
 def _scd_frame(rec: bytes) -> bytes:
@@ -56,9 +58,22 @@ def _scd_frame(rec: bytes) -> bytes:
 class Broker:
     """Select-loop broker; ``serve_forever`` runs until ``stop()`` or a signal."""
 
-    def __init__(self, host: str = "127.0.0.1", scd_port: int = 29536, bin_port: int = 29537) -> None:
+    def __init__(self, host: str = "127.0.0.1", scd_port: int = 29536, bin_port: int = 29537,
+                 unix_path: str | None = None) -> None:
         self.sel = selectors.DefaultSelector()
         self.listeners = []
+        self.unix_path = unix_path
+        if unix_path:
+            import os
+
+            if os.path.exists(unix_path):
+                os.unlink(unix_path)
+            us = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
+            us.bind(unix_path)
+            us.listen(64)
+            us.setblocking(False)
+            self.sel.register(us, selectors.EVENT_READ, ("listen", "bin"))
+            self.listeners.append(us)
         for port, kind in ((scd_port, "scd"), (bin_port, "bin")):
             if port is None or port < 0:
                 continue
@@ -70,7 +85,9 @@ class Broker:
             ls.setblocking(False)
             self.sel.register(ls, selectors.EVENT_READ, ("listen", kind))
             self.listeners.append(ls)
-        self.ports = {self.sel.get_key(ls).data[1]: ls.getsockname()[1] for ls in self.listeners}
+        self.ports = {("unix" if ls.family == socket.AF_UNIX else self.sel.get_key(ls).data[1]):
+                      (ls.getsockname() if ls.family == socket.AF_UNIX else ls.getsockname()[1])
+                      for ls in self.listeners}
         self.channels: dict[str, list[_Client]] = {}
         self.running = False
         self.forwarded = 0
@@ -107,11 +124,14 @@ class Broker:
         except OSError:
             self._close(c)
             return
-        events = selectors.EVENT_READ | (selectors.EVENT_WRITE if c.out else 0)
-        try:
-            self.sel.modify(c.sock, events, ("client", c))
-        except (KeyError, ValueError):
-            pass
+        want = bool(c.out)
+        if want != c.want_write:      # touch the selector only when write interest changes
+            c.want_write = want
+            events = selectors.EVENT_READ | (selectors.EVENT_WRITE if want else 0)
+            try:
+                self.sel.modify(c.sock, events, ("client", c))
+            except (KeyError, ValueError):
+                pass
 
     def _close(self, c: _Client) -> None:
         try:
@@ -215,6 +235,8 @@ class Broker:
     # -------------------------------------------------------------- loop
     def serve_forever(self, poll_s: float = 0.2) -> None:
         self.running = True
+        rbuf = bytearray(262144)
+        rview = memoryview(rbuf)
         while self.running:
             for key, events in self.sel.select(poll_s):
                 tag, obj = key.data
@@ -226,15 +248,15 @@ class Broker:
                     self._flush(c)
                 if events & selectors.EVENT_READ:
                     try:
-                        data = c.sock.recv(262144)
+                        n = c.sock.recv_into(rbuf)
                     except (BlockingIOError, InterruptedError):
                         continue
                     except OSError:
-                        data = b""
-                    if not data:
+                        n = 0
+                    if not n:
                         self._close(c)
                         continue
-                    c.inbuf += data
+                    c.inbuf += rview[:n]
                     if c.kind == "bin":
                         self._on_bin(c)
                     else:
@@ -255,6 +277,13 @@ class Broker:
                 pass
             ls.close()
         self.listeners = []
+        if self.unix_path:
+            import os
+
+            try:
+                os.unlink(self.unix_path)
+            except OSError:
+                pass
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -262,10 +291,11 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--host", default="127.0.0.1", help="address to bind (loopback by default)")
     ap.add_argument("--socketcand-port", type=int, default=29536, help="socketcand protocol port (-1: off)")
     ap.add_argument("--auvbus-port", type=int, default=29537, help="binary protocol port (-1: off)")
+    ap.add_argument("--auvbus-unix", default=None, help="also serve the binary protocol on this Unix socket path")
     ap.add_argument("--ready-file", default=None, help="write the bound ports here once listening")
     args = ap.parse_args(argv)
     try:
-        broker = Broker(args.host, args.socketcand_port, args.auvbus_port)
+        broker = Broker(args.host, args.socketcand_port, args.auvbus_port, args.auvbus_unix)
     except OSError as exc:
         print(f"software bus: cannot listen on {args.host}: {exc}", file=sys.stderr)
         return 2
@@ -275,7 +305,7 @@ def main(argv: list[str] | None = None) -> int:
 
     signal.signal(signal.SIGTERM, _stop)
     signal.signal(signal.SIGINT, _stop)
-    names = {"scd": "socketcand", "bin": "auvbus"}
+    names = {"scd": "socketcand", "bin": "auvbus", "unix": "unix"}
     msg = f"software bus on {args.host}: " + ", ".join(f"{names[k]} {p}" for k, p in broker.ports.items())
     print(msg, flush=True)
     if args.ready_file:

@@ -1,0 +1,155 @@
+"""``python -m autopilot {run,check-config}``."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import signal
+import sys
+
+from configs import ConfigError
+from configs.bus import BusSpecError
+
+MODES = ("idle", "depth", "altitude", "manual", "mission", "surface")
+
+
+def _mission_items(path: str) -> list:
+    """Mission file: YAML ``items: [{north, east, depth | altitude, speed?}]`` or ``lawnmower: {...}``."""
+    from autopilot.guidance import ALTITUDE, DEPTH, MissionItem, lawnmower
+    from configs.schema import read_yaml
+
+    data = read_yaml(path)
+    if not isinstance(data, dict) or not ({"items", "lawnmower"} & set(data)):
+        raise ConfigError(path, "", "a mission file needs 'items' or 'lawnmower'")
+    if "lawnmower" in data:
+        lm = data["lawnmower"]
+        try:
+            kind = ALTITUDE if "altitude" in lm else DEPTH
+            return lawnmower(lm["north"], lm["east"], lm["heading_deg"], lm["leg_length"], lm["spacing"], lm["legs"],
+                             kind, lm.get("altitude", lm.get("depth", 10.0)), lm.get("speed", 0.0))
+        except (KeyError, TypeError, ValueError) as exc:
+            raise ConfigError(path, "lawnmower", f"needs north, east, heading_deg, leg_length, spacing, legs "
+                                                 f"and depth or altitude: {exc}") from None
+    items = []
+    for i, it in enumerate(data["items"]):
+        try:
+            kind = ALTITUDE if "altitude" in it else DEPTH
+            items.append(MissionItem(it["north"], it["east"], kind, it["altitude"] if kind == ALTITUDE else it["depth"],
+                                     it.get("speed", 0.0)))
+        except (KeyError, TypeError, ValueError) as exc:
+            raise ConfigError(path, f"items[{i}]", f"needs north, east and depth or altitude: {exc}") from None
+    return items
+
+
+def apply_command(ap: object, args: argparse.Namespace) -> None:
+    """Set the initial mode and set points from the command line."""
+    d = math.radians
+    heading = d(args.heading_deg) if args.heading_deg is not None else 0.0
+    if args.mode == "depth":
+        ap.hold_depth(args.depth, heading, args.speed, reason="command line")
+    elif args.mode == "altitude":
+        ap.hold_altitude(args.altitude, heading, args.speed, reason="command line")
+    elif args.mode == "manual":
+        ap.manual(args.speed if args.speed is not None else 0.0, d(args.pitch_deg), heading, reason="command line")
+    elif args.mode == "mission":
+        if not args.mission:
+            raise ConfigError("command line", "--mission", "mode mission needs --mission FILE")
+        ap.start_mission(_mission_items(args.mission), reason="command line")
+    elif args.mode == "surface":
+        from autopilot.modes import SURFACE
+
+        ap.set_mode(SURFACE, "command line")
+
+
+def cmd_run(args: argparse.Namespace) -> int:
+    from autopilot.core import Autopilot, load_config
+    from configs.bus import CanPort, open_bus
+    from configs.dbc import Contract
+
+    cfg = load_config(args.config)
+    contract = Contract()
+    bus = open_bus(args.bus)
+    port = CanPort(bus, list(contract.by_id))
+    ap = Autopilot(cfg, port, contract, lockstep=not args.realtime)
+    stop = {"flag": False}
+
+    def _stop(*_: object) -> None:
+        stop["flag"] = True
+
+    signal.signal(signal.SIGTERM, _stop)
+    signal.signal(signal.SIGINT, _stop)
+    status = 0
+    try:
+        if not args.realtime:
+            # first exchange: learn the state, then apply the command-line mode
+            if not ap.lockstep_once(args.timeout):
+                print(f"autopilot: no PLANT_TIME on {args.bus} within {args.timeout:.1f} s", file=sys.stderr)
+                return 3
+            apply_command(ap, args)
+            n = 1
+            while not stop["flag"] and (args.steps is None or n < args.steps):
+                if not ap.lockstep_once(args.timeout):
+                    if ap.sensors.plant_state == 3:
+                        break          # the plant said it stopped
+                    print(f"autopilot: plant quiet for {args.timeout:.1f} s at t = {ap.now_us} us", file=sys.stderr)
+                    status = 3
+                    break
+                n += 1
+        else:
+            apply_command(ap, args)
+            ap.run_realtime(args.duration, stop=lambda: stop["flag"])
+    finally:
+        if args.status_json:
+            st = ap.status()
+            st["lateness"] = ap.lateness_stats()
+            with open(args.status_json, "w", encoding="utf-8") as fh:
+                json.dump(st, fh, indent=1, default=str)
+        port.close()
+    return status
+
+
+def cmd_check_config(args: argparse.Namespace) -> int:
+    from autopilot.core import Autopilot, load_config
+    from configs.bus import LocalLink
+
+    cfg = load_config(args.config)
+    Autopilot(cfg, LocalLink().a)          # builds the task table: rates, budgets, controllers
+    print(f"{args.config or 'configs/autopilot.yaml'}: ok ({len(cfg['tasks'])} tasks at {cfg['tick_hz']:g} Hz)")
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    ap = argparse.ArgumentParser(prog="python -m autopilot", description="AUV autopilot")
+    sub = ap.add_subparsers(dest="cmd", required=True)
+    r = sub.add_parser("run", help="run the autopilot on a bus")
+    r.add_argument("--bus", required=True, help="bus spec: socketcan:vcan0, socketcand:HOST:PORT, auvbus:HOST:PORT, "
+                                                "virtual:NAME, slcan:DEV@BITRATE")
+    r.add_argument("--config", default=None, help="autopilot config (default configs/autopilot.yaml)")
+    r.add_argument("--realtime", action="store_true", help="tick on the wall clock instead of in lockstep")
+    r.add_argument("--mode", choices=MODES, default="idle")
+    r.add_argument("--depth", type=float, default=10.0, help="depth set point (m), mode depth")
+    r.add_argument("--altitude", type=float, default=10.0, help="altitude set point (m), mode altitude")
+    r.add_argument("--heading-deg", type=float, default=None)
+    r.add_argument("--pitch-deg", type=float, default=0.0, help="pitch set point, mode manual")
+    r.add_argument("--speed", type=float, default=None, help="speed set point (m/s)")
+    r.add_argument("--mission", default=None, help="mission YAML, mode mission")
+    r.add_argument("--steps", type=int, default=None, help="stop after this many lockstep exchanges")
+    r.add_argument("--duration", type=float, default=None, help="real time: stop after this many seconds")
+    r.add_argument("--timeout", type=float, default=5.0, help="lockstep: give up after this long without the plant")
+    r.add_argument("--status-json", default=None, help="write task timings and the mode log here at exit")
+    r.set_defaults(func=cmd_run)
+    c = sub.add_parser("check-config", help="validate the autopilot config and build the task table")
+    c.add_argument("--config", default=None)
+    c.set_defaults(func=cmd_check_config)
+    return ap
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return args.func(args)
+    except (ConfigError, BusSpecError) as exc:
+        print(f"configuration error: {exc}", file=sys.stderr)
+        return 2

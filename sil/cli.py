@@ -1,0 +1,41 @@
+"""``python -m sil {bus,bench}``."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+
+
+def cmd_bench(args: argparse.Namespace) -> int:
+    from sil import bench
+
+    res = bench.run(sim_s=args.sim_s)
+    if args.json:
+        print(json.dumps(res))
+        return 0
+    print(f"autopilot tick, every task due: median {res['tick_us']['median']:.1f} us, p99 {res['tick_us']['p99']:.1f} us")
+    print(f"bus round trip (software bus, two processes): median {res['bus_rtt_us']['median']:.0f} us, "
+          f"p99 {res['bus_rtt_us']['p99']:.0f} us")
+    print(f"closed loop, {args.sim_s:.0f} s simulated: {res['rt_factor_inprocess']:.0f}x real time in one process, "
+          f"{res['rt_factor_bus']:.0f}x over the software bus between processes")
+    print(f"allocated blocks left by autopilot/ after 10 000 ticks: {res['alloc_blocks_per_10k_ticks']}")
+    return 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(prog="python -m sil", description="SIL harness")
+    sub = ap.add_subparsers(dest="cmd", required=True)
+    b = sub.add_parser("bus", help="run the software CAN bus (loopback broker)", add_help=False)
+    b.set_defaults(func=None)
+    be = sub.add_parser("bench", help="tick, bus and closed-loop speed, allocations")
+    be.add_argument("--json", action="store_true")
+    be.add_argument("--sim-s", type=float, default=600.0, help="length of the closed-loop runs (simulated s)")
+    be.set_defaults(func=cmd_bench)
+    argv = sys.argv[1:] if argv is None else argv
+    if argv and argv[0] == "bus":
+        from sil.bus.broker import main as bus_main
+
+        return bus_main(argv[1:])
+    args = ap.parse_args(argv)
+    return args.func(args)

@@ -1,0 +1,162 @@
+"""Child processes of the harness: the software bus, the plant node, the autopilot.
+
+Everything started here is torn down by ``ProcessGroup.close()`` (terminate, wait, kill), also
+when the caller fails; each child's output goes to a file so its last lines can be reported.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+
+class ChildFailed(RuntimeError):
+    pass
+
+
+class Child:
+    def __init__(self, name: str, argv: list[str], log_dir: Path, env: dict | None = None) -> None:
+        self.name = name
+        self.argv = argv
+        self.out_path = log_dir / f"{name}.out"
+        self.err_path = log_dir / f"{name}.err"
+        self._out = open(self.out_path, "w", encoding="utf-8")  # noqa: SIM115 - closed in close()
+        self._err = open(self.err_path, "w", encoding="utf-8")  # noqa: SIM115
+        e = dict(os.environ)
+        e.update(env or {})
+        self.proc = subprocess.Popen(argv, stdout=self._out, stderr=self._err, stdin=subprocess.DEVNULL, env=e)
+
+    def poll(self) -> int | None:
+        return self.proc.poll()
+
+    def wait(self, timeout: float | None = None) -> int:
+        return self.proc.wait(timeout)
+
+    def tail(self, n: int = 20) -> str:
+        self._out.flush()
+        self._err.flush()
+        lines = []
+        for p in (self.out_path, self.err_path):
+            try:
+                lines += p.read_text(encoding="utf-8", errors="replace").splitlines()[-n:]
+            except OSError:
+                pass
+        return "\n".join(lines[-n:])
+
+    def stdout_json(self) -> dict | None:
+        """The last line of stdout parsed as JSON (the plant's summary)."""
+        try:
+            lines = self.out_path.read_text(encoding="utf-8").strip().splitlines()
+            return json.loads(lines[-1]) if lines else None
+        except (OSError, ValueError):
+            return None
+
+    def close(self, grace_s: float = 3.0) -> None:
+        if self.proc.poll() is None:
+            self.proc.terminate()
+            try:
+                self.proc.wait(grace_s)
+            except subprocess.TimeoutExpired:
+                self.proc.kill()
+                self.proc.wait()
+        self._out.close()
+        self._err.close()
+
+
+class ProcessGroup:
+    """Starts children and guarantees they are all reaped."""
+
+    def __init__(self, log_dir: str | Path | None = None) -> None:
+        self._tmp = None
+        if log_dir is None:
+            self._tmp = tempfile.TemporaryDirectory(prefix="auv-sil-")
+            log_dir = self._tmp.name
+        self.log_dir = Path(log_dir)
+        self.log_dir.mkdir(parents=True, exist_ok=True)
+        self.children: list[Child] = []
+
+    def start(self, name: str, argv: list[str], env: dict | None = None) -> Child:
+        c = Child(name, argv, self.log_dir, env)
+        self.children.append(c)
+        return c
+
+    def start_bus(self, host: str = "127.0.0.1") -> tuple[Child, dict]:
+        """Start the software bus on free loopback ports and a Unix socket in the log folder;
+        returns it and {'socketcand': port, 'auvbus': port, 'unix': path}."""
+        ready = self.log_dir / "bus.ready"
+        if ready.exists():
+            ready.unlink()
+        sock = str(self.log_dir / "auvbus.sock")
+        c = self.start("bus", [sys.executable, "-m", "sil", "bus", "--host", host, "--socketcand-port", "0",
+                               "--auvbus-port", "0", "--auvbus-unix", sock, "--ready-file", str(ready)])
+        deadline = time.monotonic() + 15.0
+        while not ready.exists() or not ready.read_text().strip():
+            if c.poll() is not None:
+                raise ChildFailed(f"software bus exited with status {c.poll()}:\n{c.tail()}")
+            if time.monotonic() > deadline:
+                raise ChildFailed(f"software bus did not start within 15 s:\n{c.tail()}")
+            time.sleep(0.02)
+        ports = dict(kv.split("=", 1) for kv in ready.read_text().split())
+        return c, {k: (v if k == "unix" else int(v)) for k, v in ports.items()}
+
+    def close(self) -> None:
+        for c in reversed(self.children):
+            c.close()
+        self.children.clear()
+        if self._tmp is not None:
+            self._tmp.cleanup()
+            self._tmp = None
+
+    def __enter__(self) -> ProcessGroup:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+
+def run_two_process(duration_s: float, bus: str | None = None, plant_overrides: dict | None = None,
+                    autopilot_args: list[str] | None = None, record: str | None = None, log: str | None = None,
+                    log_dir: str | Path | None = None, timeout_s: float | None = None) -> dict:
+    """Plant and autopilot as separate processes in lockstep over ``bus`` (default: a fresh
+    software bus). Returns the plant's summary (steps, wall time, real-time factor) and statuses."""
+    import yaml
+
+    with ProcessGroup(log_dir) as group:
+        if bus is None:
+            _, ports = group.start_bus()
+            bus = f"auvbus:{ports['unix']}"
+        plant_argv = [sys.executable, "-m", "plant_sim", "node", "--bus", bus, "--duration", str(duration_s)]
+        if plant_overrides:
+            ov = group.log_dir / "plant_overrides.yaml"
+            ov.write_text(yaml.safe_dump(plant_overrides))
+            plant_argv += ["--overrides", str(ov)]
+        if record:
+            plant_argv += ["--record", record]
+        if log:
+            plant_argv += ["--log", log]
+        ap_argv = [sys.executable, "-m", "autopilot", "run", "--bus", bus, *(autopilot_args or [])]
+        ap = group.start("autopilot", ap_argv)
+        plant = group.start("plant", plant_argv)
+        limit = timeout_s if timeout_s is not None else 60.0 + duration_s
+        deadline = time.monotonic() + limit
+        while plant.poll() is None:
+            if ap.poll() is not None and ap.poll() != 0:
+                raise ChildFailed(f"autopilot exited with status {ap.poll()}:\n{ap.tail()}")
+            if time.monotonic() > deadline:
+                raise ChildFailed(f"plant did not finish within {limit:.0f} s:\n{plant.tail()}")
+            time.sleep(0.05)
+        try:
+            ap_status = ap.wait(10.0)
+        except subprocess.TimeoutExpired:
+            ap_status = None
+        summary = plant.stdout_json() or {}
+        summary["plant_status"] = plant.poll()
+        summary["autopilot_status"] = ap_status
+        if plant.poll() != 0:
+            raise ChildFailed(f"plant exited with status {plant.poll()}:\n{plant.tail()}")
+        return summary
