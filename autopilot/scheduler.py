@@ -11,6 +11,7 @@ Counters are preallocated integers; an overrun is counted and reported, never ra
 from __future__ import annotations
 
 import time
+from array import array
 from collections.abc import Callable
 
 
@@ -35,12 +36,12 @@ class Task:
         self.overruns = 0
         self.slips = 0
         self.skips = 0
-        self._hist = [0] * 1024          # ring of recent execution times (ns) for percentiles
+        self._hist = array("q", bytes(8 * 1024))   # ring of recent execution times (ns), no objects held
         self._hist_i = 0
 
     def stats(self) -> dict:
         n = min(self.runs, len(self._hist))
-        recent = sorted(self._hist[:n]) if n else [0]
+        recent = sorted(self._hist[:n].tolist()) if n else [0]
         return {"name": self.name, "rate_hz": self.rate_hz, "budget_us": self.budget_us, "runs": self.runs,
                 "min_us": self.t_min_ns / 1000.0, "avg_us": (self.t_sum_ns / self.runs / 1000.0) if self.runs else 0.0,
                 "max_us": self.t_max_ns / 1000.0, "p99_us": recent[int(0.99 * (len(recent) - 1))] / 1000.0,
@@ -70,31 +71,33 @@ class Scheduler:
         t_start = timer()
         limit_ns = self.tick_us * 1000
         ran = 0
+        t_prev = t_start
         for task in self.tasks:
             last = task.last_us
             if last is not None and now_us - last < task.period_us:
                 continue
-            elapsed_ns = timer() - t_start
-            if elapsed_ns + task.budget_us * 1000 > limit_ns and ran:
+            budget_ns = task.budget_us * 1000
+            if ran and (t_prev - t_start) + budget_ns > limit_ns:
                 task.skips += 1
                 continue
             if last is not None and now_us - last >= 2 * task.period_us:
                 task.slips += 1
-            t0 = timer()
+                task.last_us = now_us
+            else:
+                task.last_us = now_us if last is None else last + task.period_us
             task.fn(now_us)
-            dt = timer() - t0
-            task.last_us = now_us if last is None else (last + task.period_us
-                                                        if now_us - last < 2 * task.period_us else now_us)
+            t_end = timer()
+            dt = t_end - t_prev
+            t_prev = t_end
             task.runs += 1
             task.t_sum_ns += dt
             if task.runs == 1 or dt < task.t_min_ns:
                 task.t_min_ns = dt
             if dt > task.t_max_ns:
                 task.t_max_ns = dt
-            if dt > task.budget_us * 1000:
+            if dt > budget_ns:
                 task.overruns += 1
-            h = task._hist
-            h[task._hist_i] = dt
+            task._hist[task._hist_i] = dt
             task._hist_i = (task._hist_i + 1) & 1023
             ran += 1
         busy = timer() - t_start

@@ -82,7 +82,8 @@ class Actuators:
 class Targets:
     """What the active mode asks the controllers for (SI; None-free: flags say what is used)."""
 
-    __slots__ = ("speed", "depth", "depth_rate", "use_depth", "pitch", "heading", "use_heading", "fore_fixed", "use_fore_fixed",
+    __slots__ = ("speed", "depth", "depth_rate", "use_depth", "pitch", "heading", "use_heading", "fore_fixed",
+                 "use_fore_fixed",
                  "thrust_off", "climb")
 
     def __init__(self) -> None:

@@ -82,7 +82,8 @@ def cmd_node(args: argparse.Namespace) -> int:
     if args.overrides:
         overrides = read_yaml(args.overrides)
         if not isinstance(overrides, dict):
-            raise ConfigError(args.overrides, "", "overrides must be a mapping of plant/vehicle/vbs/environment/sensors")
+            raise ConfigError(args.overrides, "",
+                              "overrides must be a mapping of plant/vehicle/vbs/environment/sensors")
     plant = Plant(load_plant_config(args.config, overrides, args.overrides))
     contract = Contract()
     port = CanPort(open_bus(args.bus), list(contract.by_id))
@@ -99,7 +100,7 @@ def cmd_node(args: argparse.Namespace) -> int:
     steps = int(round(args.duration * 1e6 / plant.dt_us))
     rec = None
     if args.record:
-        from sil.lockstep import Recorder
+        from plant_sim.record import Recorder
 
         rec = Recorder(steps)
         rec.record(plant, None)
@@ -135,7 +136,7 @@ def cmd_node(args: argparse.Namespace) -> int:
         if rec is not None:
             import numpy as np
 
-            from sil.lockstep import COLUMNS
+            from plant_sim.record import COLUMNS
 
             np.savetxt(args.record, rec.data[: rec.n], delimiter=",", header=",".join(COLUMNS), comments="")
         summary = {"steps": plant.step_index, "sim_s": plant.t_us * 1e-6, "wall_s": wall,

@@ -16,8 +16,10 @@ import time
 from configs.dbc import Contract
 from plant_sim.plant import Plant
 
-FAST = ("NAV_DEPTH", "NAV_ALTITUDE", "NAV_ATTITUDE", "NAV_RATES", "NAV_VELOCITY")
-SLOW = ("NAV_POSITION", "VBS_FORE_STATE", "VBS_AFT_STATE", "POWER_STATE", "PLANE_FB_1", "PLANE_FB_2")
+# Rates as on a vehicle: pressure, attitude, rates and DVL velocity every step (50 Hz); the
+# altimeter with the validity flags, position, tanks, power and fin feedback every 5th (10 Hz).
+FAST = ("NAV_DEPTH", "NAV_ATTITUDE", "NAV_RATES", "NAV_VELOCITY")
+SLOW = ("NAV_ALTITUDE", "NAV_POSITION", "VBS_FORE_STATE", "VBS_AFT_STATE", "POWER_STATE", "PLANE_FB_1", "PLANE_FB_2")
 TANK_STATE = ("VBS_FORE_STATE", "VBS_AFT_STATE")
 TANK_CMD = ("VBS_FORE_CMD", "VBS_AFT_CMD")
 

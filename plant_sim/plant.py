@@ -450,8 +450,13 @@ class Plant:
             M += c0[4] * ax + c1[4] * ay + c2[4] * az
             N += c0[5] * ax + c1[5] * ay + c2[5] * az
 
-        mi = self._minv
-        acc = [row[0] * X + row[1] * Y + row[2] * Z + row[3] * K + row[4] * M + row[5] * N for row in mi]
+        m0, m1, m2, m3, m4, m5 = self._minv
+        a0 = m0[0] * X + m0[1] * Y + m0[2] * Z + m0[3] * K + m0[4] * M + m0[5] * N
+        a1 = m1[0] * X + m1[1] * Y + m1[2] * Z + m1[3] * K + m1[4] * M + m1[5] * N
+        a2 = m2[0] * X + m2[1] * Y + m2[2] * Z + m2[3] * K + m2[4] * M + m2[5] * N
+        a3 = m3[0] * X + m3[1] * Y + m3[2] * Z + m3[3] * K + m3[4] * M + m3[5] * N
+        a4 = m4[0] * X + m4[1] * Y + m4[2] * Z + m4[3] * K + m4[4] * M + m4[5] * N
+        a5 = m5[0] * X + m5[1] * Y + m5[2] * Z + m5[3] * K + m5[4] * M + m5[5] * N
         # Kinematics
         xd = r00 * u + r01 * v + r02 * w
         yd = r10 * u + r11 * v + r12 * w
@@ -460,7 +465,7 @@ class Plant:
         q1d = 0.5 * (q0 * p + q2 * r - q3 * q)
         q2d = 0.5 * (q0 * q - q1 * r + q3 * p)
         q3d = 0.5 * (q0 * r + q1 * q - q2 * p)
-        return (xd, yd, zd, q0d, q1d, q2d, q3d, acc[0], acc[1], acc[2], acc[3], acc[4], acc[5])
+        return (xd, yd, zd, q0d, q1d, q2d, q3d, a0, a1, a2, a3, a4, a5)
 
     def _update_actuators(self) -> None:
         dt = self.dt
@@ -476,22 +481,32 @@ class Plant:
         lim = self.plane_max
         step = self.plane_rate * dt
         a = self.plane_lag
-        for i, c in enumerate(cmd.planes):
-            if not math.isfinite(c):
-                c = self.plane_ramp[i]
-            c = min(max(c, -lim), lim)
-            ramp = self.plane_ramp[i]
+        b = 1.0 - a
+        ramps = self.plane_ramp
+        angles = self.plane_angle
+        rates = self.plane_rate_now
+        inv_dt = 1.0 / dt
+        i = 0
+        for c in cmd.planes:
+            ramp = ramps[i]
+            if not (c == c and -1e9 < c < 1e9):        # NaN or inf: hold the last command
+                c = ramp
+            if c > lim:
+                c = lim
+            elif c < -lim:
+                c = -lim
             d = c - ramp
             if d > step:
                 d = step
             elif d < -step:
                 d = -step
             ramp += d
-            self.plane_ramp[i] = ramp
-            old = self.plane_angle[i]
-            new = a * old + (1.0 - a) * ramp
-            self.plane_angle[i] = new
-            self.plane_rate_now[i] = (new - old) / dt
+            ramps[i] = ramp
+            old = angles[i]
+            new = a * old + b * ramp
+            angles[i] = new
+            rates[i] = (new - old) * inv_dt
+            i += 1
 
     def step(self) -> None:
         """Advance the plant by one step of ``dt_us``; a non-finite state raises PlantDiverged."""

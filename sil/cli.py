@@ -14,7 +14,8 @@ def cmd_bench(args: argparse.Namespace) -> int:
     if args.json:
         print(json.dumps(res))
         return 0
-    print(f"autopilot tick, every task due: median {res['tick_us']['median']:.1f} us, p99 {res['tick_us']['p99']:.1f} us")
+    tick = res["tick_us"]
+    print(f"autopilot tick, every task due: median {tick['median']:.1f} us, p99 {tick['p99']:.1f} us")
     print(f"bus round trip (software bus, two processes): median {res['bus_rtt_us']['median']:.0f} us, "
           f"p99 {res['bus_rtt_us']['p99']:.0f} us")
     print(f"closed loop, {args.sim_s:.0f} s simulated: {res['rt_factor_inprocess']:.0f}x real time in one process, "

@@ -1,0 +1,42 @@
+"""Trajectory recording in preallocated arrays (one row per plant step)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from plant_sim.plant import Plant
+
+COLUMNS = ("t", "north", "east", "depth", "roll", "pitch", "yaw", "u", "v", "w", "p", "q", "r",
+           "fin0", "fin1", "fin2", "fin3", "fin4", "fin5", "thrust", "altitude", "seabed", "energy",
+           "mass_fore", "mass_aft", "mode")
+
+
+class Recorder:
+    """Time series in preallocated arrays (one row per plant step)."""
+
+    def __init__(self, n: int) -> None:
+        self.data = np.zeros((n + 1, len(COLUMNS)))
+        self.n = 0
+
+    def record(self, plant: Plant, ap: object | None) -> None:
+        if self.n >= len(self.data):
+            return
+        row = self.data[self.n]
+        x, y, z = plant.pos
+        roll, pitch, yaw = plant.euler()
+        row[0] = plant.t_us * 1e-6
+        row[1:4] = (x, y, z)
+        row[4:7] = (roll, pitch, yaw)
+        row[7:13] = plant.nu
+        row[13:19] = plant.plane_angle
+        row[19] = plant.thrust
+        row[20] = plant.altitude_true()
+        row[21] = plant.seabed.depth(x, y)
+        row[22] = plant.energy_total()
+        row[23] = plant.tanks[0].mass if plant.tanks else 0.0
+        row[24] = plant.tanks[1].mass if len(plant.tanks) > 1 else 0.0
+        row[25] = ap.mode.number if ap is not None else -1
+        self.n += 1
+
+    def col(self, name: str) -> np.ndarray:
+        return self.data[: self.n, COLUMNS.index(name)]

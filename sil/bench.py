@@ -1,0 +1,170 @@
+"""``python -m sil bench``: autopilot tick cost, bus round trip, closed-loop speed, allocations.
+
+* tick: one autopilot tick with every task of the table due (time advanced by a second per
+  tick), frames encoded to a port that drops them;
+* bus round trip: a frame to an echo process over the software bus and back (auvbus on a
+  Unix socket, the harness' default), 2000 times;
+* closed loop: 600 s of altitude keeping over the 2 m / 75 m sinusoid at 1.5 m/s, in one process
+  (in-memory link) and between two processes over the software bus;
+* allocations: after warm-up, 10 000 ticks with every task due; blocks still allocated that
+  tracemalloc attributes to files in ``autopilot/``.
+"""
+
+from __future__ import annotations
+
+import gc
+import statistics
+import sys
+import time
+import tracemalloc
+from pathlib import Path
+
+AUTOPILOT_DIR = str(Path(__file__).resolve().parents[1] / "autopilot")
+
+SINUSOID = {"azimuth_deg": 0.0, "components": [{"type": "flat", "depth": 100.0},
+                                                 {"type": "sinusoid", "amplitude": 2.0, "wavelength": 75.0,
+                                                  "phase_deg": 0.0}]}
+LOOP_OVERRIDES = {"plant": {"initial": {"position_ned": [0.0, 0.0, 90.0], "body_velocity": [1.5, 0.0, 0.0],
+                                        "thrust": 70.0}},
+                  "environment": {"seabed": SINUSOID}}
+LOOP_AP_ARGS = ["--mode", "altitude", "--altitude", "10", "--heading-deg", "0", "--speed", "1.5"]
+
+
+class _NullPort:
+    def send(self, frame_id: int, data: bytes | bytearray) -> None:
+        pass
+
+    def flush(self) -> None:
+        pass
+
+    def recv(self, timeout: float | None) -> None:
+        return None
+
+    def close(self) -> None:
+        pass
+
+
+def _ticking_autopilot() -> object:
+    from autopilot.core import Autopilot, load_config
+
+    ap = Autopilot(load_config(), _NullPort(), lockstep=True)
+    s = ap.sensors
+    s.depth, s.altitude_range, s.invalid, s.u, s.t_depth = 90.0, 10.0, 0, 1.5, 0
+    ap.hold_altitude(10.0, 0.0, 1.5)
+    return ap
+
+
+def tick_times(n: int = 5000) -> dict:
+    ap = _ticking_autopilot()
+    now = 0
+    for _ in range(200):
+        now += 1_000_000
+        ap.tick(now)
+    perf = time.perf_counter_ns
+    times = []
+    for _ in range(n):
+        now += 1_000_000           # every task is due: the slowest rate is 1 Hz
+        t0 = perf()
+        ap.tick(now)
+        times.append(perf() - t0)
+    times.sort()
+    return {"median": round(statistics.median(times) / 1000.0, 2), "p99": round(times[int(0.99 * (n - 1))] / 1000.0, 2)}
+
+
+def alloc_blocks(n: int = 10_000) -> int:
+    # trace from before the warm-up, so values replaced during the run were traced when made
+    tracemalloc.start(1)
+    ap = _ticking_autopilot()
+    now = 0
+    for _ in range(500):
+        now += 1_000_000
+        ap.tick(now)
+    gc.collect()
+    before = tracemalloc.take_snapshot()
+    for _ in range(n):
+        now += 1_000_000
+        ap.tick(now)
+    gc.collect()
+    after = tracemalloc.take_snapshot()
+    tracemalloc.stop()
+    flt = [tracemalloc.Filter(True, AUTOPILOT_DIR + "/*")]
+    diff = after.filter_traces(flt).compare_to(before.filter_traces(flt), "filename")
+    return sum(d.count_diff for d in diff)
+
+
+ECHO = r"""
+import sys
+from configs.bus import open_bus
+bus = open_bus(sys.argv[1]); raw = bus.recv_raw
+print("ready", flush=True)
+while True:
+    got = raw(5.0)
+    if got is None:
+        break
+    fid, data = got
+    if fid == 0x7FF:
+        break
+    import can
+    bus.send(can.Message(arbitration_id=fid + 1, data=data, is_extended_id=False))
+bus.shutdown()
+"""
+
+
+def bus_rtt(n: int = 2000) -> dict:
+    import can
+
+    from configs.bus import open_bus
+    from sil.procs import ProcessGroup
+
+    with ProcessGroup() as g:
+        _, ports = g.start_bus()
+        spec = f"auvbus:{ports['unix']}"
+        echo = g.start("echo", [sys.executable, "-c", ECHO, spec])
+        deadline = time.monotonic() + 10
+        while "ready" not in echo.out_path.read_text():
+            if time.monotonic() > deadline or echo.poll() is not None:
+                raise RuntimeError(f"echo process did not start:\n{echo.tail()}")
+            time.sleep(0.01)
+        bus = open_bus(spec)
+        msg = can.Message(arbitration_id=0x100, data=bytes(8), is_extended_id=False)
+        times = []
+        perf = time.perf_counter_ns
+        for _ in range(n + 100):
+            t0 = perf()
+            bus.send(msg)
+            got = bus.recv_raw(2.0)
+            if got is None:
+                raise RuntimeError("echo lost a frame")
+            times.append(perf() - t0)
+        bus.send(can.Message(arbitration_id=0x7FF, data=b"", is_extended_id=False))
+        bus.shutdown()
+        echo.wait(5)
+    times = sorted(times[100:])
+    return {"median": round(statistics.median(times) / 1000.0, 1), "p99": round(times[int(0.99 * (n - 1))] / 1000.0, 1)}
+
+
+def rt_inprocess(sim_s: float) -> float:
+    import math
+
+    from sil.lockstep import InProcessLoop
+
+    loop = InProcessLoop(plant_overrides=LOOP_OVERRIDES)
+    loop.at(loop.plant.dt, lambda lp: lp.ap.hold_altitude(10.0, math.radians(0.0), 1.5))
+    t0 = time.perf_counter()
+    loop.run(sim_s, record=False)
+    return sim_s / (time.perf_counter() - t0)
+
+
+def rt_bus(sim_s: float) -> float:
+    from sil.procs import run_two_process
+
+    summary = run_two_process(sim_s, plant_overrides=LOOP_OVERRIDES, autopilot_args=LOOP_AP_ARGS)
+    return float(summary["rt_factor"])
+
+
+def run(sim_s: float = 600.0) -> dict:
+    return {"tick_us": tick_times(), "bus_rtt_us": bus_rtt(),
+            "rt_factor_inprocess": round(rt_inprocess(sim_s), 1), "rt_factor_bus": round(rt_bus(sim_s), 1),
+            "alloc_blocks_per_10k_ticks": alloc_blocks(), "sim_s": sim_s}
+
+

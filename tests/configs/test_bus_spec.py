@@ -1,0 +1,25 @@
+import pytest
+
+from configs.bus import BusSpecError, parse
+
+
+@pytest.mark.parametrize("spec,kw", [
+    ("socketcan:vcan0", {"interface": "socketcan", "channel": "vcan0"}),
+    ("virtual:sim", {"interface": "virtual", "channel": "sim"}),
+    ("socketcand:127.0.0.1:29536", {"interface": "socketcand", "host": "127.0.0.1", "port": 29536,
+                                    "channel": "vcan0", "tcp_tune": True}),
+    ("auvbus:127.0.0.1:29537/can1", {"interface": "auvbus", "host": "127.0.0.1", "port": 29537, "channel": "can1"}),
+    ("auvbus:/tmp/x.sock", {"interface": "auvbus", "path": "/tmp/x.sock", "channel": "vcan0"}),
+    ("auvbus:[::1]:29537", {"interface": "auvbus", "host": "::1", "port": 29537, "channel": "vcan0"}),
+    ("slcan:/dev/ttyACM0@500000", {"interface": "slcan", "channel": "/dev/ttyACM0", "bitrate": 500000}),
+])
+def test_parse(spec, kw):
+    assert parse(spec) == kw
+
+
+@pytest.mark.parametrize("spec,msg", [("vcan0", "expected INTERFACE"), ("socketcand:host", "HOST:PORT"),
+                                      ("socketcand:h:x", "not a number"), ("auvbus:h:70000", "out of range"),
+                                      ("slcan:/dev/x@fast", "bitrate"), (":x", "empty")])
+def test_bad_specs(spec, msg):
+    with pytest.raises(BusSpecError, match=msg):
+        parse(spec)

@@ -1,0 +1,70 @@
+"""The compiled codec agrees with cantools bit for bit, and the contract's rules hold."""
+
+import math
+
+import cantools
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from configs.dbc import DBC_PATH, Contract, ContractError
+
+C = Contract()
+DB = cantools.database.load_file(str(DBC_PATH))
+NAMES = sorted(C.frames)
+
+
+def _raw_strategy(cod):
+    return st.tuples(*[st.integers(lo, hi) for lo, hi in zip(cod.raw_min, cod.raw_max)])
+
+
+@settings(max_examples=60, deadline=None)
+@given(data=st.data())
+def test_encode_decode_match_cantools(data):
+    name = data.draw(st.sampled_from(NAMES))
+    cod = C[name]
+    raw = data.draw(_raw_strategy(cod))
+    values = [r * s + o for r, s, o in zip(raw, cod.scales, cod.offsets)]
+    buf = cod.new_buffer()
+    assert cod.encode_into(values, buf)
+    msg = DB.get_message_by_name(name)
+    ref = msg.encode(dict(zip(cod.names, values)), scaling=True, strict=False)
+    assert bytes(buf) == ref
+    out = cod.new_values()
+    assert cod.decode_into(ref, out)
+    dec = msg.decode(ref, decode_choices=False)
+    for n, v in zip(cod.names, out):
+        assert v == pytest.approx(dec[n], rel=1e-12, abs=1e-12)
+
+
+def test_out_of_range_clamps_and_nonfinite_is_reported():
+    cod = C["ACT_PLANES_1"]
+    buf = cod.new_buffer()
+    assert cod.encode_into([1e9, -1e9, 0.0, 0.0], buf)       # clamped into the int16 range
+    out = cod.new_values()
+    cod.decode_into(buf, out)
+    assert out[0] == pytest.approx(3276.7) and out[1] == pytest.approx(-3.2768)
+    assert not cod.encode_into([math.nan, 0.0, math.inf, 0.0], buf)
+    cod.decode_into(buf, out)
+    assert out[0] == 0.0 and out[2] == 0.0
+
+
+def test_wrong_length_rejected():
+    cod = C["NAV_DEPTH"]
+    out = cod.new_values()
+    assert not cod.decode_into(b"\x00" * 7, out) and out == [0.0, 0.0]
+
+
+def test_contract_ids_and_senders():
+    assert C["PLANT_TIME"].frame_id < C["NAV_DEPTH"].frame_id       # the lockstep frame has priority
+    plant = C.ids_sent_by("PLANT")
+    ap = C.ids_sent_by("AUTOPILOT")
+    assert plant and ap and not plant & ap
+    assert C["AP_SYNC"].frame_id in ap and C["PLANT_TIME"].frame_id in plant
+
+
+def test_bit_fields_rejected(tmp_path):
+    bad = tmp_path / "bad.dbc"
+    bad.write_text(DBC_PATH.read_text().replace(" SG_ mode : 32|8@1+", " SG_ mode : 33|7@1+"))
+    with pytest.raises(ContractError, match="AP_SYNC.mode"):
+        Contract(bad)

@@ -1,0 +1,67 @@
+"""Shared fixtures: the software bus (started once per session unless CI already runs one),
+and a check that no test leaves a child process behind."""
+
+import os
+import socket
+
+import pytest
+
+
+def _reachable(spec: str) -> bool:
+    from configs.bus import parse
+
+    kw = parse(spec)
+    try:
+        if "path" in kw:
+            s = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
+            s.settimeout(1.0)
+            s.connect(kw["path"])
+        else:
+            s = socket.create_connection((kw["host"], kw["port"]), timeout=1.0)
+        s.close()
+        return True
+    except OSError:
+        return False
+
+
+@pytest.fixture(scope="session")
+def software_bus():
+    """{'auvbus': spec, 'socketcand': spec}: CI's bus ($AUV_BUS, $AUV_BUS_SOCKETCAND) or our own."""
+    env_bin, env_scd = os.environ.get("AUV_BUS"), os.environ.get("AUV_BUS_SOCKETCAND")
+    if env_bin and env_scd and _reachable(env_bin) and _reachable(env_scd):
+        yield {"auvbus": env_bin, "socketcand": env_scd, "started": False}
+        return
+    from sil.procs import ProcessGroup
+
+    group = ProcessGroup()
+    try:
+        _, ports = group.start_bus()
+        yield {"auvbus": f"auvbus:127.0.0.1:{ports['auvbus']}", "unix": f"auvbus:{ports['unix']}",
+               "socketcand": f"socketcand:127.0.0.1:{ports['socketcand']}", "started": True}
+    finally:
+        group.close()
+
+
+def _children() -> set[int]:
+    me = os.getpid()
+    out = set()
+    for pid in os.listdir("/proc"):
+        if not pid.isdigit():
+            continue
+        try:
+            with open(f"/proc/{pid}/stat", encoding="ascii", errors="replace") as fh:
+                fields = fh.read().rsplit(")", 1)[1].split()
+            if int(fields[1]) == me and fields[0] != "Z":
+                out.add(int(pid))
+        except (OSError, IndexError, ValueError):
+            pass
+    return out
+
+
+@pytest.fixture(autouse=True)
+def no_leaked_children(request):
+    """A test may not leave a child process running (the session bus is allowed)."""
+    before = _children()
+    yield
+    leaked = _children() - before
+    assert not leaked, f"{request.node.nodeid} left child processes running: {sorted(leaked)}"

@@ -1,0 +1,236 @@
+"""Chapter 3 in closed loop over the bus contract, in one process (in-memory link and python-can's
+virtual bus) and between two processes over the software bus.
+
+Each set point is applied one step after the start, as `python -m autopilot run` applies its
+command-line mode after the first exchange, so in-process and two-process runs are the same run.
+"""
+
+import math
+
+import numpy as np
+import pytest
+
+from autopilot.guidance import DEPTH, lawnmower
+from sil.lockstep import COLUMNS, InProcessLoop, settle_time
+
+DEG = math.pi / 180.0
+DT = 0.02
+
+
+def start(depth, u, transport="local", **extra):
+    ov = {"plant": {"initial": {"position_ned": [0.0, 0.0, depth], "body_velocity": [u, 0.0, 0.0],
+                                "thrust": 31.4 * u * u}}}
+    ov.update(extra)
+    return InProcessLoop(plant_overrides=ov, transport=transport)
+
+
+def first_time(t, mask):
+    idx = np.where(mask)[0]
+    return float(t[idx[0]]) if len(idx) else math.inf
+
+
+@pytest.fixture(scope="module")
+def speed_step():
+    loop = start(50.0, 0.0)
+    loop.at(DT, lambda lp: lp.ap.manual(0.0, 0.0, 0.0))
+    loop.at(20.0, lambda lp: lp.ap.manual(2.0, 0.0, 0.0))
+    return loop.run(80.0)
+
+
+def test_fig_3_4_speed_step(speed_step):
+    """0 to 2 m/s 'in about 20 s without overshoot' (PI 1000/200, lag 10/(s+10), 0..400 N)."""
+    t, u = speed_step.col("t"), speed_step.col("u")
+    t95 = first_time(t, u >= 1.9) - 20.0
+    assert t95 <= 20.0
+    # The PI's zero gives this plant (2480 kg with water and surge added mass) a 1.5 % overshoot;
+    # the thesis reports none. Bound at 2 %.
+    assert u.max() <= 2.04
+    assert abs(u[-1] - 2.0) < 0.01
+
+
+@pytest.fixture(scope="module")
+def depth_step():
+    loop = start(1.0, 2.0)
+    loop.at(DT, lambda lp: lp.ap.hold_depth(1.0, 0.0, 2.0))
+    loop.at(30.0, lambda lp: lp.ap.hold_depth(21.0, 0.0, 2.0))
+    return loop.run(200.0)
+
+
+def test_fig_3_8_depth_step(depth_step):
+    """20 m deeper on the bow planes at 2 m/s 'within 60 s' (PID 4/0.05/4, planes +-20 deg, 1 deg/s)."""
+    t, z = depth_step.col("t"), depth_step.col("depth")
+    assert first_time(t, z >= 21.0) - 30.0 <= 60.0
+    # the 1 deg/s fins overshoot (measured 4.9 m) and it settles within 1 m by 90 s after the step
+    assert z.max() < 27.0
+    assert settle_time(t, z, 21.0, 1.0, 30.0) - 30.0 <= 100.0
+    assert abs(z[-1] - 21.0) < 0.3
+    assert np.abs(depth_step.col("pitch")).max() < 8 * DEG          # pitch held near level meanwhile
+
+
+@pytest.fixture(scope="module")
+def pitch_step():
+    loop = start(50.0, 2.0)
+    loop.at(DT, lambda lp: lp.ap.manual(2.0, 0.0, 0.0))
+    loop.at(30.0, lambda lp: lp.ap.manual(2.0, 10 * DEG, 0.0))
+    return loop.run(120.0)
+
+
+def test_fig_3_14_pitch_step(pitch_step):
+    """0 to 10 deg on the stern planes 'within 20 s' (PID 1.5/0.05/4)."""
+    t, th = pitch_step.col("t"), pitch_step.col("pitch") / DEG
+    assert settle_time(t, th, 10.0, 0.5, 30.0) - 30.0 <= 20.0
+    assert th.max() < 10.6
+
+
+@pytest.fixture(scope="module")
+def heading_step():
+    loop = start(50.0, 2.0)
+    loop.at(DT, lambda lp: lp.ap.manual(2.0, 0.0, 0.0))
+    loop.at(30.0, lambda lp: lp.ap.manual(2.0, 0.0, 10 * DEG))
+    return loop.run(120.0)
+
+
+def test_fig_3_15_heading_step(heading_step):
+    """0 to 10 deg heading with the X mixing of Eqs. 3.3-3.4 'within 20 s' (PID 3/0.1/3)."""
+    t, psi = heading_step.col("t"), heading_step.col("yaw") / DEG
+    assert first_time(t, psi >= 9.5) - 30.0 <= 20.0
+    # 1 deg/s fins and the integrator overshoot to 13.3 deg (thesis: none); settles within
+    # 0.5 deg by 40 s after the step
+    assert psi.max() < 14.0
+    assert settle_time(t, psi, 10.0, 0.5, 30.0) - 30.0 <= 45.0
+    # heading on the stern planes alone: the bow planes stay neutral, pitch stays level
+    assert np.abs(heading_step.col("fin0")).max() == 0.0
+    assert np.abs(heading_step.col("pitch")).max() < 1.5 * DEG
+
+
+def dive(speed, duration):
+    loop = start(1.0, speed, environment={"seabed": {"azimuth_deg": 0.0,
+                                                     "components": [{"type": "flat", "depth": 3000.0}]}})
+    loop.at(DT, lambda lp: lp.ap.hold_depth(1.0, 0.0, speed))
+    loop.at(30.0, lambda lp: lp.ap.hold_depth(1001.0, 0.0, speed))
+    return loop, loop.run(duration)
+
+
+def test_fig_3_16_large_depth_change_at_2_m_s():
+    """1000 m dive pointing at the depth (45 deg, bow planes neutral beyond 50 m of error)."""
+    loop, r = dive(2.0, 1150.0)
+    t, z = r.col("t"), r.col("depth")
+    assert first_time(t, z >= 1000.0) - 30.0 < 1100.0
+    assert r.col("pitch").min() == pytest.approx(-45 * DEG, abs=1.0 * DEG)
+    big = (t > 60) & (t < 700)
+    assert np.abs(r.col("fin0")[big]).max() < 1e-9            # bow planes neutral meanwhile
+    assert settle_time(t, z, 1001.0, 1.5, 30.0) < 1150.0
+
+
+def test_fig_3_16_at_1_5_m_s_is_limited_by_plane_authority():
+    """At the thesis' 1.5 m/s our stern planes cannot hold 45 deg: with the NACA 0021 stand-in,
+    cl(20 deg) = 0.99 gives 4 x 0.707 x 0.5 rho u^2 S cl x 3.2 m = 1.40 kNm of pitch moment, and
+    the CoG 0.0925 m below the CoB restores 2260 kg g 0.0925 sin 45 = 1.45 kNm. The dive settles
+    near -42 deg with the planes saturated and takes ~1800 s instead of < 1100 s (README)."""
+    loop, r = dive(1.5, 2000.0)
+    t, z = r.col("t"), r.col("depth")
+    theta_min = r.col("pitch").min() / DEG
+    assert -44.0 < theta_min < -40.0
+    mid = (t > 400) & (t < 1200)
+    assert np.all(np.abs(np.abs(r.col("fin2")[mid]) - 20 * DEG) < 0.01 * DEG)   # stern planes saturated
+    reach = first_time(t, z >= 1000.0) - 30.0
+    assert 1500.0 < reach < 2000.0
+
+
+def test_fig_3_21_lawnmower_enters_every_hit_zone():
+    """Lawnmower at 2 m/s; r0 = 2 L = 14.8 m. Legs 600 m, 400 m apart: the turning circle of this
+    vehicle with 20 deg of stern plane at 2 m/s is ~360 m across (no Munk moment, see README)."""
+    loop = start(20.0, 2.0)
+    items = lawnmower(100.0, 0.0, 0.0, 600.0, 400.0, 4, DEPTH, 20.0)
+    loop.at(DT, lambda lp: lp.ap.start_mission(items))
+    r = loop.run(3000.0)
+    n, e = r.col("north"), r.col("east")
+    for i, w in enumerate(items):
+        assert np.hypot(n - w.north, e - w.east).min() <= 14.8, f"waypoint {i} missed"
+    ev = loop.ap.waypoints.events()
+    assert [x[0] for x in ev] == list(range(len(items))) and all(x[1] == 0 for x in ev)   # all by 'hit'
+    assert [i for _, i in loop.ap.items_reached] == list(range(len(items)))
+    assert loop.ap.mode.name == "depth" and loop.ap.mode_log[-1][3] == "mission complete"
+    assert np.abs(r.col("depth")[r.col("t") > 100] - 20.0).max() < 1.0
+
+
+SINUSOID = {"azimuth_deg": 0.0, "components": [{"type": "flat", "depth": 100.0},
+                                                 {"type": "sinusoid", "amplitude": 2.0, "wavelength": 75.0,
+                                                  "phase_deg": 0.0}]}
+
+
+def test_altitude_keeping_over_sinusoid():
+    """10 m over the 2 m / 75 m sinusoid at 1.5 m/s. The seabed's 50 s period needs ~1.1 deg/s of
+    bow plane at the amplitudes involved, just above the 1 deg/s limit, so the vehicle follows it
+    with a lag: measured RMS altitude error 1.53 m, max 2.19 m (bounds below leave ~5 % margin)."""
+    loop = start(90.0, 1.5, environment={"seabed": SINUSOID})
+    loop.at(DT, lambda lp: lp.ap.hold_altitude(10.0, 0.0, 1.5))
+    r = loop.run(600.0)
+    t = r.col("t")
+    alt = (r.col("seabed") - r.col("depth"))[t > 100]
+    rms = float(np.sqrt(np.mean((alt - 10.0) ** 2)))
+    print(f"altitude keeping: RMS error {rms:.3f} m, max {np.abs(alt - 10.0).max():.3f} m")
+    assert rms < 1.6 and np.abs(alt - 10.0).max() < 2.3
+    assert abs(alt.mean() - 10.0) < 0.3
+    assert alt.min() > 3.0                      # never below the altitude floor
+
+
+def test_altimeter_dropout_holds_depth():
+    loop = start(90.0, 1.5, environment={"seabed": SINUSOID})
+    loop.at(DT, lambda lp: lp.ap.hold_altitude(10.0, 0.0, 1.5))
+
+    def drop(lp):
+        lp.plant.sensors.max_range = 1.0      # the altimeter sees nothing from now on
+
+    loop.at(100.0, drop)
+    r = loop.run(200.0)
+    t, z = r.col("t"), r.col("depth")
+    held = z[t > 150]
+    assert np.ptp(held) < 0.5                              # holds the last depth set point
+    assert any("altimeter lost" in n for _, n in loop.ap.notes)
+    assert loop.ap.mode.name == "altitude"                  # configured action: hold_depth
+
+
+def test_virtual_bus_matches_in_memory_link():
+    runs = []
+    for transport in ("local", "virtual:closedloop"):
+        loop = start(5.0, 2.0, transport=transport)
+        loop.at(DT, lambda lp: lp.ap.hold_depth(25.0, 10 * DEG, 2.0))
+        runs.append(loop.run(30.0).data)
+        loop.close()
+    assert np.array_equal(runs[0], runs[1])
+
+
+def test_two_processes_match_one_process(tmp_path, software_bus):
+    """Lockstep: plant and autopilot as separate processes over the software bus give the
+    identical trajectory (bit for bit) to the in-process run of the same manoeuvre."""
+    from sil.procs import run_two_process
+
+    ov = {"plant": {"initial": {"position_ned": [0.0, 0.0, 5.0], "body_velocity": [2.0, 0.0, 0.0],
+                                "thrust": 125.6}}}
+    csv = tmp_path / "two.csv"
+    log = tmp_path / "bus.asc"
+    summary = run_two_process(60.0, bus=software_bus.get("unix", software_bus["auvbus"]), plant_overrides=ov,
+                              autopilot_args=["--mode", "depth", "--depth", "25", "--heading-deg", "10",
+                                              "--speed", "2.0"], record=str(csv), log=str(log))
+    assert summary["plant_status"] == 0 and summary["autopilot_status"] == 0 and summary["steps"] == 3000
+    two = np.loadtxt(csv, delimiter=",", skiprows=1)
+    loop = start(5.0, 2.0)
+    loop.at(DT, lambda lp: lp.ap.hold_depth(25.0, 10 * DEG, 2.0))
+    one = loop.run(60.0).data
+    cols = [i for i, c in enumerate(COLUMNS) if c != "mode"]   # the plant process does not know the mode
+    assert two.shape == one.shape
+    assert np.array_equal(two[:, cols], one[:, cols])
+    # the bus log reads back with python-can and decodes with cantools
+    import can
+    import cantools
+
+    from configs.dbc import DBC_PATH
+
+    db = cantools.database.load_file(str(DBC_PATH))
+    frames = list(can.LogReader(str(log)))
+    assert len(frames) > 3000 * 8
+    names = {db.get_message_by_frame_id(f.arbitration_id).name for f in frames}
+    assert {"PLANT_TIME", "AP_SYNC", "ACT_PLANES_1", "NAV_DEPTH"} <= names
+    last_time = [f for f in frames if f.arbitration_id == 0x080][-1]
+    assert db.decode_message(0x080, last_time.data)["step"] == 3000
