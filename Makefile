@@ -28,6 +28,7 @@ test: $(VENV)/.dev-installed
 
 bench: $(VENV)/.run-installed
 	$(PY) -m plant_sim bench
+	$(PY) -m sil bench
 
 clean:
 	rm -rf $(VENV) .pytest_cache .ruff_cache
