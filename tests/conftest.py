@@ -28,8 +28,12 @@ def _reachable(spec: str) -> bool:
 def software_bus():
     """{'auvbus': spec, 'socketcand': spec}: CI's bus ($AUV_BUS, $AUV_BUS_SOCKETCAND) or our own."""
     env_bin, env_scd = os.environ.get("AUV_BUS"), os.environ.get("AUV_BUS_SOCKETCAND")
+    env_unix = os.environ.get("AUV_BUS_UNIX")
     if env_bin and env_scd and _reachable(env_bin) and _reachable(env_scd):
-        yield {"auvbus": env_bin, "socketcand": env_scd, "started": False}
+        out = {"auvbus": env_bin, "socketcand": env_scd, "started": False}
+        if env_unix and _reachable(env_unix):
+            out["unix"] = env_unix
+        yield out
         return
     from sil.procs import ProcessGroup
 
