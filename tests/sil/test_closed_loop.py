@@ -234,3 +234,71 @@ def test_two_processes_match_one_process(tmp_path, software_bus):
     assert {"PLANT_TIME", "AP_SYNC", "ACT_PLANES_1", "NAV_DEPTH"} <= names
     last_time = [f for f in frames if f.arbitration_id == 0x080][-1]
     assert db.decode_message(0x080, last_time.data)["step"] == 3000
+
+
+def test_altitude_floor_climbs():
+    """A seabed that rises 12 m in 30 m (a cliff) under a 10 m altitude set point: the vehicle
+    climbs as soon as it is below the 3 m floor, and the event is noted."""
+    bed = {"azimuth_deg": 0.0, "components": [{"type": "piecewise", "points": [[0.0, 100.0], [150.0, 100.0],
+                                                                              [180.0, 88.0], [1000.0, 88.0]]}]}
+    loop = start(90.0, 1.5, environment={"seabed": bed})
+    loop.at(DT, lambda lp: lp.ap.hold_altitude(10.0, 0.0, 1.5))
+    r = loop.run(200.0)
+    alt = r.col("seabed") - r.col("depth")
+    assert 0.5 < alt.min() < 3.0            # went below the floor (measured 1.99 m), never touched
+    assert any("below altitude floor" in n for _, n in loop.ap.notes)
+    assert loop.ap.altitude_mode.floor_events == 1
+    assert abs(alt[-1] - 10.0) < 0.5
+
+
+def test_mode_changes_are_recorded_with_reasons():
+    loop = start(20.0, 1.5)
+    loop.at(DT, lambda lp: lp.ap.hold_depth(20.0, 0.0, 1.5, reason="operator"))
+    loop.at(5.0, lambda lp: lp.ap.set_mode(4, "test surface"))
+    loop.at(6.0, lambda lp: lp.ap.set_mode(3, "no mission"))      # refused: nothing loaded
+    loop.run(10.0)
+    log = [(a, b, why) for _, a, b, why in loop.ap.mode_log]
+    assert log == [("idle", "depth", "operator"), ("depth", "surface", "test surface")]
+    assert any("cannot enter mission" in n for _, n in loop.ap.notes)
+
+
+@pytest.mark.parametrize("ext", [".blf", ".log"])
+def test_bus_log_formats(tmp_path, ext):
+    import can
+
+    from configs.bus import LocalLink, LoggingPort
+
+    link = LocalLink()
+    t = {"now": 0.0}
+    port = LoggingPort(link.a, str(tmp_path / f"bus{ext}"), lambda: t["now"])
+    for k in range(10):
+        t["now"] = k * 0.02
+        port.send(0x101, bytes([k] * 8))
+        port.flush()
+    port.close()
+    frames = list(can.LogReader(str(tmp_path / f"bus{ext}")))
+    assert [f.data[0] for f in frames] == list(range(10))
+    assert frames[-1].timestamp == pytest.approx(0.18, abs=1e-5)
+
+
+def test_real_time_processes(software_bus):
+    """Both processes pace themselves on the wall clock for 3 s; commands still flow."""
+    import json
+    import sys
+
+    from sil.procs import ProcessGroup
+
+    bus = software_bus.get("unix", software_bus["auvbus"])
+    with ProcessGroup() as g:
+        ap = g.start("ap", [sys.executable, "-m", "autopilot", "run", "--bus", bus, "--realtime", "--duration", "4",
+                            "--mode", "depth", "--depth", "12", "--speed", "1.0", "--status-json",
+                            str(g.log_dir / "ap.json")])
+        plant = g.start("plant", [sys.executable, "-m", "plant_sim", "node", "--bus", bus, "--realtime",
+                                  "--duration", "3"])
+        assert plant.wait(30) == 0, plant.tail()
+        assert ap.wait(30) == 0, ap.tail()
+        summary = plant.stdout_json()
+        st = json.loads((g.log_dir / "ap.json").read_text())
+    assert summary["steps"] == 150 and summary["rx_frames"] > 100
+    assert st["mode"] == "depth" and st["frames"] > 500
+    assert st["lateness"]["ticks"] > 150
