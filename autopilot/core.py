@@ -19,6 +19,7 @@ from autopilot.controllers import HydroplaneControl
 from autopilot.guidance import MissionItem, WaypointFollower
 from autopilot.scheduler import Scheduler, Task
 from autopilot.state import Actuators, Sensors, Targets
+from autopilot.vbs import VbsControl
 from configs.dbc import Contract
 
 PLANT_TIMEOUT_US = 500_000
@@ -78,6 +79,12 @@ class Autopilot:
             tasks.append(Task(t["name"], t["rate_hz"], t["budget_us"], t["priority"], fns[t["name"]]))
         self.scheduler = Scheduler(tasks, tick_us)
         self._dt = {t.name: t.period_us * 1e-6 for t in self.scheduler.tasks}
+        vdt = self._dt.get("vbs", 0.1)
+        self.vbs = VbsControl(cfg["vbs"], vdt, tuple(cfg["vbs"]["reference_water_l"]))
+        fins = cfg["fins"]
+        self._fore_idx = tuple(fins["fore"])
+        self._aft1_idx = tuple(fins["aft_1"])
+        self._aft2_idx = tuple(fins["aft_2"])
 
     # ------------------------------------------------------------------ modes and events
     def set_mode(self, number: int, reason: str) -> bool:
@@ -105,17 +112,21 @@ class Autopilot:
 
     # set-point helpers used by the CLI, the harness and (later) the ground link
     def hold_depth(self, depth: float, heading: float | None = None, speed: float | None = None,
-                   reason: str = "command") -> bool:
+                   reason: str = "command", pitch: float = 0.0, use_planes: bool = True) -> bool:
         m = self.depth_mode
         m.depth = depth
+        m.pitch = pitch
+        m.use_planes = use_planes
         m.heading = self.sensors.yaw if heading is None else heading
         m.speed = self.cfg["cruise_speed"] if speed is None else speed
         return self.mode is m or self.set_mode(M.DEPTH_HOLD, reason)
 
     def hold_altitude(self, altitude: float, heading: float | None = None, speed: float | None = None,
-                      reason: str = "command") -> bool:
+                      reason: str = "command", pitch: float = 0.0, use_planes: bool = True) -> bool:
         m = self.altitude_mode
         m.altitude = altitude
+        m.pitch = pitch
+        m.use_planes = use_planes
         m.heading = self.sensors.yaw if heading is None else heading
         m.speed = self.cfg["cruise_speed"] if speed is None else speed
         return self.mode is m or self.set_mode(M.ALTITUDE_HOLD, reason)
@@ -163,8 +174,11 @@ class Autopilot:
         ah = ctl.heading(t.heading, s.yaw, s.r, dt) if t.use_heading else 0.0
         if not t.use_heading:
             ctl.heading_pid.reset(0.0, s.yaw)
-        if self.mode is self.idle_mode:
+        if self.mode is self.idle_mode or not t.planes_enabled:
             af = ap = ah = 0.0
+            ctl.depth_pid.reset(0.0, s.depth)
+            ctl.pitch_pid.reset(0.0, s.pitch)
+            ctl.heading_pid.reset(0.0, s.yaw)
         ctl.mix(self.act.fin, af, ap, ah)
 
     def _task_thrust(self, now_us: int) -> None:
@@ -176,7 +190,32 @@ class Autopilot:
             self.act.thrust = self.ctl.thrust(t.speed, self.sensors.u, self._dt["thrust"])
 
     def _task_vbs(self, now_us: int) -> None:
-        pass   # the VBS controllers come with the VBS control issue
+        s = self.sensors
+        fin = s.fin                      # measured angles (PLANE_FB): the VBS feeds on what the planes do
+        af = 0.0
+        for i in self._fore_idx:
+            af += fin[i]
+        af /= len(self._fore_idx)
+        a1 = 0.0
+        for i in self._aft1_idx:
+            a1 += fin[i]
+        a2 = 0.0
+        for i in self._aft2_idx:
+            a2 += fin[i]
+        a_pitch = 0.5 * (a1 / len(self._aft1_idx) + a2 / len(self._aft2_idx))   # inverse of Eqs. 3.3-3.4
+        t = self.targets
+        v = self.vbs
+        if self.mode is self.idle_mode:
+            for tank in v.tanks:
+                tank.idle()
+        else:
+            v.step(s, t.depth, t.pitch, t.use_depth, af, a_pitch, self._dt["vbs"])
+        a = self.act
+        for i, tank in enumerate(v.tanks):
+            a.pump_level[i] = tank.pump_level
+            a.pump_dir[i] = tank.pump_dir
+            a.ff_open[i] = tank.ff_open
+            a.valves[i] = tank.valves
 
     def _task_telemetry(self, now_us: int) -> None:
         pass   # the ground link comes with its own issue

@@ -43,6 +43,7 @@ class Mode:
 
     def run(self, now_us: int, dt: float) -> None:
         t = self.ap.targets
+        t.planes_enabled = True
         t.thrust_off = True
         t.use_depth = False
         t.use_fore_fixed = True
@@ -66,6 +67,7 @@ class ManualMode(Mode):
 
     def run(self, now_us: int, dt: float) -> None:
         t = self.ap.targets
+        t.planes_enabled = True
         t.thrust_off = False
         t.speed = self.speed
         t.use_depth = False
@@ -97,6 +99,8 @@ class DepthHoldMode(Mode):
         self.depth = 0.0
         self.heading = 0.0
         self.speed = ap.cfg["cruise_speed"]
+        self.pitch = 0.0
+        self.use_planes = True
         self.large_change = False
 
     def enter(self, now_us: int) -> None:
@@ -132,7 +136,7 @@ class DepthHoldMode(Mode):
             t.use_fore_fixed = False
             t.depth = depth_set
             t.depth_rate = self.depth_rate()
-            t.pitch = 0.0
+            t.pitch = self.pitch
 
     def run(self, now_us: int, dt: float) -> None:
         t = self.ap.targets
@@ -140,6 +144,7 @@ class DepthHoldMode(Mode):
         t.speed = self.speed
         t.use_heading = True
         t.heading = self.heading
+        t.planes_enabled = self.use_planes
         self.control_depth(self.depth_target(now_us, dt))
 
 
@@ -284,6 +289,7 @@ class SurfaceMode(Mode):
     def run(self, now_us: int, dt: float) -> None:
         ap = self.ap
         t = ap.targets
+        t.planes_enabled = True
         if ap.sensors.depth <= self.done_depth:
             if not self.surfaced:
                 self.surfaced = True

@@ -84,7 +84,7 @@ class Targets:
 
     __slots__ = ("speed", "depth", "depth_rate", "use_depth", "pitch", "heading", "use_heading", "fore_fixed",
                  "use_fore_fixed",
-                 "thrust_off", "climb")
+                 "thrust_off", "climb", "planes_enabled")
 
     def __init__(self) -> None:
         self.speed = 0.0
@@ -98,3 +98,4 @@ class Targets:
         self.use_fore_fixed = True
         self.thrust_off = True
         self.climb = False
+        self.planes_enabled = True     # False: planes neutral, depth and pitch left to the VBS

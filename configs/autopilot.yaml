@@ -7,6 +7,7 @@ tasks:
   - {name: mode,      rate_hz: 10.0, budget_us: 1000, priority: 2}
   - {name: attitude,  rate_hz: 50.0, budget_us: 800,  priority: 3}
   - {name: thrust,    rate_hz: 50.0, budget_us: 200,  priority: 4}
+  - {name: vbs,       rate_hz: 10.0, budget_us: 800,  priority: 5}
   - {name: output,    rate_hz: 50.0, budget_us: 500,  priority: 6}
   - {name: heartbeat, rate_hz: 1.0,  budget_us: 500,  priority: 9}
 vehicle_length: 7.4             # m
@@ -31,3 +32,28 @@ altitude:
 limits: {max_depth_m: 6000.0, min_depth_m: 1.0}
 cruise_speed: 1.5               # m/s
 surface: {pitch_deg: 20.0, speed: 1.0, done_depth_m: 0.5}
+vbs:
+  strategy: "off"               # off for Chapter 3; the scenarios choose (coupled is the thesis' Section 6.2)
+  air_mode: regen               # Section 5.2.3: the least energy of the four
+  min_signal: 0.02
+  free_flow_dp_kpa: 275.0
+  sustain_kpa: 400.0
+  vent_above_kpa: 33000.0
+  water_density: 1025.0
+  reference_water_l: [30.0, 30.0]
+  mass_limit_kg: 28.0
+  mass_pd: {kp_per_kg: 1.0, kd_s_per_kg: 0.1}
+  depth_pid: {kp_kg_per_m: 0.3, ki_kg_per_m_s: 0.0, kd_kg_s_per_m: 6.0}
+  pitch_pid: {kp_kg_per_deg: 1.0, ki_kg_per_deg_s: 0.01, kd_kg_s_per_deg: 20.0}
+  coupled:
+    fore_kp_kg_per_deg: 6.0
+    fore_ki_kg_per_deg_s: 0.01
+    aft_kp_kg_per_deg: 2.0
+    filter: bessel
+    filter_rad_s: 0.01
+  guard:
+    band_deg: 10.0
+    fore_kp_kg_per_deg: 2.0
+    fore_ki_kg_per_deg_s: 0.02
+    aft_kp_kg_per_deg: 1.0
+    aft_ki_kg_per_deg_s: 0.01

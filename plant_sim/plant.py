@@ -209,6 +209,7 @@ class Plant:
         self.external = [0.0] * 6      # body-frame force/moment applied from outside (tests, events)
 
         self.commands = Commands(n_fins, len(self.tanks))
+        self.commands.vbs = [t.cmd for t in self.tanks]   # the tanks act on exactly these commands
         self.sensors = SensorSuite(cfg["sensors"], len(self.tanks), self.dt_us)
         self.frame = SensorFrame(len(self.tanks))
 

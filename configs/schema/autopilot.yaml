@@ -55,3 +55,36 @@ surface:
   pitch_deg: {type: float, unit: deg, min: 0.0, max: 60.0, doc: "Pitch-up held while surfacing"}
   speed: {type: float, unit: m/s, min: 0.0, max: 5.0, doc: "Speed while surfacing (0: thrust off)"}
   done_depth_m: {type: float, unit: m, min: 0.0, max: 10.0, doc: "Depth at which the vehicle counts as surfaced"}
+vbs:
+  strategy: {type: str, choices: ["off", mass, depth, pitch, depth_pitch, naive, coupled, guard], doc: "Where the tanks' mass set points come from (autopilot/vbs.py)"}
+  air_mode: {type: str, choices: [static, expanded, assist, regen], doc: "Air-side mode (Section 5.2); regen needed least energy in the thesis"}
+  min_signal: {type: float, unit: "-", min: 0.0, max: 1.0, doc: "Below this |sig| the water side is No Flow (Fig. 5.4)"}
+  free_flow_dp_kpa: {type: float, unit: kPa, min: 0.0, max: 10000.0, doc: "|dP| beyond which free flow beats the pump (Fig. 5.3: 275 kPa)"}
+  sustain_kpa: {type: float, unit: kPa, min: 0.0, max: 10000.0, doc: "Air assist: P_a held this far above the sea while emptying (Section 5.2.1: 400 kPa)"}
+  vent_above_kpa: {type: float, unit: kPa, min: 100.0, max: 100000.0, doc: "Air assist: vent while filling beyond this much above the sea (Section 5.2.1: 33 MPa)"}
+  water_density: {type: float, unit: kg/m^3, min: 990.0, max: 1100.0, doc: "Density used to turn tank water volume into mass"}
+  reference_water_l: {type: floats, length: 2, unit: L, min: 0.0, max: 1000.0, doc: "Fill of the fore and aft tanks that counts as zero VBS mass (the trim fill)"}
+  mass_limit_kg: {type: float, unit: kg, min: 0.0, max: 1000.0, doc: "Largest mass set point either way from the reference fill (30 L of a 60 L tank: ~30 kg)"}
+  mass_pd:
+    kp_per_kg: {type: float, unit: 1/kg, min: 0.0, max: 100.0, doc: "Mass PD proportional gain, signal per kg (Section 5.3: 1)"}
+    kd_s_per_kg: {type: float, unit: s/kg, min: 0.0, max: 100.0, doc: "Mass PD derivative gain (Section 5.3: 0.1)"}
+  depth_pid:
+    kp_kg_per_m: {type: float, unit: kg/m, min: 0.0, max: 1000.0, doc: "VBS-only depth (Section 5.4: 0.3)"}
+    ki_kg_per_m_s: {type: float, unit: kg/(m s), min: 0.0, max: 1000.0, doc: "VBS-only depth integral (0)"}
+    kd_kg_s_per_m: {type: float, unit: kg s/m, min: 0.0, max: 10000.0, doc: "VBS-only depth derivative (Section 5.4: 6)"}
+  pitch_pid:
+    kp_kg_per_deg: {type: float, unit: kg/deg, min: 0.0, max: 1000.0, doc: "VBS-only pitch (Section 5.5: 1)"}
+    ki_kg_per_deg_s: {type: float, unit: kg/(deg s), min: 0.0, max: 1000.0, doc: "VBS-only pitch integral (Section 5.5: 0.01)"}
+    kd_kg_s_per_deg: {type: float, unit: kg s/deg, min: 0.0, max: 10000.0, doc: "VBS-only pitch derivative (Section 5.5: 20)"}
+  coupled:
+    fore_kp_kg_per_deg: {type: float, unit: kg/deg, min: 0.0, max: 1000.0, doc: "Depth share from the bow-plane angle (Section 6.2: 6)"}
+    fore_ki_kg_per_deg_s: {type: float, unit: kg/(deg s), min: 0.0, max: 1000.0, doc: "Its integral gain (Section 6.2: 0.01)"}
+    aft_kp_kg_per_deg: {type: float, unit: kg/deg, min: 0.0, max: 1000.0, doc: "Pitch share from the stern planes' pitch share (Section 6.2: 2)"}
+    filter: {type: str, choices: [none, bessel], doc: "Low-pass on the plane angles (Section 6.2: 2nd-order Bessel)"}
+    filter_rad_s: {type: float, unit: rad/s, min: 0.0001, max: 10.0, doc: "Its cut-off (Section 6.2: 0.01 rad/s)"}
+  guard:
+    band_deg: {type: float, unit: deg, min: 0.0, max: 60.0, doc: "Saturation guard: filtered plane angles inside +-band are left to the planes"}
+    fore_kp_kg_per_deg: {type: float, unit: kg/deg, min: 0.0, max: 1000.0, doc: "Guard, bow planes: proportional gain on the angle outside the band"}
+    fore_ki_kg_per_deg_s: {type: float, unit: kg/(deg s), min: 0.0, max: 1000.0, doc: "Guard, bow planes: integral gain"}
+    aft_kp_kg_per_deg: {type: float, unit: kg/deg, min: 0.0, max: 1000.0, doc: "Guard, stern planes: proportional gain"}
+    aft_ki_kg_per_deg_s: {type: float, unit: kg/(deg s), min: 0.0, max: 1000.0, doc: "Guard, stern planes: integral gain"}

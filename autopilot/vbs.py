@@ -1,0 +1,242 @@
+"""VBS control (Chapters 5 and 6): what no other autopilot has.
+
+Per tank:
+* **water side** (Section 5.1, Table 5.1, Fig. 5.4): from a command signal ``sig`` in [-1, 1]
+  (+ fill, - empty) and dP = P_sw - P_a choose No Flow, Free Flow, Pump in or Pump out, with the
+  magnitude of ``sig`` as free-flow opening or pump load; below a minimum signal, No Flow;
+* **air side** (Section 5.2): one explicit state machine per mode (static, expanded, high-pressure
+  air assist, regenerative) with states Null Air, Vent Air, Charge Air, Regen Air;
+* **mass control** (Section 5.3): a PD per tank from the mass set point to ``sig``.
+
+For the vehicle, the mass set points come from one of (``vbs.strategy``):
+* ``depth`` / ``pitch`` / ``depth_pitch``: VBS-only loops on depth and pitch (Sections 5.4-5.6,
+  Eqs. 5.20-5.33): m_f = m_y - m_psi, m_a = m_y + m_psi;
+* ``naive``: the same loops on the same depth and pitch errors as the planes (Section 6.1);
+* ``coupled``: the thesis' controller (Section 6.2): depth share from the bow-plane angle (PI),
+  pitch share from the stern planes' pitch share (P), each through a 2nd-order Bessel low-pass;
+* ``guard``: beyond the thesis (its Section 7.2): the coupled controller acting only on the part
+  of each filtered plane angle outside a band below saturation, so the VBS works only as much as
+  it takes to keep the planes out of saturation;
+* ``mass``: fixed mass set points (tests, Fig. 5.18); ``off``: no VBS action.
+
+Sign conventions as in controllers.py: a positive plane angle pushes up. Positive m_y is heavier
+(sink); positive m_psi is aft heavier (pitch up).
+"""
+
+from __future__ import annotations
+
+import math
+
+from autopilot.control.filters import bessel2_lowpass
+from autopilot.control.pid import Pid
+
+DEG = math.pi / 180.0
+NF, FF, PIN, POUT = 0, 1, 2, 3
+WATER_NAMES = ("NF", "FF", "P+", "P-")
+NA, VA, CA, RA = 0, 1, 2, 3
+AIR_NAMES = ("NA", "VA", "CA", "RA")
+VENT, CHARGE, REGEN = 1, 2, 4            # bits of the DBC 'valves' signal
+AIR_MODES = ("static", "expanded", "assist", "regen")
+STRATEGIES = ("off", "mass", "depth", "pitch", "depth_pitch", "naive", "coupled", "guard")
+
+
+def select_water(sig: float, dp: float, min_sig: float, ff_dp: float) -> int:
+    """Table 5.1 / Fig. 5.4: the water action for signal ``sig`` and dP = P_sw - P_a (Pa)."""
+    if not (abs(sig) >= min_sig):           # also catches NaN
+        return NF
+    if sig > 0.0:
+        return FF if dp > ff_dp else PIN
+    return FF if dp < -ff_dp else POUT
+
+
+class AirSide:
+    """The air-mode state machine of one tank (Figs. 5.7, 5.8)."""
+
+    __slots__ = ("mode", "state", "sustain", "vent_above", "transitions")
+
+    def __init__(self, mode: str, sustain_pa: float, vent_above_pa: float) -> None:
+        if mode not in AIR_MODES:
+            raise ValueError(f"air mode {mode!r} not one of {AIR_MODES}")
+        self.mode = mode
+        self.state = NA
+        self.sustain = sustain_pa
+        self.vent_above = vent_above_pa
+        self.transitions = 0
+
+    def step(self, water: int, filling: bool, emptying: bool, p_a: float, p_sw: float, p_c: float) -> int:
+        """Next air state from the water action and the three pressures; returns the valve bits."""
+        m = self.mode
+        if m == "static":
+            new = NA
+        elif m == "expanded":
+            new = CA                 # charge tank joined to the VBS tank (both one-way valves open)
+        else:
+            new = NA
+            if filling and p_a - p_sw > self.vent_above:
+                new = VA             # keep the tank within the rating above sea pressure
+            elif emptying and p_a - p_sw < self.sustain and p_c > p_a:
+                new = CA             # hold P_a 400 kPa above the sea to keep free emptying
+            elif m == "regen" and filling and water == PIN and p_a > p_c:
+                new = RA             # pumping in against P_a > P_c: return the air to the charge tank
+        if new != self.state:
+            self.transitions += 1
+            self.state = new
+        if m == "expanded":
+            return CHARGE | REGEN
+        return (VENT, VENT, CHARGE, REGEN)[new] if new != NA else 0
+
+
+class TankControl:
+    """Mass PD, water-side selection and air-side state machine of one VBS."""
+
+    __slots__ = ("pd", "air", "min_sig", "ff_dp", "sig", "water", "mass", "mass_set", "pump_level", "pump_dir",
+                 "ff_open", "valves", "ref_water_m3", "rho")
+
+    def __init__(self, cfg: dict, ref_water_l: float) -> None:
+        m = cfg["mass_pd"]
+        self.pd = Pid(m["kp_per_kg"], 0.0, m["kd_s_per_kg"], -1.0, 1.0)
+        self.air = AirSide(cfg["air_mode"], cfg["sustain_kpa"] * 1e3, cfg["vent_above_kpa"] * 1e3)
+        self.min_sig = cfg["min_signal"]
+        self.ff_dp = cfg["free_flow_dp_kpa"] * 1e3
+        self.rho = cfg["water_density"]
+        self.ref_water_m3 = ref_water_l * 1e-3
+        self.sig = 0.0
+        self.water = NF
+        self.mass = 0.0
+        self.mass_set = 0.0
+        self.pump_level = 0.0
+        self.pump_dir = 0
+        self.ff_open = 0.0
+        self.valves = 0
+
+    def step(self, mass_set: float, water_m3: float, flow_m3s: float, p_a: float, p_c: float, p_sw: float,
+             dt: float) -> None:
+        """One control step: mass set point (kg relative to the reference fill) to hardware commands."""
+        self.mass = (water_m3 - self.ref_water_m3) * self.rho
+        self.mass_set = mass_set
+        # PD on the mass error; the derivative acts on the measured mass rate (the flow)
+        sig = self.pd.step(mass_set - self.mass, self.mass, dt, meas_rate=flow_m3s * self.rho)
+        self.sig = sig
+        dp = p_sw - p_a
+        w = select_water(sig, dp, self.min_sig, self.ff_dp)
+        self.water = w
+        mag = min(abs(sig), 1.0)
+        self.pump_level = mag if w in (PIN, POUT) else 0.0
+        self.pump_dir = 1 if w == PIN else (-1 if w == POUT else 0)
+        self.ff_open = mag if w == FF else 0.0
+        filling = w != NF and sig > 0.0
+        emptying = w != NF and sig < 0.0
+        self.valves = self.air.step(w, filling, emptying, p_a, p_sw, p_c)
+
+    def idle(self) -> None:
+        self.sig = 0.0
+        self.water = NF
+        self.pump_level = self.ff_open = 0.0
+        self.pump_dir = 0
+        self.valves = 0
+        self.pd.reset(0.0)
+
+
+class VbsControl:
+    """The vehicle-level VBS controller: strategy -> two mass set points -> two tanks."""
+
+    def __init__(self, cfg: dict, task_dt: float, ref_water_l: tuple[float, float]) -> None:
+        v = cfg
+        self.cfg = v
+        self.strategy = v["strategy"]
+        if self.strategy not in STRATEGIES:
+            raise ValueError(f"strategy {self.strategy!r} not one of {STRATEGIES}")
+        self.tanks = (TankControl(v, ref_water_l[0]), TankControl(v, ref_water_l[1]))
+        self.mass_limit = v["mass_limit_kg"]
+        d = v["depth_pid"]
+        self.depth_pid = Pid(d["kp_kg_per_m"], d["ki_kg_per_m_s"], d["kd_kg_s_per_m"], -self.mass_limit,
+                             self.mass_limit)
+        p = v["pitch_pid"]
+        self.pitch_pid = Pid(p["kp_kg_per_deg"], p["ki_kg_per_deg_s"], p["kd_kg_s_per_deg"], -self.mass_limit,
+                             self.mass_limit)
+        c = v["coupled"]
+        self.fore_pi = Pid(c["fore_kp_kg_per_deg"], c["fore_ki_kg_per_deg_s"], 0.0, -self.mass_limit,
+                           self.mass_limit)
+        self.aft_p = Pid(c["aft_kp_kg_per_deg"], 0.0, 0.0, -self.mass_limit, self.mass_limit)
+        self.use_filter = c["filter"] == "bessel"
+        self.f_fore = bessel2_lowpass(c["filter_rad_s"], task_dt)
+        self.f_aft = bessel2_lowpass(c["filter_rad_s"], task_dt)
+        g = v["guard"]
+        self.band = g["band_deg"]
+        self.guard_fore = Pid(g["fore_kp_kg_per_deg"], g["fore_ki_kg_per_deg_s"], 0.0, -self.mass_limit,
+                              self.mass_limit)
+        self.guard_aft = Pid(g["aft_kp_kg_per_deg"], g["aft_ki_kg_per_deg_s"], 0.0, -self.mass_limit,
+                             self.mass_limit)
+        self.m_y = 0.0
+        self.m_psi = 0.0
+        self.alpha_f = 0.0
+        self.alpha_psi = 0.0
+        self.alpha_f_filt = 0.0
+        self.alpha_psi_filt = 0.0
+        self.mass_set = [0.0, 0.0]
+        self._primed = False
+
+    def set_masses(self, fore: float, aft: float) -> None:
+        """Mass set points for strategy ``mass`` (kg relative to the reference fill)."""
+        self.mass_set[0], self.mass_set[1] = fore, aft
+
+    def _clamp(self, m: float) -> float:
+        lim = self.mass_limit
+        return lim if m > lim else (-lim if m < -lim else m)
+
+    def step(self, s: object, depth_set: float, pitch_set: float, use_depth: bool,
+             alpha_f: float, alpha_psi: float, dt: float) -> None:
+        """One VBS step from the sensors ``s``, the planes' targets and their measured angles (rad)."""
+        st = self.strategy
+        self.alpha_f, self.alpha_psi = alpha_f, alpha_psi
+        if not self._primed:
+            self.f_fore.reset(alpha_f)
+            self.f_aft.reset(alpha_psi)
+            self._primed = True
+        ff = self.f_fore.step(alpha_f)
+        fa = self.f_aft.step(alpha_psi)
+        self.alpha_f_filt, self.alpha_psi_filt = ff, fa
+        if st == "off":
+            for t in self.tanks:
+                t.idle()
+            return
+        m_y = m_psi = 0.0
+        if st in ("depth", "depth_pitch", "naive"):
+            if use_depth:
+                m_y = self.depth_pid.step(depth_set - s.depth, s.depth, dt, meas_rate=s.z_rate)
+            else:
+                self.depth_pid.reset(self.m_y)
+        if st in ("pitch", "depth_pitch", "naive"):
+            e = (pitch_set - s.pitch) / DEG
+            m_psi = self.pitch_pid.step(e, s.pitch / DEG, dt, meas_rate=s.q / DEG)
+        if st in ("coupled", "guard"):
+            af = (ff if self.use_filter else alpha_f) / DEG
+            ap = (fa if self.use_filter else alpha_psi) / DEG
+            fore, aft = self.fore_pi, self.aft_p
+            if st == "guard":
+                af = _outside(af, self.band)
+                ap = _outside(ap, self.band)
+                fore, aft = self.guard_fore, self.guard_aft
+            # planes lifting (alpha_f > 0) mean the vehicle is heavy: take mass off (m_y < 0);
+            # stern planes pushing the nose down (alpha_psi > 0) mean it is tail heavy: m_psi < 0
+            m_y = -fore.step(af, -af, dt, meas_rate=0.0)
+            m_psi = -aft.step(ap, -ap, dt, meas_rate=0.0)
+        if st == "mass":
+            mf, ma = self.mass_set
+        else:
+            self.m_y, self.m_psi = m_y, m_psi
+            mf = self._clamp(m_y - m_psi)       # Eq. 5.32
+            ma = self._clamp(m_y + m_psi)       # Eq. 5.33
+            self.mass_set[0], self.mass_set[1] = mf, ma
+        for i, t in enumerate(self.tanks):
+            t.step(mf if i == 0 else ma, s.tank_water[i], s.tank_flow[i], s.tank_p_air[i], s.tank_p_charge[i],
+                   s.pressure, dt)
+
+
+def _outside(x: float, band: float) -> float:
+    """The part of ``x`` outside +-band (0 inside)."""
+    if x > band:
+        return x - band
+    if x < -band:
+        return x + band
+    return 0.0
