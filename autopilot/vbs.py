@@ -52,9 +52,9 @@ def select_water(sig: float, dp: float, min_sig: float, ff_dp: float) -> int:
 class AirSide:
     """The air-mode state machine of one tank (Figs. 5.7, 5.8)."""
 
-    __slots__ = ("mode", "state", "sustain", "vent_above", "transitions")
+    __slots__ = ("mode", "state", "sustain", "vent_above", "transitions", "literal_regen")
 
-    def __init__(self, mode: str, sustain_pa: float, vent_above_pa: float) -> None:
+    def __init__(self, mode: str, sustain_pa: float, vent_above_pa: float, regen_policy: str = "reserve") -> None:
         if mode not in AIR_MODES:
             raise ValueError(f"air mode {mode!r} not one of {AIR_MODES}")
         self.mode = mode
@@ -62,6 +62,9 @@ class AirSide:
         self.sustain = sustain_pa
         self.vent_above = vent_above_pa
         self.transitions = 0
+        if regen_policy not in ("reserve", "literal"):
+            raise ValueError(f"regen policy {regen_policy!r} not one of reserve, literal")
+        self.literal_regen = regen_policy == "literal"
 
     def step(self, water: int, filling: bool, emptying: bool, p_a: float, p_sw: float, p_c: float) -> int:
         """Next air state from the water action and the three pressures; returns the valve bits."""
@@ -76,8 +79,15 @@ class AirSide:
                 new = VA             # keep the tank within the rating above sea pressure
             elif emptying and p_a - p_sw < self.sustain and p_c > p_a:
                 new = CA             # hold P_a 400 kPa above the sea to keep free emptying
-            elif m == "regen" and filling and water == PIN and p_a > p_c:
-                new = RA             # pumping in against P_a > P_c: return the air to the charge tank
+            elif m == "regen" and filling and water == PIN and p_a > p_c and (
+                    self.literal_regen or (p_c - p_sw >= self.sustain and p_a - p_sw > self.sustain)):
+                # pumping in against P_a > P_c: return air to the charge tank (Fig. 5.8), while the
+                # charge tank is still a reserve that can hold P_a above the sea on the next
+                # emptying (P_c - P_sw >= 400 kPa) and the tank keeps its own 400 kPa margin.
+                # Below that depth-dependent point, air moved to the charge tank cannot come back
+                # usefully and only moves pump work from this fill to the next emptying.
+                # regen_policy 'literal' is Fig. 5.8 as drawn: whenever P_a > P_c while pumping in.
+                new = RA
         if new != self.state:
             self.transitions += 1
             self.state = new
@@ -95,7 +105,8 @@ class TankControl:
     def __init__(self, cfg: dict, ref_water_l: float) -> None:
         m = cfg["mass_pd"]
         self.pd = Pid(m["kp_per_kg"], 0.0, m["kd_s_per_kg"], -1.0, 1.0)
-        self.air = AirSide(cfg["air_mode"], cfg["sustain_kpa"] * 1e3, cfg["vent_above_kpa"] * 1e3)
+        self.air = AirSide(cfg["air_mode"], cfg["sustain_kpa"] * 1e3, cfg["vent_above_kpa"] * 1e3,
+                           cfg["regen_policy"])
         self.min_sig = cfg["min_signal"]
         self.ff_dp = cfg["free_flow_dp_kpa"] * 1e3
         self.rho = cfg["water_density"]
@@ -161,6 +172,10 @@ class VbsControl:
         self.use_filter = c["filter"] == "bessel"
         self.f_fore = bessel2_lowpass(c["filter_rad_s"], task_dt)
         self.f_aft = bessel2_lowpass(c["filter_rad_s"], task_dt)
+        # the guard watches the planes through a faster filter: it must see a trend toward
+        # saturation before the planes get there, not a 100 s average of it
+        self.g_fore = bessel2_lowpass(v["guard"]["filter_rad_s"], task_dt)
+        self.g_aft = bessel2_lowpass(v["guard"]["filter_rad_s"], task_dt)
         g = v["guard"]
         self.band = g["band_deg"]
         self.guard_fore = Pid(g["fore_kp_kg_per_deg"], g["fore_ki_kg_per_deg_s"], 0.0, -self.mass_limit,
@@ -190,11 +205,14 @@ class VbsControl:
         st = self.strategy
         self.alpha_f, self.alpha_psi = alpha_f, alpha_psi
         if not self._primed:
-            self.f_fore.reset(alpha_f)
-            self.f_aft.reset(alpha_psi)
+            for f, a in ((self.f_fore, alpha_f), (self.f_aft, alpha_psi), (self.g_fore, alpha_f),
+                         (self.g_aft, alpha_psi)):
+                f.reset(a)
             self._primed = True
         ff = self.f_fore.step(alpha_f)
         fa = self.f_aft.step(alpha_psi)
+        gf = self.g_fore.step(alpha_f)
+        ga = self.g_aft.step(alpha_psi)
         self.alpha_f_filt, self.alpha_psi_filt = ff, fa
         if st == "off":
             for t in self.tanks:
@@ -214,8 +232,8 @@ class VbsControl:
             ap = (fa if self.use_filter else alpha_psi) / DEG
             fore, aft = self.fore_pi, self.aft_p
             if st == "guard":
-                af = _outside(af, self.band)
-                ap = _outside(ap, self.band)
+                af = _outside(gf / DEG, self.band)
+                ap = _outside(ga / DEG, self.band)
                 fore, aft = self.guard_fore, self.guard_aft
             # planes lifting (alpha_f > 0) mean the vehicle is heavy: take mass off (m_y < 0);
             # stern planes pushing the nose down (alpha_psi > 0) mean it is tail heavy: m_psi < 0

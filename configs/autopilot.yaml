@@ -35,6 +35,7 @@ surface: {pitch_deg: 20.0, speed: 1.0, done_depth_m: 0.5}
 vbs:
   strategy: "off"               # off for Chapter 3; the scenarios choose (coupled is the thesis' Section 6.2)
   air_mode: regen               # Section 5.2.3: the least energy of the four
+  regen_policy: reserve         # see README: Fig. 5.8 as drawn costs more than air assist at 30 MPa
   min_signal: 0.02
   free_flow_dp_kpa: 275.0
   sustain_kpa: 400.0
@@ -52,8 +53,9 @@ vbs:
     filter: bessel
     filter_rad_s: 0.01
   guard:
-    band_deg: 10.0
-    fore_kp_kg_per_deg: 2.0
-    fore_ki_kg_per_deg_s: 0.02
-    aft_kp_kg_per_deg: 1.0
-    aft_ki_kg_per_deg_s: 0.01
+    band_deg: 8.0
+    filter_rad_s: 0.05
+    fore_kp_kg_per_deg: 6.0
+    fore_ki_kg_per_deg_s: 0.1
+    aft_kp_kg_per_deg: 2.0
+    aft_ki_kg_per_deg_s: 0.0

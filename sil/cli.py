@@ -33,6 +33,10 @@ def main(argv: list[str] | None = None) -> int:
     be.add_argument("--json", action="store_true")
     be.add_argument("--sim-s", type=float, default=600.0, help="length of the closed-loop runs (simulated s)")
     be.set_defaults(func=cmd_bench)
+    co = sub.add_parser("compare", help="Chapters 5 and 6 rerun beside the thesis")
+    co.add_argument("--json", action="store_true")
+    co.add_argument("--workers", type=int, default=2)
+    co.set_defaults(func=lambda a: __import__("sil.compare", fromlist=["main"]).main(a.json, a.workers))
     argv = sys.argv[1:] if argv is None else argv
     if argv and argv[0] == "bus":
         from sil.bus.broker import main as bus_main

@@ -1,0 +1,188 @@
+"""``python -m sil compare``: Chapters 5 and 6 rerun, ours beside the thesis (RESULTS.md section 4).
+
+Rows ``{"id", "metric", "thesis", "ours", "unit", "holds", "note"}``. ``holds`` judges the thesis'
+stated outcome (the criterion is in ``note``); ``None`` where the thesis gives no number or claim
+for that metric (energy per consumer, our extra guard runs). Runs are spread over two worker
+processes.
+"""
+
+from __future__ import annotations
+
+import math
+from concurrent.futures import ProcessPoolExecutor
+
+from sil import thesis as T
+
+SIN = {"azimuth_deg": 0.0, "components": [{"type": "flat", "depth": 100.0},
+                                           {"type": "sinusoid", "amplitude": 2.0, "wavelength": 75.0,
+                                            "phase_deg": 0.0}]}
+
+
+def _clean(r: dict) -> dict:
+    r = dict(r)
+    r.pop("_rec", None)
+    return r
+
+
+def _run(job: str) -> tuple[str, dict]:
+    kind, _, arg = job.partition(":")
+    if kind == "fig5.10":
+        return job, {f"{m}.{p:g}": v for (m, p), v in T.fig5_10().items()}
+    if kind == "fig5.18":
+        return job, T.fig5_18()
+    if kind == "fig5.21":
+        return job, T.fig5_21()
+    if kind == "fig5.24":
+        return job, T.fig5_24()
+    if kind == "fig5.26":
+        return job, T.fig5_26()
+    if kind == "incline":
+        return job, _clean(T.bottom_follow(arg, T.incline(15.0, 200.0, 0.0)))
+    if kind == "sinusoid":
+        vbs = {"coupled": {"filter": "none"}} if arg == "raw" else None
+        return job, _clean(T.bottom_follow("coupled", SIN, vbs=vbs))
+    if kind == "s6.3.1":
+        return job, _clean(T.bottom_follow(arg, T.incline(15.0, 200.0, 2.0)))
+    if kind == "s6.3.2":
+        return job, _clean(T.bottom_follow(arg, T.incline(15.0, 200.0, 0.0), speed=1.2))
+    if kind == "s6.3.3":
+        return job, _clean(T.s6_3_3(arg))
+    if kind == "s6.3.4":
+        return job, _clean(T.s6_3_4(arg))
+    raise ValueError(job)
+
+
+JOBS = ["fig5.10", "fig5.18", "fig5.21", "fig5.24", "fig5.26", "incline:naive", "incline:coupled",
+        "sinusoid:raw", "sinusoid:bessel"] + [f"{s}:{v}" for s in ("s6.3.1", "s6.3.2", "s6.3.3", "s6.3.4")
+                                               for v in ("off", "coupled", "guard")]
+
+
+def run_all(workers: int = 2) -> dict[str, dict]:
+    if workers <= 1:
+        return dict(_run(j) for j in JOBS)
+    with ProcessPoolExecutor(max_workers=workers) as ex:
+        return dict(ex.map(_run, JOBS))
+
+
+def _row(id_: str, metric: str, thesis: float | None, ours: float | None, unit: str, holds: bool | None,
+         note: str = "") -> dict:
+    if isinstance(ours, float) and not math.isfinite(ours):
+        ours = None
+    return {"id": id_, "metric": metric, "thesis": thesis, "ours": ours, "unit": unit, "holds": holds, "note": note}
+
+
+def rows(res: dict[str, dict]) -> list[dict]:
+    out = []
+    cyc = res["fig5.10"]
+    for key, c in cyc.items():
+        mode, p = key.split(".", 1)
+        holds = None
+        note = "thesis: bars of Fig 5.10, no numbers in the text"
+        if mode == "regen":
+            holds = c["energy_J"] <= cyc[f"assist.{p}"]["energy_J"] * (1 + 1e-9) and c["completed"]
+            note = "criterion: regen <= assist at every pressure"
+        out.append(_row(f"fig5.10.{mode}.{p}", "energy_kJ", None, c["energy_J"] / 1e3, "kJ", holds, note))
+        if mode == "static" and p == "40":
+            out.append(_row(f"fig5.10.{mode}.{p}", "failure_s", None, c.get("failure_s"), "s",
+                            not c["completed"], "criterion: static mode fails at 40 MPa (eta_v = 0)"))
+    m = res["fig5.18"]
+    out.append(_row("fig5.18", "rise_s", 60.0, m["rise_s"], "s", m["rise_s"] <= 90.0,
+                    "0 to 20 kg by free fill, thesis ~60 s; criterion <= 90 s"))
+    out.append(_row("fig5.18", "fall_s", 200.0, m["fall_s"], "s", 100.0 <= m["fall_s"] <= 300.0,
+                    "back to 0 kg with charge air and free flow, thesis ~200 s; criterion 100-300 s"))
+    d = res["fig5.21"]
+    out.append(_row("fig5.21", "settle_s", 250.0, d["settle_s"], "s", d["settle_s"] <= 375.0,
+                    "VBS-only depth 20 m at 1.5 m/s, within 0.5 m; thesis 'near 250 s'; criterion <= 1.5x. "
+                    "Ours is slower: the six planes at 1.5 m/s damp heave far more than they do in the thesis"))
+    out.append(_row("fig5.21", "overshoot_m", 0.0, d["overshoot_m"], "m", d["overshoot_m"] < 0.5,
+                    "thesis: without overshoot; criterion < 0.5 m"))
+    out.append(_row("fig5.21", "energy_kJ", None, d["energy_kJ"], "kJ", None, f"VBS {d['vbs_energy_kJ']:.1f} kJ"))
+    p = res["fig5.24"]
+    out.append(_row("fig5.24", "reach_s", 400.0, p["reach_s"], "s", p["reach_s"] <= 400.0,
+                    "VBS-only pitch 10 deg; thesis 'within ~400 s'; criterion 9.5 deg by 400 s"))
+    c = res["fig5.26"]
+    out.append(_row("fig5.26", "depth_reach_s", 430.0, c["depth_reach_s"], "s", c["depth_reach_s"] <= 645.0,
+                    "depth and pitch together; thesis 430 s; criterion <= 1.5x"))
+    out.append(_row("fig5.26", "pitch_settle_s", None, c["pitch_settle_s"], "s", math.isfinite(c["pitch_settle_s"]),
+                    "thesis: pitch achieved 'in a slightly longer time'; criterion: within 1 deg by the end"))
+    nv, cp = res["incline:naive"], res["incline:coupled"]
+    out.append(_row("fig6.3", "mean_fore_deg", 15.0, nv["mean_fore_deg"], "deg", nv["mean_fore_deg"] > 12.0,
+                    "VBS on the same errors as the planes: the planes win; criterion mean fore > 12 deg"))
+    out.append(_row("fig6.3", "vbs_mass_change_kg", None, 0.5 * (nv["mass_fore_change_kg"] + nv["mass_aft_change_kg"]),
+                    "kg", None, "thesis: 'a small offset'"))
+    out.append(_row("fig6.8", "mean_fore_deg", 5.0, cp["mean_fore_deg"], "deg",
+                    cp["mean_fore_deg"] < 0.75 * nv["mean_fore_deg"],
+                    "plane-deflection feedback: mean fore falls toward 0; criterion < 0.75 x the naive run's"))
+    out.append(_row("fig6.8", "mean_aft_deg", None, cp["mean_aft_deg"], "deg", cp["mean_aft_deg"] < nv["mean_aft_deg"],
+                    "thesis: aft angle 'begins to reduce'; criterion below the naive run's"))
+    raw, filt = res["sinusoid:raw"], res["sinusoid:bessel"]
+    out.append(_row("fig6.10", "vbs_energy_kJ", None, raw["vbs_energy_kJ"], "kJ", None,
+                    f"raw plane angles; total {raw['energy_kJ']:.0f} kJ (thesis 339 kJ, run length not stated)"))
+    out.append(_row("fig6.12", "vbs_energy_kJ", None, filt["vbs_energy_kJ"], "kJ",
+                    filt["vbs_energy_kJ"] <= 0.8 * raw["vbs_energy_kJ"],
+                    f"Bessel 0.01 rad/s; total {filt['energy_kJ']:.0f} kJ (thesis 264). Criterion: >= 20 % less VBS "
+                    "energy; thrust and planes are the same in both runs and only dilute the total"))
+    out.append(_row("fig6.12", "energy_kJ", 264.0, filt["energy_kJ"], "kJ", None,
+                    f"total over 900 s; raw {raw['energy_kJ']:.0f} kJ"))
+    for sc, crit in (("s6.3.1", "saturation"), ("s6.3.2", "depth"), ("s6.3.3", "failure"), ("s6.3.4", "fore")):
+        off, vb, gd = res[f"{sc}:off"], res[f"{sc}:coupled"], res[f"{sc}:guard"]
+        for suffix, r in ((".novbs", off), (".vbs", vb), (".guard", gd)):
+            h_sat = h_dep = h_fail = h_fore = None
+            if crit == "saturation":
+                h_sat = (r["saturation_s"] > 10.0) if suffix == ".novbs" else (r["saturation_s"] < off["saturation_s"])
+            if crit == "depth":
+                h_dep = (r["failure_s"] is not None) if suffix == ".novbs" else (r["failure_s"] is None)
+            if crit == "failure":
+                h_fail = (r["failure_s"] is not None) if suffix == ".novbs" else (r["failure_s"] is None)
+            if crit == "fore":
+                h_fore = (r["mean_fore_deg"] > 1.0) if suffix == ".novbs" else None
+                if suffix == ".vbs":
+                    h_fore = abs(r["mean_fore_deg"]) < 0.5 * abs(off["mean_fore_deg"])
+            iid = f"{sc}{suffix}"
+            out.append(_row(iid, "energy_kJ", _THESIS_E.get(iid), r["energy_kJ"], "kJ", None, _consumers(r)))
+            out.append(_row(iid, "saturation_s", None, r["saturation_s"], "s", h_sat, _NOTE[sc] if h_sat is not None else ""))
+            out.append(_row(iid, "depth_rms_m", None, r["depth_rms_m"], "m", h_dep, _NOTE[sc] if h_dep is not None else ""))
+            out.append(_row(iid, "mean_fore_deg", _THESIS_FORE.get(iid), r["mean_fore_deg"], "deg", h_fore,
+                            _NOTE[sc] if h_fore is not None else ""))
+            out.append(_row(iid, "failure_s", 900.0 if iid == "s6.3.3.novbs" else None, r["failure_s"], "s",
+                            h_fail if h_fail is not None else (h_dep if crit == "depth" else None),
+                            _NOTE[sc] if (h_fail is not None or crit == "depth") else ""))
+    return out
+
+
+_THESIS_E = {"s6.3.1.novbs": 273.0, "s6.3.1.vbs": 797.0, "s6.3.3.novbs": 431.0, "s6.3.3.vbs": 409.0}
+_THESIS_FORE = {"s6.3.1.novbs": 15.0, "s6.3.1.vbs": 5.0, "s6.3.2.vbs": 3.0, "s6.3.3.vbs": 0.0,
+                "s6.3.4.novbs": 5.0, "s6.3.4.vbs": 0.0}
+_NOTE = {"s6.3.1": "15 deg incline + 2 m / 75 m sinusoid at 1.5 m/s: saturates without VBS; criterion: less "
+                   "saturation with it (the thesis: none)",
+         "s6.3.2": "15 deg incline at 1.2 m/s: thesis: depth diverges without VBS, followed with it; criterion: "
+                   "altitude error beyond 5 m for good (failure_s) without, never with",
+         "s6.3.3": "80 kg paid out at 0.09 kg/s at 50 m: without VBS the planes saturate and the vehicle rises "
+                   "(thesis just past 900 s); criterion: depth lost (> 2 m) without VBS, held with it",
+         "s6.3.4": "level at 4000 m, negatively buoyant: criterion fore > 1 deg held without VBS, and less than "
+                   "half that with it"}
+
+
+def _consumers(r: dict) -> str:
+    return ", ".join(f"{k} {v:.1f}" for k, v in r["by_consumer_kJ"].items() if v > 0.05)
+
+
+def main(as_json: bool = False, workers: int = 2) -> int:
+    import json
+
+    res = run_all(workers)
+    rs = rows(res)
+    if as_json:
+        print(json.dumps({"rows": rs}, indent=1, default=str))
+        return 0
+    print(f"{'id':24} {'metric':20} {'thesis':>8} {'ours':>10} {'unit':5} holds")
+    for r in rs:
+        th = "-" if r["thesis"] is None else f"{r['thesis']:g}"
+        ours = "-" if r["ours"] is None else f"{r['ours']:.4g}"
+        h = {True: "yes", False: "NO", None: "-"}[r["holds"]]
+        print(f"{r['id']:24} {r['metric']:20} {th:>8} {ours:>10} {r['unit']:5} {h}")
+    notes = sorted({r["note"] for r in rs if r["note"] and r["holds"] is not None})
+    print("\ncriteria:")
+    for n in notes:
+        print(f"  - {n}")
+    return 0

@@ -1,0 +1,175 @@
+"""The thesis' VBS experiments (Chapters 5 and 6) as closed-loop runs over the bus contract.
+
+Each function runs one experiment in lockstep (in one process, in-memory link: the trajectory is
+the one two processes give) and returns its metrics. ``sil compare`` and the tests read them.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from sil.lockstep import InProcessLoop, settle_time
+from sil.vbsbench import cycle, mass_step
+
+DEG = math.pi / 180.0
+DT = 0.02
+SAT_DEG = 19.9          # a plane at or beyond this counts as saturated (limit 20 deg)
+
+
+def _loop(depth: float, speed: float, strategy: str, seabed: dict | None = None, vbs: dict | None = None,
+          vehicle: dict | None = None, env: dict | None = None) -> InProcessLoop:
+    pov = {"plant": {"initial": {"position_ned": [0.0, 0.0, depth], "body_velocity": [speed, 0.0, 0.0],
+                                 "thrust": 31.4 * speed * speed}}}
+    e = dict(env or {})
+    if seabed is not None:
+        e["seabed"] = seabed
+    if e:
+        pov["environment"] = e
+    if vehicle:
+        pov["vehicle"] = vehicle
+    aov = {"vbs": dict({"strategy": strategy}, **(vbs or {}))}
+    return InProcessLoop(plant_overrides=pov, ap_overrides=aov)
+
+
+def _energy(loop: InProcessLoop) -> dict:
+    e = loop.plant.energy
+    vbs = sum(v for k, v in e.items() if k.startswith(("pump_", "valves_")))
+    return {"energy_kJ": sum(e.values()) / 1e3, "vbs_energy_kJ": vbs / 1e3, "thrust_energy_kJ": e["thrust"] / 1e3,
+            "planes_energy_kJ": (e["planes_fore"] + e["planes_aft"]) / 1e3,
+            "by_consumer_kJ": {k: v / 1e3 for k, v in e.items()}}
+
+
+def _plane_metrics(r: object, t_from: float) -> dict:
+    t = r.col("t")
+    m = t >= t_from
+    fore = r.col("fin0")[m] / DEG
+    aft = 0.5 * (r.col("fin2")[m] + r.col("fin4")[m]) / DEG
+    sat = np.abs(fore) >= SAT_DEG
+    tail = t[m] >= t[-1] - 200.0
+    return {"saturation_s": float(sat.sum() * DT), "mean_fore_deg": float(np.mean(fore[tail])),
+            "mean_aft_deg": float(np.mean(aft[tail])), "max_fore_deg": float(np.abs(fore).max())}
+
+
+# ----------------------------------------------------------------------------------- Chapter 5
+def fig5_10(modes: tuple[str, ...] = ("static", "expanded", "assist", "regen"),
+            pressures_mpa: tuple[float, ...] = (2.5, 5, 10, 15, 20, 30, 40)) -> dict:
+    return {(m, p): cycle(m, p * 1e6) for p in pressures_mpa for m in modes}
+
+
+def fig5_18() -> dict:
+    r = mass_step()
+    r.pop("rows")
+    return r
+
+
+def fig5_21(speed: float = 1.5, duration: float = 800.0) -> dict:
+    """VBS-only depth, 0 to 20 m (PD 0.3/6), planes neutral."""
+    loop = _loop(1.0, speed, "depth")
+    loop.at(DT, lambda lp: lp.ap.hold_depth(1.0, 0.0, speed, use_planes=False))
+    loop.at(30.0, lambda lp: lp.ap.hold_depth(21.0, 0.0, speed, use_planes=False))
+    r = loop.run(duration)
+    t, z = r.col("t"), r.col("depth")
+    return {"settle_s": settle_time(t, z, 21.0, 0.5, 30.0) - 30.0, "overshoot_m": float(max(z.max() - 21.0, 0.0)),
+            **_energy(loop)}
+
+
+def fig5_24(speed: float = 1.5, duration: float = 800.0) -> dict:
+    """VBS-only pitch, 0 to 10 deg (PID 1/0.01/20), planes neutral, depth left alone."""
+    loop = _loop(50.0, speed, "pitch")
+    loop.at(DT, lambda lp: lp.ap.hold_depth(50.0, 0.0, speed, use_planes=False))
+    loop.at(30.0, lambda lp: lp.ap.hold_depth(50.0, 0.0, speed, pitch=10 * DEG, use_planes=False))
+    r = loop.run(duration)
+    t, th = r.col("t"), r.col("pitch") / DEG
+    first = t[np.argmax(th >= 9.5)] - 30.0 if (th >= 9.5).any() else math.inf
+    return {"reach_s": float(first), "settle_s": settle_time(t, th, 10.0, 1.0, 30.0) - 30.0,
+            "final_deg": float(th[-1]), **_energy(loop)}
+
+
+def fig5_26(speed: float = 1.5, duration: float = 900.0) -> dict:
+    """VBS-only depth and pitch together (Eqs. 5.32-5.33): 20 m deeper and 10 deg."""
+    loop = _loop(1.0, speed, "depth_pitch")
+    loop.at(DT, lambda lp: lp.ap.hold_depth(1.0, 0.0, speed, use_planes=False))
+    loop.at(30.0, lambda lp: lp.ap.hold_depth(21.0, 0.0, speed, pitch=10 * DEG, use_planes=False))
+    r = loop.run(duration)
+    t, z, th = r.col("t"), r.col("depth"), r.col("pitch") / DEG
+    return {"depth_reach_s": float(t[np.argmax(z >= 20.5)] - 30.0) if (z >= 20.5).any() else math.inf,
+            "depth_settle_s": settle_time(t, z, 21.0, 0.5, 30.0) - 30.0,
+            "pitch_settle_s": settle_time(t, th, 10.0, 1.0, 30.0) - 30.0, **_energy(loop)}
+
+
+# ----------------------------------------------------------------------------------- Chapter 6
+def incline(slope_deg: float = 15.0, start: float = 200.0, amplitude: float = 0.0, base: float = 430.0) -> dict:
+    comps = [{"type": "flat", "depth": base},
+             {"type": "incline", "slope_deg": slope_deg, "start": start, "end": 1.0e6}]
+    if amplitude:
+        comps.append({"type": "sinusoid", "amplitude": amplitude, "wavelength": 75.0, "phase_deg": 0.0})
+    return {"azimuth_deg": 0.0, "components": comps}
+
+
+def bottom_follow(strategy: str, seabed: dict, speed: float = 1.5, duration: float = 900.0, altitude: float = 10.0,
+                  start_depth: float | None = None, vbs: dict | None = None, vehicle: dict | None = None,
+                  events: tuple = ()) -> dict:
+    """Altitude keeping at pitch 0 over ``seabed`` with the VBS strategy given ("off": no VBS)."""
+    from plant_sim.seabed import Seabed
+
+    z0 = (Seabed(seabed).depth(0.0, 0.0) - altitude) if start_depth is None else start_depth
+    loop = _loop(z0, speed, strategy, seabed=seabed, vbs=vbs, vehicle=vehicle)
+    loop.at(DT, lambda lp: lp.ap.hold_altitude(altitude, 0.0, speed))
+    for t_s, fn in events:
+        loop.at(t_s, fn)
+    r = loop.run(duration)
+    t = r.col("t")
+    alt = r.col("seabed") - r.col("depth")
+    m = t >= 60.0
+    err = alt[m] - altitude
+    out = {"depth_rms_m": float(np.sqrt(np.mean(err ** 2))), "depth_max_err_m": float(np.abs(err).max()),
+           **_plane_metrics(r, 60.0), **_energy(loop),
+           "mass_fore_change_kg": float(r.col("mass_fore")[-1] - r.col("mass_fore")[0]),
+           "mass_aft_change_kg": float(r.col("mass_aft")[-1] - r.col("mass_aft")[0])}
+    # failure: the first time the altitude error exceeds 5 m for good (depth no longer followed)
+    bad = np.abs(alt - altitude) > 5.0
+    out["failure_s"] = float(t[np.argmax(bad)]) if bad.any() else None
+    out["_rec"] = r
+    return out
+
+
+def level_hold(strategy: str, depth: float, speed: float = 1.5, duration: float = 1200.0, vbs: dict | None = None,
+               vehicle: dict | None = None, events: tuple = ()) -> dict:
+    """Depth hold at pitch 0 (6.3.3, 6.3.4)."""
+    loop = _loop(depth, speed, strategy, seabed={"azimuth_deg": 0.0,
+                                                  "components": [{"type": "flat", "depth": depth + 200.0}]},
+                 vbs=vbs, vehicle=vehicle)
+    loop.at(DT, lambda lp: lp.ap.hold_depth(depth, 0.0, speed))
+    for t_s, fn in events:
+        loop.at(t_s, fn)
+    r = loop.run(duration)
+    t, z = r.col("t"), r.col("depth")
+    err = z[t >= 60.0] - depth
+    bad = np.abs(z - depth) > 2.0
+    out = {"depth_rms_m": float(np.sqrt(np.mean(err ** 2))), "depth_max_err_m": float(np.abs(err).max()),
+           "pitch_max_deg": float(np.abs(r.col("pitch")[t >= 60.0]).max() / DEG),
+           "failure_s": float(t[np.argmax(bad)]) if bad.any() else None,
+           **_plane_metrics(r, 60.0), **_energy(loop),
+           "mass_fore_change_kg": float(r.col("mass_fore")[-1] - r.col("mass_fore")[0]),
+           "mass_aft_change_kg": float(r.col("mass_aft")[-1] - r.col("mass_aft")[0])}
+    out["_rec"] = r
+    return out
+
+
+CABLE = {"payload": [{"name": "cable", "mass": 80.0, "volume_l": 0.0, "position": [0.0, 0.0, 0.0]}]}
+
+
+def pay_out(lp: InProcessLoop) -> None:
+    lp.plant.payload_rate[0] = -0.09          # 80 kg at 0.09 kg/s (Section 6.3.3)
+
+
+def s6_3_3(strategy: str, duration: float = 1200.0) -> dict:
+    # trimmed neutral with the cable aboard (its 80 kg counted in the trim)
+    veh = dict(CABLE, trim={"depth": 0.0, "tank_water_l": [30.0, 30.0], "net_buoyancy": 0.0})
+    return level_hold(strategy, 50.0, 1.5, duration, vehicle=veh, events=((10.0, pay_out),))
+
+
+def s6_3_4(strategy: str, duration: float = 1500.0) -> dict:
+    return level_hold(strategy, 4000.0, 1.5, duration)
