@@ -140,8 +140,10 @@ def rows(res: dict[str, dict]) -> list[dict]:
                     h_fore = abs(r["mean_fore_deg"]) < 0.5 * abs(off["mean_fore_deg"])
             iid = f"{sc}{suffix}"
             out.append(_row(iid, "energy_kJ", _THESIS_E.get(iid), r["energy_kJ"], "kJ", None, _consumers(r)))
-            out.append(_row(iid, "saturation_s", None, r["saturation_s"], "s", h_sat, _NOTE[sc] if h_sat is not None else ""))
-            out.append(_row(iid, "depth_rms_m", None, r["depth_rms_m"], "m", h_dep, _NOTE[sc] if h_dep is not None else ""))
+            note = _NOTE[sc]
+            out.append(_row(iid, "saturation_s", None, r["saturation_s"], "s", h_sat,
+                            note if h_sat is not None else ""))
+            out.append(_row(iid, "depth_rms_m", None, r["depth_rms_m"], "m", h_dep, note if h_dep is not None else ""))
             out.append(_row(iid, "mean_fore_deg", _THESIS_FORE.get(iid), r["mean_fore_deg"], "deg", h_fore,
                             _NOTE[sc] if h_fore is not None else ""))
             out.append(_row(iid, "failure_s", 900.0 if iid == "s6.3.3.novbs" else None, r["failure_s"], "s",
