@@ -92,10 +92,11 @@ def rows(res: dict[str, dict]) -> list[dict]:
                     "back to 0 kg with charge air and free flow, thesis ~200 s; criterion 100-300 s"))
     d = res["fig5.21"]
     out.append(_row("fig5.21", "settle_s", 250.0, d["settle_s"], "s", d["settle_s"] <= 375.0,
-                    "VBS-only depth 20 m at 1.5 m/s, within 0.5 m; thesis 'near 250 s'; criterion <= 1.5x. "
-                    "Ours is slower: the six planes at 1.5 m/s damp heave far more than they do in the thesis"))
+                    "VBS-only depth 20 m, hovering, within 0.5 m; thesis 'near 250 s'; criterion <= 1.5x"))
     out.append(_row("fig5.21", "overshoot_m", 0.0, d["overshoot_m"], "m", d["overshoot_m"] < 0.5,
-                    "thesis: without overshoot; criterion < 0.5 m"))
+                    "thesis: without overshoot; criterion < 0.5 m. Ours overshoots: the hull's heave drag "
+                    "(Table 2.2, Cd 0.025) barely damps a hovering vehicle, and D = 6 kg/(m/s) does not make up "
+                    "for it; at 1.5 m/s the planes damp it (no overshoot) but it then takes ~520 s"))
     out.append(_row("fig5.21", "energy_kJ", None, d["energy_kJ"], "kJ", None, f"VBS {d['vbs_energy_kJ']:.1f} kJ"))
     p = res["fig5.24"]
     out.append(_row("fig5.24", "reach_s", 400.0, p["reach_s"], "s", p["reach_s"] <= 400.0,

@@ -64,8 +64,8 @@ def fig5_18() -> dict:
     return r
 
 
-def fig5_21(speed: float = 1.5, duration: float = 800.0) -> dict:
-    """VBS-only depth, 0 to 20 m (PD 0.3/6), planes neutral."""
+def fig5_21(speed: float = 0.0, duration: float = 800.0) -> dict:
+    """VBS-only depth, 0 to 20 m (PD 0.3/6), planes neutral, hovering (the thesis gives no speed)."""
     loop = _loop(1.0, speed, "depth")
     loop.at(DT, lambda lp: lp.ap.hold_depth(1.0, 0.0, speed, use_planes=False))
     loop.at(30.0, lambda lp: lp.ap.hold_depth(21.0, 0.0, speed, use_planes=False))
@@ -75,7 +75,7 @@ def fig5_21(speed: float = 1.5, duration: float = 800.0) -> dict:
             **_energy(loop)}
 
 
-def fig5_24(speed: float = 1.5, duration: float = 800.0) -> dict:
+def fig5_24(speed: float = 0.0, duration: float = 800.0) -> dict:
     """VBS-only pitch, 0 to 10 deg (PID 1/0.01/20), planes neutral, depth left alone."""
     loop = _loop(50.0, speed, "pitch")
     loop.at(DT, lambda lp: lp.ap.hold_depth(50.0, 0.0, speed, use_planes=False))
@@ -87,7 +87,7 @@ def fig5_24(speed: float = 1.5, duration: float = 800.0) -> dict:
             "final_deg": float(th[-1]), **_energy(loop)}
 
 
-def fig5_26(speed: float = 1.5, duration: float = 900.0) -> dict:
+def fig5_26(speed: float = 0.0, duration: float = 900.0) -> dict:
     """VBS-only depth and pitch together (Eqs. 5.32-5.33): 20 m deeper and 10 deg."""
     loop = _loop(1.0, speed, "depth_pitch")
     loop.at(DT, lambda lp: lp.ap.hold_depth(1.0, 0.0, speed, use_planes=False))

@@ -1,0 +1,126 @@
+"""VBS control units: Table 5.1, the air-mode state machines, the tank controller, the strategies."""
+
+import math
+
+import pytest
+
+from autopilot.core import load_config
+from autopilot.state import Sensors
+from autopilot.vbs import (
+    CA,
+    CHARGE,
+    FF,
+    NA,
+    NF,
+    PIN,
+    POUT,
+    RA,
+    REGEN,
+    VA,
+    VENT,
+    AirSide,
+    TankControl,
+    VbsControl,
+    select_water,
+)
+
+KPA = 1e3
+CFG = load_config()["vbs"]
+
+
+@pytest.mark.parametrize("sig,dp_kpa,action", [
+    (+0.5, +400, FF), (+0.5, +100, PIN), (+0.5, -100, PIN), (+0.5, -400, PIN),     # Table 5.1, sig+
+    (-0.5, +400, POUT), (-0.5, +100, POUT), (-0.5, -100, POUT), (-0.5, -400, FF),  # Table 5.1, sig-
+    (0.01, 400, NF), (-0.01, -400, NF), (math.nan, 400, NF),                       # below the minimum signal
+])
+def test_water_selection_table_5_1(sig, dp_kpa, action):
+    assert select_water(sig, dp_kpa * KPA, 0.02, 275 * KPA) == action
+
+
+def test_static_and_expanded_air():
+    s = AirSide("static", 400 * KPA, 33000 * KPA)
+    assert s.step(POUT, False, True, 1e6, 5e6, 30e6) == 0 and s.state == NA
+    e = AirSide("expanded", 400 * KPA, 33000 * KPA)
+    assert e.step(PIN, True, False, 1e6, 5e6, 30e6) == CHARGE | REGEN
+
+
+def test_assist_charges_while_emptying_and_vents_when_overpressured():
+    a = AirSide("assist", 400 * KPA, 33000 * KPA)
+    assert a.step(FF, False, True, 5.2e6, 5.0e6, 30e6) == CHARGE and a.state == CA    # dP > -400 kPa
+    assert a.step(FF, False, True, 5.6e6, 5.0e6, 30e6) == 0 and a.state == NA         # margin held
+    assert a.step(FF, False, True, 5.2e6, 5.0e6, 5.1e6) == 0                          # P_c below P_a: nothing
+    assert a.step(PIN, True, False, 39e6, 5.0e6, 30e6) == VENT and a.state == VA      # > 33 MPa above the sea
+    assert a.step(PIN, True, False, 30e6, 5.0e6, 10e6) == 0                           # assist never regenerates
+
+
+def test_regen_returns_air_while_pumping_in():
+    reserve = AirSide("regen", 400 * KPA, 33000 * KPA)
+    literal = AirSide("regen", 400 * KPA, 33000 * KPA, "literal")
+    # P_a above P_c while pumping in, and the charge tank still above the sea: both regenerate
+    assert reserve.step(PIN, True, False, 25e6, 10e6, 20e6) == REGEN and reserve.state == RA
+    assert literal.step(PIN, True, False, 25e6, 10e6, 20e6) == REGEN
+    # charge tank already below the sea (30 MPa): only the literal Fig. 5.8 logic regenerates
+    assert reserve.step(PIN, True, False, 31e6, 30e6, 12e6) == 0
+    assert literal.step(PIN, True, False, 31e6, 30e6, 12e6) == REGEN
+    # never while free filling
+    assert reserve.step(FF, True, False, 25e6, 30e6, 20e6) == 0
+
+
+def test_tank_control_maps_signal_to_hardware():
+    t = TankControl(CFG, 30.0)
+    # 10 kg short at 100 m (P_sw 1.1 MPa, P_a 0.1 MPa): free fill, fully open
+    t.step(10.0, 0.030, 0.0, 101e3, 30e6, 1.1e6, 0.1)
+    assert t.water == FF and t.ff_open == pytest.approx(1.0) and t.pump_dir == 0
+    # 0.5 kg too heavy with P_a = P_sw: pump out at half load (PD: P = 1 per kg)
+    t = TankControl(CFG, 30.0)
+    t.step(-0.5, 0.030, 0.0, 1.1e6, 30e6, 1.1e6, 0.1)
+    assert t.water == POUT and t.pump_dir == -1 and t.pump_level == pytest.approx(0.5)
+    assert t.mass == pytest.approx(0.0)
+    t.idle()
+    assert (t.pump_level, t.pump_dir, t.ff_open, t.valves) == (0.0, 0, 0.0, 0)
+
+
+def _sensors(depth=50.0, pitch=0.0):
+    s = Sensors()
+    s.depth, s.pitch, s.pressure = depth, pitch, 101e3 + 1025 * 9.81 * depth
+    for i in range(2):
+        s.tank_water[i], s.tank_p_air[i], s.tank_p_charge[i] = 0.030, 101e3, 30e6
+    return s
+
+
+def test_coupled_signs():
+    cfg = load_config(overrides={"vbs": {"strategy": "coupled", "coupled": {"filter": "none"}}})["vbs"]
+    v = VbsControl(cfg, 0.1, (30.0, 30.0))
+    s = _sensors()
+    # bow planes lifting 10 deg: the vehicle is heavy, both tanks lose mass
+    v.step(s, 50.0, 0.0, True, math.radians(10.0), 0.0, 0.1)
+    assert v.m_y == -28.0            # PI 6/0.01 kg per deg on 10 deg, limited to the 28 kg mass limit
+    assert v.mass_set == [-28.0, -28.0]
+    v = VbsControl(cfg, 0.1, (30.0, 30.0))
+    v.step(s, 50.0, 0.0, True, math.radians(2.0), 0.0, 0.1)
+    assert v.m_y == pytest.approx(-(6.0 * 2.0 + 0.01 * 2.0 * 0.1), rel=1e-9)
+    # stern planes pushing the nose down 5 deg: the tail is heavy, water moves forward
+    v = VbsControl(cfg, 0.1, (30.0, 30.0))
+    v.step(s, 50.0, 0.0, True, 0.0, math.radians(5.0), 0.1)
+    assert v.m_psi == pytest.approx(-10.0) and v.mass_set[0] == pytest.approx(10.0)
+    assert v.mass_set[1] == pytest.approx(-10.0)
+
+
+def test_vbs_only_depth_and_pitch_signs():
+    cfg = load_config(overrides={"vbs": {"strategy": "depth_pitch"}})["vbs"]
+    v = VbsControl(cfg, 0.1, (30.0, 30.0))
+    v.step(_sensors(depth=50.0, pitch=0.0), 60.0, math.radians(5.0), True, 0.0, 0.0, 0.1)
+    assert v.m_y == pytest.approx(0.3 * 10.0)             # 10 m too shallow: heavier (Eqs. 5.24-5.25)
+    assert v.m_psi > 0                                   # nose up wanted: aft heavier (Eqs. 5.30-5.31)
+    assert v.mass_set[1] - v.mass_set[0] == pytest.approx(2 * v.m_psi)
+
+
+def test_guard_leaves_the_band_alone():
+    cfg = load_config(overrides={"vbs": {"strategy": "guard"}})["vbs"]
+    v = VbsControl(cfg, 0.1, (30.0, 30.0))
+    for _ in range(2000):
+        v.step(_sensors(), 50.0, 0.0, True, math.radians(6.0), math.radians(-4.0), 0.1)
+    assert v.mass_set == [0.0, 0.0]                      # 6 and 4 deg are inside the 8 deg band
+    for _ in range(600):
+        v.step(_sensors(), 50.0, 0.0, True, math.radians(14.0), 0.0, 0.1)
+    assert v.mass_set[0] < -10.0 and v.mass_set[1] < -10.0

@@ -1,0 +1,87 @@
+"""Chapters 5 and 6 in closed loop: the rows of `python -m sil compare`, each judged as its note says.
+
+Where our model does not reproduce the thesis the test pins what it does instead, with the reason,
+so a change that moves it shows up (README, "VBS control").
+"""
+
+import pytest
+
+from sil import compare
+
+
+@pytest.fixture(scope="module")
+def rows():
+    res = compare.run_all(workers=2)
+    return {(r["id"], r["metric"]): r for r in compare.rows(res)}, res
+
+
+HOLD = [("fig5.10.regen.2.5", "energy_kJ"), ("fig5.10.regen.5", "energy_kJ"), ("fig5.10.regen.10", "energy_kJ"),
+        ("fig5.10.regen.15", "energy_kJ"), ("fig5.10.regen.20", "energy_kJ"), ("fig5.10.regen.30", "energy_kJ"),
+        ("fig5.10.regen.40", "energy_kJ"), ("fig5.10.static.40", "failure_s"),
+        ("fig5.18", "rise_s"), ("fig5.18", "fall_s"), ("fig5.24", "reach_s"),
+        ("fig5.26", "depth_reach_s"), ("fig5.26", "pitch_settle_s"), ("fig6.3", "mean_fore_deg"),
+        ("fig6.8", "mean_fore_deg"),
+        ("fig6.8", "mean_aft_deg"), ("fig6.12", "vbs_energy_kJ"),
+        ("s6.3.1.novbs", "saturation_s"), ("s6.3.1.vbs", "saturation_s"), ("s6.3.1.guard", "saturation_s"),
+        ("s6.3.2.vbs", "failure_s"), ("s6.3.2.guard", "failure_s"),
+        ("s6.3.3.novbs", "failure_s"), ("s6.3.3.vbs", "failure_s"), ("s6.3.3.guard", "failure_s"),
+        ("s6.3.4.novbs", "mean_fore_deg"), ("s6.3.4.vbs", "mean_fore_deg")]
+
+
+@pytest.mark.parametrize("key", HOLD, ids=[f"{a}:{b}" for a, b in HOLD])
+def test_thesis_outcome_holds(rows, key):
+    r = rows[0][key]
+    assert r["holds"] is True, r
+
+
+def test_every_issue_row_is_there(rows):
+    ids = {k[0] for k in rows[0]}
+    for base in ("fig5.18", "fig5.21", "fig5.24", "fig5.26", "fig6.3", "fig6.8", "fig6.10", "fig6.12"):
+        assert base in ids
+    for s in ("s6.3.1", "s6.3.2", "s6.3.3", "s6.3.4"):
+        for suffix in (".vbs", ".novbs", ".guard"):
+            for metric in ("energy_kJ", "saturation_s", "depth_rms_m", "mean_fore_deg", "failure_s"):
+                assert (s + suffix, metric) in rows[0]
+    for mode in ("static", "expanded", "assist", "regen"):
+        for p in ("2.5", "5", "10", "15", "20", "30", "40"):
+            assert (f"fig5.10.{mode}.{p}", "energy_kJ") in rows[0]
+
+
+def test_expanded_mode_pays_at_low_pressure_and_saves_at_high(rows):
+    """Section 5.2.3.1: expanded costs more than static at low P_sw and less as P_sw nears 15 MPa."""
+    r = rows[0]
+    e = {p: r[(f"fig5.10.expanded.{p}", "energy_kJ")]["ours"] for p in ("2.5", "15")}
+    s = {p: r[(f"fig5.10.static.{p}", "energy_kJ")]["ours"] for p in ("2.5", "15")}
+    assert e["2.5"] > s["2.5"] and e["15"] < s["15"]
+
+
+def test_guard_saves_the_energy_the_coupled_controller_spends_at_depth(rows):
+    """Beyond the thesis: at 4000 m the planes need ~3 deg; the guard leaves that to them and uses no
+    VBS energy, where the thesis' controller pumps against 40 MPa to zero the mean plane angle."""
+    res = rows[1]
+    guard, coupled = res["s6.3.4:guard"], res["s6.3.4:coupled"]
+    assert guard["vbs_energy_kJ"] == 0.0 and guard["saturation_s"] == 0.0
+    assert coupled["vbs_energy_kJ"] > 1000.0
+    # and with mass loss the guard still holds the depth, where the planes alone lose it
+    assert res["s6.3.3:guard"]["failure_s"] is None and res["s6.3.3:off"]["failure_s"] is not None
+
+
+# -------- where the model differs: pinned, with the reason in README "VBS control" -----------------
+def test_vbs_only_depth_overshoots_when_hovering(rows):
+    """Fig 5.21 (thesis: no overshoot, settled near 250 s). Hovering, ours overshoots by ~3.7 m and is
+    within 0.5 m after ~490 s: the hull's heave drag (Table 2.2's Cd 0.025) hardly damps it and the pump
+    moves 4 L/min near the surface. At 1.5 m/s the planes damp it (no overshoot) but it takes ~520 s."""
+    s, o = rows[0][("fig5.21", "settle_s")], rows[0][("fig5.21", "overshoot_m")]
+    assert s["holds"] is False and o["holds"] is False
+    assert 400.0 < s["ours"] < 600.0 and 2.0 < o["ours"] < 5.0
+    from sil import thesis
+
+    moving = thesis.fig5_21(speed=1.5)
+    assert moving["overshoot_m"] < 0.5 and 400.0 < moving["settle_s"] < 650.0
+
+
+def test_reduced_speed_does_not_fail_without_vbs(rows):
+    """6.3.2: at 1.2 m/s our vehicle still follows the 15 deg incline on planes alone (mean fore 13.6 deg,
+    no saturation): it is 0.25 % positively buoyant at 400 m, while the thesis' vehicle needed lift."""
+    off = rows[1]["s6.3.2:off"]
+    assert off["failure_s"] is None and off["saturation_s"] == 0.0 and 12.0 < off["mean_fore_deg"] < 16.0
