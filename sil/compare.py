@@ -140,7 +140,11 @@ def rows(res: dict[str, dict]) -> list[dict]:
                 if suffix == ".vbs":
                     h_fore = abs(r["mean_fore_deg"]) < 0.5 * abs(off["mean_fore_deg"])
             iid = f"{sc}{suffix}"
-            out.append(_row(iid, "energy_kJ", _THESIS_E.get(iid), r["energy_kJ"], "kJ", None, _consumers(r)))
+            th_e = _THESIS_E.get(iid)
+            why = ""
+            if th_e and abs(r["energy_kJ"] - th_e) > 0.25 * th_e:
+                why = "; differs by more than 25 %: " + _WHY.get(iid, "")
+            out.append(_row(iid, "energy_kJ", th_e, r["energy_kJ"], "kJ", None, _consumers(r) + why))
             note = _NOTE[sc]
             out.append(_row(iid, "saturation_s", None, r["saturation_s"], "s", h_sat,
                             note if h_sat is not None else ""))
@@ -154,6 +158,14 @@ def rows(res: dict[str, dict]) -> list[dict]:
 
 
 _THESIS_E = {"s6.3.1.novbs": 273.0, "s6.3.1.vbs": 797.0, "s6.3.3.novbs": 431.0, "s6.3.3.vbs": 409.0}
+_WHY = {
+    "s6.3.1.novbs": "the thesis' run length is not stated (ours 900 s, thrust 85 % of it)",
+    "s6.3.1.vbs": "our VBS works near 200-430 m, where it mostly free-floods and free-empties (VBS "
+                  "~50 kJ), and lightening the hull unloads the planes, whose drag at 15 deg sets the thrust; "
+                  "the thesis' run length is not stated",
+    "s6.3.3.vbs": "the tanks take water in by free flood at 50 m (VBS ~54 kJ), and with the planes near "
+                  "7 deg instead of 20 the thrust falls from 382 to 215 kJ",
+}
 _THESIS_FORE = {"s6.3.1.novbs": 15.0, "s6.3.1.vbs": 5.0, "s6.3.2.vbs": 3.0, "s6.3.3.vbs": 0.0,
                 "s6.3.4.novbs": 5.0, "s6.3.4.vbs": 0.0}
 _NOTE = {"s6.3.1": "15 deg incline + 2 m / 75 m sinusoid at 1.5 m/s: saturates without VBS; criterion: less "
