@@ -67,7 +67,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     from configs.bus import CanPort, open_bus
     from configs.dbc import Contract
 
-    cfg = load_config(args.config)
+    cfg = load_config(args.config, {"vbs": {"strategy": args.vbs}} if args.vbs else None, "--vbs")
     contract = Contract()
     bus = open_bus(args.bus)
     port = CanPort(bus, list(contract.by_id))
@@ -134,6 +134,8 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--pitch-deg", type=float, default=0.0, help="pitch set point, mode manual")
     r.add_argument("--speed", type=float, default=None, help="speed set point (m/s)")
     r.add_argument("--mission", default=None, help="mission YAML, mode mission")
+    r.add_argument("--vbs", default=None, help="VBS strategy (off, mass, depth, pitch, depth_pitch, naive, coupled, "
+                                               "guard); default from the config")
     r.add_argument("--steps", type=int, default=None, help="stop after this many lockstep exchanges")
     r.add_argument("--duration", type=float, default=None, help="real time: stop after this many seconds")
     r.add_argument("--timeout", type=float, default=5.0, help="lockstep: give up after this long without the plant")

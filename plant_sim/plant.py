@@ -110,6 +110,7 @@ class Plant:
         self._dm = 0.5 * hull["cd_z"] * s_z * L ** 3 / 32.0                    # Eq. 2.38
         self._dn = 0.5 * hull["cd_y"] * s_y * L ** 3 / 32.0                    # Eq. 2.36
         self.r_b = tuple(hull["cob"])
+        self._drag = (self._dx, self._dy, self._dz, self._dk, self._dm, self._dn)
         self._surf_b = hull["surface_damping"]
         self._surf_bq = hull["surface_damping"] * L * L / 12.0
 
@@ -173,6 +174,7 @@ class Plant:
         self.payload_volume = [p["volume_l"] * 1e-3 for p in veh["payload"]]
         self.payload_pos = [tuple(p["position"]) for p in veh["payload"]]
         self.payload_rate = [0.0] * len(self.payload_mass)
+        self._any_payload_volume = any(self.payload_volume)
         self.payload_floor = [0.0] * len(self.payload_mass)
 
         # Hull volume from the trim condition: neutral (plus net_buoyancy) at the trim depth
@@ -295,16 +297,17 @@ class Plant:
             ur, vr, wr = u, v, w
 
         rho = self.sea.density(z)
-        fsub = submerged_fraction(z, self.radius)
+        fsub = 1.0 if z >= self.radius else submerged_fraction(z, self.radius)
 
         # Hull drag (Table 2.2, Eqs. 2.19-2.38), scaled by the wetted share at the surface
         kd = rho * fsub
-        X = -kd * self._dx * ur * abs(ur) + thrust
-        Y = -kd * self._dy * vr * abs(vr)
-        Z = -kd * self._dz * wr * abs(wr)
-        K = -kd * self._dk * p * abs(p)
-        M = -kd * self._dm * q * abs(q)
-        N = -kd * self._dn * r * abs(r)
+        cdx, cdy, cdz, cdk, cdm, cdn = self._drag
+        X = -kd * cdx * ur * abs(ur) + thrust
+        Y = -kd * cdy * vr * abs(vr)
+        Z = -kd * cdz * wr * abs(wr)
+        K = -kd * cdk * p * abs(p)
+        M = -kd * cdm * q * abs(q)
+        N = -kd * cdn * r * abs(r)
 
         # Hydroplanes (Eqs. 2.39-2.49)
         if self.use_planes:
@@ -377,7 +380,7 @@ class Plant:
             K += g * (hy * kz - hz * ky) - B * (by * kz - bz * ky)
             M += g * (hz * kx - hx * kz) - B * (bz * kx - bx * kz)
             N += g * (hx * ky - hy * kx) - B * (bx * ky - by * kx)
-            for j in range(len(self.payload_volume)):
+            for j in (range(len(self.payload_volume)) if self._any_payload_volume else ()):
                 vb = self.payload_volume[j]
                 if vb:
                     bp = rho * vb * g * fsub

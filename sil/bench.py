@@ -4,6 +4,7 @@
   tick), frames encoded to a port that drops them;
 * bus round trip: a frame to an echo process over the software bus and back (auvbus on a
   Unix socket, the harness' default), 2000 times;
+* every run has the VBS task working (the coupled controller of Section 6.2, regen air);
 * closed loop: 600 s of altitude keeping over the 2 m / 75 m sinusoid at 1.5 m/s, in one process
   (in-memory link) and between two processes over the software bus;
 * allocations: after warm-up, 10 000 ticks with every task due; blocks still allocated that
@@ -27,7 +28,7 @@ SINUSOID = {"azimuth_deg": 0.0, "components": [{"type": "flat", "depth": 100.0},
 LOOP_OVERRIDES = {"plant": {"initial": {"position_ned": [0.0, 0.0, 90.0], "body_velocity": [1.5, 0.0, 0.0],
                                         "thrust": 70.0}},
                   "environment": {"seabed": SINUSOID}}
-LOOP_AP_ARGS = ["--mode", "altitude", "--altitude", "10", "--heading-deg", "0", "--speed", "1.5"]
+LOOP_AP_ARGS = ["--mode", "altitude", "--altitude", "10", "--heading-deg", "0", "--speed", "1.5", "--vbs", "coupled"]
 
 
 class _NullPort:
@@ -47,7 +48,8 @@ class _NullPort:
 def _ticking_autopilot() -> object:
     from autopilot.core import Autopilot, load_config
 
-    ap = Autopilot(load_config(), _NullPort(), lockstep=True)
+    # the VBS task in the table and working (the thesis' coupled controller, regen air)
+    ap = Autopilot(load_config(overrides={"vbs": {"strategy": "coupled"}}), _NullPort(), lockstep=True)
     s = ap.sensors
     s.depth, s.altitude_range, s.invalid, s.u, s.t_depth = 90.0, 10.0, 0, 1.5, 0
     ap.hold_altitude(10.0, 0.0, 1.5)
@@ -148,7 +150,7 @@ def rt_inprocess(sim_s: float) -> float:
 
     from sil.lockstep import InProcessLoop
 
-    loop = InProcessLoop(plant_overrides=LOOP_OVERRIDES)
+    loop = InProcessLoop(plant_overrides=LOOP_OVERRIDES, ap_overrides={"vbs": {"strategy": "coupled"}})
     loop.at(loop.plant.dt, lambda lp: lp.ap.hold_altitude(10.0, math.radians(0.0), 1.5))
     t0 = time.perf_counter()
     loop.run(sim_s, record=False)

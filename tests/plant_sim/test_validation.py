@@ -51,7 +51,9 @@ def test_a3_deviation_is_the_roll_damping():
 
     plant = Plant(load_plant_config(overrides=validate.appendix_a_overrides()))
     assert plant._dk * 1022.7 == pytest.approx(1.336, rel=0.01)  # Eq. 2.24 coefficient
-    plant._dk *= 3.6
+    d = list(plant._drag)          # (X, Y, Z, K, M, N) drag constants; K is Eq. 2.24's
+    d[3] *= 3.6
+    plant._drag = tuple(d)
     plant.external[3] = 10.0
     for _ in range(1500):
         plant.step()
