@@ -2,6 +2,7 @@
 # Schema: configs/schema/sensors.yaml.
 seed: 1
 altimeter_max_range: 200.0      # m
+altimeter_rate_hz: 10.0       # a sonar altimeter's ping rate
 altimeter_beam: body_down
 channels:
   depth:         {noise_std: 0.0, bias: 0.0, latency_ms: 0.0, dropout: 0.0}

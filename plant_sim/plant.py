@@ -201,6 +201,8 @@ class Plant:
             self.energy[f"valves_{t.name}"] = 0.0
         self.power = dict.fromkeys(self.energy, 0.0)
         self._tank_keys = tuple((t, f"pump_{t.name}", f"valves_{t.name}") for t in self.tanks)
+        self._e_total = 0.0
+        self._p_total = 0.0
         self._fin_is_fore = tuple(self.group_names[g].startswith("fore") for g in self.fin_group)
 
         # State: position NED, quaternion (body to NED), body velocity and rates
@@ -613,30 +615,41 @@ class Plant:
         pf = pa = 0.0
         hold = self.plane_hold_power
         arm = self.plane_arm
-        for i in range(len(self.fins)):
-            pi_ = abs(self.plane_normal_force[i] * self.plane_rate_now[i]) * arm            # Eq. 2.53
-            if abs(self.plane_angle[i]) > 1e-4:
+        nf, rates, angles = self.plane_normal_force, self.plane_rate_now, self.plane_angle
+        i = 0
+        for is_fore in self._fin_is_fore:
+            pi_ = abs(nf[i] * rates[i]) * arm                                                # Eq. 2.53
+            a = angles[i]
+            if a > 1e-4 or a < -1e-4:
                 pi_ += hold
-            if self._fin_is_fore[i]:
+            if is_fore:
                 pf += pi_
             else:
                 pa += pi_
+            i += 1
+        hotel = self.hotel_power
         pw["thrust"] = pt
         pw["planes_fore"] = pf
         pw["planes_aft"] = pa
-        pw["hotel"] = self.hotel_power
+        pw["hotel"] = hotel
         en["thrust"] += pt * dt
         en["planes_fore"] += pf * dt
         en["planes_aft"] += pa * dt
-        en["hotel"] += self.hotel_power * dt
+        en["hotel"] += hotel * dt
+        p_total = pt + pf + pa + hotel
+        e_vbs = 0.0
         for t, kp, kv in self._tank_keys:
             pw[kp] = t.power_pump
             pw[kv] = t.power_valves
             en[kp] = t.energy_pump
             en[kv] = t.energy_valves
+            p_total += t.power_pump + t.power_valves
+            e_vbs += t.energy_pump + t.energy_valves
+        self._p_total = p_total
+        self._e_total = en["thrust"] + en["planes_fore"] + en["planes_aft"] + en["hotel"] + e_vbs
 
     def energy_total(self) -> float:
-        return sum(self.energy.values())
+        return self._e_total
 
     # ------------------------------------------------------------------ sensors
     def altitude_true(self) -> float:
@@ -662,10 +675,11 @@ class Plant:
         f.depth_valid = ss.depth.sample(t1, o1)
         f.depth = o1[0]
         f.pressure = self.sea.pressure(o1[0])
-        alt = self.altitude_true()
-        t1[0] = alt
-        f.altitude_valid = ss.altitude.sample(t1, o1) and alt >= 0.0
-        f.altitude = o1[0] if alt >= 0.0 else -1.0
+        if self.step_index % ss.altimeter_every == 0:
+            alt = self.altitude_true()
+            t1[0] = alt
+            f.altitude_valid = ss.altitude.sample(t1, o1) and alt >= 0.0
+            f.altitude = o1[0] if alt >= 0.0 else -1.0
         t3[0], t3[1], t3[2] = quat_to_euler(*self.quat)
         f.attitude_valid = ss.attitude.sample(t3, o3)
         f.roll, f.pitch, f.yaw = o3
@@ -690,8 +704,8 @@ class Plant:
             ok = ss.flow[i].sample(t1, o1) and ok
             f.tank_flow[i] = o1[0]
             f.tank_valid[i] = ok
-        f.energy_used = self.energy_total()
-        f.power = sum(self.power.values())
+        f.energy_used = self._e_total
+        f.power = self._p_total
         return f
 
     def _sample_ideal(self, f: SensorFrame) -> SensorFrame:
@@ -700,9 +714,10 @@ class Plant:
         f.depth = z
         f.pressure = self.sea.pressure(z)
         f.depth_valid = True
-        alt = self.altitude_true()
-        f.altitude = alt
-        f.altitude_valid = alt >= 0.0
+        if self.step_index % self.sensors.altimeter_every == 0:     # a ping; held in between
+            alt = self.altitude_true()
+            f.altitude = alt
+            f.altitude_valid = alt >= 0.0
         f.roll, f.pitch, f.yaw = quat_to_euler(*self.quat)
         f.attitude_valid = True
         nu = self.nu
@@ -718,8 +733,8 @@ class Plant:
             f.tank_flow[i] = t.q_pump + t.q_ff
             f.tank_valid[i] = True
             i += 1
-        f.energy_used = sum(self.energy.values())
-        f.power = sum(self.power.values())
+        f.energy_used = self._e_total
+        f.power = self._p_total
         return f
 
     # ------------------------------------------------------------------ helpers

@@ -89,7 +89,7 @@ class SensorSuite:
     """Every sensor channel of the vehicle, sampled once per plant step."""
 
     __slots__ = ("depth", "altitude", "attitude", "rates", "velocity", "position", "tank_pressure",
-                 "water_volume", "flow", "max_range", "beam_vertical", "all_ideal", "_t1", "_t2", "_t3", "_o1",
+                 "water_volume", "flow", "max_range", "beam_vertical", "all_ideal", "altimeter_every", "_t1", "_t2", "_t3", "_o1",
                  "_o2", "_o3")
 
     def __init__(self, cfg: dict, n_tanks: int, dt_us: int) -> None:
@@ -105,6 +105,7 @@ class SensorSuite:
         self.water_volume = [Channel(ch["water_volume"], 1, dt_us, rng) for _ in range(n_tanks)]
         self.flow = [Channel(ch["flow"], 1, dt_us, rng) for _ in range(n_tanks)]
         self.max_range = cfg["altimeter_max_range"]
+        self.altimeter_every = max(1, int(round(1e6 / (cfg["altimeter_rate_hz"] * dt_us))))
         self.beam_vertical = cfg["altimeter_beam"] == "vertical"
         self.all_ideal = all(c.ideal for c in (self.depth, self.altitude, self.attitude, self.rates,
                                                 self.velocity, self.position, *self.tank_pressure,

@@ -1,6 +1,7 @@
 # Schema of configs/sensors.yaml: noise, bias, latency and dropouts per sensor, all from one seed.
 seed: {type: int, min: 0, max: 4294967295, doc: "Seed of the sensor noise generator"}
 altimeter_max_range: {type: float, unit: m, min: 1.0, max: 1000.0, doc: "Altimeter range; beyond it the altitude is invalid"}
+altimeter_rate_hz: {type: float, unit: Hz, min: 0.1, max: 1000.0, doc: "Ping rate of the altimeter: the range is measured this often and held in between"}
 altimeter_beam: {type: str, choices: [body_down, vertical], doc: "body_down: the beam follows the hull's z axis; vertical: gimballed"}
 channels:
   depth: &chan
