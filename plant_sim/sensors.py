@@ -89,8 +89,8 @@ class SensorSuite:
     """Every sensor channel of the vehicle, sampled once per plant step."""
 
     __slots__ = ("depth", "altitude", "attitude", "rates", "velocity", "position", "tank_pressure",
-                 "water_volume", "flow", "max_range", "beam_vertical", "all_ideal", "altimeter_every", "_t1", "_t2", "_t3", "_o1",
-                 "_o2", "_o3")
+                 "water_volume", "flow", "max_range", "beam_vertical", "all_ideal", "altimeter_every", "_t1",
+                 "_t2", "_t3", "_o1", "_o2", "_o3")
 
     def __init__(self, cfg: dict, n_tanks: int, dt_us: int) -> None:
         rng = random.Random(cfg["seed"])
