@@ -111,25 +111,23 @@ class Autopilot:
         self.items_reached.append((self.now_us, index))
 
     # set-point helpers used by the CLI, the harness and (later) the ground link
-    def hold_depth(self, depth: float, heading: float | None = None, speed: float | None = None,
-                   reason: str = "command", pitch: float = 0.0, use_planes: bool = True) -> bool:
-        m = self.depth_mode
-        m.depth = depth
+    def _hold(self, m: M.DepthHoldMode, heading: float | None, speed: float | None, pitch: float,
+              use_planes: bool, reason: str) -> bool:
         m.pitch = pitch
         m.use_planes = use_planes
         m.heading = self.sensors.yaw if heading is None else heading
         m.speed = self.cfg["cruise_speed"] if speed is None else speed
-        return self.mode is m or self.set_mode(M.DEPTH_HOLD, reason)
+        return self.mode is m or self.set_mode(m.number, reason)
+
+    def hold_depth(self, depth: float, heading: float | None = None, speed: float | None = None,
+                   reason: str = "command", pitch: float = 0.0, use_planes: bool = True) -> bool:
+        self.depth_mode.depth = depth
+        return self._hold(self.depth_mode, heading, speed, pitch, use_planes, reason)
 
     def hold_altitude(self, altitude: float, heading: float | None = None, speed: float | None = None,
                       reason: str = "command", pitch: float = 0.0, use_planes: bool = True) -> bool:
-        m = self.altitude_mode
-        m.altitude = altitude
-        m.pitch = pitch
-        m.use_planes = use_planes
-        m.heading = self.sensors.yaw if heading is None else heading
-        m.speed = self.cfg["cruise_speed"] if speed is None else speed
-        return self.mode is m or self.set_mode(M.ALTITUDE_HOLD, reason)
+        self.altitude_mode.altitude = altitude
+        return self._hold(self.altitude_mode, heading, speed, pitch, use_planes, reason)
 
     def manual(self, speed: float, pitch: float = 0.0, heading: float | None = None, fore: float = 0.0,
                reason: str = "command") -> bool:
