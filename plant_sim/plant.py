@@ -80,6 +80,8 @@ class Plant:
         veh, vbs_cfg, env = cfg["vehicle"], cfg["vbs"], cfg["environment"]
         pc = cfg["plant"]
         self.dt_us = int(pc["dt_us"])
+        self.ab2 = pc["integrator"] == "ab2"
+        self._k_prev = None
         self.dt = self.dt_us * 1e-6
         self.step_index = 0
         self.t_us = 0
@@ -218,6 +220,7 @@ class Plant:
         self.frame = SensorFrame(len(self.tanks))
 
         self._mass_key = (0.0, 0.0)
+        self._ma_unit = None
         self._refresh_mass()
         self.sample_sensors()
 
@@ -233,7 +236,7 @@ class Plant:
     def _refresh_mass(self) -> None:
         """Rebuild M_RB, M_A and the inverse mass matrix (when mass or density has moved).
 
-        Gravity always uses the exact masses; only the inertia lags, by < 0.02 kg of ~5 t.
+        Gravity always uses the exact masses; only the inertia lags, by < 0.1 kg of ~2.5 t (4e-5).
         """
         m_tot = self.total_mass()
         rho = self.sea.density(self.pos[2])
@@ -254,11 +257,15 @@ class Plant:
         m_rb[3:, :3] = sh
         m_rb[3:, 3:] = io
         if self.use_added_mass:
-            veh = self.cfg["vehicle"]
-            pl = veh["planes"]
-            secs = strip_sections(self.length, self.radius, pl["span"], pl["chord"],
-                                  [(g["x"], g["fins_deg"]) for g in pl["groups"]], rho)
-            m_a = added_mass_matrix(secs, veh["hull"]["surge_added_mass_fraction"] * self.m_dry)
+            if self._ma_unit is None:     # strip theory is linear in the density: build it once
+                veh = self.cfg["vehicle"]
+                pl = veh["planes"]
+                secs = strip_sections(self.length, self.radius, pl["span"], pl["chord"],
+                                      [(g["x"], g["fins_deg"]) for g in pl["groups"]], 1.0)
+                self._ma_unit = added_mass_matrix(secs, 0.0)
+                self._ma_surge = veh["hull"]["surge_added_mass_fraction"] * self.m_dry
+            m_a = rho * self._ma_unit
+            m_a[0, 0] = self._ma_surge
         else:
             m_a = np.zeros((6, 6))
         self.m_rb = m_rb
@@ -545,7 +552,7 @@ class Plant:
         self._m_tot = mt
         self._h_grav = (hx, hy, hz)
         last_m, last_rho = self._mass_key
-        if abs(mt - last_m) >= 0.02 or abs(self.sea.density(self.pos[2]) - last_rho) >= 0.05:
+        if abs(mt - last_m) >= 0.1 or abs(self.sea.density(self.pos[2]) - last_rho) >= 0.05:
             self._refresh_mass()
 
         old_angles = list(self.plane_angle) if self.use_planes else self.plane_angle
@@ -557,9 +564,15 @@ class Plant:
         u, v, w, p, q, r = self.nu
         k1 = self._forces_and_accel(z, q0, q1, q2, q3, u, v, w, p, q, r, old_thrust, old_angles, True)
         (xd, yd, zd, q0d, q1d, q2d, q3d, ud, vd, wd, pd, qd, rd) = k1
-        k2 = self._forces_and_accel(z + dt * zd, q0 + dt * q0d, q1 + dt * q1d, q2 + dt * q2d,
-                                    q3 + dt * q3d, u + dt * ud, v + dt * vd, w + dt * wd, p + dt * pd,
-                                    q + dt * qd, r + dt * rd, self.thrust, self.plane_angle, False)
+        prev = self._k_prev
+        if self.ab2 and prev is not None:
+            # Adams-Bashforth 2: x += dt (3/2 f_n - 1/2 f_{n-1}), written as the trapezoid below
+            k2 = tuple(2.0 * a - b for a, b in zip(k1, prev))
+        else:
+            k2 = self._forces_and_accel(z + dt * zd, q0 + dt * q0d, q1 + dt * q1d, q2 + dt * q2d,
+                                        q3 + dt * q3d, u + dt * ud, v + dt * vd, w + dt * wd, p + dt * pd,
+                                        q + dt * qd, r + dt * rd, self.thrust, self.plane_angle, False)
+        self._k_prev = k1
         h = 0.5 * dt
         x += h * (xd + k2[0])
         y += h * (yd + k2[1])

@@ -1,4 +1,5 @@
 # Schema of configs/plant.yaml: which files make the plant, its step, its initial state.
+integrator: {type: str, choices: [heun, ab2], doc: "heun: explicit trapezoidal RK2, two force evaluations a step; ab2: Adams-Bashforth 2, one (both second order)"}
 dt_us: {type: int, unit: us, min: 1000, max: 100000, doc: "Fixed plant step; simulation time is step_index * dt_us"}
 vehicle: {type: path, doc: "Vehicle config (schema vehicle)"}
 vbs: {type: path, doc: "VBS config (schema vbs)"}
