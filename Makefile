@@ -1,11 +1,12 @@
 # Two entry points for a fresh machine; each makes its own virtual environment.
-#   make run   - set up and run the main job (for now: the plant validation report)
+#   make run   - set up and run the main job: the thesis' incline-with-sinusoid scenario (Section
+#                6.3.1) in SIL, with and without VBS, report in out/sil/report.md
 #   make test  - set up and run every test (what .ci/run runs)
 VENV ?= .venv
 PYTHON ?= python3
 PY := $(VENV)/bin/python
 
-.PHONY: run test lint bench clean
+.PHONY: run test validate bench clean
 
 $(VENV)/.run-installed: pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -20,6 +21,9 @@ $(VENV)/.dev-installed: pyproject.toml
 	touch $@ $(VENV)/.run-installed
 
 run: $(VENV)/.run-installed
+	$(PY) -m sil run configs/scenarios/s6.3.1_novbs.yaml configs/scenarios/s6.3.1_vbs.yaml --out out/sil
+
+validate: $(VENV)/.run-installed
 	$(PY) -m plant_sim validate
 
 test: $(VENV)/.dev-installed

@@ -14,6 +14,12 @@ from configs.bus import BusSpecError
 MODES = ("idle", "depth", "altitude", "manual", "mission", "surface")
 
 
+def configs_merge(a: dict, b: dict) -> dict:
+    from configs import deep_merge
+
+    return deep_merge(a, b)
+
+
 def _mission_items(path: str) -> list:
     """Mission file: YAML ``items: [{north, east, depth | altitude, speed?}]`` or ``lawnmower: {...}``."""
     from autopilot.guidance import ALTITUDE, DEPTH, MissionItem, lawnmower
@@ -62,12 +68,40 @@ def apply_command(ap: object, args: argparse.Namespace) -> None:
         ap.set_mode(SURFACE, "command line")
 
 
+def _command_from(ap: object, c: dict, reason: str) -> None:
+    """Apply a scenario command (the 'command' section or a command event)."""
+    d = math.radians
+    mode = c["mode"]
+    if mode == "depth":
+        ap.hold_depth(c["depth"], d(c["heading_deg"]), c["speed"], reason, d(c["pitch_deg"]), c["use_planes"])
+    elif mode == "altitude":
+        ap.hold_altitude(c["altitude"], d(c["heading_deg"]), c["speed"], reason, d(c["pitch_deg"]), c["use_planes"])
+    elif mode == "manual":
+        ap.manual(c["speed"], d(c["pitch_deg"]), d(c["heading_deg"]), reason=reason)
+    elif mode == "surface":
+        from autopilot.modes import SURFACE
+
+        ap.set_mode(SURFACE, reason)
+    elif mode == "idle":
+        from autopilot.modes import IDLE
+
+        ap.set_mode(IDLE, reason)
+
+
 def cmd_run(args: argparse.Namespace) -> int:
     from autopilot.core import Autopilot, load_config
     from configs.bus import CanPort, open_bus
     from configs.dbc import Contract
 
-    cfg = load_config(args.config, {"vbs": {"strategy": args.vbs}} if args.vbs else None, "--vbs")
+    scenario = None
+    if args.scenario:
+        import configs
+
+        scenario = configs.load("scenario", args.scenario)
+    over = dict(scenario["autopilot"]) if scenario else {}
+    if args.vbs:
+        over = configs_merge(over, {"vbs": {"strategy": args.vbs}})
+    cfg = load_config(args.config, over or None, args.scenario or "--vbs")
     contract = Contract()
     bus = open_bus(args.bus)
     port = CanPort(bus, list(contract.by_id))
@@ -86,7 +120,20 @@ def cmd_run(args: argparse.Namespace) -> int:
             if not ap.lockstep_once(args.timeout):
                 print(f"autopilot: no PLANT_TIME on {args.bus} within {args.timeout:.1f} s", file=sys.stderr)
                 return 3
-            apply_command(ap, args)
+            if scenario is not None:
+                if scenario["command"]["mode"] == "mission":
+                    ap.start_mission(_mission_items(args.mission), reason="scenario") if args.mission else None
+                else:
+                    _command_from(ap, scenario["command"], "scenario")
+                pending = sorted((e for e in scenario["events"] if e["type"] == "command"), key=lambda e: e["t"])
+
+                def before_tick(now_us: int) -> None:
+                    while pending and pending[0]["t"] * 1e6 <= now_us + 1:
+                        _command_from(ap, pending.pop(0), "scenario event")
+
+                ap.before_tick = before_tick
+            else:
+                apply_command(ap, args)
             n = 1
             while not stop["flag"] and (args.steps is None or n < args.steps):
                 if not ap.lockstep_once(args.timeout):
@@ -134,6 +181,7 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--pitch-deg", type=float, default=0.0, help="pitch set point, mode manual")
     r.add_argument("--speed", type=float, default=None, help="speed set point (m/s)")
     r.add_argument("--mission", default=None, help="mission YAML, mode mission")
+    r.add_argument("--scenario", default=None, help="scenario YAML: autopilot overrides, command and command events")
     r.add_argument("--vbs", default=None, help="VBS strategy (off, mass, depth, pitch, depth_pitch, naive, coupled, "
                                                "guard); default from the config")
     r.add_argument("--steps", type=int, default=None, help="stop after this many lockstep exchanges")

@@ -63,6 +63,7 @@ class Autopilot:
         self.hb_counter = 0
         self._out_count = 0
         self.now_us = 0
+        self.before_tick = None      # optional hook(now_us) run before each lockstep tick (scenarios)
         self.tick_lateness_us = array("q", bytes(8 * 65536))   # ring of tick start lateness (real time)
         self.tick_count_rt = 0
 
@@ -250,6 +251,8 @@ class Autopilot:
                 break
             if self.sensors.plant_state == 3:     # the plant has stopped
                 return False
+        if self.before_tick is not None:
+            self.before_tick(io.now_us)
         self.tick(io.now_us)
         flags = (1 if self.armed else 0) | (2 if self.failsafe else 0)
         io.send_sync(self.sensors.step, self.mode.number, flags, 100.0 * self.scheduler.load)

@@ -15,6 +15,7 @@ Leaf types::
     table                     list of rows, ``columns: [{name, unit, min, max}]``
     list                      list of mappings, each validated against ``items``
     union                     mapping chosen by its ``type`` key from ``variants``
+    any                       a mapping of overrides, checked later against another schema
 
 A config error names the file, the dotted key path, the value found and what is allowed.
 Unknown keys are errors (a typo must never fall back to a default).
@@ -154,6 +155,10 @@ def _number(ctx: _Ctx, key: str, value: Any, spec: Mapping, integer: bool) -> fl
 
 def _leaf(ctx: _Ctx, key: str, value: Any, spec: Mapping) -> Any:
     t = spec["type"]
+    if t == "any":            # a nested override mapping, validated later against its own schema
+        if not isinstance(value, Mapping):
+            raise ctx.fail(key, f"must be a mapping (overrides); got {value!r}")
+        return dict(value)
     if t == "float":
         return _number(ctx, key, value, spec, integer=False)
     if t == "int":

@@ -79,12 +79,29 @@ def cmd_node(args: argparse.Namespace) -> int:
     from plant_sim.plant import Plant, PlantDiverged, load_plant_config
 
     overrides = None
+    source = args.overrides
+    scenario = None
+    if args.scenario:
+        import configs
+
+        scenario = configs.load("scenario", args.scenario)
+        overrides, source = scenario["plant"], args.scenario
+        if args.duration is None:
+            args.duration = scenario["duration_s"]
     if args.overrides:
         overrides = read_yaml(args.overrides)
         if not isinstance(overrides, dict):
             raise ConfigError(args.overrides, "",
                               "overrides must be a mapping of plant/vehicle/vbs/environment/sensors")
-    plant = Plant(load_plant_config(args.config, overrides, args.overrides))
+    if args.duration is None:
+        args.duration = 60.0
+    plant = Plant(load_plant_config(args.config, overrides, source))
+    from plant_sim.events import PlantEvents
+
+    try:
+        events = PlantEvents(scenario["events"] if scenario else [], plant)
+    except ValueError as exc:
+        raise ConfigError(args.scenario, "events", str(exc)) from None
     contract = Contract()
     port = CanPort(open_bus(args.bus), list(contract.by_id))
     if args.log:
@@ -113,13 +130,21 @@ def cmd_node(args: argparse.Namespace) -> int:
         if args.realtime:
             info = node.run_realtime(steps, on_step=(lambda n: rec.record(n.plant, None)) if rec else None)
         else:
-            for _ in range(steps):
+            progress = open(args.progress, "w", encoding="ascii") if args.progress else None  # noqa: SIM115
+            for k in range(steps):
                 if stop["flag"]:
                     break
+                events.apply_due()
                 node.step_lockstep()
                 if rec is not None:
                     rec.record(plant, None)
+                if progress is not None and k % 500 == 0:
+                    progress.seek(0)
+                    progress.write(f"{plant.t_us * 1e-6:.1f} {args.duration:.1f}\n")
+                    progress.flush()
             node.publish()
+            if progress is not None:
+                progress.close()
     except AutopilotLost as exc:
         print(f"plant: {exc} (t = {plant.t_us} us)", file=sys.stderr)
         status = 3
@@ -140,6 +165,7 @@ def cmd_node(args: argparse.Namespace) -> int:
 
             np.savetxt(args.record, rec.data[: rec.n], delimiter=",", header=",".join(COLUMNS), comments="")
         summary = {"steps": plant.step_index, "sim_s": plant.t_us * 1e-6, "wall_s": wall,
+                   "energy_kJ": {k: v / 1e3 for k, v in plant.energy.items()}, "events": events.applied,
                    "rt_factor": (plant.t_us * 1e-6 / wall) if wall > 0 else None, "rx_frames": node.rx_frames,
                    "rx_bad": node.rx_bad, "rx_unknown": node.rx_unknown, "status": status, **info}
         print(json.dumps(summary), flush=True)
@@ -163,7 +189,9 @@ def build_parser() -> argparse.ArgumentParser:
     n.add_argument("--config", default=None, help="plant config (default configs/plant.yaml)")
     n.add_argument("--overrides", default=None, help="YAML with plant/vehicle/vbs/environment/sensors overrides")
     n.add_argument("--realtime", action="store_true", help="step on the wall clock instead of in lockstep")
-    n.add_argument("--duration", type=float, default=60.0, help="simulated seconds to run")
+    n.add_argument("--duration", type=float, default=None, help="simulated seconds (default 60, or the scenario's)")
+    n.add_argument("--scenario", default=None, help="scenario YAML: plant overrides, duration and plant-side events")
+    n.add_argument("--progress", default=None, help="write 'sim_s duration_s' here every 500 steps")
     n.add_argument("--timeout", type=float, default=5.0, help="lockstep: seconds to wait for the autopilot")
     n.add_argument("--log", default=None, help="CAN log file (.asc, .blf or .log)")
     n.add_argument("--record", default=None, help="write the trajectory here (CSV)")

@@ -8,7 +8,7 @@ from plant_sim.plant import Plant
 
 COLUMNS = ("t", "north", "east", "depth", "roll", "pitch", "yaw", "u", "v", "w", "p", "q", "r",
            "fin0", "fin1", "fin2", "fin3", "fin4", "fin5", "thrust", "altitude", "seabed", "energy",
-           "mass_fore", "mass_aft", "mode")
+           "mass_fore", "mass_aft", "mode", "p_air_fore", "p_air_aft", "p_charge_fore", "p_charge_aft")
 
 
 class Recorder:
@@ -36,6 +36,9 @@ class Recorder:
         row[23] = plant.tanks[0].mass if plant.tanks else 0.0
         row[24] = plant.tanks[1].mass if len(plant.tanks) > 1 else 0.0
         row[25] = ap.mode.number if ap is not None else -1
+        if len(plant.tanks) > 1:
+            t0, t1 = plant.tanks[0], plant.tanks[1]
+            row[26], row[27], row[28], row[29] = t0.p_a, t1.p_a, t0.p_c, t1.p_c
         self.n += 1
 
     def col(self, name: str) -> np.ndarray:

@@ -96,7 +96,7 @@ class VbsTank:
 
     __slots__ = ("name", "par", "position", "v_w", "m_w", "m_a", "m_c", "cmd",
                  "q_pump", "q_ff", "mdot_charge", "mdot_regen", "mdot_vent", "mdot_relief",
-                 "power_pump", "power_valves", "energy_pump", "energy_valves", "pump_stalled")
+                 "power_pump", "power_valves", "energy_pump", "energy_valves", "pump_stalled", "pump_failed")
 
     def __init__(self, name: str, par: VbsParams, position: tuple[float, float, float],
                  water_l: float, air_pressure: float, charge_pressure: float, sea_density: float) -> None:
@@ -115,6 +115,7 @@ class VbsTank:
         self.power_pump = self.power_valves = 0.0
         self.energy_pump = self.energy_valves = 0.0
         self.pump_stalled = False
+        self.pump_failed = False      # a failed pump (scenario event): the motor runs, nothing flows
 
     # -- derived quantities ---------------------------------------------------------------
     @property
@@ -171,7 +172,7 @@ class VbsTank:
             if n > 1.0:
                 n = 1.0
             load = (p_a - p_sw) if d > 0 else (p_sw - p_a)
-            q_pump = pump_flow(par, n, load)
+            q_pump = 0.0 if self.pump_failed else pump_flow(par, n, load)
             stalled = q_pump <= 0.0
             if d < 0:
                 q_pump = -q_pump

@@ -29,6 +29,8 @@ def main(argv: list[str] | None = None) -> int:
     sub = ap.add_subparsers(dest="cmd", required=True)
     b = sub.add_parser("bus", help="run the software CAN bus (loopback broker)", add_help=False)
     b.set_defaults(func=None)
+    rn = sub.add_parser("run", help="run scenarios over the bus, write summary, logs, plots, report", add_help=False)
+    rn.set_defaults(func=None)
     be = sub.add_parser("bench", help="tick, bus and closed-loop speed, allocations")
     be.add_argument("--json", action="store_true")
     be.add_argument("--sim-s", type=float, default=600.0, help="length of the closed-loop runs (simulated s)")
@@ -42,5 +44,9 @@ def main(argv: list[str] | None = None) -> int:
         from sil.bus.broker import main as bus_main
 
         return bus_main(argv[1:])
+    if argv and argv[0] == "run":
+        from sil.run import main as run_main
+
+        return run_main(argv[1:])
     args = ap.parse_args(argv)
     return args.func(args)

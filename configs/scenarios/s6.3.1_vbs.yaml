@@ -1,0 +1,28 @@
+# Section 6.3.1: 15 deg incline with a 2 m / 75 m sinusoid, 1.5 m/s, 10 m altitude, pitch 0,
+# with the thesis' coupled VBS controller (Section 6.2). Schema: configs/schema/scenario.yaml.
+name: s6.3.1_vbs
+description: "Incline with sinusoid at 1.5 m/s, hydroplanes and the coupled VBS (thesis Fig 6.15)"
+duration_s: 900.0
+plant:
+  plant: {initial: {position_ned: [0.0, 0.0, 420.0], body_velocity: [1.5, 0.0, 0.0], thrust: 70.0}}
+  environment:
+    seabed:
+      azimuth_deg: 0.0
+      components:
+        - {type: flat, depth: 430.0}
+        - {type: incline, slope_deg: 15.0, start: 200.0, end: 1.0e6}
+        - {type: sinusoid, amplitude: 2.0, wavelength: 75.0, phase_deg: 0.0}
+autopilot:
+  vbs: {strategy: coupled}
+command: {mode: altitude, altitude: 10.0, heading_deg: 0.0, speed: 1.5}
+events: []
+checks:
+  # budgets: measured values of this scenario plus the margin stated
+  # wall-clock budgets: measured 2-5 overruns in ~45 000 ticks, from preemption by the three other
+  # processes on this 2-core machine; p99s are 3-26 us against 200-1000 us budgets
+  - {metric: overruns, kind: max, limit: 20}
+  - {metric: task_attitude_p99_us, kind: max, limit: 200.0}
+  - {metric: task_vbs_p99_us, kind: max, limit: 400.0}
+  - {metric: altitude_rms_m, kind: max, limit: 2.6}        # measured 2.32 m, +10 %
+  - {metric: saturation_fore_s, kind: max, limit: 45.0}     # measured 36.8 s, +20 %
+  - {metric: energy_total_kj, kind: max, limit: 140.0}      # measured 123 kJ, +15 %

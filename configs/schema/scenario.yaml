@@ -1,0 +1,53 @@
+# Schema of a SIL scenario (configs/scenarios/*.yaml).
+name: {type: str, doc: "Short name, used for files and plots"}
+description: {type: str, doc: "What the scenario shows (one or two sentences)"}
+duration_s: {type: float, unit: s, min: 1.0, max: 1000000.0, doc: "Simulated time"}
+plant: {type: any, default: {}, doc: "Overrides of the plant's files, keyed plant / vehicle / vbs / environment / sensors (each validated against its schema)"}
+autopilot: {type: any, default: {}, doc: "Overrides of configs/autopilot.yaml (gains, VBS strategy, task table)"}
+command:
+  mode: {type: str, choices: [idle, depth, altitude, manual, mission, surface], doc: "Mode commanded after the first exchange"}
+  depth: {type: float, unit: m, min: 0.0, max: 11000.0, default: 10.0, doc: "Depth set point (mode depth)"}
+  altitude: {type: float, unit: m, min: 0.0, max: 1000.0, default: 10.0, doc: "Altitude set point (mode altitude)"}
+  heading_deg: {type: float, unit: deg, min: -360.0, max: 360.0, default: 0.0, doc: "Heading set point"}
+  pitch_deg: {type: float, unit: deg, min: -80.0, max: 80.0, default: 0.0, doc: "Pitch set point"}
+  speed: {type: float, unit: m/s, min: 0.0, max: 5.0, default: 1.5, doc: "Speed set point"}
+  use_planes: {type: bool, default: true, doc: "False: planes neutral, depth and pitch left to the VBS"}
+events:
+  type: list
+  min_length: 0
+  max_length: 256
+  doc: "Timed events, applied before the plant step at their time"
+  items:
+    type: union
+    variants:
+      command:
+        t: {type: float, unit: s, min: 0.0, max: 1000000.0, doc: "When"}
+        mode: {type: str, choices: [idle, depth, altitude, manual, surface], doc: "New mode"}
+        depth: {type: float, unit: m, min: 0.0, max: 11000.0, default: 10.0, doc: "Depth set point"}
+        altitude: {type: float, unit: m, min: 0.0, max: 1000.0, default: 10.0, doc: "Altitude set point"}
+        heading_deg: {type: float, unit: deg, min: -360.0, max: 360.0, default: 0.0, doc: "Heading set point"}
+        pitch_deg: {type: float, unit: deg, min: -80.0, max: 80.0, default: 0.0, doc: "Pitch set point"}
+        speed: {type: float, unit: m/s, min: 0.0, max: 5.0, default: 1.5, doc: "Speed set point"}
+        use_planes: {type: bool, default: true, doc: "Planes active"}
+      payload_rate:
+        t: {type: float, unit: s, min: 0.0, max: 1000000.0, doc: "When"}
+        name: {type: str, doc: "Payload name (vehicle.yaml payload)"}
+        rate: {type: float, unit: kg/s, min: -100.0, max: 100.0, doc: "Mass rate (negative: paid out)"}
+      current:
+        t: {type: float, unit: s, min: 0.0, max: 1000000.0, doc: "When"}
+        ned: {type: vec3, unit: m/s, min: -5.0, max: 5.0, doc: "Water current from then on"}
+      altimeter_range:
+        t: {type: float, unit: s, min: 0.0, max: 1000000.0, doc: "When"}
+        range: {type: float, unit: m, min: 0.0, max: 1000.0, doc: "Altimeter range from then on (small: the altimeter sees nothing)"}
+      pump_failure:
+        t: {type: float, unit: s, min: 0.0, max: 1000000.0, doc: "When"}
+        tank: {type: str, choices: [fore, aft], doc: "Which VBS's pump stops delivering"}
+checks:
+  type: list
+  min_length: 0
+  max_length: 64
+  doc: "Pass/fail checks on the run's metrics: each 'metric' (summary.json name) against 'max' or 'min'"
+  items:
+    metric: {type: str, doc: "Metric name, see README 'SIL metrics'"}
+    limit: {type: float, unit: metric's, min: -1.0e12, max: 1.0e12, doc: "The limit"}
+    kind: {type: str, choices: [max, min], doc: "max: metric <= limit; min: metric >= limit"}

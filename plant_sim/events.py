@@ -1,0 +1,36 @@
+"""Plant-side scenario events (mass loss, currents, sensor faults, pump failure), applied by time."""
+
+from __future__ import annotations
+
+from plant_sim.plant import Plant
+
+PLANT_EVENTS = ("payload_rate", "current", "altimeter_range", "pump_failure")
+
+
+class PlantEvents:
+    def __init__(self, events: list[dict], plant: Plant) -> None:
+        self.pending = sorted((e for e in events if e["type"] in PLANT_EVENTS), key=lambda e: e["t"])
+        self.plant = plant
+        for e in self.pending:        # check names now, not at the event's time
+            if e["type"] == "payload_rate" and e["name"] not in plant.payload_names:
+                raise ValueError(f"event payload_rate at {e['t']} s: no payload {e['name']!r}; "
+                                 f"the vehicle carries {plant.payload_names}")
+        self.applied: list[tuple[float, str]] = []
+
+    def apply_due(self) -> None:
+        p = self.plant
+        t = p.t_us * 1e-6
+        while self.pending and self.pending[0]["t"] <= t + 1e-9:
+            e = self.pending.pop(0)
+            kind = e["type"]
+            if kind == "payload_rate":
+                p.payload_rate[p.payload_names.index(e["name"])] = e["rate"]
+            elif kind == "current":
+                p.current_ned = list(e["ned"])
+            elif kind == "altimeter_range":
+                p.sensors.max_range = e["range"]
+            elif kind == "pump_failure":
+                for tank in p.tanks:
+                    if tank.name == e["tank"]:
+                        tank.pump_failed = True
+            self.applied.append((t, kind))

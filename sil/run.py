@@ -1,0 +1,279 @@
+"""``python -m sil run SCENARIO.yaml [MORE.yaml ...] [--out DIR] [--bus SPEC]``.
+
+Starts the software bus (unless ``--bus`` names one), the autopilot and the plant as separate
+processes, runs each scenario in lockstep, and always tears them down (also on Ctrl-C or when a
+child dies, which is reported with its exit status and last output). In DIR: ``summary.json``,
+the time series (``NAME.csv``), the CAN log (``NAME.asc``), PNG plots and ``report.md``; several
+scenarios are overlaid on the same axes (a with/without-VBS pair). Exit code 0 when every check
+passes, 1 when one fails (or a child dies), 2 on bad input.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+import configs
+from plant_sim.record import COLUMNS
+from sil.procs import ChildFailed, ProcessGroup
+
+DEG = 180.0 / math.pi
+SAT_DEG = 19.9
+
+
+def metrics(data: np.ndarray, scenario: dict, plant_summary: dict, ap_status: dict | None) -> dict:
+    col = {c: data[:, i] for i, c in enumerate(COLUMNS)}
+    t = col["t"]
+    m = t >= min(60.0, 0.1 * t[-1])
+    cmd = scenario["command"]
+    out: dict = {"duration_s": float(t[-1])}
+    alt = col["seabed"] - col["depth"]
+    if cmd["mode"] == "altitude":
+        err = alt[m] - cmd["altitude"]
+        out["altitude_rms_m"] = float(np.sqrt(np.mean(err ** 2)))
+        out["altitude_max_err_m"] = float(np.abs(err).max())
+    if cmd["mode"] == "depth":
+        err = col["depth"][m] - cmd["depth"]
+        out["depth_rms_m"] = float(np.sqrt(np.mean(err ** 2)))
+        out["depth_max_err_m"] = float(np.abs(err).max())
+    out["altitude_min_m"] = float(alt.min())
+    fore = np.degrees(col["fin0"])
+    aft_pitch = 0.5 * np.degrees(col["fin2"] + col["fin4"])
+    dt = float(t[1] - t[0]) if len(t) > 1 else 0.0
+    out["saturation_fore_s"] = float((np.abs(fore) >= SAT_DEG).sum() * dt)
+    out["saturation_aft_s"] = float((np.abs(np.degrees(col["fin2"])) >= SAT_DEG).sum() * dt)
+    tail = t >= t[-1] - 200.0
+    out["mean_fore_deg"] = float(fore[tail].mean())
+    out["mean_aft_pitch_deg"] = float(aft_pitch[tail].mean())
+    out["pitch_max_deg"] = float(np.abs(np.degrees(col["pitch"][m])).max())
+    out["depth_final_m"] = float(col["depth"][-1])
+    out["vbs_mass_change_fore_kg"] = float(col["mass_fore"][-1] - col["mass_fore"][0])
+    out["vbs_mass_change_aft_kg"] = float(col["mass_aft"][-1] - col["mass_aft"][0])
+    e = plant_summary.get("energy_kJ", {})
+    out["energy_total_kj"] = float(sum(e.values()))
+    for k, v in e.items():
+        out[f"energy_{k}_kj"] = float(v)
+    out["energy_vbs_kj"] = float(sum(v for k, v in e.items() if k.startswith(("pump_", "valves_"))))
+    out["rt_factor"] = plant_summary.get("rt_factor")
+    out["rx_bad_frames"] = plant_summary.get("rx_bad", 0)
+    if ap_status:
+        tasks = ap_status.get("tasks", [])
+        out["overruns"] = int(sum(tk["overruns"] for tk in tasks))
+        out["slips"] = int(sum(tk["slips"] for tk in tasks))
+        out["skips"] = int(sum(tk["skips"] for tk in tasks))
+        for tk in tasks:
+            out[f"task_{tk['name']}_p99_us"] = tk["p99_us"]
+        out["mode_changes"] = len(ap_status.get("mode_log", []))
+        out["final_mode"] = ap_status.get("mode")
+    return out
+
+
+def evaluate(checks: list[dict], mets: dict) -> list[dict]:
+    out = []
+    for c in checks:
+        v = mets.get(c["metric"])
+        if v is None or (isinstance(v, float) and not math.isfinite(v)):
+            ok = False
+        else:
+            ok = v <= c["limit"] if c["kind"] == "max" else v >= c["limit"]
+        out.append({"name": f"{c['metric']} {'<=' if c['kind'] == 'max' else '>='} {c['limit']:g}",
+                    "value": v, "limit": c["limit"], "passed": bool(ok)})
+    return out
+
+
+def run_one(scenario_path: str, out: Path, bus: str | None, group: ProcessGroup, progress: bool) -> dict:
+    sc = configs.load("scenario", scenario_path)
+    name = sc["name"]
+    csv = out / f"{name}.csv"
+    log = out / f"{name}.asc"
+    status = out / f"{name}.autopilot.json"
+    prog = out / f".{name}.progress"
+    ap = group.start(f"{name}.autopilot", [sys.executable, "-m", "autopilot", "run", "--bus", bus, "--scenario",
+                                            scenario_path, "--status-json", str(status)])
+    plant = group.start(f"{name}.plant", [sys.executable, "-m", "plant_sim", "node", "--bus", bus, "--scenario",
+                                          scenario_path, "--record", str(csv), "--log", str(log), "--progress",
+                                          str(prog)])
+    t0 = time.monotonic()
+    while plant.poll() is None:
+        if ap.poll() not in (None, 0):
+            raise ChildFailed(f"{name}: the autopilot exited with status {ap.poll()}; its last output:\n{ap.tail()}")
+        if progress and prog.exists():
+            try:
+                now, total = (float(x) for x in prog.read_text().split())
+                bar = int(40 * now / total)
+                print(f"\r{name}: [{'#' * bar}{'.' * (40 - bar)}] {now:7.1f}/{total:.0f} s", end="", flush=True)
+            except ValueError:
+                pass
+        time.sleep(0.2)
+    if progress:
+        print()
+    if plant.poll() != 0:
+        raise ChildFailed(f"{name}: the plant exited with status {plant.poll()}; its last output:\n{plant.tail()}")
+    try:
+        ap.wait(15.0)
+    except Exception:   # noqa: BLE001 - reaped by the group below either way
+        pass
+    psum = plant.stdout_json() or {}
+    st = json.loads(status.read_text()) if status.exists() else None
+    data = np.loadtxt(csv, delimiter=",", skiprows=1)
+    mets = metrics(data, sc, psum, st)
+    checks = evaluate(sc["checks"], mets)
+    if prog.exists():
+        prog.unlink()
+    return {"name": name, "scenario": scenario_path, "description": sc["description"], "wall_s": time.monotonic() - t0,
+            "passed": all(c["passed"] for c in checks), "metrics": mets, "checks": checks, "data": data,
+            "command": sc["command"]}
+
+
+def plots(results: list[dict], out: Path) -> list[str]:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    files = []
+
+    def col(r: dict, c: str) -> np.ndarray:
+        return r["data"][:, COLUMNS.index(c)]
+
+    fig, ax = plt.subplots(4, 1, figsize=(9, 11), sharex=True)
+    for r in results:
+        t = col(r, "t")
+        line, = ax[0].plot(t, col(r, "depth"), label=f"{r['name']} depth")
+        # each run has its own seabed under it: the runs need not cover the same distance
+        ax[0].plot(t, col(r, "seabed"), color=line.get_color(), lw=0.8, alpha=0.6, label=f"{r['name']} seabed")
+        if r["command"]["mode"] == "altitude":
+            ax[0].plot(t, col(r, "seabed") - r["command"]["altitude"], ":", color=line.get_color(), lw=0.8,
+                       label=f"{r['name']} set point")
+        ax[1].plot(t, col(r, "pitch") * DEG, label=r["name"])
+        ax[2].plot(t, col(r, "fin0") * DEG, label=f"{r['name']} fore")
+        ax[2].plot(t, 0.5 * (col(r, "fin2") + col(r, "fin4")) * DEG, "--", label=f"{r['name']} aft (pitch share)")
+        ax[3].plot(t, col(r, "mass_fore"), label=f"{r['name']} fore")
+        ax[3].plot(t, col(r, "mass_aft"), "--", label=f"{r['name']} aft")
+    r0 = results[0]
+    if r0["command"]["mode"] == "depth":
+        ax[0].axhline(r0["command"]["depth"], color="k", ls=":", label="set point")
+    ax[0].invert_yaxis()
+    ax[0].set_ylabel("depth (m)")
+    ax[1].set_ylabel("pitch (deg)")
+    for lim in (20, -20):
+        ax[2].axhline(lim, color="r", lw=0.8)
+    ax[2].set_ylabel("plane angle (deg)")
+    ax[3].set_ylabel("VBS mass (kg)")
+    ax[3].set_xlabel("time (s)")
+    for a in ax:
+        a.grid(True, alpha=0.3)
+        a.legend(fontsize=7, loc="best")
+    fig.tight_layout()
+    fig.savefig(out / "trajectory.png", dpi=90)
+    plt.close(fig)
+    files.append("trajectory.png")
+
+    fig, ax = plt.subplots(2, 1, figsize=(9, 7))
+    for r in results:
+        t = col(r, "t")
+        ax[0].plot(t, col(r, "energy") / 1e3, label=r["name"])
+        ax[1].plot(t, col(r, "p_air_fore") / 1e6, label=f"{r['name']} P_a fore")
+        ax[1].plot(t, col(r, "p_charge_fore") / 1e6, ":", label=f"{r['name']} P_c fore")
+    ax[0].set_ylabel("energy (kJ)")
+    ax[1].set_ylabel("pressure (MPa)")
+    ax[1].set_xlabel("time (s)")
+    for a in ax:
+        a.grid(True, alpha=0.3)
+        a.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(out / "energy_pressure.png", dpi=90)
+    plt.close(fig)
+    files.append("energy_pressure.png")
+
+    fig, ax = plt.subplots(figsize=(9, 4))
+    names = sorted({k for r in results for k in r["metrics"] if k.startswith("energy_") and k.endswith("_kj")
+                    and k not in ("energy_total_kj", "energy_vbs_kj")})
+    w = 0.8 / max(1, len(results))
+    for i, r in enumerate(results):
+        ax.bar(np.arange(len(names)) + i * w, [r["metrics"].get(n, 0.0) for n in names], w, label=r["name"])
+    ax.set_xticks(np.arange(len(names)) + 0.4 - w / 2)
+    ax.set_xticklabels([n[7:-3] for n in names], rotation=30, fontsize=8)
+    ax.set_ylabel("energy (kJ)")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(out / "energy_by_consumer.png", dpi=90)
+    plt.close(fig)
+    files.append("energy_by_consumer.png")
+    return files
+
+
+def report(results: list[dict], out: Path, figs: list[str]) -> None:
+    lines = ["# SIL report", ""]
+    for r in results:
+        lines += [f"## {r['name']}: {'PASSED' if r['passed'] else 'FAILED'}", "", r["description"], "",
+                  f"Scenario `{r['scenario']}`; {r['metrics']['duration_s']:.0f} s simulated in {r['wall_s']:.1f} s "
+                  f"wall, plant and autopilot as separate processes over the bus, in lockstep.", "",
+                  "| check | value | limit | passed |", "|---|---|---|---|"]
+        for c in r["checks"]:
+            v = c["value"]
+            lines.append(f"| {c['name']} | {v:.4g} | {c['limit']:g} | {'yes' if c['passed'] else 'NO'} |"
+                         if isinstance(v, (int, float)) else f"| {c['name']} | {v} | {c['limit']:g} | NO |")
+        lines += ["", "| metric | value |", "|---|---|"]
+        for k, v in r["metrics"].items():
+            lines.append(f"| {k} | {v:.4g} |" if isinstance(v, float) else f"| {k} | {v} |")
+        lines.append("")
+    lines += ["## Plots", ""] + [f"![{f}]({f})" for f in figs]
+    (out / "report.md").write_text("\n".join(lines) + "\n", encoding="utf-8")
+
+
+def main(argv: list[str] | None = None) -> int:
+    import argparse
+
+    ap = argparse.ArgumentParser(prog="python -m sil run", description="run SIL scenarios over the bus")
+    ap.add_argument("scenarios", nargs="+", help="scenario YAML files (configs/scenarios/)")
+    ap.add_argument("--out", default="out/sil", help="output folder (default out/sil)")
+    ap.add_argument("--bus", default=None, help="bus spec; default: start a software bus on free ports")
+    args = ap.parse_args(argv)
+    for s in args.scenarios:
+        try:
+            configs.load("scenario", s)
+        except configs.ConfigError as exc:
+            print(f"configuration error: {exc}", file=sys.stderr)
+            return 2
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    results = []
+    tty = sys.stdout.isatty()
+    group = ProcessGroup(out / "logs")
+    try:
+        bus = args.bus
+        if bus is None:
+            _, ports = group.start_bus()
+            bus = f"auvbus:{ports['unix']}"
+        for s in args.scenarios:
+            results.append(run_one(s, out, bus, group, tty))
+    except ChildFailed as exc:
+        print(f"sil run: {exc}", file=sys.stderr)
+        return 1
+    except KeyboardInterrupt:
+        print("sil run: interrupted; children stopped", file=sys.stderr)
+        return 1
+    finally:
+        group.close()
+    figs = plots(results, out)
+    report(results, out, figs)
+    summary = {"passed": all(r["passed"] for r in results),
+               "runs": [{k: v for k, v in r.items() if k != "data"} for r in results]}
+    if len(results) == 1:
+        summary.update({"metrics": results[0]["metrics"], "checks": results[0]["checks"]})
+    else:
+        summary["metrics"] = {f"{r['name']}.{k}": v for r in results for k, v in r["metrics"].items()}
+        summary["checks"] = [dict(c, name=f"{r['name']}: {c['name']}") for r in results for c in r["checks"]]
+    (out / "summary.json").write_text(json.dumps(summary, indent=1, default=str), encoding="utf-8")
+    for r in results:
+        flag = "passed" if r["passed"] else "FAILED"
+        print(f"{r['name']}: {flag} ({sum(c['passed'] for c in r['checks'])}/{len(r['checks'])} checks)")
+    print(f"report: {os.path.abspath(out / 'report.md')}")
+    return 0 if summary["passed"] else 1

@@ -1,0 +1,76 @@
+"""`python -m sil run`: separate processes over the bus, summary.json, CSV, CAN log, plots, report,
+exit codes 0 / 1 / 2, and nothing left running."""
+
+import json
+import subprocess
+import sys
+
+import yaml
+
+SCENARIO = {
+    "name": "short_depth",
+    "description": "Depth hold at 20 m for 30 s, then 25 m",
+    "duration_s": 40.0,
+    "plant": {"plant": {"initial": {"position_ned": [0.0, 0.0, 20.0], "body_velocity": [1.5, 0.0, 0.0],
+                                    "thrust": 70.0}},
+              "vehicle": {"payload": [{"name": "cable", "mass": 10.0, "volume_l": 0.0, "position": [0, 0, 0]}]}},
+    "autopilot": {"vbs": {"strategy": "coupled"}},
+    "command": {"mode": "depth", "depth": 20.0, "speed": 1.5},
+    "events": [{"type": "command", "t": 20.0, "mode": "depth", "depth": 25.0},
+               {"type": "payload_rate", "t": 5.0, "name": "cable", "rate": -0.09},
+               {"type": "current", "t": 10.0, "ned": [0.1, 0.0, 0.0]}],
+    "checks": [{"metric": "energy_total_kj", "kind": "max", "limit": 1.0e6},
+               {"metric": "depth_final_m", "kind": "min", "limit": 22.0}],
+}
+
+
+def write(tmp_path, sc):
+    p = tmp_path / f"{sc['name']}.yaml"
+    p.write_text(yaml.safe_dump(sc))
+    return p
+
+
+def run(args, tmp_path):
+    return subprocess.run([sys.executable, "-m", "sil", "run", *args], capture_output=True, text=True, timeout=300,
+                          cwd=tmp_path)
+
+
+def test_run_writes_everything_and_passes(tmp_path, software_bus):
+    p = write(tmp_path, SCENARIO)
+    out = tmp_path / "out"
+    r = run([str(p), "--out", str(out), "--bus", software_bus.get("unix", software_bus["auvbus"])], tmp_path)
+    assert r.returncode == 0, r.stderr + r.stdout
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["passed"] is True
+    assert {c["name"] for c in summary["checks"]} == {"energy_total_kj <= 1e+06", "depth_final_m >= 22"}
+    m = summary["metrics"]
+    assert m["duration_s"] == 40.0 and m["depth_final_m"] > 22.0 and m["energy_total_kj"] > 0
+    assert "overruns" in m and "task_attitude_p99_us" in m and m["final_mode"] == "depth"
+    for f in ("short_depth.csv", "short_depth.asc", "report.md", "trajectory.png", "energy_by_consumer.png"):
+        assert (out / f).exists(), f
+    assert "short_depth: PASSED" in (out / "report.md").read_text()
+
+
+def test_failed_check_exits_1(tmp_path, software_bus):
+    sc = dict(SCENARIO, name="fails", duration_s=5.0,
+              checks=[{"metric": "energy_total_kj", "kind": "max", "limit": 0.0}])
+    r = run([str(write(tmp_path, sc)), "--out", str(tmp_path / "o"), "--bus",
+             software_bus.get("unix", software_bus["auvbus"])], tmp_path)
+    assert r.returncode == 1 and "fails: FAILED" in r.stdout
+
+
+def test_bad_scenario_exits_2(tmp_path):
+    sc = dict(SCENARIO, duraton_s=5.0)
+    r = run([str(write(tmp_path, sc)), "--out", str(tmp_path / "o")], tmp_path)
+    assert r.returncode == 2 and "duraton_s" in r.stderr and "did you mean 'duration_s'" in r.stderr
+    sc = dict(SCENARIO, events=[{"type": "payload_rate", "t": 1.0, "name": "anchor", "rate": -1.0}])
+    r = run([str(write(tmp_path, sc)), "--out", str(tmp_path / "o2")], tmp_path)
+    assert r.returncode in (1, 2) and "anchor" in (r.stderr + r.stdout)
+
+
+def test_shipped_scenarios_are_valid():
+    import configs
+
+    for p in sorted(configs.path("scenarios").glob("*.yaml")):
+        sc = configs.load("scenario", p)
+        assert sc["checks"], p
