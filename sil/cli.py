@@ -31,6 +31,8 @@ def main(argv: list[str] | None = None) -> int:
     b.set_defaults(func=None)
     rn = sub.add_parser("run", help="run scenarios over the bus, write summary, logs, plots, report", add_help=False)
     rn.set_defaults(func=None)
+    rg = sub.add_parser("regress", help="run the scenario library against its checks and baselines", add_help=False)
+    rg.set_defaults(func=None)
     be = sub.add_parser("bench", help="tick, bus and closed-loop speed, allocations")
     be.add_argument("--json", action="store_true")
     be.add_argument("--sim-s", type=float, default=600.0, help="length of the closed-loop runs (simulated s)")
@@ -48,5 +50,9 @@ def main(argv: list[str] | None = None) -> int:
         from sil.run import main as run_main
 
         return run_main(argv[1:])
+    if argv and argv[0] == "regress":
+        from sil.regress import main as regress_main
+
+        return regress_main(argv[1:])
     args = ap.parse_args(argv)
     return args.func(args)

@@ -76,9 +76,10 @@ class ProcessGroup:
         if log_dir is None:
             self._tmp = tempfile.TemporaryDirectory(prefix="auv-sil-")
             log_dir = self._tmp.name
-        self.log_dir = Path(log_dir)
+        self.log_dir = Path(log_dir).resolve()
         self.log_dir.mkdir(parents=True, exist_ok=True)
         self.children: list[Child] = []
+        self._sock_dir: tempfile.TemporaryDirectory | None = None
 
     def start(self, name: str, argv: list[str], env: dict | None = None) -> Child:
         c = Child(name, argv, self.log_dir, env)
@@ -91,7 +92,10 @@ class ProcessGroup:
         ready = self.log_dir / "bus.ready"
         if ready.exists():
             ready.unlink()
-        sock = str(self.log_dir / "auvbus.sock")
+        # Unix socket paths are limited to ~107 bytes: keep the socket in a short temporary folder
+        if self._sock_dir is None:
+            self._sock_dir = tempfile.TemporaryDirectory(prefix="auvbus-")
+        sock = str(Path(self._sock_dir.name) / "bus.sock")
         c = self.start("bus", [sys.executable, "-m", "sil", "bus", "--host", host, "--socketcand-port", "0",
                                "--auvbus-port", "0", "--auvbus-unix", sock, "--ready-file", str(ready)])
         deadline = time.monotonic() + 15.0
@@ -108,6 +112,9 @@ class ProcessGroup:
         for c in reversed(self.children):
             c.close()
         self.children.clear()
+        if self._sock_dir is not None:
+            self._sock_dir.cleanup()
+            self._sock_dir = None
         if self._tmp is not None:
             self._tmp.cleanup()
             self._tmp = None

@@ -1,0 +1,16 @@
+# Fig 3.14: pitch step to 10 deg on the stern planes
+# Schema: configs/schema/scenario.yaml. Budgets: measured values plus the margin noted.
+name: fig3.14_pitch
+description: Pitch 0 to 10 deg at 30 s at 2 m/s (PID 1.5/0.05/4)
+duration_s: 120.0
+plant:
+  plant:
+    initial:
+      position_ned: [0.0, 0.0, 50.0]
+      body_velocity: [2.0, 0.0, 0.0]
+      thrust: 125.6
+autopilot: {}
+command: {mode: manual, speed: 2.0, pitch_deg: 0.0, heading_deg: 0.0}
+events:
+- {type: command, t: 30.0, mode: manual, speed: 2.0, pitch_deg: 10.0, heading_deg: 0.0}
+checks: []

@@ -1,0 +1,21 @@
+# Fig 3.16: 1000 m dive pointing at the depth (at 2 m/s: see README)
+# Schema: configs/schema/scenario.yaml. Budgets: measured values plus the margin noted.
+name: fig3.16_dive
+description: Large depth change, 1000 m at 2 m/s; bow planes neutral beyond 50 m
+duration_s: 1150.0
+plant:
+  plant:
+    initial:
+      position_ned: [0.0, 0.0, 1.0]
+      body_velocity: [2.0, 0.0, 0.0]
+      thrust: 125.6
+  environment:
+    seabed:
+      azimuth_deg: 0.0
+      components:
+      - {type: flat, depth: 3000.0}
+autopilot: {}
+command: {mode: depth, depth: 1.0, speed: 2.0}
+events:
+- {type: command, t: 30.0, mode: depth, depth: 1001.0, speed: 2.0}
+checks: []

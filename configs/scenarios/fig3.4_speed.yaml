@@ -1,0 +1,16 @@
+# Fig 3.4: thrust PI, 0 to 2 m/s at 20 s, planes neutral
+# Schema: configs/schema/scenario.yaml. Budgets: measured values plus the margin noted.
+name: fig3.4_speed
+description: Surge speed step 0 to 2 m/s (PI 1000/200)
+duration_s: 80.0
+plant:
+  plant:
+    initial:
+      position_ned: [0.0, 0.0, 50.0]
+      body_velocity: [0.0, 0.0, 0.0]
+      thrust: 0.0
+autopilot: {}
+command: {mode: manual, speed: 0.0, pitch_deg: 0.0, heading_deg: 0.0}
+events:
+- {type: command, t: 20.0, mode: manual, speed: 2.0, pitch_deg: 0.0, heading_deg: 0.0}
+checks: []

@@ -1,0 +1,16 @@
+# Fig 3.8: depth step of 20 m on the bow planes at 2 m/s
+# Schema: configs/schema/scenario.yaml. Budgets: measured values plus the margin noted.
+name: fig3.8_depth
+description: Depth 1 to 21 m at 30 s on the bow planes (PID 4/0.05/4)
+duration_s: 200.0
+plant:
+  plant:
+    initial:
+      position_ned: [0.0, 0.0, 1.0]
+      body_velocity: [2.0, 0.0, 0.0]
+      thrust: 125.6
+autopilot: {}
+command: {mode: depth, depth: 1.0, speed: 2.0}
+events:
+- {type: command, t: 30.0, mode: depth, depth: 21.0, speed: 2.0}
+checks: []

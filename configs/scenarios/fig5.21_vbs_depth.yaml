@@ -1,0 +1,17 @@
+# Fig 5.21: VBS-only depth, 20 m deeper, hovering
+# Schema: configs/schema/scenario.yaml. Budgets: measured values plus the margin noted.
+name: fig5.21_vbs_depth
+description: VBS-only depth, 20 m deeper, hovering (planes neutral)
+duration_s: 800.0
+plant:
+  plant:
+    initial:
+      position_ned: [0.0, 0.0, 1.0]
+      body_velocity: [0.0, 0.0, 0.0]
+      thrust: 0.0
+autopilot:
+  vbs: {strategy: depth}
+command: {mode: depth, depth: 1.0, speed: 0.0, use_planes: false}
+events:
+- {type: command, t: 30.0, mode: depth, speed: 0.0, use_planes: false, depth: 21.0, pitch_deg: 0.0}
+checks: []

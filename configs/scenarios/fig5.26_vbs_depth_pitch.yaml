@@ -1,0 +1,17 @@
+# Fig 5.26: VBS-only depth and pitch together, hovering
+# Schema: configs/schema/scenario.yaml. Budgets: measured values plus the margin noted.
+name: fig5.26_vbs_depth_pitch
+description: VBS-only depth and pitch together, hovering (planes neutral)
+duration_s: 800.0
+plant:
+  plant:
+    initial:
+      position_ned: [0.0, 0.0, 1.0]
+      body_velocity: [0.0, 0.0, 0.0]
+      thrust: 0.0
+autopilot:
+  vbs: {strategy: depth_pitch}
+command: {mode: depth, depth: 1.0, speed: 0.0, use_planes: false}
+events:
+- {type: command, t: 30.0, mode: depth, speed: 0.0, use_planes: false, depth: 21.0, pitch_deg: 10.0}
+checks: []

@@ -1,0 +1,22 @@
+# Section 6.3.2: 15 deg incline at 1.2 m/s, VBS coupled
+# Schema: configs/schema/scenario.yaml. Budgets: measured values plus the margin noted.
+name: s6.3.2_vbs
+description: Reduced speed on the incline, VBS strategy coupled
+duration_s: 900.0
+plant:
+  plant:
+    initial:
+      position_ned: [0.0, 0.0, 420.0]
+      body_velocity: [1.2, 0.0, 0.0]
+      thrust: 45.2
+  environment:
+    seabed:
+      azimuth_deg: 0.0
+      components:
+      - {type: flat, depth: 430.0}
+      - {type: incline, slope_deg: 15.0, start: 200.0, end: 1000000.0}
+autopilot:
+  vbs: {strategy: coupled}
+command: {mode: altitude, altitude: 10.0, speed: 1.2}
+events: []
+checks: []

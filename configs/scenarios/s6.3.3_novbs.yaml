@@ -1,0 +1,28 @@
+# Section 6.3.3: 80 kg of cable paid out at 0.09 kg/s, VBS off
+# Schema: configs/schema/scenario.yaml. Budgets: measured values plus the margin noted.
+name: s6.3.3_novbs
+description: Continuous mass loss at 50 m, VBS strategy off
+duration_s: 1200.0
+plant:
+  plant:
+    initial:
+      position_ned: [0.0, 0.0, 50.0]
+      body_velocity: [1.5, 0.0, 0.0]
+      thrust: 70.6
+  environment:
+    seabed:
+      azimuth_deg: 0.0
+      components:
+      - {type: flat, depth: 250.0}
+  vehicle:
+    payload:
+    - name: cable
+      mass: 80.0
+      volume_l: 0.0
+      position: [0.0, 0.0, 0.0]
+autopilot:
+  vbs: {strategy: 'off'}
+command: {mode: depth, depth: 50.0, speed: 1.5}
+events:
+- {type: payload_rate, t: 10.0, name: cable, rate: -0.09}
+checks: []

@@ -1,0 +1,106 @@
+"""``python -m sil regress [--quick] [--update]``: the scenario library as a regression.
+
+Runs every scenario of ``configs/scenarios/`` (``--quick``: the subset in QUICK) exactly as
+``sil run`` does (separate processes over the software bus, lockstep), then fails on any failed
+check and on any metric that drifted from its baseline (``configs/baselines/NAME.json``) by more
+than the tolerance. Lockstep runs are deterministic, so the tolerance is small: 0.5 % relative
+plus a small absolute floor, enough for another machine's libm, not for a change in behaviour.
+Timing metrics (overruns, p99, real-time factor) are budgets in the checks, not baselines.
+``--update`` rewrites the baselines from this run (commit them with the reason).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+import time
+from pathlib import Path
+
+import configs
+from sil.procs import ChildFailed, ProcessGroup
+from sil.run import run_one
+
+BASELINES = configs.CONFIG_DIR / "baselines"
+QUICK = ("fig3.4_speed", "fig3.8_depth", "fig3.15_heading", "fig5.24_vbs_pitch", "s6.3.3_vbs")
+REL_TOL = 0.005
+ABS_TOL = {"_deg": 0.05, "_m": 0.02, "_s": 0.5, "_kj": 0.5, "_kg": 0.05}
+NOT_BASELINED = ("overruns", "slips", "skips", "rt_factor", "rx_bad_frames", "mode_changes", "final_mode")
+
+
+def _abs_tol(name: str) -> float:
+    for suffix, tol in ABS_TOL.items():
+        if name.endswith(suffix):
+            return tol
+    return 1e-6
+
+
+def drift(metrics: dict, baseline: dict) -> list[dict]:
+    out = []
+    for k, ref in baseline.items():
+        v = metrics.get(k)
+        if isinstance(ref, (int, float)) and ref is not None:
+            if not isinstance(v, (int, float)) or v is None or not math.isfinite(v):
+                out.append({"metric": k, "baseline": ref, "value": v, "reason": "missing or not finite"})
+                continue
+            tol = max(REL_TOL * abs(ref), _abs_tol(k))
+            if abs(v - ref) > tol:
+                out.append({"metric": k, "baseline": ref, "value": v, "tolerance": tol, "reason": "drift"})
+    return out
+
+
+def baseline_of(metrics: dict) -> dict:
+    return {k: v for k, v in metrics.items()
+            if k not in NOT_BASELINED and not k.startswith("task_") and isinstance(v, (int, float))}
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(prog="python -m sil regress", description="the scenario library as a regression")
+    ap.add_argument("--quick", action="store_true", help=f"only {', '.join(QUICK)}")
+    ap.add_argument("--update", action="store_true", help="rewrite the baselines from this run")
+    ap.add_argument("--out", default="out/regress", help="output folder")
+    ap.add_argument("--bus", default=None, help="bus spec; default: start a software bus")
+    args = ap.parse_args(argv)
+    files = sorted(configs.path("scenarios").glob("*.yaml"))
+    if args.quick:
+        files = [f for f in files if f.stem in QUICK]
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    BASELINES.mkdir(exist_ok=True)
+    rows = []
+    failed = False
+    t0 = time.monotonic()
+    with ProcessGroup(out / "logs") as group:
+        bus = args.bus
+        if bus is None:
+            _, ports = group.start_bus()
+            bus = f"auvbus:{ports['unix']}"
+        for f in files:
+            try:
+                r = run_one(str(f), out, bus, group, progress=False)
+            except (ChildFailed, configs.ConfigError) as exc:
+                rows.append({"name": f.stem, "passed": False, "error": str(exc)})
+                failed = True
+                print(f"{f.stem}: ERROR {exc}")
+                continue
+            base_path = BASELINES / f"{r['name']}.json"
+            if args.update:
+                base_path.write_text(json.dumps(baseline_of(r["metrics"]), indent=1, sort_keys=True) + "\n")
+            dr = drift(r["metrics"], json.loads(base_path.read_text())) if base_path.exists() else \
+                [{"metric": "*", "reason": f"no baseline {base_path.name} (run with --update)"}]
+            ok = r["passed"] and not dr
+            failed |= not ok
+            bad_checks = [c["name"] for c in r["checks"] if not c["passed"]]
+            print(f"{r['name']:28} {'ok' if ok else 'FAIL'}  {r['metrics']['duration_s']:6.0f} s sim in "
+                  f"{r['wall_s']:5.1f} s" + (f"  checks failed: {bad_checks}" if bad_checks else "")
+                  + (f"  drift: {[d['metric'] for d in dr]}" if dr else ""))
+            rows.append({"name": r["name"], "passed": ok, "checks": r["checks"], "drift": dr})
+    (out / "regress.json").write_text(json.dumps({"passed": not failed, "runs": rows}, indent=1, default=str))
+    n_ok = sum(r["passed"] for r in rows)
+    print(f"{n_ok} passed, {len(rows) - n_ok} failed ({time.monotonic() - t0:.0f} s)")
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())
