@@ -18,4 +18,10 @@ plant:
 autopilot: {}
 command: {mode: altitude, altitude: 10.0, speed: 1.5}
 events: []
-checks: []
+checks:
+  # wall-clock budgets: preemption by the other processes on a 2-core machine gives a few overruns
+  - {metric: overruns, kind: max, limit: 20}
+  - {metric: task_attitude_p99_us, kind: max, limit: 200.0}
+  - {metric: task_vbs_p99_us, kind: max, limit: 400.0}
+  - {metric: energy_total_kj, kind: max, limit: 145.1}   # measured 125.3 kJ, +15 % +1
+  - {metric: altitude_rms_m, kind: max, limit: 1.715}   # measured 1.514 m, +10 % +0.05

@@ -14,4 +14,10 @@ autopilot:
 command: {mode: depth, depth: 50.0, speed: 0.0, use_planes: false}
 events:
 - {type: command, t: 30.0, mode: depth, speed: 0.0, use_planes: false, depth: 50.0, pitch_deg: 10.0}
-checks: []
+checks:
+  # wall-clock budgets: preemption by the other processes on a 2-core machine gives a few overruns
+  - {metric: overruns, kind: max, limit: 20}
+  - {metric: task_attitude_p99_us, kind: max, limit: 200.0}
+  - {metric: task_vbs_p99_us, kind: max, limit: 400.0}
+  - {metric: energy_total_kj, kind: max, limit: 80.7}   # measured 69.3 kJ, +15 % +1
+  - {metric: depth_rms_m, kind: max, limit: 32.039}   # measured 29.081 m, +10 % +0.05

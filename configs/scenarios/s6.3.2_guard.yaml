@@ -19,4 +19,10 @@ autopilot:
   vbs: {strategy: guard}
 command: {mode: altitude, altitude: 10.0, speed: 1.2}
 events: []
-checks: []
+checks:
+  # wall-clock budgets: preemption by the other processes on a 2-core machine gives a few overruns
+  - {metric: overruns, kind: max, limit: 20}
+  - {metric: task_attitude_p99_us, kind: max, limit: 200.0}
+  - {metric: task_vbs_p99_us, kind: max, limit: 400.0}
+  - {metric: energy_total_kj, kind: max, limit: 92.9}   # measured 79.9 kJ, +15 % +1
+  - {metric: altitude_rms_m, kind: max, limit: 0.878}   # measured 0.752 m, +10 % +0.05

@@ -25,4 +25,11 @@ autopilot:
 command: {mode: depth, depth: 50.0, speed: 1.5}
 events:
 - {type: payload_rate, t: 10.0, name: cable, rate: -0.09}
-checks: []
+checks:
+  # wall-clock budgets: preemption by the other processes on a 2-core machine gives a few overruns
+  - {metric: overruns, kind: max, limit: 20}
+  - {metric: task_attitude_p99_us, kind: max, limit: 200.0}
+  - {metric: task_vbs_p99_us, kind: max, limit: 400.0}
+  - {metric: energy_total_kj, kind: max, limit: 481.4}   # measured 417.7 kJ, +15 % +1
+  - {metric: depth_rms_m, kind: max, limit: 41.041}   # measured 37.264 m, +10 % +0.05
+  - {metric: depth_final_m, kind: max, limit: 40.0}   # the point: without VBS it rises off 50 m (measured 0.3 m)

@@ -18,4 +18,10 @@ autopilot:
   vbs: {strategy: 'off'}
 command: {mode: depth, depth: 4000.0, speed: 1.5}
 events: []
-checks: []
+checks:
+  # wall-clock budgets: preemption by the other processes on a 2-core machine gives a few overruns
+  - {metric: overruns, kind: max, limit: 20}
+  - {metric: task_attitude_p99_us, kind: max, limit: 200.0}
+  - {metric: task_vbs_p99_us, kind: max, limit: 400.0}
+  - {metric: energy_total_kj, kind: max, limit: 367.4}   # measured 318.6 kJ, +15 % +1
+  - {metric: depth_rms_m, kind: max, limit: 0.12}   # measured 0.063 m, +10 % +0.05

@@ -18,4 +18,11 @@ autopilot:
   vbs: {strategy: coupled}
 command: {mode: depth, depth: 4000.0, speed: 1.5}
 events: []
-checks: []
+checks:
+  # wall-clock budgets: preemption by the other processes on a 2-core machine gives a few overruns
+  - {metric: overruns, kind: max, limit: 20}
+  - {metric: task_attitude_p99_us, kind: max, limit: 200.0}
+  - {metric: task_vbs_p99_us, kind: max, limit: 400.0}
+  - {metric: energy_total_kj, kind: max, limit: 4414.8}   # measured 3838.1 kJ, +15 % +1
+  - {metric: depth_rms_m, kind: max, limit: 0.159}   # measured 0.099 m, +10 % +0.05
+  - {metric: mean_fore_deg, kind: max, limit: 0.5}   # brought toward 0 (measured 0.06 deg)
