@@ -122,7 +122,13 @@ def cmd_run(args: argparse.Namespace) -> int:
                 return 3
             if scenario is not None:
                 if scenario["command"]["mode"] == "mission":
-                    ap.start_mission(_mission_items(args.mission), reason="scenario") if args.mission else None
+                    from autopilot.guidance import ALTITUDE, DEPTH, MissionItem
+
+                    items = [MissionItem(w["north"], w["east"], ALTITUDE if w["kind"] == "altitude" else DEPTH,
+                                         w["value"], w["speed"]) for w in scenario["mission"]]
+                    if not items:
+                        raise ConfigError(args.scenario, "mission", "mode mission needs at least one waypoint")
+                    ap.start_mission(items, reason="scenario")
                 else:
                     _command_from(ap, scenario["command"], "scenario")
                 pending = sorted((e for e in scenario["events"] if e["type"] == "command"), key=lambda e: e["t"])
@@ -144,7 +150,10 @@ def cmd_run(args: argparse.Namespace) -> int:
                     break
                 n += 1
         else:
-            apply_command(ap, args)
+            if scenario is not None:
+                _command_from(ap, scenario["command"], "scenario")
+            else:
+                apply_command(ap, args)
             ap.run_realtime(args.duration, stop=lambda: stop["flag"])
     finally:
         if args.status_json:

@@ -303,6 +303,7 @@ class Autopilot:
     def status(self) -> dict:
         return {"mode": self.mode.name, "time_us": self.now_us, "load": self.scheduler.load,
                 "tasks": self.scheduler.stats(), "mode_log": list(self.mode_log), "notes": list(self.notes),
+                "items_reached": list(self.items_reached),
                 "frames": self.sensors.frames, "bad_frames": self.sensors.bad_frames,
                 "unknown_frames": self.sensors.unknown_frames}
 

@@ -59,12 +59,20 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="python -m sil regress", description="the scenario library as a regression")
     ap.add_argument("--quick", action="store_true", help=f"only {', '.join(QUICK)}")
     ap.add_argument("--update", action="store_true", help="rewrite the baselines from this run")
+    ap.add_argument("--only", nargs="+", default=None, help="only these scenario names")
     ap.add_argument("--out", default="out/regress", help="output folder")
     ap.add_argument("--bus", default=None, help="bus spec; default: start a software bus")
     args = ap.parse_args(argv)
     files = sorted(configs.path("scenarios").glob("*.yaml"))
     if args.quick:
         files = [f for f in files if f.stem in QUICK]
+    if args.only:
+        unknown = set(args.only) - {f.stem for f in files}
+        if unknown:
+            print(f"sil regress: no scenario {', '.join(sorted(unknown))} in {configs.path('scenarios')}",
+                  file=sys.stderr)
+            return 2
+        files = [f for f in files if f.stem in args.only]
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     BASELINES.mkdir(exist_ok=True)

@@ -71,6 +71,8 @@ def metrics(data: np.ndarray, scenario: dict, plant_summary: dict, ap_status: di
             out[f"task_{tk['name']}_p99_us"] = tk["p99_us"]
         out["mode_changes"] = len(ap_status.get("mode_log", []))
         out["final_mode"] = ap_status.get("mode")
+        out["final_mode_depth"] = 1.0 if ap_status.get("mode") == "depth" else 0.0
+        out["items_reached"] = len(ap_status.get("items_reached", []))
     return out
 
 
@@ -87,18 +89,40 @@ def evaluate(checks: list[dict], mets: dict) -> list[dict]:
     return out
 
 
-def run_one(scenario_path: str, out: Path, bus: str | None, group: ProcessGroup, progress: bool) -> dict:
+def check_scenario(path: str) -> dict:
+    """Validate a scenario fully before any process starts: its own schema, the plant and autopilot
+    overrides against theirs, and the names its events refer to."""
+    from autopilot.core import load_config as load_ap
+    from plant_sim.plant import load_plant_config
+
+    sc = configs.load("scenario", path)
+    plant = load_plant_config(overrides=sc["plant"], overrides_source=path)
+    load_ap(None, sc["autopilot"] or None, path)
+    names = [p["name"] for p in plant["vehicle"]["payload"]]
+    for i, e in enumerate(sc["events"]):
+        if e["type"] == "payload_rate" and e["name"] not in names:
+            raise configs.ConfigError(path, f"events[{i}].name",
+                                      f"no payload {e['name']!r}; the vehicle carries {names}")
+    if sc["command"]["mode"] == "mission" and not sc["mission"]:
+        raise configs.ConfigError(path, "mission", "mode mission needs at least one waypoint")
+    return sc
+
+
+def run_one(scenario_path: str, out: Path, bus: str | None, group: ProcessGroup, progress: bool,
+            realtime: bool = False) -> dict:
     sc = configs.load("scenario", scenario_path)
     name = sc["name"]
     csv = out / f"{name}.csv"
     log = out / f"{name}.asc"
     status = out / f"{name}.autopilot.json"
     prog = out / f".{name}.progress"
+    rt = ["--realtime"] if realtime else []
+    ap_rt = ["--duration", str(sc["duration_s"] + 2.0)] if realtime else []
     ap = group.start(f"{name}.autopilot", [sys.executable, "-m", "autopilot", "run", "--bus", bus, "--scenario",
-                                            scenario_path, "--status-json", str(status)])
+                                            scenario_path, "--status-json", str(status), *rt, *ap_rt])
     plant = group.start(f"{name}.plant", [sys.executable, "-m", "plant_sim", "node", "--bus", bus, "--scenario",
                                           scenario_path, "--record", str(csv), "--log", str(log), "--progress",
-                                          str(prog)])
+                                          str(prog), *rt])
     t0 = time.monotonic()
     while plant.poll() is None:
         if ap.poll() not in (None, 0):
@@ -235,10 +259,11 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("scenarios", nargs="+", help="scenario YAML files (configs/scenarios/)")
     ap.add_argument("--out", default="out/sil", help="output folder (default out/sil)")
     ap.add_argument("--bus", default=None, help="bus spec; default: start a software bus on free ports")
+    ap.add_argument("--realtime", action="store_true", help="pace plant and autopilot on the wall clock")
     args = ap.parse_args(argv)
     for s in args.scenarios:
         try:
-            configs.load("scenario", s)
+            check_scenario(s)
         except configs.ConfigError as exc:
             print(f"configuration error: {exc}", file=sys.stderr)
             return 2
@@ -253,7 +278,7 @@ def main(argv: list[str] | None = None) -> int:
             _, ports = group.start_bus()
             bus = f"auvbus:{ports['unix']}"
         for s in args.scenarios:
-            results.append(run_one(s, out, bus, group, tty))
+            results.append(run_one(s, out, bus, group, tty, args.realtime))
     except ChildFailed as exc:
         print(f"sil run: {exc}", file=sys.stderr)
         return 1

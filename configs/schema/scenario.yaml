@@ -12,6 +12,18 @@ command:
   pitch_deg: {type: float, unit: deg, min: -80.0, max: 80.0, default: 0.0, doc: "Pitch set point"}
   speed: {type: float, unit: m/s, min: 0.0, max: 5.0, default: 1.5, doc: "Speed set point"}
   use_planes: {type: bool, default: true, doc: "False: planes neutral, depth and pitch left to the VBS"}
+mission:
+  type: list
+  min_length: 0
+  max_length: 256
+  default: []
+  doc: "Waypoints for mode mission: north, east (m) and a depth or an altitude; speed 0 = cruise speed"
+  items:
+    north: {type: float, unit: m, min: -1.0e7, max: 1.0e7, doc: "North of the origin"}
+    east: {type: float, unit: m, min: -1.0e7, max: 1.0e7, doc: "East of the origin"}
+    kind: {type: str, choices: [depth, altitude], doc: "What 'value' holds"}
+    value: {type: float, unit: m, min: 0.0, max: 11000.0, doc: "Depth or altitude at this waypoint"}
+    speed: {type: float, unit: m/s, min: 0.0, max: 5.0, default: 0.0, doc: "Speed to it (0: cruise)"}
 events:
   type: list
   min_length: 0

@@ -65,7 +65,10 @@ def test_bad_scenario_exits_2(tmp_path):
     assert r.returncode == 2 and "duraton_s" in r.stderr and "did you mean 'duration_s'" in r.stderr
     sc = dict(SCENARIO, events=[{"type": "payload_rate", "t": 1.0, "name": "anchor", "rate": -1.0}])
     r = run([str(write(tmp_path, sc)), "--out", str(tmp_path / "o2")], tmp_path)
-    assert r.returncode in (1, 2) and "anchor" in (r.stderr + r.stdout)
+    assert r.returncode == 2 and "events[0].name" in r.stderr and "anchor" in r.stderr
+    sc = dict(SCENARIO, autopilot={"vbs": {"strategy": "magic"}})
+    r = run([str(write(tmp_path, sc)), "--out", str(tmp_path / "o3")], tmp_path)
+    assert r.returncode == 2 and "vbs.strategy" in r.stderr
 
 
 def test_shipped_scenarios_are_valid():

@@ -1,0 +1,29 @@
+# Fig 3.21: lawnmower at 2 m/s, four legs of 600 m, 400 m apart, at 20 m depth; r0 = 2 L = 14.8 m.
+# Legs are 400 m apart because the turning circle at 2 m/s with full stern plane is ~360 m (README).
+# Schema: configs/schema/scenario.yaml. Budgets: measured values plus the margin noted.
+name: fig3.21_lawnmower
+description: Lawnmower survey at 2 m/s and 20 m depth; every hit zone entered
+duration_s: 3000.0
+plant:
+  plant:
+    initial:
+      position_ned: [0.0, 0.0, 20.0]
+      body_velocity: [2.0, 0.0, 0.0]
+      thrust: 125.6
+command: {mode: mission, speed: 2.0}
+mission:
+  - {north: 100.0, east: 0.0, kind: depth, value: 20.0}
+  - {north: 700.0, east: 0.0, kind: depth, value: 20.0}
+  - {north: 700.0, east: 400.0, kind: depth, value: 20.0}
+  - {north: 100.0, east: 400.0, kind: depth, value: 20.0}
+  - {north: 100.0, east: 800.0, kind: depth, value: 20.0}
+  - {north: 700.0, east: 800.0, kind: depth, value: 20.0}
+  - {north: 700.0, east: 1200.0, kind: depth, value: 20.0}
+  - {north: 100.0, east: 1200.0, kind: depth, value: 20.0}
+events: []
+checks:
+  # wall-clock budgets: preemption by the other processes on a 2-core machine gives a few overruns
+  - {metric: overruns, kind: max, limit: 20}
+  - {metric: task_attitude_p99_us, kind: max, limit: 200.0}
+  - {metric: final_mode_depth, kind: min, limit: 1.0}      # mission completed (then depth hold)
+  - {metric: items_reached, kind: min, limit: 8.0}         # all eight waypoints acquired
