@@ -46,6 +46,9 @@ class ConfigError(ValueError):
         where = f"{source}: {key}" if key else source
         super().__init__(f"{where}: {problem}")
 
+    def __reduce__(self) -> tuple:     # picklable across worker processes
+        return (ConfigError, (self.source, self.key, self.problem))
+
 
 class _UniqueKeyLoader(yaml.SafeLoader):
     """SafeLoader that refuses duplicate keys instead of silently keeping the last."""

@@ -33,6 +33,8 @@ def main(argv: list[str] | None = None) -> int:
     rn.set_defaults(func=None)
     rg = sub.add_parser("regress", help="run the scenario library against its checks and baselines", add_help=False)
     rg.set_defaults(func=None)
+    sw = sub.add_parser("sweep", help="parameter grid or seeded Monte Carlo of one scenario", add_help=False)
+    sw.set_defaults(func=None)
     be = sub.add_parser("bench", help="tick, bus and closed-loop speed, allocations")
     be.add_argument("--json", action="store_true")
     be.add_argument("--sim-s", type=float, default=600.0, help="length of the closed-loop runs (simulated s)")
@@ -50,6 +52,10 @@ def main(argv: list[str] | None = None) -> int:
         from sil.run import main as run_main
 
         return run_main(argv[1:])
+    if argv and argv[0] == "sweep":
+        from sil.sweep import main as sweep_main
+
+        return sweep_main(argv[1:])
     if argv and argv[0] == "regress":
         from sil.regress import main as regress_main
 

@@ -34,14 +34,19 @@ def metrics(data: np.ndarray, scenario: dict, plant_summary: dict, ap_status: di
     cmd = scenario["command"]
     out: dict = {"duration_s": float(t[-1])}
     alt = col["seabed"] - col["depth"]
-    if cmd["mode"] == "altitude":
-        err = alt[m] - cmd["altitude"]
-        out["altitude_rms_m"] = float(np.sqrt(np.mean(err ** 2)))
-        out["altitude_max_err_m"] = float(np.abs(err).max())
-    if cmd["mode"] == "depth":
-        err = col["depth"][m] - cmd["depth"]
-        out["depth_rms_m"] = float(np.sqrt(np.mean(err ** 2)))
-        out["depth_max_err_m"] = float(np.abs(err).max())
+    # the set point over time: the command, then each command event from its time on
+    kind = np.full(len(t), cmd["mode"], dtype=object)
+    target = np.full(len(t), cmd["altitude"] if cmd["mode"] == "altitude" else cmd["depth"])
+    for e in sorted((e for e in scenario["events"] if e["type"] == "command"), key=lambda e: e["t"]):
+        sel = t >= e["t"]
+        kind[sel] = e["mode"]
+        target[sel] = e["altitude"] if e["mode"] == "altitude" else e["depth"]
+    for mode, value, name in (("altitude", alt, "altitude"), ("depth", col["depth"], "depth")):
+        sel = m & (kind == mode)
+        if sel.any():
+            err = value[sel] - target[sel]
+            out[f"{name}_rms_m"] = float(np.sqrt(np.mean(err ** 2)))
+            out[f"{name}_max_err_m"] = float(np.abs(err).max())
     out["altitude_min_m"] = float(alt.min())
     fore = np.degrees(col["fin0"])
     aft_pitch = 0.5 * np.degrees(col["fin2"] + col["fin4"])

@@ -24,5 +24,5 @@ checks:
   - {metric: task_attitude_p99_us, kind: max, limit: 200.0}
   - {metric: task_vbs_p99_us, kind: max, limit: 400.0}
   - {metric: energy_total_kj, kind: max, limit: 697.0}   # measured 605.2 kJ, +15 % +1
-  - {metric: depth_rms_m, kind: max, limit: 792.503}   # measured 720.412 m, +10 % +0.05
+  - {metric: depth_rms_m, kind: max, limit: 531.382}   # measured 483.029 m, +10 % +0.05
   - {metric: depth_final_m, kind: min, limit: 999.0}   # 1000 m reached within 1150 s at 2 m/s

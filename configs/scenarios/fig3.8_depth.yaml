@@ -19,4 +19,4 @@ checks:
   - {metric: task_attitude_p99_us, kind: max, limit: 200.0}
   - {metric: task_vbs_p99_us, kind: max, limit: 400.0}
   - {metric: energy_total_kj, kind: max, limit: 105.0}   # measured 90.5 kJ, +15 % +1
-  - {metric: depth_rms_m, kind: max, limit: 19.869}   # measured 18.017 m, +10 % +0.05
+  - {metric: depth_rms_m, kind: max, limit: 7.547}   # measured 6.815 m, +10 % +0.05

@@ -20,4 +20,4 @@ checks:
   - {metric: task_attitude_p99_us, kind: max, limit: 200.0}
   - {metric: task_vbs_p99_us, kind: max, limit: 400.0}
   - {metric: energy_total_kj, kind: max, limit: 51.8}   # measured 44.2 kJ, +15 % +1
-  - {metric: depth_rms_m, kind: max, limit: 21.395}   # measured 19.404 m, +10 % +0.05
+  - {metric: depth_rms_m, kind: max, limit: 4.642}   # measured 4.175 m, +10 % +0.05

@@ -20,4 +20,4 @@ checks:
   - {metric: task_attitude_p99_us, kind: max, limit: 200.0}
   - {metric: task_vbs_p99_us, kind: max, limit: 400.0}
   - {metric: energy_total_kj, kind: max, limit: 55.5}   # measured 47.4 kJ, +15 % +1
-  - {metric: depth_rms_m, kind: max, limit: 20.39}   # measured 18.491 m, +10 % +0.05
+  - {metric: depth_rms_m, kind: max, limit: 7.251}   # measured 6.546 m, +10 % +0.05

@@ -1,0 +1,189 @@
+"""``python -m sil sweep SCENARIO.yaml (--grid KEY=V1,V2 ... | --monte-carlo N --seed S)``.
+
+Runs variants of one scenario in parallel worker processes, each an in-process lockstep loop
+(the same frames, codec and trajectory as two processes over the bus; see the tests), and writes
+one table: ``sweep.csv`` (and ``sweep.json``) with the varied values, every metric and whether the
+scenario's checks passed.
+
+* ``--grid a.b.c=1,2,3``: every combination of the listed values; KEY is a dotted path into the
+  scenario (``autopilot.depth.kp_deg_per_m``, ``plant.environment.current_ned``, ``command.speed``).
+* ``--monte-carlo N --seed S``: N seeded draws of sensor noise (depth, attitude, rates, velocity,
+  altitude), a water current, a mass error and a buoyancy error at trim, and +-10 % on the plane
+  and VBS gains.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import itertools
+import json
+import math
+import sys
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+import configs
+from configs.schema import deep_merge
+
+
+def set_path(d: dict, path: str, value: object) -> dict:
+    out = json.loads(json.dumps(d))
+    keys = path.split(".")
+    cur = out
+    for k in keys[:-1]:
+        cur = cur.setdefault(k, {})
+        if not isinstance(cur, dict):
+            raise configs.ConfigError("--grid", path, f"{k} is not a section")
+    cur[keys[-1]] = value
+    return out
+
+
+def run_variant(sc: dict) -> dict:
+    """One scenario (validated dict) in one process; returns its metrics and checks."""
+    from autopilot.cli import _command_from
+    from plant_sim.events import PlantEvents
+    from sil.lockstep import InProcessLoop
+    from sil.run import evaluate, metrics
+
+    loop = InProcessLoop(plant_overrides=sc["plant"] or None, ap_overrides=sc["autopilot"] or None)
+    ap, plant = loop.ap, loop.plant
+    events = PlantEvents(sc["events"], plant)
+    pending = sorted((e for e in sc["events"] if e["type"] == "command"), key=lambda e: e["t"])
+
+    def before_tick(now_us: int) -> None:
+        while pending and pending[0]["t"] * 1e6 <= now_us + 1:
+            _command_from(ap, pending.pop(0), "sweep event")
+
+    ap.before_tick = before_tick
+
+    def command() -> None:
+        c = sc["command"]
+        if c["mode"] == "mission":
+            from autopilot.guidance import ALTITUDE, DEPTH, MissionItem
+
+            ap.start_mission([MissionItem(w["north"], w["east"], ALTITUDE if w["kind"] == "altitude" else DEPTH,
+                                          w["value"], w["speed"]) for w in sc["mission"]], reason="sweep")
+        else:
+            _command_from(ap, c, "sweep")
+
+    steps = int(round(sc["duration_s"] * 1e6 / plant.dt_us))
+    from plant_sim.record import Recorder
+
+    rec = Recorder(steps)
+    rec.record(plant, ap)
+    node = loop.node
+    for k in range(steps):
+        if k == 1:               # as `autopilot run`: the command after the first exchange
+            command()
+        events.apply_due()
+        node.publish()
+        ap.lockstep_once(timeout_s=1.0)
+        node.wait_sync(plant.step_index)
+        plant.step()
+        rec.record(plant, ap)
+    psum = {"energy_kJ": {k: v / 1e3 for k, v in plant.energy.items()}}
+    st = ap.status()
+    mets = metrics(rec.data[: rec.n], sc, psum, st)
+    checks = evaluate(sc["checks"], mets)
+    return {"metrics": mets, "passed": all(c["passed"] for c in checks), "checks": checks}
+
+
+def _draw(rng: np.random.Generator, sc: dict) -> tuple[dict, dict]:
+    """One Monte Carlo variant: (overrides applied, scenario)."""
+    drawn = {
+        "noise_depth_m": float(rng.uniform(0.0, 0.05)),
+        "noise_attitude_rad": float(rng.uniform(0.0, math.radians(0.3))),
+        "noise_rates_rad_s": float(rng.uniform(0.0, math.radians(0.2))),
+        "noise_velocity_m_s": float(rng.uniform(0.0, 0.02)),
+        "noise_altitude_m": float(rng.uniform(0.0, 0.2)),
+        "current_north_m_s": float(rng.normal(0.0, 0.1)),
+        "current_east_m_s": float(rng.normal(0.0, 0.1)),
+        "mass_error_kg": float(rng.normal(0.0, 5.0)),
+        "buoyancy_error_n": float(rng.normal(0.0, 20.0)),
+        "gain_scale": float(rng.uniform(0.9, 1.1)),
+        "seed": int(rng.integers(0, 2**31)),
+    }
+    chan = {k: {"noise_std": drawn[f"noise_{n}"], "bias": 0.0, "latency_ms": 0.0, "dropout": 0.0}
+            for k, n in (("depth", "depth_m"), ("attitude", "attitude_rad"), ("rates", "rates_rad_s"),
+                         ("velocity", "velocity_m_s"), ("altitude", "altitude_m"))}
+    base_ap = configs.load("autopilot", configs.path("autopilot.yaml"), sc["autopilot"] or None, "sweep")
+    g = drawn["gain_scale"]
+    gains = {"depth": {k: v * g for k, v in base_ap["depth"].items()},
+             "pitch": {k: v * g for k, v in base_ap["pitch"].items()},
+             "heading": {k: v * g for k, v in base_ap["heading"].items()},
+             "vbs": {"coupled": {k: (v * g if isinstance(v, float) and k.endswith(("deg", "deg_s")) else v)
+                                 for k, v in base_ap["vbs"]["coupled"].items()}}}
+    plant_ov = deep_merge(sc["plant"], {
+        "sensors": {"seed": drawn["seed"], "channels": chan},
+        "environment": {"current_ned": [drawn["current_north_m_s"], drawn["current_east_m_s"], 0.0]},
+        "vehicle": {"mass": 2200.0 + drawn["mass_error_kg"],
+                    "trim": {"depth": 0.0, "tank_water_l": [30.0, 30.0], "net_buoyancy": drawn["buoyancy_error_n"]}},
+    })
+    out = dict(sc, plant=plant_ov, autopilot=deep_merge(sc["autopilot"], gains))
+    return drawn, out
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(prog="python -m sil sweep", description="parameter grid or Monte Carlo of a scenario")
+    ap.add_argument("scenario")
+    g = ap.add_mutually_exclusive_group(required=True)
+    g.add_argument("--grid", action="append", metavar="KEY=V1,V2", help="dotted scenario key and its values")
+    g.add_argument("--monte-carlo", type=int, metavar="N", help="number of seeded draws")
+    ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--out", default="out/sweep")
+    args = ap.parse_args(argv)
+    try:
+        base_raw = configs.read_yaml(args.scenario)
+        configs.validate("scenario", base_raw, args.scenario, Path(args.scenario).parent)
+        variants: list[tuple[dict, dict]] = []
+        if args.grid:
+            axes = []
+            for spec in args.grid:
+                if "=" not in spec:
+                    raise configs.ConfigError("--grid", spec, "expected KEY=V1,V2,...")
+                key, vals = spec.split("=", 1)
+                axes.append((key, [yaml.safe_load(v) for v in vals.split(",")]))
+            for combo in itertools.product(*[v for _, v in axes]):
+                raw = base_raw
+                params = {}
+                for (key, _), v in zip(axes, combo):
+                    raw = set_path(raw, key, v)
+                    params[key] = v
+                variants.append((params, configs.validate("scenario", raw, f"{args.scenario} with {params}",
+                                                          Path(args.scenario).parent)))
+        else:
+            if args.monte_carlo < 1:
+                raise configs.ConfigError("--monte-carlo", "", "needs N >= 1")
+            base = configs.validate("scenario", base_raw, args.scenario, Path(args.scenario).parent)
+            rng = np.random.default_rng(args.seed)
+            variants = [_draw(rng, base) for _ in range(args.monte_carlo)]
+        from autopilot.core import load_config as load_ap
+        from plant_sim.plant import load_plant_config
+
+        for params, sc in variants:      # every variant complete and valid before any worker starts
+            load_plant_config(overrides=sc["plant"] or None, overrides_source=f"{args.scenario} with {params}")
+            load_ap(None, sc["autopilot"] or None, f"{args.scenario} with {params}")
+    except configs.ConfigError as exc:
+        print(f"configuration error: {exc}", file=sys.stderr)
+        return 2
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    with ProcessPoolExecutor(max_workers=max(1, args.workers)) as ex:
+        results = list(ex.map(run_variant, [sc for _, sc in variants]))
+    keys = sorted({k for r in results for k, v in r["metrics"].items() if isinstance(v, (int, float))})
+    pkeys = list(variants[0][0])
+    with open(out / "sweep.csv", "w", newline="", encoding="utf-8") as fh:
+        w = csv.writer(fh)
+        w.writerow(["run", *pkeys, "passed", *keys])
+        for i, ((params, _), r) in enumerate(zip(variants, results)):
+            w.writerow([i, *[params[k] for k in pkeys], r["passed"], *[r["metrics"].get(k) for k in keys]])
+    (out / "sweep.json").write_text(json.dumps([{"params": p, **r} for (p, _), r in zip(variants, results)],
+                                               indent=1, default=str))
+    n_ok = sum(r["passed"] for r in results)
+    print(f"{len(results)} runs: {n_ok} passed their checks, {len(results) - n_ok} failed; table: {out / 'sweep.csv'}")
+    return 0

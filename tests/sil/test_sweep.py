@@ -1,0 +1,49 @@
+"""`python -m sil sweep`: a grid and a seeded Monte Carlo write one table; the same seed gives the same table."""
+
+import csv
+import subprocess
+import sys
+
+import configs
+
+
+def sweep(args, tmp_path):
+    return subprocess.run([sys.executable, "-m", "sil", "sweep", *args], capture_output=True, text=True,
+                          timeout=300, cwd=tmp_path)
+
+
+def rows(path):
+    with open(path, newline="") as fh:
+        return list(csv.DictReader(fh))
+
+
+def test_grid(tmp_path):
+    sc = str(configs.path("scenarios/fig3.4_speed.yaml"))
+    r = sweep([sc, "--grid", "autopilot.thrust.kp=300,1000", "--grid", "duration_s=60,80",
+               "--out", str(tmp_path / "g")], tmp_path)
+    assert r.returncode == 0, r.stderr
+    t = rows(tmp_path / "g" / "sweep.csv")
+    assert [(x["autopilot.thrust.kp"], x["duration_s"]) for x in t] == [("300", "60.0"), ("300", "80.0"),
+                                                                       ("1000", "60.0"), ("1000", "80.0")]
+    assert [float(x["duration_s"]) for x in t] == [60.0, 80.0, 60.0, 80.0]
+    # the run with the stiffer speed loop differs from the softer one (the thrust leaves its limit later)
+    assert t[0]["energy_thrust_kj"] != t[2]["energy_thrust_kj"]
+
+
+def test_monte_carlo_is_seeded(tmp_path):
+    sc = str(configs.path("scenarios/fig3.8_depth.yaml"))
+    a = sweep([sc, "--monte-carlo", "2", "--seed", "3", "--out", str(tmp_path / "a")], tmp_path)
+    b = sweep([sc, "--monte-carlo", "2", "--seed", "3", "--out", str(tmp_path / "b")], tmp_path)
+    assert a.returncode == 0 and b.returncode == 0, a.stderr + b.stderr
+    ta, tb = rows(tmp_path / "a" / "sweep.csv"), rows(tmp_path / "b" / "sweep.csv")
+    wall = ("overruns", "slips", "skips", "rt_factor")     # wall-clock figures are not seeded
+    same = [{k: v for k, v in x.items() if not k.startswith("task_") and k not in wall} for x in ta]
+    assert same == [{k: v for k, v in x.items() if not k.startswith("task_") and k not in wall} for x in tb]
+    assert len(ta) == 2
+    assert ta[0]["mass_error_kg"] != ta[1]["mass_error_kg"]
+
+
+def test_bad_grid_key_exits_2(tmp_path):
+    sc = str(configs.path("scenarios/fig3.4_speed.yaml"))
+    r = sweep([sc, "--grid", "autopilot.thrust.kpp=1", "--out", str(tmp_path / "x")], tmp_path)
+    assert r.returncode == 2 and "kpp" in r.stderr
