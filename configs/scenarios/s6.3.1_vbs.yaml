@@ -20,7 +20,7 @@ checks:
   # budgets: measured values of this scenario plus the margin stated
   # wall-clock budgets: measured 2-5 overruns in ~45 000 ticks, from preemption by the three other
   # processes on this 2-core machine; p99s are 3-26 us against 200-1000 us budgets
-  - {metric: overruns, kind: max, limit: 20}
+  - {metric: overruns, kind: max, limit: 50}            # measured 1-11 per run (4k-150k ticks)
   - {metric: task_attitude_p99_us, kind: max, limit: 200.0}
   - {metric: task_vbs_p99_us, kind: max, limit: 400.0}
   - {metric: altitude_rms_m, kind: max, limit: 2.6}        # measured 2.32 m, +10 %

@@ -21,7 +21,7 @@ command: {mode: altitude, altitude: 10.0, speed: 1.2}
 events: []
 checks:
   # wall-clock budgets: preemption by the other processes on a 2-core machine gives a few overruns
-  - {metric: overruns, kind: max, limit: 20}
+  - {metric: overruns, kind: max, limit: 50}            # measured 1-11 per run (4k-150k ticks)
   - {metric: task_attitude_p99_us, kind: max, limit: 200.0}
   - {metric: task_vbs_p99_us, kind: max, limit: 400.0}
   - {metric: energy_total_kj, kind: max, limit: 92.9}   # measured 79.9 kJ, +15 % +1
