@@ -6,7 +6,6 @@ events (mode changes, notes) go to bounded rings.
 
 from __future__ import annotations
 
-import math
 import time
 from array import array
 from collections import deque
@@ -307,6 +306,3 @@ class Autopilot:
                 "frames": self.sensors.frames, "bad_frames": self.sensors.bad_frames,
                 "unknown_frames": self.sensors.unknown_frames}
 
-
-def finite(x: float) -> bool:
-    return math.isfinite(x)

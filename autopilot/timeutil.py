@@ -21,11 +21,6 @@ def u32_after(a: int, b: int) -> bool:
     return u32_diff(a, b) > 0
 
 
-def elapsed(now: int, since: int) -> int:
-    """now - since for internal (unbounded) times; defined for symmetry with u32_diff."""
-    return now - since
-
-
 class Unwrapper:
     """Turns a wrapping 32-bit time stream into an unbounded monotonic integer time."""
 
