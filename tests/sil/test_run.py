@@ -77,3 +77,14 @@ def test_shipped_scenarios_are_valid():
     for p in sorted(configs.path("scenarios").glob("*.yaml")):
         sc = configs.load("scenario", p)
         assert sc["checks"], p
+
+
+def test_dead_child_is_reported_and_reaped(tmp_path):
+    """The autopilot cannot start (its bus spec names a socket nobody serves): sil run says which
+    child died, with its status and last output, exits 1, and leaves nothing running (the
+    no_leaked_children fixture checks the last part)."""
+    sc = dict(SCENARIO, name="orphan", duration_s=5.0)
+    r = run([str(write(tmp_path, sc)), "--out", str(tmp_path / "o"), "--bus",
+             f"auvbus:{tmp_path / 'nobody.sock'}"], tmp_path)
+    assert r.returncode == 1
+    assert "exited with status" in r.stderr and "last output" in r.stderr
