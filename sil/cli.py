@@ -42,7 +42,9 @@ def main(argv: list[str] | None = None) -> int:
     co = sub.add_parser("compare", help="Chapters 5 and 6 rerun beside the thesis")
     co.add_argument("--json", action="store_true")
     co.add_argument("--workers", type=int, default=2)
-    co.set_defaults(func=lambda a: __import__("sil.compare", fromlist=["main"]).main(a.json, a.workers))
+    co.add_argument("--from", dest="from_dir", default=None,
+                    help="read the vehicle runs from this sil regress output folder instead of running them")
+    co.set_defaults(func=lambda a: __import__("sil.compare", fromlist=["main"]).main(a.json, a.workers, a.from_dir))
     argv = sys.argv[1:] if argv is None else argv
     if argv and argv[0] == "bus":
         from sil.bus.broker import main as bus_main

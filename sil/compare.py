@@ -1,15 +1,21 @@
 """``python -m sil compare``: Chapters 5 and 6 rerun, ours beside the thesis (RESULTS.md section 4).
 
-Rows ``{"id", "metric", "thesis", "ours", "unit", "holds", "note"}``. ``holds`` judges the thesis'
-stated outcome (the criterion is in ``note``); ``None`` where the thesis gives no number or claim
-for that metric (energy per consumer, our extra guard runs). Runs are spread over two worker
-processes.
+Rows ``{"id", "metric", "thesis", "ours", "unit", "holds", "note"}``. With ``--from DIR`` the
+vehicle rows are read from the runs that ``sil regress --out DIR`` made (the scenario library),
+not run again. ``holds`` judges the thesis' stated outcome (the criterion is in ``note``);
+``None`` where the thesis gives no number or claim for that metric (energy per consumer, our
+extra guard runs). Runs are spread over two worker processes.
 """
 
 from __future__ import annotations
 
+import json
 import math
+import sys
 from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+import numpy as np
 
 from sil import thesis as T
 
@@ -52,12 +58,54 @@ def _run(job: str) -> tuple[str, dict]:
     raise ValueError(job)
 
 
+# the scenario file of the library that each vehicle job of this comparison is (sil regress writes
+# NAME.csv and NAME.metrics.json; `sil compare --from DIR` reads them instead of running again)
+SCENARIO_OF = {
+    "fig5.21": "fig5.21_vbs_depth", "fig5.24": "fig5.24_vbs_pitch", "fig5.26": "fig5.26_vbs_depth_pitch",
+    "incline:naive": "fig6.3_naive", "incline:coupled": "fig6.8_coupled",
+    "sinusoid:raw": "fig6.10_raw", "sinusoid:bessel": "fig6.12_bessel",
+    **{f"{s}:{v}": f"{s}_{n}" for s in ("s6.3.1", "s6.3.2", "s6.3.3", "s6.3.4")
+       for v, n in (("off", "novbs"), ("coupled", "vbs"), ("guard", "guard"))},
+}
+
+
+def _from_run(job: str, folder: Path) -> tuple[str, dict]:
+    """The metrics of one job from a regression's (or sil run's) output folder."""
+    from plant_sim.record import Recorder
+
+    name = SCENARIO_OF[job]
+    csv, met = folder / f"{name}.csv", folder / f"{name}.metrics.json"
+    if not csv.exists() or not met.exists():
+        raise FileNotFoundError(f"{folder}: no {csv.name} / {met.name} (run: python -m sil regress --out {folder})")
+    rec = Recorder(0)
+    rec.data = np.loadtxt(csv, delimiter=",", skiprows=1)
+    rec.n = len(rec.data)
+    m = json.loads(met.read_text())
+    energy_j = {k[len("energy_"):-len("_kj")]: v * 1e3 for k, v in m.items()
+                if k.startswith("energy_") and k.endswith("_kj") and k not in ("energy_total_kj", "energy_vbs_kj")}
+    kind = job.split(":")[0]
+    if kind == "fig5.21":
+        return job, T.measure_5_21(rec, energy_j)
+    if kind == "fig5.24":
+        return job, T.measure_5_24(rec, energy_j)
+    if kind == "fig5.26":
+        return job, T.measure_5_26(rec, energy_j)
+    if kind in ("s6.3.3", "s6.3.4"):
+        return job, T.measure_level(rec, energy_j, 50.0 if kind == "s6.3.3" else 4000.0)
+    return job, T.measure_follow(rec, energy_j, 10.0)
+
+
 JOBS = ["fig5.10", "fig5.18", "fig5.21", "fig5.24", "fig5.26", "incline:naive", "incline:coupled",
         "sinusoid:raw", "sinusoid:bessel"] + [f"{s}:{v}" for s in ("s6.3.1", "s6.3.2", "s6.3.3", "s6.3.4")
                                                for v in ("off", "coupled", "guard")]
 
 
-def run_all(workers: int = 2) -> dict[str, dict]:
+def run_all(workers: int = 2, from_dir: str | None = None) -> dict[str, dict]:
+    if from_dir is not None:
+        folder = Path(from_dir)
+        res = dict(_from_run(j, folder) for j in JOBS if j in SCENARIO_OF)
+        res.update(dict(_run(j) for j in JOBS if j not in SCENARIO_OF))   # the tank bench runs
+        return res
     if workers <= 1:
         return dict(_run(j) for j in JOBS)
     with ProcessPoolExecutor(max_workers=workers) as ex:
@@ -182,10 +230,12 @@ def _consumers(r: dict) -> str:
     return ", ".join(f"{k} {v:.1f}" for k, v in r["by_consumer_kJ"].items() if v > 0.05)
 
 
-def main(as_json: bool = False, workers: int = 2) -> int:
-    import json
-
-    res = run_all(workers)
+def main(as_json: bool = False, workers: int = 2, from_dir: str | None = None) -> int:
+    try:
+        res = run_all(workers, from_dir)
+    except FileNotFoundError as exc:
+        print(f"sil compare: {exc}", file=sys.stderr)
+        return 2
     rs = rows(res)
     if as_json:
         print(json.dumps({"rows": rs}, indent=1, default=str))

@@ -152,6 +152,7 @@ def run_one(scenario_path: str, out: Path, bus: str | None, group: ProcessGroup,
     st = json.loads(status.read_text()) if status.exists() else None
     data = np.loadtxt(csv, delimiter=",", skiprows=1)
     mets = metrics(data, sc, psum, st)
+    (out / f"{name}.metrics.json").write_text(json.dumps(mets, indent=1, default=str), encoding="utf-8")
     checks = evaluate(sc["checks"], mets)
     if prog.exists():
         prog.unlink()

@@ -34,7 +34,11 @@ def _loop(depth: float, speed: float, strategy: str, seabed: dict | None = None,
 
 
 def _energy(loop: InProcessLoop) -> dict:
-    e = loop.plant.energy
+    return energy_metrics(loop.plant.energy)
+
+
+def energy_metrics(e: dict) -> dict:
+    """Energy metrics (kJ) from the plant's per-consumer energy (J)."""
     vbs = sum(v for k, v in e.items() if k.startswith(("pump_", "valves_")))
     return {"energy_kJ": sum(e.values()) / 1e3, "vbs_energy_kJ": vbs / 1e3, "thrust_energy_kJ": e["thrust"] / 1e3,
             "planes_energy_kJ": (e["planes_fore"] + e["planes_aft"]) / 1e3,
@@ -69,10 +73,13 @@ def fig5_21(speed: float = 0.0, duration: float = 800.0) -> dict:
     loop = _loop(1.0, speed, "depth")
     loop.at(DT, lambda lp: lp.ap.hold_depth(1.0, 0.0, speed, use_planes=False))
     loop.at(30.0, lambda lp: lp.ap.hold_depth(21.0, 0.0, speed, use_planes=False))
-    r = loop.run(duration)
+    return measure_5_21(loop.run(duration), loop.plant.energy)
+
+
+def measure_5_21(r: object, energy_j: dict) -> dict:
     t, z = r.col("t"), r.col("depth")
     return {"settle_s": settle_time(t, z, 21.0, 0.5, 30.0) - 30.0, "overshoot_m": float(max(z.max() - 21.0, 0.0)),
-            **_energy(loop)}
+            **energy_metrics(energy_j)}
 
 
 def fig5_24(speed: float = 0.0, duration: float = 800.0) -> dict:
@@ -80,11 +87,14 @@ def fig5_24(speed: float = 0.0, duration: float = 800.0) -> dict:
     loop = _loop(50.0, speed, "pitch")
     loop.at(DT, lambda lp: lp.ap.hold_depth(50.0, 0.0, speed, use_planes=False))
     loop.at(30.0, lambda lp: lp.ap.hold_depth(50.0, 0.0, speed, pitch=10 * DEG, use_planes=False))
-    r = loop.run(duration)
+    return measure_5_24(loop.run(duration), loop.plant.energy)
+
+
+def measure_5_24(r: object, energy_j: dict) -> dict:
     t, th = r.col("t"), r.col("pitch") / DEG
     first = t[np.argmax(th >= 9.5)] - 30.0 if (th >= 9.5).any() else math.inf
     return {"reach_s": float(first), "settle_s": settle_time(t, th, 10.0, 1.0, 30.0) - 30.0,
-            "final_deg": float(th[-1]), **_energy(loop)}
+            "final_deg": float(th[-1]), **energy_metrics(energy_j)}
 
 
 def fig5_26(speed: float = 0.0, duration: float = 900.0) -> dict:
@@ -92,11 +102,14 @@ def fig5_26(speed: float = 0.0, duration: float = 900.0) -> dict:
     loop = _loop(1.0, speed, "depth_pitch")
     loop.at(DT, lambda lp: lp.ap.hold_depth(1.0, 0.0, speed, use_planes=False))
     loop.at(30.0, lambda lp: lp.ap.hold_depth(21.0, 0.0, speed, pitch=10 * DEG, use_planes=False))
-    r = loop.run(duration)
+    return measure_5_26(loop.run(duration), loop.plant.energy)
+
+
+def measure_5_26(r: object, energy_j: dict) -> dict:
     t, z, th = r.col("t"), r.col("depth"), r.col("pitch") / DEG
     return {"depth_reach_s": float(t[np.argmax(z >= 20.5)] - 30.0) if (z >= 20.5).any() else math.inf,
             "depth_settle_s": settle_time(t, z, 21.0, 0.5, 30.0) - 30.0,
-            "pitch_settle_s": settle_time(t, th, 10.0, 1.0, 30.0) - 30.0, **_energy(loop)}
+            "pitch_settle_s": settle_time(t, th, 10.0, 1.0, 30.0) - 30.0, **energy_metrics(energy_j)}
 
 
 # ----------------------------------------------------------------------------------- Chapter 6
@@ -120,18 +133,24 @@ def bottom_follow(strategy: str, seabed: dict, speed: float = 1.5, duration: flo
     for t_s, fn in events:
         loop.at(t_s, fn)
     r = loop.run(duration)
+    out = measure_follow(r, loop.plant.energy, altitude)
+    out["_rec"] = r
+    return out
+
+
+def measure_follow(r: object, energy_j: dict, altitude: float) -> dict:
+    """Metrics of a bottom-following run from its record and per-consumer energy (J)."""
     t = r.col("t")
     alt = r.col("seabed") - r.col("depth")
     m = t >= 60.0
     err = alt[m] - altitude
     out = {"depth_rms_m": float(np.sqrt(np.mean(err ** 2))), "depth_max_err_m": float(np.abs(err).max()),
-           **_plane_metrics(r, 60.0), **_energy(loop),
+           **_plane_metrics(r, 60.0), **energy_metrics(energy_j),
            "mass_fore_change_kg": float(r.col("mass_fore")[-1] - r.col("mass_fore")[0]),
            "mass_aft_change_kg": float(r.col("mass_aft")[-1] - r.col("mass_aft")[0])}
     # failure: the first time the altitude error exceeds 5 m for good (depth no longer followed)
     bad = np.abs(alt - altitude) > 5.0
     out["failure_s"] = float(t[np.argmax(bad)]) if bad.any() else None
-    out["_rec"] = r
     return out
 
 
@@ -145,17 +164,22 @@ def level_hold(strategy: str, depth: float, speed: float = 1.5, duration: float 
     for t_s, fn in events:
         loop.at(t_s, fn)
     r = loop.run(duration)
+    out = measure_level(r, loop.plant.energy, depth)
+    out["_rec"] = r
+    return out
+
+
+def measure_level(r: object, energy_j: dict, depth: float) -> dict:
+    """Metrics of a level depth hold from its record and per-consumer energy (J)."""
     t, z = r.col("t"), r.col("depth")
     err = z[t >= 60.0] - depth
     bad = np.abs(z - depth) > 2.0
-    out = {"depth_rms_m": float(np.sqrt(np.mean(err ** 2))), "depth_max_err_m": float(np.abs(err).max()),
-           "pitch_max_deg": float(np.abs(r.col("pitch")[t >= 60.0]).max() / DEG),
-           "failure_s": float(t[np.argmax(bad)]) if bad.any() else None,
-           **_plane_metrics(r, 60.0), **_energy(loop),
-           "mass_fore_change_kg": float(r.col("mass_fore")[-1] - r.col("mass_fore")[0]),
-           "mass_aft_change_kg": float(r.col("mass_aft")[-1] - r.col("mass_aft")[0])}
-    out["_rec"] = r
-    return out
+    return {"depth_rms_m": float(np.sqrt(np.mean(err ** 2))), "depth_max_err_m": float(np.abs(err).max()),
+            "pitch_max_deg": float(np.abs(r.col("pitch")[t >= 60.0]).max() / DEG),
+            "failure_s": float(t[np.argmax(bad)]) if bad.any() else None,
+            **_plane_metrics(r, 60.0), **energy_metrics(energy_j),
+            "mass_fore_change_kg": float(r.col("mass_fore")[-1] - r.col("mass_fore")[0]),
+            "mass_aft_change_kg": float(r.col("mass_aft")[-1] - r.col("mass_aft")[0])}
 
 
 CABLE = {"payload": [{"name": "cable", "mass": 80.0, "volume_l": 0.0, "position": [0.0, 0.0, 0.0]}]}

@@ -85,3 +85,23 @@ def test_reduced_speed_does_not_fail_without_vbs(rows):
     no saturation): it is 0.25 % positively buoyant at 400 m, while the thesis' vehicle needed lift."""
     off = rows[1]["s6.3.2:off"]
     assert off["failure_s"] is None and off["saturation_s"] == 0.0 and 12.0 < off["mean_fore_deg"] < 16.0
+
+
+def test_compare_reads_the_regression_runs(tmp_path):
+    """`sil compare --from DIR` reads the runs `sil regress --out DIR` made; for a scenario whose
+    definition matches the in-process one exactly, the metrics are the same to the last bit."""
+    import subprocess
+    import sys
+
+    from sil import compare, thesis
+
+    r = subprocess.run([sys.executable, "-m", "sil", "regress", "--only", "fig5.24_vbs_pitch", "--out", str(tmp_path)],
+                       capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stdout + r.stderr
+    _, from_run = compare._from_run("fig5.24", tmp_path)
+    direct = thesis.fig5_24()
+    for k in ("reach_s", "settle_s", "final_deg", "energy_kJ", "vbs_energy_kJ"):
+        assert from_run[k] == direct[k], k
+    missing = subprocess.run([sys.executable, "-m", "sil", "compare", "--from", str(tmp_path)],
+                             capture_output=True, text=True, timeout=300)
+    assert missing.returncode == 2 and "fig5.21_vbs_depth.csv" in missing.stderr
