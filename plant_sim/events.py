@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from plant_sim.plant import Plant
 
-PLANT_EVENTS = ("payload_rate", "current", "altimeter_range", "pump_failure")
+PLANT_EVENTS = ("payload_rate", "current", "altimeter_range", "pump_failure", "sensor_fault")
 
 
 class PlantEvents:
@@ -29,6 +29,12 @@ class PlantEvents:
                 p.current_ned = list(e["ned"])
             elif kind == "altimeter_range":
                 p.sensors.max_range = e["range"]
+            elif kind == "sensor_fault":
+                ch = getattr(p.sensors, e["channel"])
+                ch.noise, ch.bias, ch.dropout = e["noise_std"], e["bias"], e["dropout"]
+                ch.ideal = ch.noise == 0.0 and ch.bias == 0.0 and ch.delay == 0 and ch.dropout == 0.0
+                ss = p.sensors
+                ss.all_ideal = ss.all_ideal and ch.ideal
             elif kind == "pump_failure":
                 for tank in p.tanks:
                     if tank.name == e["tank"]:

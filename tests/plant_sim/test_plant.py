@@ -211,3 +211,22 @@ def test_current_acts_through_relative_velocity(make_plant):
     for _ in range(round(60.0 / p.dt)):
         p.step()
     assert p.nu[0] == pytest.approx(0.5, abs=1e-9) and p.pos[0] == pytest.approx(30.0, rel=1e-9)
+
+
+def test_scenario_events_act_on_the_plant(make_plant):
+    from plant_sim.events import PlantEvents
+
+    p = make_plant(plant={"initial": AT_50M})
+    ev = PlantEvents([{"type": "sensor_fault", "t": 0.1, "channel": "depth", "noise_std": 0.0, "bias": 2.0,
+                       "dropout": 0.0},
+                      {"type": "pump_failure", "t": 0.1, "tank": "fore"},
+                      {"type": "current", "t": 0.2, "ned": [0.3, 0.0, 0.0]},
+                      {"type": "altimeter_range", "t": 0.2, "range": 1.0}], p)
+    p.commands.vbs[0].pump_dir, p.commands.vbs[0].pump_level = 1, 1.0
+    for _ in range(20):
+        ev.apply_due()
+        p.step()
+    assert p.frame.depth == pytest.approx(p.pos[2] + 2.0)        # biased depth sensor
+    assert p.tanks[0].pump_failed and p.tanks[0].q_pump == 0.0
+    assert p.current_ned == [0.3, 0.0, 0.0] and p.sensors.max_range == 1.0
+    assert [k for _, k in ev.applied] == ["sensor_fault", "pump_failure", "current", "altimeter_range"]
