@@ -101,6 +101,10 @@ def check_scenario(path: str) -> dict:
     from plant_sim.plant import load_plant_config
 
     sc = configs.load("scenario", path)
+    if sc["kind"] == "tank_bench":
+        if sc["bench"].get("test") not in ("cycle", "mass_step"):
+            raise configs.ConfigError(path, "bench.test", "must be cycle or mass_step")
+        return sc
     plant = load_plant_config(overrides=sc["plant"], overrides_source=path)
     load_ap(None, sc["autopilot"] or None, path)
     names = [p["name"] for p in plant["vehicle"]["payload"]]
@@ -117,6 +121,18 @@ def run_one(scenario_path: str, out: Path, bus: str | None, group: ProcessGroup,
             realtime: bool = False) -> dict:
     sc = configs.load("scenario", scenario_path)
     name = sc["name"]
+    if sc["kind"] == "tank_bench":
+        # the autopilot's tank controller against the plant's tank at a fixed sea pressure, in this
+        # process (no hull, no bus): how the thesis ran Figs 5.10 and 5.18
+        from sil.vbsbench import run_bench
+
+        t0 = time.monotonic()
+        mets = run_bench(sc)
+        (out / f"{name}.metrics.json").write_text(json.dumps(mets, indent=1, default=str), encoding="utf-8")
+        checks = evaluate(sc["checks"], mets)
+        return {"name": name, "scenario": scenario_path, "description": sc["description"],
+                "wall_s": time.monotonic() - t0, "passed": all(c["passed"] for c in checks), "metrics": mets,
+                "checks": checks, "data": None, "command": sc["command"], "kind": "tank_bench"}
     csv = out / f"{name}.csv"
     log = out / f"{name}.asc"
     status = out / f"{name}.autopilot.json"
@@ -242,9 +258,12 @@ def plots(results: list[dict], out: Path) -> list[str]:
 def report(results: list[dict], out: Path, figs: list[str]) -> None:
     lines = ["# SIL report", ""]
     for r in results:
+        how = ("the autopilot's tank controller against the plant's tank at a fixed sea pressure"
+               if r.get("kind") == "tank_bench" else
+               "plant and autopilot as separate processes over the bus, in lockstep")
         lines += [f"## {r['name']}: {'PASSED' if r['passed'] else 'FAILED'}", "", r["description"], "",
                   f"Scenario `{r['scenario']}`; {r['metrics']['duration_s']:.0f} s simulated in {r['wall_s']:.1f} s "
-                  f"wall, plant and autopilot as separate processes over the bus, in lockstep.", "",
+                  f"wall, {how}.", "",
                   "| check | value | limit | passed |", "|---|---|---|---|"]
         for c in r["checks"]:
             v = c["value"]
@@ -293,7 +312,8 @@ def main(argv: list[str] | None = None) -> int:
         return 1
     finally:
         group.close()
-    figs = plots(results, out)
+    vehicle = [r for r in results if r.get("data") is not None]
+    figs = plots(vehicle, out) if vehicle else []
     report(results, out, figs)
     summary = {"passed": all(r["passed"] for r in results),
                "runs": [{k: v for k, v in r.items() if k != "data"} for r in results]}

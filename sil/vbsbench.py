@@ -106,3 +106,28 @@ def mass_step(air_mode: str = "regen", p_sw: float = 10.0e6, target_kg: float = 
     down = first(lambda m: m <= 0.05 * target_kg, t_down)
     peak = max(m for t, m, *_ in rows if t < t_down)
     return {"rise_s": up, "fall_s": down, "peak_kg": peak, "energy_J": b.energy, "rows": rows}
+
+
+def run_bench(sc: dict) -> dict:
+    """A tank_bench scenario's metrics (see configs/schema/scenario.yaml)."""
+    b = sc["bench"]
+    test = b.get("test")
+    if test == "cycle":
+        modes = b.get("modes", ["static", "expanded", "assist", "regen"])
+        ps = b.get("pressures_mpa", [2.5, 5, 10, 15, 20, 30, 40])
+        res = {(m, p): cycle(m, p * 1e6) for p in ps for m in modes}
+        out: dict = {"duration_s": max(r.get("duration_s", r.get("failure_s", 0.0)) for r in res.values())}
+        for (m, p), r in res.items():
+            out[f"energy_{m}_{p:g}mpa_kj"] = r["energy_J"] / 1e3
+            out[f"completed_{m}_{p:g}mpa"] = 1.0 if r["completed"] else 0.0
+        if "regen" in modes and "assist" in modes:
+            out["regen_minus_assist_max_kj"] = max(
+                (res[("regen", p)]["energy_J"] - res[("assist", p)]["energy_J"]) / 1e3 for p in ps)
+            out["regen_incomplete_runs"] = float(sum(not res[("regen", p)]["completed"] for p in ps))
+        return out
+    if test == "mass_step":
+        r = mass_step(b.get("air_mode", "regen"), b.get("p_sw_mpa", 10.0) * 1e6, b.get("target_kg", 20.0),
+                      b.get("t_up", 30.0), b.get("t_down", 160.0), sc["duration_s"])
+        return {"duration_s": sc["duration_s"], "rise_s": r["rise_s"], "fall_s": r["fall_s"], "peak_kg": r["peak_kg"],
+                "energy_vbs_kj": r["energy_J"] / 1e3}
+    raise ValueError(f"tank_bench scenario {sc['name']}: bench.test must be cycle or mass_step, got {test!r}")

@@ -2,6 +2,11 @@
 name: {type: str, doc: "Short name, used for files and plots"}
 description: {type: str, doc: "What the scenario shows (one or two sentences)"}
 duration_s: {type: float, unit: s, min: 1.0, max: 1000000.0, doc: "Simulated time"}
+kind: {type: str, choices: [vehicle, tank_bench], default: vehicle, doc: "vehicle: plant and autopilot over the bus; tank_bench: one VBS tank at a fixed sea pressure (Figs 5.10, 5.18)"}
+bench:
+  type: any
+  default: {}
+  doc: "tank_bench only: {test: cycle, modes: [...], pressures_mpa: [...]} (Fig 5.10) or {test: mass_step, air_mode, p_sw_mpa, target_kg, t_up, t_down} (Fig 5.18)"
 plant: {type: any, default: {}, doc: "Overrides of the plant's files, keyed plant / vehicle / vbs / environment / sensors (each validated against its schema)"}
 autopilot: {type: any, default: {}, doc: "Overrides of configs/autopilot.yaml (gains, VBS strategy, task table)"}
 command:

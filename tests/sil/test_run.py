@@ -88,3 +88,33 @@ def test_dead_child_is_reported_and_reaped(tmp_path):
              f"auvbus:{tmp_path / 'nobody.sock'}"], tmp_path)
     assert r.returncode == 1
     assert "exited with status" in r.stderr and "last output" in r.stderr
+
+
+def test_ctrl_c_tears_everything_down(tmp_path):
+    """SIGINT to `sil run` mid-run: exit 1, 'interrupted', and no process of the run is left."""
+    import os
+    import signal
+    import time
+
+    sc = dict(SCENARIO, name="long", duration_s=3000.0, checks=[])
+    out = tmp_path / "o"
+    p = subprocess.Popen([sys.executable, "-m", "sil", "run", str(write(tmp_path, sc)), "--out", str(out)],
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=tmp_path)
+    deadline = time.monotonic() + 60
+    while not (out / "long.csv").exists() and not list((out / "logs").glob("long.plant.out")):
+        assert time.monotonic() < deadline and p.poll() is None
+        time.sleep(0.1)
+    time.sleep(1.0)                      # let the children get going
+    p.send_signal(signal.SIGINT)
+    _, err = p.communicate(timeout=60)
+    assert p.returncode == 1 and "interrupted" in err
+
+    def mine(pid: str) -> bool:
+        try:
+            with open(f"/proc/{pid}/cmdline", "rb") as fh:
+                return str(tmp_path).encode() in fh.read()
+        except OSError:
+            return False
+
+    left = [pid for pid in os.listdir("/proc") if pid.isdigit() and mine(pid)]
+    assert not left, f"processes of the interrupted run still alive: {left}"
