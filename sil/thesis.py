@@ -21,7 +21,7 @@ SAT_DEG = 19.9          # a plane at or beyond this counts as saturated (limit 2
 def _loop(depth: float, speed: float, strategy: str, seabed: dict | None = None, vbs: dict | None = None,
           vehicle: dict | None = None, env: dict | None = None) -> InProcessLoop:
     pov = {"plant": {"initial": {"position_ned": [0.0, 0.0, depth], "body_velocity": [speed, 0.0, 0.0],
-                                 "thrust": 31.4 * speed * speed}}}
+                                 "thrust": round(31.4 * speed * speed, 1)}}}
     e = dict(env or {})
     if seabed is not None:
         e["seabed"] = seabed
