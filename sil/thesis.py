@@ -145,9 +145,7 @@ def measure_follow(r: object, energy_j: dict, altitude: float) -> dict:
     m = t >= 60.0
     err = alt[m] - altitude
     out = {"depth_rms_m": float(np.sqrt(np.mean(err ** 2))), "depth_max_err_m": float(np.abs(err).max()),
-           **_plane_metrics(r, 60.0), **energy_metrics(energy_j),
-           "mass_fore_change_kg": float(r.col("mass_fore")[-1] - r.col("mass_fore")[0]),
-           "mass_aft_change_kg": float(r.col("mass_aft")[-1] - r.col("mass_aft")[0])}
+           **_run_metrics(r, energy_j)}
     # failure: the first time the altitude error exceeds 5 m for good (depth no longer followed)
     bad = np.abs(alt - altitude) > 5.0
     out["failure_s"] = float(t[np.argmax(bad)]) if bad.any() else None
@@ -176,8 +174,12 @@ def measure_level(r: object, energy_j: dict, depth: float) -> dict:
     bad = np.abs(z - depth) > 2.0
     return {"depth_rms_m": float(np.sqrt(np.mean(err ** 2))), "depth_max_err_m": float(np.abs(err).max()),
             "pitch_max_deg": float(np.abs(r.col("pitch")[t >= 60.0]).max() / DEG),
-            "failure_s": float(t[np.argmax(bad)]) if bad.any() else None,
-            **_plane_metrics(r, 60.0), **energy_metrics(energy_j),
+            "failure_s": float(t[np.argmax(bad)]) if bad.any() else None, **_run_metrics(r, energy_j)}
+
+
+def _run_metrics(r: object, energy_j: dict) -> dict:
+    """What every Chapter 6 run reports besides its tracking: planes, energy, VBS mass change."""
+    return {**_plane_metrics(r, 60.0), **energy_metrics(energy_j),
             "mass_fore_change_kg": float(r.col("mass_fore")[-1] - r.col("mass_fore")[0]),
             "mass_aft_change_kg": float(r.col("mass_aft")[-1] - r.col("mass_aft")[0])}
 

@@ -101,10 +101,9 @@ def test_ctrl_c_tears_everything_down(tmp_path):
     p = subprocess.Popen([sys.executable, "-m", "sil", "run", str(write(tmp_path, sc)), "--out", str(out)],
                          stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=tmp_path)
     deadline = time.monotonic() + 60
-    while not (out / "long.csv").exists() and not list((out / "logs").glob("long.plant.out")):
-        assert time.monotonic() < deadline and p.poll() is None
-        time.sleep(0.1)
-    time.sleep(1.0)                      # let the children get going
+    while not (out / ".long.progress").exists():     # the plant has stepped: the run is under way
+        assert time.monotonic() < deadline and p.poll() is None, "the run did not start"
+        time.sleep(0.05)
     p.send_signal(signal.SIGINT)
     _, err = p.communicate(timeout=60)
     assert p.returncode == 1 and "interrupted" in err
