@@ -68,6 +68,14 @@ def apply_command(ap: object, args: argparse.Namespace) -> None:
         ap.set_mode(SURFACE, "command line")
 
 
+def scenario_mission(scenario: dict) -> list:
+    """The mission items of a validated scenario's ``mission`` list."""
+    from autopilot.guidance import ALTITUDE, DEPTH, MissionItem
+
+    return [MissionItem(w["north"], w["east"], ALTITUDE if w["kind"] == "altitude" else DEPTH, w["value"],
+                        w["speed"]) for w in scenario["mission"]]
+
+
 def _command_from(ap: object, c: dict, reason: str) -> None:
     """Apply a scenario command (the 'command' section or a command event)."""
     d = math.radians
@@ -122,10 +130,7 @@ def cmd_run(args: argparse.Namespace) -> int:
                 return 3
             if scenario is not None:
                 if scenario["command"]["mode"] == "mission":
-                    from autopilot.guidance import ALTITUDE, DEPTH, MissionItem
-
-                    items = [MissionItem(w["north"], w["east"], ALTITUDE if w["kind"] == "altitude" else DEPTH,
-                                         w["value"], w["speed"]) for w in scenario["mission"]]
+                    items = scenario_mission(scenario)
                     if not items:
                         raise ConfigError(args.scenario, "mission", "mode mission needs at least one waypoint")
                     ap.start_mission(items, reason="scenario")

@@ -44,7 +44,7 @@ def set_path(d: dict, path: str, value: object) -> dict:
 
 def run_variant(sc: dict) -> dict:
     """One scenario (validated dict) in one process; returns its metrics and checks."""
-    from autopilot.cli import _command_from
+    from autopilot.cli import _command_from, scenario_mission
     from plant_sim.events import PlantEvents
     from sil.lockstep import InProcessLoop
     from sil.run import evaluate, metrics
@@ -63,10 +63,7 @@ def run_variant(sc: dict) -> dict:
     def command() -> None:
         c = sc["command"]
         if c["mode"] == "mission":
-            from autopilot.guidance import ALTITUDE, DEPTH, MissionItem
-
-            ap.start_mission([MissionItem(w["north"], w["east"], ALTITUDE if w["kind"] == "altitude" else DEPTH,
-                                          w["value"], w["speed"]) for w in sc["mission"]], reason="sweep")
+            ap.start_mission(scenario_mission(sc), reason="sweep")
         else:
             _command_from(ap, c, "sweep")
 

@@ -130,10 +130,15 @@ def bottom_follow(strategy: str, seabed: dict, speed: float = 1.5, duration: flo
     z0 = (Seabed(seabed).depth(0.0, 0.0) - altitude) if start_depth is None else start_depth
     loop = _loop(z0, speed, strategy, seabed=seabed, vbs=vbs, vehicle=vehicle)
     loop.at(DT, lambda lp: lp.ap.hold_altitude(altitude, 0.0, speed))
+    return _run_measured(loop, events, duration, lambda r, e: measure_follow(r, e, altitude))
+
+
+def _run_measured(loop: InProcessLoop, events: tuple, duration: float, measure: object) -> dict:
+    """Schedule ``events``, run, and measure; the record rides along under ``_rec``."""
     for t_s, fn in events:
         loop.at(t_s, fn)
     r = loop.run(duration)
-    out = measure_follow(r, loop.plant.energy, altitude)
+    out = measure(r, loop.plant.energy)
     out["_rec"] = r
     return out
 
@@ -159,12 +164,7 @@ def level_hold(strategy: str, depth: float, speed: float = 1.5, duration: float 
                                                   "components": [{"type": "flat", "depth": depth + 200.0}]},
                  vbs=vbs, vehicle=vehicle)
     loop.at(DT, lambda lp: lp.ap.hold_depth(depth, 0.0, speed))
-    for t_s, fn in events:
-        loop.at(t_s, fn)
-    r = loop.run(duration)
-    out = measure_level(r, loop.plant.energy, depth)
-    out["_rec"] = r
-    return out
+    return _run_measured(loop, events, duration, lambda r, e: measure_level(r, e, depth))
 
 
 def measure_level(r: object, energy_j: dict, depth: float) -> dict:
