@@ -110,10 +110,30 @@ def cmd_run(args: argparse.Namespace) -> int:
     if args.vbs:
         over = configs_merge(over, {"vbs": {"strategy": args.vbs}})
     cfg = load_config(args.config, over or None, args.scenario or "--vbs")
+    table = None
+    if args.params:
+        import os
+
+        from autopilot.gcs.params import ParamTable
+
+        table = ParamTable()
+        if os.path.exists(args.params):
+            cfg = table.load_file(args.params, cfg)
+    endpoint = args.gcs if args.gcs is not None else cfg["mavlink"]["endpoint"]
+    key_file = args.signing_key if args.signing_key is not None else cfg["mavlink"]["signing_key_file"]
+    key = None
+    if endpoint != "none" and key_file:
+        from autopilot.gcs.link import read_signing_key
+
+        key = read_signing_key(key_file)
     contract = Contract()
     bus = open_bus(args.bus)
     port = CanPort(bus, list(contract.by_id))
     ap = Autopilot(cfg, port, contract, lockstep=not args.realtime)
+    if endpoint != "none":
+        from autopilot.gcs.link import GroundLink
+
+        ap.link = GroundLink(ap, endpoint, table, args.params, key)
     stop = {"flag": False}
 
     def _stop(*_: object) -> None:
@@ -166,8 +186,25 @@ def cmd_run(args: argparse.Namespace) -> int:
             st["lateness"] = ap.lateness_stats()
             with open(args.status_json, "w", encoding="utf-8") as fh:
                 json.dump(st, fh, indent=1, default=str)
+        if ap.link is not None:
+            ap.link.after_tick()      # a parameter set in the last tick is not lost
+            ap.link.close()
         port.close()
     return status
+
+
+def cmd_params(args: argparse.Namespace) -> int:
+    from autopilot.core import load_config
+    from autopilot.gcs.params import ParamTable
+
+    cfg = load_config(args.config)
+    table = ParamTable()
+    if args.markdown:
+        print(table.markdown(cfg), end="")
+    else:
+        for name, v in table.values(cfg).items():
+            print(f"{name:16s} {v}")
+    return 0
 
 
 def cmd_check_config(args: argparse.Namespace) -> int:
@@ -202,7 +239,17 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--duration", type=float, default=None, help="real time: stop after this many seconds")
     r.add_argument("--timeout", type=float, default=5.0, help="lockstep: give up after this long without the plant")
     r.add_argument("--status-json", default=None, help="write task timings and the mode log here at exit")
+    r.add_argument("--gcs", default=None, help="MAVLink endpoint (udpout:127.0.0.1:14550, udpin:HOST:PORT, "
+                                               "tcp:HOST:PORT, /dev/ttyS0,57600) or none; default from the config")
+    r.add_argument("--params", default=None, help="parameter file: loaded at start if it exists, rewritten "
+                                                  "atomically on every parameter set")
+    r.add_argument("--signing-key", default=None, help="MAVLink 2 signing key file (mode 0600); default from the "
+                                                       "config, '' for none")
     r.set_defaults(func=cmd_run)
+    pm = sub.add_parser("params", help="list the MAVLink parameters")
+    pm.add_argument("--markdown", action="store_true", help="the documented table (docs/parameters.md)")
+    pm.add_argument("--config", default=None)
+    pm.set_defaults(func=cmd_params)
     c = sub.add_parser("check-config", help="validate the autopilot config and build the task table")
     c.add_argument("--config", default=None)
     c.set_defaults(func=cmd_check_config)

@@ -29,20 +29,29 @@ class HydroplaneControl:
 
     def __init__(self, cfg: dict) -> None:
         lim = cfg["fins"]["limit_deg"] * DEG
-        self.fin_limit = lim
-        t = cfg["thrust"]
-        self.thrust_pid = Pid(t["kp"], t["ki"], 0.0, t["min"], t["max"], i_limit=t["max"])
-        d = cfg["depth"]
-        self.depth_pid = Pid(d["kp_deg_per_m"] * DEG, d["ki_deg_per_m_s"] * DEG, d["kd_deg_s_per_m"] * DEG,
-                             -lim, lim)
-        p = cfg["pitch"]
-        self.pitch_pid = Pid(p["kp"], p["ki"], p["kd"], -lim, lim)
-        h = cfg["heading"]
-        self.heading_pid = Pid(h["kp"], h["ki"], h["kd"], -lim, lim)
+        self.thrust_pid = Pid(0.0, 0.0, 0.0, -1.0, 1.0)
+        self.depth_pid = Pid(0.0, 0.0, 0.0, -lim, lim)
+        self.pitch_pid = Pid(0.0, 0.0, 0.0, -lim, lim)
+        self.heading_pid = Pid(0.0, 0.0, 0.0, -lim, lim)
         self.fore = tuple(cfg["fins"]["fore"])
         self.aft_1 = tuple(cfg["fins"]["aft_1"])
         self.aft_2 = tuple(cfg["fins"]["aft_2"])
         self.alpha_f = self.alpha_pitch = self.alpha_heading = 0.0
+        self.configure(cfg)
+
+    def configure(self, cfg: dict) -> None:
+        """(Re)read gains and limits from ``cfg``, keeping the loops' state."""
+        lim = cfg["fins"]["limit_deg"] * DEG
+        self.fin_limit = lim
+        t = cfg["thrust"]
+        self.thrust_pid.set_gains(t["kp"], t["ki"], 0.0, t["min"], t["max"], i_limit=t["max"])
+        d = cfg["depth"]
+        self.depth_pid.set_gains(d["kp_deg_per_m"] * DEG, d["ki_deg_per_m_s"] * DEG, d["kd_deg_s_per_m"] * DEG,
+                                 -lim, lim)
+        p = cfg["pitch"]
+        self.pitch_pid.set_gains(p["kp"], p["ki"], p["kd"], -lim, lim)
+        h = cfg["heading"]
+        self.heading_pid.set_gains(h["kp"], h["ki"], h["kd"], -lim, lim)
 
     def thrust(self, speed_set: float, u: float, dt: float) -> float:
         return self.thrust_pid.step(speed_set - u, u, dt, meas_rate=0.0)

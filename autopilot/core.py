@@ -55,8 +55,11 @@ class Autopilot:
         self.mode_log: deque = deque(maxlen=256)     # (time_us, from, to, reason)
         self.notes: deque = deque(maxlen=256)        # (time_us, text)
         self.items_reached: deque = deque(maxlen=1024)
+        self.mode_changes = self.notes_total = self.items_reached_total = 0    # totals (the rings forget)
+        self.mission_items: list[MissionItem] = []     # the last mission loaded (ground link, scenario)
+        self.link = None             # the ground link (autopilot/gcs), if any
         self._pending_mode: tuple[int, str] | None = None
-        self.armed = True
+        self.armed = bool(cfg["start_armed"])
         self.failsafe = 0
         self.faults = 0
         self.hb_counter = 0
@@ -98,6 +101,7 @@ class Autopilot:
         new.enter(self.now_us)
         self.mode = new
         self.mode_log.append((self.now_us, old.name, new.name, reason))
+        self.mode_changes += 1
         return True
 
     def request_mode(self, number: int, reason: str) -> None:
@@ -106,9 +110,39 @@ class Autopilot:
 
     def note(self, text: str) -> None:
         self.notes.append((self.now_us, text))
+        self.notes_total += 1
 
     def on_item_reached(self, index: int) -> None:
         self.items_reached.append((self.now_us, index))
+        self.items_reached_total += 1
+
+    def arm(self, armed: bool, reason: str) -> None:
+        """Armed: the actuators follow the mode. Disarmed: thrust off, planes neutral, VBS holding."""
+        if armed != self.armed:
+            self.armed = armed
+            self.note(f"{'armed' if armed else 'disarmed'} ({reason})")
+
+    def configure(self, cfg: dict) -> None:
+        """Take a new validated config (a parameter set) between ticks, keeping every loop's state.
+
+        Raises ValueError if a controller refuses the numbers; the caller restores the old config."""
+        L = cfg["vehicle_length"]
+        wp = cfg["waypoints"]
+        r0, r1 = wp["hit_radius_lengths"] * L, wp["close_radius_lengths"] * L
+        if r0 <= 0 or r1 < r0:
+            raise ValueError(f"waypoint radii: need hit {r0:.1f} m <= close-enough {r1:.1f} m")
+        if cfg["thrust"]["min"] >= cfg["thrust"]["max"]:
+            raise ValueError("thrust: need THR_MIN < THR_MAX")
+        if cfg["limits"]["min_depth_m"] >= cfg["limits"]["max_depth_m"]:
+            raise ValueError("depth limits: need LIM_DEPTH_MIN < LIM_DEPTH_MAX")
+        self.cfg = cfg
+        self.waypoints.r0, self.waypoints.r1 = r0, r1
+        self.ctl.configure(cfg)
+        for m in self.modes.values():
+            m.configure(cfg)
+        self.vbs.configure(cfg["vbs"], tuple(cfg["vbs"]["reference_water_l"]))
+        if self.link is not None:
+            self.link.configure(cfg)
 
     # set-point helpers used by the CLI, the harness and (later) the ground link
     def _hold(self, m: M.DepthHoldMode, heading: float | None, speed: float | None, pitch: float,
@@ -138,6 +172,7 @@ class Autopilot:
         return self.mode is m or self.set_mode(M.MANUAL, reason)
 
     def start_mission(self, items: list[MissionItem], reason: str = "command") -> bool:
+        self.mission_items = list(items)
         self.waypoints.load(items)
         return self.set_mode(M.MISSION, reason)
 
@@ -172,7 +207,7 @@ class Autopilot:
         ah = ctl.heading(t.heading, s.yaw, s.r, dt) if t.use_heading else 0.0
         if not t.use_heading:
             ctl.heading_pid.reset(0.0, s.yaw)
-        if self.mode is self.idle_mode or not t.planes_enabled:
+        if self.mode is self.idle_mode or not t.planes_enabled or not self.armed:
             af = ap = ah = 0.0
             ctl.depth_pid.reset(0.0, s.depth)
             ctl.pitch_pid.reset(0.0, s.pitch)
@@ -181,7 +216,7 @@ class Autopilot:
 
     def _task_thrust(self, now_us: int) -> None:
         t = self.targets
-        if t.thrust_off or self.mode is self.idle_mode:
+        if t.thrust_off or self.mode is self.idle_mode or not self.armed:
             self.act.thrust = 0.0
             self.ctl.thrust_pid.reset(0.0)
         else:
@@ -203,7 +238,7 @@ class Autopilot:
         a_pitch = 0.5 * (a1 / len(self._aft1_idx) + a2 / len(self._aft2_idx))   # inverse of Eqs. 3.3-3.4
         t = self.targets
         v = self.vbs
-        if self.mode is self.idle_mode:
+        if self.mode is self.idle_mode or not self.armed:
             for tank in v.tanks:
                 tank.idle()
         else:
@@ -216,7 +251,8 @@ class Autopilot:
             a.valves[i] = tank.valves
 
     def _task_telemetry(self, now_us: int) -> None:
-        pass   # the ground link comes with its own issue
+        if self.link is not None:
+            self.link.run(now_us)
 
     def _task_output(self, now_us: int) -> None:
         self._out_count += 1
@@ -230,7 +266,14 @@ class Autopilot:
     # ------------------------------------------------------------------ loops
     def tick(self, now_us: int) -> None:
         self.now_us = now_us
+        if self.link is not None:
+            self.link.apply_pending()           # parameter sets land between ticks
         self.scheduler.run(now_us)
+
+    def after_tick(self) -> None:
+        """Work that must not delay a tick's tasks (persisting parameters): run after its frames went out."""
+        if self.link is not None:
+            self.link.after_tick()
 
     def lockstep_once(self, timeout_s: float = 5.0) -> bool:
         """Wait for the next PLANT_TIME, run the due tasks, answer with AP_SYNC. False on timeout."""
@@ -256,6 +299,8 @@ class Autopilot:
         flags = (1 if self.armed else 0) | (2 if self.failsafe else 0)
         io.send_sync(self.sensors.step, self.mode.number, flags, 100.0 * self.scheduler.load)
         io.flush()
+        if self.link is not None:
+            self.link.after_tick()
         return True
 
     def run_lockstep(self, max_steps: int | None = None, timeout_s: float = 5.0) -> int:
@@ -282,6 +327,8 @@ class Autopilot:
                 self.tick_count_rt += 1
                 self.tick(now)
                 self.io.flush()
+                if self.link is not None:
+                    self.link.after_tick()
                 next_tick += period
                 if clock() - next_tick > 10 * period:   # fell far behind: resynchronise, counted as slips
                     next_tick = clock() + period
@@ -304,5 +351,6 @@ class Autopilot:
                 "tasks": self.scheduler.stats(), "mode_log": list(self.mode_log), "notes": list(self.notes),
                 "items_reached": list(self.items_reached),
                 "frames": self.sensors.frames, "bad_frames": self.sensors.bad_frames,
-                "unknown_frames": self.sensors.unknown_frames}
+                "unknown_frames": self.sensors.unknown_frames, "armed": self.armed,
+                "link": dict(self.link.stats, endpoint=self.link.endpoint) if self.link is not None else None}
 

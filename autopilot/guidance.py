@@ -57,6 +57,12 @@ class WaypointFollower:
         self.reached = 0
         self.distance = math.inf
 
+    def set_index(self, index: int) -> None:
+        """Make item ``index`` the active one (MAVLink: set current)."""
+        self.index = min(max(int(index), 0), len(self.items))
+        self.d_min = math.inf
+        self.distance = math.inf
+
     @property
     def active(self) -> MissionItem | None:
         return self.items[self.index] if self.index < len(self.items) else None

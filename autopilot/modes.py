@@ -31,6 +31,9 @@ class Mode:
     def name(self) -> str:
         return NAMES[self.number]
 
+    def configure(self, cfg: dict) -> None:
+        """(Re)read this mode's numbers from the config (at start and on a parameter change)."""
+
     def can_enter(self) -> str | None:
         """None if the mode can be entered now, else the reason it cannot."""
         return None
@@ -89,19 +92,22 @@ class DepthHoldMode(Mode):
 
     def __init__(self, ap: Autopilot) -> None:
         super().__init__(ap)
-        c = ap.cfg["large_depth_change"]
-        self.threshold = c["threshold_m"]
-        self.hysteresis = c["hysteresis_m"]
-        self.dive_pitch = c["pitch_deg"] * DEG
-        lim = ap.cfg["limits"]
-        self.max_depth = lim["max_depth_m"]
-        self.min_depth = lim["min_depth_m"]
+        self.configure(ap.cfg)
         self.depth = 0.0
         self.heading = 0.0
         self.speed = ap.cfg["cruise_speed"]
         self.pitch = 0.0
         self.use_planes = True
         self.large_change = False
+
+    def configure(self, cfg: dict) -> None:
+        c = cfg["large_depth_change"]
+        self.threshold = c["threshold_m"]
+        self.hysteresis = c["hysteresis_m"]
+        self.dive_pitch = c["pitch_deg"] * DEG
+        lim = cfg["limits"]
+        self.max_depth = lim["max_depth_m"]
+        self.min_depth = lim["min_depth_m"]
 
     def enter(self, now_us: int) -> None:
         self.large_change = False
@@ -158,13 +164,7 @@ class AltitudeHoldMode(DepthHoldMode):
 
     def __init__(self, ap: Autopilot) -> None:
         super().__init__(ap)
-        a = ap.cfg["altitude"]
         self.altitude = 10.0
-        self.floor = a["floor_m"]
-        self.floor_pitch = a["floor_pitch_deg"] * DEG
-        self.dropout_us = int(a["dropout_timeout_s"] * 1e6)
-        self.dropout_action = a["dropout_action"]
-        self.max_rate = a["max_step_m"]
         self.depth_set = 0.0
         self.have_set = False
         self.last_valid_us = 0
@@ -174,6 +174,15 @@ class AltitudeHoldMode(DepthHoldMode):
         self.in_dropout = False
         self.seabed_rate = 0.0
         self._last_seabed = 0.0
+
+    def configure(self, cfg: dict) -> None:
+        super().configure(cfg)
+        a = cfg["altitude"]
+        self.floor = a["floor_m"]
+        self.floor_pitch = a["floor_pitch_deg"] * DEG
+        self.dropout_us = int(a["dropout_timeout_s"] * 1e6)
+        self.dropout_action = a["dropout_action"]
+        self.max_rate = a["max_step_m"]
         self._rate_tau = a["seabed_rate_tau_s"]
 
     def depth_rate(self) -> float:
@@ -277,11 +286,14 @@ class SurfaceMode(Mode):
 
     def __init__(self, ap: Autopilot) -> None:
         super().__init__(ap)
-        c = ap.cfg["surface"]
+        self.configure(ap.cfg)
+        self.surfaced = False
+
+    def configure(self, cfg: dict) -> None:
+        c = cfg["surface"]
         self.pitch = c["pitch_deg"] * DEG
         self.speed = c["speed"]
         self.done_depth = c["done_depth_m"]
-        self.surfaced = False
 
     def enter(self, now_us: int) -> None:
         self.surfaced = False

@@ -55,15 +55,18 @@ class AirSide:
     __slots__ = ("mode", "state", "sustain", "vent_above", "transitions", "literal_regen")
 
     def __init__(self, mode: str, sustain_pa: float, vent_above_pa: float, regen_policy: str = "reserve") -> None:
+        self.state = NA
+        self.transitions = 0
+        self.configure(mode, sustain_pa, vent_above_pa, regen_policy)
+
+    def configure(self, mode: str, sustain_pa: float, vent_above_pa: float, regen_policy: str = "reserve") -> None:
         if mode not in AIR_MODES:
             raise ValueError(f"air mode {mode!r} not one of {AIR_MODES}")
-        self.mode = mode
-        self.state = NA
-        self.sustain = sustain_pa
-        self.vent_above = vent_above_pa
-        self.transitions = 0
         if regen_policy not in ("reserve", "literal"):
             raise ValueError(f"regen policy {regen_policy!r} not one of reserve, literal")
+        self.mode = mode
+        self.sustain = sustain_pa
+        self.vent_above = vent_above_pa
         self.literal_regen = regen_policy == "literal"
 
     def step(self, water: int, filling: bool, emptying: bool, p_a: float, p_sw: float, p_c: float) -> int:
@@ -103,14 +106,10 @@ class TankControl:
                  "ff_open", "valves", "ref_water_m3", "rho")
 
     def __init__(self, cfg: dict, ref_water_l: float) -> None:
-        m = cfg["mass_pd"]
-        self.pd = Pid(m["kp_per_kg"], 0.0, m["kd_s_per_kg"], -1.0, 1.0)
+        self.pd = Pid(0.0, 0.0, 0.0, -1.0, 1.0)
         self.air = AirSide(cfg["air_mode"], cfg["sustain_kpa"] * 1e3, cfg["vent_above_kpa"] * 1e3,
                            cfg["regen_policy"])
-        self.min_sig = cfg["min_signal"]
-        self.ff_dp = cfg["free_flow_dp_kpa"] * 1e3
-        self.rho = cfg["water_density"]
-        self.ref_water_m3 = ref_water_l * 1e-3
+        self.configure(cfg, ref_water_l)
         self.sig = 0.0
         self.water = NF
         self.mass = 0.0
@@ -119,6 +118,16 @@ class TankControl:
         self.pump_dir = 0
         self.ff_open = 0.0
         self.valves = 0
+
+    def configure(self, cfg: dict, ref_water_l: float) -> None:
+        m = cfg["mass_pd"]
+        self.pd.set_gains(m["kp_per_kg"], 0.0, m["kd_s_per_kg"], -1.0, 1.0)
+        self.air.configure(cfg["air_mode"], cfg["sustain_kpa"] * 1e3, cfg["vent_above_kpa"] * 1e3,
+                           cfg["regen_policy"])
+        self.min_sig = cfg["min_signal"]
+        self.ff_dp = cfg["free_flow_dp_kpa"] * 1e3
+        self.rho = cfg["water_density"]
+        self.ref_water_m3 = ref_water_l * 1e-3
 
     def step(self, mass_set: float, water_m3: float, flow_m3s: float, p_a: float, p_c: float, p_sw: float,
              dt: float) -> None:
@@ -152,36 +161,22 @@ class VbsControl:
     """The vehicle-level VBS controller: strategy -> two mass set points -> two tanks."""
 
     def __init__(self, cfg: dict, task_dt: float, ref_water_l: tuple[float, float]) -> None:
-        v = cfg
-        self.cfg = v
-        self.strategy = v["strategy"]
-        if self.strategy not in STRATEGIES:
-            raise ValueError(f"strategy {self.strategy!r} not one of {STRATEGIES}")
-        self.tanks = (TankControl(v, ref_water_l[0]), TankControl(v, ref_water_l[1]))
-        self.mass_limit = v["mass_limit_kg"]
-        d = v["depth_pid"]
-        self.depth_pid = Pid(d["kp_kg_per_m"], d["ki_kg_per_m_s"], d["kd_kg_s_per_m"], -self.mass_limit,
-                             self.mass_limit)
-        p = v["pitch_pid"]
-        self.pitch_pid = Pid(p["kp_kg_per_deg"], p["ki_kg_per_deg_s"], p["kd_kg_s_per_deg"], -self.mass_limit,
-                             self.mass_limit)
-        c = v["coupled"]
-        self.fore_pi = Pid(c["fore_kp_kg_per_deg"], c["fore_ki_kg_per_deg_s"], 0.0, -self.mass_limit,
-                           self.mass_limit)
-        self.aft_p = Pid(c["aft_kp_kg_per_deg"], 0.0, 0.0, -self.mass_limit, self.mass_limit)
-        self.use_filter = c["filter"] == "bessel"
-        self.f_fore = bessel2_lowpass(c["filter_rad_s"], task_dt)
-        self.f_aft = bessel2_lowpass(c["filter_rad_s"], task_dt)
+        self.task_dt = task_dt
+        self.tanks = (TankControl(cfg, ref_water_l[0]), TankControl(cfg, ref_water_l[1]))
+        self.depth_pid = Pid(0.0, 0.0, 0.0, -1.0, 1.0)
+        self.pitch_pid = Pid(0.0, 0.0, 0.0, -1.0, 1.0)
+        self.fore_pi = Pid(0.0, 0.0, 0.0, -1.0, 1.0)
+        self.aft_p = Pid(0.0, 0.0, 0.0, -1.0, 1.0)
+        self.guard_fore = Pid(0.0, 0.0, 0.0, -1.0, 1.0)
+        self.guard_aft = Pid(0.0, 0.0, 0.0, -1.0, 1.0)
+        self.f_fore = bessel2_lowpass(cfg["coupled"]["filter_rad_s"], task_dt)
+        self.f_aft = bessel2_lowpass(cfg["coupled"]["filter_rad_s"], task_dt)
         # the guard watches the planes through a faster filter: it must see a trend toward
         # saturation before the planes get there, not a 100 s average of it
-        self.g_fore = bessel2_lowpass(v["guard"]["filter_rad_s"], task_dt)
-        self.g_aft = bessel2_lowpass(v["guard"]["filter_rad_s"], task_dt)
-        g = v["guard"]
-        self.band = g["band_deg"]
-        self.guard_fore = Pid(g["fore_kp_kg_per_deg"], g["fore_ki_kg_per_deg_s"], 0.0, -self.mass_limit,
-                              self.mass_limit)
-        self.guard_aft = Pid(g["aft_kp_kg_per_deg"], g["aft_ki_kg_per_deg_s"], 0.0, -self.mass_limit,
-                             self.mass_limit)
+        self.g_fore = bessel2_lowpass(cfg["guard"]["filter_rad_s"], task_dt)
+        self.g_aft = bessel2_lowpass(cfg["guard"]["filter_rad_s"], task_dt)
+        self.strategy = "off"
+        self.configure(cfg, (ref_water_l[0], ref_water_l[1]))
         self.m_y = 0.0
         self.m_psi = 0.0
         self.alpha_f = 0.0
@@ -190,6 +185,40 @@ class VbsControl:
         self.alpha_psi_filt = 0.0
         self.mass_set = [0.0, 0.0]
         self._primed = False
+
+    def configure(self, cfg: dict, ref_water_l: tuple[float, float] | None = None) -> None:
+        """(Re)read gains, limits, modes and filter cut-offs, keeping every loop's state.
+
+        A strategy change restarts the strategy loops from zero (their integrators belong to the
+        old strategy); the tanks' own mass loops carry on."""
+        v = cfg
+        if v["strategy"] not in STRATEGIES:
+            raise ValueError(f"strategy {v['strategy']!r} not one of {STRATEGIES}")
+        self.cfg = v
+        ref = ref_water_l if ref_water_l is not None else tuple(v["reference_water_l"])
+        for i, t in enumerate(self.tanks):
+            t.configure(v, ref[i])
+        lim = self.mass_limit = v["mass_limit_kg"]
+        d = v["depth_pid"]
+        self.depth_pid.set_gains(d["kp_kg_per_m"], d["ki_kg_per_m_s"], d["kd_kg_s_per_m"], -lim, lim)
+        p = v["pitch_pid"]
+        self.pitch_pid.set_gains(p["kp_kg_per_deg"], p["ki_kg_per_deg_s"], p["kd_kg_s_per_deg"], -lim, lim)
+        c = v["coupled"]
+        self.fore_pi.set_gains(c["fore_kp_kg_per_deg"], c["fore_ki_kg_per_deg_s"], 0.0, -lim, lim)
+        self.aft_p.set_gains(c["aft_kp_kg_per_deg"], 0.0, 0.0, -lim, lim)
+        self.use_filter = c["filter"] == "bessel"
+        g = v["guard"]
+        self.band = g["band_deg"]
+        self.guard_fore.set_gains(g["fore_kp_kg_per_deg"], g["fore_ki_kg_per_deg_s"], 0.0, -lim, lim)
+        self.guard_aft.set_gains(g["aft_kp_kg_per_deg"], g["aft_ki_kg_per_deg_s"], 0.0, -lim, lim)
+        for f in (self.f_fore, self.f_aft):
+            bessel2_lowpass(c["filter_rad_s"], self.task_dt, into=f)
+        for f in (self.g_fore, self.g_aft):
+            bessel2_lowpass(g["filter_rad_s"], self.task_dt, into=f)
+        if v["strategy"] != self.strategy:
+            self.strategy = v["strategy"]
+            for pid in (self.depth_pid, self.pitch_pid, self.fore_pi, self.aft_p, self.guard_fore, self.guard_aft):
+                pid.reset(0.0)
 
     def set_masses(self, fore: float, aft: float) -> None:
         """Mass set points for strategy ``mass`` (kg relative to the reference fill)."""

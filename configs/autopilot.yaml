@@ -10,6 +10,8 @@ tasks:
   - {name: vbs,       rate_hz: 10.0, budget_us: 800,  priority: 5}
   - {name: output,    rate_hz: 50.0, budget_us: 500,  priority: 6}
   - {name: heartbeat, rate_hz: 1.0,  budget_us: 500,  priority: 9}
+  - {name: telemetry, rate_hz: 50.0, budget_us: 1500, priority: 10}   # the ground link, after the outputs
+start_armed: true               # SIL scenarios fly from t = 0; a vehicle's config says false and arms from the GCS
 vehicle_length: 7.4             # m
 fins:
   fore: [0, 1]                  # DBC fin0 fore_0, fin1 fore_180
@@ -59,3 +61,29 @@ vbs:
     fore_ki_kg_per_deg_s: 0.1
     aft_kp_kg_per_deg: 2.0
     aft_ki_kg_per_deg_s: 0.0
+mavlink:
+  # The ground link (MAVLink 2, autopilot/gcs/). "none" turns it off; `autopilot run --gcs` overrides.
+  endpoint: "udpout:127.0.0.1:14550"   # QGroundControl and MAVProxy listen here; serial: /dev/ttyS0,57600
+  system_id: 1
+  component_id: 1
+  gcs_system_ids: [255]               # only these system ids may command, set parameters or upload missions
+  origin_lat_deg: 17.0                # the NED origin for GLOBAL_POSITION_INT and missions (the environment's
+  origin_lon_deg: -162.0              #   T/S profile is for 17 N 162 W)
+  max_sends_per_tick: 4               # telemetry spread over ticks: the link task stays inside its budget
+  max_receives_per_tick: 16
+  mission_timeout_s: 5.0              # an upload waiting this long for its next item is abandoned
+  signing_key_file: ""                # "": unsigned; else the 32-byte key (raw, 64 hex digits, or a passphrase
+                                      #   hashed with SHA-256 as MAVProxy's `signing setup`); mode 0600
+  rates_hz:
+    heartbeat: 1.0
+    sys_status: 1.0
+    attitude: 10.0
+    local_position_ned: 5.0
+    global_position_int: 5.0
+    vfr_hud: 4.0
+    scaled_pressure: 2.0
+    distance_sensor: 5.0
+    battery_status: 1.0
+    servo_output_raw: 2.0
+    vbs: 1.0                          # NAMED_VALUE_FLOAT set of both tanks (docs/ground-link.md)
+    mission_current: 1.0

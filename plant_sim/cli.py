@@ -131,9 +131,15 @@ def cmd_node(args: argparse.Namespace) -> int:
             info = node.run_realtime(steps, on_step=(lambda n: rec.record(n.plant, None)) if rec else None)
         else:
             progress = open(args.progress, "w", encoding="ascii") if args.progress else None  # noqa: SIM115
+            pace_ns = plant.dt_us * 1000 / args.pace if args.pace else 0.0
+            t_start = time.monotonic_ns()
             for k in range(steps):
                 if stop["flag"]:
                     break
+                if pace_ns:
+                    ahead = t_start + k * pace_ns - time.monotonic_ns()
+                    if ahead > 0:
+                        time.sleep(ahead / 1e9)
                 events.apply_due()
                 node.step_lockstep()
                 if rec is not None:
@@ -189,6 +195,8 @@ def build_parser() -> argparse.ArgumentParser:
     n.add_argument("--config", default=None, help="plant config (default configs/plant.yaml)")
     n.add_argument("--overrides", default=None, help="YAML with plant/vehicle/vbs/environment/sensors overrides")
     n.add_argument("--realtime", action="store_true", help="step on the wall clock instead of in lockstep")
+    n.add_argument("--pace", type=float, default=None, help="lockstep, but at most this many times real time "
+                                                           "(a ground station can follow the run)")
     n.add_argument("--duration", type=float, default=None, help="simulated seconds (default 60, or the scenario's)")
     n.add_argument("--scenario", default=None, help="scenario YAML: plant overrides, duration and plant-side events")
     n.add_argument("--progress", default=None, help="write 'sim_s duration_s' here every 500 steps")

@@ -146,7 +146,10 @@ def run_two_process(duration_s: float, bus: str | None = None, plant_overrides: 
             plant_argv += ["--record", record]
         if log:
             plant_argv += ["--log", log]
-        ap_argv = [sys.executable, "-m", "autopilot", "run", "--bus", bus, *(autopilot_args or [])]
+        extra = list(autopilot_args or [])
+        if "--gcs" not in extra:
+            extra += ["--gcs", "none"]          # no ground link unless asked for
+        ap_argv = [sys.executable, "-m", "autopilot", "run", "--bus", bus, *extra]
         ap = group.start("autopilot", ap_argv)
         plant = group.start("plant", plant_argv)
         limit = timeout_s if timeout_s is not None else 60.0 + duration_s

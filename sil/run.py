@@ -118,7 +118,8 @@ def check_scenario(path: str) -> dict:
 
 
 def run_one(scenario_path: str, out: Path, bus: str | None, group: ProcessGroup, progress: bool,
-            realtime: bool = False) -> dict:
+            realtime: bool = False, gcs: str | None = None, pace_x: float | None = None,
+            params: str | None = None) -> dict:
     sc = configs.load("scenario", scenario_path)
     name = sc["name"]
     if sc["kind"] == "tank_bench":
@@ -139,11 +140,15 @@ def run_one(scenario_path: str, out: Path, bus: str | None, group: ProcessGroup,
     prog = out / f".{name}.progress"
     rt = ["--realtime"] if realtime else []
     ap_rt = ["--duration", str(sc["duration_s"] + 2.0)] if realtime else []
+    ap_gcs = ["--gcs", gcs or "none"]
+    if gcs and params:
+        ap_gcs += ["--params", params]
+    pace = ["--pace", str(pace_x)] if pace_x and not realtime else []
     ap = group.start(f"{name}.autopilot", [sys.executable, "-m", "autopilot", "run", "--bus", bus, "--scenario",
-                                            scenario_path, "--status-json", str(status), *rt, *ap_rt])
+                                            scenario_path, "--status-json", str(status), *rt, *ap_rt, *ap_gcs])
     plant = group.start(f"{name}.plant", [sys.executable, "-m", "plant_sim", "node", "--bus", bus, "--scenario",
                                           scenario_path, "--record", str(csv), "--log", str(log), "--progress",
-                                          str(prog), *rt])
+                                          str(prog), *rt, *pace])
     t0 = time.monotonic()
     while plant.poll() is None:
         if ap.poll() not in (None, 0):
@@ -285,7 +290,14 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--out", default="out/sil", help="output folder (default out/sil)")
     ap.add_argument("--bus", default=None, help="bus spec; default: start a software bus on free ports")
     ap.add_argument("--realtime", action="store_true", help="pace plant and autopilot on the wall clock")
+    ap.add_argument("--gcs", default=None, help="stream to a ground station: a MAVLink endpoint such as "
+                                                "udpout:127.0.0.1:14550 (default: no ground link)")
+    ap.add_argument("--pace", type=float, default=None, help="lockstep at most this many times real time")
+    ap.add_argument("--params", default=None, help="with --gcs: the autopilot's parameter file")
     args = ap.parse_args(argv)
+    if args.pace is not None and not args.pace > 0:
+        print("sil run: --pace must be > 0", file=sys.stderr)
+        return 2
     for s in args.scenarios:
         try:
             check_scenario(s)
@@ -303,7 +315,7 @@ def main(argv: list[str] | None = None) -> int:
             _, ports = group.start_bus()
             bus = f"auvbus:{ports['unix']}"
         for s in args.scenarios:
-            results.append(run_one(s, out, bus, group, tty, args.realtime))
+            results.append(run_one(s, out, bus, group, tty, args.realtime, args.gcs, args.pace, args.params))
     except ChildFailed as exc:
         print(f"sil run: {exc}", file=sys.stderr)
         return 1

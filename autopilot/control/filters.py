@@ -38,8 +38,11 @@ class Biquad:
         return y
 
 
-def bessel2_lowpass(wc_rad_s: float, dt_s: float) -> Biquad:
-    """2nd-order Bessel low-pass at ``wc_rad_s`` for sample time ``dt_s``."""
+def bessel2_lowpass(wc_rad_s: float, dt_s: float, into: Biquad | None = None) -> Biquad:
+    """2nd-order Bessel low-pass at ``wc_rad_s`` for sample time ``dt_s``.
+
+    With ``into``, that filter gets the new coefficients and keeps its output: a parameter
+    change moves the cut-off without a jump (the state is re-primed at the current output)."""
     if wc_rad_s <= 0 or dt_s <= 0 or wc_rad_s * dt_s >= math.pi:
         raise ValueError("need 0 < wc < pi / dt")
     # analog: 1 / (s^2/w0^2 + 2 z s/w0 + 1), w0 = wc, 2z = sqrt(3)
@@ -49,4 +52,9 @@ def bessel2_lowpass(wc_rad_s: float, dt_s: float) -> Biquad:
     a0 = k * k / (w * w) + two_z * k / w + 1.0
     a1 = 2.0 - 2.0 * k * k / (w * w)
     a2 = k * k / (w * w) - two_z * k / w + 1.0
-    return Biquad(1.0 / a0, 2.0 / a0, 1.0 / a0, a1 / a0, a2 / a0)
+    if into is None:
+        return Biquad(1.0 / a0, 2.0 / a0, 1.0 / a0, a1 / a0, a2 / a0)
+    y = into.y
+    into.b0, into.b1, into.b2, into.a1, into.a2 = 1.0 / a0, 2.0 / a0, 1.0 / a0, a1 / a0, a2 / a0
+    into.reset(y)
+    return into

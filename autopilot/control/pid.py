@@ -25,6 +25,17 @@ class Pid:
         self.rejected = 0
         self.saturated = False
 
+    def set_gains(self, kp: float, ki: float, kd: float, out_min: float, out_max: float,
+                  i_limit: float | None = None) -> None:
+        """New gains and limits, keeping the state (a parameter change between ticks)."""
+        if out_min >= out_max:
+            raise ValueError("out_min must be below out_max")
+        self.kp, self.ki, self.kd = float(kp), float(ki), float(kd)
+        self.out_min, self.out_max = float(out_min), float(out_max)
+        lim = float(i_limit) if i_limit is not None else max(abs(out_min), abs(out_max))
+        self.i_min, self.i_max = -lim, lim
+        self.i = min(max(self.i, self.i_min), self.i_max)
+
     def reset(self, output: float = 0.0, measurement: float | None = None) -> None:
         """Bumpless: the next step continues from ``output`` (integrator preloaded)."""
         self.i = min(max(float(output), self.i_min), self.i_max)

@@ -10,6 +10,7 @@ tasks:
     rate_hz: {type: float, unit: Hz, min: 0.1, max: 1000.0, doc: "Rate; must divide the tick rate"}
     budget_us: {type: int, unit: us, min: 1, max: 1000000, doc: "Execution budget; over it counts an overrun"}
     priority: {type: int, min: 0, max: 255, doc: "Lower runs first"}
+start_armed: {type: bool, doc: "Armed at start (SIL); false on a vehicle: it waits for an arm command from the ground station"}
 vehicle_length: {type: float, unit: m, min: 0.3, max: 50.0, doc: "L, for the waypoint radii (Section 3.5: r0 = 2 L)"}
 fins:
   fore: {type: ints, unit: "-", min: 0, max: 5, min_length: 1, doc: "Bus fin indices of the bow planes (DBC fin0..fin5)"}
@@ -90,3 +91,27 @@ vbs:
     fore_ki_kg_per_deg_s: {type: float, unit: kg/(deg s), min: 0.0, max: 1000.0, doc: "Guard, bow planes: integral gain"}
     aft_kp_kg_per_deg: {type: float, unit: kg/deg, min: 0.0, max: 1000.0, doc: "Guard, stern planes: proportional gain"}
     aft_ki_kg_per_deg_s: {type: float, unit: kg/(deg s), min: 0.0, max: 1000.0, doc: "Guard, stern planes: integral gain"}
+mavlink:
+  endpoint: {type: str, doc: "pymavlink connection string (udpout:HOST:PORT, udpin:HOST:PORT, tcp:HOST:PORT, /dev/ttyX,BAUD) or none"}
+  system_id: {type: int, min: 1, max: 255, doc: "MAVLink system id of the vehicle"}
+  component_id: {type: int, min: 1, max: 255, doc: "MAVLink component id of the autopilot (1: MAV_COMP_ID_AUTOPILOT1)"}
+  gcs_system_ids: {type: ints, min: 1, max: 255, min_length: 1, doc: "Ground-station system ids allowed to command"}
+  origin_lat_deg: {type: float, unit: deg, min: -90.0, max: 90.0, doc: "Latitude of the NED origin"}
+  origin_lon_deg: {type: float, unit: deg, min: -180.0, max: 180.0, doc: "Longitude of the NED origin"}
+  max_sends_per_tick: {type: int, min: 1, max: 64, doc: "Most telemetry messages sent in one telemetry task run"}
+  max_receives_per_tick: {type: int, min: 1, max: 256, doc: "Most incoming messages handled in one telemetry task run"}
+  mission_timeout_s: {type: float, unit: s, min: 0.1, max: 600.0, doc: "An upload abandons after this long without its next item"}
+  signing_key_file: {type: str, doc: "MAVLink 2 signing key file ('' for none); refused when others can read it"}
+  rates_hz:
+    heartbeat: {type: float, unit: Hz, min: 0.0, max: 50.0, doc: "Rate of the heartbeat stream (0: off)"}
+    sys_status: {type: float, unit: Hz, min: 0.0, max: 50.0, doc: "Rate of the sys_status stream (0: off)"}
+    attitude: {type: float, unit: Hz, min: 0.0, max: 50.0, doc: "Rate of the attitude stream (0: off)"}
+    local_position_ned: {type: float, unit: Hz, min: 0.0, max: 50.0, doc: "Rate of the local_position_ned stream (0: off)"}
+    global_position_int: {type: float, unit: Hz, min: 0.0, max: 50.0, doc: "Rate of the global_position_int stream (0: off)"}
+    vfr_hud: {type: float, unit: Hz, min: 0.0, max: 50.0, doc: "Rate of the vfr_hud stream (0: off)"}
+    scaled_pressure: {type: float, unit: Hz, min: 0.0, max: 50.0, doc: "Rate of the scaled_pressure stream (0: off)"}
+    distance_sensor: {type: float, unit: Hz, min: 0.0, max: 50.0, doc: "Rate of the distance_sensor stream (0: off)"}
+    battery_status: {type: float, unit: Hz, min: 0.0, max: 50.0, doc: "Rate of the battery_status stream (0: off)"}
+    servo_output_raw: {type: float, unit: Hz, min: 0.0, max: 50.0, doc: "Rate of the servo_output_raw stream (0: off)"}
+    vbs: {type: float, unit: Hz, min: 0.0, max: 50.0, doc: "Rate of the vbs stream (0: off)"}
+    mission_current: {type: float, unit: Hz, min: 0.0, max: 50.0, doc: "Rate of the mission_current stream (0: off)"}

@@ -292,7 +292,7 @@ def test_real_time_processes(software_bus):
     with ProcessGroup() as g:
         ap = g.start("ap", [sys.executable, "-m", "autopilot", "run", "--bus", bus, "--realtime", "--duration", "4",
                             "--mode", "depth", "--depth", "12", "--speed", "1.0", "--status-json",
-                            str(g.log_dir / "ap.json")])
+                            str(g.log_dir / "ap.json"), "--gcs", "none"])
         plant = g.start("plant", [sys.executable, "-m", "plant_sim", "node", "--bus", bus, "--realtime",
                                   "--duration", "3"])
         assert plant.wait(30) == 0, plant.tail()

@@ -1,0 +1,97 @@
+# The autopilot's MAVLink parameters: NAME (at most 16 characters) -> key in configs/autopilot.yaml.
+# Type, unit, bounds and text come from configs/schema/autopilot.yaml; a text choice is sent as an
+# INT32 (its index in the schema's choices), a bool as 0/1. The table in docs/parameters.md is made
+# from this file (`python -m autopilot params --markdown`), and a test keeps the two equal.
+parameters:
+  ARM_AT_START: start_armed                 # read at start: a set takes effect at the next start
+  VEH_LENGTH: vehicle_length
+  FIN_LIMIT_DEG: fins.limit_deg
+  THR_KP: thrust.kp
+  THR_KI: thrust.ki
+  THR_MIN: thrust.min
+  THR_MAX: thrust.max
+  DEPTH_KP: depth.kp_deg_per_m
+  DEPTH_KI: depth.ki_deg_per_m_s
+  DEPTH_KD: depth.kd_deg_s_per_m
+  PITCH_KP: pitch.kp
+  PITCH_KI: pitch.ki
+  PITCH_KD: pitch.kd
+  HDG_KP: heading.kp
+  HDG_KI: heading.ki
+  HDG_KD: heading.kd
+  LDC_THRESH_M: large_depth_change.threshold_m
+  LDC_HYST_M: large_depth_change.hysteresis_m
+  LDC_PITCH_DEG: large_depth_change.pitch_deg
+  WP_HIT_L: waypoints.hit_radius_lengths
+  WP_CLOSE_L: waypoints.close_radius_lengths
+  ALT_FLOOR_M: altitude.floor_m
+  ALT_FLOOR_PITCH: altitude.floor_pitch_deg
+  ALT_DROP_S: altitude.dropout_timeout_s
+  ALT_DROP_ACT: altitude.dropout_action
+  ALT_MAX_STEP: altitude.max_step_m
+  ALT_SEABED_TAU: altitude.seabed_rate_tau_s
+  LIM_DEPTH_MAX: limits.max_depth_m
+  LIM_DEPTH_MIN: limits.min_depth_m
+  CRUISE_SPEED: cruise_speed
+  SURF_PITCH_DEG: surface.pitch_deg
+  SURF_SPEED: surface.speed
+  SURF_DONE_M: surface.done_depth_m
+  VBS_STRATEGY: vbs.strategy
+  VBS_AIR_MODE: vbs.air_mode
+  VBS_REGEN_POL: vbs.regen_policy
+  VBS_MIN_SIG: vbs.min_signal
+  VBS_FF_DP_KPA: vbs.free_flow_dp_kpa
+  VBS_SUSTAIN_KPA: vbs.sustain_kpa
+  VBS_VENT_KPA: vbs.vent_above_kpa
+  VBS_RHO: vbs.water_density
+  VBS_REF_FORE_L: vbs.reference_water_l[0]
+  VBS_REF_AFT_L: vbs.reference_water_l[1]
+  VBS_MASS_LIM: vbs.mass_limit_kg
+  VBS_MPD_KP: vbs.mass_pd.kp_per_kg
+  VBS_MPD_KD: vbs.mass_pd.kd_s_per_kg
+  VBS_DPTH_KP: vbs.depth_pid.kp_kg_per_m
+  VBS_DPTH_KI: vbs.depth_pid.ki_kg_per_m_s
+  VBS_DPTH_KD: vbs.depth_pid.kd_kg_s_per_m
+  VBS_PTCH_KP: vbs.pitch_pid.kp_kg_per_deg
+  VBS_PTCH_KI: vbs.pitch_pid.ki_kg_per_deg_s
+  VBS_PTCH_KD: vbs.pitch_pid.kd_kg_s_per_deg
+  VBS_CPL_FKP: vbs.coupled.fore_kp_kg_per_deg
+  VBS_CPL_FKI: vbs.coupled.fore_ki_kg_per_deg_s
+  VBS_CPL_AKP: vbs.coupled.aft_kp_kg_per_deg
+  VBS_CPL_FILT: vbs.coupled.filter
+  VBS_CPL_FC: vbs.coupled.filter_rad_s
+  VBS_GRD_BAND: vbs.guard.band_deg
+  VBS_GRD_FC: vbs.guard.filter_rad_s
+  VBS_GRD_FKP: vbs.guard.fore_kp_kg_per_deg
+  VBS_GRD_FKI: vbs.guard.fore_ki_kg_per_deg_s
+  VBS_GRD_AKP: vbs.guard.aft_kp_kg_per_deg
+  VBS_GRD_AKI: vbs.guard.aft_ki_kg_per_deg_s
+  SR_HEARTBEAT: mavlink.rates_hz.heartbeat
+  SR_SYS_STATUS: mavlink.rates_hz.sys_status
+  SR_ATTITUDE: mavlink.rates_hz.attitude
+  SR_LOCAL_POS: mavlink.rates_hz.local_position_ned
+  SR_GLOBAL_POS: mavlink.rates_hz.global_position_int
+  SR_VFR_HUD: mavlink.rates_hz.vfr_hud
+  SR_PRESSURE: mavlink.rates_hz.scaled_pressure
+  SR_DISTANCE: mavlink.rates_hz.distance_sensor
+  SR_BATTERY: mavlink.rates_hz.battery_status
+  SR_SERVO_OUT: mavlink.rates_hz.servo_output_raw
+  SR_VBS: mavlink.rates_hz.vbs
+  SR_MISSION_CUR: mavlink.rates_hz.mission_current
+# Keys of autopilot.yaml that are not parameters, and why: structure fixed at start, not a tuning.
+not_parameters:
+  tick_hz: "the executive's base rate: the task table is built from it at start"
+  tasks: "the static task table (rates, budgets, priorities) is fixed at start"
+  fins.fore: "wiring: which bus fins are the bow planes"
+  fins.aft_1: "wiring: the first X diagonal"
+  fins.aft_2: "wiring: the second X diagonal"
+  mavlink.endpoint: "the link itself: changing it would cut the ground station off"
+  mavlink.system_id: "identity on the link, fixed for the session"
+  mavlink.component_id: "identity on the link, fixed for the session"
+  mavlink.gcs_system_ids: "who may command: not settable over the link it protects"
+  mavlink.origin_lat_deg: "the NED origin: changing it in flight would move every mission item"
+  mavlink.origin_lon_deg: "the NED origin: changing it in flight would move every mission item"
+  mavlink.max_sends_per_tick: "the link task's own budget, fixed at start"
+  mavlink.max_receives_per_tick: "the link task's own budget, fixed at start"
+  mavlink.mission_timeout_s: "protocol timing, fixed at start"
+  mavlink.signing_key_file: "the signing key is never set over the link"
