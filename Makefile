@@ -18,6 +18,8 @@ $(VENV)/.dev-installed: pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install -q --upgrade pip
 	$(PY) -m pip install -q -e '.[dev]'
+	# the ground station of the tests; --no-deps: its GUI dependencies (wx, opencv, vtk) are not needed headless
+	$(PY) -m pip install -q --no-deps MAVProxy==1.8.75
 	touch $@ $(VENV)/.run-installed
 
 run: $(VENV)/.run-installed
