@@ -45,7 +45,10 @@ class _NullPort:
         pass
 
 
-def _ticking_autopilot() -> object:
+_sinks: list = []
+
+
+def _ticking_autopilot(link: bool = False) -> object:
     from autopilot.core import Autopilot, load_config
 
     # the VBS task in the table and working (the thesis' coupled controller, regen air)
@@ -53,11 +56,29 @@ def _ticking_autopilot() -> object:
     s = ap.sensors
     s.depth, s.altitude_range, s.invalid, s.u, s.t_depth = 90.0, 10.0, 0, 1.5, 0
     ap.hold_altitude(10.0, 0.0, 1.5)
+    if link:
+        # the ground link streaming to a loopback socket that nobody reads (the kernel drops what
+        # does not fit): the cost of encoding and sending, every stream due on every tick
+        import socket
+
+        from autopilot.gcs.link import GroundLink
+
+        sink = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+        sink.bind(("127.0.0.1", 0))
+        _sinks.append(sink)
+        ap.link = GroundLink(ap, f"udpout:127.0.0.1:{sink.getsockname()[1]}")
     return ap
 
 
-def tick_times(n: int = 5000) -> dict:
-    ap = _ticking_autopilot()
+def task_stats(ap: object, name: str) -> dict:
+    for t in ap.scheduler.stats():
+        if t["name"] == name:
+            return t
+    raise KeyError(name)
+
+
+def tick_times(n: int = 5000, link: bool = False, stats: dict | None = None) -> dict:
+    ap = _ticking_autopilot(link)
     now = 0
     for _ in range(200):
         now += 1_000_000
@@ -70,13 +91,15 @@ def tick_times(n: int = 5000) -> dict:
         ap.tick(now)
         times.append(perf() - t0)
     times.sort()
+    if stats is not None:
+        stats.update({t["name"]: t for t in ap.scheduler.stats()})
     return {"median": round(statistics.median(times) / 1000.0, 2), "p99": round(times[int(0.99 * (n - 1))] / 1000.0, 2)}
 
 
-def alloc_blocks(n: int = 10_000) -> int:
+def alloc_blocks(n: int = 10_000, link: bool = False) -> int:
     # trace from before the warm-up, so values replaced during the run were traced when made
     tracemalloc.start(1)
-    ap = _ticking_autopilot()
+    ap = _ticking_autopilot(link)
     now = 0
     for _ in range(500):
         now += 1_000_000
@@ -164,9 +187,26 @@ def rt_bus(sim_s: float) -> float:
     return float(summary["rt_factor"])
 
 
+CONTROL_TASKS = ("nav", "failsafe", "mode", "attitude", "thrust", "vbs", "output")
+
+
+def link_figures(n: int = 5000) -> dict:
+    """The tick with the ground link on (every stream due every tick, the send cap reached), the
+    telemetry task's own cost, and the control tasks' cost beside it: the link runs last, after
+    the outputs, so it cannot delay them."""
+    st: dict = {}
+    tick = tick_times(n, link=True, stats=st)
+    tel = st["telemetry"]
+    return {"tick_us": tick, "telemetry_us": {"avg": round(tel["avg_us"], 1), "p99": round(tel["p99_us"], 1),
+                                              "max": round(tel["max_us"], 1)},
+            "control_us": {k: round(st[k]["p99_us"], 1) for k in CONTROL_TASKS},
+            "control_slips": sum(st[k]["slips"] for k in CONTROL_TASKS),
+            "alloc_blocks_per_10k_ticks": alloc_blocks(link=True)}
+
+
 def run(sim_s: float = 600.0) -> dict:
     return {"tick_us": tick_times(), "bus_rtt_us": bus_rtt(),
             "rt_factor_inprocess": round(rt_inprocess(sim_s), 1), "rt_factor_bus": round(rt_bus(sim_s), 1),
-            "alloc_blocks_per_10k_ticks": alloc_blocks(), "sim_s": sim_s}
+            "alloc_blocks_per_10k_ticks": alloc_blocks(), "sim_s": sim_s, "with_ground_link": link_figures()}
 
 

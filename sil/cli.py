@@ -21,6 +21,13 @@ def cmd_bench(args: argparse.Namespace) -> int:
     print(f"closed loop, {args.sim_s:.0f} s simulated: {res['rt_factor_inprocess']:.0f}x real time in one process, "
           f"{res['rt_factor_bus']:.0f}x over the software bus between processes")
     print(f"allocated blocks left by autopilot/ after 10 000 ticks: {res['alloc_blocks_per_10k_ticks']}")
+    gl = res["with_ground_link"]
+    print(f"with the ground link streaming (every stream due, 4 sends a tick): tick median "
+          f"{gl['tick_us']['median']:.1f} us, p99 {gl['tick_us']['p99']:.1f} us; "
+          f"telemetry task avg {gl['telemetry_us']['avg']:.1f} us, "
+          f"p99 {gl['telemetry_us']['p99']:.1f} us, runs last")
+    print("  control tasks' p99 beside it (us): " + ", ".join(f"{k} {v:.1f}" for k, v in gl["control_us"].items())
+          + f"; control slips {gl['control_slips']}; blocks left after 10 000 ticks {gl['alloc_blocks_per_10k_ticks']}")
     return 0
 
 

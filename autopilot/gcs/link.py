@@ -124,6 +124,7 @@ class GroundLink:
                       "param_sets": 0, "param_refused": 0, "missions_accepted": 0, "missions_refused": 0}
         self.gcs_last_ns = 0
         self.gcs_sysid = 0
+        self._text_id = 0
         # parameters: the list is streamed with the replies' leftover budget
         self._param_cursor = len(self.params)
         self._pending_params: deque = deque(maxlen=32)   # (param, new cfg) applied between ticks
@@ -243,8 +244,16 @@ class GroundLink:
         self.replies.append(fn)
 
     def _text(self, severity: int, text: str) -> None:
-        t = text.encode("ascii", "replace")[:50]
-        self._reply(lambda: self.mav.statustext_send(severity, t))
+        """STATUSTEXT; beyond 50 characters in MAVLink 2 chunks (one id, chunk_seq 0, 1, ...)."""
+        t = text.encode("ascii", "replace")[:200]
+        if len(t) <= 50:
+            self._reply(lambda: self.mav.statustext_send(severity, t, 0, 0))
+            return
+        self._text_id = self._text_id % 65535 + 1
+        tid = self._text_id
+        for k in range(0, len(t) + 1, 50):          # a text of exactly 100 ends with an empty chunk
+            part = t[k:k + 50]
+            self._reply(lambda p=part, q=k // 50: self.mav.statustext_send(severity, p, tid, q))
 
     def _authorised(self, m: object) -> bool:
         if m.get_srcSystem() in self.gcs_ids:

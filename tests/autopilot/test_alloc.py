@@ -6,3 +6,8 @@ from sil.bench import alloc_blocks
 
 def test_no_net_allocation_in_10k_ticks():
     assert alloc_blocks(10_000) == 0
+
+
+def test_no_net_allocation_with_the_ground_link_streaming():
+    """The link's encoding is pymavlink's; what autopilot/gcs keeps between ticks is bounded."""
+    assert alloc_blocks(10_000, link=True) == 0

@@ -1,0 +1,381 @@
+"""The ground link against a pymavlink ground station on loopback, the autopilot and plant in one
+process in lockstep: telemetry, parameters, missions, commands, signing and who may command."""
+
+import math
+import os
+
+import pytest
+from pymavlink import mavutil
+from pymavlink.dialects.v20 import common as mav
+
+from autopilot.gcs.link import CUSTOM_MODE, VBS_NAMES, read_signing_key
+from autopilot.gcs.params import ParamTable
+from autopilot.modes import ALTITUDE_HOLD, DEPTH_HOLD, IDLE, MANUAL, MISSION, SURFACE
+from configs import ConfigError
+
+LAT0, LON0, R = 17.0, -162.0, 6371000.0
+
+
+def latlon(n, e):
+    return (int(round((LAT0 + math.degrees(n / R)) * 1e7)),
+            int(round((LON0 + math.degrees(e / (R * math.cos(math.radians(LAT0))))) * 1e7)))
+
+
+# ------------------------------------------------------------------ telemetry
+def test_streams_at_their_rates_and_what_they_say(session):
+    s = session(depth=20.0)
+    s.inbox.clear()
+    s.run(10.0)
+    rates = s.ap.cfg["mavlink"]["rates_hz"]
+    count = {}
+    for m in s.inbox:
+        count[m.get_type()] = count.get(m.get_type(), 0) + 1
+    for name, msg in (("heartbeat", "HEARTBEAT"), ("sys_status", "SYS_STATUS"), ("attitude", "ATTITUDE"),
+                      ("local_position_ned", "LOCAL_POSITION_NED"), ("global_position_int", "GLOBAL_POSITION_INT"),
+                      ("vfr_hud", "VFR_HUD"), ("scaled_pressure", "SCALED_PRESSURE"),
+                      ("distance_sensor", "DISTANCE_SENSOR"), ("battery_status", "BATTERY_STATUS"),
+                      ("servo_output_raw", "SERVO_OUTPUT_RAW"), ("mission_current", "MISSION_CURRENT")):
+        assert abs(count.get(msg, 0) - rates[name] * 10.0) <= 1, (msg, count.get(msg))
+    assert count["NAMED_VALUE_FLOAT"] == pytest.approx(len(VBS_NAMES) * rates["vbs"] * 10.0, abs=len(VBS_NAMES))
+    hb = s.take("HEARTBEAT")[-1]
+    assert hb.type == mav.MAV_TYPE_SUBMARINE and hb.autopilot == mav.MAV_AUTOPILOT_GENERIC
+    assert hb.custom_mode == CUSTOM_MODE[DEPTH_HOLD] and mavutil.mode_string_v10(hb) == "ALT_HOLD"
+    assert hb.base_mode & mav.MAV_MODE_FLAG_SAFETY_ARMED and hb.system_status == mav.MAV_STATE_ACTIVE
+    sen = s.ap.sensors
+    gp = s.take("GLOBAL_POSITION_INT")[-1]
+    assert gp.relative_alt == pytest.approx(-sen.depth * 1000, abs=100)
+    assert gp.lat == pytest.approx(latlon(sen.north, sen.east)[0], abs=20)
+    lp = s.take("LOCAL_POSITION_NED")[-1]
+    assert lp.z == pytest.approx(sen.depth, abs=0.1) and lp.vx == pytest.approx(1.5, abs=0.1)
+    sp = s.take("SCALED_PRESSURE")[-1]
+    assert sp.press_abs == pytest.approx(sen.pressure / 100.0, rel=1e-3)
+    ds = s.take("DISTANCE_SENSOR")[-1]
+    assert ds.orientation == mav.MAV_SENSOR_ROTATION_PITCH_270
+    bat = s.take("BATTERY_STATUS")
+    assert bat[-1].energy_consumed > bat[0].energy_consumed >= 0           # hJ, from POWER_STATE
+    assert bat[-1].energy_consumed == pytest.approx(sen.energy_used / 100.0, abs=20)
+    names = {m.name for m in s.take("NAMED_VALUE_FLOAT")}
+    assert names == set(VBS_NAMES)
+    hud = s.take("VFR_HUD")[-1]
+    assert hud.alt == pytest.approx(-sen.depth, abs=0.1) and hud.throttle > 0
+    so = s.take("SERVO_OUTPUT_RAW")[-1]
+    assert all(1000 <= getattr(so, f"servo{i}_raw") <= 2000 for i in range(1, 8))
+
+
+def test_mode_changes_and_failsafe_reach_the_ground_station(session):
+    s = session()
+    s.inbox.clear()
+    s.ap.hold_depth(25.0)          # same mode: no change
+    s.ap.set_mode(SURFACE, "test")
+    s.run(1.0)
+    assert any(t == "mode surface (test)" for t in s.texts())
+    s.ap.failsafe = 1
+    s.run(1.2)
+    assert "FAILSAFE 1" in s.texts()
+    assert s.take("HEARTBEAT")[-1].system_status == mav.MAV_STATE_CRITICAL
+
+
+def test_link_task_sends_no_more_than_its_cap_per_run(session):
+    s = session()
+    link = s.link
+    link._param_cursor = 0                      # a parameter list pending, and every stream due
+    for st in link.streams:
+        st.next_us = 0
+    tx = link.stats["tx"]
+    link.run(s.ap.now_us + 10_000_000)
+    assert link.stats["tx"] - tx == s.ap.cfg["mavlink"]["max_sends_per_tick"]
+    # the telemetry task is the last of the table: the outputs of a tick are out before it runs
+    order = [t.name for t in s.ap.scheduler.tasks]
+    assert order[-1] == "telemetry" and order.index("output") < order.index("telemetry")
+
+
+# ------------------------------------------------------------------ parameters
+def test_parameter_list_has_every_parameter(session):
+    s = session()
+    s.inbox.clear()
+    s.gcs.mav.param_request_list_send(1, 1)
+    s.run(2.0)
+    got = {m.param_id: m for m in s.take("PARAM_VALUE")}
+    table = ParamTable()
+    assert set(got) == {p.name for p in table.params}
+    assert all(m.param_count == len(table) for m in got.values())
+    assert got["DEPTH_KP"].param_value == 4.0 and got["DEPTH_KP"].param_type == mav.MAV_PARAM_TYPE_REAL32
+    assert got["VBS_STRATEGY"].param_type == mav.MAV_PARAM_TYPE_INT32
+    s.gcs.mav.param_request_read_send(1, 1, b"HDG_KP", -1)
+    assert s.wait_for("PARAM_VALUE", param_id="HDG_KP").param_value == 3.0
+
+
+def test_parameter_set_lands_between_ticks_and_is_persisted(session, tmp_path):
+    pf = tmp_path / "params.yaml"
+    s = session(param_file=str(pf))
+    kp0 = s.ap.ctl.depth_pid.kp
+    s.gcs.mav.param_set_send(1, 1, b"DEPTH_KP", 4.5, mav.MAV_PARAM_TYPE_REAL32)
+    # handled in a telemetry task run: not yet applied inside that tick
+    link = s.link
+    for _ in range(100):
+        link.run(s.ap.now_us)
+        if link._pending_params:
+            break
+    assert link._pending_params and s.ap.ctl.depth_pid.kp == kp0
+    s.run(0.1)
+    assert s.ap.ctl.depth_pid.kp == pytest.approx(4.5 * math.pi / 180)
+    assert s.ap.cfg["depth"]["kp_deg_per_m"] == 4.5
+    assert s.wait_for("PARAM_VALUE", param_id="DEPTH_KP").param_value == 4.5
+    text = pf.read_text()
+    assert "DEPTH_KP: 4.5\n" in text and not list(tmp_path.glob(".params.yaml.*"))   # no temporary left
+    # the next start loads it
+    table = ParamTable()
+    from autopilot.core import load_config
+
+    assert table.load_file(pf, load_config())["depth"]["kp_deg_per_m"] == 4.5
+
+
+def test_parameter_set_out_of_range_is_refused_with_the_unchanged_value(session):
+    s = session()
+    s.gcs.mav.param_set_send(1, 1, b"THR_MAX", 1e6, mav.MAV_PARAM_TYPE_REAL32)
+    m = s.wait_for("PARAM_VALUE", param_id="THR_MAX")
+    assert m.param_value == 400.0 and s.ap.cfg["thrust"]["max"] == 400.0
+    assert any("THR_MAX: 1e+06 outside [1, 20000]" in t for t in s.texts())
+    # a cross-key rule: the hit radius may not exceed the close-enough radius
+    s.gcs.mav.param_set_send(1, 1, b"WP_HIT_L", 10.0, mav.MAV_PARAM_TYPE_REAL32)
+    m = s.wait_for("PARAM_VALUE", param_id="WP_HIT_L")
+    assert m.param_value == 2.0 and s.ap.waypoints.r0 == pytest.approx(14.8)
+    assert any("WP_HIT_L refused" in t for t in s.texts())
+    assert s.link.stats["param_refused"] == 2
+
+
+def test_text_choice_parameter_switches_the_vbs_strategy(session):
+    s = session()
+    table = ParamTable()
+    prm = table.lookup("VBS_STRATEGY")
+    s.gcs.mav.param_set_send(1, 1, b"VBS_STRATEGY", float(prm.choices.index("guard")), mav.MAV_PARAM_TYPE_INT32)
+    s.wait_for("PARAM_VALUE", param_id="VBS_STRATEGY")
+    assert s.ap.vbs.strategy == "guard"
+    s.gcs.mav.param_set_send(1, 1, b"VBS_STRATEGY", 2.5, mav.MAV_PARAM_TYPE_INT32)
+    assert s.wait_for("PARAM_VALUE", param_id="VBS_STRATEGY").param_value == prm.choices.index("guard")
+    assert any("not a whole number" in t for t in s.texts())
+
+
+def test_stream_rate_parameter_changes_the_stream(session):
+    s = session()
+    s.gcs.mav.param_set_send(1, 1, b"SR_ATTITUDE", 1.0, mav.MAV_PARAM_TYPE_REAL32)
+    s.wait_for("PARAM_VALUE", param_id="SR_ATTITUDE")
+    s.inbox.clear()
+    s.run(5.0)
+    assert abs(len(s.take("ATTITUDE")) - 5) <= 1
+
+
+# ------------------------------------------------------------------ missions
+def upload(s, items, sysid_ok=True):
+    """The ground-station side of the upload: MISSION_COUNT, answer each request, return the ACK."""
+    s.inbox.clear()
+    s.gcs.mav.mission_count_send(1, 1, len(items), 0)
+    for _ in range(len(items) + 1):
+        got = None
+        for _ in range(50):
+            s.run(0.02)
+            req = s.take("MISSION_REQUEST_INT")
+            ack = s.take("MISSION_ACK")
+            if ack:
+                return ack[0]
+            if req:
+                got = req[-1]
+                break
+        assert got is not None, "the vehicle stopped requesting items"
+        f, cmd, p2, n, e, z = items[got.seq]
+        x, y = latlon(n, e)
+        s.gcs.mav.mission_item_int_send(1, 1, got.seq, f, cmd, 0, 1, 0, p2, 0, 0, x, y, z, 0)
+    return s.wait_for("MISSION_ACK")
+
+
+WP = mav.MAV_CMD_NAV_WAYPOINT
+REL = mav.MAV_FRAME_GLOBAL_RELATIVE_ALT_INT
+TERRAIN = mav.MAV_FRAME_GLOBAL_TERRAIN_ALT_INT
+
+
+def test_mission_upload_download_set_current_and_reached(session):
+    s = session(depth=20.0, speed=2.0)
+    items = [(mav.MAV_FRAME_MISSION, mav.MAV_CMD_DO_CHANGE_SPEED, 2.0, 0, 0, 0),
+             (REL, WP, 0, 60.0, 0.0, -20.0), (REL, WP, 0, 120.0, 0.0, -22.0), (TERRAIN, WP, 0, 180.0, 0.0, 15.0)]
+    ack = upload(s, items)
+    assert ack.type == mav.MAV_MISSION_ACCEPTED
+    wps = s.ap.mission_items
+    assert [(round(w.north), round(w.east), w.kind, w.value, w.speed) for w in wps] == [
+        (60, 0, 0, 20.0, 2.0), (120, 0, 0, 22.0, 2.0), (180, 0, 1, 15.0, 2.0)]
+    # download returns what was uploaded
+    s.inbox.clear()
+    s.gcs.mav.mission_request_list_send(1, 1, 0)
+    assert s.wait_for("MISSION_COUNT").count == 4
+    for seq in range(4):
+        s.gcs.mav.mission_request_int_send(1, 1, seq, 0)
+        it = s.wait_for("MISSION_ITEM_INT", seq=seq)
+        f, cmd, p2, n, e, z = items[seq]
+        assert (it.frame, it.command, it.z) == (f, cmd, z)
+        if cmd == WP:
+            assert (it.x, it.y) == latlon(n, e)
+    s.gcs.mav.mission_ack_send(1, 1, 0, 0)
+    # start it (MISSION_START), fly it: every item reached, with its MAVLink sequence number
+    s.gcs.mav.command_long_send(1, 1, mav.MAV_CMD_MISSION_START, 0, 0, 0, 0, 0, 0, 0, 0)
+    assert s.wait_for("COMMAND_ACK", command=mav.MAV_CMD_MISSION_START).result == mav.MAV_RESULT_ACCEPTED
+    assert s.ap.mode.number == MISSION
+    s.run(120.0)
+    assert [m.seq for m in s.take("MISSION_ITEM_REACHED")] == [1, 2, 3]
+    assert s.ap.mode.number == DEPTH_HOLD            # mission done: holds depth
+    # set current: back to item 2 and start again from there
+    s.inbox.clear()
+    s.gcs.mav.mission_set_current_send(1, 1, 2)
+    assert s.wait_for("MISSION_CURRENT").seq == 2
+    s.gcs.mav.command_long_send(1, 1, mav.MAV_CMD_DO_SET_MODE, 0, mav.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED,
+                                CUSTOM_MODE[MISSION], 0, 0, 0, 0, 0)
+    s.wait_for("COMMAND_ACK", command=mav.MAV_CMD_DO_SET_MODE)
+    assert s.ap.waypoints.index == 1
+    # clear
+    s.gcs.mav.mission_clear_all_send(1, 1, 0)
+    assert s.wait_for("MISSION_ACK").type == mav.MAV_MISSION_ACCEPTED
+    assert s.ap.mission_items == [] and s.ap.mode.number == DEPTH_HOLD
+    s.gcs.mav.mission_request_list_send(1, 1, 0)
+    assert s.wait_for("MISSION_COUNT").count == 0
+
+
+@pytest.mark.parametrize("item, result, text", [
+    ((REL, WP, 0, 60.0, 0.0, -7000.0), mav.MAV_MISSION_INVALID_PARAM7, "beyond the limit 6000"),
+    ((REL, WP, 0, 60.0, 0.0, 5.0), mav.MAV_MISSION_INVALID_PARAM7, "shallower than"),
+    ((TERRAIN, WP, 0, 60.0, 0.0, 1.0), mav.MAV_MISSION_INVALID_PARAM7, "below the floor 3"),
+    ((mav.MAV_FRAME_LOCAL_NED, WP, 0, 60.0, 0.0, 10.0), mav.MAV_MISSION_UNSUPPORTED_FRAME, "frame 1 unsupported"),
+    ((REL, mav.MAV_CMD_NAV_LAND, 0, 60.0, 0.0, -10.0), mav.MAV_MISSION_UNSUPPORTED, "command 21 unsupported"),
+    ((REL, WP, 0, 200_000.0, 0.0, -10.0), mav.MAV_MISSION_INVALID_PARAM5_X, "km from the origin"),
+])
+def test_mission_is_validated_before_it_is_accepted(session, item, result, text):
+    s = session()
+    ack = upload(s, [(REL, WP, 0, 60.0, 0.0, -20.0), item])
+    assert ack.type == result
+    assert any(text in t for t in s.texts()), text
+    assert s.ap.mission_items == [] and s.link.raw == []
+
+
+def test_mission_too_long_and_other_types(session):
+    s = session()
+    s.gcs.mav.mission_count_send(1, 1, 1000, 0)
+    assert s.wait_for("MISSION_ACK").type == mav.MAV_MISSION_NO_SPACE
+    s.gcs.mav.mission_count_send(1, 1, 3, mav.MAV_MISSION_TYPE_FENCE)
+    assert s.wait_for("MISSION_ACK").type == mav.MAV_MISSION_UNSUPPORTED
+
+
+# ------------------------------------------------------------------ commands
+def cmd(s, command, *params):
+    p = list(params) + [0.0] * (7 - len(params))
+    s.gcs.mav.command_long_send(1, 1, command, 0, *p)
+    return s.wait_for("COMMAND_ACK", command=command).result
+
+
+def test_arm_disarm_and_modes(session):
+    s = session(depth=20.0)
+    assert cmd(s, mav.MAV_CMD_COMPONENT_ARM_DISARM, 0) == mav.MAV_RESULT_ACCEPTED
+    s.run(1.0)
+    assert not s.ap.armed and s.ap.act.thrust == 0.0 and all(f == 0.0 for f in s.ap.act.fin)
+    hb = s.take("HEARTBEAT")[-1]
+    assert not hb.base_mode & mav.MAV_MODE_FLAG_SAFETY_ARMED and hb.system_status == mav.MAV_STATE_STANDBY
+    assert cmd(s, mav.MAV_CMD_COMPONENT_ARM_DISARM, 1) == mav.MAV_RESULT_ACCEPTED
+    s.run(1.0)
+    assert s.ap.armed and s.ap.act.thrust > 0.0
+    flag = mav.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED
+    for number in (SURFACE, MANUAL, IDLE, DEPTH_HOLD, ALTITUDE_HOLD):
+        assert cmd(s, mav.MAV_CMD_DO_SET_MODE, flag, CUSTOM_MODE[number]) == mav.MAV_RESULT_ACCEPTED
+        assert s.ap.mode.number == number
+    assert cmd(s, mav.MAV_CMD_DO_SET_MODE, flag, 77) == mav.MAV_RESULT_DENIED
+    assert cmd(s, mav.MAV_CMD_DO_SET_MODE, flag, CUSTOM_MODE[MISSION]) == mav.MAV_RESULT_DENIED   # no mission
+    assert any("no mission to start" in t for t in s.texts())
+    # the SET_MODE message (older ground stations)
+    s.gcs.mav.set_mode_send(1, flag, CUSTOM_MODE[SURFACE])
+    s.run(0.2)
+    assert s.ap.mode.number == SURFACE
+
+
+def test_depth_and_altitude_set_points(session):
+    s = session(depth=20.0)
+    assert cmd(s, mav.MAV_CMD_DO_CHANGE_ALTITUDE, -30.0, mav.MAV_FRAME_GLOBAL_RELATIVE_ALT) == mav.MAV_RESULT_ACCEPTED
+    assert s.ap.mode.number == DEPTH_HOLD and s.ap.depth_mode.depth == 30.0
+    assert cmd(s, mav.MAV_CMD_DO_CHANGE_ALTITUDE, 12.0, mav.MAV_FRAME_GLOBAL_TERRAIN_ALT) == mav.MAV_RESULT_ACCEPTED
+    assert s.ap.mode.number == ALTITUDE_HOLD and s.ap.altitude_mode.altitude == 12.0
+    assert cmd(s, mav.MAV_CMD_DO_CHANGE_ALTITUDE, -7000.0, mav.MAV_FRAME_GLOBAL) == mav.MAV_RESULT_DENIED
+    assert cmd(s, mav.MAV_CMD_DO_CHANGE_ALTITUDE, 1.0, mav.MAV_FRAME_GLOBAL_TERRAIN_ALT) == mav.MAV_RESULT_DENIED
+    assert cmd(s, mav.MAV_CMD_DO_CHANGE_SPEED, 0, 1.2) == mav.MAV_RESULT_ACCEPTED
+    assert s.ap.altitude_mode.speed == pytest.approx(1.2)      # float32 on the wire
+    assert cmd(s, mav.MAV_CMD_NAV_LAND) == mav.MAV_RESULT_UNSUPPORTED
+    assert cmd(s, mav.MAV_CMD_REQUEST_MESSAGE, mav.MAVLINK_MSG_ID_AUTOPILOT_VERSION) == mav.MAV_RESULT_ACCEPTED
+    v = s.wait_for("AUTOPILOT_VERSION")
+    assert v.capabilities & mav.MAV_PROTOCOL_CAPABILITY_MISSION_INT
+    assert v.capabilities & mav.MAV_PROTOCOL_CAPABILITY_PARAM_ENCODE_C_CAST
+
+
+def test_only_configured_ground_stations_may_command(session):
+    s = session(gcs_sysid=42)
+    assert cmd(s, mav.MAV_CMD_COMPONENT_ARM_DISARM, 0) == mav.MAV_RESULT_DENIED
+    assert s.ap.armed
+    s.gcs.mav.param_set_send(1, 1, b"DEPTH_KP", 9.0, mav.MAV_PARAM_TYPE_REAL32)
+    assert s.wait_for("PARAM_VALUE", param_id="DEPTH_KP").param_value == 4.0
+    assert upload(s, [(REL, WP, 0, 60.0, 0.0, -20.0)]).type == mav.MAV_MISSION_DENIED
+    assert s.link.stats["denied_sysid"] >= 3
+    # reading is allowed: telemetry and the parameter list are not commands
+    s.gcs.mav.param_request_read_send(1, 1, b"DEPTH_KP", -1)
+    assert s.wait_for("PARAM_VALUE", param_id="DEPTH_KP").param_value == 4.0
+
+
+def test_commands_for_another_vehicle_are_ignored(session):
+    s = session()
+    s.gcs.mav.command_long_send(7, 1, mav.MAV_CMD_COMPONENT_ARM_DISARM, 0, 0, 0, 0, 0, 0, 0, 0)
+    s.run(1.0)
+    assert not s.take("COMMAND_ACK") and s.ap.armed
+
+
+# ------------------------------------------------------------------ signing
+def key_file(tmp_path, text, mode=0o600):
+    p = tmp_path / "key"
+    p.write_text(text)
+    os.chmod(p, mode)
+    return str(p)
+
+
+def test_signing_key_file_rules(tmp_path):
+    assert len(read_signing_key(key_file(tmp_path, "a passphrase\n"))) == 32
+    hexkey = "ab" * 32
+    assert read_signing_key(key_file(tmp_path, hexkey)) == bytes.fromhex(hexkey)
+    with pytest.raises(ConfigError, match=r"mode 0644 lets others read"):
+        read_signing_key(key_file(tmp_path, "x", 0o644))
+    with pytest.raises(ConfigError, match="cannot read the key file"):
+        read_signing_key(str(tmp_path / "missing"))
+
+
+def test_signed_link_rejects_unsigned_and_wrongly_signed_commands(session, tmp_path):
+    key = read_signing_key(key_file(tmp_path, "sea trial key"))
+    s = session(key=key)
+    # unsigned: no answer, counted
+    s.gcs.mav.command_long_send(1, 1, mav.MAV_CMD_COMPONENT_ARM_DISARM, 0, 0, 0, 0, 0, 0, 0, 0)
+    s.run(1.0)
+    assert not s.take("COMMAND_ACK") and s.ap.armed
+    assert s.link.stats["rejected_signature"] >= 1
+    # signed with another key: the same
+    s.gcs.setup_signing(b"\x01" * 32, sign_outgoing=True)
+    s.gcs.mav.command_long_send(1, 1, mav.MAV_CMD_COMPONENT_ARM_DISARM, 0, 0, 0, 0, 0, 0, 0, 0)
+    s.run(1.0)
+    assert not s.take("COMMAND_ACK") and s.ap.armed
+    s.gcs.mav.param_set_send(1, 1, b"DEPTH_KP", 9.0, mav.MAV_PARAM_TYPE_REAL32)
+    s.run(1.0)
+    assert s.ap.cfg["depth"]["kp_deg_per_m"] == 4.0
+    # signed with the key: accepted; the vehicle signs what it sends
+    s.gcs.setup_signing(key, sign_outgoing=True)
+    assert cmd(s, mav.MAV_CMD_COMPONENT_ARM_DISARM, 0) == mav.MAV_RESULT_ACCEPTED
+    assert not s.ap.armed
+    assert s.gcs.mav.signing.goodsig_count > 0
+
+
+def test_autopilot_refuses_a_world_readable_key_file(tmp_path):
+    import subprocess
+    import sys
+
+    k = key_file(tmp_path, "secret", 0o644)
+    r = subprocess.run([sys.executable, "-m", "autopilot", "run", "--bus", "virtual:keytest", "--gcs",
+                        "udpout:127.0.0.1:9", "--signing-key", k, "--steps", "1"], capture_output=True, text=True,
+                       timeout=60)
+    assert r.returncode == 2
+    assert "lets others read or change the key" in r.stderr and k in r.stderr
