@@ -128,7 +128,13 @@ def cmd_node(args: argparse.Namespace) -> int:
     info = {}
     try:
         if args.realtime:
-            info = node.run_realtime(steps, on_step=(lambda n: rec.record(n.plant, None)) if rec else None)
+            def on_step(n: object) -> None:
+                if rec is not None:
+                    rec.record(n.plant, None)
+                events.apply_due()            # due before the next step, as in lockstep
+
+            events.apply_due()
+            info = node.run_realtime(steps, on_step=on_step)
         else:
             progress = open(args.progress, "w", encoding="ascii") if args.progress else None  # noqa: SIM115
             pace_ns = plant.dt_us * 1000 / args.pace if args.pace else 0.0

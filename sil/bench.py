@@ -200,7 +200,6 @@ def link_figures(n: int = 5000) -> dict:
     return {"tick_us": tick, "telemetry_us": {"avg": round(tel["avg_us"], 1), "p99": round(tel["p99_us"], 1),
                                               "max": round(tel["max_us"], 1)},
             "control_us": {k: round(st[k]["p99_us"], 1) for k in CONTROL_TASKS},
-            "control_slips": sum(st[k]["slips"] for k in CONTROL_TASKS),
             "alloc_blocks_per_10k_ticks": alloc_blocks(link=True)}
 
 

@@ -27,7 +27,7 @@ def cmd_bench(args: argparse.Namespace) -> int:
           f"telemetry task avg {gl['telemetry_us']['avg']:.1f} us, "
           f"p99 {gl['telemetry_us']['p99']:.1f} us, runs last")
     print("  control tasks' p99 beside it (us): " + ", ".join(f"{k} {v:.1f}" for k, v in gl["control_us"].items())
-          + f"; control slips {gl['control_slips']}; blocks left after 10 000 ticks {gl['alloc_blocks_per_10k_ticks']}")
+          + f"; blocks left after 10 000 ticks {gl['alloc_blocks_per_10k_ticks']}")
     return 0
 
 

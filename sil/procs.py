@@ -68,6 +68,17 @@ class Child:
         self._err.close()
 
 
+def sigterm_as_interrupt() -> None:
+    """Make SIGTERM unwind like Ctrl-C, so that a harness stopped by its parent (CI, a test, a
+    supervisor) still reaps its children in its ``finally`` / ``with ProcessGroup``."""
+    import signal
+
+    def _raise(signum: int, frame: object) -> None:
+        raise KeyboardInterrupt(f"signal {signum}")
+
+    signal.signal(signal.SIGTERM, _raise)
+
+
 class ProcessGroup:
     """Starts children and guarantees they are all reaped."""
 

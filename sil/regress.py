@@ -56,6 +56,9 @@ def baseline_of(metrics: dict) -> dict:
 
 
 def main(argv: list[str] | None = None) -> int:
+    from sil.procs import sigterm_as_interrupt
+
+    sigterm_as_interrupt()
     ap = argparse.ArgumentParser(prog="python -m sil regress", description="the scenario library as a regression")
     ap.add_argument("--quick", action="store_true", help=f"only {', '.join(QUICK)}")
     ap.add_argument("--update", action="store_true", help="rewrite the baselines from this run")

@@ -10,6 +10,7 @@ passes, 1 when one fails (or a child dies), 2 on bad input.
 
 from __future__ import annotations
 
+import difflib
 import json
 import math
 import os
@@ -89,8 +90,11 @@ def evaluate(checks: list[dict], mets: dict) -> list[dict]:
             ok = False
         else:
             ok = v <= c["limit"] if c["kind"] == "max" else v >= c["limit"]
-        out.append({"name": f"{c['metric']} {'<=' if c['kind'] == 'max' else '>='} {c['limit']:g}",
-                    "value": v, "limit": c["limit"], "passed": bool(ok)})
+        name = f"{c['metric']} {'<=' if c['kind'] == 'max' else '>='} {c['limit']:g}"
+        if c["metric"] not in mets:
+            close = difflib.get_close_matches(c["metric"], list(mets), n=1)
+            name += f" (no such metric in this run{'; did you mean ' + close[0] + '?' if close else ''})"
+        out.append({"name": name, "value": v, "limit": c["limit"], "passed": bool(ok)})
     return out
 
 
@@ -283,6 +287,9 @@ def report(results: list[dict], out: Path, figs: list[str]) -> None:
 
 
 def main(argv: list[str] | None = None) -> int:
+    from sil.procs import sigterm_as_interrupt
+
+    sigterm_as_interrupt()
     import argparse
 
     ap = argparse.ArgumentParser(prog="python -m sil run", description="run SIL scenarios over the bus")

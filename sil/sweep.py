@@ -125,6 +125,9 @@ def _draw(rng: np.random.Generator, sc: dict) -> tuple[dict, dict]:
 
 
 def main(argv: list[str] | None = None) -> int:
+    from sil.procs import sigterm_as_interrupt
+
+    sigterm_as_interrupt()
     ap = argparse.ArgumentParser(prog="python -m sil sweep", description="parameter grid or Monte Carlo of a scenario")
     ap.add_argument("scenario")
     g = ap.add_mutually_exclusive_group(required=True)

@@ -139,8 +139,12 @@ def test_mavproxy_session(tmp_path):
     finally:
         for p in (sil, mp):
             if p is not None and p.poll() is None:
-                p.kill()
-                p.wait(10)
+                p.terminate()            # sil run reaps its bus, plant and autopilot on SIGTERM
+                try:
+                    p.wait(20)
+                except subprocess.TimeoutExpired:
+                    p.kill()
+                    p.wait(10)
 
     status = json.loads((tmp_path / "out" / "gcs_mission.autopilot.json").read_text())
     assert [i for _, i in status["items_reached"]] == [0, 1, 2], status["mode_log"]

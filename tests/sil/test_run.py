@@ -5,6 +5,7 @@ import json
 import subprocess
 import sys
 
+import pytest
 import yaml
 
 SCENARIO = {
@@ -90,8 +91,10 @@ def test_dead_child_is_reported_and_reaped(tmp_path):
     assert "exited with status" in r.stderr and "last output" in r.stderr
 
 
-def test_ctrl_c_tears_everything_down(tmp_path):
-    """SIGINT to `sil run` mid-run: exit 1, 'interrupted', and no process of the run is left."""
+@pytest.mark.parametrize("sig", ["SIGINT", "SIGTERM"])
+def test_ctrl_c_tears_everything_down(tmp_path, sig):
+    """SIGINT (Ctrl-C) or SIGTERM (a supervisor, CI) to `sil run` mid-run: exit 1, 'interrupted',
+    and no process of the run is left (the bus was the one left over before SIGTERM was handled)."""
     import os
     import signal
     import time
@@ -104,7 +107,7 @@ def test_ctrl_c_tears_everything_down(tmp_path):
     while not (out / ".long.progress").exists():     # the plant has stepped: the run is under way
         assert time.monotonic() < deadline and p.poll() is None, "the run did not start"
         time.sleep(0.05)
-    p.send_signal(signal.SIGINT)
+    p.send_signal(getattr(signal, sig))
     _, err = p.communicate(timeout=60)
     assert p.returncode == 1 and "interrupted" in err
 
