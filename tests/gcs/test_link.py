@@ -421,3 +421,36 @@ def test_sil_run_in_real_time_streams_to_a_ground_station(tmp_path):
     span = att[-1] - att[0]
     assert span > 4.0
     assert len(att) / span == pytest.approx(10.0, rel=0.2)      # 10 Hz of wall-clock time
+
+
+def test_serial_endpoint(tmp_path):
+    """A serial radio on a target (/dev/ttyS0,57600): here a pseudo-terminal stands in for it."""
+    import pty
+    import tty
+
+    from autopilot.core import Autopilot, load_config
+    from autopilot.gcs.link import GroundLink
+    from configs.bus import LocalLink
+
+    master, slave = pty.openpty()
+    tty.setraw(master)
+    tty.setraw(slave)
+    ap = Autopilot(load_config(), LocalLink().a)
+    link = ap.link = GroundLink(ap, f"{os.ttyname(slave)},57600")
+    try:
+        parser = mav.MAVLink(None)
+        got = []
+        for k in range(60):
+            ap.tick(k * 20_000)
+            os.set_blocking(master, False)
+            try:
+                data = os.read(master, 4096)
+            except BlockingIOError:
+                data = b""
+            msgs = parser.parse_buffer(data) or []
+            got += [m.get_type() for m in msgs]
+        assert "HEARTBEAT" in got and "ATTITUDE" in got
+    finally:
+        link.close()
+        os.close(master)
+        os.close(slave)
