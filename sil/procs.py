@@ -48,6 +48,12 @@ class Child:
                 pass
         return "\n".join(lines[-n:])
 
+    def stdout_text(self) -> str:
+        try:
+            return self.out_path.read_text(encoding="utf-8", errors="replace")
+        except OSError:
+            return ""
+
     def stdout_json(self) -> dict | None:
         """The last line of stdout parsed as JSON (the plant's summary)."""
         try:
@@ -97,17 +103,18 @@ class ProcessGroup:
         self.children.append(c)
         return c
 
-    def start_bus(self, host: str = "127.0.0.1") -> tuple[Child, dict]:
-        """Start the software bus on free loopback ports and a Unix socket in the log folder;
-        returns it and {'socketcand': port, 'auvbus': port, 'unix': path}."""
-        ready = self.log_dir / "bus.ready"
+    def start_bus(self, host: str = "127.0.0.1", name: str = "bus") -> tuple[Child, dict]:
+        """Start the software bus on free loopback ports and a Unix socket in a short temporary
+        folder; returns it and {'socketcand': port, 'auvbus': port, 'unix': path}. ``name`` tells
+        two buses of one group apart (the HIL bridge joins two)."""
+        ready = self.log_dir / f"{name}.ready"
         if ready.exists():
             ready.unlink()
         # Unix socket paths are limited to ~107 bytes: keep the socket in a short temporary folder
         if self._sock_dir is None:
             self._sock_dir = tempfile.TemporaryDirectory(prefix="auvbus-")
-        sock = str(Path(self._sock_dir.name) / "bus.sock")
-        c = self.start("bus", [sys.executable, "-m", "sil", "bus", "--host", host, "--socketcand-port", "0",
+        sock = str(Path(self._sock_dir.name) / f"{name}.sock")
+        c = self.start(name, [sys.executable, "-m", "sil", "bus", "--host", host, "--socketcand-port", "0",
                                "--auvbus-port", "0", "--auvbus-unix", sock, "--ready-file", str(ready)])
         deadline = time.monotonic() + 15.0
         while not ready.exists() or not ready.read_text().strip():
