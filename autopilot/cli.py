@@ -141,6 +141,15 @@ def cmd_run(args: argparse.Namespace) -> int:
 
     signal.signal(signal.SIGTERM, _stop)
     signal.signal(signal.SIGINT, _stop)
+    rt_outcome = None
+    if args.sched_fifo is not None or args.cpus is not None or args.gc_freeze:
+        from autopilot import rt
+
+        try:
+            cpus = rt.parse_cpus(args.cpus) if args.cpus is not None else None
+        except ValueError as exc:
+            raise ConfigError("command line", "--cpus", str(exc)) from None
+        rt_outcome = rt.apply(args.sched_fifo, cpus, args.gc_freeze)
     status = 0
     try:
         if not args.realtime:
@@ -175,6 +184,13 @@ def cmd_run(args: argparse.Namespace) -> int:
                     break
                 n += 1
         else:
+            # as in lockstep, the mode is set once the vehicle's state is known: a set point taken
+            # from sensors that have not spoken yet (depth 0) would be flown for real
+            if not ap.wait_for_plant(args.timeout, stop=lambda: stop["flag"]):
+                if stop["flag"]:
+                    return 0
+                print(f"autopilot: no plant data on {args.bus} within {args.timeout:.1f} s", file=sys.stderr)
+                return 3
             if scenario is not None:
                 _command_from(ap, scenario["command"], "scenario")
             else:
@@ -184,6 +200,7 @@ def cmd_run(args: argparse.Namespace) -> int:
         if args.status_json:
             st = ap.status()
             st["lateness"] = ap.lateness_stats()
+            st["realtime_options"] = rt_outcome
             with open(args.status_json, "w", encoding="utf-8") as fh:
                 json.dump(st, fh, indent=1, default=str)
         if ap.link is not None:
@@ -245,6 +262,10 @@ def build_parser() -> argparse.ArgumentParser:
                                                   "atomically on every parameter set")
     r.add_argument("--signing-key", default=None, help="MAVLink 2 signing key file (mode 0600); default from the "
                                                        "config, '' for none")
+    r.add_argument("--sched-fifo", type=int, default=None, metavar="PRIO",
+                   help="run under SCHED_FIFO at this priority (1-99; needs CAP_SYS_NICE)")
+    r.add_argument("--cpus", default=None, help="pin to these CPUs, e.g. 1 or 2-3")
+    r.add_argument("--gc-freeze", action="store_true", help="freeze the garbage collector after start-up")
     r.set_defaults(func=cmd_run)
     pm = sub.add_parser("params", help="list the MAVLink parameters")
     pm.add_argument("--markdown", action="store_true", help="the documented table (docs/parameters.md)")

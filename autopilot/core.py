@@ -338,6 +338,21 @@ class Autopilot:
                 self.io.handle(got[0], got[1], clock())
                 got = recv(0.0)
 
+    def wait_for_plant(self, timeout_s: float, stop: object = None) -> bool:
+        """Real time: read frames until the depth sensor has spoken (True) or ``timeout_s`` passes."""
+        clock = self.clock
+        deadline = time.monotonic() + timeout_s
+        recv = self.port.recv
+        while self.sensors.t_depth < 0:
+            if time.monotonic() > deadline or (stop is not None and stop()):
+                return False
+            got = recv(0.05)
+            while got is not None:
+                self.io.handle(got[0], got[1], clock())
+                got = recv(0.0)
+        self.sensors.derive()
+        return True
+
     def lateness_stats(self) -> dict:
         """Tick start lateness in real time (us): median, p99, max over the last 65536 ticks."""
         n = min(self.tick_count_rt, len(self.tick_lateness_us))

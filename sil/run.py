@@ -123,7 +123,7 @@ def check_scenario(path: str) -> dict:
 
 def run_one(scenario_path: str, out: Path, bus: str | None, group: ProcessGroup, progress: bool,
             realtime: bool = False, gcs: str | None = None, pace_x: float | None = None,
-            params: str | None = None) -> dict:
+            params: str | None = None, hil_target: str | None = None, ap_extra: list[str] | None = None) -> dict:
     sc = configs.load("scenario", scenario_path)
     name = sc["name"]
     if sc["kind"] == "tank_bench":
@@ -148,8 +148,31 @@ def run_one(scenario_path: str, out: Path, bus: str | None, group: ProcessGroup,
     if gcs and params:
         ap_gcs += ["--params", params]
     pace = ["--pace", str(pace_x)] if pace_x and not realtime else []
-    ap = group.start(f"{name}.autopilot", [sys.executable, "-m", "autopilot", "run", "--bus", bus, "--scenario",
-                                            scenario_path, "--status-json", str(status), *rt, *ap_rt, *ap_gcs])
+    ap_bus = bus
+    bridge = None
+    if hil_target is not None:
+        # hardware in the loop: the plant on the simulation bus, the autopilot on the target's,
+        # the bridge between them (and between the autopilot's link and the ground station)
+        ap_bus = hil_target
+        br_argv = [sys.executable, "-m", "hil_bridge", "--sim", bus, "--target", hil_target, "--stats-json",
+                   str(out / f"{name}.bridge.json")]
+        if gcs:
+            import socket
+
+            with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as sk:
+                sk.bind(("127.0.0.1", 0))
+                vport = sk.getsockname()[1]
+            br_argv += ["--mavlink-vehicle", f"udpin:127.0.0.1:{vport}", "--mavlink", gcs]
+            ap_gcs = ["--gcs", f"udpout:127.0.0.1:{vport}"] + ap_gcs[2:]
+        bridge = group.start(f"{name}.bridge", br_argv)
+        deadline = time.monotonic() + 20.0
+        while "bridge: running" not in bridge.stdout_text():
+            if bridge.poll() is not None or time.monotonic() > deadline:
+                raise ChildFailed(f"{name}: the bridge did not start:\n{bridge.tail()}")
+            time.sleep(0.05)
+    ap = group.start(f"{name}.autopilot", [sys.executable, "-m", "autopilot", "run", "--bus", ap_bus, "--scenario",
+                                            scenario_path, "--status-json", str(status), *rt, *ap_rt, *ap_gcs,
+                                            *(ap_extra or [])])
     plant = group.start(f"{name}.plant", [sys.executable, "-m", "plant_sim", "node", "--bus", bus, "--scenario",
                                           scenario_path, "--record", str(csv), "--log", str(log), "--progress",
                                           str(prog), *rt, *pace])
@@ -177,6 +200,24 @@ def run_one(scenario_path: str, out: Path, bus: str | None, group: ProcessGroup,
     st = json.loads(status.read_text()) if status.exists() else None
     data = np.loadtxt(csv, delimiter=",", skiprows=1)
     mets = metrics(data, sc, psum, st)
+    if st and st.get("lateness", {}).get("ticks"):
+        mets["tick_lateness_p99_us"] = st["lateness"]["p99_us"]
+        mets["tick_lateness_max_us"] = st["lateness"]["max_us"]
+    if bridge is not None:
+        import signal
+
+        bridge.proc.send_signal(signal.SIGTERM)
+        try:
+            bridge.wait(20.0)
+        except Exception:   # noqa: BLE001 - reaped by the group either way
+            pass
+        bj = out / f"{name}.bridge.json"
+        if bj.exists():
+            b = json.loads(bj.read_text())["can"]
+            for k, d in b.items():
+                mets[f"bridge_{k}_frames"] = d["frames"]
+                mets[f"bridge_{k}_dropped"] = d["dropped"]
+                mets[f"bridge_{k}_latency_p99_us"] = d["latency_us"]["p99"]
     (out / f"{name}.metrics.json").write_text(json.dumps(mets, indent=1, default=str), encoding="utf-8")
     checks = evaluate(sc["checks"], mets)
     if prog.exists():
@@ -301,7 +342,17 @@ def main(argv: list[str] | None = None) -> int:
                                                 "udpout:127.0.0.1:14550 (default: no ground link)")
     ap.add_argument("--pace", type=float, default=None, help="lockstep at most this many times real time")
     ap.add_argument("--params", default=None, help="with --gcs: the autopilot's parameter file")
+    ap.add_argument("--hil", nargs="?", const="", default=None, metavar="TARGET_BUS",
+                    help="hardware in the loop, in real time: the autopilot on TARGET_BUS (default: a second "
+                         "software bus) joined to the plant's bus by python -m hil_bridge")
+    ap.add_argument("--sched-fifo", type=int, default=None, metavar="PRIO", help="autopilot under SCHED_FIFO")
+    ap.add_argument("--cpus", default=None, help="pin the autopilot to these CPUs")
+    ap.add_argument("--gc-freeze", action="store_true", help="freeze the autopilot's garbage collector")
     args = ap.parse_args(argv)
+    ap_extra = (["--sched-fifo", str(args.sched_fifo)] if args.sched_fifo is not None else []) + \
+        (["--cpus", args.cpus] if args.cpus else []) + (["--gc-freeze"] if args.gc_freeze else [])
+    if args.hil is not None:
+        args.realtime = True
     if args.pace is not None and not args.pace > 0:
         print("sil run: --pace must be > 0", file=sys.stderr)
         return 2
@@ -321,8 +372,15 @@ def main(argv: list[str] | None = None) -> int:
         if bus is None:
             _, ports = group.start_bus()
             bus = f"auvbus:{ports['unix']}"
+        target = None
+        if args.hil is not None:
+            target = args.hil
+            if not target:
+                _, tports = group.start_bus(name="target_bus")
+                target = f"auvbus:{tports['unix']}"
         for s in args.scenarios:
-            results.append(run_one(s, out, bus, group, tty, args.realtime, args.gcs, args.pace, args.params))
+            results.append(run_one(s, out, bus, group, tty, args.realtime, args.gcs, args.pace, args.params,
+                                   target, ap_extra))
     except ChildFailed as exc:
         print(f"sil run: {exc}", file=sys.stderr)
         return 1
