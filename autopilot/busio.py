@@ -15,7 +15,7 @@ from configs.dbc import Contract
 
 RX = ("PLANT_TIME", "NAV_DEPTH", "NAV_ALTITUDE", "NAV_ATTITUDE", "NAV_RATES", "NAV_VELOCITY", "NAV_POSITION",
       "VBS_FORE_STATE", "VBS_AFT_STATE", "POWER_STATE", "PLANE_FB_1", "PLANE_FB_2", "PLANT_HEARTBEAT")
-TX = ("ACT_PLANES_1", "ACT_PLANES_2", "VBS_FORE_CMD", "VBS_AFT_CMD", "AP_SYNC", "AP_HEARTBEAT")
+TX = ("ACT_PLANES_1", "ACT_PLANES_2", "VBS_FORE_CMD", "VBS_AFT_CMD", "AP_SYNC", "AP_HEARTBEAT", "AP_EMERGENCY")
 
 
 class BusIO:
@@ -30,6 +30,7 @@ class BusIO:
             self._dispatch[cod.frame_id] = (i, cod, cod.new_values())
         self._tx = {name: (contract[name], contract[name].new_buffer(), contract[name].new_values()) for name in TX}
         self.encode_errors = 0
+        self.refused: dict[int, int] = {}   # ids not on the allow-list (the plant's frames in the DBC): count
         self.rx_nonfinite = 0
         self.sync_step = -1
         self.now_us = 0
@@ -40,12 +41,16 @@ class BusIO:
         entry = self._dispatch.get(frame_id)
         if entry is None:
             s.unknown_frames += 1
+            r = self.refused
+            if frame_id in r or len(r) < 64:
+                r[frame_id] = r.get(frame_id, 0) + 1
             return False
         kind, cod, v = entry
         if not cod.decode_into(data, v):
             s.bad_frames += 1
             return False
         s.frames += 1
+        s.t_rx = now_us
         if kind == 0:  # PLANT_TIME
             s.step = int(v[0])
             s.time_us = int(v[1])
@@ -103,6 +108,11 @@ class BusIO:
                 v = self._tx[name][2]
                 v[0], v[1], v[2], v[3] = a.pump_level[i], a.pump_dir[i], a.ff_open[i], a.valves[i]
                 self._put(name)
+
+    def send_emergency(self, drop_weight: int, failsafe: int) -> None:
+        v = self._tx["AP_EMERGENCY"][2]
+        v[0], v[1] = drop_weight, failsafe & 0xFFFF
+        self._put("AP_EMERGENCY")
 
     def send_sync(self, step: int, mode: int, flags: int, load_pct: float) -> None:
         v = self._tx["AP_SYNC"][2]

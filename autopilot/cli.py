@@ -165,11 +165,16 @@ def cmd_run(args: argparse.Namespace) -> int:
                     ap.start_mission(items, reason="scenario")
                 else:
                     _command_from(ap, scenario["command"], "scenario")
-                pending = sorted((e for e in scenario["events"] if e["type"] == "command"), key=lambda e: e["t"])
+                pending = sorted((e for e in scenario["events"] if e["type"] in ("command", "inject")),
+                                 key=lambda e: e["t"])
 
                 def before_tick(now_us: int) -> None:
                     while pending and pending[0]["t"] * 1e6 <= now_us + 1:
-                        _command_from(ap, pending.pop(0), "scenario event")
+                        e = pending.pop(0)
+                        if e["type"] == "inject":
+                            ap.inject_busy(e["task"], e["busy_us"])
+                        else:
+                            _command_from(ap, e, "scenario event")
 
                 ap.before_tick = before_tick
             else:

@@ -15,13 +15,12 @@ from autopilot import modes as M
 from autopilot.busio import BusIO
 from autopilot.clock import LockstepClock, MonotonicClock
 from autopilot.controllers import HydroplaneControl
+from autopilot.failsafe import PLANT, Failsafes
 from autopilot.guidance import MissionItem, WaypointFollower
 from autopilot.scheduler import Scheduler, Task
 from autopilot.state import Actuators, Sensors, Targets
 from autopilot.vbs import VbsControl
 from configs.dbc import Contract
-
-PLANT_TIMEOUT_US = 500_000
 
 
 def load_config(path: str | None = None, overrides: dict | None = None, source: str | None = None) -> dict:
@@ -84,6 +83,8 @@ class Autopilot:
         self._dt = {t.name: t.period_us * 1e-6 for t in self.scheduler.tasks}
         vdt = self._dt.get("vbs", 0.1)
         self.vbs = VbsControl(cfg["vbs"], vdt, tuple(cfg["vbs"]["reference_water_l"]))
+        self.failsafes = Failsafes(self, cfg)
+        self.plant_lost_wall_s = None        # lockstep: how long the plant had been silent when noticed
         fins = cfg["fins"]
         self._fore_idx = tuple(fins["fore"])
         self._aft1_idx = tuple(fins["aft_1"])
@@ -116,11 +117,37 @@ class Autopilot:
         self.items_reached.append((self.now_us, index))
         self.items_reached_total += 1
 
+    def inject_busy(self, task: str, busy_us: int) -> None:
+        """Fault injection (scenario event 'inject'): ``task`` takes ``busy_us`` longer from now on."""
+        for t in self.scheduler.tasks:
+            if t.name == task:
+                fn = getattr(t, "_orig_fn", t.fn)
+                if busy_us <= 0:
+                    t.fn = fn
+                    return
+                perf = time.perf_counter_ns
+                extra = busy_us * 1000
+
+                def slow(now_us: int, fn: object = fn, perf: object = perf, extra: int = extra) -> None:
+                    fn(now_us)
+                    end = perf() + extra
+                    while perf() < end:
+                        pass
+
+                t._orig_fn = fn
+                t.fn = slow
+                self.note(f"fault injected: task {task} +{busy_us} us")
+                return
+        raise ValueError(f"no task {task!r}")
+
     def arm(self, armed: bool, reason: str) -> None:
         """Armed: the actuators follow the mode. Disarmed: thrust off, planes neutral, VBS holding."""
         if armed != self.armed:
             self.armed = armed
             self.note(f"{'armed' if armed else 'disarmed'} ({reason})")
+            if not armed:
+                self.failsafes.reset()
+                self.act.drop_weight = 0
 
     def configure(self, cfg: dict) -> None:
         """Take a new validated config (a parameter set) between ticks, keeping every loop's state.
@@ -141,6 +168,7 @@ class Autopilot:
         for m in self.modes.values():
             m.configure(cfg)
         self.vbs.configure(cfg["vbs"], tuple(cfg["vbs"]["reference_water_l"]))
+        self.failsafes.configure(cfg)
         if self.link is not None:
             self.link.configure(cfg)
 
@@ -181,9 +209,9 @@ class Autopilot:
         self.sensors.derive()
 
     def _task_failsafe(self, now_us: int) -> None:
-        s = self.sensors
-        lost = s.t_depth < 0 or now_us - s.t_depth >= PLANT_TIMEOUT_US
-        self.faults = (self.faults | 1) if lost else (self.faults & ~1)
+        self.failsafes.check(now_us)
+        if self.failsafes.drop_weight:
+            self.act.drop_weight = 1
 
     def _task_mode(self, now_us: int) -> None:
         self.mode.run(now_us, self._dt["mode"])
@@ -257,6 +285,7 @@ class Autopilot:
     def _task_output(self, now_us: int) -> None:
         self._out_count += 1
         self.io.send_actuators(self.act, with_vbs=(self._out_count % 5 == 1))
+        self.io.send_emergency(self.act.drop_weight, self.failsafe)
 
     def _task_heartbeat(self, now_us: int) -> None:
         self.hb_counter += 1
@@ -279,14 +308,27 @@ class Autopilot:
         """Wait for the next PLANT_TIME, run the due tasks, answer with AP_SYNC. False on timeout."""
         recv = self.port.recv
         io = self.io
-        deadline = time.monotonic() + timeout_s
+        start = time.monotonic()
+        deadline = start + timeout_s
         while True:
             got = recv(0.0)
             if got is None:
-                left = deadline - time.monotonic()
+                now = time.monotonic()
+                left = deadline - now
                 if left <= 0.0:
                     return False
-                got = recv(min(left, 0.5))
+                if now - start >= self.failsafes.plant_us / 1e6 and not self.failsafes.latched & PLANT \
+                        and self.sensors.t_rx >= 0:
+                    # lockstep stands still without the plant: the failsafe is taken on the wall clock
+                    self.plant_lost_wall_s = now - start
+                    self.failsafes.trigger(PLANT, f"no PLANT_TIME for {now - start:.2f} s (lockstep)")
+                    self.io.send_heartbeat(self.mode.number, 1 if self.armed else 0, self.failsafe, self.faults | 1,
+                                           0.0, self.hb_counter)
+                    self.io.send_emergency(self.act.drop_weight, self.failsafe)
+                    self.io.flush()
+                    if self.link is not None:
+                        self.link.run(self.now_us)
+                got = recv(min(left, 0.05))
                 if got is None:
                     continue
             if io.handle(got[0], got[1], self.now_us):
@@ -364,7 +406,10 @@ class Autopilot:
     def status(self) -> dict:
         return {"mode": self.mode.name, "time_us": self.now_us, "load": self.scheduler.load,
                 "tasks": self.scheduler.stats(), "mode_log": list(self.mode_log), "notes": list(self.notes),
-                "items_reached": list(self.items_reached),
+                "items_reached": list(self.items_reached), "failsafes": self.failsafes.status(),
+                "failsafe_bits": self.failsafe, "plant_lost_wall_s": self.plant_lost_wall_s,
+                "drop_weight": self.act.drop_weight,
+                "refused_ids": {f"0x{k:03X}": v for k, v in self.io.refused.items()},
                 "frames": self.sensors.frames, "bad_frames": self.sensors.bad_frames,
                 "unknown_frames": self.sensors.unknown_frames, "armed": self.armed,
                 "link": dict(self.link.stats, endpoint=self.link.endpoint) if self.link is not None else None}

@@ -288,6 +288,7 @@ class SurfaceMode(Mode):
         super().__init__(ap)
         self.configure(ap.cfg)
         self.surfaced = False
+        self.emergency = False         # entered by a failsafe: the VBS blows (autopilot/failsafe.py)
 
     def configure(self, cfg: dict) -> None:
         c = cfg["surface"]

@@ -17,7 +17,7 @@ from collections.abc import Callable
 
 class Task:
     __slots__ = ("name", "rate_hz", "period_us", "budget_us", "priority", "fn", "last_us", "runs",
-                 "t_min_ns", "t_max_ns", "t_sum_ns", "overruns", "slips", "skips", "_hist", "_hist_i")
+                 "t_min_ns", "t_max_ns", "t_sum_ns", "overruns", "slips", "skips", "_hist", "_hist_i", "_orig_fn")
 
     def __init__(self, name: str, rate_hz: float, budget_us: int, priority: int, fn: Callable[[int], None]) -> None:
         if rate_hz <= 0 or budget_us <= 0:

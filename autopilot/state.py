@@ -14,7 +14,7 @@ class Sensors:
     __slots__ = ("pressure", "depth", "altitude_range", "altitude", "invalid", "leak", "roll", "pitch", "yaw",
                  "p", "q", "r", "u", "v", "w", "north", "east", "z_rate", "fin", "thrust", "tank_p_air",
                  "tank_p_charge", "tank_water", "tank_flow", "energy_used", "power", "battery", "plant_state",
-                 "plant_faults", "t_depth", "t_altitude", "t_attitude", "t_position", "t_tanks", "t_plant",
+                 "plant_faults", "t_depth", "t_altitude", "t_attitude", "t_position", "t_tanks", "t_plant", "t_rx",
                  "step", "time_us", "frames", "bad_frames", "unknown_frames")
 
     def __init__(self) -> None:
@@ -38,6 +38,7 @@ class Sensors:
         self.plant_state = 0
         self.plant_faults = 0
         self.t_depth = self.t_altitude = self.t_attitude = self.t_position = self.t_tanks = self.t_plant = -1
+        self.t_rx = -1                 # any good frame from the plant
         self.step = -1
         self.time_us = 0
         self.frames = self.bad_frames = self.unknown_frames = 0
@@ -58,7 +59,7 @@ class Sensors:
 class Actuators:
     """Commands to send: thrust (N), fins (rad), and per VBS the hardware commands."""
 
-    __slots__ = ("thrust", "fin", "pump_level", "pump_dir", "ff_open", "valves")
+    __slots__ = ("thrust", "fin", "pump_level", "pump_dir", "ff_open", "valves", "drop_weight")
 
     def __init__(self) -> None:
         self.thrust = 0.0
@@ -67,6 +68,7 @@ class Actuators:
         self.pump_dir = [0] * N_TANKS
         self.ff_open = [0.0] * N_TANKS
         self.valves = [0] * N_TANKS
+        self.drop_weight = 0           # 1: release (latched by the failsafes)
 
     def neutral(self) -> None:
         self.thrust = 0.0

@@ -185,6 +185,7 @@ class VbsControl:
         self.alpha_psi_filt = 0.0
         self.mass_set = [0.0, 0.0]
         self._primed = False
+        self.blow = False              # emergency: both tanks to their lightest, by the best path
 
     def configure(self, cfg: dict, ref_water_l: tuple[float, float] | None = None) -> None:
         """(Re)read gains, limits, modes and filter cut-offs, keeping every loop's state.
@@ -243,6 +244,18 @@ class VbsControl:
         gf = self.g_fore.step(alpha_f)
         ga = self.g_aft.step(alpha_psi)
         self.alpha_f_filt, self.alpha_psi_filt = ff, fa
+        if self.blow:
+            # emptying: the water side picks free flow where the tank's air is far enough above
+            # the sea, else the pump (Table 5.1); the air side assists (charges) whatever the mode
+            lim = self.mass_limit
+            self.mass_set[0] = self.mass_set[1] = -lim
+            for i, t in enumerate(self.tanks):
+                mode = t.air.mode
+                if mode in ("static", "expanded"):
+                    t.air.mode = "assist"
+                t.step(-lim, s.tank_water[i], s.tank_flow[i], s.tank_p_air[i], s.tank_p_charge[i], s.pressure, dt)
+                t.air.mode = mode
+            return
         if st == "off":
             for t in self.tanks:
                 t.idle()

@@ -61,6 +61,36 @@ vbs:
     fore_ki_kg_per_deg_s: 0.1
     aft_kp_kg_per_deg: 2.0
     aft_ki_kg_per_deg_s: 0.0
+failsafe:
+  # Checks that latch once, record why and act (autopilot/failsafe.py). Actions: warn, hold_depth, surface.
+  plant_timeout_s: 0.5          # no frame from the plant (or the vehicle's sensor bus) this long
+  plant_action: surface
+  sensor_timeout_s: 1.0         # depth, attitude or velocity silent or flagged invalid this long
+  sensor_action: surface
+  altimeter_timeout_s: 10.0     # altimeter invalid this long while keeping altitude (the mode's own
+  altimeter_action: surface     #   dropout_action covers shorter losses)
+  gcs_timeout_s: 30.0           # no ground-station heartbeat this long, once one was heard
+  gcs_action: warn              # an AUV goes on without its link; surface or hold_depth if it must not
+  max_depth_m: 6100.0           # beyond this: surface
+  min_altitude_m: 1.5           # closer to the seabed than this: surface (altitude.floor_m climbs first)
+  leak_action: surface
+  low_energy_pct: 15.0          # battery below this: low_energy_action
+  low_energy_action: surface
+  vbs_no_flow_s: 20.0           # a pump runs (level >= 0.2) and less than vbs_min_flow_l_min flows this long
+  vbs_min_flow_l_min: 0.2
+  tank_pressure_min_kpa: 50.0   # a VBS tank's air outside this range
+  tank_pressure_max_kpa: 70000.0
+  charge_margin_kpa: 100.0      # air assist/regen: the charge tank less than this above the sea ...
+  charge_exhausted_s: 10.0      # ... this long: charge air exhausted
+  vbs_action: surface
+  overruns: 25                  # this many control-task overruns ...
+  overrun_window_s: 5.0         # ... within this window
+  overrun_action: surface
+  debounce_s: 1.0               # depth, altitude, battery and tank-pressure limits must hold this long
+  drop_weight:
+    enabled: false              # the vehicle carries a drop weight (vehicle.yaml payload 'drop_weight')
+    no_ascent_s: 60.0           # surfacing in a failsafe and risen less than min_ascent_m in this long:
+    min_ascent_m: 2.0           #   release it (the last resort)
 mavlink:
   # The ground link (MAVLink 2, autopilot/gcs/). "none" turns it off; `autopilot run --gcs` overrides.
   endpoint: "udpout:127.0.0.1:14550"   # QGroundControl and MAVProxy listen here; serial: /dev/ttyS0,57600

@@ -66,6 +66,33 @@ parameters:
   VBS_GRD_FKI: vbs.guard.fore_ki_kg_per_deg_s
   VBS_GRD_AKP: vbs.guard.aft_kp_kg_per_deg
   VBS_GRD_AKI: vbs.guard.aft_ki_kg_per_deg_s
+  FS_PLANT_TOUT: failsafe.plant_timeout_s
+  FS_PLANT_ACT: failsafe.plant_action
+  FS_SENSOR_TOUT: failsafe.sensor_timeout_s
+  FS_SENSOR_ACT: failsafe.sensor_action
+  FS_ALT_TOUT: failsafe.altimeter_timeout_s
+  FS_ALT_ACT: failsafe.altimeter_action
+  FS_GCS_TOUT: failsafe.gcs_timeout_s
+  FS_GCS_ACT: failsafe.gcs_action
+  FS_MAX_DEPTH: failsafe.max_depth_m
+  FS_MIN_ALT: failsafe.min_altitude_m
+  FS_LEAK_ACT: failsafe.leak_action
+  FS_LOW_BATT: failsafe.low_energy_pct
+  FS_LOW_BATT_ACT: failsafe.low_energy_action
+  FS_VBS_NOFLOW_S: failsafe.vbs_no_flow_s
+  FS_VBS_MINFLOW: failsafe.vbs_min_flow_l_min
+  FS_TANK_P_MIN: failsafe.tank_pressure_min_kpa
+  FS_TANK_P_MAX: failsafe.tank_pressure_max_kpa
+  FS_CHARGE_MARG: failsafe.charge_margin_kpa
+  FS_CHARGE_S: failsafe.charge_exhausted_s
+  FS_VBS_ACT: failsafe.vbs_action
+  FS_OVERRUNS: failsafe.overruns
+  FS_OVERRUN_WIN: failsafe.overrun_window_s
+  FS_OVERRUN_ACT: failsafe.overrun_action
+  FS_DEBOUNCE: failsafe.debounce_s
+  FS_DROP_ENABLE: failsafe.drop_weight.enabled
+  FS_DROP_AFTER: failsafe.drop_weight.no_ascent_s
+  FS_DROP_ASCENT: failsafe.drop_weight.min_ascent_m
   SR_HEARTBEAT: mavlink.rates_hz.heartbeat
   SR_SYS_STATUS: mavlink.rates_hz.sys_status
   SR_ATTITUDE: mavlink.rates_hz.attitude

@@ -179,7 +179,10 @@ def cmd_node(args: argparse.Namespace) -> int:
         summary = {"steps": plant.step_index, "sim_s": plant.t_us * 1e-6, "wall_s": wall,
                    "energy_kJ": {k: v / 1e3 for k, v in plant.energy.items()}, "events": events.applied,
                    "rt_factor": (plant.t_us * 1e-6 / wall) if wall > 0 else None, "rx_frames": node.rx_frames,
-                   "rx_bad": node.rx_bad, "rx_unknown": node.rx_unknown, "status": status, **info}
+                   "rx_bad": node.rx_bad, "rx_unknown": node.rx_unknown, "status": status,
+                   "refused_ids": {f"0x{k:03X}": v for k, v in node.refused.items()},
+                   "drop_weight_released_s": plant.drop_weight_released_us * 1e-6
+                   if plant.drop_weight_released_us >= 0 else None, **info}
         print(json.dumps(summary), flush=True)
     return status
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from plant_sim.plant import Plant
 
-PLANT_EVENTS = ("payload_rate", "current", "altimeter_range", "pump_failure", "sensor_fault")
+PLANT_EVENTS = ("payload_rate", "current", "altimeter_range", "pump_failure", "sensor_fault", "leak", "air_leak")
 
 
 class PlantEvents:
@@ -39,4 +39,13 @@ class PlantEvents:
                 for tank in p.tanks:
                     if tank.name == e["tank"]:
                         tank.pump_failed = True
+            elif kind == "leak":
+                p.leak = 1                      # the leak sensor of the pressure hull reads wet
+            elif kind == "air_leak":
+                for tank in p.tanks:
+                    if tank.name == e["tank"]:
+                        if e["from"] == "charge":
+                            tank.leak_charge = e["rate"]
+                        else:
+                            tank.leak_air = e["rate"]
             self.applied.append((t, kind))

@@ -42,7 +42,8 @@ class PlantNode:
         self.buf = {n: cod.new_buffer() for n, cod in self.codec.items()}
         self.val = {n: cod.new_values() for n, cod in self.codec.items()}
         self._ids = {n: cod.frame_id for n, cod in self.codec.items()}
-        self._rx = {self._ids[n]: n for n in ("ACT_PLANES_1", "ACT_PLANES_2", *TANK_CMD, "AP_SYNC", "AP_HEARTBEAT")}
+        # the allow-list: exactly the frames the DBC says the autopilot sends
+        self._rx = {i: self.c.by_id[i].name for i in self.c.ids_sent_by("AUTOPILOT")}
         self.heartbeat_counter = 0
         self.last_sync_step = -1
         self.ap_mode = 0
@@ -51,8 +52,9 @@ class PlantNode:
         self.rx_bad = 0
         self.rx_frames = 0
         self.faults = 0
-        self.leak = 0
         self.resends = 0
+        self.refused: dict[int, int] = {}      # frame id -> count, of ids not on the allow-list (first 64 ids)
+        self.ap_failsafe = 0
         n_fins = len(plant.fins)
         if n_fins != 6:
             raise ValueError(f"the DBC carries six fins; this plant has {n_fins}")
@@ -75,7 +77,7 @@ class PlantNode:
         for i, ok in enumerate(f.tank_valid[:2]):
             if not ok:
                 inv |= 64 << i
-        a[0], a[1], a[2] = (f.altitude if f.altitude_valid else -1.0), inv, self.leak
+        a[0], a[1], a[2] = (f.altitude if f.altitude_valid else -1.0), inv, p.leak
         x = v["NAV_ATTITUDE"]
         x[0], x[1], x[2] = f.roll, f.pitch, f.yaw
         x = v["NAV_RATES"]
@@ -129,6 +131,9 @@ class PlantNode:
         name = self._rx.get(frame_id)
         if name is None:
             self.rx_unknown += 1
+            r = self.refused
+            if frame_id in r or len(r) < 64:
+                r[frame_id] = r.get(frame_id, 0) + 1
             return None
         vals = self.val[name]
         if not self.codec[name].decode_into(data, vals):
@@ -157,6 +162,10 @@ class PlantNode:
         elif name == "AP_SYNC":
             self.ap_mode, self.ap_flags = int(vals[1]), int(vals[2])
             return int(vals[0])
+        elif name == "AP_EMERGENCY":
+            self.ap_failsafe = int(vals[1])
+            if int(vals[0]) & 1:
+                self.plant.release_drop_weight()
         return None
 
     def wait_sync(self, step: int, resend_s: float = 0.5) -> None:

@@ -75,6 +75,19 @@ class Commands:
 class Plant:
     """One simulated vehicle. ``step()`` advances it by ``dt_us``."""
 
+    def release_drop_weight(self) -> bool:
+        """Let go of the payload named ``drop_weight`` (its mass and volume leave the vehicle).
+        False if the vehicle carries none or it has gone already."""
+        if "drop_weight" not in self.payload_names or self.drop_weight_released_us >= 0:
+            return False
+        j = self.payload_names.index("drop_weight")
+        self.payload_mass[j] = 0.0
+        self.payload_volume[j] = 0.0
+        self.payload_rate[j] = 0.0
+        self.payload_floor[j] = 0.0
+        self.drop_weight_released_us = self.t_us
+        return True
+
     def __init__(self, cfg: dict) -> None:
         self.cfg = cfg
         veh, vbs_cfg, env = cfg["vehicle"], cfg["vbs"], cfg["environment"]
@@ -178,6 +191,8 @@ class Plant:
         self.payload_rate = [0.0] * len(self.payload_mass)
         self._any_payload_volume = any(self.payload_volume)
         self.payload_floor = [0.0] * len(self.payload_mass)
+        self.leak = 0                         # the pressure hull's leak sensor (scenario event 'leak')
+        self.drop_weight_released_us = -1
 
         # Hull volume from the trim condition: neutral (plus net_buoyancy) at the trim depth
         # with the trim water in the tanks.

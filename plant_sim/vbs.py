@@ -96,7 +96,8 @@ class VbsTank:
 
     __slots__ = ("name", "par", "position", "v_w", "m_w", "m_a", "m_c", "cmd",
                  "q_pump", "q_ff", "mdot_charge", "mdot_regen", "mdot_vent", "mdot_relief",
-                 "power_pump", "power_valves", "energy_pump", "energy_valves", "pump_stalled", "pump_failed")
+                 "power_pump", "power_valves", "energy_pump", "energy_valves", "pump_stalled", "pump_failed",
+                 "leak_air", "leak_charge")
 
     def __init__(self, name: str, par: VbsParams, position: tuple[float, float, float],
                  water_l: float, air_pressure: float, charge_pressure: float, sea_density: float) -> None:
@@ -116,6 +117,8 @@ class VbsTank:
         self.energy_pump = self.energy_valves = 0.0
         self.pump_stalled = False
         self.pump_failed = False      # a failed pump (scenario event): the motor runs, nothing flows
+        self.leak_air = 0.0           # air leaking out of the tank (kg/s, scenario event)
+        self.leak_charge = 0.0        # air leaking out of the charge tank (kg/s, scenario event)
 
     # -- derived quantities ---------------------------------------------------------------
     @property
@@ -256,6 +259,10 @@ class VbsTank:
             mdot_relief = (m_c - m_c_max) / dt
             m_c = m_c_max
 
+        if self.leak_air:
+            m_a = max(m_a - self.leak_air * dt, 1e-6)
+        if self.leak_charge:
+            m_c = max(m_c - self.leak_charge * dt, 1e-6)
         valves = (1 if d != 0 else 0) + (1 if ff > 0.0 else 0) + (1 if cmd.vent else 0) \
             + (1 if cmd.charge else 0) + (1 if cmd.regen else 0)
         power_valves = valves * par.valve_power

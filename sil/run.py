@@ -26,6 +26,8 @@ from sil.procs import ChildFailed, ProcessGroup
 
 DEG = 180.0 / math.pi
 SAT_DEG = 19.9
+SURFACED_M = 0.5          # the surface mode's done depth
+FAULT_EVENTS = ("leak", "sensor_fault", "pump_failure", "air_leak", "inject", "altimeter_range")
 
 
 def metrics(data: np.ndarray, scenario: dict, plant_summary: dict, ap_status: dict | None) -> dict:
@@ -79,6 +81,30 @@ def metrics(data: np.ndarray, scenario: dict, plant_summary: dict, ap_status: di
         out["final_mode"] = ap_status.get("mode")
         out["final_mode_depth"] = 1.0 if ap_status.get("mode") == "depth" else 0.0
         out["items_reached"] = len(ap_status.get("items_reached", []))
+        fs = ap_status.get("failsafes") or []
+        out["failsafes"] = len(fs)
+        out["failsafe_bits"] = int(ap_status.get("failsafe_bits") or 0)
+        for e in fs:
+            out[f"failsafe_{e['name']}_t_s"] = e["t_s"]
+        if fs:
+            t_fs = fs[0]["t_s"]
+            out["failsafe_t_s"] = t_fs
+            out["failsafe_first"] = fs[0]["name"]
+            faults = [e["t"] for e in scenario["events"] if e["type"] in FAULT_EVENTS]
+            if faults:
+                out["failsafe_delay_s"] = t_fs - min(faults)
+            up = np.where((t >= t_fs) & (col["depth"] <= SURFACED_M))[0]
+            out["surfaced_t_s"] = float(t[up[0]]) if len(up) else None
+            out["surface_after_failsafe_s"] = float(t[up[0]] - t_fs) if len(up) else None
+        link = ap_status.get("link") or {}
+        out["refused"] = {"can_ids_at_autopilot": ap_status.get("refused_ids", {}),
+                          "can_ids_at_plant": plant_summary.get("refused_ids", {}),
+                          "mavlink": {k: link[k] for k in ("rejected_signature", "denied_sysid", "param_refused",
+                                                           "missions_refused", "bad") if k in link}}
+        out["refused_frames"] = int(sum(out["refused"]["can_ids_at_autopilot"].values())
+                                    + sum(out["refused"]["can_ids_at_plant"].values()))
+    if plant_summary.get("drop_weight_released_s") is not None:
+        out["drop_weight_released_s"] = plant_summary["drop_weight_released_s"]
     return out
 
 

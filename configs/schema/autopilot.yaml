@@ -91,6 +91,35 @@ vbs:
     fore_ki_kg_per_deg_s: {type: float, unit: kg/(deg s), min: 0.0, max: 1000.0, doc: "Guard, bow planes: integral gain"}
     aft_kp_kg_per_deg: {type: float, unit: kg/deg, min: 0.0, max: 1000.0, doc: "Guard, stern planes: proportional gain"}
     aft_ki_kg_per_deg_s: {type: float, unit: kg/(deg s), min: 0.0, max: 1000.0, doc: "Guard, stern planes: integral gain"}
+failsafe:
+  plant_timeout_s: {type: float, unit: s, min: 0.05, max: 60.0, doc: "No frame from the plant this long: the plant failsafe"}
+  plant_action: {type: str, choices: [warn, hold_depth, surface], doc: "What the plant failsafe does"}
+  sensor_timeout_s: {type: float, unit: s, min: 0.05, max: 60.0, doc: "Depth, attitude or velocity silent or invalid this long: the sensor failsafe"}
+  sensor_action: {type: str, choices: [warn, hold_depth, surface], doc: "What the sensor failsafe does"}
+  altimeter_timeout_s: {type: float, unit: s, min: 0.1, max: 3600.0, doc: "Altimeter invalid this long while keeping altitude"}
+  altimeter_action: {type: str, choices: [warn, hold_depth, surface], doc: "What the altimeter failsafe does"}
+  gcs_timeout_s: {type: float, unit: s, min: 1.0, max: 86400.0, doc: "No ground-station heartbeat this long (after one was heard)"}
+  gcs_action: {type: str, choices: [warn, hold_depth, surface], doc: "What losing the ground link does"}
+  max_depth_m: {type: float, unit: m, min: 1.0, max: 11000.0, doc: "Deeper than this: surface"}
+  min_altitude_m: {type: float, unit: m, min: 0.0, max: 1000.0, doc: "Closer to the seabed than this: surface"}
+  leak_action: {type: str, choices: [warn, hold_depth, surface], doc: "What a wet leak sensor does"}
+  low_energy_pct: {type: float, unit: "%", min: 0.0, max: 100.0, doc: "Battery below this: the low-energy failsafe"}
+  low_energy_action: {type: str, choices: [warn, hold_depth, surface], doc: "What low energy does"}
+  vbs_no_flow_s: {type: float, unit: s, min: 0.5, max: 3600.0, doc: "A VBS pump runs and no water flows this long"}
+  vbs_min_flow_l_min: {type: float, unit: L/min, min: 0.0, max: 100.0, doc: "Less than this counts as no flow"}
+  tank_pressure_min_kpa: {type: float, unit: kPa, min: 0.0, max: 100000.0, doc: "VBS tank air below this: out of range"}
+  tank_pressure_max_kpa: {type: float, unit: kPa, min: 1.0, max: 200000.0, doc: "VBS tank air above this: out of range"}
+  charge_margin_kpa: {type: float, unit: kPa, min: 0.0, max: 100000.0, doc: "Air assist needs the charge tank this far above the sea"}
+  charge_exhausted_s: {type: float, unit: s, min: 0.1, max: 3600.0, doc: "Below that margin this long: charge air exhausted"}
+  vbs_action: {type: str, choices: [warn, hold_depth, surface], doc: "What a VBS fault does (no flow, pressure, charge air)"}
+  overruns: {type: int, min: 1, max: 100000, doc: "Control-task overruns within the window that count as sustained"}
+  overrun_window_s: {type: float, unit: s, min: 0.1, max: 3600.0, doc: "The window for sustained overruns"}
+  overrun_action: {type: str, choices: [warn, hold_depth, surface], doc: "What sustained overruns do"}
+  debounce_s: {type: float, unit: s, min: 0.0, max: 60.0, doc: "How long a depth, altitude, battery or pressure limit must be exceeded"}
+  drop_weight:
+    enabled: {type: bool, doc: "The vehicle carries a drop weight the failsafe may release"}
+    no_ascent_s: {type: float, unit: s, min: 1.0, max: 3600.0, doc: "Surfacing in a failsafe and not rising for this long: release"}
+    min_ascent_m: {type: float, unit: m, min: 0.0, max: 100.0, doc: "Rising less than this counts as not rising"}
 mavlink:
   endpoint: {type: str, doc: "pymavlink connection string (udpout:HOST:PORT, udpin:HOST:PORT, tcp:HOST:PORT, /dev/ttyX,BAUD) or none"}
   system_id: {type: int, min: 1, max: 255, doc: "MAVLink system id of the vehicle"}

@@ -65,6 +65,18 @@ events:
       pump_failure:
         t: {type: float, unit: s, min: 0.0, max: 1000000.0, doc: "When"}
         tank: {type: str, choices: [fore, aft], doc: "Which VBS's pump stops delivering"}
+      leak:
+        t: {type: float, unit: s, min: 0.0, max: 1000000.0, doc: "When the pressure hull's leak sensor gets wet"}
+        where: {type: str, choices: [hull], default: hull, doc: "Which leak sensor"}
+      air_leak:
+        t: {type: float, unit: s, min: 0.0, max: 1000000.0, doc: "When"}
+        tank: {type: str, choices: [fore, aft], doc: "Which VBS"}
+        from: {type: str, choices: [tank, charge], doc: "The VBS tank's air or its charge tank's"}
+        rate: {type: float, unit: kg/s, min: 0.0, max: 10.0, doc: "Air lost per second"}
+      inject:
+        t: {type: float, unit: s, min: 0.0, max: 1000000.0, doc: "When (autopilot-side fault injection)"}
+        task: {type: str, choices: [nav, failsafe, mode, attitude, thrust, vbs, output, heartbeat, telemetry], doc: "Task made slow"}
+        busy_us: {type: int, unit: us, min: 0, max: 100000, doc: "Extra execution time of that task from then on (0: off)"}
 checks:
   type: list
   min_length: 0

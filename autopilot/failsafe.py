@@ -1,0 +1,218 @@
+"""Failsafes: scheduled checks that latch once, record why, and ask for a safe mode (ArduSub's manner).
+
+Each check runs in the ``failsafe`` task on integer microseconds (``now - since >= timeout``, wrap
+free in 64-bit Python ints). When its condition has held for its time, the failsafe latches: its bit
+is set in ``ap.failsafe`` (on the bus in AP_HEARTBEAT and AP_EMERGENCY, on MAVLink as
+MAV_STATE_CRITICAL and a STATUSTEXT), the event is recorded with its reason, and its action runs once:
+
+* ``surface``: the emergency surface: bow planes full up and pitch up, thrust as configured
+  (``surface.speed``), both VBS emptied by the best path the pressures allow (the water side of
+  Table 5.1 chooses free flow where the tank's air is 275 kPa above the sea, else the pump; the air
+  side charges from the charge tank to keep free emptying possible), and, where the vehicle carries a
+  drop weight and ``failsafe.drop_weight.enabled``, its release when the ascent stalls (the last resort);
+* ``hold_depth``: hold the present depth;
+* ``warn``: record and tell the ground station only.
+
+A latched failsafe stays latched (and its action is not repeated) until the vehicle is disarmed.
+"""
+
+from __future__ import annotations
+
+import time
+from collections import deque
+
+from autopilot import modes as M
+
+PLANT, SENSOR, ALTIMETER, GCS, MAX_DEPTH, MIN_ALTITUDE, LEAK, LOW_ENERGY, VBS_NO_FLOW, VBS_PRESSURE, \
+    VBS_CHARGE, OVERRUN = (1 << i for i in range(12))
+NAMES = {PLANT: "plant", SENSOR: "sensor", ALTIMETER: "altimeter", GCS: "gcs", MAX_DEPTH: "max_depth",
+         MIN_ALTITUDE: "min_altitude", LEAK: "leak", LOW_ENERGY: "low_energy", VBS_NO_FLOW: "vbs_no_flow",
+         VBS_PRESSURE: "vbs_pressure", VBS_CHARGE: "vbs_charge", OVERRUN: "overrun"}
+ACTIONS = ("warn", "hold_depth", "surface")
+CONTROL_TASKS = ("nav", "mode", "attitude", "thrust", "vbs", "output")
+# NAV_ALTITUDE validity bits (plant_sim/node.py)
+INV_DEPTH, INV_ALT, INV_ATT, INV_RATES, INV_VEL = 1, 2, 4, 8, 16
+
+
+class Failsafes:
+    def __init__(self, ap: object, cfg: dict) -> None:
+        self.ap = ap
+        self.latched = 0
+        self.events: deque = deque(maxlen=64)    # (time_us, name, reason, action, wall_ns)
+        self._since: dict[int, int] = {}          # bit -> time its condition began (us)
+        self.drop_weight = False
+        self._surf_best = 0.0
+        self._surf_best_us = 0
+        self._overrun_marks: deque = deque(maxlen=1024)
+        self._overruns_seen = 0
+        self.configure(cfg)
+
+    def configure(self, cfg: dict) -> None:
+        f = cfg["failsafe"]
+        us = 1_000_000
+        self.plant_us = int(f["plant_timeout_s"] * us)
+        self.sensor_us = int(f["sensor_timeout_s"] * us)
+        self.alt_us = int(f["altimeter_timeout_s"] * us)
+        self.gcs_ns = int(f["gcs_timeout_s"] * 1e9)
+        self.max_depth = f["max_depth_m"]
+        self.min_alt = f["min_altitude_m"]
+        self.low_energy = f["low_energy_pct"]
+        self.no_flow_us = int(f["vbs_no_flow_s"] * us)
+        self.min_flow = f["vbs_min_flow_l_min"] / 60_000.0
+        self.p_min = f["tank_pressure_min_kpa"] * 1e3
+        self.p_max = f["tank_pressure_max_kpa"] * 1e3
+        self.charge_margin = f["charge_margin_kpa"] * 1e3
+        self.charge_us = int(f["charge_exhausted_s"] * us)
+        self.overrun_n = f["overruns"]
+        self.overrun_window_us = int(f["overrun_window_s"] * us)
+        self.debounce_us = int(f["debounce_s"] * us)
+        self.actions = {PLANT: f["plant_action"], SENSOR: f["sensor_action"], ALTIMETER: f["altimeter_action"],
+                        GCS: f["gcs_action"], MAX_DEPTH: "surface", MIN_ALTITUDE: "surface",
+                        LEAK: f["leak_action"], LOW_ENERGY: f["low_energy_action"], VBS_NO_FLOW: f["vbs_action"],
+                        VBS_PRESSURE: f["vbs_action"], VBS_CHARGE: f["vbs_action"], OVERRUN: f["overrun_action"]}
+        dw = f["drop_weight"]
+        self.dw_enabled = dw["enabled"]
+        self.dw_us = int(dw["no_ascent_s"] * us)
+        self.dw_ascent = dw["min_ascent_m"]
+        self.air_needs_charge = cfg["vbs"]["air_mode"] in ("assist", "regen")
+
+    # ------------------------------------------------------------------ helpers
+    def _held(self, bit: int, cond: bool, now: int, need_us: int) -> bool:
+        """True once ``cond`` has held for ``need_us`` and ``bit`` is not latched yet (the caller
+        then triggers it; the reason's text is only built then: nothing is made per tick)."""
+        if not cond:
+            if bit in self._since:
+                del self._since[bit]
+            return False
+        if self.latched & bit:
+            return False
+        t0 = self._since.setdefault(bit, now)
+        return now - t0 >= need_us
+
+    def trigger(self, bit: int, reason: str, now_us: int | None = None) -> bool:
+        """Latch ``bit`` and act; False if it was latched already."""
+        if self.latched & bit:
+            return False
+        ap = self.ap
+        now = ap.now_us if now_us is None else now_us
+        self.latched |= bit
+        ap.failsafe = self.latched
+        action = self.actions[bit]
+        self.events.append((now, NAMES[bit], reason, action, time.monotonic_ns()))
+        ap.note(f"FAILSAFE {NAMES[bit]}: {reason} -> {action}")
+        if action == "surface":
+            self.emergency_surface(f"failsafe {NAMES[bit]}")
+        elif action == "hold_depth" and ap.mode.number not in (M.SURFACE, M.IDLE):
+            ap.hold_depth(max(ap.sensors.depth, ap.cfg["limits"]["min_depth_m"]), reason=f"failsafe {NAMES[bit]}")
+        return True
+
+    def emergency_surface(self, reason: str) -> None:
+        ap = self.ap
+        ap.vbs.blow = True
+        ap.surface_mode.emergency = True
+        if ap.mode is not ap.surface_mode:
+            if not ap.set_mode(M.SURFACE, reason):
+                # the harder fallback: surface mode refused (it never is today) - planes and VBS anyway
+                ap.note("surface mode refused: planes up, VBS blowing, drop weight")
+                self.drop_weight = self.dw_enabled
+        self._surf_best = ap.sensors.depth
+        self._surf_best_us = ap.now_us
+
+    def reset(self) -> None:
+        """Disarming clears the latches (the vehicle is recovered or the operator takes over)."""
+        self.latched = 0
+        self.ap.failsafe = 0
+        self._since.clear()
+        self.ap.vbs.blow = False
+        self.ap.surface_mode.emergency = False
+
+    # ------------------------------------------------------------------ the task
+    def check(self, now: int) -> None:
+        ap = self.ap
+        s = ap.sensors
+        lost = s.t_rx < 0 or now - s.t_rx >= self.plant_us
+        ap.faults = (ap.faults | 1) if lost else (ap.faults & ~1)
+        if s.t_rx >= 0 or now >= self.plant_us:
+            if self._held(PLANT, lost, now, 0):
+                self.trigger(PLANT, f"no frame from the plant for {self.plant_us / 1e6:g} s", now)
+        if not lost:
+            inv = s.invalid
+            stale = (s.t_depth < 0 or now - s.t_depth >= self.sensor_us or
+                     s.t_attitude < 0 or now - s.t_attitude >= self.sensor_us)
+            bad = bool(inv & (INV_DEPTH | INV_ATT | INV_VEL)) if s.t_altitude >= 0 else False
+            if self._held(SENSOR, stale or bad, now, self.sensor_us if bad and not stale else 0):
+                self.trigger(SENSOR, "depth, attitude or velocity sensor silent or invalid", now)
+            uses_alt = ap.mode.number == M.ALTITUDE_HOLD or (
+                ap.mode.number == M.MISSION and ap.waypoints.active is not None and ap.waypoints.active.kind == 1)
+            if self._held(ALTIMETER, uses_alt and not s.altitude_valid, now, self.alt_us):
+                self.trigger(ALTIMETER, f"altimeter invalid for {self.alt_us / 1e6:g} s while keeping altitude", now)
+            if self._held(MAX_DEPTH, s.depth > self.max_depth, now, self.debounce_us):
+                self.trigger(MAX_DEPTH, f"depth {s.depth:.1f} m beyond {self.max_depth:g} m", now)
+            if self._held(MIN_ALTITUDE, s.altitude_valid and s.altitude < self.min_alt, now, self.debounce_us):
+                self.trigger(MIN_ALTITUDE, f"altitude {s.altitude:.1f} m below {self.min_alt:g} m", now)
+            if self._held(LEAK, s.leak != 0, now, 0):
+                self.trigger(LEAK, "leak sensor wet", now)
+            if self._held(LOW_ENERGY, 0.0 <= s.battery < self.low_energy, now, self.debounce_us):
+                self.trigger(LOW_ENERGY, f"battery {s.battery:.1f} % below {self.low_energy:g} %", now)
+            self._vbs(now)
+        link = ap.link
+        if link is not None and link.gcs_last_ns > 0:
+            gone = time.monotonic_ns() - link.gcs_last_ns >= self.gcs_ns
+            if self._held(GCS, gone, now, 0):
+                self.trigger(GCS, f"no ground-station heartbeat for {self.gcs_ns / 1e9:g} s", now)
+        self._overruns(now)
+        self._escalate(now)
+
+    def _vbs(self, now: int) -> None:
+        ap = self.ap
+        s = ap.sensors
+        if s.t_tanks < 0:
+            return
+        no_flow = p_bad = charge_out = False
+        for i, tank in enumerate(ap.vbs.tanks):
+            if tank.pump_dir != 0 and tank.pump_level >= 0.2 and abs(s.tank_flow[i]) < self.min_flow:
+                no_flow = True
+            p = s.tank_p_air[i]
+            if not self.p_min <= p <= self.p_max:
+                p_bad = True
+            if self.air_needs_charge and s.tank_p_charge[i] < s.pressure + self.charge_margin:
+                charge_out = True
+        if self._held(VBS_NO_FLOW, no_flow, now, self.no_flow_us):
+            self.trigger(VBS_NO_FLOW, "a VBS pump runs and no water flows", now)
+        if self._held(VBS_PRESSURE, p_bad, now, self.debounce_us):
+            self.trigger(VBS_PRESSURE, f"VBS tank air pressure outside [{self.p_min / 1e3:g}, "
+                                       f"{self.p_max / 1e3:g}] kPa", now)
+        if self._held(VBS_CHARGE, charge_out, now, self.charge_us):
+            self.trigger(VBS_CHARGE, "charge air exhausted: no margin over the sea for air assist", now)
+
+    def _overruns(self, now: int) -> None:
+        sched = self.ap.scheduler
+        n = 0
+        for t in sched.tasks:
+            if t.name in CONTROL_TASKS:
+                n += t.overruns
+        marks = self._overrun_marks
+        for _ in range(min(n - self._overruns_seen, marks.maxlen)):
+            marks.append(now)
+        self._overruns_seen = n
+        while marks and now - marks[0] > self.overrun_window_us:
+            marks.popleft()
+        if len(marks) >= self.overrun_n:
+            self.trigger(OVERRUN, f"{len(marks)} control-task overruns within {self.overrun_window_us / 1e6:g} s",
+                         now)
+
+    def _escalate(self, now: int) -> None:
+        """The last resort: surfacing but not rising - release the drop weight (if configured)."""
+        ap = self.ap
+        if not (self.dw_enabled and ap.surface_mode.emergency) or self.drop_weight:
+            return
+        d = ap.sensors.depth
+        if d < self._surf_best - self.dw_ascent:
+            self._surf_best = d
+            self._surf_best_us = now
+        elif now - self._surf_best_us >= self.dw_us and d > ap.surface_mode.done_depth:
+            self.drop_weight = True
+            ap.note(f"drop weight released: rose less than {self.dw_ascent:g} m in {self.dw_us / 1e6:g} s")
+
+    def status(self) -> list[dict]:
+        return [{"t_s": t * 1e-6, "name": n, "reason": r, "action": a} for t, n, r, a, _ in self.events]
