@@ -310,18 +310,24 @@ class Autopilot:
         io = self.io
         start = time.monotonic()
         deadline = start + timeout_s
+        silent = False
         while True:
             got = recv(0.0)
             if got is None:
                 now = time.monotonic()
                 left = deadline - now
                 if left <= 0.0:
+                    if silent:
+                        self.failsafes.act(PLANT)      # it is gone: the vehicle's last orders
                     return False
                 if now - start >= self.failsafes.plant_us / 1e6 and not self.failsafes.latched & PLANT \
                         and self.sensors.t_rx >= 0:
-                    # lockstep stands still without the plant: the failsafe is taken on the wall clock
+                    # lockstep stands still without the plant: the loss is noticed on the wall clock
+                    # and reported at once; the action waits, since simulated time does not move
+                    # until the plant is back (a stall) or is taken when the wait gives up (gone)
+                    silent = True
                     self.plant_lost_wall_s = now - start
-                    self.failsafes.trigger(PLANT, f"no PLANT_TIME for {now - start:.2f} s (lockstep)")
+                    self.failsafes.trigger(PLANT, f"no PLANT_TIME for {now - start:.2f} s (lockstep)", act=False)
                     self.io.send_heartbeat(self.mode.number, 1 if self.armed else 0, self.failsafe, self.faults | 1,
                                            0.0, self.hb_counter)
                     self.io.send_emergency(self.act.drop_weight, self.failsafe)
@@ -332,6 +338,8 @@ class Autopilot:
                 if got is None:
                     continue
             if io.handle(got[0], got[1], self.now_us):
+                if silent:
+                    self.failsafes.clear(PLANT, f"the plant resumed after {time.monotonic() - start:.2f} s")
                 break
             if self.sensors.plant_state == 3:     # the plant has stopped
                 return False

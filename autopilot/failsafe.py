@@ -41,6 +41,7 @@ class Failsafes:
         self.events: deque = deque(maxlen=64)    # (time_us, name, reason, action, wall_ns)
         self._since: dict[int, int] = {}          # bit -> time its condition began (us)
         self.drop_weight = False
+        self.stalls = 0                             # lockstep plant silences that ended (see clear)
         self._surf_best = 0.0
         self._surf_best_us = 0
         self._overrun_marks: deque = deque(maxlen=1024)
@@ -89,8 +90,9 @@ class Failsafes:
         t0 = self._since.setdefault(bit, now)
         return now - t0 >= need_us
 
-    def trigger(self, bit: int, reason: str, now_us: int | None = None) -> bool:
-        """Latch ``bit`` and act; False if it was latched already."""
+    def trigger(self, bit: int, reason: str, now_us: int | None = None, act: bool = True) -> bool:
+        """Latch ``bit`` and act; False if it was latched already. ``act=False`` latches and
+        records only (lockstep's plant silence, see ``act`` and ``clear``)."""
         if self.latched & bit:
             return False
         ap = self.ap
@@ -100,11 +102,32 @@ class Failsafes:
         action = self.actions[bit]
         self.events.append((now, NAMES[bit], reason, action, time.monotonic_ns()))
         ap.note(f"FAILSAFE {NAMES[bit]}: {reason} -> {action}")
+        if act:
+            self.act(bit)
+        return True
+
+    def clear(self, bit: int, reason: str) -> None:
+        """Un-latch a failsafe whose action was not taken (the lockstep plant came back: simulated
+        time had not moved, so nothing happened to the vehicle meanwhile)."""
+        if self.latched & bit:
+            self.latched &= ~bit
+            self.ap.failsafe = self.latched
+            name = NAMES[bit]
+            for e in reversed(self.events):           # a stall, not an event of the run: the note stays
+                if e[1] == name:
+                    self.events.remove(e)
+                    break
+            self.stalls += 1
+            self.ap.note(f"failsafe {name} cleared: {reason}")
+
+    def act(self, bit: int) -> None:
+        """Take the action of ``bit``."""
+        ap = self.ap
+        action = self.actions[bit]
         if action == "surface":
             self.emergency_surface(f"failsafe {NAMES[bit]}")
         elif action == "hold_depth" and ap.mode.number not in (M.SURFACE, M.IDLE):
             ap.hold_depth(max(ap.sensors.depth, ap.cfg["limits"]["min_depth_m"]), reason=f"failsafe {NAMES[bit]}")
-        return True
 
     def emergency_surface(self, reason: str) -> None:
         ap = self.ap

@@ -63,7 +63,7 @@ vbs:
     aft_ki_kg_per_deg_s: 0.0
 failsafe:
   # Checks that latch once, record why and act (autopilot/failsafe.py). Actions: warn, hold_depth, surface.
-  plant_timeout_s: 0.5          # no frame from the plant (or the vehicle's sensor bus) this long
+  plant_timeout_s: 0.4          # no frame from the plant this long (noticed within 0.5 s: task at 10 Hz)
   plant_action: surface
   sensor_timeout_s: 1.0         # depth, attitude or velocity silent or flagged invalid this long
   sensor_action: surface

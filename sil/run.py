@@ -217,7 +217,21 @@ def run_one(scenario_path: str, out: Path, bus: str | None, group: ProcessGroup,
     if progress:
         print()
     if plant.poll() != 0:
-        raise ChildFailed(f"{name}: the plant exited with status {plant.poll()}; its last output:\n{plant.tail()}")
+        # what did the autopilot make of it? it notices within its plant timeout and exits after
+        # its lockstep timeout, writing its status
+        said = ""
+        try:
+            ap.wait(15.0)
+            st = json.loads(status.read_text()) if status.exists() else {}
+            fs = st.get("failsafes") or []
+            if fs:
+                said = (f"; the autopilot took failsafe {fs[0]['name']} ({fs[0]['reason']})"
+                        + (f" {st['plant_lost_wall_s']:.2f} s after the last frame" if st.get("plant_lost_wall_s")
+                           else "") + f" and exited with status {ap.poll()}")
+        except Exception:   # noqa: BLE001 - the report must not hide the plant's failure
+            pass
+        raise ChildFailed(f"{name}: the plant exited with status {plant.poll()}{said}; its last output:\n"
+                          f"{plant.tail()}")
     try:
         ap.wait(15.0)
     except Exception:   # noqa: BLE001 - reaped by the group below either way

@@ -115,6 +115,7 @@ class GroundLink:
         except (OSError, ValueError) as exc:
             raise ConfigError("--gcs", "mavlink.endpoint", f"cannot open {endpoint!r}: {exc}") from None
         self.mav = self.conn.mav
+        self._udp = isinstance(self.conn, mavutil.mavudp)
         self.signing = signing_key is not None
         if signing_key is not None:
             self.conn.setup_signing(signing_key, sign_outgoing=True,
@@ -170,6 +171,31 @@ class GroundLink:
         except OSError:
             pass
 
+    def _recv_udp(self) -> object:
+        """One message from a UDP link. A datagram holds whole messages: a frame left incomplete
+        by one (garbage with a start byte, a truncated packet) is dropped before the next is
+        parsed, instead of swallowing the next datagram's first bytes as pymavlink's stream
+        parser would."""
+        mv = self.mav
+        conn = self.conn
+        m = mv.parse_char(b"") if mv.buf_len() else None     # messages already in the buffer
+        if m is not None:
+            conn.post_message(m)
+            return m
+        data = conn.recv()
+        if not data:
+            return None
+        if mv.buf_len():
+            mv.buf = bytearray()
+            mv.buf_index = 0
+            mv.expected_length = 8        # HEADER_LEN_V1 + 2: waiting for a start byte again
+            mv.have_prefix_error = False
+            self.stats["bad"] += 1
+        m = mv.parse_char(data)
+        if m is not None:
+            conn.post_message(m)
+        return m
+
     def configure(self, cfg: dict) -> None:
         r = cfg["mavlink"]["rates_hz"]
         for s in self.streams:
@@ -178,9 +204,10 @@ class GroundLink:
     def run(self, now_us: int) -> None:
         """One telemetry task run: read, answer, stream, each bounded."""
         conn = self.conn
+        udp = self._udp
         for _ in range(self.max_recv):
             try:
-                m = conn.recv_msg()
+                m = self._recv_udp() if udp else conn.recv_msg()
             except (OSError, mav.MAVError):
                 self.stats["bad"] += 1
                 continue

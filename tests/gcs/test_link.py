@@ -454,3 +454,22 @@ def test_serial_endpoint(tmp_path):
         link.close()
         os.close(master)
         os.close(slave)
+
+
+def test_ground_link_lost_failsafe(session):
+    """Once a ground station was heard, its silence beyond failsafe.gcs_timeout_s (wall clock) latches
+    the gcs failsafe and takes its configured action (here: surface)."""
+    import time
+
+    s = session(ap_overrides={"failsafe": {"gcs_timeout_s": 1.0, "gcs_action": "surface"}})
+    for _ in range(3):
+        s.gcs.mav.heartbeat_send(mav.MAV_TYPE_GCS, mav.MAV_AUTOPILOT_INVALID, 0, 0, 0)
+        s.run(0.2)
+    last = time.monotonic()
+    assert s.link.gcs_last_ns > 0 and s.ap.failsafe == 0
+    while time.monotonic() - last < 1.3:
+        s.run(0.1)
+    fs = s.ap.failsafes.status()
+    assert [f["name"] for f in fs] == ["gcs"] and s.ap.mode.number == SURFACE
+    assert (s.ap.failsafes.events[0][4] / 1e9) - last <= 1.0 + 0.3      # latched within a few ticks of 1 s
+    assert any(t.startswith("FAILSAFE gcs") for t in s.texts())

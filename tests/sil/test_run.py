@@ -47,6 +47,11 @@ def test_run_writes_everything_and_passes(tmp_path, software_bus):
     m = summary["metrics"]
     assert m["duration_s"] == 40.0 and m["depth_final_m"] > 22.0 and m["energy_total_kj"] > 0
     assert "overruns" in m and "task_attitude_p99_us" in m and m["final_mode"] == "depth"
+    # what was tried and refused (CAN ids off the allow-lists, MAVLink refusals) is in the summary
+    assert set(m["refused"]) == {"can_ids_at_autopilot", "can_ids_at_plant", "mavlink"}
+    assert m["refused_frames"] == sum(m["refused"]["can_ids_at_autopilot"].values()) + \
+        sum(m["refused"]["can_ids_at_plant"].values())
+    assert m["failsafes"] == 0 and m["failsafe_bits"] == 0
     for f in ("short_depth.csv", "short_depth.asc", "report.md", "trajectory.png", "energy_by_consumer.png"):
         assert (out / f).exists(), f
     assert "short_depth: PASSED" in (out / "report.md").read_text()

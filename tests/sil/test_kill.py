@@ -1,0 +1,119 @@
+"""Killing a process mid-run: the other side notices, says so, and nothing is left behind.
+
+* the plant killed (lockstep): the autopilot latches its plant failsafe within 0.5 s of the last
+  frame, writes it to its status, and exits 3 once its lockstep timeout has passed;
+* the autopilot killed (lockstep): the plant stops, saying no AP_SYNC came (exit 3);
+* the autopilot killed (real time): the plant goes on holding the last commands;
+* `sil run` reports which process died and what the autopilot did.
+"""
+
+import json
+import os
+import signal
+import sys
+import time
+
+import numpy as np
+import pytest
+
+from sil.procs import ProcessGroup
+
+
+def progressing(path, timeout=60.0):
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        if path.exists() and path.read_text().strip():
+            return
+        time.sleep(0.05)
+    raise AssertionError("the run did not start")
+
+
+@pytest.fixture
+def group(tmp_path):
+    with ProcessGroup(tmp_path / "logs") as g:
+        _, ports = g.start_bus()
+        yield g, f"auvbus:{ports['unix']}", tmp_path
+
+
+def test_plant_killed_autopilot_failsafe_within_half_a_second(group):
+    g, bus, tmp = group
+    status = tmp / "ap.json"
+    ap = g.start("ap", [sys.executable, "-m", "autopilot", "run", "--bus", bus, "--mode", "depth", "--depth", "30",
+                        "--gcs", "none", "--timeout", "2", "--status-json", str(status)])
+    prog = tmp / "prog"
+    plant = g.start("plant", [sys.executable, "-m", "plant_sim", "node", "--bus", bus, "--duration", "3000",
+                              "--progress", str(prog)])
+    progressing(prog)
+    time.sleep(0.5)
+    plant.proc.send_signal(signal.SIGKILL)
+    assert ap.wait(20) == 3                                    # lockstep: gives up after --timeout
+    st = json.loads(status.read_text())
+    assert [f["name"] for f in st["failsafes"]] == ["plant"]
+    assert st["plant_lost_wall_s"] <= 0.5
+    assert st["mode"] == "surface" and "FAILSAFE plant" in " ".join(n for _, n in st["notes"])
+    print(f"\nplant killed: the autopilot's failsafe after {st['plant_lost_wall_s']:.3f} s")
+
+
+def test_autopilot_killed_plant_stops_in_lockstep(group):
+    g, bus, tmp = group
+    ap = g.start("ap", [sys.executable, "-m", "autopilot", "run", "--bus", bus, "--mode", "depth", "--depth", "30",
+                        "--gcs", "none"])
+    prog = tmp / "prog"
+    plant = g.start("plant", [sys.executable, "-m", "plant_sim", "node", "--bus", bus, "--duration", "3000",
+                              "--progress", str(prog), "--timeout", "1"])
+    progressing(prog)
+    ap.proc.send_signal(signal.SIGKILL)
+    assert plant.wait(20) == 3
+    assert "no AP_SYNC" in plant.tail()
+
+
+def test_autopilot_killed_plant_holds_last_commands_in_real_time(group):
+    g, bus, tmp = group
+    ap = g.start("ap", [sys.executable, "-m", "autopilot", "run", "--bus", bus, "--realtime", "--mode", "manual",
+                        "--speed", "1.0", "--pitch-deg", "0", "--gcs", "none"])
+    rec = tmp / "rec.csv"
+    plant = g.start("plant", [sys.executable, "-m", "plant_sim", "node", "--bus", bus, "--realtime", "--duration", "6",
+                              "--record", str(rec)])
+    time.sleep(3.0)
+    t_kill = time.monotonic()
+    ap.proc.send_signal(signal.SIGKILL)
+    ap.wait(10)
+    assert plant.wait(20) == 0                       # real time: it does not wait for anyone
+    assert time.monotonic() - t_kill > 2.0
+    from plant_sim.record import COLUMNS
+
+    data = np.loadtxt(rec, delimiter=",", skiprows=1)
+    thrust = data[:, COLUMNS.index("thrust")]
+    tail = thrust[-50:]                               # the last second: after the kill
+    assert tail.max() > 0 and np.allclose(tail, tail[0], atol=1e-6), "the last thrust command is not held"
+
+
+def test_sil_run_reports_a_killed_plant(tmp_path):
+    import subprocess
+
+    import yaml
+
+    sc = {"name": "long", "description": "killed mid-run", "duration_s": 3000.0,
+          "plant": {"plant": {"initial": {"position_ned": [0.0, 0.0, 20.0], "body_velocity": [1.5, 0.0, 0.0],
+                                          "thrust": 70.0}}},
+          "command": {"mode": "depth", "depth": 20.0}, "events": [], "checks": []}
+    path = tmp_path / "long.yaml"
+    path.write_text(yaml.safe_dump(sc))
+    out = tmp_path / "o"
+    p = subprocess.Popen([sys.executable, "-m", "sil", "run", str(path), "--out", str(out)], stdout=subprocess.PIPE,
+                         stderr=subprocess.PIPE, text=True)
+    progressing(out / ".long.progress")
+    pid = None
+    for d in os.listdir("/proc"):
+        if d.isdigit():
+            try:
+                cmd = open(f"/proc/{d}/cmdline", "rb").read().split(b"\0")
+            except OSError:
+                continue
+            if b"plant_sim" in cmd and str(path).encode() in cmd:
+                pid = int(d)
+    assert pid is not None
+    os.kill(pid, signal.SIGKILL)
+    _, err = p.communicate(timeout=60)
+    assert p.returncode == 1
+    assert "the plant exited with status -9" in err and "failsafe plant" in err
