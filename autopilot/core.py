@@ -341,7 +341,9 @@ class Autopilot:
                 if silent:
                     self.failsafes.clear(PLANT, f"the plant resumed after {time.monotonic() - start:.2f} s")
                 break
-            if self.sensors.plant_state == 3:     # the plant has stopped
+            if self.sensors.plant_state == 3:     # the plant has stopped: the end of the run, not a loss
+                if silent:
+                    self.failsafes.clear(PLANT, "the plant said it stopped")
                 return False
         if self.before_tick is not None:
             self.before_tick(io.now_us)

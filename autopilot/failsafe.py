@@ -62,7 +62,7 @@ class Failsafes:
         self.min_flow = f["vbs_min_flow_l_min"] / 60_000.0
         self.p_min = f["tank_pressure_min_kpa"] * 1e3
         self.p_max = f["tank_pressure_max_kpa"] * 1e3
-        self.charge_margin = f["charge_margin_kpa"] * 1e3
+        self.charge_min = f["charge_min_kpa"] * 1e3
         self.charge_us = int(f["charge_exhausted_s"] * us)
         self.overrun_n = f["overruns"]
         self.overrun_window_us = int(f["overrun_window_s"] * us)
@@ -198,7 +198,7 @@ class Failsafes:
             p = s.tank_p_air[i]
             if not self.p_min <= p <= self.p_max:
                 p_bad = True
-            if self.air_needs_charge and s.tank_p_charge[i] < s.pressure + self.charge_margin:
+            if self.air_needs_charge and s.tank_p_charge[i] < self.charge_min:
                 charge_out = True
         if self._held(VBS_NO_FLOW, no_flow, now, self.no_flow_us):
             self.trigger(VBS_NO_FLOW, "a VBS pump runs and no water flows", now)
@@ -206,7 +206,7 @@ class Failsafes:
             self.trigger(VBS_PRESSURE, f"VBS tank air pressure outside [{self.p_min / 1e3:g}, "
                                        f"{self.p_max / 1e3:g}] kPa", now)
         if self._held(VBS_CHARGE, charge_out, now, self.charge_us):
-            self.trigger(VBS_CHARGE, "charge air exhausted: no margin over the sea for air assist", now)
+            self.trigger(VBS_CHARGE, f"charge air exhausted: below {self.charge_min / 1e3:g} kPa", now)
 
     def _overruns(self, now: int) -> None:
         sched = self.ap.scheduler

@@ -80,8 +80,8 @@ failsafe:
   vbs_min_flow_l_min: 0.2
   tank_pressure_min_kpa: 50.0   # a VBS tank's air outside this range
   tank_pressure_max_kpa: 70000.0
-  charge_margin_kpa: 100.0      # air assist/regen: the charge tank less than this above the sea ...
-  charge_exhausted_s: 10.0      # ... this long: charge air exhausted
+  charge_min_kpa: 1000.0        # air assist/regen: the charge tank below this (its air spent or leaked) ...
+  charge_exhausted_s: 10.0      # ... this long: charge air exhausted (below the sea at depth is physics, not a fault)
   vbs_action: surface
   overruns: 25                  # this many control-task overruns ...
   overrun_window_s: 5.0         # ... within this window

@@ -83,7 +83,7 @@ parameters:
   FS_VBS_MINFLOW: failsafe.vbs_min_flow_l_min
   FS_TANK_P_MIN: failsafe.tank_pressure_min_kpa
   FS_TANK_P_MAX: failsafe.tank_pressure_max_kpa
-  FS_CHARGE_MARG: failsafe.charge_margin_kpa
+  FS_CHARGE_MIN: failsafe.charge_min_kpa
   FS_CHARGE_S: failsafe.charge_exhausted_s
   FS_VBS_ACT: failsafe.vbs_action
   FS_OVERRUNS: failsafe.overruns

@@ -109,7 +109,7 @@ failsafe:
   vbs_min_flow_l_min: {type: float, unit: L/min, min: 0.0, max: 100.0, doc: "Less than this counts as no flow"}
   tank_pressure_min_kpa: {type: float, unit: kPa, min: 0.0, max: 100000.0, doc: "VBS tank air below this: out of range"}
   tank_pressure_max_kpa: {type: float, unit: kPa, min: 1.0, max: 200000.0, doc: "VBS tank air above this: out of range"}
-  charge_margin_kpa: {type: float, unit: kPa, min: 0.0, max: 100000.0, doc: "Air assist needs the charge tank this far above the sea"}
+  charge_min_kpa: {type: float, unit: kPa, min: 0.0, max: 100000.0, doc: "Charge tank below this: its air is spent or leaked"}
   charge_exhausted_s: {type: float, unit: s, min: 0.1, max: 3600.0, doc: "Below that margin this long: charge air exhausted"}
   vbs_action: {type: str, choices: [warn, hold_depth, surface], doc: "What a VBS fault does (no flow, pressure, charge air)"}
   overruns: {type: int, min: 1, max: 100000, doc: "Control-task overruns within the window that count as sustained"}

@@ -88,7 +88,8 @@ def test_autopilot_killed_plant_holds_last_commands_in_real_time(group):
     assert tail.max() > 0 and np.allclose(tail, tail[0], atol=1e-6), "the last thrust command is not held"
 
 
-def test_sil_run_reports_a_killed_plant(tmp_path):
+@pytest.mark.parametrize("victim", ["plant_sim", "autopilot"])
+def test_sil_run_reports_a_killed_process(tmp_path, victim):
     import subprocess
 
     import yaml
@@ -110,10 +111,22 @@ def test_sil_run_reports_a_killed_plant(tmp_path):
                 cmd = open(f"/proc/{d}/cmdline", "rb").read().split(b"\0")
             except OSError:
                 continue
-            if b"plant_sim" in cmd and str(path).encode() in cmd:
+            if victim.encode() in cmd and str(path).encode() in cmd:
                 pid = int(d)
     assert pid is not None
     os.kill(pid, signal.SIGKILL)
     _, err = p.communicate(timeout=60)
     assert p.returncode == 1
-    assert "the plant exited with status -9" in err and "failsafe plant" in err
+    if victim == "plant_sim":
+        assert "the plant exited with status -9" in err and "failsafe plant" in err
+    else:
+        assert "the autopilot exited with status -9" in err
+
+    def mine(pid: str) -> bool:
+        try:
+            with open(f"/proc/{pid}/cmdline", "rb") as fh:
+                return str(path).encode() in fh.read()
+        except OSError:
+            return False
+
+    assert not [d for d in os.listdir("/proc") if d.isdigit() and mine(d)], "processes of the run left behind"
