@@ -373,6 +373,10 @@ class Autopilot:
         while end is None or clock() < end:
             if stop is not None and stop():
                 break
+            if self.sensors.plant_state == 3:
+                # the simulator said its run is over (PLANT_HEARTBEAT state 3): stop as in lockstep
+                self.note("the plant stopped: end of the run")
+                break
             now = clock()
             if now >= next_tick:
                 self.tick_lateness_us[self.tick_count_rt & 0xFFFF] = now - next_tick

@@ -27,7 +27,7 @@ def test_hil_real_time_end_to_end(tmp_path):
     assert m["altitude_rms_m"] < 2.0
     assert m["bridge_sim_to_target_frames"] > 9000 and m["bridge_target_to_sim_frames"] > 3000
     assert m["bridge_sim_to_target_dropped"] == 0 and m["bridge_target_to_sim_dropped"] == 0
-    assert st["lateness"]["ticks"] >= 1500                # 50 Hz for 30 s
+    assert st["lateness"]["ticks"] >= 1450   # 50 Hz for 30 s, from the plant's first data to its stop
     assert set(st["realtime_options"]) == {"sched_fifo", "cpu_affinity", "gc"}
     failed = [c["name"] for c in summary["checks"] if not c["passed"]]
     assert all(n.startswith(("overruns", "tick_lateness")) for n in failed), failed

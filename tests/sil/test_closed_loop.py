@@ -176,7 +176,14 @@ def test_altitude_keeping_over_sinusoid():
 
 
 def test_altimeter_dropout_holds_depth():
+    """The mode's own answer to a dropout. The altimeter failsafe (10 s, then surface; its own
+    scenario failsafe_altimeter) is given 10 minutes here so that the mode's holding shows."""
+    import configs
+
     loop = start(90.0, 1.5, environment={"seabed": SINUSOID})
+    ap = loop.ap
+    ap.configure(configs.validate("autopilot", configs.deep_merge(ap.cfg, {"failsafe": {"altimeter_timeout_s": 600.0}}),
+                                  "test"))
     loop.at(DT, lambda lp: lp.ap.hold_altitude(10.0, 0.0, 1.5))
 
     def drop(lp):
@@ -290,7 +297,8 @@ def test_real_time_processes(software_bus):
 
     bus = software_bus.get("unix", software_bus["auvbus"])
     with ProcessGroup() as g:
-        ap = g.start("ap", [sys.executable, "-m", "autopilot", "run", "--bus", bus, "--realtime", "--duration", "4",
+        # the autopilot stops first: outliving the plant would (rightly) be its plant failsafe
+        ap = g.start("ap", [sys.executable, "-m", "autopilot", "run", "--bus", bus, "--realtime", "--duration", "2.5",
                             "--mode", "depth", "--depth", "12", "--speed", "1.0", "--status-json",
                             str(g.log_dir / "ap.json"), "--gcs", "none"])
         plant = g.start("plant", [sys.executable, "-m", "plant_sim", "node", "--bus", bus, "--realtime",
@@ -301,4 +309,4 @@ def test_real_time_processes(software_bus):
         st = json.loads((g.log_dir / "ap.json").read_text())
     assert summary["steps"] == 150 and summary["rx_frames"] > 100
     assert st["mode"] == "depth" and st["frames"] > 500
-    assert st["lateness"]["ticks"] > 150
+    assert st["lateness"]["ticks"] > 100 and st["failsafes"] == []
