@@ -473,3 +473,5 @@ def test_ground_link_lost_failsafe(session):
     assert [f["name"] for f in fs] == ["gcs"] and s.ap.mode.number == SURFACE
     assert (s.ap.failsafes.events[0][4] / 1e9) - last <= 1.0 + 0.3      # latched within a few ticks of 1 s
     assert any(t.startswith("FAILSAFE gcs") for t in s.texts())
+    s.run(150.0)                                   # and up it comes
+    assert s.loop.plant.frame.depth <= 0.6 and s.ap.surface_mode.surfaced
