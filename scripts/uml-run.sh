@@ -1,0 +1,85 @@
+#!/usr/bin/env bash
+# Run a command inside a user-mode Linux (UML) guest where vcan0 is up: real SocketCAN on a host
+# whose kernel has no CAN (Debian's user-mode-linux package ships can, can-raw and vcan modules).
+#
+#   scripts/uml-run.sh [--share DIR] [--timeout S] -- COMMAND [ARGS...]
+#   scripts/uml-run.sh --check          # can a guest run here? exit 0, or 77 with the reason
+#
+# The guest's root is the host's, read-only through hostfs (so .venv works inside), /tmp is a tmpfs,
+# DIR (default: a fresh folder) is mounted read-write at the same path, the CAN modules are loaded
+# from the package's tree (can, can-raw, vcan with insmod, in that order: no modules.dep is shipped),
+# vcan0 is brought up, and COMMAND runs in the current directory with this environment. Its output
+# and exit status come back; exit 77 means the guest could not run it (the reason on stderr).
+# Needs: apt-get install user-mode-linux busybox-static. UML's RAM file goes to /dev/shm (a tmpfs).
+set -euo pipefail
+
+UML="${UML:-$(command -v linux || true)}"
+BUSYBOX="${BUSYBOX:-/bin/busybox}"
+share=""
+timeout_s=300
+check=0
+while [ $# -gt 0 ]; do
+    case "$1" in
+        --share) share="$2"; shift 2 ;;
+        --timeout) timeout_s="$2"; shift 2 ;;
+        --check) check=1; shift ;;
+        --) shift; break ;;
+        *) break ;;
+    esac
+done
+if [ $check -eq 1 ]; then set -- true; fi
+if [ $# -eq 0 ]; then echo "usage: $0 [--share DIR] [--timeout S] -- COMMAND [ARGS...] | --check" >&2; exit 2; fi
+skip() { echo "uml-run: $*" >&2; exit 77; }
+[ -n "$UML" ] && [ -x "$UML" ] || skip "no user-mode Linux kernel (apt-get install user-mode-linux)"
+[ -x "$BUSYBOX" ] || skip "no static busybox at $BUSYBOX (apt-get install busybox-static)"
+kver="$("$UML" --version 2>/dev/null | tail -1 | tr -d '\r' || true)"
+mods="$(ls -d /usr/lib/uml/modules/* 2>/dev/null | head -1)"
+[ -n "$mods" ] || skip "no UML module tree in /usr/lib/uml/modules"
+
+# the init script must be visible in the guest's root (the host's /): not under /tmp or /dev,
+# which the guest mounts over
+work="$(mktemp -d /var/tmp/uml-run.XXXXXX)"
+trap 'rm -rf "$work"' EXIT
+[ -n "$share" ] || share="$work/share"
+mkdir -p "$share"
+share="$(cd "$share" && pwd)"
+export -p > "$work/env"
+printf '%q ' "$@" > "$work/cmd"
+cat > "$work/init" <<EOF
+#!$BUSYBOX sh
+B=$BUSYBOX
+\$B mount -t proc proc /proc
+\$B mount -t sysfs sysfs /sys
+\$B mount -t tmpfs tmpfs /tmp
+\$B mount -t tmpfs tmpfs /dev/shm 2>/dev/null
+\$B mkdir -p "$share" 2>/dev/null
+\$B mount -t hostfs -o "$share" none "$share"
+K=$mods/kernel
+for m in net/can/can.ko net/can/can-raw.ko drivers/net/can/vcan.ko; do \$B insmod \$K/\$m || echo "insmod \$m failed" >> "$share/.out"; done
+\$B ip link add dev vcan0 type vcan && \$B ip link set up vcan0
+. "$work/env"
+cd "$PWD"
+( sh -c "\$(cat $work/cmd)" ) >> "$share/.out" 2>&1
+echo \$? > "$share/.status"
+\$B sync
+\$B poweroff -f
+EOF
+chmod +x "$work/init"
+rm -f "$share/.out" "$share/.status"
+# (a subshell: a kernel that aborts must not make this shell print "Aborted")
+{ ( TMPDIR=/dev/shm exec timeout "$timeout_s" "$UML" mem=1024M root=/dev/root rootfstype=hostfs rootflags=/ ro \
+    init="$work/init" con=null con0=fd:0,fd:1 < /dev/null > "$work/console.log" 2>&1 ); } 2>/dev/null || true
+if [ -f "$share/.status" ]; then
+    [ $check -eq 1 ] || cat "$share/.out"
+    exit "$(cat "$share/.status")"
+fi
+reason="the guest did not run the command"
+if grep -q "ptrace set fp regs failed" "$work/console.log"; then
+    reason="UML ($kver) cannot run user processes on this CPU: ptrace set fp regs failed (the host's XSAVE area, e.g. with AMX, is larger than this UML kernel handles)"
+elif grep -q "Attempted to kill init" "$work/console.log"; then
+    reason="the guest's init died ($(grep -o 'exitcode=0x[0-9a-f]*' "$work/console.log" | head -1))"
+elif ! grep -q "Checking that ptrace can change system call numbers...OK" "$work/console.log"; then
+    reason="UML could not start (ptrace forbidden?)"
+fi
+[ -n "${UML_KEEP_CONSOLE:-}" ] && cp "$work/console.log" "$UML_KEEP_CONSOLE"
+skip "$reason (UML_KEEP_CONSOLE=FILE keeps the guest's console)"

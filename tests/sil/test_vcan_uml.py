@@ -1,0 +1,72 @@
+"""Real SocketCAN where this kernel has none: the bus conformance tests and a lockstep SIL scenario
+over `socketcan:vcan0` inside a user-mode Linux guest (scripts/uml-run.sh), the scenario's
+trajectory compared with the same scenario over the software bus on the host. Where the host
+kernel has vcan the conformance tests run natively (tests/sil/test_bus.py) and so does the
+scenario here; where the guest cannot run, the tests skip with the reason (VCAN_REQUIRED=1: fail)."""
+
+import os
+import socket
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+UML = ROOT / "scripts" / "uml-run.sh"
+SCENARIO = ROOT / "configs" / "scenarios" / "fig3.4_speed.yaml"
+
+
+def native_vcan() -> bool:
+    try:
+        s = socket.socket(socket.AF_CAN, socket.SOCK_RAW, socket.CAN_RAW)
+        s.bind(("vcan0",))
+        s.close()
+        return True
+    except (OSError, AttributeError):
+        return False
+
+
+@pytest.fixture(scope="module")
+def where():
+    if native_vcan():
+        return "native"
+    r = subprocess.run([str(UML), "--check"], capture_output=True, text=True, timeout=120)
+    if r.returncode != 0:
+        why = r.stderr.strip().splitlines()[-1] if r.stderr.strip() else f"uml-run exited {r.returncode}"
+        if os.environ.get("VCAN_REQUIRED") == "1":
+            pytest.fail(f"VCAN_REQUIRED=1 but {why}")
+        pytest.skip(why[:400])
+    return "uml"
+
+
+def in_guest(args, share, timeout=900):
+    return subprocess.run([str(UML), "--share", str(share), "--", *args], capture_output=True, text=True,
+                          timeout=timeout, cwd=ROOT, env=dict(os.environ, VCAN_REQUIRED="1"))
+
+
+def test_bus_conformance_over_vcan(where, tmp_path):
+    if where == "native":
+        pytest.skip("the host has vcan0: tests/sil/test_bus.py runs these natively")
+    r = in_guest([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", "tests/sil/test_bus.py", "-k",
+                  "vcan"], tmp_path)
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert "passed" in r.stdout and "skipped" not in r.stdout
+
+
+def test_lockstep_scenario_over_vcan_matches_the_software_bus(where, tmp_path, software_bus):
+    host_out, guest_out = tmp_path / "host", tmp_path / "guest"
+    r = subprocess.run([sys.executable, "-m", "sil", "run", str(SCENARIO), "--out", str(host_out), "--bus",
+                        software_bus.get("unix", software_bus["auvbus"])], capture_output=True, text=True,
+                       timeout=600, cwd=ROOT)
+    assert r.returncode == 0, r.stderr
+    cmd = [sys.executable, "-m", "sil", "run", str(SCENARIO), "--out", str(guest_out), "--bus", "socketcan:vcan0"]
+    if where == "native":
+        g = subprocess.run(cmd, capture_output=True, text=True, timeout=600, cwd=ROOT)
+    else:
+        g = in_guest(cmd, tmp_path)
+    assert g.returncode == 0, g.stdout + g.stderr
+    a = np.loadtxt(host_out / "fig3.4_speed.csv", delimiter=",", skiprows=1)
+    b = np.loadtxt(guest_out / "fig3.4_speed.csv", delimiter=",", skiprows=1)
+    assert a.shape == b.shape and np.array_equal(a, b), "the trajectory over vcan0 differs from the software bus'"
