@@ -507,7 +507,7 @@ class GroundLink:
             return mav.MAV_RESULT_DENIED
         ap = self.ap
         s = ap.sensors
-        if number is ap.mode.number:
+        if number == ap.mode.number:
             return mav.MAV_RESULT_ACCEPTED
         if number == M.DEPTH_HOLD:
             ok = ap.hold_depth(max(s.depth, ap.cfg["limits"]["min_depth_m"]), reason="ground station")
