@@ -70,13 +70,6 @@ def _ticking_autopilot(link: bool = False) -> object:
     return ap
 
 
-def task_stats(ap: object, name: str) -> dict:
-    for t in ap.scheduler.stats():
-        if t["name"] == name:
-            return t
-    raise KeyError(name)
-
-
 def tick_times(n: int = 5000, link: bool = False, stats: dict | None = None) -> dict:
     ap = _ticking_autopilot(link)
     now = 0

@@ -13,13 +13,8 @@ class Pid:
 
     def __init__(self, kp: float, ki: float, kd: float, out_min: float, out_max: float,
                  i_limit: float | None = None) -> None:
-        if out_min >= out_max:
-            raise ValueError("out_min must be below out_max")
-        self.kp, self.ki, self.kd = float(kp), float(ki), float(kd)
-        self.out_min, self.out_max = float(out_min), float(out_max)
-        lim = float(i_limit) if i_limit is not None else max(abs(out_min), abs(out_max))
-        self.i_min, self.i_max = -lim, lim
         self.p = self.i = self.d = self.out = 0.0
+        self.set_gains(kp, ki, kd, out_min, out_max, i_limit)
         self._last_meas = 0.0
         self._have_last = False
         self.rejected = 0

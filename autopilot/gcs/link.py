@@ -137,8 +137,8 @@ class GroundLink:
         self._up: list[MI.RawItem | None] | None = None
         self._up_from = (0, 0)
         self._up_next = 0
-        self._up_started_ns = 0
-        self._up_last_ns = 0
+        self._up_last_ns = 0             # when the last item came (or the upload began)
+        self._up_asked_ns = 0            # when the next item was last requested
         self._reached_seen = ap.items_reached_total
         self._mode_seen = ap.mode_changes
         self._notes_seen = ap.notes_total
@@ -382,7 +382,7 @@ class GroundLink:
         self._up = [None] * m.count
         self._up_from = (m.get_srcSystem(), m.get_srcComponent())
         self._up_next = 0
-        self._up_started_ns = self._up_last_ns = self.wall_ns()
+        self._up_asked_ns = self._up_last_ns = self.wall_ns()
         self._request_next()
 
     def _request_next(self) -> None:
@@ -400,8 +400,8 @@ class GroundLink:
             self.stats["missions_refused"] += 1
             self._text(SEVERITY_WARNING, "mission upload timed out")
             self._reply(lambda: self.mav.mission_ack_send(sys_, comp, mav.MAV_MISSION_OPERATION_CANCELLED, 0))
-        elif now - self._up_last_ns > 1_000_000_000 and now - self._up_started_ns > 1_000_000_000:
-            self._up_started_ns = now          # re-request once a second until the timeout
+        elif now - self._up_asked_ns > 1_000_000_000:
+            self._up_asked_ns = now            # re-request once a second until the timeout
             self._request_next()
 
     def _mission_item(self, m: object) -> None:
@@ -413,7 +413,7 @@ class GroundLink:
             return
         self._up[m.seq] = MI.RawItem.from_msg(m)
         self._up_next += 1
-        self._up_last_ns = self._up_started_ns = self.wall_ns()
+        self._up_last_ns = self._up_asked_ns = self.wall_ns()
         if self._up_next < len(self._up):
             self._request_next()
             return
