@@ -180,7 +180,7 @@ class Failsafes:
             self._vbs(now)
         link = ap.link
         if link is not None and link.gcs_last_ns > 0:
-            gone = time.monotonic_ns() - link.gcs_last_ns >= self.gcs_ns
+            gone = link.wall_ns() - link.gcs_last_ns >= self.gcs_ns     # the clock that stamped the heartbeat
             if self._held(GCS, gone, now, 0):
                 self.trigger(GCS, f"no ground-station heartbeat for {self.gcs_ns / 1e9:g} s", now)
         self._overruns(now)

@@ -457,21 +457,22 @@ def test_serial_endpoint(tmp_path):
 
 
 def test_ground_link_lost_failsafe(session):
-    """Once a ground station was heard, its silence beyond failsafe.gcs_timeout_s (wall clock) latches
-    the gcs failsafe and takes its configured action (here: surface)."""
-    import time
-
+    """Once a ground station was heard, its silence beyond failsafe.gcs_timeout_s (wall clock: the
+    link's, injected here) latches the gcs failsafe and takes its configured action (here: surface)."""
     s = session(ap_overrides={"failsafe": {"gcs_timeout_s": 1.0, "gcs_action": "surface"}})
+    wall = [10**12]
+    s.link.wall_ns = lambda: wall[0]
     for _ in range(3):
         s.gcs.mav.heartbeat_send(mav.MAV_TYPE_GCS, mav.MAV_AUTOPILOT_INVALID, 0, 0, 0)
         s.run(0.2)
-    last = time.monotonic()
-    assert s.link.gcs_last_ns > 0 and s.ap.failsafe == 0
-    while time.monotonic() - last < 1.3:
-        s.run(0.1)
+    assert s.link.gcs_last_ns == wall[0] and s.ap.failsafe == 0
+    wall[0] += 900_000_000                     # 0.9 s of silence: nothing yet
+    s.run(0.5)
+    assert s.ap.failsafe == 0
+    wall[0] += 150_000_000                     # 1.05 s: latched within one failsafe-task period
+    s.run(0.11)
     fs = s.ap.failsafes.status()
     assert [f["name"] for f in fs] == ["gcs"] and s.ap.mode.number == SURFACE
-    assert (s.ap.failsafes.events[0][4] / 1e9) - last <= 1.0 + 0.3      # latched within a few ticks of 1 s
     assert any(t.startswith("FAILSAFE gcs") for t in s.texts())
     s.run(150.0)                                   # and up it comes
     assert s.loop.plant.frame.depth <= 0.6 and s.ap.surface_mode.surfaced
