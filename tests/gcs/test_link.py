@@ -384,37 +384,21 @@ def test_autopilot_refuses_a_world_readable_key_file(tmp_path):
 def test_sil_run_in_real_time_streams_to_a_ground_station(tmp_path):
     """``sil run SCENARIO --realtime --gcs udpout:...``: the station hears the vehicle at the
     configured rates of wall-clock time."""
-    import subprocess
     import sys
-    import time
     from pathlib import Path
 
     import yaml
+
+    from tests.station import listen_while
 
     root = Path(__file__).resolve().parents[2]
     sc = yaml.safe_load((root / "configs/scenarios/gcs_mission.yaml").read_text())
     sc["duration_s"] = 6.0
     path = tmp_path / "short.yaml"
     path.write_text(yaml.safe_dump(sc))
-    gcs = mavutil.mavlink_connection("udpin:127.0.0.1:0", source_system=255, dialect="common")
-    port = gcs.port.getsockname()[1]
-    p = subprocess.Popen([sys.executable, "-m", "sil", "run", str(path), "--realtime", "--out", str(tmp_path / "o"),
-                          "--gcs", f"udpout:127.0.0.1:{port}"], stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                         text=True, cwd=root)
-    got = []
-    try:
-        end = time.monotonic() + 60
-        while p.poll() is None and time.monotonic() < end:
-            m = gcs.recv_match(blocking=True, timeout=0.5)
-            if m is not None:
-                got.append((time.monotonic(), m))
-        out = p.communicate(timeout=30)[0]
-    finally:
-        if p.poll() is None:
-            p.kill()
-            p.wait(10)
-        gcs.close()
-    assert p.returncode == 0, out
+    code, out, got = listen_while(lambda port: [sys.executable, "-m", "sil", "run", str(path), "--realtime", "--out",
+                                                str(tmp_path / "o"), "--gcs", f"udpout:127.0.0.1:{port}"], root, 60.0)
+    assert code == 0, out
     att = [t for t, m in got if m.get_type() == "ATTITUDE"]
     hb = [m for _, m in got if m.get_type() == "HEARTBEAT"]
     assert hb and all(m.type == mav.MAV_TYPE_SUBMARINE for m in hb)

@@ -36,37 +36,20 @@ def test_hil_real_time_end_to_end(tmp_path):
 def test_hil_ground_link_through_the_bridge(tmp_path):
     """`sil run --hil --gcs EP`: the target autopilot's MAVLink goes to the bridge, which routes it to
     the ground station; the station hears the vehicle at its configured rates."""
-    import os
-    import time
-
     import yaml
 
-    os.environ.setdefault("MAVLINK20", "1")
-    from pymavlink import mavutil
+    from tests.station import listen_while
 
     sc = yaml.safe_load((ROOT / "configs/scenarios/realtime/hil_altitude.yaml").read_text())
     sc["duration_s"], sc["checks"] = 6.0, []
     path = tmp_path / "short.yaml"
     path.write_text(yaml.safe_dump(sc))
-    gcs = mavutil.mavlink_connection("udpin:127.0.0.1:0", source_system=255, dialect="common")
-    port = gcs.port.getsockname()[1]
-    p = subprocess.Popen([sys.executable, "-m", "sil", "run", str(path), "--hil", "--out", str(tmp_path / "o"),
-                          "--gcs", f"udpout:127.0.0.1:{port}"], stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                         text=True, cwd=ROOT)
+    code, out, got = listen_while(lambda port: [sys.executable, "-m", "sil", "run", str(path), "--hil", "--out",
+                                                str(tmp_path / "o"), "--gcs", f"udpout:127.0.0.1:{port}"], ROOT)
+    assert code == 0, out
     n: dict = {}
-    try:
-        end = time.monotonic() + 90
-        while p.poll() is None and time.monotonic() < end:
-            m = gcs.recv_match(blocking=True, timeout=0.5)
-            if m is not None:
-                n[m.get_type()] = n.get(m.get_type(), 0) + 1
-        out = p.communicate(timeout=30)[0]
-    finally:
-        if p.poll() is None:
-            p.kill()
-            p.wait(10)
-        gcs.close()
-    assert p.returncode == 0, out
+    for _, m in got:
+        n[m.get_type()] = n.get(m.get_type(), 0) + 1
     assert n.get("HEARTBEAT", 0) >= 4 and n.get("ATTITUDE", 0) >= 40, n      # 1 Hz and 10 Hz for ~6 s
     bridge = json.loads((tmp_path / "o" / "hil_altitude.bridge.json").read_text())
     assert bridge["mavlink"]["to_stations"] >= sum(n.values())
