@@ -127,16 +127,28 @@ def cmd_node(args: argparse.Namespace) -> int:
     t0 = time.perf_counter()
     info = {}
     try:
+        progress = open(args.progress, "w", encoding="ascii") if args.progress else None  # noqa: SIM115
+
+        # 'sim_s duration_s' for sil run's progress bar (and tests waiting on a run): every 500
+        # steps in lockstep, every simulated second in real time
+        every = max(1, round(1e6 / plant.dt_us)) if args.realtime else 500
+
+        def report(k: int) -> None:
+            if progress is not None and k % every == 0:
+                progress.seek(0)
+                progress.write(f"{plant.t_us * 1e-6:.1f} {args.duration:.1f}\n")
+                progress.flush()
+
         if args.realtime:
             def on_step(n: object) -> None:
                 if rec is not None:
                     rec.record(n.plant, None)
                 events.apply_due()            # due before the next step, as in lockstep
+                report(n.plant.step_index - 1)
 
             events.apply_due()
-            info = node.run_realtime(steps, on_step=on_step)
+            info = node.run_realtime(steps, on_step=on_step, stop=lambda: stop["flag"])
         else:
-            progress = open(args.progress, "w", encoding="ascii") if args.progress else None  # noqa: SIM115
             pace_ns = plant.dt_us * 1000 / args.pace if args.pace else 0.0
             t_start = time.monotonic_ns()
             for k in range(steps):
@@ -150,13 +162,10 @@ def cmd_node(args: argparse.Namespace) -> int:
                 node.step_lockstep()
                 if rec is not None:
                     rec.record(plant, None)
-                if progress is not None and k % 500 == 0:
-                    progress.seek(0)
-                    progress.write(f"{plant.t_us * 1e-6:.1f} {args.duration:.1f}\n")
-                    progress.flush()
+                report(k)
             node.publish()
-            if progress is not None:
-                progress.close()
+        if progress is not None:
+            progress.close()
     except AutopilotLost as exc:
         print(f"plant: {exc} (t = {plant.t_us} us)", file=sys.stderr)
         status = 3
@@ -208,7 +217,8 @@ def build_parser() -> argparse.ArgumentParser:
                                                            "(a ground station can follow the run)")
     n.add_argument("--duration", type=float, default=None, help="simulated seconds (default 60, or the scenario's)")
     n.add_argument("--scenario", default=None, help="scenario YAML: plant overrides, duration and plant-side events")
-    n.add_argument("--progress", default=None, help="write 'sim_s duration_s' here every 500 steps")
+    n.add_argument("--progress", default=None, help="write 'sim_s duration_s' here every 500 steps (lockstep) "
+                                                    "or every simulated second (real time)")
     n.add_argument("--timeout", type=float, default=5.0, help="lockstep: seconds to wait for the autopilot")
     n.add_argument("--log", default=None, help="CAN log file (.asc, .blf or .log)")
     n.add_argument("--record", default=None, help="write the trajectory here (CSV)")

@@ -218,12 +218,16 @@ class PlantNode:
                 on_step(self)
         self.publish()
 
-    def run_realtime(self, steps: int, on_step: object = None, clock: object = time.monotonic_ns) -> dict:
-        """Step on the wall clock; returns lateness statistics of the step starts (us)."""
+    def run_realtime(self, steps: int, on_step: object = None, clock: object = time.monotonic_ns,
+                     stop: object = None) -> dict:
+        """Step on the wall clock (until ``stop()`` says so); returns lateness statistics of the
+        step starts (us)."""
         dt_ns = self.plant.dt_us * 1000
         t0 = clock()
         late = []
         for k in range(steps):
+            if stop is not None and stop():
+                break
             target = t0 + k * dt_ns
             now = clock()
             if target > now:
@@ -235,7 +239,7 @@ class PlantNode:
             if on_step is not None:
                 on_step(self)
         late.sort()
-        return {"steps": steps, "late_us_median": late[len(late) // 2] if late else 0.0,
+        return {"steps": len(late), "late_us_median": late[len(late) // 2] if late else 0.0,
                 "late_us_p99": late[int(0.99 * (len(late) - 1))] if late else 0.0}
 
     def stop(self) -> None:

@@ -46,9 +46,13 @@ def test_flood_at_ten_times_the_frame_rate(tmp_path):
         ap = g.start("ap", [sys.executable, "-m", "autopilot", "run", "--bus", bus, "--realtime", "--duration", "12",
                             "--mode", "depth", "--depth", "20", "--speed", "1.5", "--gcs", "none", "--sched-fifo",
                             "50", "--cpus", "1", "--gc-freeze", "--status-json", str(status)])
+        prog = tmp_path / "prog"
         plant = g.start("plant", [sys.executable, "-m", "plant_sim", "node", "--bus", bus, "--realtime",
-                                  "--duration", "14"])
-        time.sleep(2.0)
+                                  "--duration", "14", "--progress", str(prog)])
+        # both under way (a second of the plant's real time): start-up is not what is measured
+        while not (prog.exists() and prog.read_text().strip() and float(prog.read_text().split()[0]) >= 1.0):
+            assert plant.poll() is None and ap.poll() is None, plant.tail() + ap.tail()
+            time.sleep(0.05)
         # the plant sends 6.4 frames a step at 50 Hz: ~320 frames/s; ten times that
         flood = g.start("flood", [sys.executable, "-c", FLOOD, bus, "3200", "10"])
         assert flood.wait(60) == 0, flood.tail()

@@ -4,18 +4,16 @@ answering, refuses what is out of range, and the control loop keeps ticking."""
 
 import math
 import os
-import sys
 
+import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 os.environ.setdefault("MAVLINK20", "1")
 from pymavlink.dialects.v20 import common as mav  # noqa: E402
 
-sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "gcs"))
-from conftest import Session  # noqa: E402
+from tests.station import Session  # noqa: E402
 
-SESSION = None
 SETTINGS = settings(max_examples=60, deadline=None, suppress_health_check=list(HealthCheck))
 HANDLED = (mav.MAVLink_param_set_message, mav.MAVLink_param_request_read_message, mav.MAVLink_mission_count_message,
            mav.MAVLink_mission_item_int_message, mav.MAVLink_mission_request_int_message,
@@ -25,11 +23,12 @@ HANDLED = (mav.MAVLink_param_set_message, mav.MAVLink_param_request_read_message
            mav.MAVLink_mission_request_list_message)
 
 
-def session():
-    global SESSION
-    if SESSION is None:
-        SESSION = Session(depth=30.0)
-    return SESSION
+@pytest.fixture(scope="module")
+def sess():
+    """One vehicle for the module (hypothesis runs many examples against it); closed at the end."""
+    s = Session(depth=30.0)
+    yield s
+    s.close()
 
 
 def value_for(ftype, draw, length):
@@ -83,8 +82,8 @@ def alive(s):
 
 @SETTINGS
 @given(st.lists(st.binary(min_size=1, max_size=280), min_size=1, max_size=20))
-def test_garbage_bytes(blobs):
-    s = session()
+def test_garbage_bytes(sess, blobs):
+    s = sess
     addr = next(iter(s.gcs.clients))
     for b in blobs:
         s.gcs.port.sendto(b, addr)
@@ -94,8 +93,8 @@ def test_garbage_bytes(blobs):
 
 @SETTINGS
 @given(st.lists(messages(), min_size=1, max_size=12))
-def test_messages_with_any_field_values(msgs):
-    s = session()
+def test_messages_with_any_field_values(sess, msgs):
+    s = sess
     for m in msgs:
         try:
             s.gcs.mav.send(m)
@@ -117,8 +116,8 @@ def test_messages_with_any_field_values(msgs):
     alive(s)
 
 
-def test_command_flood_does_not_stop_the_loop():
-    s = session()
+def test_command_flood_does_not_stop_the_loop(sess):
+    s = sess
     before = s.link.stats["commands"]
     for _ in range(2000):
         s.gcs.mav.command_long_send(1, 1, mav.MAV_CMD_REQUEST_MESSAGE, 0, mav.MAVLINK_MSG_ID_ATTITUDE, 0, 0, 0, 0, 0, 0)

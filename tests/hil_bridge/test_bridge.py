@@ -40,26 +40,29 @@ def two_buses():
         yield g, f"auvbus:{a['unix']}", f"auvbus:{b['unix']}"
 
 
-def sender(bus, ids, n, errors):
+WINDOW = 256     # frames in flight per direction: heavy load without measuring only queueing
+
+
+def sender(bus, ids, n, errors, delivered, cond):
+    """Send ``n`` stamped frames in batches of 64, never more than WINDOW ahead of what the far
+    side has received (flow control on a condition, not a sleep)."""
     try:
-        msgs = [can.Message(arbitration_id=i, is_extended_id=False, data=bytearray(8)) for i in ids]
         batch = []
         for k in range(n):
-            m = msgs[k % len(msgs)]
-            m = can.Message(arbitration_id=m.arbitration_id, is_extended_id=False,
-                            data=STAMP.pack(k, (time.monotonic_ns() // 1000) & 0xFFFFFFFF))
-            batch.append(m)
+            batch.append(can.Message(arbitration_id=ids[k % len(ids)], is_extended_id=False,
+                                     data=STAMP.pack(k, (time.monotonic_ns() // 1000) & 0xFFFFFFFF)))
             if len(batch) == 64:
+                with cond:
+                    cond.wait_for(lambda k=k: k - len(delivered) < WINDOW, timeout=30)
                 bus.send_many(batch)
                 batch = []
-                time.sleep(0.0002)            # ~300k frames/s offered: far beyond a real CAN bus
         if batch:
             bus.send_many(batch)
     except Exception as exc:  # noqa: BLE001
         errors.append(exc)
 
 
-def receiver(bus, n, out, deadline):
+def receiver(bus, n, out, deadline, cond):
     while len(out) < n and time.monotonic() < deadline:
         got = bus.recv_raw(0.5)
         if got is None:
@@ -70,6 +73,9 @@ def receiver(bus, n, out, deadline):
             out.append((fid, seq, ((time.monotonic_ns() // 1000) - t_us) & 0xFFFFFFFF))
         else:
             out.append((fid, -1, 0))
+        if len(out) % 64 == 0 or len(out) == n:
+            with cond:
+                cond.notify_all()
 
 
 def test_100k_frames_each_way_in_order_none_lost(two_buses, tmp_path):
@@ -83,17 +89,18 @@ def test_100k_frames_each_way_in_order_none_lost(two_buses, tmp_path):
     wait_line(br, "bridge: running")
     plant, ap = open_bus(sim_spec), open_bus(target_spec)       # stand-ins for the plant node and the autopilot
     try:
-        time.sleep(0.2)
+        # (open_bus returns after the broker's handshake: both are on the bus)
         # not forwarded: an id no node of the contract sends, and the autopilot's own id on the sim side
         plant.send(can.Message(arbitration_id=0x7F0, is_extended_id=False, data=bytes(8)))
         plant.send(can.Message(arbitration_id=ap_ids[0], is_extended_id=False, data=bytes(8)))
         plant.send(can.Message(arbitration_id=plant_ids[0], is_extended_id=False, data=bytes(3)))  # wrong length
         errors, at_target, at_sim = [], [], []
         deadline = time.monotonic() + 120
-        threads = [threading.Thread(target=receiver, args=(ap, N, at_target, deadline)),
-                   threading.Thread(target=receiver, args=(plant, N, at_sim, deadline)),
-                   threading.Thread(target=sender, args=(plant, plant_ids, N, errors)),
-                   threading.Thread(target=sender, args=(ap, ap_ids, N, errors))]
+        to_target, to_sim = threading.Condition(), threading.Condition()
+        threads = [threading.Thread(target=receiver, args=(ap, N, at_target, deadline, to_target)),
+                   threading.Thread(target=receiver, args=(plant, N, at_sim, deadline, to_sim)),
+                   threading.Thread(target=sender, args=(plant, plant_ids, N, errors, at_target, to_target)),
+                   threading.Thread(target=sender, args=(ap, ap_ids, N, errors, at_sim, to_sim))]
         t0 = time.monotonic()
         for t in threads:
             t.start()
@@ -101,8 +108,7 @@ def test_100k_frames_each_way_in_order_none_lost(two_buses, tmp_path):
             t.join(150)
         wall = time.monotonic() - t0
         assert not errors
-        time.sleep(0.3)
-        assert ap.recv_raw(0.2) is None and plant.recv_raw(0.2) is None     # nothing more than sent
+        assert ap.recv_raw(0.5) is None and plant.recv_raw(0.5) is None     # nothing more than sent
     finally:
         plant.shutdown()
         ap.shutdown()
@@ -144,11 +150,12 @@ def test_mavlink_routed_between_the_vehicle_and_two_stations(two_buses):
     vehicle = mavutil.mavlink_connection(f"udpout:127.0.0.1:{vport}", source_system=1, source_component=1,
                                          dialect="common")
     try:
-        for _ in range(5):
+        hb1 = hb2 = None
+        end = time.monotonic() + 10
+        while (hb1 is None or hb2 is None) and time.monotonic() < end:   # the first may precede the route
             vehicle.mav.heartbeat_send(mavutil.mavlink.MAV_TYPE_SUBMARINE, 0, 0, 0, 0)
-            time.sleep(0.05)
-        hb1 = gcs1.recv_match(type="HEARTBEAT", blocking=True, timeout=5)
-        hb2 = gcs2.recv_match(type="HEARTBEAT", blocking=True, timeout=5)
+            hb1 = hb1 or gcs1.recv_match(type="HEARTBEAT", blocking=True, timeout=0.1)
+            hb2 = hb2 or gcs2.recv_match(type="HEARTBEAT", blocking=True, timeout=0.1)
         assert hb1 is not None and hb2 is not None and hb1.type == mavutil.mavlink.MAV_TYPE_SUBMARINE
         gcs1.mav.command_long_send(1, 1, mavutil.mavlink.MAV_CMD_COMPONENT_ARM_DISARM, 0, 1, 0, 0, 0, 0, 0, 0)
         gcs2.mav.param_request_list_send(1, 1)

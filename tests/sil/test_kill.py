@@ -19,13 +19,15 @@ import pytest
 from sil.procs import ProcessGroup
 
 
-def progressing(path, timeout=60.0):
+def progressing(path, sim_s=0.0, timeout=60.0):
+    """Wait until the plant's progress file says it has simulated at least ``sim_s``."""
     end = time.monotonic() + timeout
     while time.monotonic() < end:
-        if path.exists() and path.read_text().strip():
+        text = path.read_text().split() if path.exists() else []
+        if text and float(text[0]) >= sim_s:
             return
         time.sleep(0.05)
-    raise AssertionError("the run did not start")
+    raise AssertionError(f"the run did not reach {sim_s} s")
 
 
 @pytest.fixture
@@ -43,8 +45,7 @@ def test_plant_killed_autopilot_failsafe_within_half_a_second(group):
     prog = tmp / "prog"
     plant = g.start("plant", [sys.executable, "-m", "plant_sim", "node", "--bus", bus, "--duration", "3000",
                               "--progress", str(prog)])
-    progressing(prog)
-    time.sleep(0.5)
+    progressing(prog, 10.0)                    # well under way: the autopilot has had the plant's frames
     plant.proc.send_signal(signal.SIGKILL)
     assert ap.wait(20) == 3                                    # lockstep: gives up after --timeout
     st = json.loads(status.read_text())
@@ -72,9 +73,10 @@ def test_autopilot_killed_plant_holds_last_commands_in_real_time(group):
     ap = g.start("ap", [sys.executable, "-m", "autopilot", "run", "--bus", bus, "--realtime", "--mode", "manual",
                         "--speed", "1.0", "--pitch-deg", "0", "--gcs", "none"])
     rec = tmp / "rec.csv"
+    prog = tmp / "prog"
     plant = g.start("plant", [sys.executable, "-m", "plant_sim", "node", "--bus", bus, "--realtime", "--duration", "6",
-                              "--record", str(rec)])
-    time.sleep(3.0)
+                              "--record", str(rec), "--progress", str(prog)])
+    progressing(prog, 2.0)                     # the autopilot has been commanding for a while
     t_kill = time.monotonic()
     ap.proc.send_signal(signal.SIGKILL)
     ap.wait(10)
