@@ -79,7 +79,7 @@ class Autopilot:
                 raise configs.ConfigError("autopilot config", f"tasks.{t['name']}.rate_hz",
                                           f"{t['rate_hz']} Hz does not divide the tick rate {cfg['tick_hz']} Hz")
             tasks.append(Task(t["name"], t["rate_hz"], t["budget_us"], t["priority"], fns[t["name"]]))
-        self.scheduler = Scheduler(tasks, tick_us)
+        self.scheduler = Scheduler(tasks, tick_us, skip_late=not lockstep)
         self._dt = {t.name: t.period_us * 1e-6 for t in self.scheduler.tasks}
         vdt = self._dt.get("vbs", 0.1)
         self.vbs = VbsControl(cfg["vbs"], vdt, tuple(cfg["vbs"]["reference_water_l"]))
@@ -418,7 +418,9 @@ class Autopilot:
         return {"ticks": self.tick_count_rt, "median_us": v[n // 2], "p99_us": v[int(0.99 * (n - 1))], "max_us": v[-1]}
 
     def status(self) -> dict:
-        return {"mode": self.mode.name, "time_us": self.now_us, "load": self.scheduler.load,
+        sch = self.scheduler
+        return {"mode": self.mode.name, "time_us": self.now_us, "load": sch.load,
+                "tick_overruns": sch.tick_overruns, "late_ticks": sch.late_ticks,
                 "tasks": self.scheduler.stats(), "mode_log": list(self.mode_log), "notes": list(self.notes),
                 "items_reached": list(self.items_reached), "failsafes": self.failsafes.status(),
                 "failsafe_bits": self.failsafe, "plant_lost_wall_s": self.plant_lost_wall_s,

@@ -6,6 +6,12 @@ longer fits the time left in the tick is skipped this tick (counted) and stays d
 runs, min/avg/max execution time, overruns (execution over budget), slips (started two or more
 periods late), skips. Load is an exponential average of busy time over the tick period.
 Counters are preallocated integers; an overrun is counted and reported, never raised.
+
+Skipping reads the wall clock, so it belongs to real time only. In lockstep (``skip_late=False``)
+the tick's time is simulated and does not run out: every due task runs, whatever the machine
+did meanwhile, and the ticks a real-time run would have cut short are counted in ``late_ticks``
+(budgets and overruns are measured the same either way). Otherwise a preempted autopilot would fly
+differently on a loaded machine, and lockstep results would not be the same everywhere.
 """
 
 from __future__ import annotations
@@ -52,7 +58,9 @@ class Scheduler:
     """Runs the table once per tick. ``tick_us`` is the base period the load is measured against."""
 
     def __init__(self, tasks: list[Task] | tuple[Task, ...], tick_us: int,
-                 timer: Callable[[], int] = time.perf_counter_ns) -> None:
+                 timer: Callable[[], int] = time.perf_counter_ns, skip_late: bool = True) -> None:
+        self.skip_late = bool(skip_late)
+        self.late_ticks = 0
         self.tasks = tuple(sorted(tasks, key=lambda t: t.priority))
         names = [t.name for t in self.tasks]
         if len(set(names)) != len(names):
@@ -72,14 +80,18 @@ class Scheduler:
         limit_ns = self.tick_us * 1000
         ran = 0
         t_prev = t_start
+        skip_late = self.skip_late
+        late = False
         for task in self.tasks:
             last = task.last_us
             if last is not None and now_us - last < task.period_us:
                 continue
             budget_ns = task.budget_us * 1000
             if ran and (t_prev - t_start) + budget_ns > limit_ns:
-                task.skips += 1
-                continue
+                if skip_late:
+                    task.skips += 1
+                    continue
+                late = True
             if last is not None and now_us - last >= 2 * task.period_us:
                 task.slips += 1
                 task.last_us = now_us
@@ -106,6 +118,8 @@ class Scheduler:
             self.max_tick_ns = busy
         if busy > limit_ns:
             self.tick_overruns += 1
+        if late:
+            self.late_ticks += 1
         self.load += 0.05 * (busy / limit_ns - self.load)
         self.ticks += 1
         return ran

@@ -11,7 +11,7 @@ class FakeTimer:
         return self.t
 
 
-def make(costs_us, rates, budgets, tick_us=20_000):
+def make(costs_us, rates, budgets, tick_us=20_000, skip_late=True):
     timer = FakeTimer()
     calls = {n: [] for n in costs_us}
 
@@ -22,7 +22,7 @@ def make(costs_us, rates, budgets, tick_us=20_000):
         return run
 
     tasks = [Task(n, rates[n], budgets[n], i, fn(n)) for i, n in enumerate(costs_us)]
-    return Scheduler(tasks, tick_us, timer=timer), calls, timer
+    return Scheduler(tasks, tick_us, timer=timer, skip_late=skip_late), calls, timer
 
 
 def test_rates_and_order():
@@ -47,6 +47,25 @@ def test_task_skipped_when_budget_does_not_fit():
     s.run(0)
     assert calls["b"] == [] and s.task("b").skips == 1
     assert s.tick_overruns == 0
+
+
+def test_lockstep_never_skips_and_counts_the_late_tick():
+    # the same 15 ms task in lockstep: the machine's time is not the vehicle's, so b still runs (a
+    # preempted autopilot must fly the same as an idle one); the tick is counted as late
+    s, calls, timer = make({"a": 15_000, "b": 1_000}, {"a": 50, "b": 50}, {"a": 16_000, "b": 10_000},
+                           skip_late=False)
+    s.run(0)
+    s.run(20_000)
+    assert calls["b"] == [0, 20_000] and s.task("b").skips == 0
+    assert s.late_ticks == 2 and s.tick_overruns == 0
+
+
+def test_autopilot_skips_in_real_time_only():
+    from autopilot.core import Autopilot, load_config
+    from sil.bench import _NullPort
+
+    assert Autopilot(load_config(), _NullPort(), lockstep=True).scheduler.skip_late is False
+    assert Autopilot(load_config(), _NullPort(), lockstep=False).scheduler.skip_late is True
 
 
 def test_slip_counted_when_late_by_two_periods():

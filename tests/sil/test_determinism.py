@@ -1,0 +1,96 @@
+"""Lockstep results do not depend on the machine: an autopilot paused at random (as a loaded CI
+machine preempts it) flies exactly as an undisturbed one.
+
+The pauses are real (SIGSTOP/SIGCONT of the autopilot process, 25-60 ms each, many per second), so
+ticks overrun their 20 ms on the wall clock; in lockstep the scheduler must run every due task
+anyway (``late_ticks`` counts them) instead of skipping the ones that no longer fit, as it does in
+real time. Every metric that is not a wall-clock figure must be equal to the last bit.
+"""
+
+import json
+import os
+import random
+import signal
+import subprocess
+import sys
+import threading
+import time
+from pathlib import Path
+
+import yaml
+
+import configs
+from sil.regress import NOT_BASELINED
+
+
+def _scenario(tmp_path: Path) -> Path:
+    # the VBS-only pitch manoeuvre (Fig 5.24): every VBS decision shows in the metrics
+    sc = yaml.safe_load(configs.path("scenarios/fig5.24_vbs_pitch.yaml").read_text())
+    sc["duration_s"] = 150.0
+    sc["name"] = "pitch150"
+    sc["checks"] = []
+    p = tmp_path / "pitch150.yaml"
+    p.write_text(yaml.safe_dump(sc), encoding="utf-8")
+    return p
+
+
+def _autopilot_of(parent: int) -> int | None:
+    r = subprocess.run(["pgrep", "-P", str(parent), "-f", "autopilot run"], capture_output=True, text=True)
+    pids = r.stdout.split()
+    return int(pids[0]) if pids else None
+
+
+def _run(scenario: Path, out: Path, pause: bool) -> dict:
+    proc = subprocess.Popen([sys.executable, "-m", "sil", "run", str(scenario), "--out", str(out)],
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    stop = threading.Event()
+    pauses = []
+
+    def pauser() -> None:
+        rnd = random.Random(7)
+        while not stop.is_set():
+            pid = _autopilot_of(proc.pid)
+            if pid is None:
+                time.sleep(0.02)
+                continue
+            try:
+                os.kill(pid, signal.SIGSTOP)
+                time.sleep(rnd.uniform(0.025, 0.06))
+            except ProcessLookupError:
+                return
+            finally:
+                try:
+                    os.kill(pid, signal.SIGCONT)
+                except ProcessLookupError:
+                    pass
+            pauses.append(1)
+            time.sleep(rnd.uniform(0.0, 0.05))
+
+    th = threading.Thread(target=pauser, daemon=True)
+    if pause:
+        th.start()
+    try:
+        text, _ = proc.communicate(timeout=600)
+    finally:
+        stop.set()
+        if pause:
+            th.join(5.0)
+    assert proc.returncode == 0, text
+    metrics = json.loads((out / "pitch150.metrics.json").read_text())
+    return {"metrics": metrics, "pauses": len(pauses)}
+
+
+def test_a_preempted_autopilot_flies_the_same_in_lockstep(tmp_path):
+    sc = _scenario(tmp_path)
+    calm = _run(sc, tmp_path / "calm", pause=False)
+    rough = _run(sc, tmp_path / "rough", pause=True)
+
+    def flight(m: dict) -> dict:
+        return {k: v for k, v in m.items() if k not in NOT_BASELINED and not k.startswith("task_")}
+
+    a, b = flight(calm["metrics"]), flight(rough["metrics"])
+    assert a["vbs_mass_change_fore_kg"] != 0.0          # the VBS did move water
+    assert a == b, {k: (a[k], b.get(k)) for k in a if a[k] != b.get(k)}
+    # the pauses did land in ticks: real time would have skipped tasks in these
+    assert rough["pauses"] >= 20 and rough["metrics"]["late_ticks"] > 0, (rough["pauses"], rough["metrics"])
+    assert rough["metrics"]["skips"] == 0
