@@ -74,6 +74,18 @@ class Child:
         self._err.close()
 
 
+def out_dir(arg: str, prog: str) -> Path | None:
+    """Create the output folder ``arg``; None (and the reason on stderr) when it cannot be made."""
+    out = Path(arg)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        why = "a file of that name is in the way" if out.exists() and not out.is_dir() else exc.strerror
+        print(f"{prog}: --out {arg}: cannot make the output folder: {why}", file=sys.stderr)
+        return None
+    return out
+
+
 def sigterm_as_interrupt() -> None:
     """Make SIGTERM unwind like Ctrl-C, so that a harness stopped by its parent (CI, a test, a
     supervisor) still reaps its children in its ``finally`` / ``with ProcessGroup``."""

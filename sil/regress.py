@@ -16,10 +16,9 @@ import json
 import math
 import sys
 import time
-from pathlib import Path
 
 import configs
-from sil.procs import ChildFailed, ProcessGroup
+from sil.procs import ChildFailed, ProcessGroup, out_dir
 from sil.run import run_one
 
 BASELINES = configs.CONFIG_DIR / "baselines"
@@ -77,8 +76,9 @@ def main(argv: list[str] | None = None) -> int:
                   file=sys.stderr)
             return 2
         files = [f for f in files if f.stem in args.only]
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
+    out = out_dir(args.out, "sil regress")
+    if out is None:
+        return 2
     BASELINES.mkdir(exist_ok=True)
     rows = []
     failed = False

@@ -22,7 +22,7 @@ import numpy as np
 
 import configs
 from plant_sim.record import COLUMNS
-from sil.procs import ChildFailed, ProcessGroup
+from sil.procs import ChildFailed, ProcessGroup, out_dir
 
 DEG = 180.0 / math.pi
 SAT_DEG = 19.9
@@ -403,8 +403,9 @@ def main(argv: list[str] | None = None) -> int:
         except configs.ConfigError as exc:
             print(f"configuration error: {exc}", file=sys.stderr)
             return 2
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
+    out = out_dir(args.out, "sil run")
+    if out is None:
+        return 2
     results = []
     tty = sys.stdout.isatty()
     group = ProcessGroup(out / "logs")

@@ -28,6 +28,7 @@ import yaml
 
 import configs
 from configs.schema import deep_merge
+from sil.procs import out_dir
 
 
 def set_path(d: dict, path: str, value: object) -> dict:
@@ -171,8 +172,9 @@ def main(argv: list[str] | None = None) -> int:
     except configs.ConfigError as exc:
         print(f"configuration error: {exc}", file=sys.stderr)
         return 2
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
+    out = out_dir(args.out, "sil sweep")
+    if out is None:
+        return 2
     with ProcessPoolExecutor(max_workers=max(1, args.workers)) as ex:
         results = list(ex.map(run_variant, [sc for _, sc in variants]))
     keys = sorted({k for r in results for k, v in r["metrics"].items() if isinstance(v, (int, float))})

@@ -77,6 +77,18 @@ def test_bad_scenario_exits_2(tmp_path):
     assert r.returncode == 2 and "vbs.strategy" in r.stderr
 
 
+@pytest.mark.parametrize("cmd", ["run", "regress", "sweep"])
+def test_out_that_is_a_file_exits_2(tmp_path, cmd):
+    in_the_way = tmp_path / "taken"
+    in_the_way.write_text("not a folder")
+    sc = str(write(tmp_path, SCENARIO))
+    args = {"run": [sc], "regress": ["--only", "fig3.4_speed"], "sweep": [sc, "--monte-carlo", "1"]}[cmd]
+    r = subprocess.run([sys.executable, "-m", "sil", cmd, *args, "--out", str(in_the_way)], capture_output=True,
+                       text=True, timeout=120, cwd=tmp_path)
+    assert r.returncode == 2 and "--out" in r.stderr and "a file of that name is in the way" in r.stderr, r.stderr
+    assert "Traceback" not in r.stderr and in_the_way.read_text() == "not a folder"
+
+
 def test_shipped_scenarios_are_valid():
     import configs
 
