@@ -289,8 +289,11 @@ class Autopilot:
 
     def _task_heartbeat(self, now_us: int) -> None:
         self.hb_counter += 1
-        self.io.send_heartbeat(self.mode.number, 1 if self.armed else 0, self.failsafe, self.faults,
-                               100.0 * self.scheduler.load, self.hb_counter)
+        self._send_heartbeat(self.faults, 100.0 * self.scheduler.load)
+
+    def _send_heartbeat(self, faults: int, load_pct: float) -> None:
+        self.io.send_heartbeat(self.mode.number, 1 if self.armed else 0, self.failsafe, faults, load_pct,
+                               self.hb_counter)
 
     # ------------------------------------------------------------------ loops
     def tick(self, now_us: int) -> None:
@@ -328,8 +331,7 @@ class Autopilot:
                     silent = True
                     self.plant_lost_wall_s = now - start
                     self.failsafes.trigger(PLANT, f"no PLANT_TIME for {now - start:.2f} s (lockstep)", act=False)
-                    self.io.send_heartbeat(self.mode.number, 1 if self.armed else 0, self.failsafe, self.faults | 1,
-                                           0.0, self.hb_counter)
+                    self._send_heartbeat(self.faults | 1, 0.0)     # between beats: the counter stays
                     self.io.send_emergency(self.act.drop_weight, self.failsafe)
                     self.io.flush()
                     if self.link is not None:

@@ -29,6 +29,8 @@ NAMES = {PLANT: "plant", SENSOR: "sensor", ALTIMETER: "altimeter", GCS: "gcs", M
          MIN_ALTITUDE: "min_altitude", LEAK: "leak", LOW_ENERGY: "low_energy", VBS_NO_FLOW: "vbs_no_flow",
          VBS_PRESSURE: "vbs_pressure", VBS_CHARGE: "vbs_charge", OVERRUN: "overrun"}
 ACTIONS = ("warn", "hold_depth", "surface")
+# the tasks that fly the vehicle: their overruns count towards the overrun failsafe (the failsafe
+# task itself is not among them: it is what would act on them)
 CONTROL_TASKS = ("nav", "mode", "attitude", "thrust", "vbs", "output")
 # NAV_ALTITUDE validity bits (plant_sim/node.py)
 INV_DEPTH, INV_ALT, INV_ATT, INV_RATES, INV_VEL = 1, 2, 4, 8, 16

@@ -20,6 +20,8 @@ import time
 import tracemalloc
 from pathlib import Path
 
+from autopilot.failsafe import CONTROL_TASKS
+
 AUTOPILOT_DIR = str(Path(__file__).resolve().parents[1] / "autopilot")
 
 SINUSOID = {"azimuth_deg": 0.0, "components": [{"type": "flat", "depth": 100.0},
@@ -180,7 +182,8 @@ def rt_bus(sim_s: float) -> float:
     return float(summary["rt_factor"])
 
 
-CONTROL_TASKS = ("nav", "failsafe", "mode", "attitude", "thrust", "vbs", "output")
+# the tasks reported beside the link: those that fly the vehicle and the failsafe task
+REPORTED_TASKS = ("failsafe", *CONTROL_TASKS)
 
 
 def link_figures(n: int = 5000) -> dict:
@@ -192,7 +195,7 @@ def link_figures(n: int = 5000) -> dict:
     tel = st["telemetry"]
     return {"tick_us": tick, "telemetry_us": {"avg": round(tel["avg_us"], 1), "p99": round(tel["p99_us"], 1),
                                               "max": round(tel["max_us"], 1)},
-            "control_us": {k: round(st[k]["p99_us"], 1) for k in CONTROL_TASKS},
+            "control_us": {k: round(st[k]["p99_us"], 1) for k in REPORTED_TASKS},
             "alloc_blocks_per_10k_ticks": alloc_blocks(link=True)}
 
 
