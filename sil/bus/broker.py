@@ -9,7 +9,9 @@ Two listeners share one bus per channel name:
 
 A frame from one client goes to every other client on its channel, in order, never back to its
 sender. Output per client is bounded: a client that does not read loses frames (counted)
-instead of growing the broker's memory. Binds to loopback only unless told otherwise.
+instead of growing the broker's memory. A client that has gone away is still read to its end
+of file: what it sent before closing (a simulator's last "stopped" heartbeat) is forwarded even
+when a send to it failed first. Binds to loopback only unless told otherwise.
 """
 
 from __future__ import annotations
@@ -93,6 +95,8 @@ class Broker:
         self.forwarded = 0
         self.dropped = 0
         self.bad_input = 0
+        self._rbuf = bytearray(262144)
+        self._rview = memoryview(self._rbuf)
 
     # -------------------------------------------------------------- plumbing
     def _accept(self, ls: socket.socket, kind: str) -> None:
@@ -122,8 +126,13 @@ class Broker:
         except (BlockingIOError, InterruptedError):
             pass
         except OSError:
-            self._close(c)
-            return
+            # the peer is gone (EPIPE, ECONNRESET): send it nothing more, but read what it sent
+            # before it went, to its end of file; closing now would drop those frames unread
+            c.out.clear()
+            if c.state != "open":
+                self._close(c)
+                return
+            c.state = "closing"
         want = bool(c.out)
         if want != c.want_write:      # touch the selector only when write interest changes
             c.want_write = want
@@ -214,7 +223,7 @@ class Broker:
         elif op == "rawmode" and c.channel is not None:
             c.state = "open"
             self._queue(c, b"< ok >")
-        elif op == "send" and c.state == "open" and len(cmd) >= 3:
+        elif op == "send" and c.state in ("open", "closing") and len(cmd) >= 3:
             try:
                 ids, dlc = cmd[1], int(cmd[2], 16)
                 fid = int(ids, 16)
@@ -235,33 +244,42 @@ class Broker:
     # -------------------------------------------------------------- loop
     def serve_forever(self, poll_s: float = 0.2) -> None:
         self.running = True
-        rbuf = bytearray(262144)
-        rview = memoryview(rbuf)
         while self.running:
-            for key, events in self.sel.select(poll_s):
-                tag, obj = key.data
-                if tag == "listen":
-                    self._accept(key.fileobj, obj)
-                    continue
-                c = obj
-                if events & selectors.EVENT_WRITE and c.out:
-                    self._flush(c)
-                if events & selectors.EVENT_READ:
-                    try:
-                        n = c.sock.recv_into(rbuf)
-                    except (BlockingIOError, InterruptedError):
-                        continue
-                    except OSError:
-                        n = 0
-                    if not n:
-                        self._close(c)
-                        continue
-                    c.inbuf += rview[:n]
-                    if c.kind == "bin":
-                        self._on_bin(c)
-                    else:
-                        self._on_scd(c)
+            self.poll_once(poll_s)
         self.close()
+
+    def poll_once(self, timeout_s: float) -> int:
+        """One pass of the loop: accept, write and read what is ready; returns the events handled."""
+        events_seen = self.sel.select(timeout_s)
+        for key, events in events_seen:
+            tag, obj = key.data
+            if tag == "listen":
+                self._accept(key.fileobj, obj)
+                continue
+            c = obj
+            if events & selectors.EVENT_WRITE and c.out:
+                self._flush(c)
+            if events & selectors.EVENT_READ:
+                self.on_readable(c)
+        return len(events_seen)
+
+    def on_readable(self, c: _Client) -> None:
+        """Read what ``c`` sent and forward it; end of file (or a reset) closes it."""
+        rbuf, rview = self._rbuf, self._rview
+        try:
+            n = c.sock.recv_into(rbuf)
+        except (BlockingIOError, InterruptedError):
+            return
+        except OSError:
+            n = 0
+        if not n:
+            self._close(c)
+            return
+        c.inbuf += rview[:n]
+        if c.kind == "bin":
+            self._on_bin(c)
+        else:
+            self._on_scd(c)
 
     def stop(self) -> None:
         self.running = False

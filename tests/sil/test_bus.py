@@ -122,3 +122,48 @@ def test_broker_survives_garbage(software_bus):
     finally:
         a.shutdown()
         b.shutdown()
+
+
+def test_last_frames_of_a_client_that_left_are_forwarded(tmp_path):
+    """A plant sends its 'stopped' heartbeat and closes at once, with frames for it still coming
+    (the autopilot's last AP_SYNC). If the broker tries to send to it first, the send fails; the
+    frames it sent before it went must still reach the others (the autopilot waited 5 s for the
+    heartbeat that the broker had dropped with the closed socket). Driven pass by pass, in the
+    order that lost it."""
+    from sil.bus.broker import HELLO, RECORD, Broker
+
+    br = Broker(scd_port=-1, bin_port=-1, unix_path=str(tmp_path / "bus.sock"))
+    socks = []
+    try:
+        def join() -> socket.socket:
+            s = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
+            s.connect(str(tmp_path / "bus.sock"))
+            s.sendall(HELLO + b"\x01" + bytes([len(b"vcan0")]) + b"vcan0")
+            socks.append(s)
+            n = len(socks)
+            while len([c for c in br.channels.get("vcan0", ()) if c.state == "open"]) < n:
+                br.poll_once(0.5)
+            ack = len(HELLO) + 1
+            assert len(s.recv(ack)) == ack
+            return s
+
+        plant, ap = join(), join()
+        c_plant, c_ap = br.channels["vcan0"]
+        # the plant: its last heartbeat, then gone, with a frame for it still unread
+        ap.sendall(RECORD.pack(0x081, 0, 8, bytes(8)))
+        br.on_readable(c_ap)                 # forwarded to the plant, which never reads it
+        plant.sendall(RECORD.pack(0x700, 0, 4, b"\x03\x00\x00\x2d" + bytes(4)))
+        plant.close()                        # closed with a frame unread: the broker's sends fail
+        ap.sendall(RECORD.pack(0x081, 0, 8, b"\x01" + bytes(7)))
+        br.on_readable(c_ap)                 # a send to the gone plant fails first ...
+        assert c_plant.state == "closing" and c_plant in br.channels["vcan0"]
+        br.on_readable(c_plant)              # ... and its heartbeat is still read and forwarded
+        ap.settimeout(2.0)
+        fid, _, dlc, data = RECORD.unpack(ap.recv(RECORD.size))
+        assert (fid, dlc, data[0]) == (0x700, 4, 3)
+        br.on_readable(c_plant)              # then its end of file: closed
+        assert c_plant not in br.channels["vcan0"]
+    finally:
+        for s in socks:
+            s.close()
+        br.close()
