@@ -7,6 +7,7 @@ import json
 import sys
 import time
 
+from autopilot.failsafe import CONTROL_TASKS
 from sil.procs import ProcessGroup
 
 FLOOD = r"""
@@ -60,7 +61,7 @@ def test_flood_at_ten_times_the_frame_rate(tmp_path):
         assert plant.wait(60) == 0, plant.tail()
         assert ap.wait(60) == 0, ap.tail()
     st = json.loads(status.read_text())
-    control = [t for t in st["tasks"] if t["name"] in ("nav", "mode", "attitude", "thrust", "vbs", "output")]
+    control = [t for t in st["tasks"] if t["name"] in CONTROL_TASKS]
     print(f"\nflood: {sent} frames in 10 s; autopilot: {st['unknown_frames']} unknown, {st['bad_frames']} bad, "
           f"control overruns {sum(t['overruns'] for t in control)}, lateness p99 {st['lateness']['p99_us']} us; "
           f"real-time options {st['realtime_options']}")
