@@ -16,6 +16,7 @@ import json
 import math
 import sys
 import time
+from pathlib import Path
 
 import configs
 from sil.procs import ChildFailed, ProcessGroup, out_dir
@@ -65,7 +66,13 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--only", nargs="+", default=None, help="only these scenario names")
     ap.add_argument("--out", default="out/regress", help="output folder")
     ap.add_argument("--bus", default=None, help="bus spec; default: start a software bus")
+    ap.add_argument("--baselines", default=str(BASELINES),
+                    help="folder of NAME.json baselines (default configs/baselines)")
     args = ap.parse_args(argv)
+    baselines = Path(args.baselines)
+    if not baselines.is_dir() and not args.update:
+        print(f"sil regress: --baselines {args.baselines}: no such folder", file=sys.stderr)
+        return 2
     files = sorted(configs.path("scenarios").glob("*.yaml"))
     if args.quick:
         files = [f for f in files if f.stem in QUICK]
@@ -79,7 +86,7 @@ def main(argv: list[str] | None = None) -> int:
     out = out_dir(args.out, "sil regress")
     if out is None:
         return 2
-    BASELINES.mkdir(exist_ok=True)
+    baselines.mkdir(parents=True, exist_ok=True)
     rows = []
     failed = False
     t0 = time.monotonic()
@@ -96,7 +103,7 @@ def main(argv: list[str] | None = None) -> int:
                 failed = True
                 print(f"{f.stem}: ERROR {exc}")
                 continue
-            base_path = BASELINES / f"{r['name']}.json"
+            base_path = baselines / f"{r['name']}.json"
             if args.update:
                 base_path.write_text(json.dumps(baseline_of(r["metrics"]), indent=1, sort_keys=True) + "\n")
             dr = drift(r["metrics"], json.loads(base_path.read_text())) if base_path.exists() else \
@@ -107,6 +114,16 @@ def main(argv: list[str] | None = None) -> int:
             print(f"{r['name']:28} {'ok' if ok else 'FAIL'}  {r['metrics']['duration_s']:6.0f} s sim in "
                   f"{r['wall_s']:5.1f} s" + (f"  checks failed: {bad_checks}" if bad_checks else "")
                   + (f"  drift: {[d['metric'] for d in dr]}" if dr else ""))
+            for d in dr:              # the figures, so that a CI log says how far and what is allowed
+                if "tolerance" in d:
+                    print(f"    {d['metric']}: baseline {d['baseline']:.6g}, now {d['value']:.6g} "
+                          f"({d['value'] - d['baseline']:+.3g}; allowed +-{d['tolerance']:.3g})")
+                else:
+                    print(f"    {d['metric']}: {d['reason']}")
+            if bad_checks:
+                for c in r["checks"]:
+                    if not c["passed"]:
+                        print(f"    check {c['name']}: value {c.get('value')}")
             rows.append({"name": r["name"], "passed": ok, "checks": r["checks"], "drift": dr})
     (out / "regress.json").write_text(json.dumps({"passed": not failed, "runs": rows}, indent=1, default=str))
     n_ok = sum(r["passed"] for r in rows)

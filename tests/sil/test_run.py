@@ -8,6 +8,8 @@ import sys
 import pytest
 import yaml
 
+import configs
+
 SCENARIO = {
     "name": "short_depth",
     "description": "Depth hold at 20 m for 30 s, then 25 m",
@@ -137,3 +139,22 @@ def test_ctrl_c_tears_everything_down(tmp_path, sig):
 
     left = [pid for pid in os.listdir("/proc") if pid.isdigit() and mine(pid)]
     assert not left, f"processes of the interrupted run still alive: {left}"
+
+
+def test_regress_says_how_far_a_metric_drifted(tmp_path):
+    """A drift is reported with its figures (baseline, value, allowed), so a CI log tells how far."""
+    base = json.loads(configs.path("baselines/fig3.4_speed.json").read_text())
+    folder = tmp_path / "baselines"
+    folder.mkdir()
+    moved = dict(base, energy_total_kj=base["energy_total_kj"] + 10.0)
+    (folder / "fig3.4_speed.json").write_text(json.dumps(moved))
+    r = subprocess.run([sys.executable, "-m", "sil", "regress", "--only", "fig3.4_speed", "--baselines", str(folder),
+                        "--out", str(tmp_path / "o")], capture_output=True, text=True, timeout=300, cwd=tmp_path)
+    assert r.returncode == 1, r.stdout + r.stderr
+    line = next(ln for ln in r.stdout.splitlines() if ln.strip().startswith("energy_total_kj:"))
+    assert f"baseline {moved['energy_total_kj']:.6g}" in line and "allowed +-0.5" in line and "(-10" in line, line
+    assert "drift: ['energy_total_kj']" in r.stdout     # nothing else moved: the run itself is the same
+    r = subprocess.run([sys.executable, "-m", "sil", "regress", "--only", "fig3.4_speed", "--baselines",
+                        str(tmp_path / "none"), "--out", str(tmp_path / "o2")], capture_output=True, text=True,
+                       timeout=60, cwd=tmp_path)
+    assert r.returncode == 2 and "no such folder" in r.stderr
