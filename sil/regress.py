@@ -26,8 +26,8 @@ BASELINES = configs.CONFIG_DIR / "baselines"
 QUICK = ("fig3.4_speed", "fig3.8_depth", "fig3.15_heading", "fig5.24_vbs_pitch", "s6.3.3_vbs")
 REL_TOL = 0.005
 ABS_TOL = {"_deg": 0.05, "_m": 0.02, "_s": 0.5, "_kj": 0.5, "_kg": 0.05}
-NOT_BASELINED = ("overruns", "slips", "skips", "late_ticks", "rt_factor", "rx_bad_frames", "mode_changes", "final_mode",
-                 "failsafe_first", "refused")
+NOT_BASELINED = ("overruns", "slips", "skips", "late_ticks", "plant_stalls", "rt_factor", "rx_bad_frames",
+                 "mode_changes", "final_mode", "failsafe_first", "refused")
 
 
 def _abs_tol(name: str) -> float:

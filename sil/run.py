@@ -76,6 +76,7 @@ def metrics(data: np.ndarray, scenario: dict, plant_summary: dict, ap_status: di
         out["slips"] = int(sum(tk["slips"] for tk in tasks))
         out["skips"] = int(sum(tk["skips"] for tk in tasks))
         out["late_ticks"] = int(ap_status.get("late_ticks", 0))   # lockstep: ticks real time would have cut
+        out["plant_stalls"] = int(ap_status.get("plant_stalls", 0))  # lockstep: plant silences that ended
         for tk in tasks:
             out[f"task_{tk['name']}_p99_us"] = tk["p99_us"]
         out["mode_changes"] = len(ap_status.get("mode_log", []))

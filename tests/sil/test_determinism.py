@@ -1,5 +1,6 @@
 """Lockstep results do not depend on the machine: an autopilot paused at random (as a loaded CI
-machine preempts it) flies exactly as an undisturbed one.
+machine preempts it), and a plant stalled once for longer than the autopilot's plant timeout, fly
+exactly as undisturbed ones.
 
 The pauses are real (SIGSTOP/SIGCONT of the autopilot process, 25-60 ms each, many per second), so
 ticks overrun their 20 ms on the wall clock; in lockstep the scheduler must run every due task
@@ -34,8 +35,8 @@ def _scenario(tmp_path: Path) -> Path:
     return p
 
 
-def _autopilot_of(parent: int) -> int | None:
-    r = subprocess.run(["pgrep", "-P", str(parent), "-f", "autopilot run"], capture_output=True, text=True)
+def _child(parent: int, cmd: str) -> int | None:
+    r = subprocess.run(["pgrep", "-P", str(parent), "-f", cmd], capture_output=True, text=True)
     pids = r.stdout.split()
     return int(pids[0]) if pids else None
 
@@ -49,10 +50,17 @@ def _run(scenario: Path, out: Path, pause: bool) -> dict:
     def pauser() -> None:
         rnd = random.Random(7)
         while not stop.is_set():
-            pid = _autopilot_of(proc.pid)
+            pid = _child(proc.pid, "autopilot run")
             if pid is None:
                 time.sleep(0.02)
                 continue
+            if len(pauses) == 5:
+                # the plant silent for 0.6 s (plant timeout 0.4 s): latched, reported, then cleared
+                plant = _child(proc.pid, "plant_sim node")
+                if plant is not None:
+                    os.kill(plant, signal.SIGSTOP)
+                    time.sleep(0.6)
+                    os.kill(plant, signal.SIGCONT)
             try:
                 os.kill(pid, signal.SIGSTOP)
                 time.sleep(rnd.uniform(0.025, 0.06))
@@ -94,3 +102,4 @@ def test_a_preempted_autopilot_flies_the_same_in_lockstep(tmp_path):
     # the pauses did land in ticks: real time would have skipped tasks in these
     assert rough["pauses"] >= 20 and rough["metrics"]["late_ticks"] > 0, (rough["pauses"], rough["metrics"])
     assert rough["metrics"]["skips"] == 0
+    assert rough["metrics"]["plant_stalls"] >= 1 and rough["metrics"]["failsafes"] == 0

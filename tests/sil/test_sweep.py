@@ -37,7 +37,7 @@ def test_monte_carlo_is_seeded(tmp_path):
     assert a.returncode == 0 and b.returncode == 0, a.stderr + b.stderr
     ta, tb = rows(tmp_path / "a" / "sweep.csv"), rows(tmp_path / "b" / "sweep.csv")
     # wall-clock figures are not seeded, and neither is 'passed' where a check is a timing budget
-    wall = ("overruns", "slips", "skips", "late_ticks", "rt_factor", "passed")
+    wall = ("overruns", "slips", "skips", "late_ticks", "plant_stalls", "rt_factor", "passed")
     same = [{k: v for k, v in x.items() if not k.startswith("task_") and k not in wall} for x in ta]
     assert same == [{k: v for k, v in x.items() if not k.startswith("task_") and k not in wall} for x in tb]
     assert len(ta) == 2
