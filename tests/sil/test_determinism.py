@@ -41,11 +41,19 @@ def _child(parent: int, cmd: str) -> int | None:
     return int(pids[0]) if pids else None
 
 
+def _sim_s(progress: Path) -> float:
+    try:
+        return float(progress.read_text().split()[0])
+    except (OSError, ValueError, IndexError):
+        return 0.0
+
+
 def _run(scenario: Path, out: Path, pause: bool) -> dict:
     proc = subprocess.Popen([sys.executable, "-m", "sil", "run", str(scenario), "--out", str(out)],
                             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     stop = threading.Event()
     pauses = []
+    stalled = []
 
     def pauser() -> None:
         rnd = random.Random(7)
@@ -54,13 +62,14 @@ def _run(scenario: Path, out: Path, pause: bool) -> dict:
             if pid is None:
                 time.sleep(0.02)
                 continue
-            if len(pauses) == 5:
-                # the plant silent for 0.6 s (plant timeout 0.4 s): latched, reported, then cleared
+            if not stalled and _sim_s(out / ".pitch150.progress") >= 30.0:
+                # once: the plant silent for 0.6 s (plant timeout 0.4 s): latched, reported, cleared
                 plant = _child(proc.pid, "plant_sim node")
                 if plant is not None:
                     os.kill(plant, signal.SIGSTOP)
                     time.sleep(0.6)
                     os.kill(plant, signal.SIGCONT)
+                    stalled.append(plant)
             try:
                 os.kill(pid, signal.SIGSTOP)
                 time.sleep(rnd.uniform(0.025, 0.06))
@@ -85,7 +94,7 @@ def _run(scenario: Path, out: Path, pause: bool) -> dict:
             th.join(5.0)
     assert proc.returncode == 0, text
     metrics = json.loads((out / "pitch150.metrics.json").read_text())
-    return {"metrics": metrics, "pauses": len(pauses)}
+    return {"metrics": metrics, "pauses": len(pauses), "stalled": stalled}
 
 
 def test_a_preempted_autopilot_flies_the_same_in_lockstep(tmp_path):
@@ -102,4 +111,4 @@ def test_a_preempted_autopilot_flies_the_same_in_lockstep(tmp_path):
     # the pauses did land in ticks: real time would have skipped tasks in these
     assert rough["pauses"] >= 20 and rough["metrics"]["late_ticks"] > 0, (rough["pauses"], rough["metrics"])
     assert rough["metrics"]["skips"] == 0
-    assert rough["metrics"]["plant_stalls"] >= 1 and rough["metrics"]["failsafes"] == 0
+    assert rough["metrics"]["plant_stalls"] >= 1 and rough["metrics"]["failsafes"] == 0, rough["stalled"]
