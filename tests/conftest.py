@@ -6,6 +6,8 @@ import socket
 
 import pytest
 
+from tests.procs import children
+
 
 def _reachable(spec: str) -> bool:
     from configs.bus import parse
@@ -47,19 +49,7 @@ def software_bus():
 
 
 def _children() -> set[int]:
-    me = os.getpid()
-    out = set()
-    for pid in os.listdir("/proc"):
-        if not pid.isdigit():
-            continue
-        try:
-            with open(f"/proc/{pid}/stat", encoding="ascii", errors="replace") as fh:
-                fields = fh.read().rsplit(")", 1)[1].split()
-            if int(fields[1]) == me and fields[0] != "Z":
-                out.add(int(pid))
-        except (OSError, IndexError, ValueError):
-            pass
-    return out
+    return set(children(os.getpid()))
 
 
 @pytest.fixture(autouse=True)

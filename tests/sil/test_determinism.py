@@ -22,6 +22,7 @@ import yaml
 
 import configs
 from sil.regress import NOT_BASELINED
+from tests.procs import children
 
 
 def _scenario(tmp_path: Path) -> Path:
@@ -36,9 +37,7 @@ def _scenario(tmp_path: Path) -> Path:
 
 
 def _child(parent: int, cmd: str) -> int | None:
-    r = subprocess.run(["pgrep", "-P", str(parent), "-f", cmd], capture_output=True, text=True)
-    pids = r.stdout.split()
-    return int(pids[0]) if pids else None
+    return next((pid for pid, args in children(parent).items() if cmd in " ".join(args)), None)
 
 
 def _sim_s(progress: Path) -> float:

@@ -17,6 +17,7 @@ import numpy as np
 import pytest
 
 from sil.procs import ProcessGroup
+from tests.procs import commands, mentioning
 
 
 def progressing(path, sim_s=0.0, timeout=60.0):
@@ -106,15 +107,7 @@ def test_sil_run_reports_a_killed_process(tmp_path, victim):
     p = subprocess.Popen([sys.executable, "-m", "sil", "run", str(path), "--out", str(out)], stdout=subprocess.PIPE,
                          stderr=subprocess.PIPE, text=True)
     progressing(out / ".long.progress")
-    pid = None
-    for d in os.listdir("/proc"):
-        if d.isdigit():
-            try:
-                cmd = open(f"/proc/{d}/cmdline", "rb").read().split(b"\0")
-            except OSError:
-                continue
-            if victim.encode() in cmd and str(path).encode() in cmd:
-                pid = int(d)
+    pid = next((p for p, args in commands().items() if victim in args and str(path) in args), None)
     assert pid is not None
     os.kill(pid, signal.SIGKILL)
     _, err = p.communicate(timeout=60)
@@ -124,11 +117,4 @@ def test_sil_run_reports_a_killed_process(tmp_path, victim):
     else:
         assert "the autopilot exited with status -9" in err
 
-    def mine(pid: str) -> bool:
-        try:
-            with open(f"/proc/{pid}/cmdline", "rb") as fh:
-                return str(path).encode() in fh.read()
-        except OSError:
-            return False
-
-    assert not [d for d in os.listdir("/proc") if d.isdigit() and mine(d)], "processes of the run left behind"
+    assert not mentioning(str(path)), "processes of the run left behind"

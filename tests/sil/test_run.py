@@ -9,6 +9,7 @@ import pytest
 import yaml
 
 import configs
+from tests.procs import mentioning
 
 SCENARIO = {
     "name": "short_depth",
@@ -114,7 +115,6 @@ def test_dead_child_is_reported_and_reaped(tmp_path):
 def test_ctrl_c_tears_everything_down(tmp_path, sig):
     """SIGINT (Ctrl-C) or SIGTERM (a supervisor, CI) to `sil run` mid-run: exit 1, 'interrupted',
     and no process of the run is left (the bus was the one left over before SIGTERM was handled)."""
-    import os
     import signal
     import time
 
@@ -130,14 +130,7 @@ def test_ctrl_c_tears_everything_down(tmp_path, sig):
     _, err = p.communicate(timeout=60)
     assert p.returncode == 1 and "interrupted" in err
 
-    def mine(pid: str) -> bool:
-        try:
-            with open(f"/proc/{pid}/cmdline", "rb") as fh:
-                return str(tmp_path).encode() in fh.read()
-        except OSError:
-            return False
-
-    left = [pid for pid in os.listdir("/proc") if pid.isdigit() and mine(pid)]
+    left = mentioning(str(tmp_path))
     assert not left, f"processes of the interrupted run still alive: {left}"
 
 
