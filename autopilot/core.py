@@ -353,8 +353,7 @@ class Autopilot:
         flags = (1 if self.armed else 0) | (2 if self.failsafe else 0)
         io.send_sync(self.sensors.step, self.mode.number, flags, 100.0 * self.scheduler.load)
         io.flush()
-        if self.link is not None:
-            self.link.after_tick()
+        self.after_tick()
         return True
 
     def run_lockstep(self, max_steps: int | None = None, timeout_s: float = 5.0) -> int:
@@ -385,8 +384,7 @@ class Autopilot:
                 self.tick_count_rt += 1
                 self.tick(now)
                 self.io.flush()
-                if self.link is not None:
-                    self.link.after_tick()
+                self.after_tick()
                 next_tick += period
                 if clock() - next_tick > 10 * period:   # fell far behind: resynchronise, counted as slips
                     next_tick = clock() + period
@@ -423,7 +421,7 @@ class Autopilot:
         sch = self.scheduler
         return {"mode": self.mode.name, "time_us": self.now_us, "load": sch.load,
                 "tick_overruns": sch.tick_overruns, "late_ticks": sch.late_ticks,
-                "tasks": self.scheduler.stats(), "mode_log": list(self.mode_log), "notes": list(self.notes),
+                "tasks": sch.stats(), "mode_log": list(self.mode_log), "notes": list(self.notes),
                 "items_reached": list(self.items_reached), "failsafes": self.failsafes.status(),
                 "failsafe_bits": self.failsafe, "plant_lost_wall_s": self.plant_lost_wall_s,
                 "plant_stalls": self.failsafes.stalls,

@@ -22,6 +22,7 @@ import time
 from collections import deque
 
 from autopilot import modes as M
+from autopilot.guidance import ALTITUDE
 
 PLANT, SENSOR, ALTIMETER, GCS, MAX_DEPTH, MIN_ALTITUDE, LEAK, LOW_ENERGY, VBS_NO_FLOW, VBS_PRESSURE, \
     VBS_CHARGE, OVERRUN = (1 << i for i in range(12))
@@ -168,7 +169,8 @@ class Failsafes:
             if self._held(SENSOR, stale or bad, now, self.sensor_us if bad and not stale else 0):
                 self.trigger(SENSOR, "depth, attitude or velocity sensor silent or invalid", now)
             uses_alt = ap.mode.number == M.ALTITUDE_HOLD or (
-                ap.mode.number == M.MISSION and ap.waypoints.active is not None and ap.waypoints.active.kind == 1)
+                ap.mode.number == M.MISSION and ap.waypoints.active is not None
+                and ap.waypoints.active.kind == ALTITUDE)
             if self._held(ALTIMETER, uses_alt and not s.altitude_valid, now, self.alt_us):
                 self.trigger(ALTIMETER, f"altimeter invalid for {self.alt_us / 1e6:g} s while keeping altitude", now)
             if self._held(MAX_DEPTH, s.depth > self.max_depth, now, self.debounce_us):

@@ -19,7 +19,7 @@ import time
 from pathlib import Path
 
 import configs
-from sil.procs import ChildFailed, ProcessGroup, out_dir
+from sil.procs import ChildFailed, ProcessGroup, out_dir, sigterm_as_interrupt
 from sil.run import run_one
 
 BASELINES = configs.CONFIG_DIR / "baselines"
@@ -57,8 +57,6 @@ def baseline_of(metrics: dict) -> dict:
 
 
 def main(argv: list[str] | None = None) -> int:
-    from sil.procs import sigterm_as_interrupt
-
     sigterm_as_interrupt()
     ap = argparse.ArgumentParser(prog="python -m sil regress", description="the scenario library as a regression")
     ap.add_argument("--quick", action="store_true", help=f"only {', '.join(QUICK)}")

@@ -22,7 +22,7 @@ import numpy as np
 
 import configs
 from plant_sim.record import COLUMNS
-from sil.procs import ChildFailed, ProcessGroup, out_dir
+from sil.procs import ChildFailed, ProcessGroup, out_dir, sigterm_as_interrupt
 
 DEG = 180.0 / math.pi
 SAT_DEG = 19.9
@@ -370,8 +370,6 @@ def report(results: list[dict], out: Path, figs: list[str]) -> None:
 
 
 def main(argv: list[str] | None = None) -> int:
-    from sil.procs import sigterm_as_interrupt
-
     sigterm_as_interrupt()
     import argparse
 

@@ -28,7 +28,7 @@ import yaml
 
 import configs
 from configs.schema import deep_merge
-from sil.procs import out_dir
+from sil.procs import out_dir, sigterm_as_interrupt
 
 
 def set_path(d: dict, path: str, value: object) -> dict:
@@ -126,8 +126,6 @@ def _draw(rng: np.random.Generator, sc: dict) -> tuple[dict, dict]:
 
 
 def main(argv: list[str] | None = None) -> int:
-    from sil.procs import sigterm_as_interrupt
-
     sigterm_as_interrupt()
     ap = argparse.ArgumentParser(prog="python -m sil sweep", description="parameter grid or Monte Carlo of a scenario")
     ap.add_argument("scenario")
