@@ -14,6 +14,7 @@
 from __future__ import annotations
 
 import gc
+import itertools
 import statistics
 import sys
 import time
@@ -95,6 +96,11 @@ def alloc_blocks(n: int = 10_000, link: bool = False) -> int:
     # trace from before the warm-up, so values replaced during the run were traced when made
     tracemalloc.start(1)
     ap = _ticking_autopilot(link)
+    # the tasks are timed on a clock that advances 1 us a reading, not on the wall clock: what is
+    # counted here is allocation, and on a loaded machine real overruns pushed the overrun counters
+    # past CPython's cached small ints (256), each crossing counted as a block (CI saw 1; 2-4 with
+    # three CPU hogs). Timing is measured by tick_times, on the real clock.
+    ap.scheduler.timer = itertools.count(0, 1000).__next__
     now = 0
     for _ in range(500):
         now += 1_000_000
