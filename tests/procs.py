@@ -26,6 +26,14 @@ def commands(parent: int | None = None) -> dict[int, list[str]]:
     return out
 
 
+def state(pid: int) -> str:
+    """The one-letter scheduler state of ``pid`` (R running, S sleeping, T stopped, ...); "" if gone."""
+    try:
+        return _ppid_and_state(str(pid))[1]
+    except (OSError, IndexError, ValueError):
+        return ""
+
+
 def children(parent: int) -> dict[int, list[str]]:
     """The live children of ``parent``: pid -> arguments."""
     return commands(parent)

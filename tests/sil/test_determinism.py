@@ -22,7 +22,7 @@ import yaml
 
 import configs
 from sil.regress import NOT_BASELINED
-from tests.procs import children
+from tests.procs import children, state
 
 
 def _scenario(tmp_path: Path) -> Path:
@@ -69,6 +69,12 @@ def _run(scenario: Path, out: Path, pause: bool) -> dict:
                     time.sleep(0.6)
                     os.kill(plant, signal.SIGCONT)
                     stalled.append(plant)
+            # stop it while it computes, not while it waits for the plant: a pause there changes
+            # nothing, and a lockstep autopilot waits most of the time (here 97 % of pauses at random
+            # times landed in a wait; a CI run had no pause inside a tick at all)
+            deadline = time.monotonic() + 0.2
+            while state(pid) != "R" and time.monotonic() < deadline:
+                pass
             try:
                 os.kill(pid, signal.SIGSTOP)
                 time.sleep(rnd.uniform(0.025, 0.06))
