@@ -74,14 +74,14 @@ class Child:
         self._err.close()
 
 
-def out_dir(arg: str, prog: str) -> Path | None:
-    """Create the output folder ``arg``; None (and the reason on stderr) when it cannot be made."""
+def out_dir(arg: str, prog: str, option: str = "--out") -> Path | None:
+    """Create the folder ``arg`` given as ``option``; None (and the reason on stderr) when it cannot be made."""
     out = Path(arg)
     try:
         out.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
         why = "a file of that name is in the way" if out.exists() and not out.is_dir() else exc.strerror
-        print(f"{prog}: --out {arg}: cannot make the output folder: {why}", file=sys.stderr)
+        print(f"{prog}: {option} {arg}: cannot make the folder: {why}", file=sys.stderr)
         return None
     return out
 

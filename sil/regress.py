@@ -19,6 +19,7 @@ import time
 from pathlib import Path
 
 import configs
+from autopilot.fileio import write_atomically
 from sil.procs import ChildFailed, ProcessGroup, out_dir, sigterm_as_interrupt
 from sil.run import run_one
 
@@ -82,9 +83,8 @@ def main(argv: list[str] | None = None) -> int:
             return 2
         files = [f for f in files if f.stem in args.only]
     out = out_dir(args.out, "sil regress")
-    if out is None:
+    if out is None or (args.update and out_dir(args.baselines, "sil regress", "--baselines") is None):
         return 2
-    baselines.mkdir(parents=True, exist_ok=True)
     rows = []
     failed = False
     t0 = time.monotonic()
@@ -103,7 +103,7 @@ def main(argv: list[str] | None = None) -> int:
                 continue
             base_path = baselines / f"{r['name']}.json"
             if args.update:
-                base_path.write_text(json.dumps(baseline_of(r["metrics"]), indent=1, sort_keys=True) + "\n")
+                write_atomically(base_path, json.dumps(baseline_of(r["metrics"]), indent=1, sort_keys=True) + "\n")
             dr = drift(r["metrics"], json.loads(base_path.read_text())) if base_path.exists() else \
                 [{"metric": "*", "reason": f"no baseline {base_path.name} (run with --update)"}]
             ok = r["passed"] and not dr

@@ -16,10 +16,10 @@ import copy
 import difflib
 import math
 import os
-import tempfile
 from pathlib import Path
 
 import configs
+from autopilot.fileio import write_atomically
 from configs import ConfigError
 from configs.schema import load_schema, read_yaml
 
@@ -192,25 +192,7 @@ class ParamTable:
         for name, v in self.values(cfg).items():
             lines.append(f"{name}: {v!r}")
         text = "\n".join(lines) + "\n"
-        fd, tmp = tempfile.mkstemp(prefix=f".{p.name}.", dir=str(p.parent or "."))
-        try:
-            with os.fdopen(fd, "w", encoding="utf-8") as fh:
-                fh.write(text)
-                fh.flush()
-                os.fsync(fh.fileno())
-            os.replace(tmp, p)
-        except BaseException:
-            if os.path.exists(tmp):
-                os.unlink(tmp)
-            raise
-        try:
-            dfd = os.open(str(p.parent or "."), os.O_RDONLY)
-            try:
-                os.fsync(dfd)
-            finally:
-                os.close(dfd)
-        except OSError:
-            pass
+        write_atomically(p, text)
 
     def load_file(self, path: str | os.PathLike, cfg: dict) -> dict:
         """``cfg`` with the values of the parameter file applied, each checked (ConfigError names the

@@ -92,6 +92,18 @@ def test_out_that_is_a_file_exits_2(tmp_path, cmd):
     assert "Traceback" not in r.stderr and in_the_way.read_text() == "not a folder"
 
 
+def test_baselines_that_is_a_file_exits_2(tmp_path):
+    """``--update --baselines F`` with a file F in the way: exit 2 before anything runs."""
+    in_the_way = tmp_path / "taken"
+    in_the_way.write_text("not a folder")
+    r = subprocess.run([sys.executable, "-m", "sil", "regress", "--only", "fig3.4_speed", "--update", "--baselines",
+                        str(in_the_way), "--out", str(tmp_path / "o")], capture_output=True, text=True, timeout=120,
+                       cwd=tmp_path)
+    assert r.returncode == 2 and "--baselines" in r.stderr and "a file of that name is in the way" in r.stderr, r.stderr
+    assert "Traceback" not in r.stderr and in_the_way.read_text() == "not a folder"
+    assert not (tmp_path / "o" / "fig3.4_speed.metrics.json").exists()
+
+
 def test_shipped_scenarios_are_valid():
     import configs
 
