@@ -79,7 +79,13 @@ class Autopilot:
                 raise configs.ConfigError("autopilot config", f"tasks.{t['name']}.rate_hz",
                                           f"{t['rate_hz']} Hz does not divide the tick rate {cfg['tick_hz']} Hz")
             tasks.append(Task(t["name"], t["rate_hz"], t["budget_us"], t["priority"], fns[t["name"]]))
-        self.scheduler = Scheduler(tasks, tick_us, skip_late=not lockstep)
+        # budgets are measured on the wall clock in real time (preemption is part of the deadline) and
+        # on this thread's CPU time in lockstep, where the tick's time is simulated: a run's overruns,
+        # p99 times and the overrun failsafe then count the autopilot's own work, not what else the
+        # machine ran meanwhile, and a lockstep run is the same on a loaded machine as on an idle one
+        self.timing_clock = "thread_cpu" if lockstep else "wall"
+        timer = time.thread_time_ns if lockstep else time.perf_counter_ns
+        self.scheduler = Scheduler(tasks, tick_us, timer=timer, skip_late=not lockstep)
         self._dt = {t.name: t.period_us * 1e-6 for t in self.scheduler.tasks}
         vdt = self._dt.get("vbs", 0.1)
         self.vbs = VbsControl(cfg["vbs"], vdt, tuple(cfg["vbs"]["reference_water_l"]))
@@ -125,7 +131,7 @@ class Autopilot:
                 if busy_us <= 0:
                     t.fn = fn
                     return
-                perf = time.perf_counter_ns
+                perf = self.scheduler.timer      # busy on the clock the budgets are measured on
                 extra = busy_us * 1000
 
                 def slow(now_us: int, fn: object = fn, perf: object = perf, extra: int = extra) -> None:
@@ -421,6 +427,7 @@ class Autopilot:
         sch = self.scheduler
         return {"mode": self.mode.name, "time_us": self.now_us, "load": sch.load,
                 "tick_overruns": sch.tick_overruns, "late_ticks": sch.late_ticks,
+                "timing_clock": self.timing_clock,
                 "tasks": sch.stats(), "mode_log": list(self.mode_log), "notes": list(self.notes),
                 "items_reached": list(self.items_reached), "failsafes": self.failsafes.status(),
                 "failsafe_bits": self.failsafe, "plant_lost_wall_s": self.plant_lost_wall_s,

@@ -12,6 +12,10 @@ the tick's time is simulated and does not run out: every due task runs, whatever
 did meanwhile, and the ticks a real-time run would have cut short are counted in ``late_ticks``
 (budgets and overruns are measured the same either way). Otherwise a preempted autopilot would fly
 differently on a loaded machine, and lockstep results would not be the same everywhere.
+
+``timer`` is the clock the budgets are measured on: the wall clock (``perf_counter_ns``) in real
+time, where a preempted task does miss its deadline; the autopilot gives its lockstep scheduler the
+thread's CPU time (``thread_time_ns``), so that overruns there are its own work, not the machine's.
 """
 
 from __future__ import annotations

@@ -2,10 +2,11 @@
 machine preempts it), and a plant stalled once for longer than the autopilot's plant timeout, fly
 exactly as undisturbed ones.
 
-The pauses are real (SIGSTOP/SIGCONT of the autopilot process, 25-60 ms each, many per second), so
-ticks overrun their 20 ms on the wall clock; in lockstep the scheduler must run every due task
-anyway (``late_ticks`` counts them) instead of skipping the ones that no longer fit, as it does in
-real time. Every metric that is not a wall-clock figure must be equal to the last bit.
+The pauses are real (SIGSTOP/SIGCONT of the autopilot process, 25-60 ms each, many per second, timed
+to land while it computes), so ticks overrun their 20 ms on the wall clock. In lockstep the
+scheduler runs every due task anyway (in real time it skips the ones that no longer fit) and
+measures budgets on the thread's CPU time, which a pause does not advance: no late tick, no overrun
+from the pauses, and every metric that is not a wall-clock figure equal to the last bit.
 """
 
 import json
@@ -51,7 +52,7 @@ def _run(scenario: Path, out: Path, pause: bool) -> dict:
     proc = subprocess.Popen([sys.executable, "-m", "sil", "run", str(scenario), "--out", str(out)],
                             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     stop = threading.Event()
-    pauses = []
+    pauses = []                  # 1 when the pause caught the autopilot running, 0 when waiting
     stalled = []
 
     def pauser() -> None:
@@ -73,7 +74,7 @@ def _run(scenario: Path, out: Path, pause: bool) -> dict:
             # nothing, and a lockstep autopilot waits most of the time (here 97 % of pauses at random
             # times landed in a wait; a CI run had no pause inside a tick at all)
             deadline = time.monotonic() + 0.2
-            while state(pid) != "R" and time.monotonic() < deadline:
+            while (st := state(pid)) != "R" and time.monotonic() < deadline:
                 pass
             try:
                 os.kill(pid, signal.SIGSTOP)
@@ -85,7 +86,7 @@ def _run(scenario: Path, out: Path, pause: bool) -> dict:
                     os.kill(pid, signal.SIGCONT)
                 except ProcessLookupError:
                     pass
-            pauses.append(1)
+            pauses.append(int(st == "R"))
             time.sleep(rnd.uniform(0.0, 0.05))
 
     th = threading.Thread(target=pauser, daemon=True)
@@ -99,7 +100,7 @@ def _run(scenario: Path, out: Path, pause: bool) -> dict:
             th.join(5.0)
     assert proc.returncode == 0, text
     metrics = json.loads((out / "pitch150.metrics.json").read_text())
-    return {"metrics": metrics, "pauses": len(pauses), "stalled": stalled}
+    return {"metrics": metrics, "pauses": len(pauses), "computing": sum(pauses), "stalled": stalled}
 
 
 def test_a_preempted_autopilot_flies_the_same_in_lockstep(tmp_path):
@@ -113,7 +114,9 @@ def test_a_preempted_autopilot_flies_the_same_in_lockstep(tmp_path):
     a, b = flight(calm["metrics"]), flight(rough["metrics"])
     assert a["vbs_mass_change_fore_kg"] != 0.0          # the VBS did move water
     assert a == b, {k: (a[k], b.get(k)) for k in a if a[k] != b.get(k)}
-    # the pauses did land in ticks: real time would have skipped tasks in these
-    assert rough["pauses"] >= 20 and rough["metrics"]["late_ticks"] > 0, (rough["pauses"], rough["metrics"])
-    assert rough["metrics"]["skips"] == 0
+    # the pauses did stop it while it computed (on the wall clock, 13-24 ticks in such a run went over
+    # 20 ms: measured when the budgets were timed on the wall clock in lockstep too)
+    assert rough["pauses"] >= 20 and rough["computing"] >= 10, (rough["pauses"], rough["computing"])
+    # and did not count as its work: no tick over 20 ms of CPU time, nothing skipped
+    assert rough["metrics"]["late_ticks"] == 0 and rough["metrics"]["skips"] == 0, rough["metrics"]
     assert rough["metrics"]["plant_stalls"] >= 1 and rough["metrics"]["failsafes"] == 0, rough["stalled"]
