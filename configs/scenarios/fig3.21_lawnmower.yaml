@@ -22,8 +22,9 @@ mission:
   - {north: 100.0, east: 1200.0, kind: depth, value: 20.0}
 events: []
 checks:
-  # wall-clock budgets: preemption by the other processes on a 2-core machine gives a few overruns
-  - {metric: overruns, kind: max, limit: 50}            # measured 1-11 per run (4k-150k ticks)
+  # timing budgets, on the autopilot's CPU time in lockstep: a few overruns remain from the host
+  # (the virtual CPU's steal time and page faults count as the thread's time)
+  - {metric: overruns, kind: max, limit: 50}            # measured 0-26 per run (4k-150k ticks)
   - {metric: task_attitude_p99_us, kind: max, limit: 200.0}
   - {metric: final_mode_depth, kind: min, limit: 1.0}      # mission completed (then depth hold)
   - {metric: items_reached, kind: min, limit: 8.0}         # all eight waypoints acquired

@@ -18,9 +18,10 @@ command: {mode: altitude, altitude: 10.0, heading_deg: 0.0, speed: 1.5}
 events: []
 checks:
   # budgets: measured values of this scenario plus the margin stated
-  # wall-clock budgets: measured 2-5 overruns in ~45 000 ticks, from preemption by the three other
-  # processes on this 2-core machine; p99s are 3-26 us against 200-1000 us budgets
-  - {metric: overruns, kind: max, limit: 50}            # measured 1-11 per run (4k-150k ticks)
+  # timing budgets, on the autopilot's CPU time in lockstep: a few overruns remain from the host
+  # (the virtual CPU's steal time and page faults count as the thread's time); p99s are 13-63 us
+  # against 200-1000 us budgets
+  - {metric: overruns, kind: max, limit: 50}            # measured 0-26 per run (4k-150k ticks)
   - {metric: task_attitude_p99_us, kind: max, limit: 200.0}
   - {metric: task_vbs_p99_us, kind: max, limit: 400.0}
   - {metric: altitude_rms_m, kind: max, limit: 2.3}        # measured 2.05 m, +10 %

@@ -20,8 +20,9 @@ autopilot:
 command: {mode: altitude, altitude: 10.0, speed: 1.2}
 events: []
 checks:
-  # wall-clock budgets: preemption by the other processes on a 2-core machine gives a few overruns
-  - {metric: overruns, kind: max, limit: 50}            # measured 1-11 per run (4k-150k ticks)
+  # timing budgets, on the autopilot's CPU time in lockstep: a few overruns remain from the host
+  # (the virtual CPU's steal time and page faults count as the thread's time)
+  - {metric: overruns, kind: max, limit: 50}            # measured 0-26 per run (4k-150k ticks)
   - {metric: task_attitude_p99_us, kind: max, limit: 200.0}
   - {metric: task_vbs_p99_us, kind: max, limit: 400.0}
   - {metric: energy_total_kj, kind: max, limit: 109.0}   # measured 93.9 kJ, +15 % +1

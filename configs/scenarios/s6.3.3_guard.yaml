@@ -26,8 +26,9 @@ command: {mode: depth, depth: 50.0, speed: 1.5}
 events:
 - {type: payload_rate, t: 10.0, name: cable, rate: -0.09}
 checks:
-  # wall-clock budgets: preemption by the other processes on a 2-core machine gives a few overruns
-  - {metric: overruns, kind: max, limit: 50}            # measured 1-11 per run (4k-150k ticks)
+  # timing budgets, on the autopilot's CPU time in lockstep: a few overruns remain from the host
+  # (the virtual CPU's steal time and page faults count as the thread's time)
+  - {metric: overruns, kind: max, limit: 50}            # measured 0-26 per run (4k-150k ticks)
   - {metric: task_attitude_p99_us, kind: max, limit: 200.0}
   - {metric: task_vbs_p99_us, kind: max, limit: 400.0}
   - {metric: energy_total_kj, kind: max, limit: 522.5}   # measured 453.5 kJ, +15 % +1
