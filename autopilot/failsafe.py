@@ -49,6 +49,9 @@ class Failsafes:
         self._surf_best_us = 0
         self._overrun_marks: deque = deque(maxlen=1024)
         self._overruns_seen = 0
+        self.alt_rate = 0.0                         # filtered d(altitude)/dt, m/s (negative: closing)
+        self._alt_prev = -1.0
+        self._alt_prev_us = -1
         self.configure(cfg)
 
     def configure(self, cfg: dict) -> None:
@@ -60,6 +63,8 @@ class Failsafes:
         self.gcs_ns = int(f["gcs_timeout_s"] * 1e9)
         self.max_depth = f["max_depth_m"]
         self.min_alt = f["min_altitude_m"]
+        self.min_alt_lead_us = int(f["min_altitude_lead_s"] * us)
+        self.alt_rate_tau_us = int(f["altitude_rate_tau_s"] * us)
         self.low_energy = f["low_energy_pct"]
         self.no_flow_us = int(f["vbs_no_flow_s"] * us)
         self.min_flow = f["vbs_min_flow_l_min"] / 60_000.0
@@ -175,8 +180,13 @@ class Failsafes:
                 self.trigger(ALTIMETER, f"altimeter invalid for {self.alt_us / 1e6:g} s while keeping altitude", now)
             if self._held(MAX_DEPTH, s.depth > self.max_depth, now, self.debounce_us):
                 self.trigger(MAX_DEPTH, f"depth {s.depth:.1f} m beyond {self.max_depth:g} m", now)
-            if self._held(MIN_ALTITUDE, s.altitude_valid and s.altitude < self.min_alt, now, self.debounce_us):
-                self.trigger(MIN_ALTITUDE, f"altitude {s.altitude:.1f} m below {self.min_alt:g} m", now)
+            if self._held(MIN_ALTITUDE, self._too_close(), now, self.debounce_us):
+                if s.altitude < self.min_alt:
+                    why = f"altitude {s.altitude:.1f} m below {self.min_alt:g} m"
+                else:
+                    why = (f"altitude {s.altitude:.1f} m closing at {-self.alt_rate:.2f} m/s: below "
+                           f"{self.min_alt:g} m within {self.min_alt_lead_us / 1e6:g} s")
+                self.trigger(MIN_ALTITUDE, why, now)
             if self._held(LEAK, s.leak != 0, now, 0):
                 self.trigger(LEAK, "leak sensor wet", now)
             if self._held(LOW_ENERGY, 0.0 <= s.battery < self.low_energy, now, self.debounce_us):
@@ -189,6 +199,28 @@ class Failsafes:
                 self.trigger(GCS, f"no ground-station heartbeat for {self.gcs_ns / 1e9:g} s", now)
         self._overruns(now)
         self._escalate(now)
+
+    def _too_close(self) -> bool:
+        """Below the minimum altitude now, or within ``min_altitude_lead_s`` at the rate the seabed is
+        closing (the vehicle's descent and the slope ahead together, from the altimeter itself): a
+        vehicle whose planes slew at 1 deg/s needs seconds to stop a descent, so a bare threshold
+        trips too late to keep it off the bottom. The rate is a first-order filter over successive
+        altimeter pings; an invalid ping resets it."""
+        s = self.ap.sensors
+        if not s.altitude_valid:
+            self._alt_prev_us = -1
+            self.alt_rate = 0.0
+            return False
+        t = s.t_altitude
+        if t != self._alt_prev_us:
+            if self._alt_prev_us >= 0 and t > self._alt_prev_us:
+                dt = t - self._alt_prev_us
+                raw = (s.altitude - self._alt_prev) * 1e6 / dt
+                self.alt_rate += (raw - self.alt_rate) * dt / (self.alt_rate_tau_us + dt)
+            self._alt_prev = s.altitude
+            self._alt_prev_us = t
+        closing = self.alt_rate if self.alt_rate < 0.0 else 0.0
+        return s.altitude + closing * (self.min_alt_lead_us * 1e-6) < self.min_alt
 
     def _vbs(self, now: int) -> None:
         ap = self.ap

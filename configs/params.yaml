@@ -76,6 +76,8 @@ parameters:
   FS_GCS_ACT: failsafe.gcs_action
   FS_MAX_DEPTH: failsafe.max_depth_m
   FS_MIN_ALT: failsafe.min_altitude_m
+  FS_MIN_ALT_LEAD: failsafe.min_altitude_lead_s
+  FS_ALT_RATE_TC: failsafe.altitude_rate_tau_s
   FS_LEAK_ACT: failsafe.leak_action
   FS_LOW_BATT: failsafe.low_energy_pct
   FS_LOW_BATT_ACT: failsafe.low_energy_action
