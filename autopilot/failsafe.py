@@ -180,7 +180,7 @@ class Failsafes:
                 self.trigger(ALTIMETER, f"altimeter invalid for {self.alt_us / 1e6:g} s while keeping altitude", now)
             if self._held(MAX_DEPTH, s.depth > self.max_depth, now, self.debounce_us):
                 self.trigger(MAX_DEPTH, f"depth {s.depth:.1f} m beyond {self.max_depth:g} m", now)
-            if self._held(MIN_ALTITUDE, self._too_close(), now, self.debounce_us):
+            if self._held(MIN_ALTITUDE, self._too_close(look_ahead=not uses_alt), now, self.debounce_us):
                 if s.altitude < self.min_alt:
                     why = f"altitude {s.altitude:.1f} m below {self.min_alt:g} m"
                 else:
@@ -200,12 +200,15 @@ class Failsafes:
         self._overruns(now)
         self._escalate(now)
 
-    def _too_close(self) -> bool:
-        """Below the minimum altitude now, or within ``min_altitude_lead_s`` at the rate the seabed is
-        closing (the vehicle's descent and the slope ahead together, from the altimeter itself): a
-        vehicle whose planes slew at 1 deg/s needs seconds to stop a descent, so a bare threshold
-        trips too late to keep it off the bottom. The rate is a first-order filter over successive
-        altimeter pings; an invalid ping resets it."""
+    def _too_close(self, look_ahead: bool = True) -> bool:
+        """Below the minimum altitude now, or (``look_ahead``) within ``min_altitude_lead_s`` at the rate
+        the seabed is closing (the vehicle's descent and the slope ahead together, from the altimeter
+        itself): a vehicle whose planes slew at 1 deg/s needs seconds to stop a descent, so a bare
+        threshold trips too late to keep it off the bottom. The caller looks ahead only when the
+        autopilot is not keeping altitude: when it is, its floor (``altitude.floor_m``) climbs first and
+        the failsafe is the last line at the bare threshold (a look-ahead would surface a vehicle the
+        floor was already turning away from a cliff). The rate is a first-order filter over successive
+        altimeter pings, kept in every mode; an invalid ping resets it."""
         s = self.ap.sensors
         if not s.altitude_valid:
             self._alt_prev_us = -1
@@ -219,7 +222,7 @@ class Failsafes:
                 self.alt_rate += (raw - self.alt_rate) * dt / (self.alt_rate_tau_us + dt)
             self._alt_prev = s.altitude
             self._alt_prev_us = t
-        closing = self.alt_rate if self.alt_rate < 0.0 else 0.0
+        closing = self.alt_rate if look_ahead and self.alt_rate < 0.0 else 0.0
         return s.altitude + closing * (self.min_alt_lead_us * 1e-6) < self.min_alt
 
     def _vbs(self, now: int) -> None:
