@@ -73,7 +73,7 @@ failsafe:
   gcs_action: warn              # an AUV goes on without its link; surface or hold_depth if it must not
   max_depth_m: 6100.0           # beyond this: surface
   min_altitude_m: 1.5           # closer to the seabed than this: surface (altitude.floor_m climbs first) ...
-  min_altitude_lead_s: 5.0      # ... or closer within this time at the closing rate, when not keeping
+  min_altitude_lead_s: 12.0     # ... or closer within this time at the closing rate, when not keeping
                                #   altitude (then the floor climbs first); 0: the bare threshold
   altitude_rate_tau_s: 2.0      # time constant of the closing-rate filter over altimeter pings
   leak_action: surface

@@ -191,7 +191,12 @@ def cmd_node(args: argparse.Namespace) -> int:
                    "rx_bad": node.rx_bad, "rx_unknown": node.rx_unknown, "status": status,
                    "refused_ids": {f"0x{k:03X}": v for k, v in node.refused.items()},
                    "drop_weight_released_s": plant.drop_weight_released_us * 1e-6
-                   if plant.drop_weight_released_us >= 0 else None, **info}
+                   if plant.drop_weight_released_us >= 0 else None,
+                   "seabed": {"clearance_min_m": plant.seabed_clearance_min
+                              if math.isfinite(plant.seabed_clearance_min) else None,
+                              "contact_s": plant.seabed_contact_us * 1e-6,
+                              "first_contact_s": plant.seabed_first_contact_us * 1e-6
+                              if plant.seabed_first_contact_us >= 0 else None}, **info}
         print(json.dumps(summary), flush=True)
     return status
 

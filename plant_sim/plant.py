@@ -193,6 +193,13 @@ class Plant:
         self.payload_floor = [0.0] * len(self.payload_mass)
         self.leak = 0                         # the pressure hull's leak sensor (scenario event 'leak')
         self.drop_weight_released_us = -1
+        # Seabed contact is reported, not modelled: no contact force acts, the hull can pass through
+        # the bottom, and the clearance of its lowest points (nose, middle, tail) says when it did.
+        self.seabed_clearance_min = math.inf
+        self.seabed_contact_us = 0
+        self.seabed_first_contact_us = -1
+        self._contact_every = max(1, int(round(100_000 / self.dt_us)))   # checked at 10 Hz
+        self._contact_k = 0
 
         # Hull volume from the trim condition: neutral (plus net_buoyancy) at the trim depth
         # with the trim water in the tanks.
@@ -632,7 +639,38 @@ class Plant:
         self._integrate_power(u_start)
         self.step_index += 1
         self.t_us = self.step_index * self.dt_us
+        self._contact_k -= 1
+        if self._contact_k <= 0:
+            self._contact_k = self._contact_every
+            self._check_seabed()
         self.sample_sensors()
+
+    def seabed_clearance(self) -> float:
+        """Height (m) of the hull's lowest point above the seabed at the nose, the middle and the
+        tail (a cylinder of the hull's radius and length); negative: that part is in the bottom."""
+        q0, q1, q2, q3 = self.quat
+        r00 = 1.0 - 2.0 * (q2 * q2 + q3 * q3)
+        r10 = 2.0 * (q1 * q2 + q0 * q3)
+        r20 = 2.0 * (q1 * q3 - q0 * q2)
+        # the lowest point of a cross-section lies radius * sqrt(1 - r20^2) below the axis
+        drop = self.radius * math.sqrt(max(0.0, 1.0 - r20 * r20))
+        x, y, z = self.pos
+        half = 0.5 * self.length
+        best = math.inf
+        for bx in (-half, 0.0, half):
+            c = self.seabed.depth(x + bx * r00, y + bx * r10) - (z + bx * r20 + drop)
+            if c < best:
+                best = c
+        return best
+
+    def _check_seabed(self) -> None:
+        c = self.seabed_clearance()
+        if c < self.seabed_clearance_min:
+            self.seabed_clearance_min = c
+        if c < 0.0:
+            self.seabed_contact_us += self._contact_every * self.dt_us
+            if self.seabed_first_contact_us < 0:
+                self.seabed_first_contact_us = self.t_us
 
     def _integrate_power(self, u_start: float) -> None:
         dt = self.dt

@@ -105,6 +105,13 @@ def metrics(data: np.ndarray, scenario: dict, plant_summary: dict, ap_status: di
                                                            "missions_refused", "bad") if k in link}}
         out["refused_frames"] = int(sum(out["refused"]["can_ids_at_autopilot"].values())
                                     + sum(out["refused"]["can_ids_at_plant"].values()))
+    bed = plant_summary.get("seabed") or {}
+    if bed.get("clearance_min_m") is not None:
+        # the hull's lowest point over the seabed (the plant reports contact, it has no contact force)
+        out["seabed_clearance_min_m"] = float(bed["clearance_min_m"])
+        out["seabed_contact_s"] = float(bed["contact_s"])
+        if bed.get("first_contact_s") is not None:
+            out["seabed_first_contact_s"] = float(bed["first_contact_s"])
     if plant_summary.get("drop_weight_released_s") is not None:
         out["drop_weight_released_s"] = plant_summary["drop_weight_released_s"]
     return out

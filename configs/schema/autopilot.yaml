@@ -102,7 +102,7 @@ failsafe:
   gcs_action: {type: str, choices: [warn, hold_depth, surface], doc: "What losing the ground link does"}
   max_depth_m: {type: float, unit: m, min: 1.0, max: 11000.0, doc: "Deeper than this: surface"}
   min_altitude_m: {type: float, unit: m, min: 0.0, max: 1000.0, doc: "Closer to the seabed than this: surface"}
-  min_altitude_lead_s: {type: float, unit: s, min: 0.0, max: 60.0, doc: "Also surface when the altitude would be below min_altitude_m within this time at its closing rate, when not keeping altitude (0: threshold only)"}
+  min_altitude_lead_s: {type: float, unit: s, min: 0.0, max: 120.0, doc: "Also surface when the altitude would be below min_altitude_m within this time at its closing rate, when not keeping altitude (0: threshold only)"}
   altitude_rate_tau_s: {type: float, unit: s, min: 0.1, max: 30.0, doc: "Time constant of the altitude closing-rate filter"}
   leak_action: {type: str, choices: [warn, hold_depth, surface], doc: "What a wet leak sensor does"}
   low_energy_pct: {type: float, unit: "%", min: 0.0, max: 100.0, doc: "Battery below this: the low-energy failsafe"}
