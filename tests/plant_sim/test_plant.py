@@ -230,3 +230,31 @@ def test_scenario_events_act_on_the_plant(make_plant):
     assert p.tanks[0].pump_failed and p.tanks[0].q_pump == 0.0
     assert p.current_ned == [0.3, 0.0, 0.0] and p.sensors.max_range == 1.0
     assert [k for _, k in ev.applied] == ["sensor_fault", "pump_failure", "current", "altimeter_range"]
+
+
+def test_seabed_clearance_of_the_hull(make_plant):
+    """Clearance is the hull's lowest point over the seabed: level, the radius below the axis;
+    pitched, the lower end of the hull; past the bottom, negative and counted as contact."""
+    p = make_plant(plant={"initial": {"position_ned": [0.0, 0.0, 90.0]}})     # default seabed: flat 100 m
+    assert p.seabed_clearance() == pytest.approx(10.0 - p.radius, abs=1e-9)
+    theta = math.radians(10.0)
+    p.quat[:] = euler_to_quat(0.0, theta, 0.0)                              # nose up: the tail is lowest
+    expect = 10.0 - (0.5 * p.length * math.sin(theta) + p.radius * math.cos(theta))
+    assert p.seabed_clearance() == pytest.approx(expect, abs=1e-9)
+    p.quat[:] = euler_to_quat(0.0, 0.0, 0.0)
+    p.pos[2] = 100.0 - 0.5 * p.radius                                       # half the hull's radius in the bottom
+    p._check_seabed()
+    assert p.seabed_clearance_min == pytest.approx(-0.5 * p.radius, abs=1e-9)
+    assert p.seabed_contact_us > 0 and p.seabed_first_contact_us == p.t_us
+
+
+def test_seabed_contact_is_reported_not_a_force(make_plant):
+    """Stepping does not change with the check: it observes only (and runs at 10 Hz)."""
+    a = forward(make_plant)
+    b = forward(make_plant)
+    b._contact_every = 10 ** 9                                               # never checked
+    for _ in range(200):
+        a.step()
+        b.step()
+    assert list(a.pos) == list(b.pos) and list(a.nu) == list(b.nu)
+    assert math.isfinite(a.seabed_clearance_min) and a.seabed_contact_us == 0
