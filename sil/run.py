@@ -354,6 +354,17 @@ def plots(results: list[dict], out: Path) -> list[str]:
     return files
 
 
+def contact_warning(metrics: dict) -> str | None:
+    """A line saying the hull went into the seabed, or None: the plant reports contact but has no
+    contact force, so a run that touched flew on through the bottom and its figures past then are
+    not physical."""
+    if not metrics.get("seabed_contact_s"):
+        return None
+    return (f"the hull was in the seabed for {metrics['seabed_contact_s']:.1f} s from "
+            f"{metrics.get('seabed_first_contact_s', float('nan')):.1f} s (down to "
+            f"{-metrics['seabed_clearance_min_m']:.2f} m; no contact force is modelled, so it flew on through it)")
+
+
 def report(results: list[dict], out: Path, figs: list[str]) -> None:
     lines = ["# SIL report", ""]
     for r in results:
@@ -362,8 +373,11 @@ def report(results: list[dict], out: Path, figs: list[str]) -> None:
                "plant and autopilot as separate processes over the bus, in lockstep")
         lines += [f"## {r['name']}: {'PASSED' if r['passed'] else 'FAILED'}", "", r["description"], "",
                   f"Scenario `{r['scenario']}`; {r['metrics']['duration_s']:.0f} s simulated in {r['wall_s']:.1f} s "
-                  f"wall, {how}.", "",
-                  "| check | value | limit | passed |", "|---|---|---|---|"]
+                  f"wall, {how}.", ""]
+        touched = contact_warning(r["metrics"])
+        if touched:
+            lines += [f"**Seabed contact:** {touched}.", ""]
+        lines += ["| check | value | limit | passed |", "|---|---|---|---|"]
         for c in r["checks"]:
             v = c["value"]
             lines.append(f"| {c['name']} | {v:.4g} | {c['limit']:g} | {'yes' if c['passed'] else 'NO'} |"
@@ -450,6 +464,8 @@ def main(argv: list[str] | None = None) -> int:
     (out / "summary.json").write_text(json.dumps(summary, indent=1, default=str), encoding="utf-8")
     for r in results:
         flag = "passed" if r["passed"] else "FAILED"
-        print(f"{r['name']}: {flag} ({sum(c['passed'] for c in r['checks'])}/{len(r['checks'])} checks)")
+        touched = contact_warning(r["metrics"])
+        print(f"{r['name']}: {flag} ({sum(c['passed'] for c in r['checks'])}/{len(r['checks'])} checks)"
+              + (f"; seabed contact: {touched}" if touched else ""))
     print(f"report: {os.path.abspath(out / 'report.md')}")
     return 0 if summary["passed"] else 1

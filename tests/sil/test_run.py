@@ -163,3 +163,12 @@ def test_regress_says_how_far_a_metric_drifted(tmp_path):
                         str(tmp_path / "none"), "--out", str(tmp_path / "o2")], capture_output=True, text=True,
                        timeout=60, cwd=tmp_path)
     assert r.returncode == 2 and "no such folder" in r.stderr
+
+
+def test_seabed_contact_is_called_out():
+    from sil.run import contact_warning
+
+    assert contact_warning({"seabed_clearance_min_m": 3.2, "seabed_contact_s": 0.0}) is None
+    assert contact_warning({"duration_s": 10.0}) is None                 # a run without a plant
+    w = contact_warning({"seabed_clearance_min_m": -2.316, "seabed_contact_s": 21.2, "seabed_first_contact_s": 72.32})
+    assert "21.2 s from 72.3 s" in w and "2.32 m" in w and "no contact force" in w
