@@ -7,11 +7,11 @@ runs, min/avg/max execution time, overruns (execution over budget), slips (start
 periods late), skips. Load is an exponential average of busy time over the tick period.
 Counters are preallocated integers; an overrun is counted and reported, never raised.
 
-Skipping reads the wall clock, so it belongs to real time only. In lockstep (``skip_late=False``)
-the tick's time is simulated and does not run out: every due task runs, whatever the machine
-did meanwhile, and the ticks a real-time run would have cut short are counted in ``late_ticks``
-(budgets and overruns are measured the same either way). Otherwise a preempted autopilot would fly
-differently on a loaded machine, and lockstep results would not be the same everywhere.
+Skipping belongs to real time only. In lockstep (``skip_late=False``) the tick's time is
+simulated and does not run out: every due task runs, whatever the machine did meanwhile, and the
+ticks whose tasks no longer fitted the period on ``timer`` are counted in ``late_ticks`` instead of
+being cut short. Otherwise a preempted autopilot would fly differently on a loaded machine, and
+lockstep results would not be the same everywhere.
 
 ``timer`` is the clock the budgets are measured on: the wall clock (``perf_counter_ns``) in real
 time, where a preempted task does miss its deadline; the autopilot gives its lockstep scheduler the

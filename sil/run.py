@@ -75,7 +75,7 @@ def metrics(data: np.ndarray, scenario: dict, plant_summary: dict, ap_status: di
         out["overruns"] = int(sum(tk["overruns"] for tk in tasks))
         out["slips"] = int(sum(tk["slips"] for tk in tasks))
         out["skips"] = int(sum(tk["skips"] for tk in tasks))
-        out["late_ticks"] = int(ap_status.get("late_ticks", 0))   # lockstep: ticks real time would have cut
+        out["late_ticks"] = int(ap_status.get("late_ticks", 0))   # lockstep: ticks whose own work overran
         out["plant_stalls"] = int(ap_status.get("plant_stalls", 0))  # lockstep: plant silences that ended
         for tk in tasks:
             out[f"task_{tk['name']}_p99_us"] = tk["p99_us"]
