@@ -96,6 +96,18 @@ def _command_from(ap: object, c: dict, reason: str) -> None:
         ap.set_mode(IDLE, reason)
 
 
+def _usage() -> dict[str, int]:
+    """The process' page faults and context switches so far (what a real-time run wants to see: an
+    involuntary switch or a major fault inside the loop is a stall the task timings show only as time)."""
+    try:
+        import resource
+    except ImportError:          # not on this system
+        return {}
+    u = resource.getrusage(resource.RUSAGE_SELF)
+    return {"minor_faults": u.ru_minflt, "major_faults": u.ru_majflt, "voluntary_switches": u.ru_nvcsw,
+            "involuntary_switches": u.ru_nivcsw}
+
+
 def cmd_run(args: argparse.Namespace) -> int:
     from autopilot.core import Autopilot, load_config
     from configs.bus import CanPort, open_bus
@@ -151,6 +163,7 @@ def cmd_run(args: argparse.Namespace) -> int:
             raise ConfigError("command line", "--cpus", str(exc)) from None
         rt_outcome = rt.apply(args.sched_fifo, cpus, args.gc_freeze)
     status = 0
+    usage0 = _usage()
     try:
         if not args.realtime:
             # first exchange: learn the state, then apply the command-line mode
@@ -206,6 +219,7 @@ def cmd_run(args: argparse.Namespace) -> int:
             st = ap.status()
             st["lateness"] = ap.lateness_stats()
             st["realtime_options"] = rt_outcome
+            st["rusage"] = {k: v - usage0.get(k, 0) for k, v in _usage().items()}
             with open(args.status_json, "w", encoding="utf-8") as fh:
                 json.dump(st, fh, indent=1, default=str)
         if ap.link is not None:

@@ -54,7 +54,8 @@ class Task:
         recent = sorted(self._hist[:n].tolist()) if n else [0]
         return {"name": self.name, "rate_hz": self.rate_hz, "budget_us": self.budget_us, "runs": self.runs,
                 "min_us": self.t_min_ns / 1000.0, "avg_us": (self.t_sum_ns / self.runs / 1000.0) if self.runs else 0.0,
-                "max_us": self.t_max_ns / 1000.0, "p99_us": recent[int(0.99 * (len(recent) - 1))] / 1000.0,
+                "max_us": self.t_max_ns / 1000.0, "median_us": recent[(len(recent) - 1) // 2] / 1000.0,
+                "p99_us": recent[int(0.99 * (len(recent) - 1))] / 1000.0,
                 "overruns": self.overruns, "slips": self.slips, "skips": self.skips}
 
 

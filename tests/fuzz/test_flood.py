@@ -1,7 +1,19 @@
 """A flood at ten times the plant's frame rate (unknown ids, the plant's ids at the wrong length,
-the autopilot's own ids), in real time: the control tasks do not overrun, every flood frame is
-counted and refused, and the vehicle flies on. The autopilot runs with its real-time options
-(SCHED_FIFO, a CPU of its own, the collector frozen), as on a target."""
+the autopilot's own ids), in real time: the flood does not make the control tasks overrun, every
+flood frame is counted and refused, and the vehicle flies on. The autopilot runs with its real-time
+options (SCHED_FIFO, a CPU of its own, the collector frozen), as on a target.
+
+The same flight without the flood runs first, as the reference: the flood frames are read and
+refused between ticks, never inside a task, so the control tasks' median times must stay where the
+reference has them. Overruns are counted on the wall clock (real-time deadlines) and this machine's
+virtual CPU stops now and then whatever runs on it: a 13 us pure-Python loop pinned to a CPU under
+SCHED_FIFO, with the machine otherwise idle, took longer than 200 us 1 to 8 times in 20 s and up to
+3.7 ms, with no context switch (the time is charged to the thread as CPU time). A stall that lands
+inside a task is an overrun that no flood caused. Measured with this test: 1 in 15 references had
+2 (nav 367 us, output 538 us), 5 in 14 flood runs 1 or 2 (the largest 2.8 ms); in both the
+autopilot was never switched out involuntarily and took 2 minor page faults in 12 s (``rusage`` in
+its status). So the flood run may have ``STALL_ALLOWANCE`` overruns; what a flood that reached the
+tasks does, a task longer on every tick, shows in the medians and in the overrun failsafe (25 in 5 s), which must stay quiet."""
 
 import json
 import sys
@@ -39,34 +51,65 @@ bus.shutdown()
 """
 
 
-def test_flood_at_ten_times_the_frame_rate(tmp_path):
-    with ProcessGroup(tmp_path / "logs") as g:
+STALL_ALLOWANCE = 3      # isolated stalls of the virtual CPU, see the module docstring
+
+
+def _fly(tmp_path, name: str, flood_rate: float) -> tuple[dict, int]:
+    """The autopilot holding 20 m for 12 s in real time against the plant; the flood, if any, for
+    10 s once both are under way. Returns the autopilot's status and the frames the flood sent."""
+    sent = 0
+    with ProcessGroup(tmp_path / f"logs-{name}") as g:
         _, ports = g.start_bus()
         bus = f"auvbus:{ports['unix']}"
-        status = tmp_path / "ap.json"
+        status = tmp_path / f"{name}.json"
         ap = g.start("ap", [sys.executable, "-m", "autopilot", "run", "--bus", bus, "--realtime", "--duration", "12",
                             "--mode", "depth", "--depth", "20", "--speed", "1.5", "--gcs", "none", "--sched-fifo",
                             "50", "--cpus", "1", "--gc-freeze", "--status-json", str(status)])
-        prog = tmp_path / "prog"
+        prog = tmp_path / f"{name}.prog"
         plant = g.start("plant", [sys.executable, "-m", "plant_sim", "node", "--bus", bus, "--realtime",
                                   "--duration", "14", "--progress", str(prog)])
         # both under way (a second of the plant's real time): start-up is not what is measured
         while not (prog.exists() and prog.read_text().strip() and float(prog.read_text().split()[0]) >= 1.0):
             assert plant.poll() is None and ap.poll() is None, plant.tail() + ap.tail()
             time.sleep(0.05)
-        # the plant sends 6.4 frames a step at 50 Hz: ~320 frames/s; ten times that
-        flood = g.start("flood", [sys.executable, "-c", FLOOD, bus, "3200", "10"])
-        assert flood.wait(60) == 0, flood.tail()
-        sent = int(flood.stdout_text().split()[-1])
+        if flood_rate:
+            flood = g.start("flood", [sys.executable, "-c", FLOOD, bus, str(flood_rate), "10"])
+            assert flood.wait(60) == 0, flood.tail()
+            sent = int(flood.stdout_text().split()[-1])
         assert plant.wait(60) == 0, plant.tail()
         assert ap.wait(60) == 0, ap.tail()
-    st = json.loads(status.read_text())
-    control = [t for t in st["tasks"] if t["name"] in CONTROL_TASKS]
-    print(f"\nflood: {sent} frames in 10 s; autopilot: {st['unknown_frames']} unknown, {st['bad_frames']} bad, "
-          f"control overruns {sum(t['overruns'] for t in control)}, lateness p99 {st['lateness']['p99_us']} us; "
+    return json.loads(status.read_text()), sent
+
+
+def _control(st: dict) -> dict[str, dict]:
+    return {t["name"]: t for t in st["tasks"] if t["name"] in CONTROL_TASKS}
+
+
+def test_flood_at_ten_times_the_frame_rate(tmp_path):
+    ref, _ = _fly(tmp_path, "reference", 0)
+    # the plant sends 6.4 frames a step at 50 Hz: ~320 frames/s; ten times that
+    st, sent = _fly(tmp_path, "flood", 3200)
+    rc, fc = _control(ref), _control(st)
+    print(f"\nflood: {sent} frames in 10 s; autopilot: {st['unknown_frames']} unknown, {st['bad_frames']} bad; "
           f"real-time options {st['realtime_options']}")
+    print(f"control overruns: reference {sum(t['overruns'] for t in rc.values())}, "
+          f"flood {sum(t['overruns'] for t in fc.values())}; tick lateness p99: reference "
+          f"{ref['lateness']['p99_us']} us, flood {st['lateness']['p99_us']} us; rusage: reference {ref['rusage']}, "
+          f"flood {st['rusage']}")
+    for name, t in fc.items():
+        r = rc[name]
+        print(f"  {name:9s} budget {t['budget_us']:5d} us: median {r['median_us']:6.1f} -> {t['median_us']:6.1f}, "
+              f"max {r['max_us']:7.1f} -> {t['max_us']:7.1f} us, overruns {r['overruns']} -> {t['overruns']}")
     assert sent >= 30000
     assert st["unknown_frames"] + st["bad_frames"] == sent          # every flood frame counted, none taken
+    assert ref["unknown_frames"] + ref["bad_frames"] == 0
     assert sum(st["refused_ids"].values()) <= st["unknown_frames"]
-    assert sum(t["overruns"] for t in control) == 0
-    assert st["failsafes"] == [] and st["mode"] == "depth", st["failsafes"]   # stops before the plant does
+    for name, t in fc.items():
+        # the flood's work is outside the tasks; twice the reference and 5 us cover this machine's
+        # drift between two runs (medians 3.5-5.3 us for thrust over 24 runs), while reading the flood's
+        # 64 frames a tick inside a task would add about 100 us to it
+        assert t["median_us"] <= 2.0 * rc[name]["median_us"] + 5.0, (name, t, rc[name])
+        assert t["runs"] >= 0.95 * rc[name]["runs"], (name, t["runs"], rc[name]["runs"])
+    assert sum(t["overruns"] for t in fc.values()) <= STALL_ALLOWANCE
+    for s in (ref, st):
+        assert s["failsafes"] == [] and s["mode"] == "depth", s["failsafes"]   # stops before the plant does
