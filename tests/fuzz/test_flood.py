@@ -13,7 +13,8 @@ inside a task is an overrun that no flood caused. Measured with this test: 1 in 
 2 (nav 367 us, output 538 us), 5 in 14 flood runs 1 or 2 (the largest 2.8 ms); in both the
 autopilot was never switched out involuntarily and took 2 minor page faults in 12 s (``rusage`` in
 its status). So the flood run may have ``STALL_ALLOWANCE`` overruns; what a flood that reached the
-tasks does, a task longer on every tick, shows in the medians and in the overrun failsafe (25 in 5 s), which must stay quiet."""
+tasks does, a task longer on every tick, shows in the medians and in the overrun failsafe (25 in
+5 s), which must stay quiet."""
 
 import json
 import sys
