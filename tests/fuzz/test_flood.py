@@ -108,7 +108,7 @@ def test_flood_at_ten_times_the_frame_rate(tmp_path):
     for name, t in fc.items():
         # the flood's work is outside the tasks; twice the reference and 5 us cover this machine's
         # drift between two runs (medians 3.5-5.3 us for thrust over 24 runs), while reading the flood's
-        # 64 frames a tick inside a task would add about 100 us to it
+        # 64 frames a tick inside a task would add some 60-130 us to it (1-2 us a frame, estimated)
         assert t["median_us"] <= 2.0 * rc[name]["median_us"] + 5.0, (name, t, rc[name])
         assert t["runs"] >= 0.95 * rc[name]["runs"], (name, t["runs"], rc[name]["runs"])
     assert sum(t["overruns"] for t in fc.values()) <= STALL_ALLOWANCE
