@@ -34,6 +34,12 @@ density:
 hull_compressibility: 6.7e-6    # 1/m
 current_ned: [0.0, 0.0, 0.0]    # m/s
 seabed:
+  contact:                      # the bottom pushes back where the hull touches it (nose, middle, tail)
+    enabled: true
+    stiffness: 5.0e4            # N/m per point
+    damping: 1.0e4              # N s/m per point: ~0.47 of critical in heave with the added mass
+    friction: 0.5               # Coulomb, sand or mud
+    slip_speed: 0.05            # m/s
   azimuth_deg: 0.0              # profile varies to the north (along x)
   components:
     - {type: flat, depth: 100.0}

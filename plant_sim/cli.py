@@ -196,7 +196,8 @@ def cmd_node(args: argparse.Namespace) -> int:
                               if math.isfinite(plant.seabed_clearance_min) else None,
                               "contact_s": plant.seabed_contact_us * 1e-6,
                               "first_contact_s": plant.seabed_first_contact_us * 1e-6
-                              if plant.seabed_first_contact_us >= 0 else None}, **info}
+                              if plant.seabed_first_contact_us >= 0 else None,
+                              "contact_force": plant.contact_on, "force_max_n": plant.seabed_force_max}, **info}
         print(json.dumps(summary), flush=True)
     return status
 

@@ -33,6 +33,9 @@ from plant_sim.sensors import SensorFrame, SensorSuite
 from plant_sim.vbs import VbsParams, VbsTank
 
 DEG = math.pi / 180.0
+# the contact forces are evaluated while the 10 Hz seabed check finds the hull this close to the
+# bottom: 1 m covers 10 m/s of closing speed between two checks
+CONTACT_MARGIN_M = 1.0
 
 
 class PlantDiverged(RuntimeError):
@@ -193,8 +196,16 @@ class Plant:
         self.payload_floor = [0.0] * len(self.payload_mass)
         self.leak = 0                         # the pressure hull's leak sensor (scenario event 'leak')
         self.drop_weight_released_us = -1
-        # Seabed contact is reported, not modelled: no contact force acts, the hull can pass through
-        # the bottom, and the clearance of its lowest points (nose, middle, tail) says when it did.
+        # Seabed contact: the clearance of the hull's lowest points (nose, middle, tail) is checked at
+        # 10 Hz and reported; with seabed.contact.enabled the bottom pushes back at those points
+        # (spring-damper along the seabed's normal, regularised Coulomb friction along it), evaluated
+        # only while the last check found the hull within CONTACT_MARGIN_M of the bottom.
+        ct = env["seabed"]["contact"]
+        self.contact_on = bool(ct["enabled"])
+        self._ck, self._cc, self._cmu, self._cslip = ct["stiffness"], ct["damping"], ct["friction"], ct["slip_speed"]
+        self._c_max = math.inf               # damping the explicit step can take (set with the mass matrix)
+        self._contact_near = False
+        self.seabed_force_max = 0.0          # largest normal force of the bottom on the hull (N)
         self.seabed_clearance_min = math.inf
         self.seabed_contact_us = 0
         self.seabed_first_contact_us = -1
@@ -244,6 +255,15 @@ class Plant:
         self._mass_key = (0.0, 0.0)
         self._ma_unit = None
         self._refresh_mass()
+        if self.contact_on:
+            omega_dt = math.sqrt(self._ck * self._mobility) * self.dt
+            if omega_dt > 0.5:
+                raise configs.ConfigError(
+                    "environment config", "seabed.contact.stiffness",
+                    f"{self._ck:g} N/m rings at {omega_dt:.2f} rad a step of {self.dt_us} us on a hull end "
+                    f"(effective mass {1.0 / self._mobility:.0f} kg); the explicit integrator needs <= 0.5: "
+                    f"at most {0.25 / (self._mobility * self.dt ** 2):.3g} N/m")
+            self._contact_near = self.seabed_clearance() < CONTACT_MARGIN_M
         self.sample_sensors()
 
     # ------------------------------------------------------------------ mass properties
@@ -292,7 +312,18 @@ class Plant:
             m_a = np.zeros((6, 6))
         self.m_rb = m_rb
         self.m_a = m_a
-        self._minv = tuple(tuple(float(v) for v in row) for row in np.linalg.inv(m_rb + m_a))
+        minv = np.linalg.inv(m_rb + m_a)
+        self._minv = tuple(tuple(float(v) for v in row) for row in minv)
+        # mobility (1 / effective mass) of the hull's ends and middle, on the axis and a radius below it,
+        # to a force along each body axis: the largest bounds the contact's stiffness and damping
+        mob = 0.0
+        for bx in (-0.5 * self.length, 0.0, 0.5 * self.length):
+            for rp in (np.array([bx, 0.0, 0.0]), np.array([bx, 0.0, self.radius]), np.array([bx, self.radius, 0.0])):
+                for e in np.eye(3):
+                    a = minv @ np.concatenate([e, np.cross(rp, e)])
+                    mob = max(mob, float(e @ (a[:3] + np.cross(a[3:], rp))))
+        self._mobility = mob
+        self._c_max = 0.25 / (mob * self.dt)
         self._h = tuple(float(v) for v in h)
         self._h_grav = self._h
         self._io = tuple(tuple(float(v) for v in row) for row in io)
@@ -301,7 +332,7 @@ class Plant:
         self._ma_lin = tuple(tuple(float(v) for v in m_a[:, i]) for i in range(3))
 
     # ------------------------------------------------------------------ dynamics
-    def _forces_and_accel(self, z: float, q0: float, q1: float, q2: float, q3: float,
+    def _forces_and_accel(self, x: float, y: float, z: float, q0: float, q1: float, q2: float, q3: float,
                           u: float, v: float, w: float, p: float, q: float, r: float,
                           thrust: float, angles: list[float], record: bool) -> tuple:
         """Body accelerations and NED velocity for one state; ``record`` keeps plane forces."""
@@ -431,6 +462,16 @@ class Plant:
             Z += fz * r22
             M -= self._surf_bq * q
             K -= self._surf_bq * 0.01 * p
+
+        if self._contact_near:
+            cx, cy, cz, ck, cm, cn = self._contact(x, y, z, r00, r01, r02, r10, r11, r12, r20, r21, r22,
+                                                   u, v, w, p, q, r, record)
+            X += cx
+            Y += cy
+            Z += cz
+            K += ck
+            M += cm
+            N += cn
 
         ext = self.external
         X += ext[0]
@@ -584,16 +625,16 @@ class Plant:
         x, y, z = self.pos
         q0, q1, q2, q3 = self.quat
         u, v, w, p, q, r = self.nu
-        k1 = self._forces_and_accel(z, q0, q1, q2, q3, u, v, w, p, q, r, old_thrust, old_angles, True)
+        k1 = self._forces_and_accel(x, y, z, q0, q1, q2, q3, u, v, w, p, q, r, old_thrust, old_angles, True)
         (xd, yd, zd, q0d, q1d, q2d, q3d, ud, vd, wd, pd, qd, rd) = k1
         prev = self._k_prev
         if self.ab2 and prev is not None:
             # Adams-Bashforth 2: x += dt (3/2 f_n - 1/2 f_{n-1}), written as the trapezoid below
             k2 = tuple(2.0 * a - b for a, b in zip(k1, prev))
         else:
-            k2 = self._forces_and_accel(z + dt * zd, q0 + dt * q0d, q1 + dt * q1d, q2 + dt * q2d,
-                                        q3 + dt * q3d, u + dt * ud, v + dt * vd, w + dt * wd, p + dt * pd,
-                                        q + dt * qd, r + dt * rd, self.thrust, self.plane_angle, False)
+            k2 = self._forces_and_accel(x + dt * xd, y + dt * yd, z + dt * zd, q0 + dt * q0d, q1 + dt * q1d,
+                                        q2 + dt * q2d, q3 + dt * q3d, u + dt * ud, v + dt * vd, w + dt * wd,
+                                        p + dt * pd, q + dt * qd, r + dt * rd, self.thrust, self.plane_angle, False)
         self._k_prev = k1
         h = 0.5 * dt
         x += h * (xd + k2[0])
@@ -663,8 +704,75 @@ class Plant:
                 best = c
         return best
 
+    def _contact(self, x: float, y: float, z: float, r00: float, r01: float, r02: float, r10: float, r11: float,
+                 r12: float, r20: float, r21: float, r22: float, u: float, v: float, w: float, p: float, q: float,
+                 r: float, record: bool) -> tuple[float, float, float, float, float, float]:
+        """Body force and moment of the seabed on the hull (Hunt-Crossley-like spring-damper).
+
+        At the nose, the middle and the tail, the lowest point of the hull's cross-section that is in
+        the bottom gets a normal force ``k * depth + c * speed into it`` (never pulling) along the
+        seabed's upward normal and a friction force ``mu * normal`` against its sliding, linear below
+        ``slip_speed``. Damping and the friction's linear part are capped at what one explicit step
+        can take (a quarter of the hull's effective mass per step): at an impact the friction is then
+        below Coulomb until the hull slides slower.
+        """
+        sb = self.seabed
+        ca, sa = sb.direction()
+        half = 0.5 * self.length
+        sxy = math.sqrt(max(0.0, 1.0 - r20 * r20))
+        if sxy > 1e-9:       # the lowest point of a cross-section: a radius along earth-down's y-z part
+            ry, rz = self.radius * r21 / sxy, self.radius * r22 / sxy
+        else:
+            ry = rz = 0.0
+        k, c_max = self._ck, self._c_max
+        c = self._cc if self._cc < c_max else c_max
+        mu, slip = self._cmu, self._cslip
+        X = Y = Z = K = M = N = 0.0
+        fn_sum = 0.0
+        for bx in (-half, 0.0, half):
+            px = x + r00 * bx + r01 * ry + r02 * rz
+            py = y + r10 * bx + r11 * ry + r12 * rz
+            pz = z + r20 * bx + r21 * ry + r22 * rz
+            s_al = px * ca + py * sa
+            pen = pz - sb.depth_along(s_al)
+            if pen <= 0.0:
+                continue
+            g = sb.slope_along(s_al)
+            inv = 1.0 / math.sqrt(1.0 + g * g)
+            nx, ny, nz = g * ca * inv, g * sa * inv, -inv         # the seabed's upward normal (NED)
+            vbx = u + q * rz - r * ry                             # the point's velocity, body axes
+            vby = v + r * bx - p * rz
+            vbz = w + p * ry - q * bx
+            vx = r00 * vbx + r01 * vby + r02 * vbz
+            vy = r10 * vbx + r11 * vby + r12 * vbz
+            vz = r20 * vbx + r21 * vby + r22 * vbz
+            vn = vx * nx + vy * ny + vz * nz                      # < 0: moving into the bottom
+            fn = k * pen * inv - c * vn
+            if fn <= 0.0:
+                continue                                          # separating faster than it presses
+            tx, ty, tz = vx - vn * nx, vy - vn * ny, vz - vn * nz
+            vt = math.sqrt(tx * tx + ty * ty + tz * tz)
+            ct = mu * fn / (vt if vt > slip else slip)
+            if ct > c_max:
+                ct = c_max
+            fx, fy, fz = fn * nx - ct * tx, fn * ny - ct * ty, fn * nz - ct * tz
+            fbx = r00 * fx + r10 * fy + r20 * fz                  # to body axes
+            fby = r01 * fx + r11 * fy + r21 * fz
+            fbz = r02 * fx + r12 * fy + r22 * fz
+            X += fbx
+            Y += fby
+            Z += fbz
+            K += ry * fbz - rz * fby
+            M += rz * fbx - bx * fbz
+            N += bx * fby - ry * fbx
+            fn_sum += fn
+        if record and fn_sum > self.seabed_force_max:
+            self.seabed_force_max = fn_sum
+        return X, Y, Z, K, M, N
+
     def _check_seabed(self) -> None:
         c = self.seabed_clearance()
+        self._contact_near = self.contact_on and c < CONTACT_MARGIN_M
         if c < self.seabed_clearance_min:
             self.seabed_clearance_min = c
         if c < 0.0:
@@ -807,7 +915,7 @@ class Plant:
     def accelerations(self) -> tuple[float, float, float, float, float, float]:
         """Body accelerations (u_dot .. r_dot) at the present state and actuator positions."""
         self._m_tot = self.total_mass()
-        d = self._forces_and_accel(self.pos[2], *self.quat, *self.nu, self.thrust, self.plane_angle, False)
+        d = self._forces_and_accel(*self.pos, *self.quat, *self.nu, self.thrust, self.plane_angle, False)
         return d[7], d[8], d[9], d[10], d[11], d[12]
 
     def euler(self) -> tuple[float, float, float]:

@@ -59,6 +59,14 @@ class _Piecewise:
         t = (s - xs[i]) / (xs[i + 1] - xs[i])
         return self.d[i] + t * (self.d[i + 1] - self.d[i])
 
+    def slope(self, s: float) -> float:
+        """d(depth)/ds: the segment's, 0 beyond the ends."""
+        xs = self.s
+        if s <= xs[0] or s >= xs[-1]:
+            return 0.0
+        i = bisect.bisect_right(xs, s) - 1
+        return (self.d[i + 1] - self.d[i]) / (xs[i + 1] - xs[i])
+
 
 class Seabed:
     """Depth of the seabed (m, positive down) at a horizontal NED position."""
@@ -104,6 +112,22 @@ class Seabed:
         for tab in self._tables:
             d += tab(s)
         return d
+
+    def slope_along(self, s: float) -> float:
+        """d(depth)/ds at along-track distance s (positive: deeper ahead)."""
+        g = 0.0
+        for slope, s0, s1 in self._ramps:
+            if s0 < s < s1:
+                g -= slope
+        for amp, k, ph in self._sines:
+            g += amp * k * math.cos(k * s + ph)
+        for tab in self._tables:
+            g += tab.slope(s)
+        return g
+
+    def direction(self) -> tuple[float, float]:
+        """Unit vector (north, east) along which the profile varies."""
+        return self._ca, self._sa
 
     def depth(self, x: float, y: float) -> float:
         return self.depth_along(x * self._ca + y * self._sa)

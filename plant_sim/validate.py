@@ -51,7 +51,9 @@ def appendix_a_overrides(dt_us: int = 20000, config: str | None = None) -> dict:
                     "payload": [],
                     "model": {"added_mass": False, "coriolis": True, "planes": False, "hydrostatics": False}},
         "vbs": {"tanks": tanks},
-        "environment": {"density": {"model": "constant", "constant": RHO_A}},
+        # open water: the default seabed (flat at 100 m) would meet the hull where these runs start
+        "environment": {"density": {"model": "constant", "constant": RHO_A},
+                        "seabed": {"components": [{"type": "flat", "depth": 1000.0}]}},
     }
 
 
@@ -225,8 +227,10 @@ def convergence(duration: float = 60.0, dt_us: int = 20000, config: str | None =
     """Final-state change when dt is halved, on a manoeuvre that exercises every part."""
     finals = []
     for d in (dt_us, dt_us // 2):
+        # open water: with the Munk moment the dive reaches the default seabed (100 m) in 60 s
         ov = {"plant": {"dt_us": d, "initial": {"position_ned": [0.0, 0.0, 50.0],
-                                                  "body_velocity": [1.5, 0.0, 0.0], "thrust": 150.0}}}
+                                                  "body_velocity": [1.5, 0.0, 0.0], "thrust": 150.0}},
+              "environment": {"seabed": {"components": [{"type": "flat", "depth": 1000.0}]}}}
         if vehicle_overrides:
             ov["vehicle"] = vehicle_overrides
         plant = Plant(load_plant_config(config, overrides=ov))

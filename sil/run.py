@@ -107,11 +107,14 @@ def metrics(data: np.ndarray, scenario: dict, plant_summary: dict, ap_status: di
                                     + sum(out["refused"]["can_ids_at_plant"].values()))
     bed = plant_summary.get("seabed") or {}
     if bed.get("clearance_min_m") is not None:
-        # the hull's lowest point over the seabed (the plant reports contact, it has no contact force)
+        # the hull's lowest point over the seabed; where the plant models the contact force, the
+        # largest push of the bottom on the hull
         out["seabed_clearance_min_m"] = float(bed["clearance_min_m"])
         out["seabed_contact_s"] = float(bed["contact_s"])
         if bed.get("first_contact_s") is not None:
             out["seabed_first_contact_s"] = float(bed["first_contact_s"])
+        if bed.get("contact_force"):
+            out["seabed_force_max_kn"] = float(bed["force_max_n"]) * 1e-3
     if plant_summary.get("drop_weight_released_s") is not None:
         out["drop_weight_released_s"] = plant_summary["drop_weight_released_s"]
     return out
@@ -355,14 +358,17 @@ def plots(results: list[dict], out: Path) -> list[str]:
 
 
 def contact_warning(metrics: dict) -> str | None:
-    """A line saying the hull went into the seabed, or None: the plant reports contact but has no
-    contact force, so a run that touched flew on through the bottom and its figures past then are
-    not physical."""
+    """A line saying the hull touched the seabed, or None. With the plant's contact force the bottom
+    stopped it (how hard is said); without it (``seabed.contact.enabled: false``) the hull flew on
+    through the bottom and the run's figures past then are not physical."""
     if not metrics.get("seabed_contact_s"):
         return None
-    return (f"the hull was in the seabed for {metrics['seabed_contact_s']:.1f} s from "
-            f"{metrics.get('seabed_first_contact_s', float('nan')):.1f} s (down to "
-            f"{-metrics['seabed_clearance_min_m']:.2f} m; no contact force is modelled, so it flew on through it)")
+    when = (f"for {metrics['seabed_contact_s']:.1f} s from {metrics.get('seabed_first_contact_s', float('nan')):.1f} s "
+            f"(down to {-metrics['seabed_clearance_min_m']:.2f} m into it")
+    if "seabed_force_max_kn" in metrics:
+        return (f"the hull was on the seabed {when}, the bottom pushing back with up to "
+                f"{metrics['seabed_force_max_kn']:.1f} kN)")
+    return f"the hull was in the seabed {when}; no contact force was modelled, so it flew on through it)"
 
 
 def report(results: list[dict], out: Path, figs: list[str]) -> None:

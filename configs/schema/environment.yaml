@@ -18,6 +18,12 @@ density:
 hull_compressibility: {type: float, unit: 1/m, min: 0.0, max: 1.0e-4, doc: "Relative hull volume lost per metre of depth (STAR II: 2.63e-6; 5.5e-6 gives the shape of Fig. 2.7, see docs)"}
 current_ned: {type: vec3, unit: m/s, min: -5.0, max: 5.0, doc: "Constant water current in the earth frame (north, east, down)"}
 seabed:
+  contact:
+    enabled: {type: bool, doc: "The bottom pushes back: a spring-damper with friction at the hull's lowest points (nose, middle, tail). false: the hull passes through the bottom, which is then only reported"}
+    stiffness: {type: float, unit: N/m, min: 1.0e3, max: 1.0e6, doc: "Normal stiffness per contact point (3 points: 5e4 each leaves a 2200 kg vehicle settling a few mm into the bottom; keep sqrt(3 k / (m + added mass)) * dt well below 1)"}
+    damping: {type: float, unit: N s/m, min: 0.0, max: 1.0e6, doc: "Normal damping per contact point while in the bottom (1e4: about half critical in heave with the added mass); used at most at a quarter of a hull end's effective mass per step (10 264 N s/m for the default vehicle, 4 752 without added mass), which the explicit integrator can take"}
+    friction: {type: float, min: 0.0, max: 2.0, doc: "Coulomb friction coefficient along the bottom (sand and mud about 0.3-0.6)"}
+    slip_speed: {type: float, unit: m/s, min: 1.0e-3, max: 1.0, doc: "Sliding speed below which friction fades out linearly (regularises the stick-slip switch)"}
   azimuth_deg: {type: float, unit: deg, min: -360.0, max: 360.0, doc: "Direction (from north) along which the profile varies; the seabed is uniform across it"}
   components:
     type: list

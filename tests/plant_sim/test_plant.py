@@ -248,8 +248,8 @@ def test_seabed_clearance_of_the_hull(make_plant):
     assert p.seabed_contact_us > 0 and p.seabed_first_contact_us == p.t_us
 
 
-def test_seabed_contact_is_reported_not_a_force(make_plant):
-    """Stepping does not change with the check: it observes only (and runs at 10 Hz)."""
+def test_seabed_check_far_from_the_bottom_only_observes(make_plant):
+    """Far from the bottom stepping does not change with the check: it observes only (10 Hz)."""
     a = forward(make_plant)
     b = forward(make_plant)
     b._contact_every = 10 ** 9                                               # never checked
@@ -258,3 +258,113 @@ def test_seabed_contact_is_reported_not_a_force(make_plant):
         b.step()
     assert list(a.pos) == list(b.pos) and list(a.nu) == list(b.nu)
     assert math.isfinite(a.seabed_clearance_min) and a.seabed_contact_us == 0
+
+
+def _on_the_bottom(make_plant, contact=None, seabed=None, u=0.0, clearance=0.0, heavy_n=500.0, pitch_deg=0.0,
+                   dt_us=20000):
+    """A hull pitched ``pitch_deg`` whose lowest point is ``clearance`` over the seabed (default
+    flat at 100 m), pressed earth-down by ``heavy_n`` (a body force, as if heavy), thrust and planes
+    idle."""
+    env = {"seabed": {"contact": dict(contact or {})}}
+    if seabed is not None:
+        env["seabed"].update(seabed)
+    theta = math.radians(pitch_deg)
+    p = make_plant(plant={"dt_us": dt_us, "initial": {"position_ned": [0.0, 0.0, 90.0],
+                                                      "body_velocity": [u, 0.0, 0.0],
+                                                      "euler_deg": [0.0, pitch_deg, 0.0]}}, environment=env)
+    p.pos[2] = p.seabed.depth(0.0, 0.0) - p.radius * math.cos(theta) - clearance
+    p.external[0] = -heavy_n * math.sin(theta)          # earth-down in body axes
+    p.external[2] = heavy_n * math.cos(theta)
+    p._check_seabed()
+    return p
+
+
+def _run(p, seconds):
+    low = math.inf
+    for _ in range(int(seconds / p.dt)):
+        p.step()
+        low = min(low, p.seabed_clearance())
+    return low
+
+
+def test_seabed_carries_a_heavy_hull(make_plant):
+    """500 N heavy on a flat bottom: it settles 500 N / (3 k) into it (3.3 mm), at rest, level; the
+    normal force equals what presses it down."""
+    p = _on_the_bottom(make_plant)
+    _run(p, 60.0)
+    k = p.cfg["environment"]["seabed"]["contact"]["stiffness"]
+    w_net = 500.0 - p.net_buoyancy()                 # body force down plus weight minus buoyancy
+    assert p.seabed_clearance() == pytest.approx(-w_net / (3 * k), rel=0.05)
+    assert max(abs(v) for v in p.nu) < 1e-4
+    assert abs(p.euler()[1]) < math.radians(0.05)
+    without = _on_the_bottom(make_plant, contact={"enabled": False})
+    _run(without, 20.0)
+    assert without.seabed_clearance() < -1.0 and without.nu[2] > 0.05     # falls on through it
+
+
+def test_seabed_stops_a_dive_without_bouncing_higher(make_plant):
+    """Onto the bottom at 0.6 m/s: stopped within 0.2 m of penetration, the rebound slower than the
+    impact (the damper takes energy), and at rest on it after; the peak force is reported."""
+    p = _on_the_bottom(make_plant, clearance=0.5)
+    p.nu[2] = 0.6
+    low = _run(p, 2.0)
+    assert -0.2 < low < -0.02
+    fine = _on_the_bottom(make_plant, clearance=0.5, dt_us=10000)          # the same impact, half the step
+    fine.nu[2] = 0.6
+    assert _run(fine, 2.0) == pytest.approx(low, rel=0.05)
+    rebound = 0.0
+    for _ in range(int(10.0 / p.dt)):
+        p.step()
+        rebound = min(rebound, p.nu[2])
+    assert -0.6 * 0.6 < rebound <= 0.0
+    _run(p, 50.0)
+    assert abs(p.nu[2]) < 1e-3 and -0.01 < p.seabed_clearance() < 0.0
+    assert p.seabed_force_max > 3000.0
+
+
+def test_seabed_friction_stops_a_sliding_hull(make_plant):
+    """Sliding along the bottom at 1 m/s with no thrust: friction brings it to rest far sooner than
+    the water's drag alone (friction 0)."""
+    def distance(mu):
+        p = _on_the_bottom(make_plant, contact={"friction": mu}, u=1.0, heavy_n=3000.0)
+        _run(p, 20.0)
+        return p.pos[0], p.nu[0]
+    x_mu, u_mu = distance(0.5)
+    x_0, u_0 = distance(0.0)
+    assert abs(u_mu) < 0.01 and u_0 > 0.1
+    assert x_mu < 0.6 * x_0
+
+
+def test_seabed_normal_follows_the_slope(make_plant):
+    """Lying along a 10 deg slope, frictionless, a hull slides down it; with friction 0.5 (> tan 10
+    deg) it only creeps, at the speed where the regularised friction, linear below slip_speed,
+    balances the down-slope pull: slip_speed * tan 10 deg / 0.5 = 1.8 cm/s (measured 1.76 cm/s,
+    0.34 m in 20 s). A true stick (a bristle state) would hold it still; this model does not."""
+    slope = {"azimuth_deg": 0.0, "components": [{"type": "flat", "depth": 100.0},
+                                                {"type": "incline", "slope_deg": 10.0, "start": -200.0,
+                                                 "end": 200.0}]}
+
+    def slid(mu):
+        p = _on_the_bottom(make_plant, contact={"friction": mu}, seabed=slope, heavy_n=3000.0, pitch_deg=10.0)
+        x0 = p.pos[0]
+        _run(p, 20.0)
+        return p.pos[0] - x0, p.nu[0]
+    x, u = slid(0.0)
+    assert x < -20.0 and u < -2.0              # the seabed rises ahead (north): down the slope is south
+    x, u = slid(0.5)
+    creep = 0.05 * math.tan(math.radians(10.0)) / 0.5
+    assert -0.5 < x < 0.0 and u == pytest.approx(-creep, rel=0.1)
+
+
+def test_seabed_contact_numbers_fit_the_step(make_plant):
+    """A stiffness the explicit step cannot take is refused, naming the key and the limit; damping
+    beyond what one step can take is used at that limit (a quarter of a hull end's effective mass a
+    step: 10 264 N s/m for the default vehicle, 4 752 without added mass), not refused, since it
+    depends on the model's options."""
+    import configs
+    with pytest.raises(configs.ConfigError, match=r"seabed\.contact\.stiffness.*at most"):
+        make_plant(environment={"seabed": {"contact": {"stiffness": 1.0e6}}})
+    p = make_plant(environment={"seabed": {"contact": {"damping": 1.0e5}}})
+    assert p._c_max == pytest.approx(10264.0, rel=0.01)
+    lean = make_plant(vehicle={"model": {"added_mass": False}})
+    assert lean._c_max == pytest.approx(4752.0, rel=0.01)
