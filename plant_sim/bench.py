@@ -17,7 +17,8 @@ from plant_sim.plant import Plant, load_plant_config
 
 def _busy_plant() -> Plant:
     ov = {"plant": {"initial": {"position_ned": [0.0, 0.0, 200.0], "body_velocity": [2.0, 0.0, 0.0],
-                                "thrust": 200.0}}}
+                                "thrust": 200.0}},
+          "environment": {"seabed": {"components": [{"type": "flat", "depth": 2000.0}]}}}   # open water
     plant = Plant(load_plant_config(overrides=ov))
     c = plant.commands
     c.thrust = 200.0

@@ -36,6 +36,8 @@ DEG = math.pi / 180.0
 # the contact forces are evaluated while the 10 Hz seabed check finds the hull this close to the
 # bottom: 1 m covers 10 m/s of closing speed between two checks
 CONTACT_MARGIN_M = 1.0
+# a start deeper in the bottom than this would be thrown out of it by the contact spring
+START_IN_SEABED_M = 0.1
 
 
 class PlantDiverged(RuntimeError):
@@ -254,6 +256,7 @@ class Plant:
 
         self._mass_key = (0.0, 0.0)
         self._ma_unit = None
+        self._mobility: float | None = None
         self._refresh_mass()
         if self.contact_on:
             omega_dt = math.sqrt(self._ck * self._mobility) * self.dt
@@ -263,7 +266,14 @@ class Plant:
                     f"{self._ck:g} N/m rings at {omega_dt:.2f} rad a step of {self.dt_us} us on a hull end "
                     f"(effective mass {1.0 / self._mobility:.0f} kg); the explicit integrator needs <= 0.5: "
                     f"at most {0.25 / (self._mobility * self.dt ** 2):.3g} N/m")
-            self._contact_near = self.seabed_clearance() < CONTACT_MARGIN_M
+            start = self.seabed_clearance()
+            if start < -START_IN_SEABED_M:
+                raise configs.ConfigError(
+                    "plant config", "plant.initial.position_ned",
+                    f"{list(self.pos)} puts the hull {-start:.2f} m into the seabed (at "
+                    f"{self.seabed.depth(self.pos[0], self.pos[1]):.1f} m there); start above it (at most "
+                    f"{START_IN_SEABED_M} m in, resting) or set environment seabed.contact.enabled: false")
+            self._contact_near = start < CONTACT_MARGIN_M
         self.sample_sensors()
 
     # ------------------------------------------------------------------ mass properties
@@ -314,16 +324,20 @@ class Plant:
         self.m_a = m_a
         minv = np.linalg.inv(m_rb + m_a)
         self._minv = tuple(tuple(float(v) for v in row) for row in minv)
-        # mobility (1 / effective mass) of the hull's ends and middle, on the axis and a radius below it,
-        # to a force along each body axis: the largest bounds the contact's stiffness and damping
-        mob = 0.0
-        for bx in (-0.5 * self.length, 0.0, 0.5 * self.length):
-            for rp in (np.array([bx, 0.0, 0.0]), np.array([bx, 0.0, self.radius]), np.array([bx, self.radius, 0.0])):
-                for e in np.eye(3):
-                    a = minv @ np.concatenate([e, np.cross(rp, e)])
-                    mob = max(mob, float(e @ (a[:3] + np.cross(a[3:], rp))))
-        self._mobility = mob
-        self._c_max = 0.25 / (mob * self.dt)
+        if self._mobility is None:
+            # mobility (1 / effective mass) of the hull's ends and middle, on the axis and a radius
+            # below it, to a force along each body axis: the largest bounds the contact's stiffness and
+            # damping. Once, from the mass at the start: the VBS moves it by a few per cent, well inside
+            # the cap's factor of 4 (and this runs whenever the mass moves by 0.1 kg)
+            mob = 0.0
+            for bx in (-0.5 * self.length, 0.0, 0.5 * self.length):
+                for rp in (np.array([bx, 0.0, 0.0]), np.array([bx, 0.0, self.radius]),
+                           np.array([bx, self.radius, 0.0])):
+                    for e in np.eye(3):
+                        a = minv @ np.concatenate([e, np.cross(rp, e)])
+                        mob = max(mob, float(e @ (a[:3] + np.cross(a[3:], rp))))
+            self._mobility = mob
+            self._c_max = 0.25 / (mob * self.dt)
         self._h = tuple(float(v) for v in h)
         self._h_grav = self._h
         self._io = tuple(tuple(float(v) for v in row) for row in io)

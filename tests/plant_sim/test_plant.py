@@ -81,7 +81,8 @@ def test_added_mass_matrix(make_plant):
 
 
 def test_trim_neutral_at_trim_depth(make_plant):
-    at300 = {"plant": {"initial": {"position_ned": [0.0, 0.0, 300.0]}}}
+    at300 = {"plant": {"initial": {"position_ned": [0.0, 0.0, 300.0]}},       # open water, not in the bottom
+             "environment": {"seabed": {"components": [{"type": "flat", "depth": 1000.0}]}}}
     p = make_plant(vehicle={"trim": {"depth": 300.0, "tank_water_l": [30.0, 30.0], "net_buoyancy": 0.0}}, **at300)
     # with the initial tank water equal to the trim water the vehicle is neutral at 300 m
     assert abs(p.net_buoyancy(300.0)) < 1e-6
@@ -269,7 +270,7 @@ def _on_the_bottom(make_plant, contact=None, seabed=None, u=0.0, clearance=0.0, 
     if seabed is not None:
         env["seabed"].update(seabed)
     theta = math.radians(pitch_deg)
-    p = make_plant(plant={"dt_us": dt_us, "initial": {"position_ned": [0.0, 0.0, 90.0],
+    p = make_plant(plant={"dt_us": dt_us, "initial": {"position_ned": [0.0, 0.0, 10.0],   # placed below
                                                       "body_velocity": [u, 0.0, 0.0],
                                                       "euler_deg": [0.0, pitch_deg, 0.0]}}, environment=env)
     p.pos[2] = p.seabed.depth(0.0, 0.0) - p.radius * math.cos(theta) - clearance
@@ -357,13 +358,18 @@ def test_seabed_normal_follows_the_slope(make_plant):
 
 
 def test_seabed_contact_numbers_fit_the_step(make_plant):
-    """A stiffness the explicit step cannot take is refused, naming the key and the limit; damping
+    """A stiffness the explicit step cannot take is refused, naming the key and the limit, and so is
+    a start inside the bottom (the spring would throw the hull out); damping
     beyond what one step can take is used at that limit (a quarter of a hull end's effective mass a
     step: 10 264 N s/m for the default vehicle, 4 752 without added mass), not refused, since it
     depends on the model's options."""
     import configs
     with pytest.raises(configs.ConfigError, match=r"seabed\.contact\.stiffness.*at most"):
         make_plant(environment={"seabed": {"contact": {"stiffness": 1.0e6}}})
+    with pytest.raises(configs.ConfigError, match=r"plant\.initial\.position_ned.*100\.00 m into the seabed"):
+        make_plant(plant={"initial": {"position_ned": [0.0, 0.0, 200.0 - make_plant().radius]}})
+    make_plant(plant={"initial": {"position_ned": [0.0, 0.0, 200.0]}},
+               environment={"seabed": {"contact": {"enabled": False}}})            # passes through, allowed
     p = make_plant(environment={"seabed": {"contact": {"damping": 1.0e5}}})
     assert p._c_max == pytest.approx(10264.0, rel=0.01)
     lean = make_plant(vehicle={"model": {"added_mass": False}})
