@@ -16,7 +16,12 @@ from pathlib import Path
 
 
 class ChildFailed(RuntimeError):
-    pass
+    """A child process failed; ``status`` is its exit status where it exited (2: it refused its
+    configuration, which the harness passes on as its own exit status 2)."""
+
+    def __init__(self, message: str, status: int | None = None) -> None:
+        super().__init__(message)
+        self.status = status
 
 
 class Child:

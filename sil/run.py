@@ -217,7 +217,8 @@ def run_one(scenario_path: str, out: Path, bus: str | None, group: ProcessGroup,
     t0 = time.monotonic()
     while plant.poll() is None:
         if ap.poll() not in (None, 0):
-            raise ChildFailed(f"{name}: the autopilot exited with status {ap.poll()}; its last output:\n{ap.tail()}")
+            raise ChildFailed(f"{name}: the autopilot exited with status {ap.poll()}; its last output:\n{ap.tail()}",
+                              ap.poll())
         if progress and prog.exists():
             try:
                 now, total = (float(x) for x in prog.read_text().split())
@@ -243,7 +244,7 @@ def run_one(scenario_path: str, out: Path, bus: str | None, group: ProcessGroup,
         except Exception:   # noqa: BLE001 - the report must not hide the plant's failure
             pass
         raise ChildFailed(f"{name}: the plant exited with status {plant.poll()}{said}; its last output:\n"
-                          f"{plant.tail()}")
+                          f"{plant.tail()}", plant.poll())
     try:
         ap.wait(15.0)
     except Exception:   # noqa: BLE001 - reaped by the group below either way
@@ -451,7 +452,7 @@ def main(argv: list[str] | None = None) -> int:
                                    target, ap_extra))
     except ChildFailed as exc:
         print(f"sil run: {exc}", file=sys.stderr)
-        return 1
+        return 2 if exc.status == 2 else 1          # 2: a child refused its configuration
     except KeyboardInterrupt:
         print("sil run: interrupted; children stopped", file=sys.stderr)
         return 1

@@ -80,6 +80,16 @@ def test_bad_scenario_exits_2(tmp_path):
     assert r.returncode == 2 and "vbs.strategy" in r.stderr
 
 
+def test_plant_refusing_its_start_exits_2(tmp_path, software_bus):
+    """A scenario that starts the hull inside the seabed passes the schema but not the plant: the
+    plant exits 2 naming the key, and so does the harness, with the plant's message."""
+    sc = dict(SCENARIO, name="in_the_bottom", plant={"plant": {"initial": {"position_ned": [0.0, 0.0, 150.0]}}})
+    r = run([str(write(tmp_path, sc)), "--out", str(tmp_path / "o"), "--bus",
+             software_bus.get("unix", software_bus["auvbus"])], tmp_path)
+    assert r.returncode == 2, r.stderr
+    assert "plant.initial.position_ned" in r.stderr and "50.37 m into the seabed" in r.stderr
+
+
 @pytest.mark.parametrize("cmd", ["run", "regress", "sweep"])
 def test_out_that_is_a_file_exits_2(tmp_path, cmd):
     in_the_way = tmp_path / "taken"
