@@ -721,7 +721,7 @@ class Plant:
     def _contact(self, x: float, y: float, z: float, r00: float, r01: float, r02: float, r10: float, r11: float,
                  r12: float, r20: float, r21: float, r22: float, u: float, v: float, w: float, p: float, q: float,
                  r: float, record: bool) -> tuple[float, float, float, float, float, float]:
-        """Body force and moment of the seabed on the hull (Hunt-Crossley-like spring-damper).
+        """Body force and moment of the seabed on the hull (Kelvin-Voigt spring-damper, never pulling).
 
         At the nose, the middle and the tail, the lowest point of the hull's cross-section that is in
         the bottom gets a normal force ``k * depth + c * speed into it`` (never pulling) along the
