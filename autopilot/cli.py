@@ -154,14 +154,17 @@ def cmd_run(args: argparse.Namespace) -> int:
     signal.signal(signal.SIGTERM, _stop)
     signal.signal(signal.SIGINT, _stop)
     rt_outcome = None
-    if args.sched_fifo is not None or args.cpus is not None or args.gc_freeze:
+    if args.sched_fifo is not None or args.cpus is not None or args.gc_freeze or args.wakeup_latency is not None:
         from autopilot import rt
 
         try:
             cpus = rt.parse_cpus(args.cpus) if args.cpus is not None else None
         except ValueError as exc:
             raise ConfigError("command line", "--cpus", str(exc)) from None
-        rt_outcome = rt.apply(args.sched_fifo, cpus, args.gc_freeze)
+        if args.wakeup_latency is not None and not 0 <= args.wakeup_latency <= 10_000_000:
+            raise ConfigError("command line", "--wakeup-latency",
+                              f"{args.wakeup_latency} us: allowed 0 (poll) to 10000000 us")
+        rt_outcome = rt.apply(args.sched_fifo, cpus, args.gc_freeze, args.wakeup_latency)
     status = 0
     usage0 = _usage()
     try:
@@ -285,6 +288,9 @@ def build_parser() -> argparse.ArgumentParser:
                    help="run under SCHED_FIFO at this priority (1-99; needs CAP_SYS_NICE)")
     r.add_argument("--cpus", default=None, help="pin to these CPUs, e.g. 1 or 2-3")
     r.add_argument("--gc-freeze", action="store_true", help="freeze the garbage collector after start-up")
+    r.add_argument("--wakeup-latency", type=int, default=None, metavar="US",
+                   help="hold the CPUs' wake-up latency at most US microseconds (/dev/cpu_dma_latency; 0: idle "
+                        "CPUs poll instead of sleeping)")
     r.set_defaults(func=cmd_run)
     pm = sub.add_parser("params", help="list the MAVLink parameters")
     pm.add_argument("--markdown", action="store_true", help="the documented table (docs/parameters.md)")

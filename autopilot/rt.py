@@ -1,12 +1,17 @@
 """Real-time options for a target computer: SCHED_FIFO priority, CPU affinity, a frozen garbage
-collector. Each is tried and reported; where the system does not permit it (no CAP_SYS_NICE, a
+collector, and a CPU wake-up latency held through /dev/cpu_dma_latency (as cyclictest does). Each is
+tried and reported; where the system does not permit it (no CAP_SYS_NICE, a
 container, not Linux) the run goes on and the message says what was refused and how to allow it."""
 
 from __future__ import annotations
 
 import gc
 import os
+import struct
 import sys
+
+DMA_LATENCY = "/dev/cpu_dma_latency"
+_held: list[int] = []     # the open /dev/cpu_dma_latency: the kernel keeps the request while it is open
 
 
 def parse_cpus(text: str) -> set[int]:
@@ -27,9 +32,34 @@ def parse_cpus(text: str) -> set[int]:
     return cpus
 
 
-def apply(fifo_priority: int | None = None, cpus: set[int] | None = None, freeze_gc: bool = False) -> dict:
+def hold_wakeup_latency(us: int, path: str = DMA_LATENCY) -> str:
+    """Ask the kernel's PM QoS for CPU wake-up latency at most ``us`` (0: idle CPUs poll rather than
+    sleep, the lowest tick lateness at the price of a busy idle CPU); held until the process ends."""
+    if us < 0:
+        return f"refused: {us} us is negative"
+    try:
+        fd = os.open(path, os.O_WRONLY)        # not O_CREAT: a missing device is not made a file
+    except FileNotFoundError:
+        return f"refused: no {path} (a kernel without PM QoS, or not Linux)"
+    except PermissionError:
+        return f"refused: {path} is not writable (needs root, or a udev rule giving the service's group write access)"
+    except OSError as exc:
+        return f"refused: {exc}"
+    try:
+        os.write(fd, struct.pack("i", us))
+    except OSError as exc:
+        os.close(fd)
+        return f"refused: {exc}"
+    _held.append(fd)                       # kept open for the process' life: closing drops the request
+    return f"ok: {us} us, held"
+
+
+def apply(fifo_priority: int | None = None, cpus: set[int] | None = None, freeze_gc: bool = False,
+          wakeup_latency_us: int | None = None) -> dict:
     """Apply what was asked; returns {option: 'ok ...' | 'refused: why'} and prints each refusal."""
     out: dict[str, str] = {}
+    if wakeup_latency_us is not None:
+        out["wakeup_latency"] = hold_wakeup_latency(wakeup_latency_us)
     if cpus is not None:
         try:
             os.sched_setaffinity(0, cpus)

@@ -416,9 +416,12 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--sched-fifo", type=int, default=None, metavar="PRIO", help="autopilot under SCHED_FIFO")
     ap.add_argument("--cpus", default=None, help="pin the autopilot to these CPUs")
     ap.add_argument("--gc-freeze", action="store_true", help="freeze the autopilot's garbage collector")
+    ap.add_argument("--wakeup-latency", type=int, default=None, metavar="US",
+                    help="the autopilot holds the CPUs' wake-up latency at most US (/dev/cpu_dma_latency)")
     args = ap.parse_args(argv)
     ap_extra = (["--sched-fifo", str(args.sched_fifo)] if args.sched_fifo is not None else []) + \
-        (["--cpus", args.cpus] if args.cpus else []) + (["--gc-freeze"] if args.gc_freeze else [])
+        (["--cpus", args.cpus] if args.cpus else []) + (["--gc-freeze"] if args.gc_freeze else []) + \
+        (["--wakeup-latency", str(args.wakeup_latency)] if args.wakeup_latency is not None else [])
     if args.hil is not None:
         args.realtime = True
     if args.pace is not None and not args.pace > 0:
