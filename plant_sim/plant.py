@@ -205,7 +205,6 @@ class Plant:
         ct = env["seabed"]["contact"]
         self.contact_on = bool(ct["enabled"])
         self._ck, self._cc, self._cmu, self._cslip = ct["stiffness"], ct["damping"], ct["friction"], ct["slip_speed"]
-        self._c_max = math.inf               # damping the explicit step can take (set with the mass matrix)
         self._contact_near = False
         self.seabed_force_max = 0.0          # largest normal force of the bottom on the hull (N)
         self.seabed_clearance_min = math.inf
