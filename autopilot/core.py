@@ -19,6 +19,7 @@ from autopilot.failsafe import PLANT, Failsafes
 from autopilot.guidance import MissionItem, WaypointFollower
 from autopilot.scheduler import Scheduler, Task
 from autopilot.state import Actuators, Sensors, Targets
+from autopilot.timeutil import u32_diff
 from autopilot.vbs import VbsControl
 from configs.dbc import Contract
 
@@ -57,6 +58,8 @@ class Autopilot:
         self.mode_changes = self.notes_total = self.items_reached_total = 0    # totals (the rings forget)
         self.mission_items: list[MissionItem] = []     # the last mission loaded (ground link, scenario)
         self.link = None             # the ground link (autopilot/gcs), if any
+        self.answered_step = -1      # lockstep: the last step ticked and answered with AP_SYNC
+        self.stale_syncs = 0         # lockstep: PLANT_TIMEs of a step already answered (re-sent or stale)
         self._pending_mode: tuple[int, str] | None = None
         self.armed = bool(cfg["start_armed"])
         self.failsafe = 0
@@ -346,6 +349,15 @@ class Autopilot:
                 if got is None:
                     continue
             if io.handle(got[0], got[1], self.now_us):
+                step = self.sensors.step
+                if self.answered_step >= 0 and u32_diff(step, self.answered_step) <= 0:
+                    # a step already answered, sent again (the plant re-sends after 0.5 s of silence,
+                    # or a stale copy): answer it again so a plant that lost the answer can go on,
+                    # but run no task: its time has been flown. Then wait for the next step.
+                    self.stale_syncs += 1
+                    io.send_sync(step, self.mode.number, self._sync_flags(), 100.0 * self.scheduler.load)
+                    io.flush()
+                    continue
                 if silent:
                     self.failsafes.clear(PLANT, f"the plant resumed after {time.monotonic() - start:.2f} s")
                 break
@@ -356,11 +368,14 @@ class Autopilot:
         if self.before_tick is not None:
             self.before_tick(io.now_us)
         self.tick(io.now_us)
-        flags = (1 if self.armed else 0) | (2 if self.failsafe else 0)
-        io.send_sync(self.sensors.step, self.mode.number, flags, 100.0 * self.scheduler.load)
+        self.answered_step = self.sensors.step
+        io.send_sync(self.sensors.step, self.mode.number, self._sync_flags(), 100.0 * self.scheduler.load)
         io.flush()
         self.after_tick()
         return True
+
+    def _sync_flags(self) -> int:
+        return (1 if self.armed else 0) | (2 if self.failsafe else 0)
 
     def run_lockstep(self, max_steps: int | None = None, timeout_s: float = 5.0) -> int:
         n = 0
@@ -431,7 +446,7 @@ class Autopilot:
                 "tasks": sch.stats(), "mode_log": list(self.mode_log), "notes": list(self.notes),
                 "items_reached": list(self.items_reached), "failsafes": self.failsafes.status(),
                 "failsafe_bits": self.failsafe, "plant_lost_wall_s": self.plant_lost_wall_s,
-                "plant_stalls": self.failsafes.stalls,
+                "plant_stalls": self.failsafes.stalls, "stale_syncs": self.stale_syncs,
                 "drop_weight": self.act.drop_weight,
                 "refused_ids": {f"0x{k:03X}": v for k, v in self.io.refused.items()},
                 "frames": self.sensors.frames, "bad_frames": self.sensors.bad_frames,

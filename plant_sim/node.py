@@ -171,8 +171,10 @@ class PlantNode:
     def wait_sync(self, step: int, resend_s: float = 0.5) -> None:
         """Apply frames until AP_SYNC(step) arrives; raise AutopilotLost after the timeout.
 
-        If nothing answers within ``resend_s`` the batch is sent again (an autopilot that joined
-        late, or a lost frame); an autopilot answering the same step twice changes nothing.
+        If nothing has arrived for ``resend_s`` the batch is sent again (an autopilot that joined
+        late, or a lost frame); the autopilot answers a step it has flown again without flying it
+        twice. Only silence on the bus counts: a plant that was itself paused reads what waited
+        for it before it re-sends anything.
         """
         now = time.monotonic()
         deadline = now + self.sync_timeout_s
@@ -180,17 +182,20 @@ class PlantNode:
         want = step & 0xFFFFFFFF
         recv = self.port.recv
         while True:
-            now = time.monotonic()
-            left = deadline - now
-            if left <= 0.0:
-                raise AutopilotLost(f"no AP_SYNC for step {step} within {self.sync_timeout_s:.1f} s")
-            if now >= resend:
-                self.resends += 1
-                self.publish()
-                resend = now + resend_s
-            got = recv(min(left, resend - now, 0.5))
+            got = recv(0.0)
             if got is None:
-                continue
+                now = time.monotonic()
+                left = deadline - now
+                if left <= 0.0:
+                    raise AutopilotLost(f"no AP_SYNC for step {step} within {self.sync_timeout_s:.1f} s")
+                if now >= resend:
+                    self.resends += 1
+                    self.publish()
+                    resend = now + resend_s
+                got = recv(max(0.0, min(left, resend - now, 0.5)))
+                if got is None:
+                    continue
+            resend = time.monotonic() + resend_s
             s = self.handle(*got)
             if s is not None and s == want:
                 self.last_sync_step = step

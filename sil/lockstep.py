@@ -48,7 +48,20 @@ class InProcessLoop:
     def prime(self) -> None:
         """One exchange without stepping the plant, so the autopilot knows the state at t = 0."""
         self.node.publish()
-        self.ap.lockstep_once()
+        self._exchange()
+
+    def _exchange(self) -> None:
+        """The autopilot answers the step just published; the plant applies its answer.
+
+        The autopilot also reads what waited for it, such as a copy of an earlier step the plant
+        re-sent after a pause, which it answers again without flying it: it is driven until it
+        has answered this step."""
+        ap, want = self.ap, self.plant.step_index & 0xFFFFFFFF
+        while True:
+            if not ap.lockstep_once(timeout_s=1.0):
+                raise RuntimeError("autopilot did not answer in lockstep")
+            if ap.answered_step == want:
+                break
         self.node.wait_sync(self.plant.step_index)
 
     def run(self, duration_s: float, record: bool = True) -> Recorder:
@@ -61,10 +74,9 @@ class InProcessLoop:
         for _ in range(steps):
             while ev and ev[0][0] <= plant.t_us:
                 ev.pop(0)[1](self)
-            node.publish()
-            if not ap.lockstep_once(timeout_s=1.0):
-                raise RuntimeError("autopilot did not answer in lockstep")
-            node.wait_sync(plant.step_index)
+            if ap.answered_step != plant.step_index & 0xFFFFFFFF:     # prime() may have exchanged it
+                node.publish()
+                self._exchange()
             plant.step()
             if record:
                 rec.record(plant, ap)
