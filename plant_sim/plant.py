@@ -33,8 +33,8 @@ from plant_sim.sensors import SensorFrame, SensorSuite
 from plant_sim.vbs import VbsParams, VbsTank
 
 DEG = math.pi / 180.0
-# the contact forces are evaluated while the 10 Hz seabed check finds the hull this close to the
-# bottom: 1 m covers 10 m/s of closing speed between two checks
+# the contact forces are evaluated while the seabed check of the last step found the hull this close
+# to the bottom: 1 m covers 50 m/s of closing speed in one 20 ms step
 CONTACT_MARGIN_M = 1.0
 # a start deeper in the bottom than this would be thrown out of it by the contact spring
 START_IN_SEABED_M = 0.1
@@ -199,9 +199,9 @@ class Plant:
         self.leak = 0                         # the pressure hull's leak sensor (scenario event 'leak')
         self.drop_weight_released_us = -1
         # Seabed contact: the clearance of the hull's lowest points (nose, middle, tail) is checked at
-        # 10 Hz and reported; with seabed.contact.enabled the bottom pushes back at those points
+        # every step and reported; with seabed.contact.enabled the bottom pushes back at those points
         # (spring-damper along the seabed's normal, regularised Coulomb friction along it), evaluated
-        # only while the last check found the hull within CONTACT_MARGIN_M of the bottom.
+        # only while the last step's check found the hull within CONTACT_MARGIN_M of the bottom.
         ct = env["seabed"]["contact"]
         self.contact_on = bool(ct["enabled"])
         self._ck, self._cc, self._cmu, self._cslip = ct["stiffness"], ct["damping"], ct["friction"], ct["slip_speed"]
@@ -210,8 +210,7 @@ class Plant:
         self.seabed_clearance_min = math.inf
         self.seabed_contact_us = 0
         self.seabed_first_contact_us = -1
-        self._contact_every = max(1, int(round(100_000 / self.dt_us)))   # checked at 10 Hz
-        self._contact_k = 0
+        self.seabed_force = 0.0              # the bottom's normal force in the last step (N)
 
         # Hull volume from the trim condition: neutral (plus net_buoyancy) at the trim depth
         # with the trim water in the tanks.
@@ -638,6 +637,7 @@ class Plant:
         x, y, z = self.pos
         q0, q1, q2, q3 = self.quat
         u, v, w, p, q, r = self.nu
+        self.seabed_force = 0.0
         k1 = self._forces_and_accel(x, y, z, q0, q1, q2, q3, u, v, w, p, q, r, old_thrust, old_angles, True)
         (xd, yd, zd, q0d, q1d, q2d, q3d, ud, vd, wd, pd, qd, rd) = k1
         prev = self._k_prev
@@ -693,26 +693,36 @@ class Plant:
         self._integrate_power(u_start)
         self.step_index += 1
         self.t_us = self.step_index * self.dt_us
-        self._contact_k -= 1
-        if self._contact_k <= 0:
-            self._contact_k = self._contact_every
-            self._check_seabed()
+        self._check_seabed()
         self.sample_sensors()
 
     def seabed_clearance(self) -> float:
-        """Height (m) of the hull's lowest point above the seabed at the nose, the middle and the
-        tail (a cylinder of the hull's radius and length); negative: that part is in the bottom."""
+        """Height (m) of the hull's lowest point above the seabed, vertically, at the nose, the
+        middle and the tail (a cylinder of the hull's radius and length); negative: that part is in
+        the bottom. The points are the ones the contact force acts at (``_contact``): the lowest
+        point of each cross-section, each over the seabed at its own horizontal position."""
         q0, q1, q2, q3 = self.quat
         r00 = 1.0 - 2.0 * (q2 * q2 + q3 * q3)
+        r01 = 2.0 * (q1 * q2 - q0 * q3)
+        r02 = 2.0 * (q1 * q3 + q0 * q2)
         r10 = 2.0 * (q1 * q2 + q0 * q3)
+        r11 = 1.0 - 2.0 * (q1 * q1 + q3 * q3)
+        r12 = 2.0 * (q2 * q3 - q0 * q1)
         r20 = 2.0 * (q1 * q3 - q0 * q2)
-        # the lowest point of a cross-section lies radius * sqrt(1 - r20^2) below the axis
-        drop = self.radius * math.sqrt(max(0.0, 1.0 - r20 * r20))
+        r21 = 2.0 * (q2 * q3 + q0 * q1)
+        r22 = 1.0 - 2.0 * (q1 * q1 + q2 * q2)
+        sxy = math.sqrt(max(0.0, 1.0 - r20 * r20))
+        if sxy > 1e-9:       # the lowest point of a cross-section: a radius along earth-down's y-z part
+            ry, rz = self.radius * r21 / sxy, self.radius * r22 / sxy
+        else:
+            ry = rz = 0.0
         x, y, z = self.pos
+        ox, oy, oz = r01 * ry + r02 * rz, r11 * ry + r12 * rz, r21 * ry + r22 * rz
         half = 0.5 * self.length
+        depth = self.seabed.depth
         best = math.inf
         for bx in (-half, 0.0, half):
-            c = self.seabed.depth(x + bx * r00, y + bx * r10) - (z + bx * r20 + drop)
+            c = depth(x + r00 * bx + ox, y + r10 * bx + oy) - (z + r20 * bx + oz)
             if c < best:
                 best = c
         return best
@@ -779,19 +789,23 @@ class Plant:
             M += rz * fbx - bx * fbz
             N += bx * fby - ry * fbx
             fn_sum += fn
-        if record and fn_sum > self.seabed_force_max:
-            self.seabed_force_max = fn_sum
+        if record:
+            self.seabed_force = fn_sum
+            if fn_sum > self.seabed_force_max:
+                self.seabed_force_max = fn_sum
         return X, Y, Z, K, M, N
 
     def _check_seabed(self) -> None:
+        """Clearance and contact of this step. Contact is any step in which the hull's lowest
+        point was in the bottom or the bottom pushed on it (a force however small)."""
         c = self.seabed_clearance()
         self._contact_near = self.contact_on and c < CONTACT_MARGIN_M
         if c < self.seabed_clearance_min:
             self.seabed_clearance_min = c
-        if c < 0.0:
-            self.seabed_contact_us += self._contact_every * self.dt_us
+        if c < 0.0 or self.seabed_force > 0.0:
+            self.seabed_contact_us += self.dt_us
             if self.seabed_first_contact_us < 0:
-                self.seabed_first_contact_us = self.t_us
+                self.seabed_first_contact_us = self.t_us if c < 0.0 else self.t_us - self.dt_us
 
     def _integrate_power(self, u_start: float) -> None:
         dt = self.dt

@@ -250,10 +250,10 @@ def test_seabed_clearance_of_the_hull(make_plant):
 
 
 def test_seabed_check_far_from_the_bottom_only_observes(make_plant):
-    """Far from the bottom stepping does not change with the check: it observes only (10 Hz)."""
+    """Far from the bottom the check observes only: stepping is the same as with no contact model."""
     a = forward(make_plant)
     b = forward(make_plant)
-    b._contact_every = 10 ** 9                                               # never checked
+    b.contact_on = b._contact_near = False                                   # no contact force ever
     for _ in range(200):
         a.step()
         b.step()
@@ -374,3 +374,25 @@ def test_seabed_contact_numbers_fit_the_step(make_plant):
     assert p._c_max == pytest.approx(10264.0, rel=0.01)
     lean = make_plant(vehicle={"model": {"added_mass": False}})
     assert lean._c_max == pytest.approx(4752.0, rel=0.01)
+
+
+@pytest.mark.parametrize("w", [0.05, 0.2, 0.6])
+def test_every_touch_is_counted_at_the_step(make_plant, w):
+    """Clearance and contact are taken at every step, with the points the contact force acts at: a
+    brief touch of a buoyant hull is counted to the step (a 10 Hz check reported a 0.67 kN push as
+    no contact and +0.003 m of clearance), and the reported minimum is the lowest of any step."""
+    p = _on_the_bottom(make_plant, clearance=0.001, heavy_n=-3000.0)        # 3 kN buoyant: bounces off
+    p.nu[2] = w
+    touching, low, force = 0, math.inf, 0.0
+    for _ in range(int(5.0 / p.dt)):
+        p.step()
+        c = p.seabed_clearance()
+        low = min(low, c)
+        force = max(force, p.seabed_force)
+        touching += c < 0.0 or p.seabed_force > 0.0
+    assert touching > 0 and force > 0.0
+    assert p.seabed_contact_us == touching * p.dt_us
+    assert p.seabed_clearance_min == low < 0.0
+    assert p.seabed_force_max == force
+    assert p.seabed_clearance() > 0.0                                         # it left the bottom again
+    print(f"w {w} m/s: {touching} steps in contact, {-low * 1e3:.1f} mm in, {force:.0f} N")
