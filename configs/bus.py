@@ -19,7 +19,7 @@ ENV_VAR = "AUV_BUS"
 
 
 class BusSpecError(ValueError):
-    """A bus spec string is malformed."""
+    """A bus spec string is malformed, or names a bus that cannot be opened."""
 
 
 def _host_port(spec: str, rest: str) -> tuple[str, int, str]:
@@ -76,7 +76,11 @@ def open_bus(spec: str, **extra: object):  # noqa: ANN201 - returns can.BusABC
 
     kw = parse(spec)
     kw.update(extra)
-    return can.Bus(**kw)
+    try:
+        return can.Bus(**kw)
+    except (can.CanError, OSError) as exc:
+        # a well-formed spec of a bus nobody serves (a broker not started, no such interface)
+        raise BusSpecError(f"bus {spec!r} cannot be opened: {exc}") from None
 
 
 def default_spec() -> str:

@@ -87,10 +87,15 @@ _UniqueKeyLoader.add_implicit_resolver("tag:yaml.org,2002:float", _FLOAT_RE, lis
 def read_yaml(path: str | os.PathLike) -> Any:
     """Read one YAML file; syntax errors and duplicate keys become ConfigError."""
     p = Path(path)
+    if p.exists() and not p.is_file():
+        raise ConfigError(str(p), "", "not a regular file (a YAML text file is expected)")
     try:
         text = p.read_text(encoding="utf-8")
     except OSError as exc:
         raise ConfigError(str(p), "", f"cannot read file ({exc.strerror})") from None
+    except UnicodeDecodeError as exc:
+        raise ConfigError(str(p), "", f"not a UTF-8 text file (byte 0x{exc.object[exc.start]:02x} at offset "
+                                      f"{exc.start}); a YAML text file is expected") from None
     try:
         return yaml.load(text, Loader=_UniqueKeyLoader)  # noqa: S506 - SafeLoader subclass
     except yaml.YAMLError as exc:
@@ -162,7 +167,17 @@ def _leaf(ctx: _Ctx, key: str, value: Any, spec: Mapping) -> Any:
         if not isinstance(value, Mapping):
             raise ctx.fail(key, f"must be a mapping (overrides); got {value!r}")
         return dict(value)
+    if t == "scalar":         # a number, a string or a boolean (the value a check compares with)
+        if value is not None and not isinstance(value, (str, int, float, bool)):
+            raise ctx.fail(key, f"must be a number, a string or true/false; got {value!r}")
+        return value
+    if t == "scalars":
+        if not isinstance(value, list) or not all(isinstance(v, (str, int, float, bool)) for v in value):
+            raise ctx.fail(key, f"must be a list of numbers, strings or true/false; got {value!r}")
+        return list(value)
     if t == "float":
+        if value is None and spec.get("nullable"):
+            return None
         return _number(ctx, key, value, spec, integer=False)
     if t == "int":
         return _number(ctx, key, value, spec, integer=True)

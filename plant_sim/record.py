@@ -8,7 +8,8 @@ from plant_sim.plant import Plant
 
 COLUMNS = ("t", "north", "east", "depth", "roll", "pitch", "yaw", "u", "v", "w", "p", "q", "r",
            "fin0", "fin1", "fin2", "fin3", "fin4", "fin5", "thrust", "altitude", "seabed", "energy",
-           "mass_fore", "mass_aft", "mode", "p_air_fore", "p_air_aft", "p_charge_fore", "p_charge_aft")
+           "mass_fore", "mass_aft", "mode", "p_air_fore", "p_air_aft", "p_charge_fore", "p_charge_aft",
+           "water_fore", "water_aft")
 
 
 class Recorder:
@@ -39,6 +40,7 @@ class Recorder:
         if len(plant.tanks) > 1:
             t0, t1 = plant.tanks[0], plant.tanks[1]
             row[26], row[27], row[28], row[29] = t0.p_a, t1.p_a, t0.p_c, t1.p_c
+            row[30], row[31] = t0.v_w * 1e3, t1.v_w * 1e3          # litres of water
         self.n += 1
 
     def col(self, name: str) -> np.ndarray:

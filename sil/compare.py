@@ -120,8 +120,10 @@ def _row(id_: str, metric: str, thesis: float | None, ours: float | None, unit: 
 
 
 def rows(res: dict[str, dict]) -> list[dict]:
+    """The comparison rows of the jobs in ``res`` (all of JOBS for ``sil compare``; a report has
+    only those of the scenarios it ran, so each block needs only its own jobs)."""
     out = []
-    cyc = res["fig5.10"]
+    cyc = res.get("fig5.10", {})
     for key, c in cyc.items():
         mode, p = key.split(".", 1)
         holds = None
@@ -133,12 +135,32 @@ def rows(res: dict[str, dict]) -> list[dict]:
         if mode == "static" and p == "40":
             out.append(_row(f"fig5.10.{mode}.{p}", "failure_s", None, c.get("failure_s"), "s",
                             not c["completed"], "criterion: static mode fails at 40 MPa (eta_v = 0)"))
-    m = res["fig5.18"]
+    if "fig5.18" in res:
+        _rows_5_18(out, res["fig5.18"])
+    if "fig5.21" in res:
+        _rows_5_21(out, res["fig5.21"])
+    if "fig5.24" in res:
+        p = res["fig5.24"]
+        out.append(_row("fig5.24", "reach_s", 400.0, p["reach_s"], "s", p["reach_s"] <= 400.0,
+                        "VBS-only pitch 10 deg; thesis 'within ~400 s'; criterion 9.5 deg by 400 s"))
+    if "fig5.26" in res:
+        _rows_5_26(out, res["fig5.26"])
+    if "incline:naive" in res:
+        _rows_6_3(out, res["incline:naive"], res.get("incline:coupled"))
+    if "sinusoid:raw" in res and "sinusoid:bessel" in res:
+        _rows_6_10(out, res["sinusoid:raw"], res["sinusoid:bessel"])
+    _rows_6_3_x(out, res)
+    return out
+
+
+def _rows_5_18(out: list, m: dict) -> None:
     out.append(_row("fig5.18", "rise_s", 60.0, m["rise_s"], "s", m["rise_s"] <= 90.0,
                     "0 to 20 kg by free fill, thesis ~60 s; criterion <= 90 s"))
     out.append(_row("fig5.18", "fall_s", 200.0, m["fall_s"], "s", 100.0 <= m["fall_s"] <= 300.0,
                     "back to 0 kg with charge air and free flow, thesis ~200 s; criterion 100-300 s"))
-    d = res["fig5.21"]
+
+
+def _rows_5_21(out: list, d: dict) -> None:
     out.append(_row("fig5.21", "settle_s", 250.0, d["settle_s"], "s", d["settle_s"] <= 375.0,
                     "VBS-only depth 20 m, hovering, within 0.5 m; thesis 'near 250 s'; criterion <= 1.5x"))
     out.append(_row("fig5.21", "overshoot_m", 0.0, d["overshoot_m"], "m", d["overshoot_m"] < 0.5,
@@ -146,25 +168,30 @@ def rows(res: dict[str, dict]) -> list[dict]:
                     "(Table 2.2, Cd 0.025) barely damps a hovering vehicle, and D = 6 kg/(m/s) does not make up "
                     "for it; at 1.5 m/s the planes damp it (no overshoot) but it then takes ~520 s"))
     out.append(_row("fig5.21", "energy_kJ", None, d["energy_kJ"], "kJ", None, f"VBS {d['vbs_energy_kJ']:.1f} kJ"))
-    p = res["fig5.24"]
-    out.append(_row("fig5.24", "reach_s", 400.0, p["reach_s"], "s", p["reach_s"] <= 400.0,
-                    "VBS-only pitch 10 deg; thesis 'within ~400 s'; criterion 9.5 deg by 400 s"))
-    c = res["fig5.26"]
+
+
+def _rows_5_26(out: list, c: dict) -> None:
     out.append(_row("fig5.26", "depth_reach_s", 430.0, c["depth_reach_s"], "s", c["depth_reach_s"] <= 645.0,
                     "depth and pitch together; thesis 430 s; criterion <= 1.5x"))
     out.append(_row("fig5.26", "pitch_settle_s", None, c["pitch_settle_s"], "s", math.isfinite(c["pitch_settle_s"]),
                     "thesis: pitch achieved 'in a slightly longer time'; criterion: within 1 deg by the end"))
-    nv, cp = res["incline:naive"], res["incline:coupled"]
+
+
+def _rows_6_3(out: list, nv: dict, cp: dict | None) -> None:
     out.append(_row("fig6.3", "mean_fore_deg", 15.0, nv["mean_fore_deg"], "deg", nv["mean_fore_deg"] > 12.0,
                     "VBS on the same errors as the planes: the planes win; criterion mean fore > 12 deg"))
     out.append(_row("fig6.3", "vbs_mass_change_kg", None, 0.5 * (nv["mass_fore_change_kg"] + nv["mass_aft_change_kg"]),
                     "kg", None, "thesis: 'a small offset'"))
+    if cp is None:
+        return
     out.append(_row("fig6.8", "mean_fore_deg", 5.0, cp["mean_fore_deg"], "deg",
                     cp["mean_fore_deg"] < 0.75 * nv["mean_fore_deg"],
                     "plane-deflection feedback: mean fore falls toward 0; criterion < 0.75 x the naive run's"))
     out.append(_row("fig6.8", "mean_aft_deg", None, cp["mean_aft_deg"], "deg", cp["mean_aft_deg"] < nv["mean_aft_deg"],
                     "thesis: aft angle 'begins to reduce'; criterion below the naive run's"))
-    raw, filt = res["sinusoid:raw"], res["sinusoid:bessel"]
+
+
+def _rows_6_10(out: list, raw: dict, filt: dict) -> None:
     out.append(_row("fig6.10", "vbs_energy_kJ", None, raw["vbs_energy_kJ"], "kJ", None,
                     f"raw plane angles; total {raw['energy_kJ']:.0f} kJ (thesis 339 kJ, run length not stated)"))
     out.append(_row("fig6.12", "vbs_energy_kJ", None, filt["vbs_energy_kJ"], "kJ",
@@ -173,9 +200,17 @@ def rows(res: dict[str, dict]) -> list[dict]:
                     "energy; thrust and planes are the same in both runs and only dilute the total"))
     out.append(_row("fig6.12", "energy_kJ", 264.0, filt["energy_kJ"], "kJ", None,
                     f"total over 900 s; raw {raw['energy_kJ']:.0f} kJ"))
+
+
+def _rows_6_3_x(out: list, res: dict) -> None:
+    """Sections 6.3.1-6.3.4, each without VBS, coupled and guarded; a run with VBS is judged against
+    the one without, so it has a verdict only where that run is there too."""
     for sc, crit in (("s6.3.1", "saturation"), ("s6.3.2", "depth"), ("s6.3.3", "failure"), ("s6.3.4", "fore")):
-        off, vb, gd = res[f"{sc}:off"], res[f"{sc}:coupled"], res[f"{sc}:guard"]
-        for suffix, r in ((".novbs", off), (".vbs", vb), (".guard", gd)):
+        off = res.get(f"{sc}:off")
+        for suffix, job in ((".novbs", "off"), (".vbs", "coupled"), (".guard", "guard")):
+            r = res.get(f"{sc}:{job}")
+            if r is None or (suffix != ".novbs" and off is None):
+                continue
             h_sat = h_dep = h_fail = h_fore = None
             if crit == "saturation":
                 h_sat = (r["saturation_s"] > 10.0) if suffix == ".novbs" else (r["saturation_s"] < off["saturation_s"])
@@ -202,7 +237,6 @@ def rows(res: dict[str, dict]) -> list[dict]:
             out.append(_row(iid, "failure_s", 900.0 if iid == "s6.3.3.novbs" else None, r["failure_s"], "s",
                             h_fail if h_fail is not None else (h_dep if crit == "depth" else None),
                             _NOTE[sc] if (h_fail is not None or crit == "depth") else ""))
-    return out
 
 
 _THESIS_E = {"s6.3.1.novbs": 273.0, "s6.3.1.vbs": 797.0, "s6.3.3.novbs": 431.0, "s6.3.3.vbs": 409.0}

@@ -48,9 +48,9 @@ class InProcessLoop:
     def prime(self) -> None:
         """One exchange without stepping the plant, so the autopilot knows the state at t = 0."""
         self.node.publish()
-        self._exchange()
+        self.exchange()
 
-    def _exchange(self) -> None:
+    def exchange(self) -> None:
         """The autopilot answers the step just published; the plant applies its answer.
 
         The autopilot also reads what waited for it, such as a copy of an earlier step the plant
@@ -76,7 +76,7 @@ class InProcessLoop:
                 ev.pop(0)[1](self)
             if ap.answered_step != plant.step_index & 0xFFFFFFFF:     # prime() may have exchanged it
                 node.publish()
-                self._exchange()
+                self.exchange()
             plant.step()
             if record:
                 rec.record(plant, ap)

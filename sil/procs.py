@@ -91,6 +91,21 @@ def out_dir(arg: str, prog: str, option: str = "--out") -> Path | None:
     return out
 
 
+def bus_reachable(spec: str | None, prog: str, option: str = "--bus") -> bool:
+    """Open and close the bus ``spec`` once, before any child starts; False (and why, on stderr)
+    when it cannot be opened (a broker nobody started, no such interface). None: ours to start."""
+    if spec is None:
+        return True
+    from configs.bus import BusSpecError, open_bus
+
+    try:
+        open_bus(spec).shutdown()
+    except BusSpecError as exc:
+        print(f"{prog}: {option} {spec}: {exc}", file=sys.stderr)
+        return False
+    return True
+
+
 def sigterm_as_interrupt() -> None:
     """Make SIGTERM unwind like Ctrl-C, so that a harness stopped by its parent (CI, a test, a
     supervisor) still reaps its children in its ``finally`` / ``with ProcessGroup``."""

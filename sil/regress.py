@@ -20,7 +20,7 @@ from pathlib import Path
 
 import configs
 from autopilot.fileio import write_atomically
-from sil.procs import ChildFailed, ProcessGroup, out_dir, sigterm_as_interrupt
+from sil.procs import ChildFailed, ProcessGroup, bus_reachable, out_dir, sigterm_as_interrupt
 from sil.run import run_one
 
 BASELINES = configs.CONFIG_DIR / "baselines"
@@ -82,6 +82,8 @@ def main(argv: list[str] | None = None) -> int:
                   file=sys.stderr)
             return 2
         files = [f for f in files if f.stem in args.only]
+    if not bus_reachable(args.bus, "sil regress"):
+        return 2
     out = out_dir(args.out, "sil regress")
     if out is None or (args.update and out_dir(args.baselines, "sil regress", "--baselines") is None):
         return 2

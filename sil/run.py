@@ -10,7 +10,6 @@ passes, 1 when one fails (or a child dies), 2 on bad input.
 
 from __future__ import annotations
 
-import difflib
 import json
 import math
 import os
@@ -21,119 +20,11 @@ from pathlib import Path
 import numpy as np
 
 import configs
-from plant_sim.record import COLUMNS
-from sil.procs import ChildFailed, ProcessGroup, out_dir, sigterm_as_interrupt
+from sil.metrics import check_names, evaluate, metrics
+from sil.procs import ChildFailed, ProcessGroup, bus_reachable, out_dir, sigterm_as_interrupt
+from sil.report import contact_warning, plots, report, thesis_rows
 
 DEG = 180.0 / math.pi
-SAT_DEG = 19.9
-SURFACED_M = 0.5          # the surface mode's done depth
-FAULT_EVENTS = ("leak", "sensor_fault", "pump_failure", "air_leak", "inject", "altimeter_range")
-
-
-def metrics(data: np.ndarray, scenario: dict, plant_summary: dict, ap_status: dict | None) -> dict:
-    col = {c: data[:, i] for i, c in enumerate(COLUMNS)}
-    t = col["t"]
-    m = t >= min(60.0, 0.1 * t[-1])
-    cmd = scenario["command"]
-    out: dict = {"duration_s": float(t[-1])}
-    alt = col["seabed"] - col["depth"]
-    # the set point over time: the command, then each command event from its time on
-    kind = np.full(len(t), cmd["mode"], dtype=object)
-    target = np.full(len(t), cmd["altitude"] if cmd["mode"] == "altitude" else cmd["depth"])
-    for e in sorted((e for e in scenario["events"] if e["type"] == "command"), key=lambda e: e["t"]):
-        sel = t >= e["t"]
-        kind[sel] = e["mode"]
-        target[sel] = e["altitude"] if e["mode"] == "altitude" else e["depth"]
-    for mode, value, name in (("altitude", alt, "altitude"), ("depth", col["depth"], "depth")):
-        sel = m & (kind == mode)
-        if sel.any():
-            err = value[sel] - target[sel]
-            out[f"{name}_rms_m"] = float(np.sqrt(np.mean(err ** 2)))
-            out[f"{name}_max_err_m"] = float(np.abs(err).max())
-    out["altitude_min_m"] = float(alt.min())
-    fore = np.degrees(col["fin0"])
-    aft_pitch = 0.5 * np.degrees(col["fin2"] + col["fin4"])
-    dt = float(t[1] - t[0]) if len(t) > 1 else 0.0
-    out["saturation_fore_s"] = float((np.abs(fore) >= SAT_DEG).sum() * dt)
-    out["saturation_aft_s"] = float((np.abs(np.degrees(col["fin2"])) >= SAT_DEG).sum() * dt)
-    tail = t >= t[-1] - 200.0
-    out["mean_fore_deg"] = float(fore[tail].mean())
-    out["mean_aft_pitch_deg"] = float(aft_pitch[tail].mean())
-    out["pitch_max_deg"] = float(np.abs(np.degrees(col["pitch"][m])).max())
-    out["depth_final_m"] = float(col["depth"][-1])
-    out["vbs_mass_change_fore_kg"] = float(col["mass_fore"][-1] - col["mass_fore"][0])
-    out["vbs_mass_change_aft_kg"] = float(col["mass_aft"][-1] - col["mass_aft"][0])
-    e = plant_summary.get("energy_kJ", {})
-    out["energy_total_kj"] = float(sum(e.values()))
-    for k, v in e.items():
-        out[f"energy_{k}_kj"] = float(v)
-    out["energy_vbs_kj"] = float(sum(v for k, v in e.items() if k.startswith(("pump_", "valves_"))))
-    out["rt_factor"] = plant_summary.get("rt_factor")
-    out["rx_bad_frames"] = plant_summary.get("rx_bad", 0)
-    if ap_status:
-        tasks = ap_status.get("tasks", [])
-        out["overruns"] = int(sum(tk["overruns"] for tk in tasks))
-        out["slips"] = int(sum(tk["slips"] for tk in tasks))
-        out["skips"] = int(sum(tk["skips"] for tk in tasks))
-        out["late_ticks"] = int(ap_status.get("late_ticks", 0))   # lockstep: ticks whose own work overran
-        out["plant_stalls"] = int(ap_status.get("plant_stalls", 0))  # lockstep: plant silences that ended
-        for tk in tasks:
-            out[f"task_{tk['name']}_p99_us"] = tk["p99_us"]
-        out["mode_changes"] = len(ap_status.get("mode_log", []))
-        out["final_mode"] = ap_status.get("mode")
-        out["final_mode_depth"] = 1.0 if ap_status.get("mode") == "depth" else 0.0
-        out["items_reached"] = len(ap_status.get("items_reached", []))
-        fs = ap_status.get("failsafes") or []
-        out["failsafes"] = len(fs)
-        out["failsafe_bits"] = int(ap_status.get("failsafe_bits") or 0)
-        for e in fs:
-            out[f"failsafe_{e['name']}_t_s"] = e["t_s"]
-        if fs:
-            t_fs = fs[0]["t_s"]
-            out["failsafe_t_s"] = t_fs
-            out["failsafe_first"] = fs[0]["name"]
-            faults = [e["t"] for e in scenario["events"] if e["type"] in FAULT_EVENTS]
-            if faults:
-                out["failsafe_delay_s"] = t_fs - min(faults)
-            up = np.where((t >= t_fs) & (col["depth"] <= SURFACED_M))[0]
-            out["surfaced_t_s"] = float(t[up[0]]) if len(up) else None
-            out["surface_after_failsafe_s"] = float(t[up[0]] - t_fs) if len(up) else None
-        link = ap_status.get("link") or {}
-        out["refused"] = {"can_ids_at_autopilot": ap_status.get("refused_ids", {}),
-                          "can_ids_at_plant": plant_summary.get("refused_ids", {}),
-                          "mavlink": {k: link[k] for k in ("rejected_signature", "denied_sysid", "param_refused",
-                                                           "missions_refused", "bad") if k in link}}
-        out["refused_frames"] = int(sum(out["refused"]["can_ids_at_autopilot"].values())
-                                    + sum(out["refused"]["can_ids_at_plant"].values()))
-    bed = plant_summary.get("seabed") or {}
-    if bed.get("clearance_min_m") is not None:
-        # the hull's lowest point over the seabed; where the plant models the contact force, the
-        # largest push of the bottom on the hull
-        out["seabed_clearance_min_m"] = float(bed["clearance_min_m"])
-        out["seabed_contact_s"] = float(bed["contact_s"])
-        if bed.get("first_contact_s") is not None:
-            out["seabed_first_contact_s"] = float(bed["first_contact_s"])
-        if bed.get("contact_force"):
-            out["seabed_force_max_kn"] = float(bed["force_max_n"]) * 1e-3
-    if plant_summary.get("drop_weight_released_s") is not None:
-        out["drop_weight_released_s"] = plant_summary["drop_weight_released_s"]
-    return out
-
-
-def evaluate(checks: list[dict], mets: dict) -> list[dict]:
-    out = []
-    for c in checks:
-        v = mets.get(c["metric"])
-        if v is None or (isinstance(v, float) and not math.isfinite(v)):
-            ok = False
-        else:
-            ok = v <= c["limit"] if c["kind"] == "max" else v >= c["limit"]
-        name = f"{c['metric']} {'<=' if c['kind'] == 'max' else '>='} {c['limit']:g}"
-        if c["metric"] not in mets:
-            close = difflib.get_close_matches(c["metric"], list(mets), n=1)
-            name += f" (no such metric in this run{'; did you mean ' + close[0] + '?' if close else ''})"
-        out.append({"name": name, "value": v, "limit": c["limit"], "passed": bool(ok)})
-    return out
 
 
 def check_scenario(path: str) -> dict:
@@ -143,6 +34,7 @@ def check_scenario(path: str) -> dict:
     from plant_sim.plant import load_plant_config
 
     sc = configs.load("scenario", path)
+    check_names(sc, path)
     if sc["kind"] == "tank_bench":
         if sc["bench"].get("test") not in ("cycle", "mass_step"):
             raise configs.ConfigError(path, "bench.test", "must be cycle or mass_step")
@@ -277,124 +169,8 @@ def run_one(scenario_path: str, out: Path, bus: str | None, group: ProcessGroup,
         prog.unlink()
     return {"name": name, "scenario": scenario_path, "description": sc["description"], "wall_s": time.monotonic() - t0,
             "passed": all(c["passed"] for c in checks), "metrics": mets, "checks": checks, "data": data,
-            "command": sc["command"]}
-
-
-def plots(results: list[dict], out: Path) -> list[str]:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    files = []
-
-    def col(r: dict, c: str) -> np.ndarray:
-        return r["data"][:, COLUMNS.index(c)]
-
-    fig, ax = plt.subplots(4, 1, figsize=(9, 11), sharex=True)
-    for r in results:
-        t = col(r, "t")
-        line, = ax[0].plot(t, col(r, "depth"), label=f"{r['name']} depth")
-        # each run has its own seabed under it: the runs need not cover the same distance
-        ax[0].plot(t, col(r, "seabed"), color=line.get_color(), lw=0.8, alpha=0.6, label=f"{r['name']} seabed")
-        if r["command"]["mode"] == "altitude":
-            ax[0].plot(t, col(r, "seabed") - r["command"]["altitude"], ":", color=line.get_color(), lw=0.8,
-                       label=f"{r['name']} set point")
-        ax[1].plot(t, col(r, "pitch") * DEG, label=r["name"])
-        ax[2].plot(t, col(r, "fin0") * DEG, label=f"{r['name']} fore")
-        ax[2].plot(t, 0.5 * (col(r, "fin2") + col(r, "fin4")) * DEG, "--", label=f"{r['name']} aft (pitch share)")
-        ax[3].plot(t, col(r, "mass_fore"), label=f"{r['name']} fore")
-        ax[3].plot(t, col(r, "mass_aft"), "--", label=f"{r['name']} aft")
-    r0 = results[0]
-    if r0["command"]["mode"] == "depth":
-        ax[0].axhline(r0["command"]["depth"], color="k", ls=":", label="set point")
-    ax[0].invert_yaxis()
-    ax[0].set_ylabel("depth (m)")
-    ax[1].set_ylabel("pitch (deg)")
-    for lim in (20, -20):
-        ax[2].axhline(lim, color="r", lw=0.8)
-    ax[2].set_ylabel("plane angle (deg)")
-    ax[3].set_ylabel("VBS mass (kg)")
-    ax[3].set_xlabel("time (s)")
-    for a in ax:
-        a.grid(True, alpha=0.3)
-        a.legend(fontsize=7, loc="best")
-    fig.tight_layout()
-    fig.savefig(out / "trajectory.png", dpi=90)
-    plt.close(fig)
-    files.append("trajectory.png")
-
-    fig, ax = plt.subplots(2, 1, figsize=(9, 7))
-    for r in results:
-        t = col(r, "t")
-        ax[0].plot(t, col(r, "energy") / 1e3, label=r["name"])
-        ax[1].plot(t, col(r, "p_air_fore") / 1e6, label=f"{r['name']} P_a fore")
-        ax[1].plot(t, col(r, "p_charge_fore") / 1e6, ":", label=f"{r['name']} P_c fore")
-    ax[0].set_ylabel("energy (kJ)")
-    ax[1].set_ylabel("pressure (MPa)")
-    ax[1].set_xlabel("time (s)")
-    for a in ax:
-        a.grid(True, alpha=0.3)
-        a.legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(out / "energy_pressure.png", dpi=90)
-    plt.close(fig)
-    files.append("energy_pressure.png")
-
-    fig, ax = plt.subplots(figsize=(9, 4))
-    names = sorted({k for r in results for k in r["metrics"] if k.startswith("energy_") and k.endswith("_kj")
-                    and k not in ("energy_total_kj", "energy_vbs_kj")})
-    w = 0.8 / max(1, len(results))
-    for i, r in enumerate(results):
-        ax.bar(np.arange(len(names)) + i * w, [r["metrics"].get(n, 0.0) for n in names], w, label=r["name"])
-    ax.set_xticks(np.arange(len(names)) + 0.4 - w / 2)
-    ax.set_xticklabels([n[7:-3] for n in names], rotation=30, fontsize=8)
-    ax.set_ylabel("energy (kJ)")
-    ax.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(out / "energy_by_consumer.png", dpi=90)
-    plt.close(fig)
-    files.append("energy_by_consumer.png")
-    return files
-
-
-def contact_warning(metrics: dict) -> str | None:
-    """A line saying the hull touched the seabed, or None. With the plant's contact force the bottom
-    stopped it (how hard is said); without it (``seabed.contact.enabled: false``) the hull flew on
-    through the bottom and the run's figures past then are not physical."""
-    if not metrics.get("seabed_contact_s"):
-        return None
-    when = (f"for {metrics['seabed_contact_s']:.1f} s from {metrics.get('seabed_first_contact_s', float('nan')):.1f} s "
-            f"(down to {-metrics['seabed_clearance_min_m']:.2f} m into it")
-    if "seabed_force_max_kn" in metrics:
-        return (f"the hull was on the seabed {when}, the bottom pushing back with up to "
-                f"{metrics['seabed_force_max_kn']:.1f} kN)")
-    return f"the hull was in the seabed {when}; no contact force was modelled, so it flew on through it)"
-
-
-def report(results: list[dict], out: Path, figs: list[str]) -> None:
-    lines = ["# SIL report", ""]
-    for r in results:
-        how = ("the autopilot's tank controller against the plant's tank at a fixed sea pressure"
-               if r.get("kind") == "tank_bench" else
-               "plant and autopilot as separate processes over the bus, in lockstep")
-        lines += [f"## {r['name']}: {'PASSED' if r['passed'] else 'FAILED'}", "", r["description"], "",
-                  f"Scenario `{r['scenario']}`; {r['metrics']['duration_s']:.0f} s simulated in {r['wall_s']:.1f} s "
-                  f"wall, {how}.", ""]
-        touched = contact_warning(r["metrics"])
-        if touched:
-            lines += [f"**Seabed contact:** {touched}.", ""]
-        lines += ["| check | value | limit | passed |", "|---|---|---|---|"]
-        for c in r["checks"]:
-            v = c["value"]
-            lines.append(f"| {c['name']} | {v:.4g} | {c['limit']:g} | {'yes' if c['passed'] else 'NO'} |"
-                         if isinstance(v, (int, float)) else f"| {c['name']} | {v} | {c['limit']:g} | NO |")
-        lines += ["", "| metric | value |", "|---|---|"]
-        for k, v in r["metrics"].items():
-            lines.append(f"| {k} | {v:.4g} |" if isinstance(v, float) else f"| {k} | {v} |")
-        lines.append("")
-    lines += ["## Plots", ""] + [f"![{f}]({f})" for f in figs]
-    (out / "report.md").write_text("\n".join(lines) + "\n", encoding="utf-8")
+            "command": sc["command"], "scenario_dict": sc, "autopilot": sc["autopilot"],
+            "reached": [(t_us * 1e-6, i) for t_us, i in (st or {}).get("items_reached", [])]}
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -433,6 +209,8 @@ def main(argv: list[str] | None = None) -> int:
         except configs.ConfigError as exc:
             print(f"configuration error: {exc}", file=sys.stderr)
             return 2
+    if not bus_reachable(args.bus, "sil run") or not bus_reachable(args.hil or None, "sil run", "--hil"):
+        return 2
     out = out_dir(args.out, "sil run")
     if out is None:
         return 2
@@ -463,9 +241,15 @@ def main(argv: list[str] | None = None) -> int:
         group.close()
     vehicle = [r for r in results if r.get("data") is not None]
     figs = plots(vehicle, out) if vehicle else []
-    report(results, out, figs)
+    try:
+        thesis = thesis_rows(results, out)
+    except Exception as exc:   # noqa: BLE001 - the report still says what ran
+        print(f"sil run: the comparison with the thesis failed ({type(exc).__name__}: {exc})", file=sys.stderr)
+        thesis = []
+    report(results, out, figs, thesis)
     summary = {"passed": all(r["passed"] for r in results),
-               "runs": [{k: v for k, v in r.items() if k != "data"} for r in results]}
+               "runs": [{k: v for k, v in r.items() if k not in ("data", "scenario_dict", "reached", "autopilot")}
+                        for r in results]}
     if len(results) == 1:
         summary.update({"metrics": results[0]["metrics"], "checks": results[0]["checks"]})
     else:

@@ -48,7 +48,7 @@ def run_variant(sc: dict) -> dict:
     from autopilot.cli import _command_from, scenario_mission
     from plant_sim.events import PlantEvents
     from sil.lockstep import InProcessLoop
-    from sil.run import evaluate, metrics
+    from sil.metrics import evaluate, metrics
 
     loop = InProcessLoop(plant_overrides=sc["plant"] or None, ap_overrides=sc["autopilot"] or None)
     ap, plant = loop.ap, loop.plant
@@ -79,8 +79,7 @@ def run_variant(sc: dict) -> dict:
             command()
         events.apply_due()
         node.publish()
-        ap.lockstep_once(timeout_s=1.0)
-        node.wait_sync(plant.step_index)
+        loop.exchange()
         plant.step()
         rec.record(plant, ap)
     psum = {"energy_kJ": {k: v / 1e3 for k, v in plant.energy.items()}}

@@ -18,5 +18,5 @@ events: []
 checks:
 - {metric: failsafe_bits, kind: min, limit: 128}
 - {metric: failsafe_bits, kind: max, limit: 128}
-- {metric: failsafe_t_s, kind: max, limit: 600.0}
+- {metric: failsafe_first_s, kind: max, limit: 600.0}
 - {metric: surface_after_failsafe_s, kind: max, limit: 300.0}

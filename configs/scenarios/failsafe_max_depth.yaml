@@ -31,6 +31,6 @@ events:
 - {t: 130.0, type: payload_rate, name: cable, rate: 0.0}
 checks:
 - {metric: failsafe_bits, kind: min, limit: 16}
-- {metric: failsafe_t_s, kind: max, limit: 400.0}
+- {metric: failsafe_first_s, kind: max, limit: 400.0}
 - {metric: drop_weight_released_s, kind: max, limit: 800.0}
 - {metric: surface_after_failsafe_s, kind: max, limit: 800.0}

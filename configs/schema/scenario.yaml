@@ -80,9 +80,18 @@ events:
 checks:
   type: list
   min_length: 0
-  max_length: 64
-  doc: "Pass/fail checks on the run's metrics: each 'metric' (summary.json name) against 'max' or 'min'"
+  max_length: 256
+  doc: "Pass/fail checks on the run's metrics (summary.json names, docs/metrics.md): 'max' (metric <= limit), 'min' (metric >= limit), 'equals' (metric == value, for text metrics such as final_mode) or 'in' (metric one of values). A check naming no known metric is refused before the run"
   items:
-    metric: {type: str, doc: "Metric name, see README 'SIL metrics'"}
-    limit: {type: float, unit: metric's, min: -1.0e12, max: 1.0e12, doc: "The limit"}
-    kind: {type: str, choices: [max, min], doc: "max: metric <= limit; min: metric >= limit"}
+    metric: {type: str, doc: "Metric name, see docs/metrics.md"}
+    kind: {type: str, choices: [max, min, equals, in], doc: "max: metric <= limit; min: metric >= limit; equals: metric == value; in: metric in values"}
+    limit: {type: float, unit: metric's, min: -1.0e12, max: 1.0e12, default: null, nullable: true, doc: "The limit (max, min)"}
+    value: {type: scalar, default: null, doc: "The value (equals)"}
+    values: {type: scalars, default: [], doc: "The allowed values (in)"}
+mission_tolerance_m:
+  type: float
+  unit: m
+  min: 0.01
+  max: 1000.0
+  default: 2.0
+  doc: "A mission item counts as reached (metric item_N_reached) only when the autopilot acquired it and its depth or altitude was within this of the item's at that time"

@@ -122,15 +122,76 @@ def test_shipped_scenarios_are_valid():
         assert sc["checks"], p
 
 
-def test_dead_child_is_reported_and_reaped(tmp_path):
-    """The autopilot cannot start (its bus spec names a socket nobody serves): sil run says which
-    child died, with its status and last output, exits 1, and leaves nothing running (the
-    no_leaked_children fixture checks the last part)."""
+def test_unreachable_bus_is_one_line_and_exit_2(tmp_path):
+    """A well-formed bus spec that nobody serves is refused before any child starts: one line, exit 2,
+    nothing left running (the no_leaked_children fixture). The nodes say the same on their own."""
     sc = dict(SCENARIO, name="orphan", duration_s=5.0)
-    r = run([str(write(tmp_path, sc)), "--out", str(tmp_path / "o"), "--bus",
-             f"auvbus:{tmp_path / 'nobody.sock'}"], tmp_path)
-    assert r.returncode == 1
-    assert "exited with status" in r.stderr and "last output" in r.stderr
+    for bus in (f"auvbus:{tmp_path / 'nobody.sock'}", "auvbus:127.0.0.1:1"):
+        r = run([str(write(tmp_path, sc)), "--out", str(tmp_path / "o"), "--bus", bus], tmp_path)
+        assert r.returncode == 2, r.stderr
+        assert "Traceback" not in r.stderr and len(r.stderr.strip().splitlines()) == 1, r.stderr
+        assert f"--bus {bus}" in r.stderr and "cannot be opened" in r.stderr
+    for cmd in (["autopilot", "run", "--mode", "depth"], ["plant_sim", "node", "--duration", "1"]):
+        r = subprocess.run([sys.executable, "-m", *cmd, "--bus", "auvbus:127.0.0.1:1"], capture_output=True,
+                           text=True, timeout=60)
+        assert r.returncode == 2 and "Traceback" not in r.stderr and "cannot be opened" in r.stderr, r.stderr
+
+
+def test_binary_scenario_is_refused(tmp_path):
+    p = tmp_path / "binary.yaml"
+    p.write_bytes(bytes(range(256)) * 4)
+    r = run([str(p), "--out", str(tmp_path / "o")], tmp_path)
+    assert r.returncode == 2 and "Traceback" not in r.stderr, r.stderr
+    assert str(p) in r.stderr and "not a UTF-8 text file" in r.stderr
+
+
+def test_closed_pipe_is_not_an_error():
+    """``autopilot params | head -1``: the reader leaves early; exit 0, no BrokenPipeError."""
+    p = subprocess.Popen([sys.executable, "-m", "autopilot", "params"], stdout=subprocess.PIPE,
+                         stderr=subprocess.PIPE)
+    assert p.stdout.readline()
+    p.stdout.close()
+    err = p.stderr.read().decode()
+    assert p.wait(timeout=60) == 0 and "Error" not in err, err
+
+
+def test_unknown_metric_is_refused_before_the_run(tmp_path):
+    sc = dict(SCENARIO, name="typo", checks=[{"metric": "seabed_contact", "kind": "max", "limit": 0.0}])
+    r = run([str(write(tmp_path, sc)), "--out", str(tmp_path / "o")], tmp_path)
+    assert r.returncode == 2 and "checks[0].metric" in r.stderr and "did you mean seabed_contact_s" in r.stderr
+    assert not (tmp_path / "o" / "typo.csv").exists()
+
+
+BRIEF_CONTACT = {
+    "name": "brief_contact",
+    "description": "Depth hold commanded 0.2 m above the bottom (the hull's lowest point 0.17 m in), then 95 m",
+    "duration_s": 60.0,
+    "plant": {"plant": {"initial": {"position_ned": [0.0, 0.0, 98.0], "body_velocity": [1.5, 0.0, 0.0],
+                                    "thrust": 70.0}}},
+    "autopilot": {"failsafe": {"min_altitude_m": 0.0, "min_altitude_lead_s": 0.0}},   # no failsafe lifts it
+    "command": {"mode": "depth", "depth": 99.8, "speed": 1.5},
+    "events": [{"type": "command", "t": 20.0, "mode": "depth", "depth": 95.0, "speed": 1.5}],
+    "checks": [{"metric": "final_mode", "kind": "equals", "value": "depth"},
+               {"metric": "failsafe_first", "kind": "in", "values": ["none"]},
+               {"metric": "seabed_contact_s", "kind": "max", "limit": 0.0},       # fails: it touched
+               {"metric": "speed_rms_err_mps", "kind": "max", "limit": 0.5}],
+}
+
+
+def test_text_checks_and_a_brief_contact_in_the_summary(tmp_path, software_bus):
+    out = tmp_path / "out"
+    r = run([str(write(tmp_path, BRIEF_CONTACT)), "--out", str(out), "--bus",
+             software_bus.get("unix", software_bus["auvbus"])], tmp_path)
+    assert r.returncode == 1, r.stderr + r.stdout                  # the contact check fails, as it must
+    summary = json.loads((out / "summary.json").read_text())
+    m = summary["metrics"]
+    print(json.dumps({k: m[k] for k in ("final_mode", "failsafe_first", "seabed_contact_s", "seabed_clearance_min_m",
+                                        "seabed_force_max_kn", "speed_rms_err_mps", "thrust_zero_s")}))
+    assert [c["passed"] for c in summary["checks"]] == [True, True, False, True]
+    assert summary["checks"][0]["name"] == "final_mode == depth"
+    assert m["seabed_contact_s"] > 0.0 and m["seabed_force_max_kn"] > 0.0 and m["seabed_clearance_min_m"] < 0.0
+    assert "seabed contact:" in r.stdout and "the bottom pushing back" in r.stdout
+    assert "Seabed contact" in (out / "report.md").read_text()
 
 
 @pytest.mark.parametrize("sig", ["SIGINT", "SIGTERM"])
@@ -176,7 +237,7 @@ def test_regress_says_how_far_a_metric_drifted(tmp_path):
 
 
 def test_seabed_contact_is_called_out():
-    from sil.run import contact_warning
+    from sil.report import contact_warning
 
     assert contact_warning({"seabed_clearance_min_m": 3.2, "seabed_contact_s": 0.0}) is None
     assert contact_warning({"duration_s": 10.0}) is None                 # a run without a plant

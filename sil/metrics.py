@@ -1,0 +1,311 @@
+"""The metrics of a SIL run and the checks on them.
+
+``metrics`` turns a run's time series (``plant_sim.record.COLUMNS``), its scenario, the plant's
+summary and the autopilot's status into one flat dict (``summary.json``'s ``metrics``); ``evaluate``
+judges the scenario's checks on it; ``check_names`` refuses, before anything runs, a check that
+names no metric a run can have. ``docs/metrics.md`` describes every name.
+
+Tracking figures (depth, altitude and speed errors, saturation, time at the VBS limit) are taken
+after the first 60 s (or a tenth of the run) and **up to the first failsafe**: what a failsafe does
+next (surface, hold) is the outcome, judged by ``failsafe_first``, ``failsafe_first_s`` and the
+``*_whole_*`` figures, which run to the end.
+"""
+
+from __future__ import annotations
+
+import difflib
+import math
+import re
+
+import numpy as np
+
+import configs
+from plant_sim.record import COLUMNS
+
+SAT_DEG = 19.9            # a plane at >= this is saturated (the limit is 20 deg)
+SURFACED_M = 0.5          # the surface mode's done depth
+THRUST_ZERO_N = 0.5       # thrust at or below this is "no thrust"
+VBS_LIMIT_BAND_KG = 0.5   # a tank within this of its mass limit is "at the limit"
+FAULT_EVENTS = ("leak", "sensor_fault", "pump_failure", "air_leak", "inject", "altimeter_range")
+SPEED_MODES = ("depth", "altitude", "manual", "mission")
+
+# Every metric a vehicle run can have (families below); tank_bench runs have their own (TANK_BENCH).
+VEHICLE = (
+    "duration_s", "altitude_rms_m", "altitude_max_err_m", "altitude_rms_whole_m", "altitude_max_err_whole_m",
+    "depth_rms_m", "depth_max_err_m", "depth_rms_whole_m", "depth_max_err_whole_m", "altitude_min_m",
+    "saturation_fore_s", "saturation_aft_s", "mean_fore_deg", "mean_aft_pitch_deg", "pitch_max_deg",
+    "depth_final_m", "vbs_mass_change_fore_kg", "vbs_mass_change_aft_kg", "vbs_at_limit_s",
+    "vbs_at_limit_fore_s", "vbs_at_limit_aft_s", "speed_rms_err_mps", "speed_max_err_mps",
+    "speed_mean_err_mps", "speed_rms_err_whole_mps", "thrust_zero_s", "energy_total_kj", "energy_vbs_kj",
+    "rt_factor", "rx_bad_frames", "overruns", "slips", "skips", "late_ticks", "plant_stalls", "stale_syncs",
+    "mode_changes", "final_mode", "final_mode_depth", "items_reached", "items_acquired", "items_total",
+    "failsafes", "failsafe_bits", "failsafe_first", "failsafe_first_s", "failsafe_delay_s", "surfaced_t_s",
+    "surface_after_failsafe_s", "refused", "refused_frames", "seabed_clearance_min_m", "seabed_contact_s",
+    "seabed_first_contact_s", "seabed_force_max_kn", "drop_weight_released_s", "tick_lateness_p99_us",
+    "tick_lateness_max_us")
+CONSUMERS = ("thrust", "planes_fore", "planes_aft", "hotel", "pump_fore", "valves_fore", "pump_aft", "valves_aft")
+FAMILIES = (
+    (re.compile(r"energy_(" + "|".join(CONSUMERS) + r")_kj"), "energy_thrust_kj"),
+    (re.compile(r"task_[a-z_]+_p99_us"), "task_attitude_p99_us"),
+    (re.compile(r"failsafe_[a-z_]+_t_s"), "failsafe_min_altitude_t_s"),
+    (re.compile(r"item_\d+_(reached|acquired_s|err_m|leg_rms_m)"), "item_0_reached"),
+    (re.compile(r"bridge_[a-z_]+_(frames|dropped|latency_p99_us)"), "bridge_sim_to_target_frames"),
+)
+TANK_BENCH = (
+    (re.compile(r"energy_[a-z]+_[0-9.]+mpa_kj"), "energy_regen_30mpa_kj"),
+    (re.compile(r"completed_[a-z]+_[0-9.]+mpa"), "completed_regen_30mpa"),
+)
+TANK_BENCH_NAMES = ("duration_s", "regen_minus_assist_max_kj", "regen_incomplete_runs", "rise_s", "fall_s",
+                    "peak_kg", "energy_vbs_kj")
+
+
+def known(name: str, kind: str = "vehicle") -> bool:
+    """Whether a run of this kind can have a metric of this name."""
+    if kind == "tank_bench":
+        return name in TANK_BENCH_NAMES or any(rx.fullmatch(name) for rx, _ in TANK_BENCH)
+    return name in VEHICLE or any(rx.fullmatch(name) for rx, _ in FAMILIES)
+
+
+def check_names(sc: dict, source: str) -> None:
+    """Refuse a scenario whose checks name no known metric, or lack what their kind compares with."""
+    kind = sc.get("kind", "vehicle")
+    names = (TANK_BENCH_NAMES + tuple(ex for _, ex in TANK_BENCH)) if kind == "tank_bench" else \
+        (VEHICLE + tuple(ex for _, ex in FAMILIES) + tuple(f"energy_{c}_kj" for c in CONSUMERS))
+    for i, c in enumerate(sc["checks"]):
+        m = c["metric"]
+        if not known(m, kind):
+            close = difflib.get_close_matches(m, names, n=3)
+            hint = f"; did you mean {' or '.join(close)}?" if close else ""
+            raise configs.ConfigError(source, f"checks[{i}].metric",
+                                      f"no such metric {m!r} in a {kind} run{hint} (docs/metrics.md lists them)")
+        k = c["kind"]
+        if k in ("max", "min") and c.get("limit") is None:
+            raise configs.ConfigError(source, f"checks[{i}].limit", f"a '{k}' check needs a limit (a number)")
+        if k == "equals" and c.get("value") is None:
+            raise configs.ConfigError(source, f"checks[{i}].value", "an 'equals' check needs a value")
+        if k == "in" and not c.get("values"):
+            raise configs.ConfigError(source, f"checks[{i}].values", "an 'in' check needs a list of values")
+
+
+def set_points(t: np.ndarray, scenario: dict, reached: list[tuple[float, int]], cruise: float,
+                depth: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The commanded mode, depth-or-altitude set point and speed set point at each sample: the
+    command, then each command event from its time on; in a mission, each leg's item."""
+    cmd = scenario["command"]
+    kind = np.full(len(t), cmd["mode"], dtype=object)
+    target = np.full(len(t), cmd["altitude"] if cmd["mode"] == "altitude" else cmd["depth"], dtype=float)
+    speed = np.full(len(t), cmd["speed"], dtype=float)
+    items = scenario.get("mission") or []
+    if cmd["mode"] == "mission" and items:
+        start = 0.0
+        for i, it in enumerate(items):
+            end = next((ts for ts, j in reached if j == i), math.inf)
+            sel = (t >= start) & (t < end)
+            kind[sel] = it["kind"]
+            target[sel] = it["value"]
+            speed[sel] = it["speed"] if it["speed"] > 0.0 else cruise
+            if not math.isfinite(end):
+                break
+            start = end
+        else:
+            # mission complete: the autopilot holds the depth it is at then, at cruise speed
+            sel = t >= start
+            kind[sel] = "depth"
+            target[sel] = depth[min(int(np.searchsorted(t, start)), len(t) - 1)]
+            speed[sel] = cruise
+    for e in sorted((e for e in scenario["events"] if e["type"] == "command"), key=lambda e: e["t"]):
+        sel = t >= e["t"]
+        kind[sel] = e["mode"]
+        target[sel] = e["altitude"] if e["mode"] == "altitude" else e["depth"]
+        speed[sel] = e["speed"]
+    return kind, target, speed
+
+
+def _err(out: dict, name: str, err: np.ndarray, unit: str) -> None:
+    if len(err):
+        out[f"{name}_rms{unit}"] = float(np.sqrt(np.mean(err ** 2)))
+        out[f"{name}_max_err{unit}"] = float(np.abs(err).max())
+
+
+def metrics(data: np.ndarray, scenario: dict, plant_summary: dict, ap_status: dict | None,
+            ap_cfg: dict | None = None) -> dict:
+    """The metrics of one vehicle run (see the module's docstring and docs/metrics.md)."""
+    if ap_cfg is None:
+        from autopilot.core import load_config
+
+        ap_cfg = load_config(None, scenario.get("autopilot") or None, "scenario")
+    col = {c: data[:, i] for i, c in enumerate(COLUMNS)}
+    t = col["t"]
+    dt = float(t[1] - t[0]) if len(t) > 1 else 0.0
+    settled = t >= min(60.0, 0.1 * t[-1])
+    out: dict = {"duration_s": float(t[-1])}
+    st = ap_status or {}
+    fs = st.get("failsafes") or []
+    t_fs = fs[0]["t_s"] if fs else math.inf
+    before = t < t_fs
+    reached = [(t_us * 1e-6, i) for t_us, i in st.get("items_reached", [])]
+    kind, target, speed_set = set_points(t, scenario, reached, ap_cfg["cruise_speed"], col["depth"])
+    alt = col["seabed"] - col["depth"]
+
+    # tracking: up to the first failsafe, and over the whole run
+    for mode, value in (("altitude", alt), ("depth", col["depth"])):
+        sel = settled & (kind == mode)
+        _err(out, mode, (value - target)[sel & before], "_m")
+        whole = {}
+        _err(whole, mode, (value - target)[sel], "_m")
+        for k, val in whole.items():
+            out[k[:-2] + "_whole_m"] = val
+    moving = settled & np.isin(kind, SPEED_MODES) & (speed_set > 0.0)
+    sp_err = (col["u"] - speed_set)
+    sel = moving & before
+    if sel.any():
+        out["speed_rms_err_mps"] = float(np.sqrt(np.mean(sp_err[sel] ** 2)))
+        out["speed_max_err_mps"] = float(np.abs(sp_err[sel]).max())
+        out["speed_mean_err_mps"] = float(sp_err[sel].mean())
+        out["thrust_zero_s"] = float((col["thrust"][sel] <= THRUST_ZERO_N).sum() * dt)
+    if moving.any():
+        out["speed_rms_err_whole_mps"] = float(np.sqrt(np.mean(sp_err[moving] ** 2)))
+
+    out["altitude_min_m"] = float(alt.min())
+    fore = np.degrees(col["fin0"])
+    aft_pitch = 0.5 * np.degrees(col["fin2"] + col["fin4"])
+    out["saturation_fore_s"] = float((np.abs(fore) >= SAT_DEG)[before].sum() * dt)
+    out["saturation_aft_s"] = float((np.abs(np.degrees(col["fin2"])) >= SAT_DEG)[before].sum() * dt)
+    tail = t >= t[-1] - 200.0
+    out["mean_fore_deg"] = float(fore[tail].mean())
+    out["mean_aft_pitch_deg"] = float(aft_pitch[tail].mean())
+    out["pitch_max_deg"] = float(np.abs(np.degrees(col["pitch"][settled])).max()) if settled.any() else 0.0
+    out["depth_final_m"] = float(col["depth"][-1])
+    out["vbs_mass_change_fore_kg"] = float(col["mass_fore"][-1] - col["mass_fore"][0])
+    out["vbs_mass_change_aft_kg"] = float(col["mass_aft"][-1] - col["mass_aft"][0])
+    v = ap_cfg["vbs"]
+    lim, rho = v["mass_limit_kg"], v["water_density"]
+    at_lim = np.zeros(len(t), dtype=bool)
+    for i, name in enumerate(("fore", "aft")):
+        m_rel = (col[f"water_{name}"] - v["reference_water_l"][i]) * 1e-3 * rho
+        at = np.abs(m_rel) >= lim - VBS_LIMIT_BAND_KG
+        out[f"vbs_at_limit_{name}_s"] = float((at & before).sum() * dt)
+        at_lim |= at
+    out["vbs_at_limit_s"] = float((at_lim & before).sum() * dt)
+
+    e = plant_summary.get("energy_kJ", {})
+    out["energy_total_kj"] = float(sum(e.values()))
+    for k, val in e.items():
+        out[f"energy_{k}_kj"] = float(val)
+    out["energy_vbs_kj"] = float(sum(val for k, val in e.items() if k.startswith(("pump_", "valves_"))))
+    out["rt_factor"] = plant_summary.get("rt_factor")
+    out["rx_bad_frames"] = plant_summary.get("rx_bad", 0)
+    if ap_status:
+        tasks = ap_status.get("tasks", [])
+        out["overruns"] = int(sum(tk["overruns"] for tk in tasks))
+        out["slips"] = int(sum(tk["slips"] for tk in tasks))
+        out["skips"] = int(sum(tk["skips"] for tk in tasks))
+        out["late_ticks"] = int(ap_status.get("late_ticks", 0))   # lockstep: ticks whose own work overran
+        out["plant_stalls"] = int(ap_status.get("plant_stalls", 0))  # lockstep: plant silences that ended
+        out["stale_syncs"] = int(ap_status.get("stale_syncs", 0))    # lockstep: steps the plant sent again
+        for tk in tasks:
+            out[f"task_{tk['name']}_p99_us"] = tk["p99_us"]
+        out["mode_changes"] = len(ap_status.get("mode_log", []))
+        out["final_mode"] = ap_status.get("mode")
+        out["final_mode_depth"] = 1.0 if ap_status.get("mode") == "depth" else 0.0
+        _mission(out, scenario, reached, t, kind, target, col["depth"], alt)
+        out["failsafes"] = len(fs)
+        out["failsafe_bits"] = int(ap_status.get("failsafe_bits") or 0)
+        for ev in fs:
+            out.setdefault(f"failsafe_{ev['name']}_t_s", ev["t_s"])
+        if fs:
+            out["failsafe_first"] = fs[0]["name"]
+            out["failsafe_first_s"] = t_fs
+            faults = [ev["t"] for ev in scenario["events"] if ev["type"] in FAULT_EVENTS]
+            if faults:
+                out["failsafe_delay_s"] = t_fs - min(faults)
+            up = np.where((t >= t_fs) & (col["depth"] <= SURFACED_M))[0]
+            out["surfaced_t_s"] = float(t[up[0]]) if len(up) else None
+            out["surface_after_failsafe_s"] = float(t[up[0]] - t_fs) if len(up) else None
+        else:
+            out["failsafe_first"] = "none"
+        link = ap_status.get("link") or {}
+        out["refused"] = {"can_ids_at_autopilot": ap_status.get("refused_ids", {}),
+                          "can_ids_at_plant": plant_summary.get("refused_ids", {}),
+                          "mavlink": {k: link[k] for k in ("rejected_signature", "denied_sysid", "param_refused",
+                                                           "missions_refused", "bad") if k in link}}
+        out["refused_frames"] = int(sum(out["refused"]["can_ids_at_autopilot"].values())
+                                    + sum(out["refused"]["can_ids_at_plant"].values()))
+    bed = plant_summary.get("seabed") or {}
+    if bed.get("clearance_min_m") is not None:
+        # the hull's lowest point over the seabed, at every step; where the plant models the contact
+        # force, the largest push of the bottom on the hull
+        out["seabed_clearance_min_m"] = float(bed["clearance_min_m"])
+        out["seabed_contact_s"] = float(bed["contact_s"])
+        if bed.get("first_contact_s") is not None:
+            out["seabed_first_contact_s"] = float(bed["first_contact_s"])
+        if bed.get("contact_force"):
+            out["seabed_force_max_kn"] = float(bed["force_max_n"]) * 1e-3
+    if plant_summary.get("drop_weight_released_s") is not None:
+        out["drop_weight_released_s"] = plant_summary["drop_weight_released_s"]
+    return out
+
+
+def _mission(out: dict, scenario: dict, reached: list[tuple[float, int]], t: np.ndarray, kind: np.ndarray,
+             target: np.ndarray, depth: np.ndarray, alt: np.ndarray) -> None:
+    """Per mission item: acquired (the autopilot's horizontal test) and when, the depth or altitude
+    error then, the RMS error over its leg, and reached = acquired with that error within the
+    scenario's ``mission_tolerance_m``. ``items_reached`` counts the reached ones."""
+    out["items_acquired"] = len(reached)
+    items = scenario.get("mission") or []
+    if scenario["command"]["mode"] != "mission" or not items:
+        out["items_reached"] = len(reached)     # a mission from the ground: no item values to judge by
+        return
+    tol = scenario.get("mission_tolerance_m", 2.0)
+    out["items_total"] = len(items)
+    n_ok = 0
+    start = 0.0
+    for i, it in enumerate(items):
+        when = next((ts for ts, j in reached if j == i), None)
+        value = alt if it["kind"] == "altitude" else depth
+        ok = False
+        if when is not None:
+            k = min(int(np.searchsorted(t, when)), len(t) - 1)
+            err = float(value[k] - it["value"])
+            out[f"item_{i}_acquired_s"] = float(when)
+            out[f"item_{i}_err_m"] = abs(err)
+            ok = abs(err) <= tol
+        leg = (t >= start) & (t <= (when if when is not None else t[-1]))
+        if leg.any():
+            out[f"item_{i}_leg_rms_m"] = float(np.sqrt(np.mean((value[leg] - it["value"]) ** 2)))
+        out[f"item_{i}_reached"] = 1.0 if ok else 0.0
+        n_ok += ok
+        if when is None:
+            break
+        start = when
+    out["items_reached"] = n_ok
+
+
+def _compare(c: dict, v: object) -> tuple[bool, str]:
+    k = c["kind"]
+    if k == "equals":
+        return v == c["value"], f"{c['metric']} == {c['value']}"
+    if k == "in":
+        return v in c["values"], f"{c['metric']} in {c['values']}"
+    op = "<=" if k == "max" else ">="
+    name = f"{c['metric']} {op} {c['limit']:g}"
+    if not isinstance(v, (int, float)) or isinstance(v, bool) or not math.isfinite(v):
+        return False, name
+    return (v <= c["limit"] if k == "max" else v >= c["limit"]), name
+
+
+def evaluate(checks: list[dict], mets: dict) -> list[dict]:
+    """Each check judged on the metrics: {name, value, limit (or value/values), passed}. A metric
+    the run does not have (a failsafe that never came, a mission item never reached) fails."""
+    out = []
+    for c in checks:
+        v = mets.get(c["metric"])
+        ok, name = _compare(c, v)
+        if c["metric"] not in mets:
+            name += " (this run has no such metric)"
+            ok = False
+        row = {"name": name, "value": v, "passed": bool(ok)}
+        row["limit"] = c["limit"] if c["kind"] in ("max", "min") else (c["value"] if c["kind"] == "equals"
+                                                                       else c["values"])
+        out.append(row)
+    return out

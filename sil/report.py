@@ -1,0 +1,255 @@
+"""The report of a SIL run: figures (PNG) and ``report.md``.
+
+``report.md`` opens with the runs side by side (the figures an operator reads first: altitude or
+depth error, seabed clearance, plane saturation, speed, energy), then the thesis' values beside
+ours where a run reproduces a thesis figure (the rows and verdicts of ``sil compare``), then each
+run's checks and metrics.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+
+from plant_sim.record import COLUMNS
+from sil.metrics import set_points
+
+DEG = 180.0 / math.pi
+
+# (label, metric, format) of the side-by-side table
+SIDE_BY_SIDE = (
+    ("altitude RMS error (m)", "altitude_rms_m", ".2f"),
+    ("altitude max error (m)", "altitude_max_err_m", ".2f"),
+    ("depth RMS error (m)", "depth_rms_m", ".2f"),
+    ("minimum seabed clearance (m)", "seabed_clearance_min_m", ".2f"),
+    ("on the seabed (s)", "seabed_contact_s", ".2f"),
+    ("fore planes saturated (s)", "saturation_fore_s", ".1f"),
+    ("aft planes saturated (s)", "saturation_aft_s", ".1f"),
+    ("speed RMS error (m/s)", "speed_rms_err_mps", ".3f"),
+    ("speed mean error (m/s)", "speed_mean_err_mps", "+.3f"),
+    ("thrust at zero (s)", "thrust_zero_s", ".1f"),
+    ("a VBS tank at its mass limit (s)", "vbs_at_limit_s", ".1f"),
+    ("energy, total (kJ)", "energy_total_kj", ".1f"),
+    ("energy, VBS (kJ)", "energy_vbs_kj", ".1f"),
+    ("first failsafe (s)", "failsafe_first_s", ".1f"),
+    ("first failsafe", "failsafe_first", ""),
+    ("final mode", "final_mode", ""),
+)
+
+
+def contact_warning(metrics: dict) -> str | None:
+    """A line saying the hull touched the seabed, or None. With the plant's contact force the bottom
+    stopped it (how hard is said); without it (``seabed.contact.enabled: false``) the hull flew on
+    through the bottom and the run's figures past then are not physical."""
+    if not metrics.get("seabed_contact_s"):
+        return None
+    when = (f"for {metrics['seabed_contact_s']:.2f} s from {metrics.get('seabed_first_contact_s', float('nan')):.2f} s "
+            f"(down to {max(0.0, -metrics['seabed_clearance_min_m']):.3f} m into it")
+    if "seabed_force_max_kn" in metrics:
+        return (f"the hull was on the seabed {when}, the bottom pushing back with up to "
+                f"{metrics['seabed_force_max_kn']:.2f} kN)")
+    return f"the hull was in the seabed {when}; no contact force was modelled, so it flew on through it)"
+
+
+def _fmt(v: object, spec: str = ".4g") -> str:
+    if v is None:
+        return "-"
+    if isinstance(v, bool) or not isinstance(v, (int, float)):
+        return str(v)
+    if isinstance(v, float) and not math.isfinite(v):
+        return str(v)
+    return format(v, spec or ".4g")
+
+
+def _table(header: list[str], rows: list[list[str]]) -> list[str]:
+    return ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)] + ["| " + " | ".join(r) + " |"
+                                                                            for r in rows]
+
+
+def _dict_table(name: str, d: dict) -> list[str]:
+    """A nested dict (such as ``refused``) as a table of its leaves: path | value."""
+    rows: list[list[str]] = []
+
+    def walk(prefix: str, x: object) -> None:
+        if isinstance(x, dict):
+            if not x:
+                rows.append([prefix, "none"])
+            for k, v in x.items():
+                walk(f"{prefix}.{k}", v)
+        else:
+            rows.append([prefix, _fmt(x)])
+
+    walk(name, d)
+    return _table([name, "value"], rows)
+
+
+def thesis_rows(results: list[dict], out: Path) -> list[dict]:
+    """The rows of ``sil compare`` for the scenarios among ``results`` (read from their files in
+    ``out``), or [] where none reproduces a thesis figure."""
+    from sil import compare
+
+    names = {r["name"] for r in results if r.get("data") is not None}
+    jobs = [j for j, n in compare.SCENARIO_OF.items() if n in names]
+    if not jobs:
+        return []
+    res = dict(compare._from_run(j, out) for j in jobs)
+    ids = {compare.SCENARIO_OF[j] for j in jobs}
+    rows = compare.rows(res)
+    # the rows of our scenarios only (a with-VBS row is judged against the run without, if present)
+    prefix = {f"{n.split('_')[0]}.{n.split('_', 1)[1]}" if n.startswith("s6.") else n.split("_")[0] for n in ids}
+    return [r for r in rows if any(r["id"] == p or r["id"].startswith(p + ".") for p in prefix)]
+
+
+def report(results: list[dict], out: Path, figs: list[str], thesis: list[dict] | None = None) -> None:
+    names = [r["name"] for r in results]
+    n_ok = sum(r["passed"] for r in results)
+    lines = [f"# SIL report: {', '.join(names)}", "",
+             f"**{n_ok} of {len(results)} run{'s' if len(results) != 1 else ''} passed every check.**", ""]
+    for r in results:
+        touched = contact_warning(r["metrics"])
+        lines.append(f"- **{r['name']}** ({'PASSED' if r['passed'] else 'FAILED'}): {r['description']}"
+                     + (f" **Seabed contact:** {touched}." if touched else ""))
+    lines += ["", "## The runs side by side", ""]
+    rows = [["checks passed"] + [f"{sum(c['passed'] for c in r['checks'])}/{len(r['checks'])}" for r in results]]
+    for label, key, spec in SIDE_BY_SIDE:
+        if any(key in r["metrics"] for r in results):
+            rows.append([label] + [_fmt(r["metrics"].get(key), spec) for r in results])
+    lines += _table(["", *names], rows) + [""]
+    if thesis:
+        lines += ["## Beside the thesis", "",
+                  "The thesis' value where it states one, ours, and the verdict on the criterion beside it "
+                  "(`python -m sil compare` gives every row).", ""]
+        verdict = {True: "holds", False: "**not reproduced**", None: "-"}
+        lines += _table(["result", "metric", "thesis", "ours", "verdict", "criterion"],
+                        [[t["id"], t["metric"], _fmt(t["thesis"], "g"), _fmt(t["ours"]) + f" {t['unit']}",
+                          verdict[t["holds"]], t["note"] or "-"] for t in thesis]) + [""]
+    if figs:
+        lines += ["## Figures", ""] + [f"![{f}]({f})" for f in figs] + [""]
+    for r in results:
+        how = ("the autopilot's tank controller against the plant's tank at a fixed sea pressure"
+               if r.get("kind") == "tank_bench" else
+               "plant and autopilot as separate processes over the bus, in lockstep")
+        lines += [f"## {r['name']}: {'PASSED' if r['passed'] else 'FAILED'}", "", r["description"], "",
+                  f"Scenario `{r['scenario']}`; {r['metrics']['duration_s']:.0f} s simulated in {r['wall_s']:.1f} s "
+                  f"wall, {how}.", ""]
+        touched = contact_warning(r["metrics"])
+        if touched:
+            lines += [f"**Seabed contact:** {touched}.", ""]
+        lines += _table(["check", "value", "limit", "passed"],
+                        [[c["name"], _fmt(c["value"]), _fmt(c["limit"], "g"), "yes" if c["passed"] else "NO"]
+                         for c in r["checks"]]) + [""]
+        plain = {k: v for k, v in r["metrics"].items() if not isinstance(v, dict)}
+        lines += _table(["metric", "value"], [[k, _fmt(v)] for k, v in plain.items()]) + [""]
+        for k, v in r["metrics"].items():
+            if isinstance(v, dict):
+                lines += _dict_table(k, v) + [""]
+    (out / "report.md").write_text("\n".join(lines) + "\n", encoding="utf-8")
+
+
+def plots(results: list[dict], out: Path) -> list[str]:
+    """trajectory.png (depth and seabed, altitude, pitch, planes, speed and thrust, VBS), one colour
+    per run across every panel; energy_pressure.png; energy_by_consumer.png."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from autopilot.core import load_config
+
+    files = []
+    title = ", ".join(r["name"] for r in results)
+
+    def col(r: dict, c: str) -> np.ndarray:
+        return r["data"][:, COLUMNS.index(c)]
+
+    fig, ax = plt.subplots(6, 1, figsize=(10, 17), sharex=True)
+    floor = None
+    for i, r in enumerate(results):
+        c = f"C{i}"
+        n = r["name"]
+        t = col(r, "t")
+        cfg = load_config(None, r.get("autopilot") or None, "report")
+        kind, target, speed = set_points(t, r["scenario_dict"], r.get("reached", []), cfg["cruise_speed"],
+                                         col(r, "depth"))
+        ax[0].plot(t, col(r, "depth"), color=c, label=f"{n} depth")
+        # each run has its own seabed under it: the runs need not cover the same distance
+        ax[0].plot(t, col(r, "seabed"), color=c, lw=0.8, alpha=0.5, label=f"{n} seabed")
+        dep = np.where(kind == "depth", target, np.nan)
+        if np.isfinite(dep).any():
+            ax[0].plot(t, dep, ":", color=c, lw=0.9, label=f"{n} depth set point")
+        alt = col(r, "seabed") - col(r, "depth")
+        ax[1].plot(t, alt, color=c, label=f"{n} altitude")
+        alt_set = np.where(kind == "altitude", target, np.nan)
+        if np.isfinite(alt_set).any():
+            ax[1].plot(t, alt_set, ":", color=c, lw=0.9, label=f"{n} set point")
+            floor = cfg["altitude"]["floor_m"]
+        ax[2].plot(t, col(r, "pitch") * DEG, color=c, label=n)
+        ax[3].plot(t, col(r, "fin0") * DEG, color=c, label=f"{n} fore")
+        ax[3].plot(t, 0.5 * (col(r, "fin2") + col(r, "fin4")) * DEG, "--", color=c, label=f"{n} aft (pitch share)")
+        ax[4].plot(t, col(r, "u"), color=c, label=f"{n} speed")
+        ax[4].plot(t, np.where(speed > 0, speed, np.nan), ":", color=c, lw=0.9, label=f"{n} set point")
+        ax[5].plot(t, col(r, "mass_fore"), color=c, label=f"{n} fore")
+        ax[5].plot(t, col(r, "mass_aft"), "--", color=c, label=f"{n} aft")
+    thrust_ax = ax[4].twinx()
+    for i, r in enumerate(results):
+        thrust_ax.plot(col(r, "t"), col(r, "thrust"), color=f"C{i}", lw=0.7, alpha=0.45)
+    thrust_ax.set_ylabel("thrust (N), faint")
+    if floor is not None:
+        ax[1].axhline(floor, color="r", lw=0.8, label=f"floor {floor:g} m")
+    ax[1].axhline(0.0, color="k", lw=0.8)
+    ax[0].invert_yaxis()
+    ax[0].set_ylabel("depth (m)")
+    ax[0].set_title(f"{title}: trajectory")
+    ax[1].set_ylabel("altitude over the seabed (m)")
+    ax[2].set_ylabel("pitch (deg)")
+    for lim in (20, -20):
+        ax[3].axhline(lim, color="r", lw=0.8)
+    ax[3].set_ylabel("plane angle (deg)")
+    ax[4].set_ylabel("speed (m/s)")
+    ax[5].set_ylabel("VBS mass (kg)")
+    ax[5].set_xlabel("time (s)")
+    for a in ax:
+        a.grid(True, alpha=0.3)
+        a.legend(fontsize=7, loc="best")
+    fig.tight_layout()
+    fig.savefig(out / "trajectory.png", dpi=80)
+    plt.close(fig)
+    files.append("trajectory.png")
+
+    fig, ax = plt.subplots(2, 1, figsize=(10, 7))
+    for i, r in enumerate(results):
+        t = col(r, "t")
+        ax[0].plot(t, col(r, "energy") / 1e3, color=f"C{i}", label=r["name"])
+        ax[1].plot(t, col(r, "p_air_fore") / 1e6, color=f"C{i}", label=f"{r['name']} P_a fore")
+        ax[1].plot(t, col(r, "p_charge_fore") / 1e6, ":", color=f"C{i}", label=f"{r['name']} P_c fore")
+    ax[0].set_title(f"{title}: energy and VBS pressures")
+    ax[0].set_ylabel("energy (kJ)")
+    ax[1].set_ylabel("pressure (MPa)")
+    ax[1].set_xlabel("time (s)")
+    for a in ax:
+        a.grid(True, alpha=0.3)
+        a.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(out / "energy_pressure.png", dpi=80)
+    plt.close(fig)
+    files.append("energy_pressure.png")
+
+    fig, ax = plt.subplots(figsize=(10, 4))
+    names = sorted({k for r in results for k in r["metrics"] if k.startswith("energy_") and k.endswith("_kj")
+                    and k not in ("energy_total_kj", "energy_vbs_kj")})
+    w = 0.8 / max(1, len(results))
+    for i, r in enumerate(results):
+        ax.bar(np.arange(len(names)) + i * w, [r["metrics"].get(n, 0.0) for n in names], w, color=f"C{i}",
+               label=r["name"])
+    ax.set_xticks(np.arange(len(names)) + 0.4 - w / 2)
+    ax.set_xticklabels([n[7:-3] for n in names], rotation=30, fontsize=8)
+    ax.set_ylabel("energy (kJ)")
+    ax.set_title(f"{title}: energy by consumer")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(out / "energy_by_consumer.png", dpi=80)
+    plt.close(fig)
+    files.append("energy_by_consumer.png")
+    return files
