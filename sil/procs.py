@@ -106,6 +106,15 @@ def bus_reachable(spec: str | None, prog: str, option: str = "--bus") -> bool:
     return True
 
 
+def channel_of(spec: str, channel: str) -> str:
+    """The same software bus, another channel of it (``auvbus:/PATH#CH``, ``auvbus:HOST:PORT/CH``,
+    ``socketcand:HOST:PORT/CH``): the broker keeps one bus per channel name."""
+    iface, rest = spec.split(":", 1)
+    if iface == "auvbus" and rest.startswith("/"):
+        return f"auvbus:{rest.partition('#')[0]}#{channel}"
+    return f"{iface}:{rest.partition('/')[0]}/{channel}"
+
+
 def sigterm_as_interrupt() -> None:
     """Make SIGTERM unwind like Ctrl-C, so that a harness stopped by its parent (CI, a test, a
     supervisor) still reaps its children in its ``finally`` / ``with ProcessGroup``."""

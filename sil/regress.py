@@ -14,13 +14,16 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
 import sys
+import threading
 import time
+from concurrent.futures import FIRST_COMPLETED, ThreadPoolExecutor, wait
 from pathlib import Path
 
 import configs
 from autopilot.fileio import write_atomically
-from sil.procs import ChildFailed, ProcessGroup, bus_reachable, out_dir, sigterm_as_interrupt
+from sil.procs import ChildFailed, ProcessGroup, bus_reachable, channel_of, out_dir, sigterm_as_interrupt
 from sil.run import run_one
 
 BASELINES = configs.CONFIG_DIR / "baselines"
@@ -65,6 +68,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--only", nargs="+", default=None, help="only these scenario names")
     ap.add_argument("--out", default="out/regress", help="output folder")
     ap.add_argument("--bus", default=None, help="bus spec; default: start a software bus")
+    ap.add_argument("--workers", type=int, default=min(2, os.cpu_count() or 1),
+                    help="scenarios run at once, each on its own channel of the software bus (default: "
+                         "min(2, cores): each run is a plant and an autopilot process taking turns on a core)")
     ap.add_argument("--baselines", default=str(BASELINES),
                     help="folder of NAME.json baselines (default configs/baselines)")
     args = ap.parse_args(argv)
@@ -87,44 +93,73 @@ def main(argv: list[str] | None = None) -> int:
     out = out_dir(args.out, "sil regress")
     if out is None or (args.update and out_dir(args.baselines, "sil regress", "--baselines") is None):
         return 2
-    rows = []
-    failed = False
+    workers = max(1, args.workers)
+    rows: dict[str, dict] = {}
     t0 = time.monotonic()
+    lock = threading.Lock()
+
+    def one(f: Path, group: ProcessGroup, bus: str) -> None:
+        try:
+            r = run_one(str(f), out, bus, group, progress="lines")
+        except (ChildFailed, configs.ConfigError) as exc:
+            with lock:
+                rows[f.stem] = {"name": f.stem, "passed": False, "error": str(exc)}
+                print(f"{f.stem}: ERROR {exc}", flush=True)
+            return
+        base_path = baselines / f"{r['name']}.json"
+        if args.update:
+            write_atomically(base_path, json.dumps(baseline_of(r["metrics"]), indent=1, sort_keys=True) + "\n")
+        dr = drift(r["metrics"], json.loads(base_path.read_text())) if base_path.exists() else \
+            [{"metric": "*", "reason": f"no baseline {base_path.name} (run with --update)"}]
+        ok = r["passed"] and not dr
+        bad_checks = [c["name"] for c in r["checks"] if not c["passed"]]
+        lines = [f"{r['name']:28} {'ok' if ok else 'FAIL'}  {r['metrics']['duration_s']:6.0f} s sim in "
+                 f"{r['wall_s']:5.1f} s" + (f"  checks failed: {bad_checks}" if bad_checks else "")
+                 + (f"  drift: {[d['metric'] for d in dr]}" if dr else "")]
+        for d in dr:              # the figures, so that a CI log says how far and what is allowed
+            if "tolerance" in d:
+                lines.append(f"    {d['metric']}: baseline {d['baseline']:.6g}, now {d['value']:.6g} "
+                             f"({d['value'] - d['baseline']:+.3g}; allowed +-{d['tolerance']:.3g})")
+            else:
+                lines.append(f"    {d['metric']}: {d['reason']}")
+        for c in r["checks"]:
+            if not c["passed"]:
+                lines.append(f"    check {c['name']}: value {c.get('value')}")
+        with lock:
+            rows[r["name"]] = {"name": r["name"], "passed": ok, "checks": r["checks"], "drift": dr}
+            print("\n".join(lines), flush=True)
+
     with ProcessGroup(out / "logs") as group:
         bus = args.bus
         if bus is None:
             _, ports = group.start_bus()
             bus = f"auvbus:{ports['unix']}"
-        for f in files:
+        if workers > 1 and not bus.startswith(("auvbus:", "socketcand:")):
+            print(f"sil regress: --bus {bus} is one bus that parallel runs would share: running one at a time",
+                  flush=True)
+            workers = 1
+        print(f"sil regress: {len(files)} scenarios on {workers} worker{'s' if workers > 1 else ''}", flush=True)
+        # each worker its own channel of the software bus: parallel runs never see each other's frames
+        chans = [bus if workers == 1 else channel_of(bus, f"regress{k}") for k in range(workers)]
+        todo = list(files)
+        free = list(chans)
+        with ThreadPoolExecutor(max_workers=workers) as ex:
+            running: dict = {}
             try:
-                r = run_one(str(f), out, bus, group, progress=False)
-            except (ChildFailed, configs.ConfigError) as exc:
-                rows.append({"name": f.stem, "passed": False, "error": str(exc)})
-                failed = True
-                print(f"{f.stem}: ERROR {exc}")
-                continue
-            base_path = baselines / f"{r['name']}.json"
-            if args.update:
-                write_atomically(base_path, json.dumps(baseline_of(r["metrics"]), indent=1, sort_keys=True) + "\n")
-            dr = drift(r["metrics"], json.loads(base_path.read_text())) if base_path.exists() else \
-                [{"metric": "*", "reason": f"no baseline {base_path.name} (run with --update)"}]
-            ok = r["passed"] and not dr
-            failed |= not ok
-            bad_checks = [c["name"] for c in r["checks"] if not c["passed"]]
-            print(f"{r['name']:28} {'ok' if ok else 'FAIL'}  {r['metrics']['duration_s']:6.0f} s sim in "
-                  f"{r['wall_s']:5.1f} s" + (f"  checks failed: {bad_checks}" if bad_checks else "")
-                  + (f"  drift: {[d['metric'] for d in dr]}" if dr else ""))
-            for d in dr:              # the figures, so that a CI log says how far and what is allowed
-                if "tolerance" in d:
-                    print(f"    {d['metric']}: baseline {d['baseline']:.6g}, now {d['value']:.6g} "
-                          f"({d['value'] - d['baseline']:+.3g}; allowed +-{d['tolerance']:.3g})")
-                else:
-                    print(f"    {d['metric']}: {d['reason']}")
-            if bad_checks:
-                for c in r["checks"]:
-                    if not c["passed"]:
-                        print(f"    check {c['name']}: value {c.get('value')}")
-            rows.append({"name": r["name"], "passed": ok, "checks": r["checks"], "drift": dr})
+                while todo or running:
+                    while todo and free:
+                        ch = free.pop()
+                        running[ex.submit(one, todo.pop(0), group, ch)] = ch
+                    done, _ = wait(running, return_when=FIRST_COMPLETED)
+                    for fut in done:
+                        free.append(running.pop(fut))
+                        fut.result()
+            except BaseException:
+                todo.clear()
+                group.close()          # Ctrl-C, SIGTERM: the runs under way end with their children
+                raise
+    rows = [rows[f.stem] for f in files if f.stem in rows]
+    failed = not all(r["passed"] for r in rows) or len(rows) < len(files)
     (out / "regress.json").write_text(json.dumps({"passed": not failed, "runs": rows}, indent=1, default=str))
     n_ok = sum(r["passed"] for r in rows)
     print(f"{n_ok} passed, {len(rows) - n_ok} failed ({time.monotonic() - t0:.0f} s)")

@@ -25,6 +25,7 @@ from sil.procs import ChildFailed, ProcessGroup, bus_reachable, out_dir, sigterm
 from sil.report import contact_warning, plots, report, thesis_rows
 
 DEG = 180.0 / math.pi
+PROGRESS_EVERY_S = 5.0    # not on a terminal: a progress line this often (the bar on a terminal)
 
 
 def check_scenario(path: str) -> dict:
@@ -51,7 +52,7 @@ def check_scenario(path: str) -> dict:
     return sc
 
 
-def run_one(scenario_path: str, out: Path, bus: str | None, group: ProcessGroup, progress: bool,
+def run_one(scenario_path: str, out: Path, bus: str | None, group: ProcessGroup, progress: str | None,
             realtime: bool = False, gcs: str | None = None, pace_x: float | None = None,
             params: str | None = None, hil_target: str | None = None, ap_extra: list[str] | None = None) -> dict:
     sc = configs.load("scenario", scenario_path)
@@ -107,6 +108,7 @@ def run_one(scenario_path: str, out: Path, bus: str | None, group: ProcessGroup,
                                           scenario_path, "--record", str(csv), "--log", str(log), "--progress",
                                           str(prog), *rt, *pace])
     t0 = time.monotonic()
+    last_line = t0
     while plant.poll() is None:
         if ap.poll() not in (None, 0):
             raise ChildFailed(f"{name}: the autopilot exited with status {ap.poll()}; its last output:\n{ap.tail()}",
@@ -114,12 +116,19 @@ def run_one(scenario_path: str, out: Path, bus: str | None, group: ProcessGroup,
         if progress and prog.exists():
             try:
                 now, total = (float(x) for x in prog.read_text().split())
+            except ValueError:
+                now = total = None
+            wall = time.monotonic()
+            if now is not None and progress == "bar":
                 bar = int(40 * now / total)
                 print(f"\r{name}: [{'#' * bar}{'.' * (40 - bar)}] {now:7.1f}/{total:.0f} s", end="", flush=True)
-            except ValueError:
-                pass
+            elif now is not None and wall - last_line >= PROGRESS_EVERY_S:
+                # a log (CI, a pipe): a whole line now and then, never a carriage return
+                last_line = wall
+                print(f"{name}: {now:.0f} of {total:.0f} s simulated, {now / max(wall - t0, 1e-9):.0f}x real time",
+                      flush=True)
         time.sleep(0.2)
-    if progress:
+    if progress == "bar":
         print()
     if plant.poll() != 0:
         # what did the autopilot make of it? it notices within its plant timeout and exits after
@@ -215,7 +224,7 @@ def main(argv: list[str] | None = None) -> int:
     if out is None:
         return 2
     results = []
-    tty = sys.stdout.isatty()
+    tty = "bar" if sys.stdout.isatty() else "lines"
     group = ProcessGroup(out / "logs")
     try:
         bus = args.bus

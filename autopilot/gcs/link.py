@@ -171,6 +171,20 @@ class GroundLink:
         except OSError:
             pass
 
+    def shutdown(self, reason: str) -> None:
+        """Before the process ends: what is still queued goes out (an item reached or a mode changed
+        in the last ticks, whose MISSION_ITEM_REACHED or STATUSTEXT the per-tick cap had not sent
+        yet), then a last STATUSTEXT saying the autopilot stops and why, then the link closes. A
+        ground station that has seen that text has seen everything before it (one UDP stream)."""
+        try:
+            self._events(self.ap.now_us)
+            self._text(SEVERITY_WARNING, f"autopilot stopped: {reason}")
+            while self.replies:
+                self.replies.popleft()()
+        except (OSError, mav.MAVError):
+            self.stats["bad"] += 1
+        self.close()
+
     def _recv_udp(self) -> object:
         """One message from a UDP link. A datagram holds whole messages: a frame left incomplete
         by one (garbage with a start byte, a truncated packet) is dropped before the next is

@@ -460,3 +460,29 @@ def test_ground_link_lost_failsafe(session):
     assert any(t.startswith("FAILSAFE gcs") for t in s.texts())
     s.run(150.0)                                   # and up it comes
     assert s.loop.plant.frame.depth <= 0.6 and s.ap.surface_mode.surfaced
+
+
+def test_shutdown_sends_what_is_queued_then_says_it_stops(session):
+    """An item reached and notes made in the last ticks: the per-tick send cap had not sent them
+    when the run ended (the MAVProxy session once logged MISSION_ITEM_REACHED 1, 2 but not 3). At
+    shutdown the link sends all of it, then its last word, and closes."""
+    s = session()
+    s.run(1.0)
+    s.collect()
+    s.inbox.clear()
+    ap = s.ap
+    ap.on_item_reached(0)
+    for k in range(12):                        # three times the per-tick cap
+        ap.note(f"note {k}")
+    s.link.shutdown("end of the run")
+    got = []
+    for _ in range(200):
+        m = s.gcs.recv_match(blocking=True, timeout=0.05)
+        if m is None:
+            break
+        got.append(m)
+    s.inbox.extend(got)
+    assert [m.seq for m in s.take("MISSION_ITEM_REACHED")] == [0]
+    texts = s.texts()
+    assert [t for t in texts if t.startswith("note")] == [f"note {k}" for k in range(12)]
+    assert texts[-1] == "autopilot stopped: end of the run"

@@ -129,6 +129,9 @@ def test_mavproxy_session(tmp_path):
         con.expect(r"DO_SET_MODE: ACCEPTED")
         out, _ = sil.communicate(timeout=120)
         assert sil.returncode == 0, out
+        # the vehicle's last word: everything it sent came before it, so MAVProxy has read (and
+        # logged) all of it; exiting before that lost the last MISSION_ITEM_REACHED under load
+        con.expect(r"autopilot stopped: end of the run", 30.0)
         con.send("exit")
         mp.stdin.close()                 # end of input also ends MAVProxy's console loop
         try:

@@ -242,7 +242,7 @@ def test_seabed_contact_is_called_out():
     assert contact_warning({"seabed_clearance_min_m": 3.2, "seabed_contact_s": 0.0}) is None
     assert contact_warning({"duration_s": 10.0}) is None                 # a run without a plant
     w = contact_warning({"seabed_clearance_min_m": -2.316, "seabed_contact_s": 21.2, "seabed_first_contact_s": 72.32})
-    assert "21.2 s from 72.3 s" in w and "2.32 m" in w and "no contact force" in w
+    assert "21.20 s from 72.32 s" in w and "2.316 m" in w and "no contact force" in w
     w = contact_warning({"seabed_clearance_min_m": -0.083, "seabed_contact_s": 40.5, "seabed_first_contact_s": 72.3,
                          "seabed_force_max_kn": 14.04})
-    assert "on the seabed for 40.5 s from 72.3 s" in w and "0.08 m" in w and "14.0 kN" in w
+    assert "on the seabed for 40.50 s from 72.30 s" in w and "0.083 m" in w and "14.04 kN" in w
