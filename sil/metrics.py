@@ -155,16 +155,17 @@ def metrics(data: np.ndarray, scenario: dict, plant_summary: dict, ap_status: di
         _err(whole, mode, (value - target)[sel], "_m")
         for k, val in whole.items():
             out[k[:-2] + "_whole_m"] = val
-    moving = settled & np.isin(kind, SPEED_MODES) & (speed_set > 0.0)
+    # speed: wherever a mode holds a speed (a hovering VBS-only run holds 0: its error is its drift)
+    held = settled & np.isin(kind, SPEED_MODES)
     sp_err = (col["u"] - speed_set)
-    sel = moving & before
+    sel = held & before
     if sel.any():
         out["speed_rms_err_mps"] = float(np.sqrt(np.mean(sp_err[sel] ** 2)))
         out["speed_max_err_mps"] = float(np.abs(sp_err[sel]).max())
         out["speed_mean_err_mps"] = float(sp_err[sel].mean())
-        out["thrust_zero_s"] = float((col["thrust"][sel] <= THRUST_ZERO_N).sum() * dt)
-    if moving.any():
-        out["speed_rms_err_whole_mps"] = float(np.sqrt(np.mean(sp_err[moving] ** 2)))
+        out["thrust_zero_s"] = float((col["thrust"][sel & (speed_set > 0.0)] <= THRUST_ZERO_N).sum() * dt)
+    if held.any():
+        out["speed_rms_err_whole_mps"] = float(np.sqrt(np.mean(sp_err[held] ** 2)))
 
     out["altitude_min_m"] = float(alt.min())
     fore = np.degrees(col["fin0"])

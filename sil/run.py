@@ -108,7 +108,7 @@ def run_one(scenario_path: str, out: Path, bus: str | None, group: ProcessGroup,
                                           scenario_path, "--record", str(csv), "--log", str(log), "--progress",
                                           str(prog), *rt, *pace])
     t0 = time.monotonic()
-    last_line = t0
+    last_line = -math.inf          # the first line as soon as the plant is under way
     while plant.poll() is None:
         if ap.poll() not in (None, 0):
             raise ChildFailed(f"{name}: the autopilot exited with status {ap.poll()}; its last output:\n{ap.tail()}",

@@ -126,7 +126,7 @@ def test_fig_3_16_at_1_5_m_s_is_limited_by_plane_authority():
     """At the thesis' 1.5 m/s our stern planes cannot hold 45 deg: with the NACA 0021 stand-in,
     cl(20 deg) = 0.99 gives 4 x 0.707 x 0.5 rho u^2 S cl x 3.2 m = 1.40 kNm of pitch moment, and
     the CoG 0.0925 m below the CoB restores 2260 kg g 0.0925 sin 45 = 1.45 kNm. The dive settles
-    near -42 deg with the planes saturated and takes ~1800 s instead of < 1100 s (README)."""
+    near -42 deg with the planes saturated and takes ~1800 s instead of < 1100 s (docs/model.md)."""
     loop, r = dive(1.5, 2000.0)
     t, z = r.col("t"), r.col("depth")
     theta_min = r.col("pitch").min() / DEG
@@ -139,7 +139,7 @@ def test_fig_3_16_at_1_5_m_s_is_limited_by_plane_authority():
 
 def test_fig_3_21_lawnmower_enters_every_hit_zone():
     """Lawnmower at 2 m/s; r0 = 2 L = 14.8 m. Legs 600 m, 400 m apart: the turning circle of this
-    vehicle with 20 deg of stern plane at 2 m/s is ~360 m across (no Munk moment, see README)."""
+    vehicle with 20 deg of stern plane at 2 m/s is ~360 m across (no Munk moment, see docs/model.md)."""
     loop = start(20.0, 2.0)
     items = lawnmower(100.0, 0.0, 0.0, 600.0, 400.0, 4, DEPTH, 20.0)
     loop.at(DT, lambda lp: lp.ap.start_mission(items))

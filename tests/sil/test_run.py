@@ -2,6 +2,7 @@
 exit codes 0 / 1 / 2, and nothing left running."""
 
 import json
+import re
 import subprocess
 import sys
 
@@ -57,7 +58,12 @@ def test_run_writes_everything_and_passes(tmp_path, software_bus):
     assert m["failsafes"] == 0 and m["failsafe_bits"] == 0
     for f in ("short_depth.csv", "short_depth.asc", "report.md", "trajectory.png", "energy_by_consumer.png"):
         assert (out / f).exists(), f
-    assert "short_depth: PASSED" in (out / "report.md").read_text()
+    report = (out / "report.md").read_text()
+    assert "- **short_depth** (PASSED)" in report and "## The runs side by side" in report
+    assert "| depth RMS error (m) |" in report and "| refused.can_ids_at_autopilot |" in report
+    assert "{" not in report.split("## short_depth")[1]           # no Python reprs of dicts
+    # not on a terminal: progress as whole lines (the first as soon as the plant is under way)
+    assert re.search(r"^short_depth: \d+ of 40 s simulated, \d+x real time$", r.stdout, re.M), r.stdout
 
 
 def test_failed_check_exits_1(tmp_path, software_bus):

@@ -1,7 +1,7 @@
 """Chapters 5 and 6 in closed loop: the rows of `python -m sil compare`, each judged as its note says.
 
 Where our model does not reproduce the thesis the test pins what it does instead, with the reason,
-so a change that moves it shows up (README, "VBS control").
+so a change that moves it shows up (docs/model.md, "VBS control").
 """
 
 import pytest
@@ -66,7 +66,7 @@ def test_guard_saves_the_energy_the_coupled_controller_spends_at_depth(rows):
     assert res["s6.3.3:guard"]["failure_s"] is None and res["s6.3.3:off"]["failure_s"] is not None
 
 
-# -------- where the model differs: pinned, with the reason in README "VBS control" -----------------
+# -------- where the model differs: pinned, with the reason in docs/model.md "VBS control" -----------------
 def test_vbs_only_depth_overshoots_when_hovering(rows):
     """Fig 5.21 (thesis: no overshoot, settled near 250 s). Hovering, ours overshoots by ~3.7 m and is
     within 0.5 m after ~490 s: the hull's heave drag (Table 2.2's Cd 0.025) hardly damps it and the pump
