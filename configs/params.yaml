@@ -121,6 +121,7 @@ not_parameters:
   mavlink.origin_lat_deg: "the NED origin: changing it in flight would move every mission item"
   mavlink.origin_lon_deg: "the NED origin: changing it in flight would move every mission item"
   mavlink.max_sends_per_tick: "the link task's own budget, fixed at start"
+  mavlink.max_msgs_per_s: "the link's bandwidth, fixed at start"
   mavlink.max_receives_per_tick: "the link task's own budget, fixed at start"
   mavlink.mission_timeout_s: "protocol timing, fixed at start"
   mavlink.signing_key_file: "the signing key is never set over the link"

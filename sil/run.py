@@ -56,6 +56,7 @@ def run_one(scenario_path: str, out: Path, bus: str | None, group: ProcessGroup,
             realtime: bool = False, gcs: str | None = None, pace_x: float | None = None,
             params: str | None = None, hil_target: str | None = None, ap_extra: list[str] | None = None) -> dict:
     sc = configs.load("scenario", scenario_path)
+    check_names(sc, scenario_path)
     name = sc["name"]
     if sc["kind"] == "tank_bench":
         # the autopilot's tank controller against the plant's tank at a fixed sea pressure, in this

@@ -162,8 +162,10 @@ def main(argv: list[str] | None = None) -> int:
             variants = [_draw(rng, base) for _ in range(args.monte_carlo)]
         from autopilot.core import load_config as load_ap
         from plant_sim.plant import load_plant_config
+        from sil.metrics import check_names
 
         for params, sc in variants:      # every variant complete and valid before any worker starts
+            check_names(sc, args.scenario)
             load_plant_config(overrides=sc["plant"] or None, overrides_source=f"{args.scenario} with {params}")
             load_ap(None, sc["autopilot"] or None, f"{args.scenario} with {params}")
     except configs.ConfigError as exc:

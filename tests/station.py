@@ -6,8 +6,9 @@ import subprocess
 import time
 
 os.environ.setdefault("MAVLINK20", "1")
-from pymavlink import mavutil  # noqa: E402
+from pymavlink import mavutil
 
+import configs  # noqa: E402
 from autopilot.gcs.link import GroundLink  # noqa: E402
 from sil.lockstep import InProcessLoop  # noqa: E402
 
@@ -46,7 +47,10 @@ class Session:
                                     "thrust": 31.4 * speed * speed}}}
         if plant_overrides:
             ov.update(plant_overrides)
-        self.loop = InProcessLoop(plant_overrides=ov, ap_overrides=ap_overrides)
+        # the loop runs many times faster than real time and the streams' rates are checked in
+        # simulated time: no wall-clock bandwidth limit here (tests/gcs/test_link.py tests the limit)
+        ap_ov = configs.deep_merge({"mavlink": {"max_msgs_per_s": 0.0}}, ap_overrides or {})
+        self.loop = InProcessLoop(plant_overrides=ov, ap_overrides=ap_ov)
         self.ap = self.loop.ap
         self.link = GroundLink(self.ap, f"udpout:127.0.0.1:{port}", param_file=param_file, signing_key=key)
         self.ap.link = self.link

@@ -104,6 +104,11 @@ class GroundLink:
         self.gcs_ids = frozenset(ml["gcs_system_ids"])
         self.origin = MI.Origin(ml["origin_lat_deg"], ml["origin_lon_deg"])
         self.max_send = ml["max_sends_per_tick"]
+        # the link's bandwidth on the wall clock: a token bucket of a quarter second's messages
+        self._rate_per_ns = ml["max_msgs_per_s"] * 1e-9
+        self._burst = max(float(self.max_send), 0.25 * ml["max_msgs_per_s"])
+        self._tokens = self._burst
+        self._tokens_ns = wall_ns()
         self.max_recv = ml["max_receives_per_tick"]
         self.mission_timeout_ns = int(ml["mission_timeout_s"] * 1e9)
         self.params = params or ParamTable()
@@ -232,6 +237,18 @@ class GroundLink:
         self._check_upload_timeout()
         self._events(now_us)
         budget = self.max_send
+        if self._rate_per_ns:
+            # what the link can carry since the last run: replies first, then the parameter list,
+            # then the streams (whose samples are skipped, not queued, when there is no room)
+            w = self.wall_ns()
+            tokens = self._tokens + (w - self._tokens_ns) * self._rate_per_ns
+            self._tokens_ns = w
+            if tokens > self._burst:
+                tokens = self._burst
+            if tokens < budget:
+                budget = int(tokens)
+            self._tokens = tokens
+        allowed = budget
         replies = self.replies
         while budget > 0 and replies:
             replies.popleft()()
@@ -251,7 +268,9 @@ class GroundLink:
                 s.send(now_us)
                 s.next_us = now_us + s.period_us if now_us - s.next_us >= s.period_us else s.next_us + s.period_us
                 budget -= 1
-        self.stats["tx"] += self.max_send - budget
+        self.stats["tx"] += allowed - budget
+        if self._rate_per_ns:
+            self._tokens -= allowed - budget
 
     def apply_pending(self) -> None:
         """Called by the autopilot before a tick's tasks: parameter sets take effect between ticks."""

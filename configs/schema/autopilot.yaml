@@ -130,6 +130,7 @@ mavlink:
   origin_lat_deg: {type: float, unit: deg, min: -90.0, max: 90.0, doc: "Latitude of the NED origin"}
   origin_lon_deg: {type: float, unit: deg, min: -180.0, max: 180.0, doc: "Longitude of the NED origin"}
   max_sends_per_tick: {type: int, min: 1, max: 64, doc: "Most telemetry messages sent in one telemetry task run"}
+  max_msgs_per_s: {type: float, unit: 1/s, min: 0.0, max: 1.0e6, doc: "The link's bandwidth in messages per wall-clock second (0: no limit): beyond it replies and events wait and stream samples are skipped, so a ground station is never sent more than it reads (a lockstep run at 20x would otherwise send its streams 20 times faster)"}
   max_receives_per_tick: {type: int, min: 1, max: 256, doc: "Most incoming messages handled in one telemetry task run"}
   mission_timeout_s: {type: float, unit: s, min: 0.1, max: 600.0, doc: "An upload abandons after this long without its next item"}
   signing_key_file: {type: str, doc: "MAVLink 2 signing key file ('' for none); refused when others can read it"}

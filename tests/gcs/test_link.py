@@ -486,3 +486,33 @@ def test_shutdown_sends_what_is_queued_then_says_it_stops(session):
     texts = s.texts()
     assert [t for t in texts if t.startswith("note")] == [f"note {k}" for k in range(12)]
     assert texts[-1] == "autopilot stopped: end of the run"
+
+
+def test_bandwidth_limit_on_the_wall_clock(session):
+    """A lockstep run at 20x real time would send its streams 20 times faster than configured and
+    a loaded ground station drops what its socket cannot hold (MAVProxy lost 107 of 21 555 messages
+    at 20x with two CPU hogs, once a MISSION_ITEM_REACHED). With ``max_msgs_per_s`` the link never
+    sends more than that a wall-clock second: replies and events first, the heartbeat first of the
+    streams, other stream samples skipped."""
+    s = session(ap_overrides={"mavlink": {"max_msgs_per_s": 100.0}})
+    s.run(1.0)
+    s.collect()
+    s.inbox.clear()
+    wall = [s.link.wall_ns()]
+
+    def clock():                     # 1 ms of wall time per telemetry run of 20 ms: 20x real time
+        wall[0] += 1_000_000
+        return wall[0]
+
+    s.link.wall_ns = clock
+    s.link._tokens_ns = wall[0]
+    s.link._tokens = 0.0
+    s.ap.note("a note the station must get")
+    tx0 = s.link.stats["tx"]
+    s.run(10.0)                      # 500 runs, 0.5 s of wall time: at most 50 messages
+    s.collect()
+    sent = s.link.stats["tx"] - tx0
+    assert len(s.inbox) == sent and 45 <= sent <= 50, sent
+    hb = [m for m in s.inbox if m.get_type() == "HEARTBEAT"]
+    assert 9 <= len(hb) <= 11                                  # 1 Hz of simulated time, kept
+    assert "a note the station must get" in s.texts()
