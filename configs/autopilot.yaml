@@ -103,7 +103,7 @@ mavlink:
   origin_lat_deg: 17.0                # the NED origin for GLOBAL_POSITION_INT and missions (the environment's
   origin_lon_deg: -162.0              #   T/S profile is for 17 N 162 W)
   max_sends_per_tick: 4               # telemetry spread over ticks: the link task stays inside its budget
-  max_msgs_per_s: 200.0               # the link's bandwidth on the wall clock (a 57600 baud radio: ~150-250);
+  max_msgs_per_s: 100.0               # the link's bandwidth on the wall clock (a 57600 baud radio: ~100-150);
                                       #   replies wait and stream samples are skipped beyond it (0: no limit)
   max_receives_per_tick: 16
   mission_timeout_s: 5.0              # an upload waiting this long for its next item is abandoned

@@ -82,6 +82,11 @@ def mission_file(path, norths, depth, speed):
     path.write_text("\n".join(lines) + "\n")
 
 
+def _logged(state, text):
+    """Whether MAVProxy's session tlog (under ``state``) holds ``text`` yet."""
+    return any(text in f.read_bytes() for f in state.rglob("session.tlog"))
+
+
 def test_mavproxy_session(tmp_path):
     port = free_udp_port()
     state = tmp_path / "mavproxy"
@@ -103,6 +108,7 @@ def test_mavproxy_session(tmp_path):
                                 "--params", str(params)],
                                stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, cwd=ROOT)
         con.expect(r"Detected vehicle 1:1", 60.0)
+        con.send("set flushlogs True")                     # the tlog written through as it goes
         con.send("mode")                                   # the submarine (ArduSub) mode table
         m = con.expect(r"Available modes:\s+(.*)")
         assert {"ALT_HOLD", "AUTO", "SURFACE", "MANUAL"} <= {x.strip() for x in m.group(1).split(",")}
@@ -129,9 +135,15 @@ def test_mavproxy_session(tmp_path):
         con.expect(r"DO_SET_MODE: ACCEPTED")
         out, _ = sil.communicate(timeout=120)
         assert sil.returncode == 0, out
-        # the vehicle's last word: everything it sent came before it, so MAVProxy has read (and
-        # logged) all of it; exiting before that lost the last MISSION_ITEM_REACHED under load
+        # the vehicle's last word: everything it sent came before it. MAVProxy writes its tlog from
+        # a queue in another thread and drops what is still queued when it exits: under load the
+        # log lagged seconds behind and lost its tail (once MISSION_ITEM_REACHED 3, reached at 243 s
+        # of 420). So wait until the log itself holds the last word before telling it to exit.
         con.expect(r"autopilot stopped: end of the run", 30.0)
+        deadline = time.monotonic() + 60.0
+        while not _logged(state, b"autopilot stopped: end of the run"):
+            assert time.monotonic() < deadline, "MAVProxy's tlog never caught up with what it received"
+            time.sleep(0.1)
         con.send("exit")
         mp.stdin.close()                 # end of input also ends MAVProxy's console loop
         try:
