@@ -22,3 +22,7 @@ checks:
   - {metric: task_vbs_p99_us, kind: max, limit: 400.0}
   - {metric: energy_total_kj, kind: max, limit: 80.7}   # measured 69.3 kJ, +15 % +1
   - {metric: depth_rms_m, kind: max, limit: 32.039}   # measured 29.081 m, +10 % +0.05
+  # speed, contact and ballast (docs/metrics.md): measured plus the margin stated. Speed within
+  # 0.1 m/s of the set point everywhere is the envelope issue's target, not yet met with the VBS
+  - {metric: speed_rms_err_mps, kind: max, limit: 0.155}   # measured 0.120 m/s, +20 % +0.01
+  - {metric: seabed_contact_s, kind: max, limit: 0.0}   # never on the seabed

@@ -27,3 +27,9 @@ checks:
   - {metric: task_vbs_p99_us, kind: max, limit: 400.0}
   - {metric: energy_total_kj, kind: max, limit: 109.0}   # measured 93.9 kJ, +15 % +1
   - {metric: altitude_rms_m, kind: max, limit: 0.914}   # measured 0.786 m, +10 % +0.05
+  # speed, contact and ballast (docs/metrics.md): measured plus the margin stated. Speed within
+  # 0.1 m/s of the set point everywhere is the envelope issue's target, not yet met with the VBS
+  - {metric: speed_rms_err_mps, kind: max, limit: 0.546}   # measured 0.446 m/s, +20 % +0.01
+  - {metric: seabed_contact_s, kind: max, limit: 0.0}   # never on the seabed
+  - {metric: thrust_zero_s, kind: max, limit: 636.0}   # measured 600.5 s at 0 N, +5 % +5 s
+  - {metric: vbs_at_limit_s, kind: max, limit: 379.0}   # measured 339.1 s, +10 % +5 s
