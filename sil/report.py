@@ -123,7 +123,8 @@ def report(results: list[dict], out: Path, figs: list[str], thesis: list[dict] |
                   "(`python -m sil compare` gives every row).", ""]
         verdict = {True: "holds", False: "**not reproduced**", None: "-"}
         lines += _table(["result", "metric", "thesis", "ours", "verdict", "criterion"],
-                        [[t["id"], t["metric"], _fmt(t["thesis"], "g"), _fmt(t["ours"]) + f" {t['unit']}",
+                        [[t["id"], t["metric"], _fmt(t["thesis"], "g"),
+                          "-" if t["ours"] is None else f"{_fmt(t['ours'])} {t['unit']}",
                           verdict[t["holds"]], t["note"] or "-"] for t in thesis]) + [""]
     if figs:
         lines += ["## Figures", ""] + [f"![{f}]({f})" for f in figs] + [""]
