@@ -4,8 +4,6 @@ import sys
 from hil_bridge.cli import main
 
 try:
-    code = main()
-except BrokenPipeError:     # the reader left (`... | head`): not an error, as the Python docs advise
+    sys.exit(main())
+except BrokenPipeError:     # the reader left (`... | head`): exit 0 quietly, as the Python docs advise
     os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
-    code = 0
-sys.exit(code)
