@@ -69,7 +69,9 @@ def _ticking_autopilot(link: bool = False) -> object:
         sink = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
         sink.bind(("127.0.0.1", 0))
         _sinks.append(sink)
-        ap.link = GroundLink(ap, f"udpout:127.0.0.1:{sink.getsockname()[1]}")
+        # the link's wall clock is the ticks' (1 s apart here): its bandwidth limit refills in
+        # step, so the send cap is reached every tick as on a link with room to spare
+        ap.link = GroundLink(ap, f"udpout:127.0.0.1:{sink.getsockname()[1]}", wall_ns=lambda: ap.now_us * 1000)
     return ap
 
 

@@ -18,6 +18,7 @@ import math
 import os
 import stat
 import time
+from array import array
 from collections import deque
 
 os.environ.setdefault("MAVLINK20", "1")
@@ -107,8 +108,10 @@ class GroundLink:
         # the link's bandwidth on the wall clock: a token bucket of a quarter second's messages
         self._rate_per_ns = ml["max_msgs_per_s"] * 1e-9
         self._burst = max(float(self.max_send), 0.25 * ml["max_msgs_per_s"])
-        self._tokens = self._burst
-        self._tokens_ns = wall_ns()
+        # kept in arrays: a float or an int attribute rebound every run would be a block left
+        # allocated by the tick (tests/autopilot/test_alloc.py)
+        self._tokens = array("d", [self._burst])
+        self._tokens_ns = array("q", [wall_ns()])
         self.max_recv = ml["max_receives_per_tick"]
         self.mission_timeout_ns = int(ml["mission_timeout_s"] * 1e9)
         self.params = params or ParamTable()
@@ -241,13 +244,13 @@ class GroundLink:
             # what the link can carry since the last run: replies first, then the parameter list,
             # then the streams (whose samples are skipped, not queued, when there is no room)
             w = self.wall_ns()
-            tokens = self._tokens + (w - self._tokens_ns) * self._rate_per_ns
-            self._tokens_ns = w
+            tokens = self._tokens[0] + (w - self._tokens_ns[0]) * self._rate_per_ns
+            self._tokens_ns[0] = w
             if tokens > self._burst:
                 tokens = self._burst
             if tokens < budget:
                 budget = int(tokens)
-            self._tokens = tokens
+            self._tokens[0] = tokens
         allowed = budget
         replies = self.replies
         while budget > 0 and replies:
@@ -270,7 +273,7 @@ class GroundLink:
                 budget -= 1
         self.stats["tx"] += allowed - budget
         if self._rate_per_ns:
-            self._tokens -= allowed - budget
+            self._tokens[0] -= allowed - budget
 
     def apply_pending(self) -> None:
         """Called by the autopilot before a tick's tasks: parameter sets take effect between ticks."""

@@ -505,8 +505,8 @@ def test_bandwidth_limit_on_the_wall_clock(session):
         return wall[0]
 
     s.link.wall_ns = clock
-    s.link._tokens_ns = wall[0]
-    s.link._tokens = 0.0
+    s.link._tokens_ns[0] = wall[0]
+    s.link._tokens[0] = 0.0
     s.ap.note("a note the station must get")
     tx0 = s.link.stats["tx"]
     s.run(10.0)                      # 500 runs, 0.5 s of wall time: at most 50 messages
