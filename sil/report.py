@@ -93,13 +93,72 @@ def thesis_rows(results: list[dict], out: Path) -> list[dict]:
     names = {r["name"] for r in results if r.get("data") is not None}
     jobs = [j for j, n in compare.SCENARIO_OF.items() if n in names]
     if not jobs:
-        return []
+        return chapter3_rows(results)
     res = dict(compare._from_run(j, out) for j in jobs)
     ids = {compare.SCENARIO_OF[j] for j in jobs}
     rows = compare.rows(res)
     # the rows of our scenarios only (a with-VBS row is judged against the run without, if present)
     prefix = {f"{n.split('_')[0]}.{n.split('_', 1)[1]}" if n.startswith("s6.") else n.split("_")[0] for n in ids}
-    return [r for r in rows if any(r["id"] == p or r["id"].startswith(p + ".") for p in prefix)]
+    return chapter3_rows(results) + [r for r in rows if any(r["id"] == p or r["id"].startswith(p + ".")
+                                                            for p in prefix)]
+
+
+def _first_at(t: np.ndarray, mask: np.ndarray, after: float) -> float | None:
+    idx = np.where(mask & (t >= after))[0]
+    return float(t[idx[0]] - after) if len(idx) else None
+
+
+def _row(id_: str, metric: str, thesis: float | None, ours: float | None, unit: str, holds: bool | None,
+         note: str) -> dict:
+    return {"id": id_, "metric": metric, "thesis": thesis, "ours": ours, "unit": unit, "holds": holds, "note": note}
+
+
+def chapter3_rows(results: list[dict]) -> list[dict]:
+    """Chapter 3's claims (RESULTS.md section 4) for the fig3 scenarios among ``results``, judged on
+    the thesis' own words; ``sil compare`` covers Chapters 5 and 6."""
+    out: list[dict] = []
+    for r in results:
+        if r.get("data") is None or not r["name"].startswith("fig3."):
+            continue
+        d, sc, name = r["data"], r["scenario_dict"], r["name"].split("_")[0]
+        t = d[:, COLUMNS.index("t")]
+        ev = next((e for e in sc["events"] if e["type"] == "command"), None)
+        if name == "fig3.4" and ev:
+            u, v = d[:, COLUMNS.index("u")], ev["speed"]
+            t95 = _first_at(t, u >= 0.95 * v, ev["t"])
+            out.append(_row(name, "t95_s", 20.0, t95, "s", t95 is not None and t95 <= 20.0,
+                            f"0 to {v:g} m/s 'reached in approximately 20 seconds'; criterion 95 % within 20 s"))
+            over = max(0.0, float(u.max() - v) / v * 100.0)
+            out.append(_row(name, "overshoot_pct", 0.0, over, "%", over < 0.5,
+                            "'with no overshoot'; criterion < 0.5 % (ours: the PI's zero, docs/model.md)"))
+        elif name == "fig3.8" and ev:
+            z = d[:, COLUMNS.index("depth")]
+            reach = _first_at(t, z >= ev["depth"], ev["t"])
+            out.append(_row(name, "reach_s", 60.0, reach, "s", reach is not None and reach <= 60.0,
+                            "20 m deeper 'within 60 s' at 2 m/s; criterion: the new depth reached within 60 s"))
+        elif name in ("fig3.14", "fig3.15") and ev:
+            col, target = ("pitch", ev["pitch_deg"]) if name == "fig3.14" else ("yaw", ev["heading_deg"])
+            y = d[:, COLUMNS.index(col)] * DEG
+            reach = _first_at(t, y >= 0.95 * target, ev["t"])
+            out.append(_row(name, "reach_s", 20.0, reach, "s", reach is not None and reach <= 20.0,
+                            f"0 to {target:g} deg, 'the desired set point ... within 20 seconds'; "
+                            "criterion 95 % within 20 s"))
+            peak = float(y[t >= ev["t"]].max())
+            out.append(_row(name, "peak_deg", target, peak, "deg", peak <= 1.05 * target,
+                            "'the derivative term ... remove[s] the overshoot'; criterion peak within 5 % "
+                            "(ours: the 1 deg/s planes, docs/model.md)"))
+        elif name == "fig3.16" and ev:
+            z = d[:, COLUMNS.index("depth")]
+            reach = _first_at(t, z >= ev["depth"] - 1.0, ev["t"])
+            out.append(_row(name, "reach_s", 1100.0, reach, "s", None,
+                            f"1000 m 'in < 1100 s' at 1.5 m/s; this scenario flies {ev['speed']:g} m/s: at 1.5 m/s "
+                            "ours takes ~1800 s, not reproduced (docs/model.md)"))
+        elif name == "fig3.21":
+            m = r["metrics"]
+            n, k = m.get("items_total"), m.get("items_acquired", 0)
+            out.append(_row(name, "items_acquired", n, k, "", n is not None and k == n,
+                            "lawnmower at 2 m/s, 'every hit zone entered'; criterion: every item acquired"))
+    return out
 
 
 def report(results: list[dict], out: Path, figs: list[str], thesis: list[dict] | None = None) -> None:

@@ -1,4 +1,4 @@
-# Fig 3.16: 1000 m dive pointing at the depth (at 2 m/s: see README)
+# Fig 3.16: 1000 m dive pointing at the depth (at 2 m/s: see docs/model.md)
 # Schema: configs/schema/scenario.yaml. Budgets: measured values plus the margin noted.
 name: fig3.16_dive
 description: Large depth change, 1000 m at 2 m/s; bow planes neutral beyond 50 m

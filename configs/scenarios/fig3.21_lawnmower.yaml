@@ -1,5 +1,5 @@
 # Fig 3.21: lawnmower at 2 m/s, four legs of 600 m, 400 m apart, at 20 m depth; r0 = 2 L = 14.8 m.
-# Legs are 400 m apart because the turning circle at 2 m/s with full stern plane is ~360 m (README).
+# Legs are 400 m apart because the turning circle at 2 m/s with full stern plane is ~360 m (docs/model.md).
 # Schema: configs/schema/scenario.yaml. Budgets: measured values plus the margin noted.
 name: fig3.21_lawnmower
 description: Lawnmower survey at 2 m/s and 20 m depth; every hit zone entered
