@@ -59,7 +59,7 @@ surface:
 vbs:
   strategy: {type: str, choices: ["off", mass, depth, pitch, depth_pitch, naive, coupled, guard], doc: "Where the tanks' mass set points come from (autopilot/vbs.py)"}
   air_mode: {type: str, choices: [static, expanded, assist, regen], doc: "Air-side mode (Section 5.2); regen needed least energy in the thesis"}
-  regen_policy: {type: str, choices: [reserve, literal], doc: "literal: Fig. 5.8 as drawn (regen whenever P_a > P_c while pumping in); reserve: only while the charge tank can still hold P_a above the sea (README)"}
+  regen_policy: {type: str, choices: [reserve, literal], doc: "literal: Fig. 5.8 as drawn (regen whenever P_a > P_c while pumping in); reserve: only while the charge tank can still hold P_a above the sea (docs/model.md)"}
   min_signal: {type: float, unit: "-", min: 0.0, max: 1.0, doc: "Below this |sig| the water side is No Flow (Fig. 5.4)"}
   free_flow_dp_kpa: {type: float, unit: kPa, min: 0.0, max: 10000.0, doc: "|dP| beyond which free flow beats the pump (Fig. 5.3: 275 kPa)"}
   sustain_kpa: {type: float, unit: kPa, min: 0.0, max: 10000.0, doc: "Air assist: P_a held this far above the sea while emptying (Section 5.2.1: 400 kPa)"}
