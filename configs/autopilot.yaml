@@ -37,7 +37,7 @@ surface: {pitch_deg: 20.0, speed: 1.0, done_depth_m: 0.5}
 vbs:
   strategy: "off"               # off for Chapter 3; the scenarios choose (coupled is the thesis' Section 6.2)
   air_mode: regen               # Section 5.2.3: the least energy of the four
-  regen_policy: reserve         # see README: Fig. 5.8 as drawn costs more than air assist at 30 MPa
+  regen_policy: reserve         # see docs/model.md: Fig. 5.8 as drawn costs more than air assist at 30 MPa
   min_signal: 0.02
   free_flow_dp_kpa: 275.0
   sustain_kpa: 400.0

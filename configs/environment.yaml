@@ -30,7 +30,7 @@ density:
 # Real seawater compresses 4.3-5.7e-6 /m, so with the STAR II hull (2.63e-6 /m) net buoyancy rises
 # monotonically with depth. With the profile above, 6.7e-6 /m gives the thesis' Fig. 2.7 shape (peak near
 # 400-500 m, negative below ~2070 m; RESULTS.md found 5.5e-6 with another profile). Its Chapter 6
-# scenarios (negatively buoyant at 4000 m) depend on that shape; see README, "Buoyancy and depth".
+# scenarios (negatively buoyant at 4000 m) depend on that shape; see docs/model.md, "Buoyancy and depth".
 hull_compressibility: 6.7e-6    # 1/m
 current_ned: [0.0, 0.0, 0.0]    # m/s
 seabed:
