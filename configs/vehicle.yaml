@@ -46,6 +46,6 @@ power:
 model:
   added_mass: true
   coriolis: true
-  added_mass_coriolis: false    # the thesis' model; true is the complete potential-flow model (README)
+  added_mass_coriolis: false    # the thesis' model; true is the complete potential-flow model (docs/model.md)
   planes: true
   hydrostatics: true

@@ -56,6 +56,6 @@ power:
 model:
   added_mass: {type: bool, doc: "Include strip-theory added mass (off only for the Appendix A 'body force' runs)"}
   coriolis: {type: bool, doc: "Include the rigid-body Coriolis and centripetal terms"}
-  added_mass_coriolis: {type: bool, doc: "Include the added-mass Coriolis and centripetal terms (Munk moment); see README: the thesis' model has none, and with them its small, 1 deg/s fins cannot hold the hull"}
+  added_mass_coriolis: {type: bool, doc: "Include the added-mass Coriolis and centripetal terms (Munk moment); see docs/model.md: the thesis' model has none, and with them its small, 1 deg/s fins cannot hold the hull"}
   planes: {type: bool, doc: "Include hydroplane forces"}
   hydrostatics: {type: bool, doc: "Include weight and buoyancy (off: exactly neutral, no restoring moment)"}
