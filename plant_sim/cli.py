@@ -215,7 +215,7 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--memory-sim-s", type=float, default=3600.0, help="simulated seconds for the memory check")
     b.set_defaults(func=cmd_bench)
     n = sub.add_parser("node", help="run the plant as a node on a bus")
-    n.add_argument("--bus", required=True, help="bus spec (see README): auvbus:127.0.0.1:29537, socketcan:vcan0, ...")
+    n.add_argument("--bus", required=True, help="bus spec (docs/bus.md): auvbus:127.0.0.1:29537, socketcan:vcan0, ...")
     n.add_argument("--config", default=None, help="plant config (default configs/plant.yaml)")
     n.add_argument("--overrides", default=None, help="YAML with plant/vehicle/vbs/environment/sensors overrides")
     n.add_argument("--realtime", action="store_true", help="step on the wall clock instead of in lockstep")
