@@ -22,6 +22,11 @@ class LockstepClock:
     def __call__(self) -> int:
         return self.now_us
 
+    @property
+    def backward(self) -> int:
+        """PLANT_TIMEs refused for going back in time."""
+        return self._unwrap.backward
+
 
 class MonotonicClock:
     """Wall-clock monotonic time from the start of the process."""

@@ -447,6 +447,7 @@ class Autopilot:
                 "items_reached": list(self.items_reached), "failsafes": self.failsafes.status(),
                 "failsafe_bits": self.failsafe, "plant_lost_wall_s": self.plant_lost_wall_s,
                 "plant_stalls": self.failsafes.stalls, "stale_syncs": self.stale_syncs,
+                "time_backward": getattr(self.clock, "backward", 0),
                 "drop_weight": self.act.drop_weight,
                 "refused_ids": {f"0x{k:03X}": v for k, v in self.io.refused.items()},
                 "frames": self.sensors.frames, "bad_frames": self.sensors.bad_frames,

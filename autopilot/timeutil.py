@@ -22,14 +22,20 @@ def u32_after(a: int, b: int) -> bool:
 
 
 class Unwrapper:
-    """Turns a wrapping 32-bit time stream into an unbounded monotonic integer time."""
+    """Turns a wrapping 32-bit time stream into an unbounded monotonic integer time.
 
-    __slots__ = ("_last", "_total", "_started")
+    A value earlier than the last one (within half the range) is refused and counted in
+    ``backward``: it leaves the time and the reference it is measured from where they were. Taking
+    it as the new reference would count the way back up again as new time (100, 80, 120 used to
+    give 140, a forged or stale frame moving the clock ahead of the sender's)."""
+
+    __slots__ = ("_last", "_total", "_started", "backward")
 
     def __init__(self) -> None:
         self._last = 0
         self._total = 0
         self._started = False
+        self.backward = 0
 
     def update(self, wire: int) -> int:
         wire &= 0xFFFFFFFF
@@ -39,9 +45,11 @@ class Unwrapper:
             self._total = wire
             return wire
         d = u32_diff(wire, self._last)
+        if d < 0:
+            self.backward += 1
+            return self._total
         self._last = wire
-        if d > 0:
-            self._total += d
+        self._total += d
         return self._total
 
     @property

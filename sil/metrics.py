@@ -38,6 +38,7 @@ VEHICLE = (
     "vbs_at_limit_fore_s", "vbs_at_limit_aft_s", "speed_rms_err_mps", "speed_max_err_mps",
     "speed_mean_err_mps", "speed_rms_err_whole_mps", "thrust_zero_s", "energy_total_kj", "energy_vbs_kj",
     "rt_factor", "rx_bad_frames", "overruns", "slips", "skips", "late_ticks", "plant_stalls", "stale_syncs",
+    "time_backward",
     "mode_changes", "final_mode", "final_mode_depth", "items_reached", "items_acquired", "items_total",
     "failsafes", "failsafe_bits", "failsafe_first", "failsafe_first_s", "failsafe_delay_s", "surfaced_t_s",
     "surface_after_failsafe_s", "refused", "refused_frames", "seabed_clearance_min_m", "seabed_contact_s",
@@ -204,6 +205,7 @@ def metrics(data: np.ndarray, scenario: dict, plant_summary: dict, ap_status: di
         out["late_ticks"] = int(ap_status.get("late_ticks", 0))   # lockstep: ticks whose own work overran
         out["plant_stalls"] = int(ap_status.get("plant_stalls", 0))  # lockstep: plant silences that ended
         out["stale_syncs"] = int(ap_status.get("stale_syncs", 0))    # lockstep: steps the plant sent again
+        out["time_backward"] = int(ap_status.get("time_backward", 0))  # lockstep: PLANT_TIMEs back in time
         for tk in tasks:
             out[f"task_{tk['name']}_p99_us"] = tk["p99_us"]
         out["mode_changes"] = len(ap_status.get("mode_log", []))

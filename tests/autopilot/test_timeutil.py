@@ -32,3 +32,12 @@ def test_lockstep_clock_ignores_a_stale_time():
     assert c.set_wire(0xFFFFFFF0) == 0xFFFFFFF0
     assert c.set_wire(0x10) == 0xFFFFFFF0 + 0x20    # across the wrap
     assert c.set_wire(0x08) == 0xFFFFFFF0 + 0x20    # older frame: time does not go back
+
+
+def test_time_that_goes_back_is_refused_and_counted():
+    """100, 80, 120: 80 is refused (counted), and 120 is 20 us after 100, not 40 after 80 (which
+    put a lockstep autopilot 58.6 s ahead of its plant with one forged PLANT_TIME)."""
+    un = Unwrapper()
+    assert [un.update(x) for x in (100, 80, 120)] == [100, 100, 120]
+    assert un.backward == 1
+    assert un.update(120) == 120 and un.backward == 1          # the same time again is not backwards
