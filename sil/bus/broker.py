@@ -24,6 +24,7 @@ import struct
 import sys
 import time
 
+ACCEPT_PAUSE_S = 0.2          # a listener rests this long after a failed accept (no descriptors left)
 RECORD = struct.Struct("<IBB2x8s")   # id (bit 31: extended), flags, dlc, pad, data
 REC_LEN = RECORD.size
 HELLO = b"AUVB"
@@ -95,12 +96,27 @@ class Broker:
         self.forwarded = 0
         self.dropped = 0
         self.bad_input = 0
+        self.accept_errors = 0
+        self._paused: list = []          # listeners resting after a failed accept: (sock, kind, until, errno)
         self._rbuf = bytearray(262144)
         self._rview = memoryview(self._rbuf)
 
     # -------------------------------------------------------------- plumbing
     def _accept(self, ls: socket.socket, kind: str) -> None:
-        sock, addr = ls.accept()
+        try:
+            sock, addr = ls.accept()
+        except (BlockingIOError, InterruptedError):
+            return
+        except OSError as exc:
+            # out of descriptors (EMFILE, ENFILE) or memory: refuse this one, counted, and stop
+            # listening for a moment (the pending connection would wake the loop at once again)
+            self.accept_errors += 1
+            self._paused.append((ls, kind, time.monotonic() + ACCEPT_PAUSE_S, exc.errno))
+            try:
+                self.sel.unregister(ls)
+            except (KeyError, ValueError):
+                pass
+            return
         sock.setblocking(False)
         if sock.family in (socket.AF_INET, socket.AF_INET6):
             sock.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
@@ -227,13 +243,16 @@ class Broker:
             try:
                 ids, dlc = cmd[1], int(cmd[2], 16)
                 fid = int(ids, 16)
+                ext = len(ids) > 3
                 data = bytes(int(b, 16) for b in cmd[3:3 + dlc])
-                if not 0 <= dlc <= 8 or len(data) != dlc:
+                # a CAN id is 11 bits (3 hex digits) or 29 (extended); a sign, a longer id or a byte
+                # over 0xFF is not a frame (a struct.error here used to take the whole bus down)
+                if not (0 <= dlc <= 8 and len(data) == dlc and 0 <= fid <= (0x1FFFFFFF if ext else 0x7FF)
+                        and ids.isalnum() and all(b.isalnum() for b in cmd[3:3 + dlc])):
                     raise ValueError
             except ValueError:
                 self.bad_input += 1
                 return
-            ext = len(ids) > 3
             self._broadcast(c, RECORD.pack(fid, FLAG_EXT if ext else 0, dlc, data))
         elif op in ("echo",):
             self._queue(c, b"< echo >")
@@ -250,6 +269,13 @@ class Broker:
 
     def poll_once(self, timeout_s: float) -> int:
         """One pass of the loop: accept, write and read what is ready; returns the events handled."""
+        if self._paused:
+            now = time.monotonic()
+            for item in [p for p in self._paused if p[2] <= now]:
+                self._paused.remove(item)
+                self.sel.register(item[0], selectors.EVENT_READ, ("listen", item[1]))
+            if self._paused:
+                timeout_s = min(timeout_s, max(0.0, min(p[2] for p in self._paused) - now))
         events_seen = self.sel.select(timeout_s)
         for key, events in events_seen:
             tag, obj = key.data

@@ -167,3 +167,60 @@ def test_last_frames_of_a_client_that_left_are_forwarded(tmp_path):
         for s in socks:
             s.close()
         br.close()
+
+
+@pytest.mark.parametrize("line", [b"< send -90 1 00 >", b"< send 100000000 1 00 >", b"< send 800 1 00 >",
+                                  b"< send 123 1 100 >", b"< send +12 1 00 >", b"< send 123 9 00 >"])
+def test_a_malformed_send_is_refused_and_counted(tmp_path, line):
+    """A negative id, one of 2^32 or more, an 11-bit id over 0x7FF, a byte over 0xFF: refused and
+    counted (a struct.error in the broker took the bus, and both nodes, down), the next frame
+    goes through."""
+    from sil.bus.broker import Broker
+
+    br = Broker(scd_port=0, bin_port=-1)
+    s = socket.create_connection(("127.0.0.1", br.ports["scd"]), timeout=2)
+    try:
+        while not br.channels and not br.poll_once(0.2):
+            pass
+        s.sendall(b"< open vcan0 >< rawmode >" + line + b"< send 123 1 2A >")
+        while br.bad_input == 0 or sum(c.frames_in for c in br.channels.get("vcan0", ())) == 0:
+            br.poll_once(0.5)
+        assert br.bad_input == 1
+        assert sum(c.frames_in for c in br.channels["vcan0"]) == 1
+    finally:
+        s.close()
+        br.close()
+
+
+def test_out_of_descriptors_on_accept_is_survived(tmp_path, monkeypatch):
+    """EMFILE on accept (a flood of connections): refused and counted, the listener rests 0.2 s
+    instead of spinning, and accepts again after."""
+    import errno
+
+    from sil.bus import broker as B
+
+    br = B.Broker(scd_port=-1, bin_port=-1, unix_path=str(tmp_path / "bus.sock"))
+    ls = br.listeners[0]
+    real_accept = socket.socket.accept
+    calls = []
+
+    def accept(self):
+        if self is ls and not calls:
+            calls.append(1)
+            raise OSError(errno.EMFILE, "Too many open files")
+        return real_accept(self)
+
+    monkeypatch.setattr(socket.socket, "accept", accept)
+    s = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
+    try:
+        s.connect(str(tmp_path / "bus.sock"))
+        while not br.accept_errors:
+            br.poll_once(0.5)
+        assert br._paused                                 # resting, not spinning on the listener
+        s.sendall(B.HELLO + b"\x01" + bytes([5]) + b"vcan0")
+        while not br.channels.get("vcan0"):
+            br.poll_once(0.5)                             # accepted once the rest is over
+        assert br.accept_errors == 1 and not br._paused
+    finally:
+        s.close()
+        br.close()
