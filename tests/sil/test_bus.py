@@ -180,11 +180,11 @@ def test_a_malformed_send_is_refused_and_counted(tmp_path, line):
     br = Broker(scd_port=0, bin_port=-1)
     s = socket.create_connection(("127.0.0.1", br.ports["scd"]), timeout=2)
     try:
-        while not br.channels and not br.poll_once(0.2):
-            pass
         s.sendall(b"< open vcan0 >< rawmode >" + line + b"< send 123 1 2A >")
-        while br.bad_input == 0 or sum(c.frames_in for c in br.channels.get("vcan0", ())) == 0:
-            br.poll_once(0.5)
+        for _ in range(200):         # passes of the loop, each at most 0.05 s
+            if sum(c.frames_in for c in br.channels.get("vcan0", ())):
+                break
+            br.poll_once(0.05)
         assert br.bad_input == 1
         assert sum(c.frames_in for c in br.channels["vcan0"]) == 1
     finally:
@@ -214,12 +214,16 @@ def test_out_of_descriptors_on_accept_is_survived(tmp_path, monkeypatch):
     s = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
     try:
         s.connect(str(tmp_path / "bus.sock"))
-        while not br.accept_errors:
-            br.poll_once(0.5)
-        assert br._paused                                 # resting, not spinning on the listener
+        for _ in range(100):
+            if br.accept_errors:
+                break
+            br.poll_once(0.05)
+        assert br.accept_errors == 1 and br._paused       # resting, not spinning on the listener
         s.sendall(B.HELLO + b"\x01" + bytes([5]) + b"vcan0")
-        while not br.channels.get("vcan0"):
-            br.poll_once(0.5)                             # accepted once the rest is over
+        for _ in range(100):
+            if br.channels.get("vcan0"):
+                break
+            br.poll_once(0.05)                            # accepted once the rest is over
         assert br.accept_errors == 1 and not br._paused
     finally:
         s.close()
