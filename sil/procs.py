@@ -24,10 +24,27 @@ class ChildFailed(RuntimeError):
         self.status = status
 
 
+# Run first in each Python child: ask the kernel for SIGTERM when the harness dies (even by kill -9,
+# which no handler of ours sees), then become the real command. prctl(PR_SET_PDEATHSIG) survives
+# the exec; a parent already gone before the request is caught by the getppid check.
+_DIE_WITH_PARENT = (
+    "import ctypes, os, signal, sys\n"
+    "if ctypes.CDLL(None, use_errno=True).prctl(1, signal.SIGTERM) == 0 and os.getppid() != PARENT:\n"
+    "    sys.exit(1)\n"
+    "os.execv(sys.executable, [sys.executable] + sys.argv[1:])\n")
+
+
+def _with_parent_watch(argv: list[str]) -> list[str]:
+    if sys.platform != "linux" or not argv or argv[0] != sys.executable:
+        return argv
+    return [sys.executable, "-c", _DIE_WITH_PARENT.replace("PARENT", str(os.getpid())), *argv[1:]]
+
+
 class Child:
     def __init__(self, name: str, argv: list[str], log_dir: Path, env: dict | None = None) -> None:
         self.name = name
         self.argv = argv
+        argv = _with_parent_watch(argv)
         self.out_path = log_dir / f"{name}.out"
         self.err_path = log_dir / f"{name}.err"
         self._out = open(self.out_path, "w", encoding="utf-8")  # noqa: SIM115 - closed in close()

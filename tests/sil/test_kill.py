@@ -118,3 +118,36 @@ def test_sil_run_reports_a_killed_process(tmp_path, victim):
         assert "the autopilot exited with status -9" in err
 
     assert not mentioning(str(path)), "processes of the run left behind"
+
+
+def test_sil_run_killed_with_9_leaves_nothing_running(tmp_path):
+    """``kill -9`` of `sil run` runs no handler of its: its bus, plant and autopilot used to run on
+    (the bus forever, with its socket). Each child asks the kernel for SIGTERM when its parent dies
+    (PR_SET_PDEATHSIG) and ends."""
+    import subprocess
+
+    import yaml
+
+    import configs
+
+    sc = yaml.safe_load(configs.path("scenarios/fig3.16_dive.yaml").read_text())
+    sc["name"] = "long_dive"
+    p = tmp_path / "long_dive.yaml"
+    p.write_text(yaml.safe_dump(sc))
+    out = tmp_path / "o"
+    run = subprocess.Popen([sys.executable, "-m", "sil", "run", str(p), "--out", str(out)],
+                           stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    try:
+        progressing(out / ".long_dive.progress", 5.0)
+        kids = [pid for pid in mentioning(str(tmp_path)) if pid != run.pid]
+        assert len(kids) >= 3, commands()              # the bus, the plant and the autopilot
+        os.kill(run.pid, signal.SIGKILL)
+        run.wait(10)
+        end = time.monotonic() + 30.0
+        while mentioning(str(tmp_path)) and time.monotonic() < end:
+            time.sleep(0.05)
+        assert not mentioning(str(tmp_path)), {pid: commands().get(pid) for pid in mentioning(str(tmp_path))}
+    finally:
+        if run.poll() is None:
+            run.kill()
+            run.wait(10)
