@@ -129,35 +129,39 @@ def main(argv: list[str] | None = None) -> int:
             rows[r["name"]] = {"name": r["name"], "passed": ok, "checks": r["checks"], "drift": dr}
             print("\n".join(lines), flush=True)
 
-    with ProcessGroup(out / "logs") as group:
-        bus = args.bus
-        if bus is None:
-            _, ports = group.start_bus()
-            bus = f"auvbus:{ports['unix']}"
-        if workers > 1 and not bus.startswith(("auvbus:", "socketcand:")):
-            print(f"sil regress: --bus {bus} is one bus that parallel runs would share: running one at a time",
-                  flush=True)
-            workers = 1
-        print(f"sil regress: {len(files)} scenarios on {workers} worker{'s' if workers > 1 else ''}", flush=True)
-        # each worker its own channel of the software bus: parallel runs never see each other's frames
-        chans = [bus if workers == 1 else channel_of(bus, f"regress{k}") for k in range(workers)]
-        todo = list(files)
-        free = list(chans)
-        with ThreadPoolExecutor(max_workers=workers) as ex:
-            running: dict = {}
-            try:
-                while todo or running:
-                    while todo and free:
-                        ch = free.pop()
-                        running[ex.submit(one, todo.pop(0), group, ch)] = ch
-                    done, _ = wait(running, return_when=FIRST_COMPLETED)
-                    for fut in done:
-                        free.append(running.pop(fut))
-                        fut.result()
-            except BaseException:
-                todo.clear()
-                group.close()          # Ctrl-C, SIGTERM: the runs under way end with their children
-                raise
+    try:
+        with ProcessGroup(out / "logs") as group:
+            bus = args.bus
+            if bus is None:
+                _, ports = group.start_bus()
+                bus = f"auvbus:{ports['unix']}"
+            if workers > 1 and not bus.startswith(("auvbus:", "socketcand:")):
+                print(f"sil regress: --bus {bus} is one bus that parallel runs would share: running one at a time",
+                      flush=True)
+                workers = 1
+            print(f"sil regress: {len(files)} scenarios on {workers} worker{'s' if workers > 1 else ''}", flush=True)
+            # each worker its own channel of the software bus: parallel runs never see each other's frames
+            chans = [bus if workers == 1 else channel_of(bus, f"regress{k}") for k in range(workers)]
+            todo = list(files)
+            free = list(chans)
+            with ThreadPoolExecutor(max_workers=workers) as ex:
+                running: dict = {}
+                try:
+                    while todo or running:
+                        while todo and free:
+                            ch = free.pop()
+                            running[ex.submit(one, todo.pop(0), group, ch)] = ch
+                        done, _ = wait(running, return_when=FIRST_COMPLETED)
+                        for fut in done:
+                            free.append(running.pop(fut))
+                            fut.result()
+                except BaseException:
+                    todo.clear()
+                    group.close()          # Ctrl-C, SIGTERM: the runs under way end with their children
+                    raise
+    except KeyboardInterrupt:
+        print("sil regress: interrupted; children stopped", file=sys.stderr)
+        return 1
     rows = [rows[f.stem] for f in files if f.stem in rows]
     failed = not all(r["passed"] for r in rows) or len(rows) < len(files)
     (out / "regress.json").write_text(json.dumps({"passed": not failed, "runs": rows}, indent=1, default=str))
