@@ -130,7 +130,8 @@ class GroundLink:
                                     allow_unsigned_callback=lambda _m, msg_id: msg_id in UNSIGNED_OK)
         self.replies: deque = deque(maxlen=64)          # callables sending one message each
         self.stats = {"rx": 0, "tx": 0, "bad": 0, "rejected_signature": 0, "denied_sysid": 0, "commands": 0,
-                      "param_sets": 0, "param_refused": 0, "missions_accepted": 0, "missions_refused": 0}
+                      "param_sets": 0, "param_refused": 0, "missions_accepted": 0, "missions_refused": 0,
+                      "unsigned_heartbeats": 0}
         self.gcs_last_ns = 0
         self.gcs_sysid = 0
         self._text_id = 0
@@ -343,6 +344,11 @@ class GroundLink:
                 self.stats["bad"] += 1
             return
         if t == "HEARTBEAT":
+            if self.signing and not m.get_signed():
+                # taken unsigned (a station may say hello before it signs), but only a verified
+                # signature proves the station is there: anyone can send an unsigned heartbeat
+                self.stats["unsigned_heartbeats"] += 1
+                return
             if m.get_srcSystem() in self.gcs_ids and m.type == mav.MAV_TYPE_GCS:
                 self.gcs_last_ns = self.wall_ns()
                 self.gcs_sysid = m.get_srcSystem()

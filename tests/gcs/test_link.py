@@ -516,3 +516,18 @@ def test_bandwidth_limit_on_the_wall_clock(session):
     hb = [m for m in s.inbox if m.get_type() == "HEARTBEAT"]
     assert 9 <= len(hb) <= 11                                  # 1 Hz of simulated time, kept
     assert "a note the station must get" in s.texts()
+
+
+def test_with_signing_only_a_signed_heartbeat_proves_the_station_is_there(session, tmp_path):
+    """Unsigned heartbeats are let through for the hello, but anyone can send one: with signing on
+    they used to keep the ground-link-loss failsafe from latching. Only signed ones count."""
+    key = read_signing_key(key_file(tmp_path, "sea trial key"))
+    s = session(key=key)
+    for _ in range(3):
+        s.gcs.mav.heartbeat_send(mav.MAV_TYPE_GCS, mav.MAV_AUTOPILOT_INVALID, 0, 0, 0)
+        s.run(0.2)
+    assert s.link.gcs_last_ns == 0 and s.link.stats["unsigned_heartbeats"] >= 3
+    s.gcs.setup_signing(key, sign_outgoing=True)
+    s.gcs.mav.heartbeat_send(mav.MAV_TYPE_GCS, mav.MAV_AUTOPILOT_INVALID, 0, 0, 0)
+    s.run(0.2)
+    assert s.link.gcs_last_ns > 0 and s.link.gcs_sysid == 255
