@@ -51,17 +51,11 @@ class InProcessLoop:
         self.exchange()
 
     def exchange(self) -> None:
-        """The autopilot answers the step just published; the plant applies its answer.
-
-        The autopilot also reads what waited for it, such as a copy of an earlier step the plant
-        re-sent after a pause, which it answers again without flying it: it is driven until it
-        has answered this step."""
-        ap, want = self.ap, self.plant.step_index & 0xFFFFFFFF
-        while True:
-            if not ap.lockstep_once(timeout_s=1.0):
-                raise RuntimeError("autopilot did not answer in lockstep")
-            if ap.answered_step == want:
-                break
+        """The autopilot answers the step just published; the plant applies its answer. What waited
+        for the autopilot before it, such as a copy of an earlier step the plant re-sent after a
+        pause, it answers again without flying it (``Autopilot.lockstep_once``)."""
+        if not self.ap.lockstep_once(timeout_s=1.0):
+            raise RuntimeError("autopilot did not answer in lockstep")
         self.node.wait_sync(self.plant.step_index)
 
     def run(self, duration_s: float, record: bool = True) -> Recorder:

@@ -122,10 +122,11 @@ def set_points(t: np.ndarray, scenario: dict, reached: list[tuple[float, int]], 
     return kind, target, speed
 
 
-def _err(out: dict, name: str, err: np.ndarray, unit: str) -> None:
+def _err(out: dict, name: str, err: np.ndarray, part: str = "") -> None:
+    """``NAME_rmsPART_m`` and ``NAME_max_errPART_m`` of the errors ``err`` (none if there are none)."""
     if len(err):
-        out[f"{name}_rms{unit}"] = float(np.sqrt(np.mean(err ** 2)))
-        out[f"{name}_max_err{unit}"] = float(np.abs(err).max())
+        out[f"{name}_rms{part}_m"] = float(np.sqrt(np.mean(err ** 2)))
+        out[f"{name}_max_err{part}_m"] = float(np.abs(err).max())
 
 
 def metrics(data: np.ndarray, scenario: dict, plant_summary: dict, ap_status: dict | None,
@@ -151,11 +152,8 @@ def metrics(data: np.ndarray, scenario: dict, plant_summary: dict, ap_status: di
     # tracking: up to the first failsafe, and over the whole run
     for mode, value in (("altitude", alt), ("depth", col["depth"])):
         sel = settled & (kind == mode)
-        _err(out, mode, (value - target)[sel & before], "_m")
-        whole = {}
-        _err(whole, mode, (value - target)[sel], "_m")
-        for k, val in whole.items():
-            out[k[:-2] + "_whole_m"] = val
+        _err(out, mode, (value - target)[sel & before])
+        _err(out, mode, (value - target)[sel], "_whole")
     # speed: wherever a mode holds a speed (a hovering VBS-only run holds 0: its error is its drift)
     held = settled & np.isin(kind, SPEED_MODES)
     sp_err = (col["u"] - speed_set)

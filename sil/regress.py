@@ -94,7 +94,7 @@ def main(argv: list[str] | None = None) -> int:
     if out is None or (args.update and out_dir(args.baselines, "sil regress", "--baselines") is None):
         return 2
     workers = max(1, args.workers)
-    rows: dict[str, dict] = {}
+    by_name: dict[str, dict] = {}
     t0 = time.monotonic()
     lock = threading.Lock()
 
@@ -103,7 +103,7 @@ def main(argv: list[str] | None = None) -> int:
             r = run_one(str(f), out, bus, group, progress="lines")
         except (ChildFailed, configs.ConfigError) as exc:
             with lock:
-                rows[f.stem] = {"name": f.stem, "passed": False, "error": str(exc)}
+                by_name[f.stem] = {"name": f.stem, "passed": False, "error": str(exc)}
                 print(f"{f.stem}: ERROR {exc}", flush=True)
             return
         base_path = baselines / f"{r['name']}.json"
@@ -126,7 +126,7 @@ def main(argv: list[str] | None = None) -> int:
             if not c["passed"]:
                 lines.append(f"    check {c['name']}: value {c.get('value')}")
         with lock:
-            rows[r["name"]] = {"name": r["name"], "passed": ok, "checks": r["checks"], "drift": dr}
+            by_name[r["name"]] = {"name": r["name"], "passed": ok, "checks": r["checks"], "drift": dr}
             print("\n".join(lines), flush=True)
 
     try:
@@ -162,7 +162,7 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("sil regress: interrupted; children stopped", file=sys.stderr)
         return 1
-    rows = [rows[f.stem] for f in files if f.stem in rows]
+    rows = [by_name[f.stem] for f in files if f.stem in by_name]
     failed = not all(r["passed"] for r in rows) or len(rows) < len(files)
     (out / "regress.json").write_text(json.dumps({"passed": not failed, "runs": rows}, indent=1, default=str))
     n_ok = sum(r["passed"] for r in rows)

@@ -98,7 +98,8 @@ def thesis_rows(results: list[dict], out: Path) -> list[dict]:
     ids = {compare.SCENARIO_OF[j] for j in jobs}
     rows = compare.rows(res)
     # the rows of our scenarios only (a with-VBS row is judged against the run without, if present)
-    prefix = {f"{n.split('_')[0]}.{n.split('_', 1)[1]}" if n.startswith("s6.") else n.split("_")[0] for n in ids}
+    # the rows' ids: s6.3.1_vbs -> s6.3.1.vbs, fig6.8_coupled -> fig6.8
+    prefix = {n.replace("_", ".") if n.startswith("s6.") else n.split("_")[0] for n in ids}
     return chapter3_rows(results) + [r for r in rows if any(r["id"] == p or r["id"].startswith(p + ".")
                                                             for p in prefix)]
 
@@ -230,7 +231,7 @@ def plots(results: list[dict], out: Path) -> list[str]:
         c = f"C{i}"
         n = r["name"]
         t = col(r, "t")
-        cfg = load_config(None, r.get("autopilot") or None, "report")
+        cfg = load_config(None, r["scenario_dict"]["autopilot"] or None, "report")
         kind, target, speed = set_points(t, r["scenario_dict"], r.get("reached", []), cfg["cruise_speed"],
                                          col(r, "depth"))
         ax[0].plot(t, col(r, "depth"), color=c, label=f"{n} depth")

@@ -179,7 +179,7 @@ def run_one(scenario_path: str, out: Path, bus: str | None, group: ProcessGroup,
         prog.unlink()
     return {"name": name, "scenario": scenario_path, "description": sc["description"], "wall_s": time.monotonic() - t0,
             "passed": all(c["passed"] for c in checks), "metrics": mets, "checks": checks, "data": data,
-            "command": sc["command"], "scenario_dict": sc, "autopilot": sc["autopilot"],
+            "command": sc["command"], "scenario_dict": sc,
             "reached": [(t_us * 1e-6, i) for t_us, i in (st or {}).get("items_reached", [])]}
 
 
@@ -258,7 +258,7 @@ def main(argv: list[str] | None = None) -> int:
         thesis = []
     report(results, out, figs, thesis)
     summary = {"passed": all(r["passed"] for r in results),
-               "runs": [{k: v for k, v in r.items() if k not in ("data", "scenario_dict", "reached", "autopilot")}
+               "runs": [{k: v for k, v in r.items() if k not in ("data", "scenario_dict", "reached")}
                         for r in results]}
     if len(results) == 1:
         summary.update({"metrics": results[0]["metrics"], "checks": results[0]["checks"]})

@@ -97,7 +97,7 @@ class Broker:
         self.dropped = 0
         self.bad_input = 0
         self.accept_errors = 0
-        self._paused: list = []          # listeners resting after a failed accept: (sock, kind, until, errno)
+        self._paused: list = []          # listeners resting after a failed accept: (sock, kind, until)
         self._rbuf = bytearray(262144)
         self._rview = memoryview(self._rbuf)
 
@@ -107,11 +107,11 @@ class Broker:
             sock, addr = ls.accept()
         except (BlockingIOError, InterruptedError):
             return
-        except OSError as exc:
+        except OSError:
             # out of descriptors (EMFILE, ENFILE) or memory: refuse this one, counted, and stop
             # listening for a moment (the pending connection would wake the loop at once again)
             self.accept_errors += 1
-            self._paused.append((ls, kind, time.monotonic() + ACCEPT_PAUSE_S, exc.errno))
+            self._paused.append((ls, kind, time.monotonic() + ACCEPT_PAUSE_S))
             try:
                 self.sel.unregister(ls)
             except (KeyError, ValueError):
