@@ -14,7 +14,8 @@ from autopilot.state import N_TANKS, Actuators, Sensors
 from configs.dbc import Contract
 
 RX = ("PLANT_TIME", "NAV_DEPTH", "NAV_ALTITUDE", "NAV_ATTITUDE", "NAV_RATES", "NAV_VELOCITY", "NAV_POSITION",
-      "VBS_FORE_STATE", "VBS_AFT_STATE", "POWER_STATE", "PLANE_FB_1", "PLANE_FB_2", "PLANT_HEARTBEAT")
+      "VBS_FORE_STATE", "VBS_AFT_STATE", "POWER_STATE", "PLANE_FB_1", "PLANE_FB_2", "PLANT_HEARTBEAT",
+      "NAV_BEAMS", "NAV_FORWARD")
 TX = ("ACT_PLANES_1", "ACT_PLANES_2", "VBS_FORE_CMD", "VBS_AFT_CMD", "AP_SYNC", "AP_HEARTBEAT", "AP_EMERGENCY")
 
 
@@ -87,6 +88,13 @@ class BusIO:
         elif kind == 12:
             s.plant_state, s.plant_faults = int(v[0]), int(v[1])
             s.t_plant = now_us
+        elif kind == 13:
+            b = s.beams
+            b[0], b[1], b[2], b[3] = v[0], v[1], v[2], v[3]
+            s.t_beams = now_us
+        elif kind == 14:
+            s.forward_range, s.forward_depression = v[0], v[1]
+            s.t_forward = now_us
         return False
 
     def _put(self, name: str) -> None:

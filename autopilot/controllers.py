@@ -25,7 +25,9 @@ def wrap_pi(a: float) -> float:
 
 class HydroplaneControl:
     __slots__ = ("thrust_pid", "depth_pid", "pitch_pid", "heading_pid", "fin_limit", "fore", "aft_1", "aft_2",
-                 "alpha_f", "alpha_pitch", "alpha_heading")
+                 "alpha_f", "alpha_pitch", "alpha_heading",
+                 "thrust_min", "brake_margin", "braking", "sched_on", "sched_ref", "sched_lo", "sched_hi",
+                 "sched_tau", "speed_filt", "scale", "_base", "_have_speed")
 
     def __init__(self, cfg: dict) -> None:
         lim = cfg["fins"]["limit_deg"] * DEG
@@ -37,6 +39,10 @@ class HydroplaneControl:
         self.aft_1 = tuple(cfg["fins"]["aft_1"])
         self.aft_2 = tuple(cfg["fins"]["aft_2"])
         self.alpha_f = self.alpha_pitch = self.alpha_heading = 0.0
+        self.braking = False
+        self.speed_filt = 0.0
+        self._have_speed = False
+        self.scale = 1.0
         self.configure(cfg)
 
     def configure(self, cfg: dict) -> None:
@@ -45,16 +51,64 @@ class HydroplaneControl:
         self.fin_limit = lim
         t = cfg["thrust"]
         self.thrust_pid.set_gains(t["kp"], t["ki"], 0.0, t["min"], t["max"], i_limit=t["max"])
+        self.thrust_min = t["min"]
+        self.brake_margin = t["brake_margin_mps"]
         d = cfg["depth"]
-        self.depth_pid.set_gains(d["kp_deg_per_m"] * DEG, d["ki_deg_per_m_s"] * DEG, d["kd_deg_s_per_m"] * DEG,
-                                 -lim, lim)
         p = cfg["pitch"]
-        self.pitch_pid.set_gains(p["kp"], p["ki"], p["kd"], -lim, lim)
         h = cfg["heading"]
-        self.heading_pid.set_gains(h["kp"], h["ki"], h["kd"], -lim, lim)
+        self._base = ((d["kp_deg_per_m"] * DEG, d["ki_deg_per_m_s"] * DEG, d["kd_deg_s_per_m"] * DEG),
+                      (p["kp"], p["ki"], p["kd"]), (h["kp"], h["ki"], h["kd"]))
+        g = cfg["gain_schedule"]
+        self.sched_on = g["enabled"]
+        self.sched_ref = g["reference_speed_mps"]
+        self.sched_lo, self.sched_hi = g["min_scale"], g["max_scale"]
+        self.sched_tau = g["speed_tau_s"]
+        self._apply_scale(self.scale if self.sched_on else 1.0)
+
+    def _apply_scale(self, k: float) -> None:
+        lim = self.fin_limit
+        self.scale = k
+        for pid, (kp, ki, kd) in zip((self.depth_pid, self.pitch_pid, self.heading_pid), self._base):
+            pid.set_gains(kp * k, ki * k, kd * k, -lim, lim)
+
+    def schedule(self, u: float, dt: float) -> float:
+        """Scale the plane loops' gains with speed: a plane's force goes with u^2, so the same
+        deflection does (u/u_ref)^2 as much; the gains go with (u_ref/u)^2 within the configured
+        bounds, on a low-passed measured speed. Returns the present scale (1 when off)."""
+        if not self.sched_on:
+            if self.scale != 1.0:
+                self._apply_scale(1.0)
+            return 1.0
+        if not self._have_speed or not math.isfinite(self.speed_filt):
+            self.speed_filt = u
+            self._have_speed = True
+        elif math.isfinite(u):
+            self.speed_filt += dt / (self.sched_tau + dt) * (u - self.speed_filt)
+        v = self.speed_filt if self.speed_filt > 0.05 else 0.05
+        r = self.sched_ref / v
+        k = r * r
+        k = self.sched_lo if k < self.sched_lo else (self.sched_hi if k > self.sched_hi else k)
+        if abs(k - self.scale) > 0.005 * self.scale:       # re-set gains only on a real change
+            self._apply_scale(k)
+        return self.scale
 
     def thrust(self, speed_set: float, u: float, dt: float) -> float:
-        return self.thrust_pid.step(speed_set - u, u, dt, meas_rate=0.0)
+        """Speed PI. Reverse thrust (braking, ``thrust.min`` < 0) only once the vehicle is more than
+        ``brake_margin_mps`` over its set speed, until it is back under it: braking wastes energy
+        (a reversed propeller is inefficient), so small overspeeds are left to the drag."""
+        pid = self.thrust_pid
+        over = u - speed_set
+        if self.thrust_min < 0.0:
+            if self.braking:
+                self.braking = over > 0.0
+            else:
+                self.braking = over > self.brake_margin
+            lo = self.thrust_min if self.braking else 0.0
+            if pid.out_min != lo:
+                pid.out_min = lo
+                if pid.i < lo:
+                    pid.i = lo
+        return pid.step(speed_set - u, u, dt, meas_rate=0.0)
 
     def depth(self, depth_set: float, depth: float, z_rate: float, dt: float, depth_rate_set: float = 0.0) -> float:
         # the PID's output is a downward-force demand; the planes' sign is the opposite. The D

@@ -19,6 +19,7 @@ from autopilot.failsafe import PLANT, Failsafes
 from autopilot.guidance import MissionItem, WaypointFollower
 from autopilot.scheduler import Scheduler, Task
 from autopilot.state import Actuators, Sensors, Targets
+from autopilot.terrain import Terrain
 from autopilot.timeutil import u32_diff
 from autopilot.vbs import VbsControl
 from configs.dbc import Contract
@@ -38,6 +39,7 @@ class Autopilot:
         self.act = Actuators()
         self.targets = Targets()
         self.ctl = HydroplaneControl(cfg)
+        self.terrain = Terrain(cfg)
         L = cfg["vehicle_length"]
         wp = cfg["waypoints"]
         self.waypoints = WaypointFollower(wp["hit_radius_lengths"] * L, wp["close_radius_lengths"] * L)
@@ -174,6 +176,7 @@ class Autopilot:
         self.cfg = cfg
         self.waypoints.r0, self.waypoints.r1 = r0, r1
         self.ctl.configure(cfg)
+        self.terrain.configure(cfg)
         for m in self.modes.values():
             m.configure(cfg)
         self.vbs.configure(cfg["vbs"], tuple(cfg["vbs"]["reference_water_l"]))
@@ -223,6 +226,7 @@ class Autopilot:
             self.act.drop_weight = 1
 
     def _task_mode(self, now_us: int) -> None:
+        self.terrain.update(self.sensors, self._dt["mode"], now_us)
         self.mode.run(now_us, self._dt["mode"])
         if self._pending_mode is not None:
             number, reason = self._pending_mode
@@ -235,6 +239,7 @@ class Autopilot:
         t = self.targets
         ctl = self.ctl
         dt = self._dt["attitude"]
+        ctl.schedule(s.u, dt)
         if t.use_depth:
             af = ctl.depth(t.depth, s.depth, s.z_rate, dt, t.depth_rate)
         else:
@@ -279,7 +284,10 @@ class Autopilot:
             for tank in v.tanks:
                 tank.idle()
         else:
-            v.step(s, t.depth, t.pitch, t.use_depth, af, a_pitch, self._dt["vbs"])
+            k = self.ctl.speed_filt / self.ctl.sched_ref if self.ctl.sched_on else 1.0
+            k *= k
+            v.force_scale = 0.0 if k < 0.0 else (4.0 if k > 4.0 else k)
+            v.step(s, t.depth, t.pitch, t.use_depth, af, a_pitch, self._dt["vbs"], t.manoeuvre)
         a = self.act
         for i, tank in enumerate(v.tanks):
             a.pump_level[i] = tank.pump_level

@@ -46,6 +46,7 @@ class Mode:
 
     def run(self, now_us: int, dt: float) -> None:
         t = self.ap.targets
+        t.manoeuvre = False
         t.planes_enabled = True
         t.thrust_off = True
         t.use_depth = False
@@ -70,6 +71,7 @@ class ManualMode(Mode):
 
     def run(self, now_us: int, dt: float) -> None:
         t = self.ap.targets
+        t.manoeuvre = False
         t.planes_enabled = True
         t.thrust_off = False
         t.speed = self.speed
@@ -105,6 +107,7 @@ class DepthHoldMode(Mode):
         self.threshold = c["threshold_m"]
         self.hysteresis = c["hysteresis_m"]
         self.dive_pitch = c["pitch_deg"] * DEG
+        self.gate_err = cfg["vbs"]["manoeuvre_gate"]["depth_error_m"]
         lim = cfg["limits"]
         self.max_depth = lim["max_depth_m"]
         self.min_depth = lim["min_depth_m"]
@@ -132,6 +135,7 @@ class DepthHoldMode(Mode):
                 self.large_change = False
         elif abs(err) > self.threshold:
             self.large_change = True
+        t.manoeuvre = self.large_change or abs(err) > self.gate_err or self.manoeuvring()
         if self.large_change:
             t.use_depth = False
             t.use_fore_fixed = True
@@ -142,12 +146,22 @@ class DepthHoldMode(Mode):
             t.use_fore_fixed = False
             t.depth = depth_set
             t.depth_rate = self.depth_rate()
-            t.pitch = self.pitch
+            t.pitch = self.pitch_target()
+
+    def pitch_target(self) -> float:
+        return self.pitch
+
+    def speed_target(self) -> float:
+        return self.speed
+
+    def manoeuvring(self) -> bool:
+        """A manoeuvre the VBS must not read as a trim error, besides a depth error (subclasses)."""
+        return False
 
     def run(self, now_us: int, dt: float) -> None:
         t = self.ap.targets
         t.thrust_off = False
-        t.speed = self.speed
+        t.speed = self.speed_target()
         t.use_heading = True
         t.heading = self.heading
         t.planes_enabled = self.use_planes
@@ -174,9 +188,26 @@ class AltitudeHoldMode(DepthHoldMode):
         self.in_dropout = False
         self.seabed_rate = 0.0
         self._last_seabed = 0.0
+        self.guide_pitch = 0.0         # the guidance's pitch set point (rad)
+        self.worst_clear = math.inf    # predicted clearance over the terrain ahead at the steepest climb (m)
+        self.terrain_state = 0         # 0 follow, 1 slowed (terrain steeper than it can follow), 2 avoid
+        self.terrain_decisions = 0
+        self.slow_helps = False
+        self.on_dvl = False            # the altitude comes from the DVL beams' fit (altimeter lost)
+        self._clear_since_us = 0
 
     def configure(self, cfg: dict) -> None:
         super().configure(cfg)
+        g = cfg["terrain"]
+        self.guidance = g["guidance"]
+        self.plan_frac = g["climb_fraction"]
+        self.max_pitch_ref = g["max_pitch_deg"] * DEG
+        self.lead_s = g["pitch_response_s"]
+        self.lookahead = g["depth_to_pitch_m"]
+        self.slow_speed = g["slow_speed_mps"]
+        self.avoid_margin = g["avoid_clearance_m"]
+        self.resume_us = int(g["resume_after_s"] * 1e6)
+        self.ref_speed = cfg["gain_schedule"]["reference_speed_mps"]
         a = cfg["altitude"]
         self.floor = a["floor_m"]
         self.floor_pitch = a["floor_pitch_deg"] * DEG
@@ -194,16 +225,127 @@ class AltitudeHoldMode(DepthHoldMode):
         self.seabed_rate = 0.0
         self.last_valid_us = now_us
         self.in_dropout = False
+        self.terrain_state = 0
+        self.guide_pitch = 0.0
+
+    def guiding(self) -> bool:
+        return self.guidance and self.have_set and not self.in_dropout
+
+    def pitch_target(self) -> float:
+        return self.pitch + self.guide_pitch if self.guiding() else self.pitch
+
+    def speed_target(self) -> float:
+        if self.guidance and self.terrain_state == 1 and self.speed > self.slow_speed:
+            return self.slow_speed
+        return self.speed
+
+    def manoeuvring(self) -> bool:
+        return self.guidance and self.terrain_state != 0
+
+    def _envelope(self, want: float, depth: float, u: float, gmax: float) -> tuple[float, float]:
+        """(depth set point, predicted worst clearance) over the remembered points ahead at speed u:
+        the set point from which a climb at climb_fraction of gmax arrives at the wanted altitude over each
+        point, and the clearance left over the worst point if the vehicle climbs as steeply as it
+        can: its flight path turns from the present pitch to gmax over pitch_response_s of flight,
+        then holds gmax."""
+        ter = self.ap.terrain
+        t0 = math.tan(self.ap.sensors.pitch)
+        t1 = math.tan(gmax)
+        tp = math.tan(self.plan_frac * gmax)
+        if tp < t0:
+            tp = t0
+        lead = u * self.lead_s
+        rise_lead = 0.5 * lead * (t0 + t1)
+        k = (t1 - t0) / (2.0 * lead) if lead > 0.0 else 0.0
+        plan_lead = 0.5 * lead * (t0 + tp)
+        kp = (tp - t0) / (2.0 * lead) if lead > 0.0 else 0.0
+        best = want
+        worst = math.inf
+        for i in range(ter.n_ahead):
+            x = ter.ahead_s[i]
+            d = ter.ahead_d[i]
+            xp = x - lead
+            # the planned path: from the present pitch to the planned climb over the response time
+            need = d - self.altitude + (x * t0 + kp * x * x if x < lead else plan_lead + xp * tp)
+            if need < best:
+                best = need
+            rise = x * t0 + k * x * x if x < lead else rise_lead + xp * t1
+            clear = d - (depth - rise)
+            if clear < worst:
+                worst = clear
+        return best, worst
+
+    def max_climb(self, u: float) -> float:
+        """The steepest pitch (rad) the vehicle can hold at speed u: the stern planes' moment goes
+        with u^2 against the righting moment, which goes with sin(pitch)."""
+        k = u / self.ref_speed if self.ref_speed > 0.0 else 1.0
+        x = math.sin(self.max_pitch_ref) * k * k
+        g = math.asin(x if x < 1.0 else 1.0)
+        return g if g < self.dive_pitch else self.dive_pitch      # never steeper than a large depth change
+
+    def terrain_guidance(self, now_us: int, want: float) -> float:
+        """Altitude keeping over the terrain ahead (docs/guidance.md): the depth set point that
+        clears every remembered seabed point ahead climbing at the planned angle, the pitch set
+        point parallel to the seabed, and the decisions when the vehicle cannot follow."""
+        ap = self.ap
+        s = ap.sensors
+        ter = ap.terrain
+        u = ap.ctl.speed_filt if ap.ctl.speed_filt > 0.1 else (s.u if s.u > 0.1 else 0.1)
+        depth = s.depth
+        gmax = self.max_climb(u)
+        best, worst = self._envelope(want, depth, u, gmax)
+        # would the slow speed do better? Its climb starts sooner (less flight while pitching) but
+        # the planes hold less pitch (their moment goes with u^2): slow only where it helps
+        if self.speed > self.slow_speed and u > self.slow_speed:
+            _, worst_slow = self._envelope(want, depth, self.slow_speed, self.max_climb(self.slow_speed))
+            self.slow_helps = worst_slow > worst + 0.5
+        else:
+            self.slow_helps = False
+        self.worst_clear = worst
+        # parallel to the seabed, plus a climb (dive) toward the set point over depth_to_pitch_m
+        slope = ter.slope if ter.slope_valid else 0.0
+        pitch = math.atan(-slope) + math.atan((depth - best) / self.lookahead)
+        self.guide_pitch = gmax if pitch > gmax else (-gmax if pitch < -gmax else pitch)
+        if ter.slope_valid:
+            gs = s.u * math.cos(s.pitch) + s.w * math.sin(s.pitch)
+            self.seabed_rate = slope * gs
+        # decisions, each once on its transition (a note, and a STATUSTEXT on the ground link)
+        st = self.terrain_state
+        if worst < self.avoid_margin:
+            if st < 2:
+                self.terrain_state = 2
+                self.terrain_decisions += 1
+                ap.note(f"terrain ahead cannot be cleared ({worst:.1f} m predicted at the steepest climb):"
+                        " stop and climb")
+                ap.failsafes.emergency_surface("terrain ahead")
+        elif worst < self.floor + 0.5 * (self.altitude - self.floor if self.altitude > self.floor else 0.0) \
+                and (self.slow_helps or st == 1):
+            if st == 0:
+                self.terrain_state = 1
+                self.terrain_decisions += 1
+                ap.note(f"terrain ahead steeper than the vehicle can follow ({worst:.1f} m predicted):"
+                        f" slowing to {self.slow_speed:.1f} m/s and climbing early")
+            self._clear_since_us = now_us
+        elif st == 1 and now_us - self._clear_since_us >= self.resume_us:
+            self.terrain_state = 0
+            self.terrain_decisions += 1
+            ap.note("terrain ahead can be followed again: cruise speed")
+        return best
 
     def depth_target(self, now_us: int, dt: float) -> float:
         ap = self.ap
         s = ap.sensors
-        if s.altitude_valid:
+        ter = ap.terrain
+        dvl = self.guidance and not s.altitude_valid and ter.seabed_valid
+        if s.altitude_valid or dvl:
             self.last_valid_us = now_us
             if self.in_dropout:
                 self.in_dropout = False
                 ap.note("altimeter back")
-            h = s.altitude
+            if dvl != self.on_dvl:
+                self.on_dvl = dvl
+                ap.note("altimeter lost: altitude from the DVL's beams" if dvl else "altitude from the altimeter")
+            h = s.altitude if not dvl else ter.seabed_depth - s.depth
             seabed = s.depth + h
             want = seabed - self.altitude
             if not self.have_set:
@@ -215,6 +357,8 @@ class AltitudeHoldMode(DepthHoldMode):
             self._last_seabed = seabed
             k = dt / (self._rate_tau + dt)
             self.seabed_rate += k * (raw - self.seabed_rate)
+            if self.guidance:
+                want = self.terrain_guidance(now_us, want)
             step = self.max_rate * dt
             d = want - self.depth_set
             self.depth_set += step if d > step else (-step if d < -step else d)
@@ -303,6 +447,7 @@ class SurfaceMode(Mode):
         ap = self.ap
         t = ap.targets
         t.planes_enabled = True
+        t.manoeuvre = True
         if ap.sensors.depth <= self.done_depth:
             if not self.surfaced:
                 self.surfaced = True

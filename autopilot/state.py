@@ -15,7 +15,8 @@ class Sensors:
                  "p", "q", "r", "u", "v", "w", "north", "east", "z_rate", "fin", "thrust", "tank_p_air",
                  "tank_p_charge", "tank_water", "tank_flow", "energy_used", "power", "battery", "plant_state",
                  "plant_faults", "t_depth", "t_altitude", "t_attitude", "t_position", "t_tanks", "t_plant", "t_rx",
-                 "step", "time_us", "frames", "bad_frames", "unknown_frames")
+                 "step", "time_us", "frames", "bad_frames", "unknown_frames", "beams", "t_beams", "forward_range",
+                 "forward_depression", "t_forward")
 
     def __init__(self) -> None:
         self.pressure = self.depth = 0.0
@@ -42,6 +43,10 @@ class Sensors:
         self.step = -1
         self.time_us = 0
         self.frames = self.bad_frames = self.unknown_frames = 0
+        self.beams = [-1.0] * 4        # DVL beam ranges fore, aft, port, starboard (m); -1: no return
+        self.forward_range = -1.0      # forward echo sounder (m); -1: no return
+        self.forward_depression = 0.0  # its beam below the hull's x axis (rad)
+        self.t_beams = self.t_forward = -1
 
     @property
     def altitude_valid(self) -> bool:
@@ -86,7 +91,7 @@ class Targets:
 
     __slots__ = ("speed", "depth", "depth_rate", "use_depth", "pitch", "heading", "use_heading", "fore_fixed",
                  "use_fore_fixed",
-                 "thrust_off", "climb", "planes_enabled")
+                 "thrust_off", "climb", "planes_enabled", "manoeuvre")
 
     def __init__(self) -> None:
         self.speed = 0.0
@@ -101,3 +106,4 @@ class Targets:
         self.thrust_off = True
         self.climb = False
         self.planes_enabled = True     # False: planes neutral, depth and pitch left to the VBS
+        self.manoeuvre = False         # the planes fly a commanded manoeuvre: not a trim error for the VBS

@@ -186,6 +186,11 @@ class VbsControl:
         self.mass_set = [0.0, 0.0]
         self._primed = False
         self.blow = False              # emergency: both tanks to their lightest, by the best path
+        self.hold = False              # planes_only (a VBS fault): the tanks hold what they have
+        self.gated = False             # coupled/guard: a manoeuvre (or its settling) holds the ballast
+        self.gated_s = 0.0             # time spent gated (s), for the run's record
+        self._settle_left = 0.0
+        self.force_scale = 1.0         # (u/u_ref)^2: a degree of plane now is this much of one at u_ref
 
     def configure(self, cfg: dict, ref_water_l: tuple[float, float] | None = None) -> None:
         """(Re)read gains, limits, modes and filter cut-offs, keeping every loop's state.
@@ -208,6 +213,9 @@ class VbsControl:
         self.fore_pi.set_gains(c["fore_kp_kg_per_deg"], c["fore_ki_kg_per_deg_s"], 0.0, -lim, lim)
         self.aft_p.set_gains(c["aft_kp_kg_per_deg"], 0.0, 0.0, -lim, lim)
         self.use_filter = c["filter"] == "bessel"
+        gate = v["manoeuvre_gate"]
+        self.gate_on = gate["enabled"]
+        self.gate_settle_s = gate["settle_s"]
         g = v["guard"]
         self.band = g["band_deg"]
         self.guard_fore.set_gains(g["fore_kp_kg_per_deg"], g["fore_ki_kg_per_deg_s"], 0.0, -lim, lim)
@@ -230,20 +238,15 @@ class VbsControl:
         return lim if m > lim else (-lim if m < -lim else m)
 
     def step(self, s: object, depth_set: float, pitch_set: float, use_depth: bool,
-             alpha_f: float, alpha_psi: float, dt: float) -> None:
-        """One VBS step from the sensors ``s``, the planes' targets and their measured angles (rad)."""
+             alpha_f: float, alpha_psi: float, dt: float, manoeuvre: bool = False) -> None:
+        """One VBS step from the sensors ``s``, the planes' targets and their measured angles (rad).
+
+        ``manoeuvre``: the planes are deflected by a commanded manoeuvre (a depth change, a large
+        depth change, a climb over terrain), not by a trim error. The coupled and guard strategies
+        then hold their ballast and their filters until ``manoeuvre_gate.settle_s`` after it ends:
+        a manoeuvre's deflection is not a reason to move water."""
         st = self.strategy
         self.alpha_f, self.alpha_psi = alpha_f, alpha_psi
-        if not self._primed:
-            for f, a in ((self.f_fore, alpha_f), (self.f_aft, alpha_psi), (self.g_fore, alpha_f),
-                         (self.g_aft, alpha_psi)):
-                f.reset(a)
-            self._primed = True
-        ff = self.f_fore.step(alpha_f)
-        fa = self.f_aft.step(alpha_psi)
-        gf = self.g_fore.step(alpha_f)
-        ga = self.g_aft.step(alpha_psi)
-        self.alpha_f_filt, self.alpha_psi_filt = ff, fa
         if self.blow:
             # emptying: the water side picks free flow where the tank's air is far enough above
             # the sea, else the pump (Table 5.1); the air side assists (charges) whatever the mode
@@ -260,6 +263,38 @@ class VbsControl:
             for t in self.tanks:
                 t.idle()
             return
+        if self.hold:
+            for i, t in enumerate(self.tanks):
+                t.idle()
+            return
+        gated = False
+        if self.gate_on and st in ("coupled", "guard"):
+            if manoeuvre:
+                self._settle_left = self.gate_settle_s
+                gated = True
+            elif self._settle_left > 0.0:
+                self._settle_left -= dt
+                gated = True
+        self.gated = gated
+        if gated:
+            self.gated_s += dt
+            for i, t in enumerate(self.tanks):
+                t.step(self.mass_set[i], s.tank_water[i], s.tank_flow[i], s.tank_p_air[i], s.tank_p_charge[i],
+                       s.pressure, dt)
+            return
+        k = self.force_scale
+        alpha_f *= k
+        alpha_psi *= k
+        if not self._primed:
+            for f, a in ((self.f_fore, alpha_f), (self.f_aft, alpha_psi), (self.g_fore, alpha_f),
+                         (self.g_aft, alpha_psi)):
+                f.reset(a)
+            self._primed = True
+        ff = self.f_fore.step(alpha_f)
+        fa = self.f_aft.step(alpha_psi)
+        gf = self.g_fore.step(alpha_f)
+        ga = self.g_aft.step(alpha_psi)
+        self.alpha_f_filt, self.alpha_psi_filt = ff, fa
         m_y = m_psi = 0.0
         if st in ("depth", "depth_pitch", "naive"):
             if use_depth:

@@ -18,10 +18,21 @@ fins:
   aft_1: [2, 3]                 # fin2 aft_1_45, fin3 aft_1_225
   aft_2: [4, 5]                 # fin4 aft_2_135, fin5 aft_2_315
   limit_deg: 20.0
-thrust: {kp: 1000.0, ki: 200.0, min: 0.0, max: 400.0}
+thrust: {kp: 1000.0, ki: 200.0, min: -150.0, max: 400.0,   # min < 0: brakes (vehicle.yaml thruster) ...
+         brake_margin_mps: 0.05}                          # ... once this much over the set speed
 depth: {kp_deg_per_m: 4.0, ki_deg_per_m_s: 0.05, kd_deg_s_per_m: 4.0}
 pitch: {kp: 1.5, ki: 0.05, kd: 4.0}
 heading: {kp: 3.0, ki: 0.1, kd: 3.0}
+gain_schedule:
+  # A plane's force goes with u^2: the depth, pitch and heading gains above are the thesis' (tuned
+  # at 1.5-2 m/s) and are scaled by (reference/u)^2 within [min_scale, max_scale]; the VBS coupling
+  # gains by (u/reference)^2 (a degree of plane is that much less force to trim away). Off, the
+  # gains are the thesis' at every speed (the Chapter 3 figures reproduce them so).
+  enabled: true
+  reference_speed_mps: 1.5
+  min_scale: 0.5
+  max_scale: 4.0
+  speed_tau_s: 5.0
 large_depth_change: {threshold_m: 50.0, hysteresis_m: 2.0, pitch_deg: 45.0}
 waypoints: {hit_radius_lengths: 2.0, close_radius_lengths: 4.0}
 altitude:
@@ -31,6 +42,25 @@ altitude:
   dropout_action: hold_depth
   max_step_m: 2.0
   seabed_rate_tau_s: 2.0
+terrain:
+  # Seeing and following the seabed ahead (autopilot/terrain.py, docs/guidance.md). With guidance,
+  # altitude hold and altitude legs fly parallel to the seabed (slope from the DVL's beams), climb
+  # early for what the forward sounder sees, slow down where the terrain is steeper than the
+  # vehicle can follow and, as the last resort, stop and climb (VBS blowing). Off: the thesis'
+  # altitude keeping (pitch set point as commanded, the altimeter alone).
+  guidance: true
+  dvl_beam_angle_deg: 30.0      # the DVL's Janus beams from the hull's z axis (sensors.yaml dvl)
+  slope_tau_s: 2.0              # low-pass on the fitted seabed slope
+  memory_m: 150.0               # forward-sounder points remembered this far ahead
+  climb_fraction: 0.6           # the planned climb over terrain ahead, a fraction of the steepest
+  max_pitch_deg: 45.0           # the steepest pitch the planes hold at gain_schedule.reference_speed_mps
+                                #   (sin of it scales with u^2: the stern planes' moment). Measured on
+                                #   the plant: 20 deg held at 1.0 m/s, planes saturated -> ~50 deg at 1.5
+  pitch_response_s: 8.0        # time to change pitch: the climb starts this much flight earlier
+  depth_to_pitch_m: 40.0        # a depth error adds atan(error / this) of pitch
+  slow_speed_mps: 0.8           # speed while the terrain ahead is steeper than the vehicle can follow
+  avoid_clearance_m: 1.5        # predicted clearance below this at the steepest climb: stop and climb
+  resume_after_s: 20.0          # the terrain followable again this long: back to the set speed
 limits: {max_depth_m: 6000.0, min_depth_m: 1.0}
 cruise_speed: 1.5               # m/s
 surface: {pitch_deg: 20.0, speed: 1.0, done_depth_m: 0.5}
@@ -54,6 +84,13 @@ vbs:
     aft_kp_kg_per_deg: 2.0
     filter: bessel
     filter_rad_s: 0.01
+  manoeuvre_gate:
+    # coupled and guard read plane deflection as a trim error; during a commanded manoeuvre (a
+    # depth error beyond depth_error_m, a large depth change, a climb the guidance ordered)
+    # it is not one: the ballast holds, and for settle_s after
+    enabled: true
+    depth_error_m: 5.0
+    settle_s: 20.0
   guard:
     band_deg: 8.0
     filter_rad_s: 0.05

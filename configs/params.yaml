@@ -10,6 +10,7 @@ parameters:
   THR_KI: thrust.ki
   THR_MIN: thrust.min
   THR_MAX: thrust.max
+  THR_BRK_MARGIN: thrust.brake_margin_mps
   DEPTH_KP: depth.kp_deg_per_m
   DEPTH_KI: depth.ki_deg_per_m_s
   DEPTH_KD: depth.kd_deg_s_per_m

@@ -33,10 +33,12 @@ planes:
   hold_power: 5.0               # W
   actuation_arm: 0.1            # m
 thruster:
-  min_thrust: 0.0               # N
+  min_thrust: -150.0            # N: the propeller reverses to brake (the thesis' Section 3.1 has 0 N:
+                                #   a buoyant vehicle climbing an incline could then not be slowed)
   max_thrust: 400.0             # N
   lag_rad_s: 10.0
   efficiency: 0.6
+  reverse_efficiency: 0.3       # reversed propellers are about half as efficient (power |T||u|/eta_r)
 payload:
   # Section 6.3.3: 80 kg of cable paid out at 0.09 kg/s. Carried at the origin so it does not trim.
   - {name: cable, mass: 0.0, volume_l: 0.0, position: [0.0, 0.0, 0.0]}

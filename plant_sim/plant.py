@@ -178,6 +178,7 @@ class Plant:
         self.thrust_min, self.thrust_max = th["min_thrust"], th["max_thrust"]
         self.thrust_lag = math.exp(-th["lag_rad_s"] * self.dt)
         self.thrust_eff = th["efficiency"]
+        self.thrust_eff_rev = th["reverse_efficiency"]
         self.thrust = float(pc["initial"]["thrust"])
 
         # VBS tanks
@@ -812,7 +813,13 @@ class Plant:
         pw = self.power
         en = self.energy
         u = 0.5 * (u_start + self.nu[0])
-        pt = u * self.thrust / self.thrust_eff if u > 0.0 and self.thrust > 0.0 else 0.0   # Eq. 2.52
+        th = self.thrust
+        if th >= 0.0:
+            pt = u * th / self.thrust_eff if u > 0.0 else 0.0                                 # Eq. 2.52
+        else:
+            # reversed (braking while moving ahead): no regeneration, the shaft still works to push
+            # water against the flow, at the reversed propeller's lower efficiency (conservative)
+            pt = -th * (u if u > 0.0 else -u) / self.thrust_eff_rev
         pf = pa = 0.0
         hold = self.plane_hold_power
         arm = self.plane_arm
@@ -863,7 +870,44 @@ class Plant:
             dy = 2.0 * (q2 * q3 - q0 * q1)
             dz = 1.0 - 2.0 * (q1 * q1 + q2 * q2)
         x, y, z = self.pos
-        return self.seabed.range_along(x, y, z, dx, dy, dz, self.sensors.max_range)
+        r = self.seabed.range_along(x, y, z, dx, dy, dz, self.sensors.max_range)
+        if r < 0.0:
+            # the fixed-point iteration gives up where the beam is steep to the seabed (a pitched
+            # hull over a slope): the ray cast finds it if it is there
+            r = self.seabed.ray(x, y, z, dx, dy, dz, self.sensors.max_range)
+        return r
+
+    def _body_ray(self, d: tuple[float, float, float], max_range: float) -> float:
+        """Range along the body-frame unit vector ``d`` to the seabed, or -1 (no return)."""
+        q0, q1, q2, q3 = self.quat
+        bx, by, bz = d
+        # body -> NED: the rotation matrix of the attitude quaternion, applied to d
+        nx = (1.0 - 2.0 * (q2 * q2 + q3 * q3)) * bx + 2.0 * (q1 * q2 - q0 * q3) * by + 2.0 * (q1 * q3 + q0 * q2) * bz
+        ny = 2.0 * (q1 * q2 + q0 * q3) * bx + (1.0 - 2.0 * (q1 * q1 + q3 * q3)) * by + 2.0 * (q2 * q3 - q0 * q1) * bz
+        nz = 2.0 * (q1 * q3 - q0 * q2) * bx + 2.0 * (q2 * q3 + q0 * q1) * by + (1.0 - 2.0 * (q1 * q1 + q2 * q2)) * bz
+        x, y, z = self.pos
+        return self.seabed.ray(x, y, z, nx, ny, nz, max_range)
+
+    def beams_true(self, out: list[float]) -> float:
+        """The four DVL beam ranges into ``out`` and the forward sounder's range (returned); -1: none."""
+        ss = self.sensors
+        for i, d in enumerate(ss.dvl_dirs):
+            out[i] = self._body_ray(d, ss.dvl_range)
+        return self._body_ray(ss.fwd_dir, ss.fwd_range)
+
+    def _sample_beams(self, f: SensorFrame) -> None:
+        ss = self.sensors
+        if ss.all_ideal:
+            f.forward = self.beams_true(f.beams)
+            return
+        t4, o4, t1, o1 = ss._t4, ss._o4, ss._t1, ss._o1
+        fwd = self.beams_true(t4)
+        ok = ss.dvl.sample(t4, o4)
+        for i in range(4):
+            f.beams[i] = o4[i] if ok and t4[i] >= 0.0 and o4[i] >= 0.0 else -1.0
+        t1[0] = fwd
+        ok = ss.fwd.sample(t1, o1)
+        f.forward = o1[0] if ok and fwd >= 0.0 and o1[0] >= 0.0 else -1.0
 
     def sample_sensors(self) -> SensorFrame:
         f = self.frame
@@ -881,6 +925,7 @@ class Plant:
             t1[0] = alt
             f.altitude_valid = ss.altitude.sample(t1, o1) and alt >= 0.0
             f.altitude = o1[0] if alt >= 0.0 else -1.0
+            self._sample_beams(f)
         t3[0], t3[1], t3[2] = quat_to_euler(*self.quat)
         f.attitude_valid = ss.attitude.sample(t3, o3)
         f.roll, f.pitch, f.yaw = o3
@@ -919,6 +964,7 @@ class Plant:
             alt = self.altitude_true()
             f.altitude = alt
             f.altitude_valid = alt >= 0.0
+            self._sample_beams(f)
         f.roll, f.pitch, f.yaw = quat_to_euler(*self.quat)
         f.attitude_valid = True
         nu = self.nu

@@ -71,7 +71,7 @@ class _Piecewise:
 class Seabed:
     """Depth of the seabed (m, positive down) at a horizontal NED position."""
 
-    __slots__ = ("_ca", "_sa", "_flat", "_ramps", "_sines", "_tables")
+    __slots__ = ("_ca", "_sa", "_flat", "_ramps", "_sines", "_tables", "max_slope")
 
     def __init__(self, cfg: dict) -> None:
         az = math.radians(cfg["azimuth_deg"])
@@ -97,6 +97,12 @@ class Seabed:
                 self._tables.append(_Piecewise(read_profile_csv(c["file"])))
             else:  # the schema admits no other type
                 raise ValueError(f"unknown seabed component {t!r}")
+        # a bound on |d depth / ds| everywhere: the step of the ray cast that cannot cross the seabed
+        g = sum(abs(r[0]) for r in self._ramps) + sum(abs(a * k) for a, k, _ in self._sines)
+        for tab in self._tables:
+            g += max((abs((tab.d[i + 1] - tab.d[i]) / (tab.s[i + 1] - tab.s[i])) for i in range(len(tab.s) - 1)),
+                     default=0.0)
+        self.max_slope = g
 
     def along(self, x: float, y: float) -> float:
         """Along-track distance s of a horizontal position."""
@@ -131,6 +137,46 @@ class Seabed:
 
     def depth(self, x: float, y: float) -> float:
         return self.depth_along(x * self._ca + y * self._sa)
+
+    def ray(self, x: float, y: float, z: float, dx: float, dy: float, dz: float, max_range: float,
+            min_step: float = 0.25, max_iter: int = 160) -> float:
+        """Range from (x, y, z) along the unit vector (dx, dy, dz) to the seabed, or -1 if it is not
+        met within ``max_range`` (or the start is already in it).
+
+        Any ray, forward-looking ones too: the height above the seabed along the ray, h(r), falls
+        at most at ``L = max_slope |ds| + dz`` per metre of ray, so a step of h / L cannot pass through
+        it (sphere tracing, not below ``min_step``); the crossing is then bisected to 1 mm."""
+        ca, sa = self._ca, self._sa
+        s0 = x * ca + y * sa
+        ds = dx * ca + dy * sa
+        h = self.depth_along(s0) - z
+        if h <= 0.0:
+            return -1.0
+        lip = self.max_slope * (ds if ds > 0.0 else -ds) + (dz if dz > 0.0 else 0.0)
+        if lip <= 1e-9:
+            return -1.0                 # level over a flat seabed, or pointing up: never meets it
+        r = 0.0
+        for _ in range(max_iter):
+            step = h / lip
+            if step < min_step:
+                step = min_step
+            r_new = r + step
+            if r_new > max_range:
+                r_new = max_range
+            h_new = self.depth_along(s0 + r_new * ds) - (z + r_new * dz)
+            if h_new <= 0.0:
+                lo, hi = r, r_new
+                while hi - lo > 1e-3:
+                    mid = 0.5 * (lo + hi)
+                    if self.depth_along(s0 + mid * ds) - (z + mid * dz) > 0.0:
+                        lo = mid
+                    else:
+                        hi = mid
+                return 0.5 * (lo + hi)
+            if r_new >= max_range:
+                return -1.0
+            r, h = r_new, h_new
+        return -1.0
 
     def range_along(self, x: float, y: float, z: float, dx: float, dy: float, dz: float,
                     max_range: float) -> float:

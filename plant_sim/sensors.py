@@ -7,6 +7,7 @@ sized once at start; nothing is allocated per sample.
 
 from __future__ import annotations
 
+import math
 import random
 
 
@@ -65,7 +66,7 @@ class SensorFrame:
                  "roll", "pitch", "yaw", "attitude_valid", "p", "q", "r", "rates_valid",
                  "u", "v", "w", "velocity_valid", "north", "east", "down", "position_valid",
                  "tank_p_air", "tank_p_charge", "tank_water", "tank_flow", "tank_valid",
-                 "energy_used", "power")
+                 "energy_used", "power", "beams", "forward")
 
     def __init__(self, n_tanks: int) -> None:
         self.t_us = 0
@@ -83,6 +84,8 @@ class SensorFrame:
         self.tank_valid = [True] * n_tanks
         self.energy_used = 0.0
         self.power = 0.0
+        self.beams = [-1.0] * 4        # DVL beam ranges fore, aft, port, starboard (m); -1: no return
+        self.forward = -1.0            # forward echo sounder range (m); -1: no return
 
 
 class SensorSuite:
@@ -90,7 +93,8 @@ class SensorSuite:
 
     __slots__ = ("depth", "altitude", "attitude", "rates", "velocity", "position", "tank_pressure",
                  "water_volume", "flow", "max_range", "beam_vertical", "all_ideal", "altimeter_every", "_t1",
-                 "_t2", "_t3", "_o1", "_o2", "_o3")
+                 "_t2", "_t3", "_o1", "_o2", "_o3", "dvl", "fwd", "dvl_dirs", "dvl_range", "fwd_dir", "fwd_range", "fwd_dir_depression",
+                 "_t4", "_o4")
 
     def __init__(self, cfg: dict, n_tanks: int, dt_us: int) -> None:
         rng = random.Random(cfg["seed"])
@@ -104,11 +108,22 @@ class SensorSuite:
         self.tank_pressure = [Channel(ch["tank_pressure"], 2, dt_us, rng) for _ in range(n_tanks)]
         self.water_volume = [Channel(ch["water_volume"], 1, dt_us, rng) for _ in range(n_tanks)]
         self.flow = [Channel(ch["flow"], 1, dt_us, rng) for _ in range(n_tanks)]
+        self.dvl = Channel(ch["dvl_beams"], 4, dt_us, rng)
+        self.fwd = Channel(ch["forward_range"], 1, dt_us, rng)
+        b = math.radians(cfg["dvl"]["beam_angle_deg"])
+        sb, cb = math.sin(b), math.cos(b)
+        self.dvl_dirs = ((sb, 0.0, cb), (-sb, 0.0, cb), (0.0, -sb, cb), (0.0, sb, cb))   # body frame
+        self.dvl_range = cfg["dvl"]["max_range"]
+        d = math.radians(cfg["forward_sonar"]["depression_deg"])
+        self.fwd_dir = (math.cos(d), 0.0, math.sin(d))
+        self.fwd_dir_depression = d
+        self.fwd_range = cfg["forward_sonar"]["max_range"]
+        self._t4, self._o4 = [0.0] * 4, [0.0] * 4
         self.max_range = cfg["altimeter_max_range"]
         self.altimeter_every = max(1, int(round(1e6 / (cfg["altimeter_rate_hz"] * dt_us))))
         self.beam_vertical = cfg["altimeter_beam"] == "vertical"
         self.all_ideal = all(c.ideal for c in (self.depth, self.altitude, self.attitude, self.rates,
                                                 self.velocity, self.position, *self.tank_pressure,
-                                                *self.water_volume, *self.flow))
+                                                *self.water_volume, *self.flow, self.dvl, self.fwd))
         self._t1, self._t2, self._t3 = [0.0], [0.0, 0.0], [0.0, 0.0, 0.0]
         self._o1, self._o2, self._o3 = [0.0], [0.0, 0.0], [0.0, 0.0, 0.0]

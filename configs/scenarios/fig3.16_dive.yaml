@@ -14,7 +14,8 @@ plant:
       azimuth_deg: 0.0
       components:
       - {type: flat, depth: 3000.0}
-autopilot: {}
+autopilot:
+  gain_schedule: {enabled: false}   # the thesis' fixed gains (Chapter 3), reproduced as tuned
 command: {mode: depth, depth: 1.0, speed: 2.0}
 events:
 - {type: command, t: 30.0, mode: depth, depth: 1001.0, speed: 2.0}

@@ -9,7 +9,8 @@ plant:
       position_ned: [0.0, 0.0, 50.0]
       body_velocity: [0.0, 0.0, 0.0]
       thrust: 0.0
-autopilot: {}
+autopilot:
+  gain_schedule: {enabled: false}   # the thesis' fixed gains (Chapter 3), reproduced as tuned
 command: {mode: manual, speed: 0.0, pitch_deg: 0.0, heading_deg: 0.0}
 events:
 - {type: command, t: 20.0, mode: manual, speed: 2.0, pitch_deg: 0.0, heading_deg: 0.0}

@@ -10,6 +10,7 @@ plant:
       body_velocity: [0.0, 0.0, 0.0]
       thrust: 0.0
 autopilot:
+  terrain: {guidance: false}        # the thesis' altitude keeping: pitch set point 0, the altimeter alone
   vbs: {strategy: depth}
 command: {mode: depth, depth: 1.0, speed: 0.0, use_planes: false}
 events:

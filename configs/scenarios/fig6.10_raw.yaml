@@ -16,6 +16,7 @@ plant:
       - {type: flat, depth: 100.0}
       - {type: sinusoid, amplitude: 2.0, wavelength: 75.0, phase_deg: 0.0}
 autopilot:
+  terrain: {guidance: false}        # the thesis' altitude keeping: pitch set point 0, the altimeter alone
   vbs:
     strategy: coupled
     coupled: {filter: none}

@@ -16,6 +16,7 @@ plant:
       - {type: flat, depth: 430.0}
       - {type: incline, slope_deg: 15.0, start: 200.0, end: 1000000.0}
 autopilot:
+  terrain: {guidance: false}        # the thesis' altitude keeping: pitch set point 0, the altimeter alone
   vbs: {strategy: naive}
 command: {mode: altitude, altitude: 10.0, speed: 1.5}
 events: []

@@ -21,6 +21,7 @@ plant:
       volume_l: 0.0
       position: [0.0, 0.0, 0.0]
 autopilot:
+  terrain: {guidance: false}        # the thesis' altitude keeping: pitch set point 0, the altimeter alone
   vbs: {strategy: coupled}
 command: {mode: depth, depth: 50.0, speed: 1.5}
 events:

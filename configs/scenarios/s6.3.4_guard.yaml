@@ -15,6 +15,7 @@ plant:
       components:
       - {type: flat, depth: 4200.0}
 autopilot:
+  terrain: {guidance: false}        # the thesis' altitude keeping: pitch set point 0, the altimeter alone
   vbs: {strategy: guard}
 command: {mode: depth, depth: 4000.0, speed: 1.5}
 events: []

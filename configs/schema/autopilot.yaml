@@ -20,7 +20,8 @@ fins:
 thrust:
   kp: {type: float, unit: N/(m/s), min: 0.0, max: 100000.0, doc: "Surge PI proportional gain (Section 3.1: 1000)"}
   ki: {type: float, unit: N/m, min: 0.0, max: 100000.0, doc: "Surge PI integral gain (Section 3.1: 200)"}
-  min: {type: float, unit: N, min: -5000.0, max: 0.0, doc: "Lowest thrust command"}
+  min: {type: float, unit: N, min: -5000.0, max: 0.0, doc: "Lowest thrust command; below 0 the thruster brakes (the thesis: 0)"}
+  brake_margin_mps: {type: float, unit: m/s, min: 0.0, max: 1.0, doc: "Reverse thrust only once this much over the set speed, until back under it"}
   max: {type: float, unit: N, min: 1.0, max: 20000.0, doc: "Highest thrust command (Section 3.1: 400 N)"}
 depth:
   kp_deg_per_m: {type: float, unit: deg/m, min: 0.0, max: 1000.0, doc: "Bow-plane depth PID (Section 3.2: 4)"}
@@ -34,6 +35,12 @@ heading:
   kp: {type: float, unit: rad/rad, min: 0.0, max: 1000.0, doc: "Stern-plane heading PID (Section 3.3: 3)"}
   ki: {type: float, unit: 1/s, min: 0.0, max: 1000.0, doc: "Integral gain (Section 3.3: 0.1)"}
   kd: {type: float, unit: s, min: 0.0, max: 1000.0, doc: "Derivative gain on the yaw rate (Section 3.3: 3)"}
+gain_schedule:
+  enabled: {type: bool, doc: "Scale the plane loops' gains by (reference/u)^2 and the VBS coupling's by (u/reference)^2"}
+  reference_speed_mps: {type: float, unit: m/s, min: 0.1, max: 5.0, doc: "Speed at which the configured gains hold unscaled"}
+  min_scale: {type: float, unit: "-", min: 0.05, max: 1.0, doc: "Lowest scale of the plane gains (fast)"}
+  max_scale: {type: float, unit: "-", min: 1.0, max: 20.0, doc: "Highest scale of the plane gains (slow)"}
+  speed_tau_s: {type: float, unit: s, min: 0.1, max: 100.0, doc: "Time constant of the low-pass on the measured speed"}
 large_depth_change:
   threshold_m: {type: float, unit: m, min: 1.0, max: 10000.0, doc: "Depth error beyond which the vehicle points at the depth (Section 3.4: 50 m)"}
   hysteresis_m: {type: float, unit: m, min: 0.0, max: 100.0, doc: "The strategy ends when the error is below threshold - hysteresis"}
@@ -48,6 +55,18 @@ altitude:
   dropout_action: {type: str, choices: [hold_depth, surface], doc: "hold_depth: keep the last depth set point until the altimeter returns; surface: go up"}
   max_step_m: {type: float, unit: m, min: 0.01, max: 100.0, doc: "Largest change of the derived depth set point per second (rejects altimeter spikes)"}
   seabed_rate_tau_s: {type: float, unit: s, min: 0.01, max: 100.0, doc: "Time constant of the low-pass on the seabed's rate under the vehicle, fed forward to the depth D term"}
+terrain:
+  guidance: {type: bool, doc: "Altitude keeping follows the seabed's slope and the terrain ahead (off: the thesis' altitude keeping)"}
+  dvl_beam_angle_deg: {type: float, unit: deg, min: 5.0, max: 60.0, doc: "Angle of the DVL's Janus beams from the hull's z axis"}
+  slope_tau_s: {type: float, unit: s, min: 0.01, max: 100.0, doc: "Time constant of the low-pass on the fitted seabed slope"}
+  memory_m: {type: float, unit: m, min: 1.0, max: 2000.0, doc: "Forward-sounder points are remembered this far ahead"}
+  climb_fraction: {type: float, unit: "-", min: 0.1, max: 1.0, doc: "Planned climb angle over terrain ahead, as a fraction of the steepest the vehicle can fly at its speed"}
+  max_pitch_deg: {type: float, unit: deg, min: 1.0, max: 60.0, doc: "Steepest pitch the planes can hold at the reference speed (its sine scales with u^2)"}
+  pitch_response_s: {type: float, unit: s, min: 0.0, max: 120.0, doc: "Time the vehicle takes to change pitch: climbs start this much flight earlier"}
+  depth_to_pitch_m: {type: float, unit: m, min: 1.0, max: 1000.0, doc: "A depth error e adds atan(e / this) to the pitch set point"}
+  slow_speed_mps: {type: float, unit: m/s, min: 0.1, max: 5.0, doc: "Speed while the terrain ahead is steeper than the vehicle can follow"}
+  avoid_clearance_m: {type: float, unit: m, min: 0.0, max: 100.0, doc: "Predicted clearance below this even at the steepest climb: stop and climb (emergency surface)"}
+  resume_after_s: {type: float, unit: s, min: 0.0, max: 600.0, doc: "The terrain followable again this long: back to the set speed"}
 limits:
   max_depth_m: {type: float, unit: m, min: 1.0, max: 11000.0, doc: "Depth set points are clamped to this"}
   min_depth_m: {type: float, unit: m, min: 0.0, max: 100.0, doc: "Shallowest submerged set point"}
@@ -84,6 +103,10 @@ vbs:
     aft_kp_kg_per_deg: {type: float, unit: kg/deg, min: 0.0, max: 1000.0, doc: "Pitch share from the stern planes' pitch share (Section 6.2: 2)"}
     filter: {type: str, choices: [none, bessel], doc: "Low-pass on the plane angles (Section 6.2: 2nd-order Bessel)"}
     filter_rad_s: {type: float, unit: rad/s, min: 0.0001, max: 10.0, doc: "Its cut-off (Section 6.2: 0.01 rad/s)"}
+  manoeuvre_gate:
+    enabled: {type: bool, doc: "coupled/guard hold the ballast while the planes fly a commanded manoeuvre"}
+    depth_error_m: {type: float, unit: m, min: 0.1, max: 1000.0, doc: "A depth error beyond this is a manoeuvre (a depth change under way), not a trim error"}
+    settle_s: {type: float, unit: s, min: 0.0, max: 600.0, doc: "The ballast keeps holding this long after a manoeuvre ends"}
   guard:
     band_deg: {type: float, unit: deg, min: 0.0, max: 60.0, doc: "Saturation guard: filtered plane angles inside +-band are left to the planes"}
     filter_rad_s: {type: float, unit: rad/s, min: 0.0001, max: 10.0, doc: "Cut-off of the guard's own Bessel low-pass on the plane angles"}

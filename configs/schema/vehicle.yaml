@@ -40,6 +40,7 @@ thruster:
   max_thrust: {type: float, unit: N, min: 1.0, max: 20000.0, doc: "Highest thrust (Section 3.1: 400 N)"}
   lag_rad_s: {type: float, unit: rad/s, min: 0.01, max: 1000.0, doc: "First-order thrust lag a/(s+a) (Section 3.1: 10)"}
   efficiency: {type: float, unit: "-", min: 0.05, max: 1.0, doc: "Total propulsion efficiency eta_t (Eq. 2.52: 60 %)"}
+  reverse_efficiency: {type: float, unit: "-", min: 0.05, max: 1.0, doc: "Efficiency with the thrust reversed (braking): power is |T| |u| / this, no regeneration"}
 payload:
   type: list
   min_length: 0

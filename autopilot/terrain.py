@@ -1,0 +1,158 @@
+"""The seabed ahead: slope along track from the DVL's four beams, and the profile ahead from the
+forward echo sounder (as DUNE's BottomTracker uses forward range and slope).
+
+Everything is in the *track frame*: level, along the heading (a, positive ahead), across it
+(c, positive to starboard), depth down. Each update (the mode task's rate) turns the valid beam
+ranges into seabed points relative to the vehicle, fits ``D = D0 + g a + h c`` by least squares
+(three or more points with spread; the along-track slope alone from two), and low-passes the
+slope. Forward-sounder returns are kept, with the distance flown, in a fixed ring: the profile
+ahead. No allocation per update.
+"""
+
+from __future__ import annotations
+
+import math
+
+RING = 64
+
+
+class Terrain:
+    __slots__ = ("beam_dirs", "slope", "slope_valid", "cross_slope", "n_points", "odometer", "tau",
+                 "_ps", "_pd", "_head", "_count", "horizon", "ahead_s", "ahead_d", "n_ahead", "last_fwd_us",
+                 "_pa", "_pc", "_pz", "raw_slope", "keep_s", "updates", "seabed_depth", "seabed_valid")
+
+    def __init__(self, cfg: dict) -> None:
+        self.slope = 0.0               # d depth / d a of the seabed (positive: deeper ahead), low-passed
+        self.raw_slope = 0.0
+        self.cross_slope = 0.0
+        self.slope_valid = False
+        self.seabed_depth = 0.0        # the fit's seabed depth under the vehicle (m)
+        self.seabed_valid = False
+        self.n_points = 0
+        self.odometer = 0.0            # horizontal distance flown along track (m)
+        self._ps = [0.0] * RING        # profile ahead: along-track position (odometer frame), seabed depth
+        self._pd = [0.0] * RING
+        self._head = 0
+        self._count = 0
+        self.ahead_s = [0.0] * RING    # the points still ahead, filled by ahead(): distance from here
+        self.ahead_d = [0.0] * RING
+        self.n_ahead = 0
+        self.last_fwd_us = -1
+        self._pa = [0.0] * 5
+        self._pc = [0.0] * 5
+        self._pz = [0.0] * 5
+        self.updates = 0
+        self.configure(cfg)
+
+    def configure(self, cfg: dict) -> None:
+        t = cfg["terrain"]
+        b = math.radians(t["dvl_beam_angle_deg"])
+        sb, cb = math.sin(b), math.cos(b)
+        self.beam_dirs = ((sb, 0.0, cb), (-sb, 0.0, cb), (0.0, -sb, cb), (0.0, sb, cb))
+        self.tau = t["slope_tau_s"]
+        self.horizon = t["memory_m"]
+        self.keep_s = t["memory_m"]
+
+    def reset(self) -> None:
+        self.slope = self.raw_slope = self.cross_slope = 0.0
+        self.slope_valid = self.seabed_valid = False
+        self._count = 0
+        self.n_ahead = 0
+
+    @staticmethod
+    def _level(bx: float, by: float, bz: float, sr: float, cr: float, sp: float, cp: float) -> tuple:
+        # body -> track frame: roll then pitch (the heading is the frame's own axis)
+        vy = cr * by - sr * bz
+        vz0 = sr * by + cr * bz
+        return cp * bx + sp * vz0, vy, -sp * bx + cp * vz0
+
+    def update(self, s: object, dt: float, now_us: int) -> None:
+        """One update from the sensors ``s`` (autopilot.state.Sensors)."""
+        self.updates += 1
+        sr, cr = math.sin(s.roll), math.cos(s.roll)
+        sp, cp = math.sin(s.pitch), math.cos(s.pitch)
+        # distance flown along track, from the DVL's body velocity
+        ground = s.u * cp + s.w * sp
+        if math.isfinite(ground):
+            self.odometer += ground * dt
+        depth = s.depth
+        pa, pc, pz = self._pa, self._pc, self._pz
+        n = 0
+        b = s.beams
+        for i in range(4):
+            r = b[i]
+            if r > 0.0 and math.isfinite(r):
+                d = self.beam_dirs[i]
+                vx, vy, vz = self._level(d[0], d[1], d[2], sr, cr, sp, cp)
+                pa[n], pc[n], pz[n] = r * vx, r * vy, depth + r * vz
+                n += 1
+        ar = s.altitude_range
+        if ar > 0.0 and not (s.invalid & 2):
+            vx, vy, vz = self._level(0.0, 0.0, 1.0, sr, cr, sp, cp)
+            pa[n], pc[n], pz[n] = ar * vx, ar * vy, depth + ar * vz
+            n += 1
+        self.n_points = n
+        g = _fit_slope(pa, pc, pz, n)
+        if g is not None and math.isfinite(g[0]):
+            self.raw_slope, self.cross_slope, self.seabed_depth = g
+            self.seabed_valid = n >= 3
+            if not self.slope_valid:
+                self.slope = g[0]
+                self.slope_valid = True
+            else:
+                self.slope += dt / (self.tau + dt) * (g[0] - self.slope)
+        else:
+            self.slope_valid = self.seabed_valid = False
+        # the forward sounder's point, remembered where it lies along track
+        if s.t_forward >= 0 and s.t_forward != self.last_fwd_us:
+            self.last_fwd_us = s.t_forward
+            r = s.forward_range
+            if r > 0.0 and math.isfinite(r):
+                dep = s.forward_depression
+                vx, vy, vz = self._level(math.cos(dep), 0.0, math.sin(dep), sr, cr, sp, cp)
+                k = self._head
+                self._ps[k] = self.odometer + r * vx
+                self._pd[k] = depth + r * vz
+                self._head = (k + 1) % RING
+                if self._count < RING:
+                    self._count += 1
+        self._collect()
+
+    def _collect(self) -> None:
+        """Fill ahead_s/ahead_d with the remembered points still ahead (distance from here)."""
+        m = 0
+        odo = self.odometer
+        for j in range(self._count):
+            x = self._ps[j] - odo
+            if -2.0 < x < self.horizon:
+                self.ahead_s[m] = x if x > 0.0 else 0.0
+                self.ahead_d[m] = self._pd[j]
+                m += 1
+        self.n_ahead = m
+
+
+def _fit_slope(a: list[float], c: list[float], z: list[float], n: int) -> tuple[float, float, float] | None:
+    """Least squares of z = z0 + g a + h c over n points: (g, h, z0); h = 0 if the points have no
+    spread across track; None if they have none along it."""
+    if n < 2:
+        return None
+    ma = sum(a[i] for i in range(n)) / n
+    mc = sum(c[i] for i in range(n)) / n
+    mz = sum(z[i] for i in range(n)) / n
+    saa = sac = scc = saz = scz = 0.0
+    for i in range(n):
+        da, dc, dz = a[i] - ma, c[i] - mc, z[i] - mz
+        saa += da * da
+        sac += da * dc
+        scc += dc * dc
+        saz += da * dz
+        scz += dc * dz
+    if saa < 1e-6:
+        return None
+    det = saa * scc - sac * sac
+    if scc < 1e-6 or det < 1e-9:
+        g = saz / saa
+        return g, 0.0, mz - g * ma
+    g = (scc * saz - sac * scz) / det
+    h = (saa * scz - sac * saz) / det
+    return g, h, mz - g * ma - h * mc
