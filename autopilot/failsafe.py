@@ -11,6 +11,9 @@ MAV_STATE_CRITICAL and a STATUSTEXT), the event is recorded with its reason, and
   side charges from the charge tank to keep free emptying possible), and, where the vehicle carries a
   drop weight and ``failsafe.drop_weight.enabled``, its release when the ascent stalls (the last resort);
 * ``hold_depth``: hold the present depth;
+* ``planes_only`` (VBS faults): the VBS holds the water it has (valves shut, pumps off) and the
+  planes fly on; the fault is reported. A vehicle holding its depth on the planes is not surfaced
+  for a VBS it does not need; the depth-loss failsafe surfaces it if the planes cannot hold;
 * ``warn``: record and tell the ground station only.
 
 A latched failsafe stays latched (and its action is not repeated) until the vehicle is disarmed.
@@ -25,11 +28,12 @@ from autopilot import modes as M
 from autopilot.guidance import ALTITUDE
 
 PLANT, SENSOR, ALTIMETER, GCS, MAX_DEPTH, MIN_ALTITUDE, LEAK, LOW_ENERGY, VBS_NO_FLOW, VBS_PRESSURE, \
-    VBS_CHARGE, OVERRUN = (1 << i for i in range(12))
+    VBS_CHARGE, OVERRUN, DEPTH_LOSS, VBS_PUMP = (1 << i for i in range(14))
 NAMES = {PLANT: "plant", SENSOR: "sensor", ALTIMETER: "altimeter", GCS: "gcs", MAX_DEPTH: "max_depth",
          MIN_ALTITUDE: "min_altitude", LEAK: "leak", LOW_ENERGY: "low_energy", VBS_NO_FLOW: "vbs_no_flow",
-         VBS_PRESSURE: "vbs_pressure", VBS_CHARGE: "vbs_charge", OVERRUN: "overrun"}
-ACTIONS = ("warn", "hold_depth", "surface")
+         VBS_PRESSURE: "vbs_pressure", VBS_CHARGE: "vbs_charge", OVERRUN: "overrun", DEPTH_LOSS: "depth_loss",
+         VBS_PUMP: "vbs_pump"}
+ACTIONS = ("warn", "hold_depth", "surface", "planes_only")
 # the tasks that fly the vehicle: their overruns count towards the overrun failsafe (the failsafe
 # task itself is not among them: it is what would act on them)
 CONTROL_TASKS = ("nav", "mode", "attitude", "thrust", "vbs", "output")
@@ -52,6 +56,8 @@ class Failsafes:
         self.alt_rate = 0.0                         # filtered d(altitude)/dt, m/s (negative: closing)
         self._alt_prev = -1.0
         self._alt_prev_us = -1
+        self.pump_bad_us = [0, 0]                   # per tank: time a commanded pump moved no water
+        self._pump_prev_us = -1
         self.configure(cfg)
 
     def configure(self, cfg: dict) -> None:
@@ -72,13 +78,19 @@ class Failsafes:
         self.p_max = f["tank_pressure_max_kpa"] * 1e3
         self.charge_min = f["charge_min_kpa"] * 1e3
         self.charge_us = int(f["charge_exhausted_s"] * us)
+        self.pump_degraded_us = int(f["vbs_pump_degraded_s"] * us)
+        dl = f["depth_loss"]
+        self.loss_err = dl["error_m"]
+        self.loss_us = int(dl["time_s"] * us)
+        self.fin_limit = cfg["fins"]["limit_deg"] * 3.141592653589793 / 180.0
         self.overrun_n = f["overruns"]
         self.overrun_window_us = int(f["overrun_window_s"] * us)
         self.debounce_us = int(f["debounce_s"] * us)
         self.actions = {PLANT: f["plant_action"], SENSOR: f["sensor_action"], ALTIMETER: f["altimeter_action"],
                         GCS: f["gcs_action"], MAX_DEPTH: "surface", MIN_ALTITUDE: "surface",
                         LEAK: f["leak_action"], LOW_ENERGY: f["low_energy_action"], VBS_NO_FLOW: f["vbs_action"],
-                        VBS_PRESSURE: f["vbs_action"], VBS_CHARGE: f["vbs_action"], OVERRUN: f["overrun_action"]}
+                        VBS_PRESSURE: f["vbs_action"], VBS_CHARGE: f["vbs_action"], OVERRUN: f["overrun_action"],
+                        DEPTH_LOSS: dl["action"], VBS_PUMP: f["vbs_action"]}
         dw = f["drop_weight"]
         self.dw_enabled = dw["enabled"]
         self.dw_us = int(dw["no_ascent_s"] * us)
@@ -136,6 +148,10 @@ class Failsafes:
             self.emergency_surface(f"failsafe {NAMES[bit]}")
         elif action == "hold_depth" and ap.mode.number not in (M.SURFACE, M.IDLE):
             ap.hold_depth(max(ap.sensors.depth, ap.cfg["limits"]["min_depth_m"]), reason=f"failsafe {NAMES[bit]}")
+        elif action == "planes_only":
+            if not ap.vbs.hold:
+                ap.vbs.hold = True
+                ap.note(f"VBS holds its water (failsafe {NAMES[bit]}): the planes fly on")
 
     def emergency_surface(self, reason: str) -> None:
         ap = self.ap
@@ -155,7 +171,9 @@ class Failsafes:
         self.ap.failsafe = 0
         self._since.clear()
         self.ap.vbs.blow = False
+        self.ap.vbs.hold = False
         self.ap.surface_mode.emergency = False
+        self.pump_bad_us[0] = self.pump_bad_us[1] = 0
 
     # ------------------------------------------------------------------ the task
     def check(self, now: int) -> None:
@@ -176,7 +194,9 @@ class Failsafes:
             uses_alt = ap.mode.number == M.ALTITUDE_HOLD or (
                 ap.mode.number == M.MISSION and ap.waypoints.active is not None
                 and ap.waypoints.active.kind == ALTITUDE)
-            if self._held(ALTIMETER, uses_alt and not s.altitude_valid, now, self.alt_us):
+            # the DVL's beams stand in for a lost altimeter where terrain guidance uses them
+            alt_ok = s.altitude_valid or (uses_alt and ap.mode.on_dvl)
+            if self._held(ALTIMETER, uses_alt and not alt_ok, now, self.alt_us):
                 self.trigger(ALTIMETER, f"altimeter invalid for {self.alt_us / 1e6:g} s while keeping altitude", now)
             if self._held(MAX_DEPTH, s.depth > self.max_depth, now, self.debounce_us):
                 self.trigger(MAX_DEPTH, f"depth {s.depth:.1f} m beyond {self.max_depth:g} m", now)
@@ -192,6 +212,7 @@ class Failsafes:
             if self._held(LOW_ENERGY, 0.0 <= s.battery < self.low_energy, now, self.debounce_us):
                 self.trigger(LOW_ENERGY, f"battery {s.battery:.1f} % below {self.low_energy:g} %", now)
             self._vbs(now)
+            self._depth_loss(now)
         link = ap.link
         if link is not None and link.gcs_last_ns > 0:
             gone = link.wall_ns() - link.gcs_last_ns >= self.gcs_ns     # the clock that stamped the heartbeat
@@ -239,6 +260,22 @@ class Failsafes:
                 p_bad = True
             if self.air_needs_charge and s.tank_p_charge[i] < self.charge_min:
                 charge_out = True
+        # a degraded pump: the time it was commanded (level >= 0.2) and moved no water adds up across
+        # the intervals in which free flow did the work instead; only a pumping interval with flow
+        # clears it. The continuous no-flow check below misses a pump that is used in short bursts
+        dt = now - self._pump_prev_us if self._pump_prev_us >= 0 else 0
+        self._pump_prev_us = now
+        for i, tank in enumerate(ap.vbs.tanks):
+            if tank.pump_dir != 0 and tank.pump_level >= 0.2:
+                if abs(s.tank_flow[i]) < self.min_flow:
+                    self.pump_bad_us[i] += dt
+                else:
+                    self.pump_bad_us[i] = 0
+        worst = self.pump_bad_us[0] if self.pump_bad_us[0] >= self.pump_bad_us[1] else self.pump_bad_us[1]
+        if worst >= self.pump_degraded_us and not self.latched & VBS_PUMP:
+            i = 0 if self.pump_bad_us[0] >= self.pump_bad_us[1] else 1
+            self.trigger(VBS_PUMP, f"{('fore', 'aft')[i]} VBS pump degraded: commanded for {worst / 1e6:.0f} s"
+                                   " and moved no water", now)
         if self._held(VBS_NO_FLOW, no_flow, now, self.no_flow_us):
             self.trigger(VBS_NO_FLOW, "a VBS pump runs and no water flows", now)
         if self._held(VBS_PRESSURE, p_bad, now, self.debounce_us):
@@ -246,6 +283,28 @@ class Failsafes:
                                        f"{self.p_max / 1e3:g}] kPa", now)
         if self._held(VBS_CHARGE, charge_out, now, self.charge_us):
             self.trigger(VBS_CHARGE, f"charge air exhausted: below {self.charge_min / 1e3:g} kPa", now)
+
+    def _depth_loss(self, now: int) -> None:
+        """Depth lost: a depth error beyond ``depth_loss.error_m`` with the bow planes saturated
+        toward it and the vehicle not moving toward it (a mass gain the planes cannot carry, a
+        stuck plane), for ``depth_loss.time_s``. A vehicle climbing after a set point that climbs
+        faster (a cliff) is moving toward it: the altitude floor and failsafe watch that. Only a
+        vehicle going *down*, too deep, is lost: one rising too light is going the safe way, and the
+        emergency surface (the VBS blowing) would only make it lighter; the VBS's own loops and
+        the maximum-depth and minimum-altitude checks cover the rest."""
+        ap = self.ap
+        t = ap.targets
+        if not (t.use_depth and t.planes_enabled and ap.armed) or ap.mode.number in (M.SURFACE, M.IDLE):
+            self._held(DEPTH_LOSS, False, now, 0)
+            return
+        s = ap.sensors
+        err = t.depth - s.depth                     # > 0: too shallow, the planes push down (negative)
+        af = ap.ctl.alpha_f
+        lim = self.fin_limit * 0.98
+        cond = err < -self.loss_err and af >= lim and s.z_rate > -0.02     # too deep, planes full up, not rising
+        if self._held(DEPTH_LOSS, cond, now, self.loss_us):
+            self.trigger(DEPTH_LOSS, f"{-err:.1f} m too deep, the bow planes full up and the vehicle not rising"
+                                     f" ({s.z_rate:+.2f} m/s down) for {self.loss_us / 1e6:g} s", now)
 
     def _overruns(self, now: int) -> None:
         sched = self.ap.scheduler

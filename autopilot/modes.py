@@ -108,6 +108,7 @@ class DepthHoldMode(Mode):
         self.hysteresis = c["hysteresis_m"]
         self.dive_pitch = c["pitch_deg"] * DEG
         self.gate_err = cfg["vbs"]["manoeuvre_gate"]["depth_error_m"]
+        self.gate_rate = cfg["vbs"]["manoeuvre_gate"]["closing_rate_mps"]
         lim = cfg["limits"]
         self.max_depth = lim["max_depth_m"]
         self.min_depth = lim["min_depth_m"]
@@ -135,7 +136,12 @@ class DepthHoldMode(Mode):
                 self.large_change = False
         elif abs(err) > self.threshold:
             self.large_change = True
-        t.manoeuvre = self.large_change or abs(err) > self.gate_err or self.manoeuvring()
+        # a manoeuvre, for the VBS: a large depth change, or a depth error the planes are closing at
+        # a good rate (a commanded change under way), or the guidance's climb. A large error the
+        # planes are not closing is a trim error: exactly what the VBS is for
+        closing = (ap.sensors.z_rate - self.depth_rate()) * (1.0 if err > 0.0 else -1.0)
+        t.manoeuvre = self.large_change or (abs(err) > self.gate_err and closing > self.gate_rate) \
+            or self.manoeuvring()
         if self.large_change:
             t.use_depth = False
             t.use_fore_fixed = True

@@ -86,10 +86,12 @@ vbs:
     filter_rad_s: 0.01
   manoeuvre_gate:
     # coupled and guard read plane deflection as a trim error; during a commanded manoeuvre (a
-    # depth error beyond depth_error_m, a large depth change, a climb the guidance ordered)
-    # it is not one: the ballast holds, and for settle_s after
+    # large depth change, a depth error beyond depth_error_m that the planes close at more than
+    # closing_rate_mps, a climb the guidance ordered) it is not one: the ballast holds, and for
+    # settle_s after. An error the planes do not close is a trim error: the VBS acts on it
     enabled: true
     depth_error_m: 5.0
+    closing_rate_mps: 0.1
     settle_s: 20.0
   guard:
     band_deg: 8.0
@@ -99,7 +101,8 @@ vbs:
     aft_kp_kg_per_deg: 2.0
     aft_ki_kg_per_deg_s: 0.0
 failsafe:
-  # Checks that latch once, record why and act (autopilot/failsafe.py). Actions: warn, hold_depth, surface.
+  # Checks that latch once, record why and act (autopilot/failsafe.py). Actions: warn, hold_depth, surface,
+  # and for the VBS's faults planes_only.
   plant_timeout_s: 0.4          # no frame from the plant this long (noticed within 0.5 s: task at 10 Hz)
   plant_action: surface
   sensor_timeout_s: 1.0         # depth, attitude or velocity silent or flagged invalid this long
@@ -122,7 +125,13 @@ failsafe:
   tank_pressure_max_kpa: 70000.0
   charge_min_kpa: 1000.0        # air assist/regen: the charge tank below this (its air spent or leaked) ...
   charge_exhausted_s: 10.0      # ... this long: charge air exhausted (below the sea at depth is physics, not a fault)
-  vbs_action: surface
+  vbs_pump_degraded_s: 10.0     # a pump commanded (level >= 0.2) this long in all, moving no water: degraded
+  vbs_action: planes_only       # VBS faults: the VBS holds its water and the planes fly on (or surface,
+                                #   hold_depth, warn); depth_loss surfaces if the planes cannot hold
+  depth_loss:                   # too deep by more than error_m, the bow planes full up and the vehicle
+    error_m: 5.0                #   not rising, for time_s: it is sinking out of control
+    time_s: 15.0
+    action: surface
   overruns: 25                  # this many control-task overruns ...
   overrun_window_s: 5.0         # ... within this window
   overrun_action: surface

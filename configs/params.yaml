@@ -31,6 +31,22 @@ parameters:
   ALT_DROP_ACT: altitude.dropout_action
   ALT_MAX_STEP: altitude.max_step_m
   ALT_SEABED_TAU: altitude.seabed_rate_tau_s
+  TERR_GUIDE: terrain.guidance
+  TERR_BEAM_DEG: terrain.dvl_beam_angle_deg
+  TERR_SLOPE_TAU: terrain.slope_tau_s
+  TERR_MEMORY_M: terrain.memory_m
+  TERR_CLIMB_FRAC: terrain.climb_fraction
+  TERR_MAX_PITCH: terrain.max_pitch_deg
+  TERR_PITCH_RSP: terrain.pitch_response_s
+  TERR_D2P_M: terrain.depth_to_pitch_m
+  TERR_SLOW_SPD: terrain.slow_speed_mps
+  TERR_AVOID_M: terrain.avoid_clearance_m
+  TERR_RESUME_S: terrain.resume_after_s
+  GSCH_ENABLE: gain_schedule.enabled
+  GSCH_REF_SPD: gain_schedule.reference_speed_mps
+  GSCH_MIN: gain_schedule.min_scale
+  GSCH_MAX: gain_schedule.max_scale
+  GSCH_SPD_TAU: gain_schedule.speed_tau_s
   LIM_DEPTH_MAX: limits.max_depth_m
   LIM_DEPTH_MIN: limits.min_depth_m
   CRUISE_SPEED: cruise_speed
@@ -61,6 +77,10 @@ parameters:
   VBS_CPL_AKP: vbs.coupled.aft_kp_kg_per_deg
   VBS_CPL_FILT: vbs.coupled.filter
   VBS_CPL_FC: vbs.coupled.filter_rad_s
+  VBS_GATE_ENABLE: vbs.manoeuvre_gate.enabled
+  VBS_GATE_ERR: vbs.manoeuvre_gate.depth_error_m
+  VBS_GATE_RATE: vbs.manoeuvre_gate.closing_rate_mps
+  VBS_GATE_SETTLE: vbs.manoeuvre_gate.settle_s
   VBS_GRD_BAND: vbs.guard.band_deg
   VBS_GRD_FC: vbs.guard.filter_rad_s
   VBS_GRD_FKP: vbs.guard.fore_kp_kg_per_deg
@@ -88,7 +108,11 @@ parameters:
   FS_TANK_P_MAX: failsafe.tank_pressure_max_kpa
   FS_CHARGE_MIN: failsafe.charge_min_kpa
   FS_CHARGE_S: failsafe.charge_exhausted_s
+  FS_PUMP_DEGR_S: failsafe.vbs_pump_degraded_s
   FS_VBS_ACT: failsafe.vbs_action
+  FS_DLOSS_ERR: failsafe.depth_loss.error_m
+  FS_DLOSS_S: failsafe.depth_loss.time_s
+  FS_DLOSS_ACT: failsafe.depth_loss.action
   FS_OVERRUNS: failsafe.overruns
   FS_OVERRUN_WIN: failsafe.overrun_window_s
   FS_OVERRUN_ACT: failsafe.overrun_action

@@ -29,7 +29,10 @@ def _loop(depth: float, speed: float, strategy: str, seabed: dict | None = None,
         pov["environment"] = e
     if vehicle:
         pov["vehicle"] = vehicle
-    aov = {"vbs": dict({"strategy": strategy}, **(vbs or {}))}
+    # the thesis' controller: its fixed gains and its altitude keeping (pitch set point 0, the
+    # altimeter alone)
+    aov = {"vbs": dict({"strategy": strategy}, **(vbs or {})), "terrain": {"guidance": False},
+           "gain_schedule": {"enabled": False}}
     return InProcessLoop(plant_overrides=pov, ap_overrides=aov)
 
 

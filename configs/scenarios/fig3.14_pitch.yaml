@@ -10,7 +10,10 @@ plant:
       body_velocity: [2.0, 0.0, 0.0]
       thrust: 125.6
 autopilot:
-  gain_schedule: {enabled: false}   # the thesis' fixed gains (Chapter 3), reproduced as tuned
+  # the thesis' controller: its fixed gains and its altitude keeping (pitch set point 0, the
+  # altimeter alone); the envelope scenarios fly today's autopilot
+  gain_schedule: {enabled: false}
+  terrain: {guidance: false}
 command: {mode: manual, speed: 2.0, pitch_deg: 0.0, heading_deg: 0.0}
 events:
 - {type: command, t: 30.0, mode: manual, speed: 2.0, pitch_deg: 10.0, heading_deg: 0.0}

@@ -15,7 +15,10 @@ plant:
       components:
       - {type: flat, depth: 3000.0}
 autopilot:
-  gain_schedule: {enabled: false}   # the thesis' fixed gains (Chapter 3), reproduced as tuned
+  # the thesis' controller: its fixed gains and its altitude keeping (pitch set point 0, the
+  # altimeter alone); the envelope scenarios fly today's autopilot
+  gain_schedule: {enabled: false}
+  terrain: {guidance: false}
 command: {mode: depth, depth: 1.0, speed: 2.0}
 events:
 - {type: command, t: 30.0, mode: depth, depth: 1001.0, speed: 2.0}

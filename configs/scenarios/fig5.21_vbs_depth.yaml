@@ -10,7 +10,10 @@ plant:
       body_velocity: [0.0, 0.0, 0.0]
       thrust: 0.0
 autopilot:
-  terrain: {guidance: false}        # the thesis' altitude keeping: pitch set point 0, the altimeter alone
+  # the thesis' controller: its fixed gains and its altitude keeping (pitch set point 0, the
+  # altimeter alone); the envelope scenarios fly today's autopilot
+  gain_schedule: {enabled: false}
+  terrain: {guidance: false}
   vbs: {strategy: depth}
 command: {mode: depth, depth: 1.0, speed: 0.0, use_planes: false}
 events:

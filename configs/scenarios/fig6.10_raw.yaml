@@ -16,7 +16,10 @@ plant:
       - {type: flat, depth: 100.0}
       - {type: sinusoid, amplitude: 2.0, wavelength: 75.0, phase_deg: 0.0}
 autopilot:
-  terrain: {guidance: false}        # the thesis' altitude keeping: pitch set point 0, the altimeter alone
+  # the thesis' controller: its fixed gains and its altitude keeping (pitch set point 0, the
+  # altimeter alone); the envelope scenarios fly today's autopilot
+  gain_schedule: {enabled: false}
+  terrain: {guidance: false}
   vbs:
     strategy: coupled
     coupled: {filter: none}

@@ -16,7 +16,10 @@ plant:
       - {type: flat, depth: 430.0}
       - {type: incline, slope_deg: 15.0, start: 200.0, end: 1000000.0}
 autopilot:
-  terrain: {guidance: false}        # the thesis' altitude keeping: pitch set point 0, the altimeter alone
+  # the thesis' controller: its fixed gains and its altitude keeping (pitch set point 0, the
+  # altimeter alone); the envelope scenarios fly today's autopilot
+  gain_schedule: {enabled: false}
+  terrain: {guidance: false}
   vbs: {strategy: naive}
 command: {mode: altitude, altitude: 10.0, speed: 1.5}
 events: []

@@ -13,7 +13,10 @@ plant:
         - {type: incline, slope_deg: 15.0, start: 200.0, end: 1.0e6}
         - {type: sinusoid, amplitude: 2.0, wavelength: 75.0, phase_deg: 0.0}
 autopilot:
-  terrain: {guidance: false}        # the thesis' altitude keeping: pitch set point 0, the altimeter alone
+  # the thesis' controller: its fixed gains and its altitude keeping (pitch set point 0, the
+  # altimeter alone); the envelope scenarios fly today's autopilot
+  gain_schedule: {enabled: false}
+  terrain: {guidance: false}
   vbs: {strategy: "off"}
 command: {mode: altitude, altitude: 10.0, heading_deg: 0.0, speed: 1.5}
 events: []

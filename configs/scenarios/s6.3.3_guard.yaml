@@ -21,7 +21,10 @@ plant:
       volume_l: 0.0
       position: [0.0, 0.0, 0.0]
 autopilot:
-  terrain: {guidance: false}        # the thesis' altitude keeping: pitch set point 0, the altimeter alone
+  # the thesis' controller: its fixed gains and its altitude keeping (pitch set point 0, the
+  # altimeter alone); the envelope scenarios fly today's autopilot
+  gain_schedule: {enabled: false}
+  terrain: {guidance: false}
   vbs: {strategy: guard}
 command: {mode: depth, depth: 50.0, speed: 1.5}
 events:

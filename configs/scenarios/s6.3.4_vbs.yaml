@@ -15,7 +15,10 @@ plant:
       components:
       - {type: flat, depth: 4200.0}
 autopilot:
-  terrain: {guidance: false}        # the thesis' altitude keeping: pitch set point 0, the altimeter alone
+  # the thesis' controller: its fixed gains and its altitude keeping (pitch set point 0, the
+  # altimeter alone); the envelope scenarios fly today's autopilot
+  gain_schedule: {enabled: false}
+  terrain: {guidance: false}
   vbs: {strategy: coupled}
 command: {mode: depth, depth: 4000.0, speed: 1.5}
 events: []

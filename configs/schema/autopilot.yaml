@@ -105,7 +105,8 @@ vbs:
     filter_rad_s: {type: float, unit: rad/s, min: 0.0001, max: 10.0, doc: "Its cut-off (Section 6.2: 0.01 rad/s)"}
   manoeuvre_gate:
     enabled: {type: bool, doc: "coupled/guard hold the ballast while the planes fly a commanded manoeuvre"}
-    depth_error_m: {type: float, unit: m, min: 0.1, max: 1000.0, doc: "A depth error beyond this is a manoeuvre (a depth change under way), not a trim error"}
+    depth_error_m: {type: float, unit: m, min: 0.1, max: 1000.0, doc: "A depth error beyond this that the planes are closing is a manoeuvre (a depth change under way), not a trim error"}
+    closing_rate_mps: {type: float, unit: m/s, min: 0.0, max: 10.0, doc: "... and that the planes close at more than this (an error not closing is a trim error)"}
     settle_s: {type: float, unit: s, min: 0.0, max: 600.0, doc: "The ballast keeps holding this long after a manoeuvre ends"}
   guard:
     band_deg: {type: float, unit: deg, min: 0.0, max: 60.0, doc: "Saturation guard: filtered plane angles inside +-band are left to the planes"}
@@ -136,7 +137,12 @@ failsafe:
   tank_pressure_max_kpa: {type: float, unit: kPa, min: 1.0, max: 200000.0, doc: "VBS tank air above this: out of range"}
   charge_min_kpa: {type: float, unit: kPa, min: 0.0, max: 100000.0, doc: "Charge tank below this: its air is spent or leaked"}
   charge_exhausted_s: {type: float, unit: s, min: 0.1, max: 3600.0, doc: "Below that margin this long: charge air exhausted"}
-  vbs_action: {type: str, choices: [warn, hold_depth, surface], doc: "What a VBS fault does (no flow, pressure, charge air)"}
+  vbs_pump_degraded_s: {type: float, unit: s, min: 1.0, max: 3600.0, doc: "A VBS pump commanded this long in all (across free-flow intervals) without moving water: degraded"}
+  vbs_action: {type: str, choices: [warn, hold_depth, surface, planes_only], doc: "What a VBS fault does (no flow, degraded pump, pressure, charge air); planes_only: the VBS holds its water, the planes fly on"}
+  depth_loss:
+    error_m: {type: float, unit: m, min: 0.5, max: 1000.0, doc: "Too deep by more than this, the bow planes full up and the vehicle not rising: depth is being lost"}
+    time_s: {type: float, unit: s, min: 1.0, max: 600.0, doc: "How long that must hold"}
+    action: {type: str, choices: [warn, hold_depth, surface], doc: "What depth loss does"}
   overruns: {type: int, min: 1, max: 100000, doc: "Control-task overruns within the window that count as sustained"}
   overrun_window_s: {type: float, unit: s, min: 0.1, max: 3600.0, doc: "The window for sustained overruns"}
   overrun_action: {type: str, choices: [warn, hold_depth, surface], doc: "What sustained overruns do"}

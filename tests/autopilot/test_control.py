@@ -67,3 +67,38 @@ def test_biquad_step_response_and_reset():
     assert bq.step(3.0) == pytest.approx(3.0)
     f = Biquad(1, 0, 0, 0, 0)
     assert f.step(float("nan")) == 0.0
+
+
+def test_thrust_brakes_only_beyond_the_margin():
+    from autopilot.controllers import HydroplaneControl
+    from autopilot.core import load_config
+
+    c = HydroplaneControl(load_config())
+    assert c.thrust_min < 0.0 and c.brake_margin == 0.05
+    c.thrust_pid.reset(0.0)
+    assert c.thrust(1.5, 1.54, 0.02) == 0.0          # 0.04 m/s over: drag slows it, no reverse thrust
+    assert not c.braking
+    out = c.thrust(1.5, 1.60, 0.02)                  # 0.1 m/s over: brakes
+    assert c.braking and out < 0.0 and out >= c.thrust_min
+    c.thrust(1.5, 1.52, 0.02)                        # still over: keeps braking (hysteresis)
+    assert c.braking
+    assert c.thrust(1.5, 1.49, 0.02) >= 0.0 and not c.braking
+
+
+def test_gain_schedule_goes_with_the_inverse_square_of_speed():
+    from autopilot.controllers import HydroplaneControl
+    from autopilot.core import load_config
+
+    cfg = load_config()
+    c = HydroplaneControl(cfg)
+    kp0 = cfg["depth"]["kp_deg_per_m"] * math.pi / 180.0
+    c.schedule(1.0, 0.02)                            # first sample primes the filter
+    assert c.scale == pytest.approx((1.5 / 1.0) ** 2, rel=0.01)
+    assert c.depth_pid.kp == pytest.approx(kp0 * c.scale)
+    for _ in range(5000):
+        c.schedule(3.0, 0.02)
+    # (1.5/3)^2 = 0.25, bounded at 0.5; gains are re-set only on a change over 0.5 %
+    assert c.scale == pytest.approx(cfg["gain_schedule"]["min_scale"], rel=0.005)
+    off = HydroplaneControl(load_config(overrides={"gain_schedule": {"enabled": False}}))
+    off.schedule(0.8, 0.02)
+    assert off.scale == 1.0 and off.depth_pid.kp == pytest.approx(kp0)

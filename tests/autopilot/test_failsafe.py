@@ -60,3 +60,77 @@ def test_an_invalid_ping_resets_the_rate():
     s.altitude_range = -1.0                # no echo
     s.derive()
     assert fs._too_close() is False and fs.alt_rate == 0.0
+
+
+def _ap(**over):
+    ap = Autopilot(load_config(overrides=over or None), _NullPort(), lockstep=True)
+    s = ap.sensors
+    s.invalid = 0
+    s.t_rx = s.t_depth = s.t_attitude = s.t_altitude = s.t_tanks = 0
+    for i in range(2):
+        s.tank_p_air[i], s.tank_p_charge[i], s.tank_water[i] = 500e3, 30e6, 0.030
+    return ap
+
+
+def test_a_pump_used_in_bursts_is_found_degraded_within_10_s():
+    from autopilot.failsafe import VBS_NO_FLOW, VBS_PUMP
+    ap = _ap()
+    fs, s, tank = ap.failsafes, ap.sensors, ap.vbs.tanks[0]
+    now = 0
+    # 3 s of pumping with no flow, then 5 s of free flow (which moves water), over and over: the
+    # 20 s continuous no-flow check never sees 20 s in a row
+    while now < 60_000_000 and not fs.latched & VBS_PUMP:
+        phase = (now // 100_000) % 80
+        pumping = phase < 30
+        tank.pump_dir, tank.pump_level = (1, 0.5) if pumping else (0, 0.0)
+        s.tank_flow[0] = 0.0 if pumping else 5e-5
+        s.t_rx = s.t_depth = s.t_attitude = s.t_altitude = s.t_tanks = now
+        ap.now_us = now
+        fs.check(now)
+        now += 100_000
+    assert fs.latched & VBS_PUMP and not fs.latched & VBS_NO_FLOW
+    # 10 s of pumping in all, spread over four bursts (3 + 3 + 3 + 1 s) and 3 free-flow intervals
+    assert 10_000_000 + 3 * 5_000_000 <= now <= 10_000_000 + 3 * 5_000_000 + 300_000, now
+    assert ap.vbs.hold                              # planes_only: the VBS holds, nothing surfaces
+    assert ap.mode is not ap.surface_mode and not ap.vbs.blow
+
+
+def test_depth_loss_needs_saturated_planes_and_the_vehicle_going_away():
+    from autopilot.failsafe import DEPTH_LOSS
+    ap = _ap()
+    fs, s, t = ap.failsafes, ap.sensors, ap.targets
+    ap.hold_depth(50.0)
+    t.use_depth, t.planes_enabled, t.depth = True, True, 50.0
+    lim = ap.ctl.fin_limit
+    now = 0
+    depth = 56.0                                     # 6 m too deep and sinking 0.05 m/s
+    while now < 14_000_000:
+        s.depth, ap.ctl.alpha_f, s.z_rate = depth, lim, 0.05     # planes full up, sinking
+        s.t_rx = s.t_depth = s.t_attitude = s.t_altitude = s.t_tanks = now
+        fs.check(now)
+        depth += 0.005
+        now += 100_000
+    assert not fs.latched & DEPTH_LOSS               # 14 s: not yet (time_s 15)
+    for _ in range(20):
+        s.depth, ap.ctl.alpha_f, s.z_rate = depth, lim, 0.05
+        s.t_rx = s.t_depth = s.t_attitude = s.t_altitude = s.t_tanks = now
+        fs.check(now)
+        depth += 0.005
+        now += 100_000
+    assert fs.latched & DEPTH_LOSS and ap.vbs.blow and ap.mode is ap.surface_mode
+
+
+def test_depth_loss_not_while_recovering():
+    from autopilot.failsafe import DEPTH_LOSS
+    ap = _ap()
+    fs, s, t = ap.failsafes, ap.sensors, ap.targets
+    ap.hold_depth(50.0)
+    t.use_depth, t.planes_enabled, t.depth = True, True, 50.0
+    depth, now = 70.0, 0
+    while now < 60_000_000:                          # 20 m deep, planes saturated, rising 0.1 m/s
+        s.depth, ap.ctl.alpha_f, s.z_rate = depth, ap.ctl.fin_limit, -0.1
+        s.t_rx = s.t_depth = s.t_attitude = s.t_altitude = s.t_tanks = now
+        fs.check(now)
+        depth -= 0.01
+        now += 100_000
+    assert not fs.latched & DEPTH_LOSS

@@ -124,3 +124,39 @@ def test_guard_leaves_the_band_alone():
     for _ in range(600):
         v.step(_sensors(), 50.0, 0.0, True, math.radians(14.0), 0.0, 0.1)
     assert v.mass_set[0] < -10.0 and v.mass_set[1] < -10.0
+
+
+def test_manoeuvre_holds_the_coupled_ballast_and_its_filters():
+    cfg = load_config(overrides={"vbs": {"strategy": "coupled"}})["vbs"]
+    v = VbsControl(cfg, 0.1, (30.0, 30.0))
+    s = _sensors()
+    for _ in range(300):                             # a sustained 3 deg trim error: ballast moves
+        v.step(s, 50.0, 0.0, True, math.radians(3.0), 0.0, 0.1)
+    held, filt = list(v.mass_set), v.alpha_f_filt
+    assert held[0] < -1.0
+    for _ in range(300):                             # 30 s of a depth change: planes pinned at 20 deg
+        v.step(s, 50.0, 0.0, True, math.radians(20.0), 0.0, 0.1, manoeuvre=True)
+    assert v.mass_set == held and v.alpha_f_filt == filt and v.gated
+    for _ in range(150):                             # settle_s (20 s) after it: still held
+        v.step(s, 50.0, 0.0, True, math.radians(3.0), 0.0, 0.1)
+    assert v.mass_set == held
+    for _ in range(100):                             # then the trim loop carries on from where it was
+        v.step(s, 50.0, 0.0, True, math.radians(3.0), 0.0, 0.1)
+    assert not v.gated and v.mass_set[0] < held[0]
+    assert v.gated_s == pytest.approx(30.0 + 20.0, abs=0.15)
+
+
+def test_coupling_reads_plane_angles_as_force_at_the_reference_speed():
+    cfg = load_config(overrides={"vbs": {"strategy": "coupled", "coupled": {"filter": "none"}}})["vbs"]
+    v = VbsControl(cfg, 0.1, (30.0, 30.0))
+    v.force_scale = (1.0 / 1.5) ** 2                 # at 1.0 m/s a degree of plane is 0.44 of one at 1.5
+    v.step(_sensors(), 50.0, 0.0, True, math.radians(2.0), 0.0, 0.1)
+    assert v.m_y == pytest.approx(-(6.0 * 2.0 + 0.01 * 2.0 * 0.1) * v.force_scale, rel=1e-9)
+
+
+def test_hold_shuts_the_tanks():
+    cfg = load_config(overrides={"vbs": {"strategy": "coupled"}})["vbs"]
+    v = VbsControl(cfg, 0.1, (30.0, 30.0))
+    v.hold = True
+    v.step(_sensors(), 50.0, 0.0, True, math.radians(15.0), 0.0, 0.1)
+    assert all(t.pump_dir == 0 and t.ff_open == 0.0 and t.valves == 0 for t in v.tanks)

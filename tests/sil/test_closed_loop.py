@@ -17,11 +17,17 @@ DEG = math.pi / 180.0
 DT = 0.02
 
 
-def start(depth, u, transport="local", **extra):
+# Chapter 3 is the thesis' controller: its fixed gains and its altitude keeping (pitch set point 0,
+# the altimeter alone). The envelope's additions are tested where they are named (AUTOPILOT_NOW).
+THESIS = {"gain_schedule": {"enabled": False}, "terrain": {"guidance": False}}
+AUTOPILOT_NOW = {}
+
+
+def start(depth, u, transport="local", ap=None, **extra):
     ov = {"plant": {"initial": {"position_ned": [0.0, 0.0, depth], "body_velocity": [u, 0.0, 0.0],
                                 "thrust": 31.4 * u * u}}}
     ov.update(extra)
-    return InProcessLoop(plant_overrides=ov, transport=transport)
+    return InProcessLoop(plant_overrides=ov, transport=transport, ap_overrides=THESIS if ap is None else ap or None)
 
 
 def first_time(t, mask):
@@ -222,7 +228,7 @@ def test_two_processes_match_one_process(tmp_path, software_bus):
                                               "--speed", "2.0"], record=str(csv), log=str(log))
     assert summary["plant_status"] == 0 and summary["autopilot_status"] == 0 and summary["steps"] == 3000
     two = np.loadtxt(csv, delimiter=",", skiprows=1)
-    loop = start(5.0, 2.0)
+    loop = start(5.0, 2.0, ap=AUTOPILOT_NOW)        # the autopilot process runs the shipped config
     loop.at(DT, lambda lp: lp.ap.hold_depth(25.0, 10 * DEG, 2.0))
     one = loop.run(60.0).data
     cols = [i for i, c in enumerate(COLUMNS) if c != "mode"]   # the plant process does not know the mode
@@ -256,6 +262,38 @@ def test_altitude_floor_climbs():
     assert any("below altitude floor" in n for _, n in loop.ap.notes)
     assert loop.ap.altitude_mode.floor_events == 1
     assert abs(alt[-1] - 10.0) < 0.5
+
+
+def test_terrain_guidance_climbs_before_the_cliff():
+    """The same cliff with terrain guidance: the forward sounder sees it, the vehicle climbs early
+    and never goes below the floor, and the climb is over by the top."""
+    bed = {"azimuth_deg": 0.0, "components": [{"type": "piecewise", "points": [[0.0, 100.0], [150.0, 100.0],
+                                                                              [180.0, 88.0], [1000.0, 88.0]]}]}
+    loop = start(90.0, 1.5, ap=AUTOPILOT_NOW, environment={"seabed": bed})
+    loop.at(DT, lambda lp: lp.ap.hold_altitude(10.0, 0.0, 1.5))
+    r = loop.run(200.0)
+    alt = r.col("seabed") - r.col("depth")
+    assert alt.min() > loop.ap.altitude_mode.floor           # measured 6.4 m
+    assert loop.ap.altitude_mode.floor_events == 0
+    assert loop.plant.seabed_contact_us == 0
+    assert abs(alt[-1] - 10.0) < 0.5
+
+
+def test_altimeter_lost_the_dvl_beams_keep_altitude():
+    """With terrain guidance the DVL's beams give the altitude when the altimeter is lost."""
+    loop = start(90.0, 1.5, ap=AUTOPILOT_NOW, environment={"seabed": SINUSOID})
+    loop.at(DT, lambda lp: lp.ap.hold_altitude(10.0, 0.0, 1.5))
+
+    def drop(lp):
+        lp.plant.sensors.max_range = 1.0      # the altimeter sees nothing from now on
+
+    loop.at(100.0, drop)
+    r = loop.run(250.0)
+    t = r.col("t")
+    alt = (r.col("seabed") - r.col("depth"))[t > 150]
+    assert np.abs(alt - 10.0).max() < 2.0                   # still following the seabed
+    assert any("altitude from the DVL" in n for _, n in loop.ap.notes)
+    assert not loop.ap.failsafes.latched
 
 
 def test_mode_changes_are_recorded_with_reasons():
