@@ -264,7 +264,7 @@ class VbsControl:
                 t.idle()
             return
         if self.hold:
-            for i, t in enumerate(self.tanks):
+            for t in self.tanks:
                 t.idle()
             return
         gated = False

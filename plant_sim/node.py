@@ -19,7 +19,8 @@ from plant_sim.plant import Plant
 # Rates as on a vehicle: pressure, attitude, rates and DVL velocity every step (50 Hz); the
 # altimeter with the validity flags, position, tanks, power and fin feedback every 5th (10 Hz).
 FAST = ("NAV_DEPTH", "NAV_ATTITUDE", "NAV_RATES", "NAV_VELOCITY")
-SLOW = ("NAV_ALTITUDE", "NAV_BEAMS", "NAV_FORWARD", "NAV_POSITION", "VBS_FORE_STATE", "VBS_AFT_STATE", "POWER_STATE", "PLANE_FB_1", "PLANE_FB_2")
+SLOW = ("NAV_ALTITUDE", "NAV_BEAMS", "NAV_FORWARD", "NAV_POSITION", "VBS_FORE_STATE", "VBS_AFT_STATE",
+        "POWER_STATE", "PLANE_FB_1", "PLANE_FB_2")
 TANK_STATE = ("VBS_FORE_STATE", "VBS_AFT_STATE")
 TANK_CMD = ("VBS_FORE_CMD", "VBS_AFT_CMD")
 

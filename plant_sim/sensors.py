@@ -93,7 +93,8 @@ class SensorSuite:
 
     __slots__ = ("depth", "altitude", "attitude", "rates", "velocity", "position", "tank_pressure",
                  "water_volume", "flow", "max_range", "beam_vertical", "all_ideal", "altimeter_every", "_t1",
-                 "_t2", "_t3", "_o1", "_o2", "_o3", "dvl", "fwd", "dvl_dirs", "dvl_range", "fwd_dir", "fwd_range", "fwd_dir_depression",
+                 "_t2", "_t3", "_o1", "_o2", "_o3", "dvl", "fwd", "dvl_dirs", "dvl_range", "fwd_dir", "fwd_range",
+                 "fwd_dir_depression",
                  "_t4", "_o4")
 
     def __init__(self, cfg: dict, n_tanks: int, dt_us: int) -> None:

@@ -19,7 +19,7 @@ def _beams_over(slope_deg: float, alt: float, pitch_deg: float, beam_deg: float 
     t = math.tan(math.radians(slope_deg))
     b = math.radians(beam_deg)
     out = []
-    for bx, by, bz in ((math.sin(b), 0, math.cos(b)), (-math.sin(b), 0, math.cos(b)),
+    for bx, _by, bz in ((math.sin(b), 0, math.cos(b)), (-math.sin(b), 0, math.cos(b)),
                        (0, -math.sin(b), math.cos(b)), (0, math.sin(b), math.cos(b))):
         th = math.radians(pitch_deg)
         vx = math.cos(th) * bx + math.sin(th) * bz
