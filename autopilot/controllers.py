@@ -92,14 +92,16 @@ class HydroplaneControl:
             self._apply_scale(k)
         return self.scale
 
-    def thrust(self, speed_set: float, u: float, dt: float) -> float:
+    def thrust(self, speed_set: float, u: float, dt: float, brake: bool = True) -> float:
         """Speed PI. Reverse thrust (braking, ``thrust.min`` < 0) only once the vehicle is more than
         ``brake_margin_mps`` over its set speed, until it is back under it: braking wastes energy
         (a reversed propeller is inefficient), so small overspeeds are left to the drag."""
         pid = self.thrust_pid
         over = u - speed_set
         if self.thrust_min < 0.0:
-            if self.braking:
+            if not brake:
+                self.braking = False
+            elif self.braking:
                 self.braking = over > 0.0
             else:
                 self.braking = over > self.brake_margin

@@ -262,7 +262,7 @@ class Autopilot:
             self.act.thrust = 0.0
             self.ctl.thrust_pid.reset(0.0)
         else:
-            self.act.thrust = self.ctl.thrust(t.speed, self.sensors.u, self._dt["thrust"])
+            self.act.thrust = self.ctl.thrust(t.speed, self.sensors.u, self._dt["thrust"], t.brake)
 
     def _task_vbs(self, now_us: int) -> None:
         s = self.sensors
@@ -287,7 +287,7 @@ class Autopilot:
             k = self.ctl.speed_filt / self.ctl.sched_ref if self.ctl.sched_on else 1.0
             k *= k
             v.force_scale = 0.0 if k < 0.0 else (4.0 if k > 4.0 else k)
-            v.step(s, t.depth, t.pitch, t.use_depth, af, a_pitch, self._dt["vbs"], t.manoeuvre)
+            v.step(s, t.depth, t.pitch, t.use_depth, af, a_pitch, self._dt["vbs"], t.manoeuvre, t.no_heavier)
         a = self.act
         for i, tank in enumerate(v.tanks):
             a.pump_level[i] = tank.pump_level

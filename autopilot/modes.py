@@ -47,6 +47,7 @@ class Mode:
     def run(self, now_us: int, dt: float) -> None:
         t = self.ap.targets
         t.manoeuvre = False
+        t.brake = True
         t.planes_enabled = True
         t.thrust_off = True
         t.use_depth = False
@@ -72,6 +73,7 @@ class ManualMode(Mode):
     def run(self, now_us: int, dt: float) -> None:
         t = self.ap.targets
         t.manoeuvre = False
+        t.brake = True
         t.planes_enabled = True
         t.thrust_off = False
         t.speed = self.speed
@@ -142,6 +144,11 @@ class DepthHoldMode(Mode):
         closing = (ap.sensors.z_rate - self.depth_rate()) * (1.0 if err > 0.0 else -1.0)
         t.manoeuvre = self.large_change or (abs(err) > self.gate_err and closing > self.gate_rate) \
             or self.manoeuvring()
+        t.no_heavier = self.descending()
+        if t.manoeuvre and err < 0.0 and ap.ctl.alpha_f >= 0.95 * ap.ctl.fin_limit:
+            # too deep with the bow planes full up: the planes alone are not enough to come up,
+            # whatever the manoeuvre; the VBS must lift (it is never held from that)
+            t.manoeuvre = False
         if self.large_change:
             t.use_depth = False
             t.use_fore_fixed = True
@@ -164,8 +171,13 @@ class DepthHoldMode(Mode):
         """A manoeuvre the VBS must not read as a trim error, besides a depth error (subclasses)."""
         return False
 
+    def descending(self) -> bool:
+        """Following a falling seabed (subclasses): the VBS may not make the vehicle heavier."""
+        return False
+
     def run(self, now_us: int, dt: float) -> None:
         t = self.ap.targets
+        t.brake = True
         t.thrust_off = False
         t.speed = self.speed_target()
         t.use_heading = True
@@ -208,7 +220,10 @@ class AltitudeHoldMode(DepthHoldMode):
         self.guidance = g["guidance"]
         self.plan_frac = g["climb_fraction"]
         self.max_pitch_ref = g["max_pitch_deg"] * DEG
-        self.lead_s = g["pitch_response_s"]
+        self.pitch_lag_s = g["pitch_lag_s"]
+        self.pitch_rate = g["pitch_rate_deg_s"] * DEG
+        self.max_dive = g["max_dive_deg"] * DEG
+        self.gate_pitch = g["gate_pitch_deg"] * DEG
         self.lookahead = g["depth_to_pitch_m"]
         self.slow_speed = g["slow_speed_mps"]
         self.avoid_margin = g["avoid_clearance_m"]
@@ -245,41 +260,66 @@ class AltitudeHoldMode(DepthHoldMode):
             return self.slow_speed
         return self.speed
 
+    def descending(self) -> bool:
+        """Under guidance, over a seabed falling more than 3 deg: a vehicle made heavy on the way
+        down arrives at the foot of the slope too heavy to pull up at low speed (the envelope
+        sweep at 0.8 m/s); a light one only follows the descent later, higher up."""
+        ter = self.ap.terrain
+        return self.guiding() and ter.slope_valid and ter.slope > 0.0524
+
     def manoeuvring(self) -> bool:
-        return self.guidance and self.terrain_state != 0
+        """Under guidance: a slow-down or an avoidance, or the pitch still turning toward the
+        guidance's (a climb or descent beginning or ending over terrain)."""
+        if not self.guidance:
+            return False
+        if self.terrain_state != 0:
+            return True
+        return self.guiding() and abs(self.pitch + self.guide_pitch - self.ap.sensors.pitch) > self.gate_pitch
+
+    def _turn(self, u: float, pitch: float, target: float) -> tuple[float, float, float]:
+        """A flight path turning from ``pitch`` to ``target`` (rad): (distance the turn takes, rise
+        over it, and the quadratic coefficient of the rise within it). The pitch loop answers after
+        pitch_lag_s and turns at pitch_rate_deg_s (the thesis' Fig. 3.14: 10 deg in about 15 s)."""
+        lead = u * (self.pitch_lag_s + abs(target - pitch) / self.pitch_rate)
+        t0, t1 = math.tan(pitch), math.tan(target)
+        if lead <= 0.0:
+            return 0.0, 0.0, 0.0
+        return lead, 0.5 * lead * (t0 + t1), (t1 - t0) / (2.0 * lead)
 
     def _envelope(self, want: float, depth: float, u: float, gmax: float) -> tuple[float, float]:
         """(depth set point, predicted worst clearance) over the remembered points ahead at speed u:
-        the set point from which a climb at climb_fraction of gmax arrives at the wanted altitude over each
-        point, and the clearance left over the worst point if the vehicle climbs as steeply as it
-        can: its flight path turns from the present pitch to gmax over pitch_response_s of flight,
-        then holds gmax."""
+        the set point from which a climb at climb_fraction of gmax arrives at the wanted altitude
+        over each point, and the clearance left over the worst point if the vehicle climbs as
+        steeply as it can. Each path turns from the present pitch at the pitch loop's rate, then
+        holds its climb."""
         ter = self.ap.terrain
-        t0 = math.tan(self.ap.sensors.pitch)
-        t1 = math.tan(gmax)
-        tp = math.tan(self.plan_frac * gmax)
-        if tp < t0:
-            tp = t0
-        lead = u * self.lead_s
-        rise_lead = 0.5 * lead * (t0 + t1)
-        k = (t1 - t0) / (2.0 * lead) if lead > 0.0 else 0.0
-        plan_lead = 0.5 * lead * (t0 + tp)
-        kp = (tp - t0) / (2.0 * lead) if lead > 0.0 else 0.0
+        pitch = self.ap.sensors.pitch
+        t0 = math.tan(pitch)
+        gp = self.plan_frac * gmax
+        if gp < pitch:
+            gp = pitch
+        tp, t1 = math.tan(gp), math.tan(gmax)
+        lp, rp, kp = self._turn(u, pitch, gp)
+        lm, rm, km = self._turn(u, pitch, gmax)
         best = want
         worst = math.inf
         for i in range(ter.n_ahead):
             x = ter.ahead_s[i]
             d = ter.ahead_d[i]
-            xp = x - lead
-            # the planned path: from the present pitch to the planned climb over the response time
-            need = d - self.altitude + (x * t0 + kp * x * x if x < lead else plan_lead + xp * tp)
+            need = d - self.altitude + (x * t0 + kp * x * x if x < lp else rp + (x - lp) * tp)
             if need < best:
                 best = need
-            rise = x * t0 + k * x * x if x < lead else rise_lead + xp * t1
+            rise = x * t0 + km * x * x if x < lm else rm + (x - lm) * t1
             clear = d - (depth - rise)
             if clear < worst:
                 worst = clear
         return best, worst
+
+    def dive_rate(self) -> float:
+        """The fastest the vehicle descends at its steepest dive (m/s)."""
+        u = self.ap.ctl.speed_filt if self.ap.ctl.speed_filt > 0.1 else 0.1
+        g = self.max_climb(u)
+        return u * math.sin(g if g < self.max_dive else self.max_dive)
 
     def max_climb(self, u: float) -> float:
         """The steepest pitch (rad) the vehicle can hold at speed u: the stern planes' moment goes
@@ -304,17 +344,21 @@ class AltitudeHoldMode(DepthHoldMode):
         # the planes hold less pitch (their moment goes with u^2): slow only where it helps
         if self.speed > self.slow_speed and u > self.slow_speed:
             _, worst_slow = self._envelope(want, depth, self.slow_speed, self.max_climb(self.slow_speed))
-            self.slow_helps = worst_slow > worst + 0.5
+            # only where slowing down would clear the floor: a slower vehicle has less authority
+            self.slow_helps = worst_slow > worst + 0.5 and worst_slow > self.floor
         else:
             self.slow_helps = False
         self.worst_clear = worst
         # parallel to the seabed, plus a climb (dive) toward the set point over depth_to_pitch_m
         slope = ter.slope if ter.slope_valid else 0.0
         pitch = math.atan(-slope) + math.atan((depth - best) / self.lookahead)
-        self.guide_pitch = gmax if pitch > gmax else (-gmax if pitch < -gmax else pitch)
+        dive = gmax if gmax < self.max_dive else self.max_dive
+        self.guide_pitch = gmax if pitch > gmax else (-dive if pitch < -dive else pitch)
         if ter.slope_valid:
             gs = s.u * math.cos(s.pitch) + s.w * math.sin(s.pitch)
-            self.seabed_rate = slope * gs
+            r = slope * gs
+            dr = self.dive_rate()
+            self.seabed_rate = dr if r > dr else r
         # decisions, each once on its transition (a note, and a STATUSTEXT on the ground link)
         st = self.terrain_state
         if worst < self.avoid_margin:
@@ -363,11 +407,18 @@ class AltitudeHoldMode(DepthHoldMode):
             self._last_seabed = seabed
             k = dt / (self._rate_tau + dt)
             self.seabed_rate += k * (raw - self.seabed_rate)
+            step = self.max_rate * dt
+            down = step
             if self.guidance:
                 want = self.terrain_guidance(now_us, want)
-            step = self.max_rate * dt
+                # a set point that descends faster than the vehicle can dive only saturates the
+                # planes (and the VBS would read that as a trim error): it descends at most at
+                # the steepest dive's rate; a steeper falling seabed is followed late, higher up
+                dive_rate = self.dive_rate() * dt
+                if dive_rate < down:
+                    down = dive_rate
             d = want - self.depth_set
-            self.depth_set += step if d > step else (-step if d < -step else d)
+            self.depth_set += down if d > down else (-step if d < -step else d)
             below = h < self.floor
             if below and not self.below_floor:
                 self.floor_events += 1
@@ -454,6 +505,7 @@ class SurfaceMode(Mode):
         t = ap.targets
         t.planes_enabled = True
         t.manoeuvre = True
+        t.brake = False                # going up: more speed is more plane authority, never brake
         if ap.sensors.depth <= self.done_depth:
             if not self.surfaced:
                 self.surfaced = True

@@ -91,7 +91,7 @@ class Targets:
 
     __slots__ = ("speed", "depth", "depth_rate", "use_depth", "pitch", "heading", "use_heading", "fore_fixed",
                  "use_fore_fixed",
-                 "thrust_off", "climb", "planes_enabled", "manoeuvre")
+                 "thrust_off", "climb", "planes_enabled", "manoeuvre", "brake", "no_heavier")
 
     def __init__(self) -> None:
         self.speed = 0.0
@@ -107,3 +107,5 @@ class Targets:
         self.climb = False
         self.planes_enabled = True     # False: planes neutral, depth and pitch left to the VBS
         self.manoeuvre = False         # the planes fly a commanded manoeuvre: not a trim error for the VBS
+        self.brake = True              # the speed loop may reverse the thruster (not while surfacing)
+        self.no_heavier = False        # descending over terrain: the VBS may not make the vehicle heavier

@@ -238,7 +238,8 @@ class VbsControl:
         return lim if m > lim else (-lim if m < -lim else m)
 
     def step(self, s: object, depth_set: float, pitch_set: float, use_depth: bool,
-             alpha_f: float, alpha_psi: float, dt: float, manoeuvre: bool = False) -> None:
+             alpha_f: float, alpha_psi: float, dt: float, manoeuvre: bool = False,
+             no_heavier: bool = False) -> None:
         """One VBS step from the sensors ``s``, the planes' targets and their measured angles (rad).
 
         ``manoeuvre``: the planes are deflected by a commanded manoeuvre (a depth change, a large
@@ -282,9 +283,6 @@ class VbsControl:
                 t.step(self.mass_set[i], s.tank_water[i], s.tank_flow[i], s.tank_p_air[i], s.tank_p_charge[i],
                        s.pressure, dt)
             return
-        k = self.force_scale
-        alpha_f *= k
-        alpha_psi *= k
         if not self._primed:
             for f, a in ((self.f_fore, alpha_f), (self.f_aft, alpha_psi), (self.g_fore, alpha_f),
                          (self.g_aft, alpha_psi)):
@@ -305,16 +303,23 @@ class VbsControl:
             e = (pitch_set - s.pitch) / DEG
             m_psi = self.pitch_pid.step(e, s.pitch / DEG, dt, meas_rate=s.q / DEG)
         if st in ("coupled", "guard"):
-            af = (ff if self.use_filter else alpha_f) / DEG
-            ap = (fa if self.use_filter else alpha_psi) / DEG
+            # the planes' angles read as the force they make at the reference speed: x (u/u_ref)^2.
+            # The guard's band is about saturation, an angle: it is applied before the scaling
+            k = self.force_scale
+            af = (ff if self.use_filter else alpha_f) / DEG * k
+            ap = (fa if self.use_filter else alpha_psi) / DEG * k
             fore, aft = self.fore_pi, self.aft_p
             if st == "guard":
-                af = _outside(gf / DEG, self.band)
-                ap = _outside(ga / DEG, self.band)
+                af = _outside(gf / DEG, self.band) * k
+                ap = _outside(ga / DEG, self.band) * k
                 fore, aft = self.guard_fore, self.guard_aft
             # planes lifting (alpha_f > 0) mean the vehicle is heavy: take mass off (m_y < 0);
             # stern planes pushing the nose down (alpha_psi > 0) mean it is tail heavy: m_psi < 0
+            if no_heavier and af < 0.0:
+                af = 0.0                   # it would add mass: held (docs/guidance.md)
             m_y = -fore.step(af, -af, dt, meas_rate=0.0)
+            if no_heavier and m_y > self.m_y:
+                m_y = self.m_y
             m_psi = -aft.step(ap, -ap, dt, meas_rate=0.0)
         if st == "mass":
             mf, ma = self.mass_set

@@ -56,7 +56,12 @@ terrain:
   max_pitch_deg: 45.0           # the steepest pitch the planes hold at gain_schedule.reference_speed_mps
                                 #   (sin of it scales with u^2: the stern planes' moment). Measured on
                                 #   the plant: 20 deg held at 1.0 m/s, planes saturated -> ~50 deg at 1.5
-  pitch_response_s: 8.0        # time to change pitch: the climb starts this much flight earlier
+  pitch_lag_s: 3.0              # the pitch loop answers after this ...
+  pitch_rate_deg_s: 1.0         # ... and turns at this rate (Fig. 3.14: 10 deg in about 15 s): paths
+                                #   over the terrain ahead are planned with these turns
+  max_dive_deg: 15.0            # never steeper nose down: a descent must end in a pull-up the forward
+                                #   sounder has seen room for (a steeper falling seabed is followed late)
+  gate_pitch_deg: 2.0           # pitch this far from the guidance's: a manoeuvre for the VBS (vbs.manoeuvre_gate)
   depth_to_pitch_m: 40.0        # a depth error adds atan(error / this) of pitch
   slow_speed_mps: 0.8           # speed while the terrain ahead is steeper than the vehicle can follow
   avoid_clearance_m: 1.5        # predicted clearance below this at the steepest climb: stop and climb

@@ -37,7 +37,10 @@ parameters:
   TERR_MEMORY_M: terrain.memory_m
   TERR_CLIMB_FRAC: terrain.climb_fraction
   TERR_MAX_PITCH: terrain.max_pitch_deg
-  TERR_PITCH_RSP: terrain.pitch_response_s
+  TERR_PITCH_LAG: terrain.pitch_lag_s
+  TERR_PITCH_RATE: terrain.pitch_rate_deg_s
+  TERR_MAX_DIVE: terrain.max_dive_deg
+  TERR_GATE_PITCH: terrain.gate_pitch_deg
   TERR_D2P_M: terrain.depth_to_pitch_m
   TERR_SLOW_SPD: terrain.slow_speed_mps
   TERR_AVOID_M: terrain.avoid_clearance_m

@@ -192,12 +192,7 @@ def cmd_node(args: argparse.Namespace) -> int:
                    "refused_ids": {f"0x{k:03X}": v for k, v in node.refused.items()},
                    "drop_weight_released_s": plant.drop_weight_released_us * 1e-6
                    if plant.drop_weight_released_us >= 0 else None,
-                   "seabed": {"clearance_min_m": plant.seabed_clearance_min
-                              if math.isfinite(plant.seabed_clearance_min) else None,
-                              "contact_s": plant.seabed_contact_us * 1e-6,
-                              "first_contact_s": plant.seabed_first_contact_us * 1e-6
-                              if plant.seabed_first_contact_us >= 0 else None,
-                              "contact_force": plant.contact_on, "force_max_n": plant.seabed_force_max}, **info}
+                   "seabed": plant.seabed_summary(), **info}
         print(json.dumps(summary), flush=True)
     return status
 

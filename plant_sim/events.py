@@ -4,7 +4,8 @@ from __future__ import annotations
 
 from plant_sim.plant import Plant
 
-PLANT_EVENTS = ("payload_rate", "current", "altimeter_range", "pump_failure", "sensor_fault", "leak", "air_leak")
+PLANT_EVENTS = ("payload_rate", "current", "altimeter_range", "sonar_range", "pump_failure", "sensor_fault", "leak",
+                "air_leak")
 
 
 class PlantEvents:
@@ -29,6 +30,11 @@ class PlantEvents:
                 p.current_ned = list(e["ned"])
             elif kind == "altimeter_range":
                 p.sensors.max_range = e["range"]
+            elif kind == "sonar_range":
+                if e["sonar"] == "dvl":
+                    p.sensors.dvl_range = e["range"]
+                else:
+                    p.sensors.fwd_range = e["range"]
             elif kind == "sensor_fault":
                 ch = getattr(p.sensors, e["channel"])
                 ch.noise, ch.bias, ch.dropout = e["noise_std"], e["bias"], e["dropout"]

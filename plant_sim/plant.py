@@ -796,6 +796,13 @@ class Plant:
                 self.seabed_force_max = fn_sum
         return X, Y, Z, K, M, N
 
+    def seabed_summary(self) -> dict:
+        """The run's seabed record, as the plant's summary reports it (sil/metrics.py reads it)."""
+        return {"clearance_min_m": self.seabed_clearance_min if math.isfinite(self.seabed_clearance_min) else None,
+                "contact_s": self.seabed_contact_us * 1e-6,
+                "first_contact_s": self.seabed_first_contact_us * 1e-6 if self.seabed_first_contact_us >= 0 else None,
+                "contact_force": self.contact_on, "force_max_n": self.seabed_force_max}
+
     def _check_seabed(self) -> None:
         """Clearance and contact of this step. Contact is any step in which the hull's lowest
         point was in the bottom or the bottom pushed on it (a force however small)."""

@@ -32,15 +32,38 @@ from sil.procs import out_dir, sigterm_as_interrupt
 
 
 def set_path(d: dict, path: str, value: object) -> dict:
+    """A copy of ``d`` with the dotted ``path`` set; a number in the path indexes a list
+    (``plant.environment.seabed.components.1.slope_deg``)."""
     out = json.loads(json.dumps(d))
     keys = path.split(".")
-    cur = out
-    for k in keys[:-1]:
-        cur = cur.setdefault(k, {})
-        if not isinstance(cur, dict):
-            raise configs.ConfigError("--grid", path, f"{k} is not a section")
-    cur[keys[-1]] = value
+    cur: object = out
+    for n, k in enumerate(keys):
+        last = n == len(keys) - 1
+        if isinstance(cur, list):
+            if not k.isdigit() or int(k) >= len(cur):
+                raise configs.ConfigError("--grid", path, f"{'.'.join(keys[:n]) or 'the scenario'} is a list of "
+                                          f"{len(cur)}: {k!r} is not an index into it")
+            if last:
+                cur[int(k)] = value
+            else:
+                cur = cur[int(k)]
+        elif isinstance(cur, dict):
+            if last:
+                cur[k] = value
+            else:
+                cur = cur.setdefault(k, {})
+        else:
+            raise configs.ConfigError("--grid", path, f"{'.'.join(keys[:n])} is not a section")
     return out
+
+
+def _value(tok: str) -> object:
+    """A grid value as YAML reads it, except YAML 1.1's off/on/yes/no, which stay text
+    (``autopilot.vbs.strategy=off``): only true and false are booleans."""
+    v = yaml.safe_load(tok)
+    if isinstance(v, bool) and tok.strip().lower() not in ("true", "false"):
+        return tok.strip()
+    return v
 
 
 def run_variant(sc: dict) -> dict:
@@ -82,7 +105,9 @@ def run_variant(sc: dict) -> dict:
         loop.exchange()
         plant.step()
         rec.record(plant, ap)
-    psum = {"energy_kJ": {k: v / 1e3 for k, v in plant.energy.items()}}
+    psum = {"energy_kJ": {k: v / 1e3 for k, v in plant.energy.items()}, "seabed": plant.seabed_summary(),
+            "drop_weight_released_s": plant.drop_weight_released_us * 1e-6
+            if plant.drop_weight_released_us >= 0 else None}
     st = ap.status()
     mets = metrics(rec.data[: rec.n], sc, psum, st)
     checks = evaluate(sc["checks"], mets)
@@ -134,6 +159,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--out", default="out/sweep")
+    ap.add_argument("--map", metavar="X,Y[,PANEL]",
+                    help="draw envelope.png: grid keys (or their last part) as axes and panels, per cell the "
+                         "minimum seabed clearance and the altitude RMS")
     args = ap.parse_args(argv)
     try:
         base_raw = configs.read_yaml(args.scenario)
@@ -145,7 +173,7 @@ def main(argv: list[str] | None = None) -> int:
                 if "=" not in spec:
                     raise configs.ConfigError("--grid", spec, "expected KEY=V1,V2,...")
                 key, vals = spec.split("=", 1)
-                axes.append((key, [yaml.safe_load(v) for v in vals.split(",")]))
+                axes.append((key, [_value(v) for v in vals.split(",")]))
             for combo in itertools.product(*[v for _, v in axes]):
                 raw = base_raw
                 params = {}
@@ -164,6 +192,16 @@ def main(argv: list[str] | None = None) -> int:
         from plant_sim.plant import load_plant_config
         from sil.metrics import check_names
 
+        map_keys = None
+        if args.map:
+            if not args.grid:
+                raise configs.ConfigError("--map", args.map, "needs --grid axes")
+            names = args.map.split(",")
+            if len(names) not in (2, 3):
+                raise configs.ConfigError("--map", args.map, "expected X,Y or X,Y,PANEL")
+            from sil.envelope import resolve
+
+            map_keys = [resolve(list(variants[0][0]), n) for n in names]
         for params, sc in variants:      # every variant complete and valid before any worker starts
             check_names(sc, args.scenario)
             load_plant_config(overrides=sc["plant"] or None, overrides_source=f"{args.scenario} with {params}")
@@ -187,4 +225,10 @@ def main(argv: list[str] | None = None) -> int:
                                                indent=1, default=str))
     n_ok = sum(r["passed"] for r in results)
     print(f"{len(results)} runs: {n_ok} passed their checks, {len(results) - n_ok} failed; table: {out / 'sweep.csv'}")
+    if map_keys:
+        from sil.envelope import draw
+
+        png = draw([{"params": p, **r} for (p, _), r in zip(variants, results)], map_keys[0], map_keys[1],
+                   map_keys[2] if len(map_keys) > 2 else None, out / "envelope.png", Path(args.scenario).stem)
+        print(f"envelope map: {png}")
     return 0

@@ -1,7 +1,7 @@
 # Failsafe: charge air exhausted. 10.7 kg of charge air at 30 MPa leaks at 0.5 kg/s; with air assist (regen mode) the charge tank must stay above the sea.
 # Schema: configs/schema/scenario.yaml. Budgets: measured values plus the margin noted.
 name: failsafe_vbs_charge
-description: 'The fore charge tank leaks from 30 s: with no air to assist, the VBS failsafe surfaces'
+description: 'The fore charge tank leaks from 30 s: with no air to assist, the VBS failsafe holds the VBS and the planes fly on'
 duration_s: 400.0
 plant:
   plant:
@@ -18,4 +18,4 @@ checks:
 - {metric: failsafe_bits, kind: min, limit: 1024}
 - {metric: failsafe_bits, kind: max, limit: 1024}
 - {metric: failsafe_delay_s, kind: max, limit: 40.0}
-- {metric: surface_after_failsafe_s, kind: max, limit: 300.0}
+- {metric: final_mode, kind: equals, value: depth}    # planes_only (the default vbs_action): no surfacing

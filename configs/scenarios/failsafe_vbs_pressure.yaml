@@ -11,6 +11,7 @@ plant:
       thrust: 70.0
 autopilot:
   vbs: {strategy: coupled}
+  failsafe: {vbs_action: surface}     # the surfacing path of a VBS fault (the default is planes_only)
 command: {mode: depth, depth: 30.0, speed: 1.5, heading_deg: 0.0}
 events:
 - {t: 30.0, type: air_leak, tank: fore, from: tank, rate: 0.005}

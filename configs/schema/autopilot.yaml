@@ -62,7 +62,10 @@ terrain:
   memory_m: {type: float, unit: m, min: 1.0, max: 2000.0, doc: "Forward-sounder points are remembered this far ahead"}
   climb_fraction: {type: float, unit: "-", min: 0.1, max: 1.0, doc: "Planned climb angle over terrain ahead, as a fraction of the steepest the vehicle can fly at its speed"}
   max_pitch_deg: {type: float, unit: deg, min: 1.0, max: 60.0, doc: "Steepest pitch the planes can hold at the reference speed (its sine scales with u^2)"}
-  pitch_response_s: {type: float, unit: s, min: 0.0, max: 120.0, doc: "Time the vehicle takes to change pitch: climbs start this much flight earlier"}
+  pitch_lag_s: {type: float, unit: s, min: 0.0, max: 120.0, doc: "The pitch loop answers after this (paths over terrain are planned with it)"}
+  pitch_rate_deg_s: {type: float, unit: deg/s, min: 0.05, max: 30.0, doc: "Rate at which the pitch loop turns (paths over terrain are planned with it)"}
+  max_dive_deg: {type: float, unit: deg, min: 1.0, max: 60.0, doc: "Steepest nose-down pitch the guidance orders"}
+  gate_pitch_deg: {type: float, unit: deg, min: 0.1, max: 45.0, doc: "Pitch this far from the guidance's set point is a manoeuvre for the VBS's gate"}
   depth_to_pitch_m: {type: float, unit: m, min: 1.0, max: 1000.0, doc: "A depth error e adds atan(e / this) to the pitch set point"}
   slow_speed_mps: {type: float, unit: m/s, min: 0.1, max: 5.0, doc: "Speed while the terrain ahead is steeper than the vehicle can follow"}
   avoid_clearance_m: {type: float, unit: m, min: 0.0, max: 100.0, doc: "Predicted clearance below this even at the steepest climb: stop and climb (emergency surface)"}

@@ -56,9 +56,13 @@ events:
       altimeter_range:
         t: {type: float, unit: s, min: 0.0, max: 1000000.0, doc: "When"}
         range: {type: float, unit: m, min: 0.0, max: 1000.0, doc: "Altimeter range from then on (small: the altimeter sees nothing)"}
+      sonar_range:
+        t: {type: float, unit: s, min: 0.0, max: 1000000.0, doc: "When"}
+        sonar: {type: str, choices: [dvl, forward], doc: "The DVL's four beams (bottom lock) or the forward echo sounder"}
+        range: {type: float, unit: m, min: 0.0, max: 1000.0, doc: "Its range from then on (small: it sees nothing)"}
       sensor_fault:
         t: {type: float, unit: s, min: 0.0, max: 1000000.0, doc: "When"}
-        channel: {type: str, choices: [depth, altitude, attitude, rates, velocity, position], doc: "Which sensor"}
+        channel: {type: str, choices: [depth, altitude, attitude, rates, velocity, position, dvl, fwd], doc: "Which sensor (dvl: the DVL's beam ranges, fwd: the forward echo sounder)"}
         noise_std: {type: float, unit: SI unit of the channel, min: 0.0, max: 1000.0, default: 0.0, doc: "White noise from then on"}
         bias: {type: float, unit: SI unit of the channel, min: -1.0e6, max: 1.0e6, default: 0.0, doc: "Bias from then on"}
         dropout: {type: float, unit: "-", min: 0.0, max: 1.0, default: 0.0, doc: "Probability a sample is invalid (1: the sensor is dead)"}
