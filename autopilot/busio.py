@@ -93,8 +93,10 @@ class BusIO:
             b[0], b[1], b[2], b[3] = v[0], v[1], v[2], v[3]
             s.t_beams = now_us
         elif kind == 14:
-            s.forward_range, s.forward_depression = v[0], v[1]
-            s.t_forward = now_us
+            i = int(v[0])
+            if i < len(s.t_forward):
+                s.forward_range[i], s.forward_depression[i] = v[1], v[2]
+                s.t_forward[i] = now_us
         return False
 
     def _put(self, name: str) -> None:

@@ -367,6 +367,7 @@ class AltitudeHoldMode(DepthHoldMode):
                 self.terrain_decisions += 1
                 ap.note(f"terrain ahead cannot be cleared ({worst:.1f} m predicted at the steepest climb):"
                         " stop and climb")
+                ap.surface_mode.stop_for_obstacle = True
                 ap.failsafes.emergency_surface("terrain ahead")
         elif worst < self.floor + 0.5 * (self.altitude - self.floor if self.altitude > self.floor else 0.0) \
                 and (self.slow_helps or st == 1):
@@ -490,15 +491,28 @@ class SurfaceMode(Mode):
         self.configure(ap.cfg)
         self.surfaced = False
         self.emergency = False         # entered by a failsafe: the VBS blows (autopilot/failsafe.py)
+        self.stop_for_obstacle = False  # entered to avoid terrain: stopped while the sonar sees it ahead
 
     def configure(self, cfg: dict) -> None:
         c = cfg["surface"]
+        self.stop_range = cfg["terrain"]["stop_range_m"]
         self.pitch = c["pitch_deg"] * DEG
         self.speed = c["speed"]
         self.done_depth = c["done_depth_m"]
 
     def enter(self, now_us: int) -> None:
         self.surfaced = False
+
+    def exit(self) -> None:
+        self.stop_for_obstacle = False
+
+    def obstacle_ahead(self, now_us: int) -> bool:
+        s = self.ap.sensors
+        for i in range(len(s.t_forward)):
+            recent = s.t_forward[i] >= 0 and now_us - s.t_forward[i] < 1_000_000
+            if recent and 0.0 < s.forward_range[i] < self.stop_range:
+                return True
+        return False
 
     def run(self, now_us: int, dt: float) -> None:
         ap = self.ap
@@ -519,6 +533,12 @@ class SurfaceMode(Mode):
             return
         t.thrust_off = self.speed <= 0.0
         t.speed = self.speed
+        if self.stop_for_obstacle and self.obstacle_ahead(now_us):
+            # terrain avoidance: stop (braking) while the forward sonar sees it close ahead, and
+            # climb on the VBS; go on surfacing at speed once it is clear
+            t.thrust_off = False
+            t.speed = 0.0
+            t.brake = True
         t.use_depth = False
         t.use_fore_fixed = True
         t.fore_fixed = ap.ctl.fin_limit

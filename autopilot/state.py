@@ -6,6 +6,7 @@ import math
 
 N_FINS = 6
 N_TANKS = 2
+N_FWD = 8                      # forward sonar beams the autopilot takes (NAV_FORWARD beam index)
 
 
 class Sensors:
@@ -44,9 +45,10 @@ class Sensors:
         self.time_us = 0
         self.frames = self.bad_frames = self.unknown_frames = 0
         self.beams = [-1.0] * 4        # DVL beam ranges fore, aft, port, starboard (m); -1: no return
-        self.forward_range = -1.0      # forward echo sounder (m); -1: no return
-        self.forward_depression = 0.0  # its beam below the hull's x axis (rad)
-        self.t_beams = self.t_forward = -1
+        self.forward_range = [-1.0] * N_FWD      # forward sonar, per beam (m); -1: no return
+        self.forward_depression = [0.0] * N_FWD  # each beam below the hull's x axis (rad)
+        self.t_forward = [-1] * N_FWD            # when each beam last reported
+        self.t_beams = -1
 
     @property
     def altitude_valid(self) -> bool:

@@ -19,7 +19,8 @@ RING = 64
 class Terrain:
     __slots__ = ("beam_dirs", "slope", "slope_valid", "cross_slope", "n_points", "odometer", "tau",
                  "_ps", "_pd", "_head", "_count", "horizon", "ahead_s", "ahead_d", "n_ahead", "last_fwd_us",
-                 "_pa", "_pc", "_pz", "raw_slope", "keep_s", "updates", "seabed_depth", "seabed_valid")
+                 "_pa", "_pc", "_pz", "raw_slope", "keep_s", "updates", "seabed_depth", "seabed_valid",
+                 "wall_margin", "wall_sin")
 
     def __init__(self, cfg: dict) -> None:
         self.slope = 0.0               # d depth / d a of the seabed (positive: deeper ahead), low-passed
@@ -37,7 +38,7 @@ class Terrain:
         self.ahead_s = [0.0] * RING    # the points still ahead, filled by ahead(): distance from here
         self.ahead_d = [0.0] * RING
         self.n_ahead = 0
-        self.last_fwd_us = -1
+        self.last_fwd_us = [-1] * 8
         self._pa = [0.0] * 5
         self._pc = [0.0] * 5
         self._pz = [0.0] * 5
@@ -50,6 +51,8 @@ class Terrain:
         sb, cb = math.sin(b), math.cos(b)
         self.beam_dirs = ((sb, 0.0, cb), (-sb, 0.0, cb), (0.0, -sb, cb), (0.0, sb, cb))
         self.tau = t["slope_tau_s"]
+        self.wall_margin = t["wall_margin_m"]
+        self.wall_sin = math.sin(math.radians(t["wall_beam_deg"]))
         self.horizon = t["memory_m"]
         self.keep_s = t["memory_m"]
 
@@ -103,16 +106,22 @@ class Terrain:
                 self.slope += dt / (self.tau + dt) * (g[0] - self.slope)
         else:
             self.slope_valid = self.seabed_valid = False
-        # the forward sounder's point, remembered where it lies along track
-        if s.t_forward >= 0 and s.t_forward != self.last_fwd_us:
-            self.last_fwd_us = s.t_forward
-            r = s.forward_range
+        # each forward-sonar beam's new point, remembered where it lies along track
+        tf, seen = s.t_forward, self.last_fwd_us
+        for b in range(len(tf)):
+            if tf[b] < 0 or tf[b] == seen[b]:
+                continue
+            seen[b] = tf[b]
+            r = s.forward_range[b]
             if r > 0.0 and math.isfinite(r):
-                dep = s.forward_depression
+                dep = s.forward_depression[b]
                 vx, vy, vz = self._level(math.cos(dep), 0.0, math.sin(dep), sr, cr, sp, cp)
                 k = self._head
                 self._ps[k] = self.odometer + r * vx
-                self._pd[k] = depth + r * vz
+                # a near-level beam that meets the seabed has met a wall whose top it cannot see:
+                # it is remembered wall_margin_m higher, so the climb starts early enough for it
+                wall = -self.wall_sin < vz < self.wall_sin
+                self._pd[k] = depth + r * vz - (self.wall_margin if wall else 0.0)
                 self._head = (k + 1) % RING
                 if self._count < RING:
                     self._count += 1

@@ -51,7 +51,9 @@ terrain:
   guidance: true
   dvl_beam_angle_deg: 30.0      # the DVL's Janus beams from the hull's z axis (sensors.yaml dvl)
   slope_tau_s: 2.0              # low-pass on the fitted seabed slope
-  memory_m: 150.0               # forward-sounder points remembered this far ahead
+  memory_m: 150.0               # forward-sonar points remembered this far ahead
+  wall_beam_deg: 5.0            # a return from a beam within this of level is a wall of unseen height ...
+  wall_margin_m: 10.0           # ... remembered this much higher than where the beam met it
   climb_fraction: 0.6           # the planned climb over terrain ahead, a fraction of the steepest
   max_pitch_deg: 45.0           # the steepest pitch the planes hold at gain_schedule.reference_speed_mps
                                 #   (sin of it scales with u^2: the stern planes' moment). Measured on
@@ -64,7 +66,8 @@ terrain:
   gate_pitch_deg: 2.0           # pitch this far from the guidance's: a manoeuvre for the VBS (vbs.manoeuvre_gate)
   depth_to_pitch_m: 40.0        # a depth error adds atan(error / this) of pitch
   slow_speed_mps: 0.8           # speed while the terrain ahead is steeper than the vehicle can follow
-  avoid_clearance_m: 1.5        # predicted clearance below this at the steepest climb: stop and climb
+  avoid_clearance_m: 1.5        # predicted clearance below this at the steepest climb: stop and climb ...
+  stop_range_m: 30.0            # ... stopped (braking) while the forward sonar sees terrain this close
   resume_after_s: 20.0          # the terrain followable again this long: back to the set speed
 limits: {max_depth_m: 6000.0, min_depth_m: 1.0}
 cruise_speed: 1.5               # m/s

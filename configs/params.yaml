@@ -35,6 +35,8 @@ parameters:
   TERR_BEAM_DEG: terrain.dvl_beam_angle_deg
   TERR_SLOPE_TAU: terrain.slope_tau_s
   TERR_MEMORY_M: terrain.memory_m
+  TERR_WALL_DEG: terrain.wall_beam_deg
+  TERR_WALL_M: terrain.wall_margin_m
   TERR_CLIMB_FRAC: terrain.climb_fraction
   TERR_MAX_PITCH: terrain.max_pitch_deg
   TERR_PITCH_LAG: terrain.pitch_lag_s
@@ -44,6 +46,7 @@ parameters:
   TERR_D2P_M: terrain.depth_to_pitch_m
   TERR_SLOW_SPD: terrain.slow_speed_mps
   TERR_AVOID_M: terrain.avoid_clearance_m
+  TERR_STOP_M: terrain.stop_range_m
   TERR_RESUME_S: terrain.resume_after_s
   GSCH_ENABLE: gain_schedule.enabled
   GSCH_REF_SPD: gain_schedule.reference_speed_mps

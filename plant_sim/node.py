@@ -19,7 +19,7 @@ from plant_sim.plant import Plant
 # Rates as on a vehicle: pressure, attitude, rates and DVL velocity every step (50 Hz); the
 # altimeter with the validity flags, position, tanks, power and fin feedback every 5th (10 Hz).
 FAST = ("NAV_DEPTH", "NAV_ATTITUDE", "NAV_RATES", "NAV_VELOCITY")
-SLOW = ("NAV_ALTITUDE", "NAV_BEAMS", "NAV_FORWARD", "NAV_POSITION", "VBS_FORE_STATE", "VBS_AFT_STATE",
+SLOW = ("NAV_ALTITUDE", "NAV_BEAMS", "NAV_POSITION", "VBS_FORE_STATE", "VBS_AFT_STATE",
         "POWER_STATE", "PLANE_FB_1", "PLANE_FB_2")
 TANK_STATE = ("VBS_FORE_STATE", "VBS_AFT_STATE")
 TANK_CMD = ("VBS_FORE_CMD", "VBS_AFT_CMD")
@@ -96,8 +96,10 @@ class PlantNode:
             for i in range(4):
                 x[i] = b[i] if b[i] < 327.0 else -1.0
             x = v["NAV_FORWARD"]
-            x[0] = f.forward if f.forward < 327.0 else -1.0
-            x[1] = p.sensors.fwd_dir_depression
+            for i, dep in enumerate(p.sensors.fwd_depressions):     # one frame per beam of the fan
+                r = f.forward[i]
+                x[0], x[1], x[2] = i, (r if r < 327.0 else -1.0), dep
+                self._put("NAV_FORWARD")
             for i, name in enumerate(TANK_STATE):
                 if i < len(p.tanks):
                     x = v[name]

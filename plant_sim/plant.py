@@ -895,26 +895,28 @@ class Plant:
         x, y, z = self.pos
         return self.seabed.ray(x, y, z, nx, ny, nz, max_range)
 
-    def beams_true(self, out: list[float]) -> float:
-        """The four DVL beam ranges into ``out`` and the forward sounder's range (returned); -1: none."""
+    def beams_true(self, out: list[float], fwd: list[float] | None = None) -> None:
+        """The four DVL beam ranges into ``out`` and the forward sonar's into ``fwd``; -1: none."""
         ss = self.sensors
         for i, d in enumerate(ss.dvl_dirs):
             out[i] = self._body_ray(d, ss.dvl_range)
-        return self._body_ray(ss.fwd_dir, ss.fwd_range)
+        if fwd is not None:
+            for i, d in enumerate(ss.fwd_dirs):
+                fwd[i] = self._body_ray(d, ss.fwd_range)
 
     def _sample_beams(self, f: SensorFrame) -> None:
         ss = self.sensors
         if ss.all_ideal:
-            f.forward = self.beams_true(f.beams)
+            self.beams_true(f.beams, f.forward)
             return
-        t4, o4, t1, o1 = ss._t4, ss._o4, ss._t1, ss._o1
-        fwd = self.beams_true(t4)
+        t4, o4, t8, o8 = ss._t4, ss._o4, ss._t8, ss._o8
+        self.beams_true(t4, t8)
         ok = ss.dvl.sample(t4, o4)
         for i in range(4):
             f.beams[i] = o4[i] if ok and t4[i] >= 0.0 and o4[i] >= 0.0 else -1.0
-        t1[0] = fwd
-        ok = ss.fwd.sample(t1, o1)
-        f.forward = o1[0] if ok and fwd >= 0.0 and o1[0] >= 0.0 else -1.0
+        ok = ss.fwd.sample(t8, o8)
+        for i in range(len(t8)):
+            f.forward[i] = o8[i] if ok and t8[i] >= 0.0 and o8[i] >= 0.0 else -1.0
 
     def sample_sensors(self) -> SensorFrame:
         f = self.frame

@@ -85,7 +85,7 @@ class SensorFrame:
         self.energy_used = 0.0
         self.power = 0.0
         self.beams = [-1.0] * 4        # DVL beam ranges fore, aft, port, starboard (m); -1: no return
-        self.forward = -1.0            # forward echo sounder range (m); -1: no return
+        self.forward = [-1.0] * 8      # forward sonar beam ranges (m), as many as it has; -1: no return
 
 
 class SensorSuite:
@@ -93,9 +93,9 @@ class SensorSuite:
 
     __slots__ = ("depth", "altitude", "attitude", "rates", "velocity", "position", "tank_pressure",
                  "water_volume", "flow", "max_range", "beam_vertical", "all_ideal", "altimeter_every", "_t1",
-                 "_t2", "_t3", "_o1", "_o2", "_o3", "dvl", "fwd", "dvl_dirs", "dvl_range", "fwd_dir", "fwd_range",
-                 "fwd_dir_depression",
-                 "_t4", "_o4")
+                 "_t2", "_t3", "_o1", "_o2", "_o3", "dvl", "fwd", "dvl_dirs", "dvl_range", "fwd_dirs", "fwd_range",
+                 "fwd_depressions",
+                 "_t4", "_o4", "_t8", "_o8")
 
     def __init__(self, cfg: dict, n_tanks: int, dt_us: int) -> None:
         rng = random.Random(cfg["seed"])
@@ -110,16 +110,16 @@ class SensorSuite:
         self.water_volume = [Channel(ch["water_volume"], 1, dt_us, rng) for _ in range(n_tanks)]
         self.flow = [Channel(ch["flow"], 1, dt_us, rng) for _ in range(n_tanks)]
         self.dvl = Channel(ch["dvl_beams"], 4, dt_us, rng)
-        self.fwd = Channel(ch["forward_range"], 1, dt_us, rng)
+        self.fwd = Channel(ch["forward_range"], len(cfg["forward_sonar"]["depressions_deg"]), dt_us, rng)
         b = math.radians(cfg["dvl"]["beam_angle_deg"])
         sb, cb = math.sin(b), math.cos(b)
         self.dvl_dirs = ((sb, 0.0, cb), (-sb, 0.0, cb), (0.0, -sb, cb), (0.0, sb, cb))   # body frame
         self.dvl_range = cfg["dvl"]["max_range"]
-        d = math.radians(cfg["forward_sonar"]["depression_deg"])
-        self.fwd_dir = (math.cos(d), 0.0, math.sin(d))
-        self.fwd_dir_depression = d
+        self.fwd_depressions = tuple(math.radians(d) for d in cfg["forward_sonar"]["depressions_deg"])
+        self.fwd_dirs = tuple((math.cos(d), 0.0, math.sin(d)) for d in self.fwd_depressions)
         self.fwd_range = cfg["forward_sonar"]["max_range"]
         self._t4, self._o4 = [0.0] * 4, [0.0] * 4
+        self._t8, self._o8 = [0.0] * len(self.fwd_dirs), [0.0] * len(self.fwd_dirs)
         self.max_range = cfg["altimeter_max_range"]
         self.altimeter_every = max(1, int(round(1e6 / (cfg["altimeter_rate_hz"] * dt_us))))
         self.beam_vertical = cfg["altimeter_beam"] == "vertical"

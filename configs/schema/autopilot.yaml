@@ -60,6 +60,8 @@ terrain:
   dvl_beam_angle_deg: {type: float, unit: deg, min: 5.0, max: 60.0, doc: "Angle of the DVL's Janus beams from the hull's z axis"}
   slope_tau_s: {type: float, unit: s, min: 0.01, max: 100.0, doc: "Time constant of the low-pass on the fitted seabed slope"}
   memory_m: {type: float, unit: m, min: 1.0, max: 2000.0, doc: "Forward-sounder points are remembered this far ahead"}
+  wall_beam_deg: {type: float, unit: deg, min: 0.0, max: 30.0, doc: "A forward-sonar return from a beam within this angle of level is a wall whose top is not seen"}
+  wall_margin_m: {type: float, unit: m, min: 0.0, max: 200.0, doc: "Such a return is remembered this much higher than where the beam met the wall"}
   climb_fraction: {type: float, unit: "-", min: 0.1, max: 1.0, doc: "Planned climb angle over terrain ahead, as a fraction of the steepest the vehicle can fly at its speed"}
   max_pitch_deg: {type: float, unit: deg, min: 1.0, max: 60.0, doc: "Steepest pitch the planes can hold at the reference speed (its sine scales with u^2)"}
   pitch_lag_s: {type: float, unit: s, min: 0.0, max: 120.0, doc: "The pitch loop answers after this (paths over terrain are planned with it)"}
@@ -69,6 +71,7 @@ terrain:
   depth_to_pitch_m: {type: float, unit: m, min: 1.0, max: 1000.0, doc: "A depth error e adds atan(e / this) to the pitch set point"}
   slow_speed_mps: {type: float, unit: m/s, min: 0.1, max: 5.0, doc: "Speed while the terrain ahead is steeper than the vehicle can follow"}
   avoid_clearance_m: {type: float, unit: m, min: 0.0, max: 100.0, doc: "Predicted clearance below this even at the steepest climb: stop and climb (emergency surface)"}
+  stop_range_m: {type: float, unit: m, min: 0.0, max: 600.0, doc: "Avoiding terrain: stopped (braking, climbing on the VBS) while the forward sonar sees it this close"}
   resume_after_s: {type: float, unit: s, min: 0.0, max: 600.0, doc: "The terrain followable again this long: back to the set speed"}
 limits:
   max_depth_m: {type: float, unit: m, min: 1.0, max: 11000.0, doc: "Depth set points are clamped to this"}

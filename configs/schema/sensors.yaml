@@ -7,7 +7,7 @@ dvl:
   beam_angle_deg: {type: float, unit: deg, min: 5.0, max: 60.0, doc: "Angle of each of the four Janus beams from the hull's z axis"}
   max_range: {type: float, unit: m, min: 1.0, max: 320.0, doc: "Bottom-lock range of the beams: beyond it a beam has no return (-1 on the bus)"}
 forward_sonar:
-  depression_deg: {type: float, unit: deg, min: 0.0, max: 60.0, doc: "Angle of the forward echo sounder's beam below the hull's x axis"}
+  depressions_deg: {type: floats, unit: deg, min: -30.0, max: 60.0, min_length: 1, max_length: 8, doc: "The forward sonar's beams, each this far below the hull's x axis (a vertical fan; one NAV_FORWARD frame per beam)"}
   max_range: {type: float, unit: m, min: 1.0, max: 600.0, doc: "Range of the forward echo sounder: beyond it no return"}
 channels:
   depth: &chan

@@ -53,9 +53,9 @@ def test_one_beam_left_is_no_slope():
 def test_profile_ahead_moves_with_the_distance_flown():
     s = Sensors()
     s.depth, s.u = 50.0, 2.0
-    s.forward_depression = math.radians(10.0)
-    s.forward_range = 20.0 / math.sin(math.radians(10.0))      # the seabed 20 m below, ahead
-    s.t_forward = 1
+    s.forward_depression[1] = math.radians(10.0)
+    s.forward_range[1] = 20.0 / math.sin(math.radians(10.0))   # beam 1: the seabed 20 m below, ahead
+    s.t_forward[1] = 1
     ter = Terrain(_cfg())
     ter.update(s, 0.1, 0)
     x0 = 20.0 / math.tan(math.radians(10.0))

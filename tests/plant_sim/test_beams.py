@@ -14,10 +14,14 @@ def _env(components: list[dict]) -> dict:
 
 def test_flat_seabed_beams_and_sounder(make_plant):
     p = make_plant(**_env([{"type": "flat", "depth": 100.0}]), plant={"initial": {"position_ned": [0.0, 0.0, 90.0]}})
-    fwd = p.beams_true(out := [0.0] * 4)
-    b = math.radians(p.sensors.dvl_dirs and 30.0)
+    out, fwd = [0.0] * 4, [0.0] * 3
+    p.beams_true(out, fwd)
+    b = math.radians(30.0)
     assert out == pytest.approx([10.0 / math.cos(b)] * 4, abs=2e-3)
-    assert fwd == pytest.approx(10.0 / math.sin(p.sensors.fwd_dir_depression), abs=2e-3)
+    deps = p.sensors.fwd_depressions
+    assert deps[0] == 0.0 and fwd[0] == -1.0            # level over a flat seabed: no return
+    for d, r in zip(deps[1:], fwd[1:]):
+        assert r == pytest.approx(10.0 / math.sin(d), abs=2e-3)
 
 
 def test_pitched_hull_over_a_slope_matches_the_analytic_hit(make_plant):
@@ -25,13 +29,14 @@ def test_pitched_hull_over_a_slope_matches_the_analytic_hit(make_plant):
     p = make_plant(**_env([{"type": "flat", "depth": 100.0},
                            {"type": "incline", "slope_deg": 20.0, "start": 40.0, "end": 1e6}]),
                    plant={"initial": {"position_ned": [0.0, 0.0, 90.0], "euler_deg": [0.0, -5.0, 0.0]}})
-    fwd = p.beams_true([0.0] * 4)
-    a = p.sensors.fwd_dir_depression + math.radians(5.0)    # the beam below the horizontal
+    fwd = [0.0] * 3
+    p.beams_true([0.0] * 4, fwd)
+    a = p.sensors.fwd_depressions[1] + math.radians(5.0)    # the 8 deg beam below the horizontal
     # the ray (r cos a, 90 + r sin a) meets depth 100 - tan20 (x - 40) beyond x = 40
     t = math.tan(math.radians(20.0))
     r = (10.0 + t * 40.0) / (math.sin(a) + t * math.cos(a))
     assert r * math.cos(a) > 40.0
-    assert fwd == pytest.approx(r, abs=2e-3)
+    assert fwd[1] == pytest.approx(r, abs=2e-3)
 
 
 def test_no_return_beyond_range_or_pointing_up():
@@ -60,6 +65,6 @@ def test_beams_on_the_bus_and_in_the_sensor_frame(make_plant):
     p = make_plant(**_env([{"type": "flat", "depth": 50.0}]),
                    plant={"initial": {"position_ned": [0.0, 0.0, 40.0], "euler_deg": [0.0, 0.0, 0.0]}})
     f = p.sample_sensors()
-    assert min(f.beams) > 0 and f.forward > 0
+    assert min(f.beams) > 0 and min(f.forward[1:3]) > 0 and f.forward[0] == -1.0
     q = euler_to_quat(0.0, 0.0, 0.0)
     assert q[0] == pytest.approx(1.0)

@@ -128,10 +128,14 @@ def test_thrust_lag_and_limits(make_plant):
     for _ in range(200):
         p.step()
     assert p.thrust == pytest.approx(400.0, rel=1e-6)
-    p.commands.thrust = -50.0
+    p.commands.thrust = -50.0                  # reversed: within the braking limit
     for _ in range(300):
         p.step()
-    assert p.thrust == pytest.approx(0.0, abs=1e-6)
+    assert p.thrust == pytest.approx(-50.0, abs=1e-6)
+    p.commands.thrust = -1000.0                # beyond it: vehicle.yaml thruster.min_thrust
+    for _ in range(300):
+        p.step()
+    assert p.thrust_min < 0.0 and p.thrust == pytest.approx(p.thrust_min, abs=1e-6)
 
 
 def test_plane_rate_limit_lag_and_saturation(make_plant):
