@@ -20,7 +20,7 @@ class Terrain:
     __slots__ = ("beam_dirs", "slope", "slope_valid", "cross_slope", "n_points", "odometer", "tau",
                  "_ps", "_pd", "_head", "_count", "horizon", "ahead_s", "ahead_d", "n_ahead", "last_fwd_us",
                  "_pa", "_pc", "_pz", "raw_slope", "keep_s", "updates", "seabed_depth", "seabed_valid",
-                 "wall_margin", "wall_sin")
+                 "wall_margin", "wall_sin", "_fx", "_fz", "_fl")
 
     def __init__(self, cfg: dict) -> None:
         self.slope = 0.0               # d depth / d a of the seabed (positive: deeper ahead), low-passed
@@ -42,6 +42,9 @@ class Terrain:
         self._pa = [0.0] * 5
         self._pc = [0.0] * 5
         self._pz = [0.0] * 5
+        self._fx = [0.0] * 8           # this update's forward-sonar points (along track, depth, near level)
+        self._fz = [0.0] * 8
+        self._fl = [False] * 8
         self.updates = 0
         self.configure(cfg)
 
@@ -108,6 +111,8 @@ class Terrain:
             self.slope_valid = self.seabed_valid = False
         # each forward-sonar beam's new point, remembered where it lies along track
         tf, seen = s.t_forward, self.last_fwd_us
+        fx, fz, fl = self._fx, self._fz, self._fl
+        m = 0
         for b in range(len(tf)):
             if tf[b] < 0 or tf[b] == seen[b]:
                 continue
@@ -116,15 +121,24 @@ class Terrain:
             if r > 0.0 and math.isfinite(r):
                 dep = s.forward_depression[b]
                 vx, vy, vz = self._level(math.cos(dep), 0.0, math.sin(dep), sr, cr, sp, cp)
-                k = self._head
-                self._ps[k] = self.odometer + r * vx
-                # a near-level beam that meets the seabed has met a wall whose top it cannot see:
-                # it is remembered wall_margin_m higher, so the climb starts early enough for it
-                wall = -self.wall_sin < vz < self.wall_sin
-                self._pd[k] = depth + r * vz - (self.wall_margin if wall else 0.0)
-                self._head = (k + 1) % RING
-                if self._count < RING:
-                    self._count += 1
+                fx[m], fz[m], fl[m] = r * vx, depth + r * vz, -self.wall_sin < vz < self.wall_sin
+                m += 1
+        for j in range(m):
+            d = fz[j]
+            if fl[j]:
+                # a near-level beam on a face that another beam meets nearly below it (steeper than
+                # ~70 deg): a wall whose top is not seen, remembered wall_margin_m higher so that
+                # the climb starts early enough for it. On a slope the beams' hits spread along it
+                for i in range(m):
+                    if i != j and fz[i] > d + 1.0 and abs(fx[i] - fx[j]) < 0.35 * (fz[i] - d):
+                        d -= self.wall_margin
+                        break
+            k = self._head
+            self._ps[k] = self.odometer + fx[j]
+            self._pd[k] = d
+            self._head = (k + 1) % RING
+            if self._count < RING:
+                self._count += 1
         self._collect()
 
     def _collect(self) -> None:
