@@ -1,7 +1,7 @@
 # Envelope scenario (issue 15): today's autopilot (gain schedule, terrain guidance, manoeuvre gate,
 # braking). Schema: configs/schema/scenario.yaml. Budgets: measured values plus the margin noted.
 name: env_following_current
-description: 20 deg fall at 1.5 m/s with a 0.3 m/s following current, coupled VBS (the guard touches here: see the closing note of issue 15)
+description: '20 deg fall at 1.5 m/s with a 0.3 m/s following current, coupled VBS (the guard touches here, see docs/guidance.md)'
 duration_s: 500.0
 plant:
   plant:
