@@ -219,6 +219,7 @@ class AltitudeHoldMode(DepthHoldMode):
         g = cfg["terrain"]
         self.guidance = g["guidance"]
         self.plan_frac = g["climb_fraction"]
+        self.clear_frac = g["clear_fraction"]
         self.max_pitch_ref = g["max_pitch_deg"] * DEG
         self.pitch_lag_s = g["pitch_lag_s"]
         self.pitch_rate = g["pitch_rate_deg_s"] * DEG
@@ -300,17 +301,23 @@ class AltitudeHoldMode(DepthHoldMode):
             gp = pitch
         tp, t1 = math.tan(gp), math.tan(gmax)
         lp, rp, kp = self._turn(u, pitch, gp)
+        # the planned path keeps clear_fraction of the wanted altitude over every point ahead (the
+        # altimeter keeps the whole of it under the vehicle): over a rough seabed the vehicle is
+        # not held at the full altitude above its highest bumps
+        keep = self.altitude * self.clear_frac
+        if keep < self.floor + 1.0:
+            keep = self.floor + 1.0 if self.floor + 1.0 < self.altitude else self.altitude
         lm, rm, km = self._turn(u, pitch, gmax)
         best = want
         worst = math.inf
         for i in range(ter.n_ahead):
             x = ter.ahead_s[i]
             d = ter.ahead_d[i]
-            need = d - self.altitude + (x * t0 + kp * x * x if x < lp else rp + (x - lp) * tp)
+            need = d - keep + (x * t0 + kp * x * x if x < lp else rp + (x - lp) * tp)
             if need < best:
                 best = need
             rise = x * t0 + km * x * x if x < lm else rm + (x - lm) * t1
-            clear = d - (depth - rise)
+            clear = ter.ahead_raw[i] - (depth - rise)      # what was seen, not a wall's margin
             if clear < worst:
                 worst = clear
         return best, worst
@@ -396,7 +403,10 @@ class AltitudeHoldMode(DepthHoldMode):
             if dvl != self.on_dvl:
                 self.on_dvl = dvl
                 ap.note("altimeter lost: altitude from the DVL's beams" if dvl else "altitude from the altimeter")
-            h = s.altitude if not dvl else ter.seabed_depth - s.depth
+            # under guidance the altitude is the vertical one from the beams' fit (the seabed's
+            # depth right under the vehicle): over a slope the altimeter's range x cos(pitch) is
+            # not vertical (pitched parallel to a 15 deg slope it reads 7 % short)
+            h = ter.seabed_depth - s.depth if self.guidance and ter.seabed_valid else s.altitude
             seabed = s.depth + h
             want = seabed - self.altitude
             if not self.have_set:

@@ -20,7 +20,7 @@ class Terrain:
     __slots__ = ("beam_dirs", "slope", "slope_valid", "cross_slope", "n_points", "odometer", "tau",
                  "_ps", "_pd", "_head", "_count", "horizon", "ahead_s", "ahead_d", "n_ahead", "last_fwd_us",
                  "_pa", "_pc", "_pz", "raw_slope", "keep_s", "updates", "seabed_depth", "seabed_valid",
-                 "wall_margin", "wall_sin", "_fx", "_fz", "_fl")
+                 "wall_margin", "wall_sin", "_fx", "_fz", "_fl", "_pr", "ahead_raw")
 
     def __init__(self, cfg: dict) -> None:
         self.slope = 0.0               # d depth / d a of the seabed (positive: deeper ahead), low-passed
@@ -33,10 +33,12 @@ class Terrain:
         self.odometer = 0.0            # horizontal distance flown along track (m)
         self._ps = [0.0] * RING        # profile ahead: along-track position (odometer frame), seabed depth
         self._pd = [0.0] * RING
+        self._pr = [0.0] * RING        # ... and the depth where the beam met it (no wall margin)
         self._head = 0
         self._count = 0
         self.ahead_s = [0.0] * RING    # the points still ahead, filled by ahead(): distance from here
         self.ahead_d = [0.0] * RING
+        self.ahead_raw = [0.0] * RING  # the seen depth (ahead_d has a wall's margin on)
         self.n_ahead = 0
         self.last_fwd_us = [-1] * 8
         self._pa = [0.0] * 5
@@ -136,6 +138,7 @@ class Terrain:
             k = self._head
             self._ps[k] = self.odometer + fx[j]
             self._pd[k] = d
+            self._pr[k] = fz[j]
             self._head = (k + 1) % RING
             if self._count < RING:
                 self._count += 1
@@ -150,6 +153,7 @@ class Terrain:
             if -2.0 < x < self.horizon:
                 self.ahead_s[m] = x if x > 0.0 else 0.0
                 self.ahead_d[m] = self._pd[j]
+                self.ahead_raw[m] = self._pr[j]
                 m += 1
         self.n_ahead = m
 

@@ -50,10 +50,11 @@ terrain:
   # altitude keeping (pitch set point as commanded, the altimeter alone).
   guidance: true
   dvl_beam_angle_deg: 30.0      # the DVL's Janus beams from the hull's z axis (sensors.yaml dvl)
-  slope_tau_s: 2.0              # low-pass on the fitted seabed slope
+  slope_tau_s: 1.0              # low-pass on the fitted seabed slope
   memory_m: 150.0               # forward-sonar points remembered this far ahead
   wall_beam_deg: 5.0            # a return from a beam within this of level is a wall of unseen height ...
   wall_margin_m: 10.0           # ... remembered this much higher than where the beam met it
+  clear_fraction: 0.7           # the planned path keeps this much of the wanted altitude over each point ahead
   climb_fraction: 0.6           # the planned climb over terrain ahead, a fraction of the steepest
   max_pitch_deg: 45.0           # the steepest pitch the planes hold at gain_schedule.reference_speed_mps
                                 #   (sin of it scales with u^2: the stern planes' moment). Measured on

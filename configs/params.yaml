@@ -37,6 +37,7 @@ parameters:
   TERR_MEMORY_M: terrain.memory_m
   TERR_WALL_DEG: terrain.wall_beam_deg
   TERR_WALL_M: terrain.wall_margin_m
+  TERR_CLEAR_FRAC: terrain.clear_fraction
   TERR_CLIMB_FRAC: terrain.climb_fraction
   TERR_MAX_PITCH: terrain.max_pitch_deg
   TERR_PITCH_LAG: terrain.pitch_lag_s

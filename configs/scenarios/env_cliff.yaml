@@ -1,5 +1,8 @@
 # Envelope scenario (issue 15): today's autopilot (gain schedule, terrain guidance, manoeuvre gate,
-# braking). Schema: configs/schema/scenario.yaml. Budgets: measured values plus the margin noted.
+# braking).
+# Before (the thesis' controller on this code: no guidance, fixed gains, no braking, no manoeuvre gate):
+#   contact 261.04 s, clearance -1.13 m, altitude RMS 0.45 m, speed RMS error 1.295 m/s, fore planes saturated 0.0 s, first failsafe none.
+# Schema: configs/schema/scenario.yaml. Budgets: measured values plus the margin noted.
 name: env_cliff
 description: A 20 m cliff (80 deg) under a 10 m altitude at 1.5 m/s, coupled VBS
 duration_s: 400.0
@@ -23,3 +26,14 @@ autopilot:
   vbs: {strategy: coupled}
 command: {mode: altitude, altitude: 10.0, heading_deg: 0.0, speed: 1.5}
 events: []
+checks:
+  # timing budgets, on the autopilot's CPU time in lockstep (as the other scenarios)
+  - {metric: overruns, kind: max, limit: 50}
+  - {metric: task_mode_p99_us, kind: max, limit: 1000.0}
+  # the envelope's bounds: never on the seabed, never below the altitude floor (3 m)
+  - {metric: seabed_contact_s, kind: max, limit: 0.0}
+  - {metric: seabed_clearance_min_m, kind: min, limit: 3.0}   # measured 7.2 m
+  - {metric: altitude_rms_m, kind: max, limit: 3.72}   # measured 3.02 m, +20 % +0.1
+  - {metric: speed_rms_err_mps, kind: max, limit: 0.1}   # measured 0.007 m/s; the issue's 0.1 m/s
+  - {metric: energy_total_kj, kind: max, limit: 111.5}   # measured 96.1 kJ, +15 % +1
+  - {metric: failsafe_first, kind: equals, value: none}

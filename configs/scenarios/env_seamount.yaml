@@ -1,5 +1,8 @@
 # Envelope scenario (issue 15): today's autopilot (gain schedule, terrain guidance, manoeuvre gate,
-# braking). Schema: configs/schema/scenario.yaml. Budgets: measured values plus the margin noted.
+# braking).
+# Before (the thesis' controller on this code: no guidance, fixed gains, no braking, no manoeuvre gate):
+#   contact 0.62 s, clearance -0.01 m, altitude RMS 1.95 m, speed RMS error 0.006 m/s, fore planes saturated 0.0 s, first failsafe min_altitude.
+# Schema: configs/schema/scenario.yaml. Budgets: measured values plus the margin noted.
 name: env_seamount
 description: A seamount 60 m high (20 deg flanks) at 1.5 m/s and 8 m altitude, guard VBS
 duration_s: 600.0
@@ -25,3 +28,14 @@ autopilot:
   vbs: {strategy: guard}
 command: {mode: altitude, altitude: 8.0, heading_deg: 0.0, speed: 1.5}
 events: []
+checks:
+  # timing budgets, on the autopilot's CPU time in lockstep (as the other scenarios)
+  - {metric: overruns, kind: max, limit: 50}
+  - {metric: task_mode_p99_us, kind: max, limit: 1000.0}
+  # the envelope's bounds: never on the seabed, never below the altitude floor (3 m)
+  - {metric: seabed_contact_s, kind: max, limit: 0.0}
+  - {metric: seabed_clearance_min_m, kind: min, limit: 3.0}   # measured 5.77 m
+  - {metric: altitude_rms_m, kind: max, limit: 6.16}   # measured 5.05 m, +20 % +0.1
+  - {metric: speed_rms_err_mps, kind: max, limit: 0.1}   # measured 0.003 m/s; the issue's 0.1 m/s
+  - {metric: energy_total_kj, kind: max, limit: 145.6}   # measured 125.8 kJ, +15 % +1
+  - {metric: failsafe_first, kind: equals, value: none}

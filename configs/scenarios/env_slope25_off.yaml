@@ -1,5 +1,8 @@
 # Envelope scenario (issue 15): today's autopilot (gain schedule, terrain guidance, manoeuvre gate,
-# braking). Schema: configs/schema/scenario.yaml. Budgets: measured values plus the margin noted.
+# braking).
+# Before (the thesis' controller on this code: no guidance, fixed gains, no braking, no manoeuvre gate):
+#   contact 0.68 s, clearance -0.08 m, altitude RMS 2.02 m, speed RMS error 0.09 m/s, fore planes saturated 0.0 s, first failsafe min_altitude.
+# Schema: configs/schema/scenario.yaml. Budgets: measured values plus the margin noted.
 name: env_slope25_off
 description: 25 deg rise of 90 m at 2 m/s and 8 m altitude, VBS off (the issue's touching case)
 duration_s: 400.0
@@ -19,3 +22,14 @@ autopilot:
   vbs: {strategy: 'off'}
 command: {mode: altitude, altitude: 8.0, heading_deg: 0.0, speed: 2.0}
 events: []
+checks:
+  # timing budgets, on the autopilot's CPU time in lockstep (as the other scenarios)
+  - {metric: overruns, kind: max, limit: 50}
+  - {metric: task_mode_p99_us, kind: max, limit: 1000.0}
+  # the envelope's bounds: never on the seabed, never below the altitude floor (3 m)
+  - {metric: seabed_contact_s, kind: max, limit: 0.0}
+  - {metric: seabed_clearance_min_m, kind: min, limit: 3.0}   # measured 6.24 m
+  - {metric: altitude_rms_m, kind: max, limit: 1.0}   # measured 0.75 m, +20 % +0.1
+  - {metric: speed_rms_err_mps, kind: max, limit: 0.1}   # measured 0.003 m/s; the issue's 0.1 m/s
+  - {metric: energy_total_kj, kind: max, limit: 201.2}   # measured 174.1 kJ, +15 % +1
+  - {metric: failsafe_first, kind: equals, value: none}

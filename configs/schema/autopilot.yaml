@@ -62,6 +62,7 @@ terrain:
   memory_m: {type: float, unit: m, min: 1.0, max: 2000.0, doc: "Forward-sounder points are remembered this far ahead"}
   wall_beam_deg: {type: float, unit: deg, min: 0.0, max: 30.0, doc: "A forward-sonar return from a beam within this angle of level is a wall whose top is not seen"}
   wall_margin_m: {type: float, unit: m, min: 0.0, max: 200.0, doc: "Such a return is remembered this much higher than where the beam met the wall"}
+  clear_fraction: {type: float, unit: "-", min: 0.1, max: 1.0, doc: "The planned path over the terrain ahead keeps this fraction of the wanted altitude over each point (never less than the floor + 1 m)"}
   climb_fraction: {type: float, unit: "-", min: 0.1, max: 1.0, doc: "Planned climb angle over terrain ahead, as a fraction of the steepest the vehicle can fly at its speed"}
   max_pitch_deg: {type: float, unit: deg, min: 1.0, max: 60.0, doc: "Steepest pitch the planes can hold at the reference speed (its sine scales with u^2)"}
   pitch_lag_s: {type: float, unit: s, min: 0.0, max: 120.0, doc: "The pitch loop answers after this (paths over terrain are planned with it)"}
