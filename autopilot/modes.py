@@ -219,6 +219,8 @@ class AltitudeHoldMode(DepthHoldMode):
         g = cfg["terrain"]
         self.guidance = g["guidance"]
         self.plan_frac = g["climb_fraction"]
+        self.brake_decel = g["brake_decel_mps2"]
+        self.stop_range = g["stop_range_m"]
         self.clear_frac = g["clear_fraction"]
         self.max_pitch_ref = g["max_pitch_deg"] * DEG
         self.pitch_lag_s = g["pitch_lag_s"]
@@ -322,6 +324,10 @@ class AltitudeHoldMode(DepthHoldMode):
                 worst = clear
         return best, worst
 
+    def stop_distance(self, u: float) -> float:
+        """Distance to stop from speed u braking at brake_decel_mps2, plus stop_range_m."""
+        return u * u / (2.0 * self.brake_decel) + self.stop_range
+
     def dive_rate(self) -> float:
         """The fastest the vehicle descends at its steepest dive (m/s)."""
         u = self.ap.ctl.speed_filt if self.ap.ctl.speed_filt > 0.1 else 0.1
@@ -368,12 +374,24 @@ class AltitudeHoldMode(DepthHoldMode):
             self.seabed_rate = dr if r > dr else r
         # decisions, each once on its transition (a note, and a STATUSTEXT on the ground link)
         st = self.terrain_state
+        # a wall whose top is not seen: slow down once it is within the stopping distance at this
+        # speed (time to climb and see its top), stop and climb within the one at the slow speed
+        wall = ter.wall_ahead
+        why = f"{worst:.1f} m predicted at the steepest climb"
+        if wall < self.stop_distance(self.slow_speed):
+            if worst > self.avoid_margin:
+                worst = -math.inf
+                why = f"a wall {wall:.0f} m ahead, its top not seen"
+        elif wall < self.stop_distance(u) and self.speed > self.slow_speed:
+            self.slow_helps = True
+            if worst >= self.floor:
+                worst = self.floor - 1e-6
+                why = f"a wall {wall:.0f} m ahead, its top not seen"
         if worst < self.avoid_margin:
             if st < 2:
                 self.terrain_state = 2
                 self.terrain_decisions += 1
-                ap.note(f"terrain ahead cannot be cleared ({worst:.1f} m predicted at the steepest climb):"
-                        " stop and climb")
+                ap.note(f"terrain ahead cannot be cleared ({why}): stop and climb")
                 ap.surface_mode.stop_for_obstacle = True
                 ap.failsafes.emergency_surface("terrain ahead")
         elif worst < self.floor + 0.5 * (self.altitude - self.floor if self.altitude > self.floor else 0.0) \
@@ -381,7 +399,7 @@ class AltitudeHoldMode(DepthHoldMode):
             if st == 0:
                 self.terrain_state = 1
                 self.terrain_decisions += 1
-                ap.note(f"terrain ahead steeper than the vehicle can follow ({worst:.1f} m predicted):"
+                ap.note(f"terrain ahead steeper than the vehicle can follow ({why}):"
                         f" slowing to {self.slow_speed:.1f} m/s and climbing early")
             self._clear_since_us = now_us
         elif st == 1 and now_us - self._clear_since_us >= self.resume_us:

@@ -20,7 +20,8 @@ class Terrain:
     __slots__ = ("beam_dirs", "slope", "slope_valid", "cross_slope", "n_points", "odometer", "tau",
                  "_ps", "_pd", "_head", "_count", "horizon", "ahead_s", "ahead_d", "n_ahead", "last_fwd_us",
                  "_pa", "_pc", "_pz", "raw_slope", "keep_s", "updates", "seabed_depth", "seabed_valid",
-                 "wall_margin", "wall_sin", "_fx", "_fz", "_fl", "_pr", "ahead_raw")
+                 "wall_margin", "wall_sin", "_fx", "_fz", "_fl", "_pr", "ahead_raw",
+                 "_pw", "wall_ahead", "_ft", "_ux", "_uz")
 
     def __init__(self, cfg: dict) -> None:
         self.slope = 0.0               # d depth / d a of the seabed (positive: deeper ahead), low-passed
@@ -34,6 +35,8 @@ class Terrain:
         self._ps = [0.0] * RING        # profile ahead: along-track position (odometer frame), seabed depth
         self._pd = [0.0] * RING
         self._pr = [0.0] * RING        # ... and the depth where the beam met it (no wall margin)
+        self._pw = [False] * RING      # ... and whether it is on a wall whose top is not seen
+        self.wall_ahead = math.inf     # the nearest such wall ahead (m along track)
         self._head = 0
         self._count = 0
         self.ahead_s = [0.0] * RING    # the points still ahead, filled by ahead(): distance from here
@@ -47,6 +50,9 @@ class Terrain:
         self._fx = [0.0] * 8           # this update's forward-sonar points (along track, depth, near level)
         self._fz = [0.0] * 8
         self._fl = [False] * 8
+        self._ft = [0.0] * 8           # ... and the beam's vertical component
+        self._ux = [0.0] * 8           # beams with no return this update: their direction
+        self._uz = [0.0] * 8
         self.updates = 0
         self.configure(cfg)
 
@@ -113,32 +119,51 @@ class Terrain:
             self.slope_valid = self.seabed_valid = False
         # each forward-sonar beam's new point, remembered where it lies along track
         tf, seen = s.t_forward, self.last_fwd_us
-        fx, fz, fl = self._fx, self._fz, self._fl
-        m = 0
+        fx, fz, fl, ft = self._fx, self._fz, self._fl, self._ft
+        ux, uz = self._ux, self._uz
+        m = n_up = 0
         for b in range(len(tf)):
             if tf[b] < 0 or tf[b] == seen[b]:
                 continue
             seen[b] = tf[b]
+            dep = s.forward_depression[b]
+            vx, vy, vz = self._level(math.cos(dep), 0.0, math.sin(dep), sr, cr, sp, cp)
             r = s.forward_range[b]
             if r > 0.0 and math.isfinite(r):
-                dep = s.forward_depression[b]
-                vx, vy, vz = self._level(math.cos(dep), 0.0, math.sin(dep), sr, cr, sp, cp)
-                fx[m], fz[m], fl[m] = r * vx, depth + r * vz, -self.wall_sin < vz < self.wall_sin
+                fx[m], fz[m], fl[m], ft[m] = r * vx, depth + r * vz, -self.wall_sin < vz < self.wall_sin, vz
                 m += 1
+            elif vx > 0.1:               # no return: the seabed is below this ray out to its range
+                ux[n_up], uz[n_up] = vx, vz
+                n_up += 1
         for j in range(m):
             d = fz[j]
+            wall = False
             if fl[j]:
                 # a near-level beam on a face that another beam meets nearly below it (steeper than
-                # ~70 deg): a wall whose top is not seen, remembered wall_margin_m higher so that
-                # the climb starts early enough for it. On a slope the beams' hits spread along it
+                # ~70 deg) is on a wall. If a beam above it passes over (no return), the top is
+                # below that beam's ray: it is remembered there. Otherwise its top is not seen:
+                # it is remembered wall_margin_m higher, so that the climb starts early enough
                 for i in range(m):
                     if i != j and fz[i] > d + 1.0 and abs(fx[i] - fx[j]) < 0.35 * (fz[i] - d):
-                        d -= self.wall_margin
+                        wall = True
                         break
+                if wall:
+                    top = -math.inf
+                    for i in range(n_up):
+                        if uz[i] < ft[j]:          # above this beam
+                            t_ = depth + fx[j] * uz[i] / ux[i]
+                            if t_ > top:
+                                top = t_
+                    if top > -math.inf:
+                        d = top if top < d else d
+                        wall = False
+                    else:
+                        d -= self.wall_margin
             k = self._head
             self._ps[k] = self.odometer + fx[j]
             self._pd[k] = d
             self._pr[k] = fz[j]
+            self._pw[k] = wall
             self._head = (k + 1) % RING
             if self._count < RING:
                 self._count += 1
@@ -148,14 +173,18 @@ class Terrain:
         """Fill ahead_s/ahead_d with the remembered points still ahead (distance from here)."""
         m = 0
         odo = self.odometer
+        wall = math.inf
         for j in range(self._count):
             x = self._ps[j] - odo
+            if self._pw[j] and 0.0 < x < wall:
+                wall = x
             if -2.0 < x < self.horizon:
                 self.ahead_s[m] = x if x > 0.0 else 0.0
                 self.ahead_d[m] = self._pd[j]
                 self.ahead_raw[m] = self._pr[j]
                 m += 1
         self.n_ahead = m
+        self.wall_ahead = wall
 
 
 def _fit_slope(a: list[float], c: list[float], z: list[float], n: int) -> tuple[float, float, float] | None:

@@ -68,7 +68,10 @@ terrain:
   depth_to_pitch_m: 40.0        # a depth error adds atan(error / this) of pitch
   slow_speed_mps: 0.8           # speed while the terrain ahead is steeper than the vehicle can follow
   avoid_clearance_m: 1.5        # predicted clearance below this at the steepest climb: stop and climb ...
-  stop_range_m: 30.0            # ... stopped (braking) while the forward sonar sees terrain this close
+  stop_range_m: 15.0            # ... stopped (braking) while the forward sonar sees terrain this close;
+                                #   a wall whose top is not seen: slow down within the stopping distance
+                                #   (u^2 / 2 brake_decel + this) at this speed, stop within the slow speed's
+  brake_decel_mps2: 0.05        # braking: -150 N on ~2500 kg (with added mass) and the drag, conservative
   resume_after_s: 20.0          # the terrain followable again this long: back to the set speed
 limits: {max_depth_m: 6000.0, min_depth_m: 1.0}
 cruise_speed: 1.5               # m/s

@@ -48,6 +48,7 @@ parameters:
   TERR_SLOW_SPD: terrain.slow_speed_mps
   TERR_AVOID_M: terrain.avoid_clearance_m
   TERR_STOP_M: terrain.stop_range_m
+  TERR_BRAKE_DEC: terrain.brake_decel_mps2
   TERR_RESUME_S: terrain.resume_after_s
   GSCH_ENABLE: gain_schedule.enabled
   GSCH_REF_SPD: gain_schedule.reference_speed_mps

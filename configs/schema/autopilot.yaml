@@ -73,6 +73,7 @@ terrain:
   slow_speed_mps: {type: float, unit: m/s, min: 0.1, max: 5.0, doc: "Speed while the terrain ahead is steeper than the vehicle can follow"}
   avoid_clearance_m: {type: float, unit: m, min: 0.0, max: 100.0, doc: "Predicted clearance below this even at the steepest climb: stop and climb (emergency surface)"}
   stop_range_m: {type: float, unit: m, min: 0.0, max: 600.0, doc: "Avoiding terrain: stopped (braking, climbing on the VBS) while the forward sonar sees it this close"}
+  brake_decel_mps2: {type: float, unit: m/s^2, min: 0.001, max: 5.0, doc: "Deceleration the vehicle can brake at: stopping distances before a wall"}
   resume_after_s: {type: float, unit: s, min: 0.0, max: 600.0, doc: "The terrain followable again this long: back to the set speed"}
 limits:
   max_depth_m: {type: float, unit: m, min: 1.0, max: 11000.0, doc: "Depth set points are clamped to this"}

@@ -348,3 +348,19 @@ def test_real_time_processes(software_bus):
     assert summary["steps"] == 150 and summary["rx_frames"] > 100
     assert st["mode"] == "depth" and st["frames"] > 500
     assert st["lateness"]["ticks"] > 100 and st["failsafes"] == []
+
+
+def test_a_wall_too_tall_to_climb_stops_the_vehicle_short_of_it():
+    """A 60 m wall 60 m ahead at 2 m/s and 10 m altitude: its top is not seen, the vehicle slows,
+    then stops and climbs on the VBS; each decision is a note (a STATUSTEXT on the ground link);
+    the hull never touches."""
+    bed = {"azimuth_deg": 0.0, "components": [{"type": "piecewise", "points": [[0.0, 100.0], [60.0, 100.0],
+                                                                              [61.0, 40.0], [1000.0, 40.0]]}]}
+    loop = start(90.0, 2.0, ap=AUTOPILOT_NOW, environment={"seabed": bed})
+    loop.at(DT, lambda lp: lp.ap.hold_altitude(10.0, 0.0, 2.0))
+    loop.run(120.0)
+    notes = [n for _, n in loop.ap.notes]
+    assert any(n.startswith("terrain ahead steeper than the vehicle can follow (a wall") for n in notes), notes
+    assert any(n.startswith("terrain ahead cannot be cleared") and n.endswith("stop and climb") for n in notes)
+    assert loop.plant.seabed_contact_us == 0 and loop.plant.seabed_clearance_min > 3.0
+    assert loop.ap.vbs.blow and loop.ap.mode is loop.ap.surface_mode

@@ -48,3 +48,32 @@ def test_bad_grid_key_exits_2(tmp_path):
     sc = str(configs.path("scenarios/fig3.4_speed.yaml"))
     r = sweep([sc, "--grid", "autopilot.thrust.kpp=1", "--out", str(tmp_path / "x")], tmp_path)
     assert r.returncode == 2 and "kpp" in r.stderr
+
+
+def test_envelope_map_over_list_indices_and_text_values(tmp_path):
+    """A grid over a seabed component's slope (a list index in the key), the speed and the VBS
+    strategy ('off' stays text), drawn as the envelope map; the rows carry the seabed metrics."""
+    sc = tmp_path / "short.yaml"
+    base = configs.read_yaml(configs.path("scenarios/envelope/slope.yaml"))
+    base["duration_s"] = 30.0
+    base["plant"]["environment"]["seabed"]["components"][1]["start"] = 20.0
+    import yaml
+    sc.write_text(yaml.safe_dump(base))
+    r = sweep([str(sc), "--grid", "plant.environment.seabed.components.1.slope_deg=0,20",
+               "--grid", "autopilot.vbs.strategy=off,coupled", "--map", "slope_deg,strategy",
+               "--out", str(tmp_path / "m")], tmp_path)
+    assert r.returncode == 0, r.stderr
+    t = rows(tmp_path / "m" / "sweep.csv")
+    assert [x["autopilot.vbs.strategy"] for x in t] == ["off", "coupled", "off", "coupled"]
+    assert all(float(x["seabed_clearance_min_m"]) > 0.0 and float(x["seabed_contact_s"]) == 0.0 for x in t)
+    png = tmp_path / "m" / "envelope.png"
+    assert png.stat().st_size > 10_000 and png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_bad_map_and_list_index_exit_2(tmp_path):
+    sc = str(configs.path("scenarios/envelope/slope.yaml"))
+    r = sweep([sc, "--grid", "plant.environment.seabed.components.5.slope_deg=1", "--out", str(tmp_path / "x")],
+              tmp_path)
+    assert r.returncode == 2 and "list of 2" in r.stderr
+    r = sweep([sc, "--grid", "command.speed=1,2", "--map", "speed,nothing", "--out", str(tmp_path / "y")], tmp_path)
+    assert r.returncode == 2 and "nothing" in r.stderr
