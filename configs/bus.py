@@ -102,6 +102,7 @@ class CanPort:
         self._msgs = {fid: can.Message(arbitration_id=fid, is_extended_id=False, data=bytearray(8), check=False)
                       for fid in frame_ids}
         self._batch: list = []
+        self._in_batch: set[int] = set()
         self._send_many = getattr(bus, "send_many", None)
         self._recv_raw = getattr(bus, "recv_raw", None)
         self.sent = 0
@@ -109,6 +110,15 @@ class CanPort:
         self.errors = 0
 
     def send(self, frame_id: int, data: bytes | bytearray) -> None:
+        """Queue a frame. The message object of an id is reused from batch to batch, and it refers
+        to ``data``, which must not change before ``flush``. A second frame of the same id in one
+        batch (the forward sonar's beams) gets a message of its own holding a copy."""
+        if frame_id in self._in_batch:
+            import can
+
+            self._batch.append(can.Message(arbitration_id=frame_id, is_extended_id=False, data=bytes(data),
+                                           check=False))
+            return
         m = self._msgs.get(frame_id)
         if m is None:
             import can
@@ -117,12 +127,14 @@ class CanPort:
                                                    data=bytearray(8), check=False)
         m.data = data
         m.dlc = len(data)
+        self._in_batch.add(frame_id)
         self._batch.append(m)
 
     def flush(self) -> None:
         batch = self._batch
         if not batch:
             return
+        self._in_batch.clear()
         try:
             if self._send_many is not None:
                 self._send_many(batch)

@@ -45,6 +45,7 @@ class PlantNode:
         self._ids = {n: cod.frame_id for n, cod in self.codec.items()}
         # the allow-list: exactly the frames the DBC says the autopilot sends
         self._rx = {i: self.c.by_id[i].name for i in self.c.ids_sent_by("AUTOPILOT")}
+        self._fwd_bufs = [self.c["NAV_FORWARD"].new_buffer() for _ in plant.sensors.fwd_depressions]
         self.heartbeat_counter = 0
         self.last_sync_step = -1
         self.ap_mode = 0
@@ -96,10 +97,12 @@ class PlantNode:
             for i in range(4):
                 x[i] = b[i] if b[i] < 327.0 else -1.0
             x = v["NAV_FORWARD"]
-            for i, dep in enumerate(p.sensors.fwd_depressions):     # one frame per beam of the fan
-                r = f.forward[i]
-                x[0], x[1], x[2] = i, (r if r < 327.0 else -1.0), dep
-                self._put("NAV_FORWARD")
+            cod, fid = self.codec["NAV_FORWARD"], self._ids["NAV_FORWARD"]
+            for i, dep in enumerate(p.sensors.fwd_depressions):     # one frame per beam of the fan,
+                r = f.forward[i]                                    # each from its own buffer: the
+                x[0], x[1], x[2] = i, (r if r < 327.0 else -1.0), dep  # batch holds them until flush
+                cod.encode_into(x, self._fwd_bufs[i])
+                self.port.send(fid, self._fwd_bufs[i])
             for i, name in enumerate(TANK_STATE):
                 if i < len(p.tanks):
                     x = v[name]

@@ -23,3 +23,25 @@ def test_parse(spec, kw):
 def test_bad_specs(spec, msg):
     with pytest.raises(BusSpecError, match=msg):
         parse(spec)
+
+
+def test_two_frames_of_one_id_in_a_batch_both_arrive():
+    """The forward sonar sends one NAV_FORWARD per beam in one batch: each must arrive with its own
+    contents (the port reuses one message object per id, which had sent the last beam three times)."""
+    import can
+
+    from configs.bus import CanPort
+
+    a = can.Bus(interface="virtual", channel="same-id-batch", receive_own_messages=False)
+    b = can.Bus(interface="virtual", channel="same-id-batch", receive_own_messages=False)
+    try:
+        tx, rx = CanPort(a, [0x108]), CanPort(b)
+        bufs = [bytearray([i, 1, 2, 3, 4]) for i in range(3)]
+        for buf in bufs:
+            tx.send(0x108, buf)
+        tx.flush()
+        got = [rx.recv(1.0) for _ in range(3)]
+        assert [(fid, bytes(d)) for fid, d in got] == [(0x108, bytes(buf)) for buf in bufs]
+    finally:
+        a.shutdown()
+        b.shutdown()
