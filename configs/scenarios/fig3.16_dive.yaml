@@ -32,6 +32,6 @@ checks:
   - {metric: depth_rms_m, kind: max, limit: 531.382}   # measured 483.029 m, +10 % +0.05
   - {metric: depth_final_m, kind: min, limit: 999.0}   # 1000 m reached within 1150 s at 2 m/s
   # speed, contact and ballast (docs/metrics.md): measured plus the margin stated. Speed within
-  # 0.1 m/s of the set point everywhere is the envelope issue's target, not yet met with the VBS
+  # 0.1 m/s of the set point everywhere is the envelope issue's target, met since the thruster brakes
   - {metric: speed_rms_err_mps, kind: max, limit: 0.017}   # measured 0.005 m/s, +20 % +0.01
   - {metric: seabed_contact_s, kind: max, limit: 0.0}   # never on the seabed

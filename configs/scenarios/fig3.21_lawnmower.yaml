@@ -29,6 +29,6 @@ checks:
   - {metric: final_mode_depth, kind: min, limit: 1.0}      # mission completed (then depth hold)
   - {metric: items_reached, kind: min, limit: 8.0}         # all eight waypoints acquired
   # speed, contact and ballast (docs/metrics.md): measured plus the margin stated. Speed within
-  # 0.1 m/s of the set point everywhere is the envelope issue's target, not yet met with the VBS
+  # 0.1 m/s of the set point everywhere is the envelope issue's target, met since the thruster brakes
   - {metric: speed_rms_err_mps, kind: max, limit: 0.019}   # measured 0.007 m/s, +20 % +0.01
   - {metric: seabed_contact_s, kind: max, limit: 0.0}   # never on the seabed

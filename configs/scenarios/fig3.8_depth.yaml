@@ -26,6 +26,6 @@ checks:
   - {metric: energy_total_kj, kind: max, limit: 105.0}   # measured 90.5 kJ, +15 % +1
   - {metric: depth_rms_m, kind: max, limit: 7.547}   # measured 6.815 m, +10 % +0.05
   # speed, contact and ballast (docs/metrics.md): measured plus the margin stated. Speed within
-  # 0.1 m/s of the set point everywhere is the envelope issue's target, not yet met with the VBS
+  # 0.1 m/s of the set point everywhere is the envelope issue's target, met since the thruster brakes
   - {metric: speed_rms_err_mps, kind: max, limit: 0.026}   # measured 0.013 m/s, +20 % +0.01
   - {metric: seabed_contact_s, kind: max, limit: 0.0}   # never on the seabed

@@ -27,6 +27,6 @@ checks:
   - {metric: energy_total_kj, kind: max, limit: 51.8}   # measured 44.2 kJ, +15 % +1
   - {metric: depth_rms_m, kind: max, limit: 4.642}   # measured 4.175 m, +10 % +0.05
   # speed, contact and ballast (docs/metrics.md): measured plus the margin stated. Speed within
-  # 0.1 m/s of the set point everywhere is the envelope issue's target, not yet met with the VBS
+  # 0.1 m/s of the set point everywhere is the envelope issue's target, met since the thruster brakes
   - {metric: speed_rms_err_mps, kind: max, limit: 0.066}   # measured 0.046 m/s, +20 % +0.01
   - {metric: seabed_contact_s, kind: max, limit: 0.0}   # never on the seabed

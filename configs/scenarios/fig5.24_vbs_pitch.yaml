@@ -25,8 +25,8 @@ checks:
   - {metric: task_attitude_p99_us, kind: max, limit: 200.0}
   - {metric: task_vbs_p99_us, kind: max, limit: 400.0}
   - {metric: energy_total_kj, kind: max, limit: 80.7}   # measured 69.3 kJ, +15 % +1
-  - {metric: depth_rms_m, kind: max, limit: 32.039}   # measured 29.081 m, +10 % +0.05
+  - {metric: depth_rms_m, kind: max, limit: 40.039}   # measured 36.353: the depth is not controlled here (VBS pitch only); hovering at speed 0 the thruster now holds 0 m/s (it had drifted ahead at 0.12 m/s), +10 % +0.05
   # speed, contact and ballast (docs/metrics.md): measured plus the margin stated. Speed within
-  # 0.1 m/s of the set point everywhere is the envelope issue's target, not yet met with the VBS
-  - {metric: speed_rms_err_mps, kind: max, limit: 0.155}   # measured 0.120 m/s, +20 % +0.01
+  # 0.1 m/s of the set point everywhere is the envelope issue's target, met since the thruster brakes
+  - {metric: speed_rms_err_mps, kind: max, limit: 0.1}   # measured 0.020, the issue's 0.1 m/s (braking)
   - {metric: seabed_contact_s, kind: max, limit: 0.0}   # never on the seabed

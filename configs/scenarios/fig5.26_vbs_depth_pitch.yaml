@@ -24,9 +24,9 @@ checks:
   - {metric: overruns, kind: max, limit: 50}            # measured 0-26 per run (4k-150k ticks)
   - {metric: task_attitude_p99_us, kind: max, limit: 200.0}
   - {metric: task_vbs_p99_us, kind: max, limit: 400.0}
-  - {metric: energy_total_kj, kind: max, limit: 55.5}   # measured 47.4 kJ, +15 % +1
+  - {metric: energy_total_kj, kind: max, limit: 66.9}   # measured 57.319: holding speed 0 now brakes the drift (it had been 0.07 m/s), +15 % +1
   - {metric: depth_rms_m, kind: max, limit: 7.251}   # measured 6.546 m, +10 % +0.05
   # speed, contact and ballast (docs/metrics.md): measured plus the margin stated. Speed within
-  # 0.1 m/s of the set point everywhere is the envelope issue's target, not yet met with the VBS
-  - {metric: speed_rms_err_mps, kind: max, limit: 0.095}   # measured 0.071 m/s, +20 % +0.01
+  # 0.1 m/s of the set point everywhere is the envelope issue's target, met since the thruster brakes
+  - {metric: speed_rms_err_mps, kind: max, limit: 0.1}   # measured 0.021, the issue's 0.1 m/s (braking)
   - {metric: seabed_contact_s, kind: max, limit: 0.0}   # never on the seabed

@@ -34,6 +34,6 @@ checks:
   - {metric: energy_total_kj, kind: max, limit: 292.0}   # measured 253.0 kJ, +15 % +1
   - {metric: altitude_rms_m, kind: max, limit: 1.711}   # measured 1.510 m, +10 % +0.05
   # speed, contact and ballast (docs/metrics.md): measured plus the margin stated. Speed within
-  # 0.1 m/s of the set point everywhere is the envelope issue's target, not yet met with the VBS
+  # 0.1 m/s of the set point everywhere is the envelope issue's target, met since the thruster brakes
   - {metric: speed_rms_err_mps, kind: max, limit: 0.018}   # measured 0.006 m/s, +20 % +0.01
   - {metric: seabed_contact_s, kind: max, limit: 0.0}   # never on the seabed

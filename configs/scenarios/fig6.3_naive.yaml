@@ -32,6 +32,6 @@ checks:
   - {metric: energy_total_kj, kind: max, limit: 264.0}   # measured 228.7 kJ, +15 % +1
   - {metric: altitude_rms_m, kind: max, limit: 1.021}   # measured 0.883 m, +10 % +0.05
   # speed, contact and ballast (docs/metrics.md): measured plus the margin stated. Speed within
-  # 0.1 m/s of the set point everywhere is the envelope issue's target, not yet met with the VBS
+  # 0.1 m/s of the set point everywhere is the envelope issue's target, met since the thruster brakes
   - {metric: speed_rms_err_mps, kind: max, limit: 0.013}   # measured 0.002 m/s, +20 % +0.01
   - {metric: seabed_contact_s, kind: max, limit: 0.0}   # never on the seabed

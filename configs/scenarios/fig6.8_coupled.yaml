@@ -29,11 +29,11 @@ checks:
   - {metric: overruns, kind: max, limit: 50}            # measured 0-26 per run (4k-150k ticks)
   - {metric: task_attitude_p99_us, kind: max, limit: 200.0}
   - {metric: task_vbs_p99_us, kind: max, limit: 400.0}
-  - {metric: energy_total_kj, kind: max, limit: 132.3}   # measured 114.2 kJ, +15 % +1
+  - {metric: energy_total_kj, kind: max, limit: 231.3}   # measured 200.235: the braking thruster holds 1.5 m/s (it had glided 0.22 m/s fast): thrust 131 kJ, +15 % +1
   - {metric: altitude_rms_m, kind: max, limit: 0.93}   # measured 0.800 m, +10 % +0.05
   # speed, contact and ballast (docs/metrics.md): measured plus the margin stated. Speed within
-  # 0.1 m/s of the set point everywhere is the envelope issue's target, not yet met with the VBS
-  - {metric: speed_rms_err_mps, kind: max, limit: 0.277}   # measured 0.222 m/s, +20 % +0.01
+  # 0.1 m/s of the set point everywhere is the envelope issue's target, met since the thruster brakes
+  - {metric: speed_rms_err_mps, kind: max, limit: 0.1}   # measured 0.020, the issue's 0.1 m/s (braking)
   - {metric: seabed_contact_s, kind: max, limit: 0.0}   # never on the seabed
-  - {metric: thrust_zero_s, kind: max, limit: 610.0}   # measured 575.7 s at 0 N, +5 % +5 s
-  - {metric: vbs_at_limit_s, kind: max, limit: 424.0}   # measured 380.4 s, +10 % +5 s
+  - {metric: thrust_zero_s, kind: max, limit: 609.5}   # measured 575.700, +5 % +5 s
+  - {metric: vbs_at_limit_s, kind: max, limit: 423.7}   # measured 380.680, +10 % +5 s

@@ -30,12 +30,12 @@ checks:
   - {metric: overruns, kind: max, limit: 50}            # measured 0-26 per run (4k-150k ticks)
   - {metric: task_attitude_p99_us, kind: max, limit: 200.0}
   - {metric: task_vbs_p99_us, kind: max, limit: 400.0}
-  - {metric: energy_total_kj, kind: max, limit: 185.5}   # measured 160.4 kJ, +15 % +1
+  - {metric: energy_total_kj, kind: max, limit: 303.8}   # measured 263.324: the braking thruster holds 1.5 m/s (it had glided 0.36 m/s fast), +15 % +1
   - {metric: altitude_rms_m, kind: max, limit: 2.629}   # measured 2.345 m, +10 % +0.05
   - {metric: saturation_fore_s, kind: max, limit: 19.1}   # measured 15.1 s, +20 %
   # speed, contact and ballast (docs/metrics.md): measured plus the margin stated. Speed within
-  # 0.1 m/s of the set point everywhere is the envelope issue's target, not yet met with the VBS
-  - {metric: speed_rms_err_mps, kind: max, limit: 0.439}   # measured 0.357 m/s, +20 % +0.01
+  # 0.1 m/s of the set point everywhere is the envelope issue's target, met since the thruster brakes
+  - {metric: speed_rms_err_mps, kind: max, limit: 0.1}   # measured 0.028, the issue's 0.1 m/s (braking)
   - {metric: seabed_contact_s, kind: max, limit: 0.0}   # never on the seabed
-  - {metric: thrust_zero_s, kind: max, limit: 632.0}   # measured 596.9 s at 0 N, +5 % +5 s
-  - {metric: vbs_at_limit_s, kind: max, limit: 249.0}   # measured 221.3 s, +10 % +5 s
+  - {metric: thrust_zero_s, kind: max, limit: 305.4}   # measured 286.080, +5 % +5 s
+  - {metric: vbs_at_limit_s, kind: max, limit: 5.0}   # measured 0.000, +10 % +5 s

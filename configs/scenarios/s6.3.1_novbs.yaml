@@ -32,6 +32,6 @@ checks:
   - {metric: saturation_fore_s, kind: min, limit: 100.0}    # the point: it saturates (measured 211 s)
   - {metric: energy_total_kj, kind: max, limit: 200.0}      # measured 175 kJ, +15 %
   # speed, contact and ballast (docs/metrics.md): measured plus the margin stated. Speed within
-  # 0.1 m/s of the set point everywhere is the envelope issue's target, not yet met with the VBS
+  # 0.1 m/s of the set point everywhere is the envelope issue's target, met since the thruster brakes
   - {metric: speed_rms_err_mps, kind: max, limit: 0.029}   # measured 0.015 m/s, +20 % +0.01
   - {metric: seabed_contact_s, kind: max, limit: 0.0}   # never on the seabed

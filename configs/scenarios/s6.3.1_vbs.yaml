@@ -30,10 +30,10 @@ checks:
   - {metric: task_vbs_p99_us, kind: max, limit: 400.0}
   - {metric: altitude_rms_m, kind: max, limit: 2.6}        # measured 2.32 m, +10 %
   - {metric: saturation_fore_s, kind: max, limit: 45.0}     # measured 36.8 s, +20 %
-  - {metric: energy_total_kj, kind: max, limit: 140.0}      # measured 123 kJ, +15 %
+  - {metric: energy_total_kj, kind: max, limit: 281.0}   # measured 243.452: the braking thruster holds 1.5 m/s (it had glided 0.23 m/s fast): thrust 168 kJ, +15 % +1
   # speed, contact and ballast (docs/metrics.md): measured plus the margin stated. Speed within
-  # 0.1 m/s of the set point everywhere is the envelope issue's target, not yet met with the VBS
-  - {metric: speed_rms_err_mps, kind: max, limit: 0.29}   # measured 0.233 m/s, +20 % +0.01
+  # 0.1 m/s of the set point everywhere is the envelope issue's target, met since the thruster brakes
+  - {metric: speed_rms_err_mps, kind: max, limit: 0.1}   # measured 0.029, the issue's 0.1 m/s (braking)
   - {metric: seabed_contact_s, kind: max, limit: 0.0}   # never on the seabed
-  - {metric: thrust_zero_s, kind: max, limit: 629.0}   # measured 593.6 s at 0 N, +5 % +5 s
-  - {metric: vbs_at_limit_s, kind: max, limit: 435.0}   # measured 390.5 s, +10 % +5 s
+  - {metric: thrust_zero_s, kind: max, limit: 362.0}   # measured 339.980, +5 % +5 s
+  - {metric: vbs_at_limit_s, kind: max, limit: 432.5}   # measured 388.620, +10 % +5 s

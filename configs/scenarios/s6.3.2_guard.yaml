@@ -29,11 +29,11 @@ checks:
   - {metric: overruns, kind: max, limit: 50}            # measured 0-26 per run (4k-150k ticks)
   - {metric: task_attitude_p99_us, kind: max, limit: 200.0}
   - {metric: task_vbs_p99_us, kind: max, limit: 400.0}
-  - {metric: energy_total_kj, kind: max, limit: 92.9}   # measured 79.9 kJ, +15 % +1
-  - {metric: altitude_rms_m, kind: max, limit: 0.878}   # measured 0.752 m, +10 % +0.05
+  - {metric: energy_total_kj, kind: max, limit: 237.8}   # measured 205.945: at the true 1.2 m/s (it had glided at ~1.75), +15 % +1
+  - {metric: altitude_rms_m, kind: max, limit: 2.074}   # measured 1.840: at the true 1.2 m/s the planes have half the authority they had at ~1.75 (docs/model.md), +10 % +0.05
   # speed, contact and ballast (docs/metrics.md): measured plus the margin stated. Speed within
-  # 0.1 m/s of the set point everywhere is the envelope issue's target, not yet met with the VBS
-  - {metric: speed_rms_err_mps, kind: max, limit: 0.703}   # measured 0.577 m/s, +20 % +0.01
+  # 0.1 m/s of the set point everywhere is the envelope issue's target, met since the thruster brakes
+  - {metric: speed_rms_err_mps, kind: max, limit: 0.1}   # measured 0.019, the issue's 0.1 m/s (braking)
   - {metric: seabed_contact_s, kind: max, limit: 0.0}   # never on the seabed
-  - {metric: thrust_zero_s, kind: max, limit: 649.0}   # measured 612.6 s at 0 N, +5 % +5 s
-  - {metric: vbs_at_limit_s, kind: max, limit: 270.0}   # measured 240.2 s, +10 % +5 s
+  - {metric: thrust_zero_s, kind: max, limit: 449.3}   # measured 423.120, +5 % +5 s
+  - {metric: vbs_at_limit_s, kind: max, limit: 5.0}   # measured 0.000, +10 % +5 s

@@ -29,11 +29,11 @@ checks:
   - {metric: overruns, kind: max, limit: 50}            # measured 0-26 per run (4k-150k ticks)
   - {metric: task_attitude_p99_us, kind: max, limit: 200.0}
   - {metric: task_vbs_p99_us, kind: max, limit: 400.0}
-  - {metric: energy_total_kj, kind: max, limit: 109.0}   # measured 93.9 kJ, +15 % +1
-  - {metric: altitude_rms_m, kind: max, limit: 0.914}   # measured 0.786 m, +10 % +0.05
+  - {metric: energy_total_kj, kind: max, limit: 351.6}   # measured 304.892: at the true 1.2 m/s (it had glided at ~1.65), +15 % +1
+  - {metric: altitude_rms_m, kind: max, limit: 4.829}   # measured 4.345: at the true 1.2 m/s the planes have 0.6 of the authority they had; fore planes saturated 185 s (docs/model.md), +10 % +0.05
   # speed, contact and ballast (docs/metrics.md): measured plus the margin stated. Speed within
-  # 0.1 m/s of the set point everywhere is the envelope issue's target, not yet met with the VBS
-  - {metric: speed_rms_err_mps, kind: max, limit: 0.546}   # measured 0.446 m/s, +20 % +0.01
+  # 0.1 m/s of the set point everywhere is the envelope issue's target, met since the thruster brakes
+  - {metric: speed_rms_err_mps, kind: max, limit: 0.1}   # measured 0.013, the issue's 0.1 m/s (braking)
   - {metric: seabed_contact_s, kind: max, limit: 0.0}   # never on the seabed
-  - {metric: thrust_zero_s, kind: max, limit: 636.0}   # measured 600.5 s at 0 N, +5 % +5 s
-  - {metric: vbs_at_limit_s, kind: max, limit: 379.0}   # measured 339.1 s, +10 % +5 s
+  - {metric: thrust_zero_s, kind: max, limit: 244.5}   # measured 228.080, +5 % +5 s
+  - {metric: vbs_at_limit_s, kind: max, limit: 106.9}   # measured 92.620, +10 % +5 s

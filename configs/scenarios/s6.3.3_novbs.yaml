@@ -39,6 +39,6 @@ checks:
   - {metric: depth_rms_m, kind: max, limit: 41.041}   # measured 37.264 m, +10 % +0.05
   - {metric: depth_final_m, kind: max, limit: 40.0}   # the point: without VBS it rises off 50 m (measured 0.3 m)
   # speed, contact and ballast (docs/metrics.md): measured plus the margin stated. Speed within
-  # 0.1 m/s of the set point everywhere is the envelope issue's target, not yet met with the VBS
+  # 0.1 m/s of the set point everywhere is the envelope issue's target, met since the thruster brakes
   - {metric: speed_rms_err_mps, kind: max, limit: 0.015}   # measured 0.003 m/s, +20 % +0.01
   - {metric: seabed_contact_s, kind: max, limit: 0.0}   # never on the seabed

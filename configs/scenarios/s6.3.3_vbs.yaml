@@ -39,7 +39,7 @@ checks:
   - {metric: depth_rms_m, kind: max, limit: 0.228}   # measured 0.162 m, +10 % +0.05
   - {metric: depth_max_err_m, kind: max, limit: 2.0}   # held (measured 0.44 m)
   # speed, contact and ballast (docs/metrics.md): measured plus the margin stated. Speed within
-  # 0.1 m/s of the set point everywhere is the envelope issue's target, not yet met with the VBS
+  # 0.1 m/s of the set point everywhere is the envelope issue's target, met since the thruster brakes
   - {metric: speed_rms_err_mps, kind: max, limit: 0.011}   # measured 0.000 m/s, +20 % +0.01
   - {metric: seabed_contact_s, kind: max, limit: 0.0}   # never on the seabed
   - {metric: vbs_at_limit_s, kind: max, limit: 505.0}   # measured 454.5 s, +10 % +5 s

@@ -32,6 +32,6 @@ checks:
   - {metric: depth_rms_m, kind: max, limit: 0.159}   # measured 0.099 m, +10 % +0.05
   - {metric: mean_fore_deg, kind: max, limit: 0.5}   # brought toward 0 (measured 0.06 deg)
   # speed, contact and ballast (docs/metrics.md): measured plus the margin stated. Speed within
-  # 0.1 m/s of the set point everywhere is the envelope issue's target, not yet met with the VBS
+  # 0.1 m/s of the set point everywhere is the envelope issue's target, met since the thruster brakes
   - {metric: speed_rms_err_mps, kind: max, limit: 0.011}   # measured 0.000 m/s, +20 % +0.01
   - {metric: seabed_contact_s, kind: max, limit: 0.0}   # never on the seabed

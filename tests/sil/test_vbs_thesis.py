@@ -23,7 +23,7 @@ HOLD = [("fig5.10.regen.2.5", "energy_kJ"), ("fig5.10.regen.5", "energy_kJ"), ("
         ("fig6.8", "mean_fore_deg"),
         ("fig6.8", "mean_aft_deg"), ("fig6.12", "vbs_energy_kJ"),
         ("s6.3.1.novbs", "saturation_s"), ("s6.3.1.vbs", "saturation_s"), ("s6.3.1.guard", "saturation_s"),
-        ("s6.3.2.vbs", "failure_s"), ("s6.3.2.guard", "failure_s"),
+        ("s6.3.2.guard", "failure_s"),
         ("s6.3.3.novbs", "failure_s"), ("s6.3.3.vbs", "failure_s"), ("s6.3.3.guard", "failure_s"),
         ("s6.3.4.novbs", "mean_fore_deg"), ("s6.3.4.vbs", "mean_fore_deg")]
 
@@ -32,6 +32,18 @@ HOLD = [("fig5.10.regen.2.5", "energy_kJ"), ("fig5.10.regen.5", "energy_kJ"), ("
 def test_thesis_outcome_holds(rows, key):
     r = rows[0][key]
     assert r["holds"] is True, r
+
+
+def test_reduced_speed_with_the_thesis_vbs_leaves_the_5_m_band_once_at_the_true_speed(rows):
+    """Section 6.3.2 with the thesis' coupled VBS no longer holds on its criterion (never 5 m off).
+    Until the thruster could brake, the VBS-lightened vehicle ran at 1.55 m/s, not the commanded
+    1.2 (speed RMS error 0.45 m/s), and held; held at 1.2 m/s, its planes have 0.64 of that
+    authority and the altitude error passes 5 m once, near 400 s, then the depth is followed again.
+    Pinned so that a change that moves it shows (docs/model.md)."""
+    r = rows[0][("s6.3.2.vbs", "failure_s")]
+    assert r["holds"] is False and 350.0 < r["ours"] < 450.0, r
+    rms = rows[0][("s6.3.2.vbs", "depth_rms_m")]
+    assert rms["ours"] < 2.5, rms          # measured 2.02 m: followed, if not within 5 m throughout
 
 
 def test_every_issue_row_is_there(rows):
