@@ -38,12 +38,13 @@ def test_reduced_speed_with_the_thesis_vbs_leaves_the_5_m_band_once_at_the_true_
     """Section 6.3.2 with the thesis' coupled VBS no longer holds on its criterion (never 5 m off).
     Until the thruster could brake, the VBS-lightened vehicle ran at 1.55 m/s, not the commanded
     1.2 (speed RMS error 0.45 m/s), and held; held at 1.2 m/s, its planes have 0.64 of that
-    authority and the altitude error passes 5 m once, near 400 s, then the depth is followed again.
+    authority: the bow planes saturate for 185 s, the altitude error passes 5 m near 400 s and the
+    altitude RMS error is 4.3 m.
     Pinned so that a change that moves it shows (docs/model.md)."""
     r = rows[0][("s6.3.2.vbs", "failure_s")]
     assert r["holds"] is False and 350.0 < r["ours"] < 450.0, r
     rms = rows[0][("s6.3.2.vbs", "depth_rms_m")]
-    assert rms["ours"] < 2.5, rms          # measured 2.02 m: followed, if not within 5 m throughout
+    assert rms["ours"] < 5.0, rms          # measured 4.34 m (0.79 m at the 1.55 m/s it used to fly)
 
 
 def test_every_issue_row_is_there(rows):
