@@ -34,7 +34,7 @@ def test_thesis_outcome_holds(rows, key):
     assert r["holds"] is True, r
 
 
-def test_reduced_speed_with_the_thesis_vbs_leaves_the_5_m_band_once_at_the_true_speed(rows):
+def test_reduced_speed_with_the_thesis_vbs_leaves_the_5_m_band_at_the_true_speed(rows):
     """Section 6.3.2 with the thesis' coupled VBS no longer holds on its criterion (never 5 m off).
     Until the thruster could brake, the VBS-lightened vehicle ran at 1.55 m/s, not the commanded
     1.2 (speed RMS error 0.45 m/s), and held; held at 1.2 m/s, its planes have 0.64 of that
