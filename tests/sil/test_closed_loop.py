@@ -273,7 +273,7 @@ def test_terrain_guidance_climbs_before_the_cliff():
     loop.at(DT, lambda lp: lp.ap.hold_altitude(10.0, 0.0, 1.5))
     r = loop.run(200.0)
     alt = r.col("seabed") - r.col("depth")
-    assert alt.min() > loop.ap.altitude_mode.floor           # measured 6.4 m
+    assert alt.min() > loop.ap.altitude_mode.floor           # measured 8.1 m
     assert loop.ap.altitude_mode.floor_events == 0
     assert loop.plant.seabed_contact_us == 0
     assert abs(alt[-1] - 10.0) < 0.5
