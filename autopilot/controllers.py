@@ -92,6 +92,15 @@ class HydroplaneControl:
             self._apply_scale(k)
         return self.scale
 
+    def force_scale(self) -> float:
+        """(u/u_ref)^2 on the scheduler's filtered speed, within [0, 4] (1 when the schedule is off):
+        how much force a degree of plane makes now against one at the reference speed."""
+        if not self.sched_on:
+            return 1.0
+        k = self.speed_filt / self.sched_ref
+        k *= k
+        return 4.0 if k > 4.0 else k
+
     def thrust(self, speed_set: float, u: float, dt: float, brake: bool = True) -> float:
         """Speed PI. Reverse thrust (braking, ``thrust.min`` < 0) only once the vehicle is more than
         ``brake_margin_mps`` over its set speed, until it is back under it: braking wastes energy

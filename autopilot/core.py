@@ -284,9 +284,7 @@ class Autopilot:
             for tank in v.tanks:
                 tank.idle()
         else:
-            k = self.ctl.speed_filt / self.ctl.sched_ref if self.ctl.sched_on else 1.0
-            k *= k
-            v.force_scale = 0.0 if k < 0.0 else (4.0 if k > 4.0 else k)
+            v.force_scale = self.ctl.force_scale()
             v.step(s, t.depth, t.pitch, t.use_depth, af, a_pitch, self._dt["vbs"], t.manoeuvre, t.no_heavier)
         a = self.act
         for i, tank in enumerate(v.tanks):

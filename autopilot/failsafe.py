@@ -252,14 +252,6 @@ class Failsafes:
         if s.t_tanks < 0:
             return
         no_flow = p_bad = charge_out = False
-        for i, tank in enumerate(ap.vbs.tanks):
-            if tank.pump_dir != 0 and tank.pump_level >= 0.2 and abs(s.tank_flow[i]) < self.min_flow:
-                no_flow = True
-            p = s.tank_p_air[i]
-            if not self.p_min <= p <= self.p_max:
-                p_bad = True
-            if self.air_needs_charge and s.tank_p_charge[i] < self.charge_min:
-                charge_out = True
         # a degraded pump: the time it was commanded (level >= 0.2) and moved no water adds up across
         # the intervals in which free flow did the work instead; only a pumping interval with flow
         # clears it. The continuous no-flow check below misses a pump that is used in short bursts
@@ -268,9 +260,15 @@ class Failsafes:
         for i, tank in enumerate(ap.vbs.tanks):
             if tank.pump_dir != 0 and tank.pump_level >= 0.2:
                 if abs(s.tank_flow[i]) < self.min_flow:
+                    no_flow = True
                     self.pump_bad_us[i] += dt
                 else:
                     self.pump_bad_us[i] = 0
+            p = s.tank_p_air[i]
+            if not self.p_min <= p <= self.p_max:
+                p_bad = True
+            if self.air_needs_charge and s.tank_p_charge[i] < self.charge_min:
+                charge_out = True
         worst = self.pump_bad_us[0] if self.pump_bad_us[0] >= self.pump_bad_us[1] else self.pump_bad_us[1]
         if worst >= self.pump_degraded_us and not self.latched & VBS_PUMP:
             i = 0 if self.pump_bad_us[0] >= self.pump_bad_us[1] else 1

@@ -207,11 +207,10 @@ class AltitudeHoldMode(DepthHoldMode):
         self.seabed_rate = 0.0
         self._last_seabed = 0.0
         self.guide_pitch = 0.0         # the guidance's pitch set point (rad)
-        self.worst_clear = math.inf    # predicted clearance over the terrain ahead at the steepest climb (m)
         self.terrain_state = 0         # 0 follow, 1 slowed (terrain steeper than it can follow), 2 avoid
-        self.terrain_decisions = 0
         self.slow_helps = False
         self.on_dvl = False            # the altitude comes from the DVL beams' fit (altimeter lost)
+        self._dive_rate = 0.0
         self._clear_since_us = 0
 
     def configure(self, cfg: dict) -> None:
@@ -361,16 +360,15 @@ class AltitudeHoldMode(DepthHoldMode):
             self.slow_helps = worst_slow > worst + 0.5 and worst_slow > self.floor
         else:
             self.slow_helps = False
-        self.worst_clear = worst
         # parallel to the seabed, plus a climb (dive) toward the set point over depth_to_pitch_m
         slope = ter.slope if ter.slope_valid else 0.0
         pitch = math.atan(-slope) + math.atan((depth - best) / self.lookahead)
         dive = gmax if gmax < self.max_dive else self.max_dive
         self.guide_pitch = gmax if pitch > gmax else (-dive if pitch < -dive else pitch)
+        dr = self._dive_rate = self.dive_rate()
         if ter.slope_valid:
             gs = s.u * math.cos(s.pitch) + s.w * math.sin(s.pitch)
             r = slope * gs
-            dr = self.dive_rate()
             self.seabed_rate = dr if r > dr else r
         # decisions, each once on its transition (a note, and a STATUSTEXT on the ground link)
         st = self.terrain_state
@@ -390,7 +388,6 @@ class AltitudeHoldMode(DepthHoldMode):
         if worst < self.avoid_margin:
             if st < 2:
                 self.terrain_state = 2
-                self.terrain_decisions += 1
                 ap.note(f"terrain ahead cannot be cleared ({why}): stop and climb")
                 ap.surface_mode.stop_for_obstacle = True
                 ap.failsafes.emergency_surface("terrain ahead")
@@ -398,13 +395,11 @@ class AltitudeHoldMode(DepthHoldMode):
                 and (self.slow_helps or st == 1):
             if st == 0:
                 self.terrain_state = 1
-                self.terrain_decisions += 1
                 ap.note(f"terrain ahead steeper than the vehicle can follow ({why}):"
                         f" slowing to {self.slow_speed:.1f} m/s and climbing early")
             self._clear_since_us = now_us
         elif st == 1 and now_us - self._clear_since_us >= self.resume_us:
             self.terrain_state = 0
-            self.terrain_decisions += 1
             ap.note("terrain ahead can be followed again: cruise speed")
         return best
 
@@ -443,7 +438,7 @@ class AltitudeHoldMode(DepthHoldMode):
                 # a set point that descends faster than the vehicle can dive only saturates the
                 # planes (and the VBS would read that as a trim error): it descends at most at
                 # the steepest dive's rate; a steeper falling seabed is followed late, higher up
-                dive_rate = self.dive_rate() * dt
+                dive_rate = self._dive_rate * dt     # terrain_guidance's, this update
                 if dive_rate < down:
                     down = dive_rate
             d = want - self.depth_set

@@ -19,7 +19,7 @@ RING = 64
 class Terrain:
     __slots__ = ("beam_dirs", "slope", "slope_valid", "cross_slope", "n_points", "odometer", "tau",
                  "_ps", "_pd", "_head", "_count", "horizon", "ahead_s", "ahead_d", "n_ahead", "last_fwd_us",
-                 "_pa", "_pc", "_pz", "raw_slope", "keep_s", "updates", "seabed_depth", "seabed_valid",
+                 "_pa", "_pc", "_pz", "raw_slope", "seabed_depth", "seabed_valid",
                  "wall_margin", "wall_sin", "_fx", "_fz", "_fl", "_pr", "ahead_raw",
                  "_pw", "wall_ahead", "_ft", "_ux", "_uz")
 
@@ -53,7 +53,6 @@ class Terrain:
         self._ft = [0.0] * 8           # ... and the beam's vertical component
         self._ux = [0.0] * 8           # beams with no return this update: their direction
         self._uz = [0.0] * 8
-        self.updates = 0
         self.configure(cfg)
 
     def configure(self, cfg: dict) -> None:
@@ -65,13 +64,6 @@ class Terrain:
         self.wall_margin = t["wall_margin_m"]
         self.wall_sin = math.sin(math.radians(t["wall_beam_deg"]))
         self.horizon = t["memory_m"]
-        self.keep_s = t["memory_m"]
-
-    def reset(self) -> None:
-        self.slope = self.raw_slope = self.cross_slope = 0.0
-        self.slope_valid = self.seabed_valid = False
-        self._count = 0
-        self.n_ahead = 0
 
     @staticmethod
     def _level(bx: float, by: float, bz: float, sr: float, cr: float, sp: float, cp: float) -> tuple:
@@ -82,7 +74,6 @@ class Terrain:
 
     def update(self, s: object, dt: float, now_us: int) -> None:
         """One update from the sensors ``s`` (autopilot.state.Sensors)."""
-        self.updates += 1
         sr, cr = math.sin(s.roll), math.cos(s.roll)
         sp, cp = math.sin(s.pitch), math.cos(s.pitch)
         # distance flown along track, from the DVL's body velocity

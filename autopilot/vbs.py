@@ -260,11 +260,7 @@ class VbsControl:
                 t.step(-lim, s.tank_water[i], s.tank_flow[i], s.tank_p_air[i], s.tank_p_charge[i], s.pressure, dt)
                 t.air.mode = mode
             return
-        if st == "off":
-            for t in self.tanks:
-                t.idle()
-            return
-        if self.hold:
+        if st == "off" or self.hold:        # hold: planes_only (a VBS fault), the tanks keep their water
             for t in self.tanks:
                 t.idle()
             return
@@ -279,9 +275,7 @@ class VbsControl:
         self.gated = gated
         if gated:
             self.gated_s += dt
-            for i, t in enumerate(self.tanks):
-                t.step(self.mass_set[i], s.tank_water[i], s.tank_flow[i], s.tank_p_air[i], s.tank_p_charge[i],
-                       s.pressure, dt)
+            self._drive(s, dt)             # the ballast held where it was
             return
         if not self._primed:
             for f, a in ((self.f_fore, alpha_f), (self.f_aft, alpha_psi), (self.g_fore, alpha_f),
@@ -321,15 +315,16 @@ class VbsControl:
             if no_heavier and m_y > self.m_y:
                 m_y = self.m_y
             m_psi = -aft.step(ap, -ap, dt, meas_rate=0.0)
-        if st == "mass":
-            mf, ma = self.mass_set
-        else:
+        if st != "mass":
             self.m_y, self.m_psi = m_y, m_psi
-            mf = self._clamp(m_y - m_psi)       # Eq. 5.32
-            ma = self._clamp(m_y + m_psi)       # Eq. 5.33
-            self.mass_set[0], self.mass_set[1] = mf, ma
+            self.mass_set[0] = self._clamp(m_y - m_psi)       # Eq. 5.32
+            self.mass_set[1] = self._clamp(m_y + m_psi)       # Eq. 5.33
+        self._drive(s, dt)
+
+    def _drive(self, s: object, dt: float) -> None:
+        """Each tank's mass loop toward its set point in ``mass_set``."""
         for i, t in enumerate(self.tanks):
-            t.step(mf if i == 0 else ma, s.tank_water[i], s.tank_flow[i], s.tank_p_air[i], s.tank_p_charge[i],
+            t.step(self.mass_set[i], s.tank_water[i], s.tank_flow[i], s.tank_p_air[i], s.tank_p_charge[i],
                    s.pressure, dt)
 
 
