@@ -121,11 +121,14 @@ class HydroplaneControl:
                     pid.i = lo
         return pid.step(speed_set - u, u, dt, meas_rate=0.0)
 
-    def depth(self, depth_set: float, depth: float, z_rate: float, dt: float, depth_rate_set: float = 0.0) -> float:
+    def depth(self, depth_set: float, depth: float, z_rate: float, dt: float, depth_rate_set: float = 0.0,
+              hold_integrator: bool = False) -> float:
         # the PID's output is a downward-force demand; the planes' sign is the opposite. The D
         # term acts on the vertical speed relative to the set point's own rate (zero for a
-        # fixed depth, the seabed's rate when following it).
-        self.alpha_f = -self.depth_pid.step(depth_set - depth, depth, dt, meas_rate=z_rate - depth_rate_set)
+        # fixed depth, the seabed's rate when following it). ``hold_integrator``: the set point
+        # is a carrot short of the real one (the error is not the loop's to integrate)
+        self.alpha_f = -self.depth_pid.step(depth_set - depth, depth, dt, meas_rate=z_rate - depth_rate_set,
+                                            hold_integrator=hold_integrator)
         return self.alpha_f
 
     def pitch(self, pitch_set: float, pitch: float, q: float, dt: float) -> float:

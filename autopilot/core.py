@@ -241,7 +241,7 @@ class Autopilot:
         dt = self._dt["attitude"]
         ctl.schedule(s.u, dt)
         if t.use_depth:
-            af = ctl.depth(t.depth, s.depth, s.z_rate, dt, t.depth_rate)
+            af = ctl.depth(t.depth, s.depth, s.z_rate, dt, t.depth_rate, t.carrot)
         else:
             af = t.fore_fixed if t.use_fore_fixed else 0.0
             ctl.depth_pid.reset(-af, s.depth)
@@ -285,7 +285,8 @@ class Autopilot:
                 tank.idle()
         else:
             v.force_scale = self.ctl.force_scale()
-            v.step(s, t.depth, t.pitch, t.use_depth, af, a_pitch, self._dt["vbs"], t.manoeuvre, t.no_heavier)
+            v.step(s, t.depth, t.pitch, t.use_depth, af, a_pitch, self._dt["vbs"], t.manoeuvre, t.no_heavier,
+                   t.lift, t.pitch_manoeuvre)
         a = self.act
         for i, tank in enumerate(v.tanks):
             a.pump_level[i] = tank.pump_level

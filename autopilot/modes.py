@@ -46,7 +46,7 @@ class Mode:
 
     def run(self, now_us: int, dt: float) -> None:
         t = self.ap.targets
-        t.manoeuvre = False
+        t.manoeuvre = t.no_heavier = t.lift = t.pitch_manoeuvre = t.carrot = False
         t.brake = True
         t.planes_enabled = True
         t.thrust_off = True
@@ -72,7 +72,7 @@ class ManualMode(Mode):
 
     def run(self, now_us: int, dt: float) -> None:
         t = self.ap.targets
-        t.manoeuvre = False
+        t.manoeuvre = t.no_heavier = t.lift = t.pitch_manoeuvre = t.carrot = False
         t.brake = True
         t.planes_enabled = True
         t.thrust_off = False
@@ -145,9 +145,14 @@ class DepthHoldMode(Mode):
         t.manoeuvre = self.large_change or (abs(err) > self.gate_err and closing > self.gate_rate) \
             or self.manoeuvring()
         t.no_heavier = self.descending()
-        if t.manoeuvre and err < 0.0 and ap.ctl.alpha_f >= 0.95 * ap.ctl.fin_limit:
-            # too deep with the bow planes full up: the planes alone are not enough to come up,
-            # whatever the manoeuvre; the VBS must lift (it is never held from that)
+        t.pitch_manoeuvre = self.pitching()
+        # too deep with the bow planes full up and not coming up at the closing rate: the planes
+        # alone are not enough, whatever the manoeuvre; the VBS must lift, never held from that,
+        # nor by its settling. Too shallow with them full down is left to the gate: a vehicle
+        # made heavier while its planes push down arrives heavy at its depth, over the seabed
+        # (the envelope sweep at 0.8 m/s: 6 m past the set point, onto the seabed)
+        t.lift = err < 0.0 and closing <= self.gate_rate and ap.ctl.alpha_f >= 0.95 * ap.ctl.fin_limit
+        if t.lift:
             t.manoeuvre = False
         if self.large_change:
             t.use_depth = False
@@ -173,6 +178,11 @@ class DepthHoldMode(Mode):
 
     def descending(self) -> bool:
         """Following a falling seabed (subclasses): the VBS may not make the vehicle heavier."""
+        return False
+
+    def pitching(self) -> bool:
+        """A commanded pitch off level (subclasses): the stern planes hold it against the righting
+        moment, which the VBS must not read as a pitch trim error."""
         return False
 
     def run(self, now_us: int, dt: float) -> None:
@@ -226,6 +236,7 @@ class AltitudeHoldMode(DepthHoldMode):
         self.pitch_rate = g["pitch_rate_deg_s"] * DEG
         self.max_dive = g["max_dive_deg"] * DEG
         self.gate_pitch = g["gate_pitch_deg"] * DEG
+        self.descent_lead = g["descent_lead_m"]
         self.lookahead = g["depth_to_pitch_m"]
         self.slow_speed = g["slow_speed_mps"]
         self.avoid_margin = g["avoid_clearance_m"]
@@ -267,7 +278,12 @@ class AltitudeHoldMode(DepthHoldMode):
         down arrives at the foot of the slope too heavy to pull up at low speed (the envelope
         sweep at 0.8 m/s); a light one only follows the descent later, higher up."""
         ter = self.ap.terrain
-        return self.guiding() and ter.slope_valid and ter.slope > 0.0524
+        if not self.guiding():
+            return False
+        return ter.slope_valid and ter.slope > 0.0524
+
+    def pitching(self) -> bool:
+        return self.guiding() and abs(self.guide_pitch) > self.gate_pitch
 
     def manoeuvring(self) -> bool:
         """Under guidance: a slow-down or an avoidance, or the pitch still turning toward the
@@ -402,6 +418,21 @@ class AltitudeHoldMode(DepthHoldMode):
             self.terrain_state = 0
             ap.note("terrain ahead can be followed again: cruise speed")
         return best
+
+    def control_depth(self, depth_set: float) -> None:
+        super().control_depth(depth_set)
+        t = self.ap.targets
+        if self.guiding() and t.use_depth:
+            # a carrot: the depth loop sees the set point at most descent_lead_m below the vehicle,
+            # so a vehicle far above it descends at the guidance's dive pitch instead of with its
+            # bow planes pinned down, and arrives without the speed to overshoot onto the seabed
+            # (a light vehicle at 0.8 m/s, the envelope sweep). Climbs are never limited
+            carrot = self.ap.sensors.depth + self.descent_lead
+            t.carrot = t.depth > carrot
+            if t.carrot:
+                t.depth = carrot
+        else:
+            t.carrot = False
 
     def depth_target(self, now_us: int, dt: float) -> float:
         ap = self.ap
@@ -542,6 +573,7 @@ class SurfaceMode(Mode):
         t = ap.targets
         t.planes_enabled = True
         t.manoeuvre = True
+        t.no_heavier = t.lift = t.pitch_manoeuvre = t.carrot = False
         t.brake = False                # going up: more speed is more plane authority, never brake
         if ap.sensors.depth <= self.done_depth:
             if not self.surfaced:

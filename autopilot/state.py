@@ -93,7 +93,8 @@ class Targets:
 
     __slots__ = ("speed", "depth", "depth_rate", "use_depth", "pitch", "heading", "use_heading", "fore_fixed",
                  "use_fore_fixed",
-                 "thrust_off", "climb", "planes_enabled", "manoeuvre", "brake", "no_heavier")
+                 "thrust_off", "climb", "planes_enabled", "manoeuvre", "brake", "no_heavier", "lift",
+                 "pitch_manoeuvre", "carrot")
 
     def __init__(self) -> None:
         self.speed = 0.0
@@ -111,3 +112,8 @@ class Targets:
         self.manoeuvre = False         # the planes fly a commanded manoeuvre: not a trim error for the VBS
         self.brake = True              # the speed loop may reverse the thruster (not while surfacing)
         self.no_heavier = False        # descending over terrain: the VBS may not make the vehicle heavier
+        self.carrot = False            # the depth set point is a carrot short of the mode's: no integration
+        self.lift = False              # too deep with the bow planes full up, not rising: the VBS lifts,
+                                       #   whatever the gate
+        self.pitch_manoeuvre = False   # a commanded pitch (a climb or dive over terrain): the stern planes'
+                                       #   deflection holds it, not a pitch trim error for the VBS

@@ -190,6 +190,7 @@ class VbsControl:
         self.gated = False             # coupled/guard: a manoeuvre (or its settling) holds the ballast
         self.gated_s = 0.0             # time spent gated (s), for the run's record
         self._settle_left = 0.0
+        self._held_y = self._held_psi = False   # a share held last step (trim: re-primed on release)
         self.force_scale = 1.0         # (u/u_ref)^2: a degree of plane now is this much of one at u_ref
 
     def configure(self, cfg: dict, ref_water_l: tuple[float, float] | None = None) -> None:
@@ -216,6 +217,11 @@ class VbsControl:
         gate = v["manoeuvre_gate"]
         self.gate_on = gate["enabled"]
         self.gate_settle_s = gate["settle_s"]
+        tr = v["trim"]
+        self.trim_on = tr["enabled"]
+        self.set_rate = tr["set_rate_kg_s"]
+        self.lead = tr["lead_kg"]
+        self.lift_assist = tr["lift_assist"]
         g = v["guard"]
         self.band = g["band_deg"]
         self.guard_fore.set_gains(g["fore_kp_kg_per_deg"], g["fore_ki_kg_per_deg_s"], 0.0, -lim, lim)
@@ -239,13 +245,17 @@ class VbsControl:
 
     def step(self, s: object, depth_set: float, pitch_set: float, use_depth: bool,
              alpha_f: float, alpha_psi: float, dt: float, manoeuvre: bool = False,
-             no_heavier: bool = False) -> None:
+             no_heavier: bool = False, lift: bool = False, pitch_manoeuvre: bool = False) -> None:
         """One VBS step from the sensors ``s``, the planes' targets and their measured angles (rad).
 
         ``manoeuvre``: the planes are deflected by a commanded manoeuvre (a depth change, a large
         depth change, a climb over terrain), not by a trim error. The coupled and guard strategies
         then hold their ballast and their filters until ``manoeuvre_gate.settle_s`` after it ends:
-        a manoeuvre's deflection is not a reason to move water."""
+        a manoeuvre's deflection is not a reason to move water. ``lift``: too deep with the bow
+        planes full up, not rising; never held, and with ``trim.lift_assist`` the tanks empty at
+        full rate.
+        ``no_heavier``: the depth share may not grow (descending over terrain).
+        ``pitch_manoeuvre``: with ``trim`` on, the pitch share holds (a commanded pitch)."""
         st = self.strategy
         self.alpha_f, self.alpha_psi = alpha_f, alpha_psi
         if self.blow:
@@ -265,6 +275,8 @@ class VbsControl:
                 t.idle()
             return
         gated = False
+        if lift:
+            self._settle_left = 0.0        # a lift is never held by the settling of a manoeuvre
         if self.gate_on and st in ("coupled", "guard"):
             if manoeuvre:
                 self._settle_left = self.gate_settle_s
@@ -275,6 +287,7 @@ class VbsControl:
         self.gated = gated
         if gated:
             self.gated_s += dt
+            self._held_y = self._held_psi = True
             self._drive(s, dt)             # the ballast held where it was
             return
         if not self._primed:
@@ -309,17 +322,72 @@ class VbsControl:
                 fore, aft = self.guard_fore, self.guard_aft
             # planes lifting (alpha_f > 0) mean the vehicle is heavy: take mass off (m_y < 0);
             # stern planes pushing the nose down (alpha_psi > 0) mean it is tail heavy: m_psi < 0
-            if no_heavier and af < 0.0:
-                af = 0.0                   # it would add mass: held (docs/guidance.md)
-            m_y = -fore.step(af, -af, dt, meas_rate=0.0)
-            if no_heavier and m_y > self.m_y:
+            trim = self.trim_on
+            t0, t1 = self.tanks
+            mf = (s.tank_water[0] - t0.ref_water_m3) * t0.rho       # the tanks' mass now (kg)
+            ma = (s.tank_water[1] - t1.ref_water_m3) * t1.rho
+            hold_y = no_heavier and af < 0.0       # it would add mass (docs/guidance.md)
+            hold_psi = trim and pitch_manoeuvre    # the stern planes hold a commanded pitch
+            if trim and self._held_y and not hold_y:
+                # a share resumes from where it was held: its filters re-primed on the present
+                # angle (the manoeuvre's deflection is not history to act on), its PI bumpless
+                self.f_fore.reset(alpha_f)
+                self.g_fore.reset(alpha_f)
+                af = _outside(alpha_f / DEG, self.band) * k if st == "guard" else alpha_f / DEG * k
+                if fore.ki > 0.0:
+                    fore.i = -self.m_y - fore.kp * af
+            if trim and self._held_psi and not hold_psi:
+                self.f_aft.reset(alpha_psi)
+                self.g_aft.reset(alpha_psi)
+                ap = _outside(alpha_psi / DEG, self.band) * k if st == "guard" else alpha_psi / DEG * k
+                if aft.ki > 0.0:
+                    aft.i = -self.m_psi - aft.kp * ap
+            self._held_y, self._held_psi = hold_y, hold_psi
+            if hold_y:
                 m_y = self.m_y
-            m_psi = -aft.step(ap, -ap, dt, meas_rate=0.0)
+            else:
+                m_y = self._share(fore, af, self.m_y, 0.5 * (mf + ma), dt, trim)
+                if no_heavier and m_y > self.m_y:
+                    m_y = self.m_y
+            if hold_psi:
+                m_psi = self.m_psi
+            else:
+                m_psi = self._share(aft, ap, self.m_psi, 0.5 * (ma - mf), dt, trim)
+            if lift and trim and self.lift_assist:
+                # too deep with the bow planes full up: empty now, at the tanks' full rate (the set
+                # point a lead below their mass), the PI continuing from there
+                cap = 0.5 * (mf + ma) - self.lead
+                if m_y > cap:
+                    m_y = cap
+                    fore.i = -m_y - fore.p
         if st != "mass":
             self.m_y, self.m_psi = m_y, m_psi
             self.mass_set[0] = self._clamp(m_y - m_psi)       # Eq. 5.32
             self.mass_set[1] = self._clamp(m_y + m_psi)       # Eq. 5.33
         self._drive(s, dt)
+
+    def _share(self, pid: Pid, angle: float, prev: float, actual: float, dt: float, trim: bool) -> float:
+        """One share of the mass set point (kg) from its PI on the (scaled) plane angle. With
+        ``trim`` it moves at most set_rate_kg_s from ``prev`` and stays within lead_kg of the
+        tanks' ``actual``; a limited step does not integrate (the integrator is not wound up by
+        tanks slower than the law)."""
+        i0 = pid.i
+        m = -pid.step(angle, -angle, dt, meas_rate=0.0)
+        if not trim:
+            return m
+        lim = m
+        step = self.set_rate * dt
+        if lim > prev + step:
+            lim = prev + step
+        elif lim < prev - step:
+            lim = prev - step
+        if lim > actual + self.lead:
+            lim = actual + self.lead
+        elif lim < actual - self.lead:
+            lim = actual - self.lead
+        if lim != m:
+            pid.i = i0
+        return lim
 
     def _drive(self, s: object, dt: float) -> None:
         """Each tank's mass loop toward its set point in ``mass_set``."""

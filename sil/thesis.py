@@ -30,9 +30,9 @@ def _loop(depth: float, speed: float, strategy: str, seabed: dict | None = None,
     if vehicle:
         pov["vehicle"] = vehicle
     # the thesis' controller: its fixed gains and its altitude keeping (pitch set point 0, the
-    # altimeter alone)
-    aov = {"vbs": dict({"strategy": strategy}, **(vbs or {})), "terrain": {"guidance": False},
-           "gain_schedule": {"enabled": False}}
+    # altimeter alone, and its coupled law without the trim limits)
+    aov = {"vbs": dict({"strategy": strategy, "trim": {"enabled": False}}, **(vbs or {})),
+           "terrain": {"guidance": False}, "gain_schedule": {"enabled": False}}
     return InProcessLoop(plant_overrides=pov, ap_overrides=aov)
 
 

@@ -22,6 +22,7 @@ autopilot:
   terrain: {guidance: false}
   vbs:
     strategy: coupled
+    trim: {enabled: false}
     coupled: {filter: bessel}
 command: {mode: altitude, altitude: 10.0, speed: 1.5}
 events: []

@@ -88,8 +88,11 @@ def _sensors(depth=50.0, pitch=0.0):
     return s
 
 
+THESIS = {"trim": {"enabled": False}}      # the thesis' coupled law, without today's trim limits
+
+
 def test_coupled_signs():
-    cfg = load_config(overrides={"vbs": {"strategy": "coupled", "coupled": {"filter": "none"}}})["vbs"]
+    cfg = load_config(overrides={"vbs": {"strategy": "coupled", "coupled": {"filter": "none"}, **THESIS}})["vbs"]
     v = VbsControl(cfg, 0.1, (30.0, 30.0))
     s = _sensors()
     # bow planes lifting 10 deg: the vehicle is heavy, both tanks lose mass
@@ -116,7 +119,7 @@ def test_vbs_only_depth_and_pitch_signs():
 
 
 def test_guard_leaves_the_band_alone():
-    cfg = load_config(overrides={"vbs": {"strategy": "guard"}})["vbs"]
+    cfg = load_config(overrides={"vbs": {"strategy": "guard", **THESIS}})["vbs"]
     v = VbsControl(cfg, 0.1, (30.0, 30.0))
     for _ in range(2000):
         v.step(_sensors(), 50.0, 0.0, True, math.radians(6.0), math.radians(-4.0), 0.1)
@@ -127,7 +130,7 @@ def test_guard_leaves_the_band_alone():
 
 
 def test_manoeuvre_holds_the_coupled_ballast_and_its_filters():
-    cfg = load_config(overrides={"vbs": {"strategy": "coupled"}})["vbs"]
+    cfg = load_config(overrides={"vbs": {"strategy": "coupled", **THESIS}})["vbs"]
     v = VbsControl(cfg, 0.1, (30.0, 30.0))
     s = _sensors()
     for _ in range(300):                             # a sustained 3 deg trim error: ballast moves
@@ -147,7 +150,7 @@ def test_manoeuvre_holds_the_coupled_ballast_and_its_filters():
 
 
 def test_coupling_reads_plane_angles_as_force_at_the_reference_speed():
-    cfg = load_config(overrides={"vbs": {"strategy": "coupled", "coupled": {"filter": "none"}}})["vbs"]
+    cfg = load_config(overrides={"vbs": {"strategy": "coupled", "coupled": {"filter": "none"}, **THESIS}})["vbs"]
     v = VbsControl(cfg, 0.1, (30.0, 30.0))
     v.force_scale = (1.0 / 1.5) ** 2                 # at 1.0 m/s a degree of plane is 0.44 of one at 1.5
     v.step(_sensors(), 50.0, 0.0, True, math.radians(2.0), 0.0, 0.1)
@@ -160,3 +163,72 @@ def test_hold_shuts_the_tanks():
     v.hold = True
     v.step(_sensors(), 50.0, 0.0, True, math.radians(15.0), 0.0, 0.1)
     assert all(t.pump_dir == 0 and t.ff_open == 0.0 and t.valves == 0 for t in v.tanks)
+
+
+def _tank_mass(s, fore, aft):
+    """Sensors with the tanks at these masses (kg from the 30 l reference fill)."""
+    s.tank_water[0] = 0.030 + fore / 1025.0
+    s.tank_water[1] = 0.030 + aft / 1025.0
+    return s
+
+
+def test_trim_limits_bound_the_coupled_set_point_to_the_tanks():
+    """trim: the set point moves at most set_rate_kg_s and stays within lead_kg of the tanks'
+    mass, and a limited step does not wind the PI's integrator up."""
+    cfg = load_config(overrides={"vbs": {"strategy": "coupled", "coupled": {"filter": "none"}}})["vbs"]
+    v = VbsControl(cfg, 0.1, (30.0, 30.0))
+    s = _sensors()
+    v.step(s, 50.0, 0.0, True, math.radians(10.0), 0.0, 0.1)
+    assert v.m_y == pytest.approx(-0.2 * 0.1)          # not the law's -28 kg: 0.2 kg/s
+    for _ in range(600):                               # 60 s with the tanks stuck at the reference
+        v.step(s, 50.0, 0.0, True, math.radians(10.0), 0.0, 0.1)
+    assert v.m_y == pytest.approx(-3.0)                 # a lead of 3 kg below the tanks' mass
+    assert v.fore_pi.i == pytest.approx(0.0, abs=1e-9)  # held: the law's P alone asks for more
+    _tank_mass(s, -2.0, -2.0)                           # the tanks follow: so does the set point
+    v.step(s, 50.0, 0.0, True, math.radians(10.0), 0.0, 0.1)
+    assert v.m_y == pytest.approx(-3.0 - 0.02)
+
+
+def test_trim_holds_the_pitch_share_through_a_commanded_pitch_and_resumes_bumpless():
+    cfg = load_config(overrides={"vbs": {"strategy": "coupled"}})["vbs"]
+    v = VbsControl(cfg, 0.1, (30.0, 30.0))
+    s = _sensors()
+    for _ in range(200):                               # a commanded climb: stern planes at 8 deg
+        v.step(s, 50.0, 0.0, True, 0.0, math.radians(8.0), 0.1, pitch_manoeuvre=True)
+    assert v.m_psi == 0.0 and v.mass_set == [0.0, 0.0]
+    # the climb ends with the filters remembering it: on release they are re-primed on the present
+    # angle (0 here), so nothing of the climb's deflection moves water
+    for _ in range(50):
+        v.step(s, 50.0, 0.0, True, 0.0, 0.0, 0.1)
+    assert v.m_psi == pytest.approx(0.0, abs=1e-9) and v.alpha_psi_filt == pytest.approx(0.0, abs=1e-9)
+
+
+def test_lift_assist_empties_at_the_tanks_rate_whatever_the_gate():
+    cfg = load_config(overrides={"vbs": {"strategy": "coupled"}})["vbs"]
+    v = VbsControl(cfg, 0.1, (30.0, 30.0))
+    s = _tank_mass(_sensors(), 2.0, 2.0)
+    for _ in range(10):                                # a manoeuvre starts the settling countdown
+        v.step(s, 50.0, 0.0, True, math.radians(20.0), 0.0, 0.1, manoeuvre=True)
+    assert v.gated
+    # too deep, bow planes full up, not rising: lift, never held by the settling
+    v.step(s, 50.0, 0.0, True, math.radians(20.0), 0.0, 0.1, lift=True)
+    assert not v.gated and v.m_y == pytest.approx(2.0 - 3.0)   # a lead below the tanks: full rate
+    assert v.tanks[0].pump_dir == -1 or v.tanks[0].ff_open > 0.0
+    # and the PI carries on from there (bumpless): the next plain step does not jump back
+    v.step(s, 50.0, 0.0, True, math.radians(20.0), 0.0, 0.1)
+    assert abs(v.m_y - (2.0 - 3.0)) <= 0.2 * 0.1 + 1e-9
+
+
+def test_no_heavier_holds_the_depth_share_rather_than_dropping_it():
+    """Over a falling seabed the depth share may not grow; it holds what it had (it had lost its
+    proportional part, making the vehicle lighter on the way down)."""
+    cfg = load_config(overrides={"vbs": {"strategy": "coupled", "coupled": {"filter": "none"}}})["vbs"]
+    v = VbsControl(cfg, 0.1, (30.0, 30.0))
+    s = _tank_mass(_sensors(), 3.0, 3.0)
+    for _ in range(100):
+        v.step(s, 50.0, 0.0, True, math.radians(-1.0), 0.0, 0.1)
+    before = v.m_y
+    assert before > 0.5
+    for _ in range(100):                               # bow planes push down: it would add mass
+        v.step(s, 50.0, 0.0, True, math.radians(-5.0), 0.0, 0.1, no_heavier=True)
+    assert v.m_y == before
