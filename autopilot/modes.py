@@ -236,7 +236,7 @@ class AltitudeHoldMode(DepthHoldMode):
         self.pitch_rate = g["pitch_rate_deg_s"] * DEG
         self.max_dive = g["max_dive_deg"] * DEG
         self.gate_pitch = g["gate_pitch_deg"] * DEG
-        self.descent_lead = g["descent_lead_m"]
+        self.descent_lead = g["descent_lead"]
         self.lookahead = g["depth_to_pitch_m"]
         self.slow_speed = g["slow_speed_mps"]
         self.avoid_margin = g["avoid_clearance_m"]
@@ -423,11 +423,15 @@ class AltitudeHoldMode(DepthHoldMode):
         super().control_depth(depth_set)
         t = self.ap.targets
         if self.guiding() and t.use_depth:
-            # a carrot: the depth loop sees the set point at most descent_lead_m below the vehicle,
-            # so a vehicle far above it descends at the guidance's dive pitch instead of with its
-            # bow planes pinned down, and arrives without the speed to overshoot onto the seabed
-            # (a light vehicle at 0.8 m/s, the envelope sweep). Climbs are never limited
-            carrot = self.ap.sensors.depth + self.descent_lead
+            # a carrot: the depth loop sees the set point at most as far below the vehicle as gives
+            # descent_lead of a full plane from its P term (the gain is the scheduled one), so a
+            # vehicle far above it descends at the guidance's dive pitch instead of with its bow
+            # planes pinned down and its integrator winding, and arrives without the speed to
+            # overshoot onto the seabed (a light vehicle at 0.8 m/s, the envelope sweep). Climbs
+            # are never limited
+            ctl = self.ap.ctl
+            kp = ctl.depth_pid.kp
+            carrot = self.ap.sensors.depth + (self.descent_lead * ctl.fin_limit / kp if kp > 0.0 else 1e9)
             t.carrot = t.depth > carrot
             if t.carrot:
                 t.depth = carrot

@@ -191,6 +191,7 @@ class VbsControl:
         self.gated_s = 0.0             # time spent gated (s), for the run's record
         self._settle_left = 0.0
         self._held_y = self._held_psi = False   # a share held last step (trim: re-primed on release)
+        self._lift_s = 0.0             # how long ``lift`` has held without a break (s)
         self.force_scale = 1.0         # (u/u_ref)^2: a degree of plane now is this much of one at u_ref
 
     def configure(self, cfg: dict, ref_water_l: tuple[float, float] | None = None) -> None:
@@ -222,6 +223,7 @@ class VbsControl:
         self.set_rate = tr["set_rate_kg_s"]
         self.lead = tr["lead_kg"]
         self.lift_assist = tr["lift_assist"]
+        self.lift_after_s = tr["lift_after_s"]
         g = v["guard"]
         self.band = g["band_deg"]
         self.guard_fore.set_gains(g["fore_kp_kg_per_deg"], g["fore_ki_kg_per_deg_s"], 0.0, -lim, lim)
@@ -252,8 +254,8 @@ class VbsControl:
         depth change, a climb over terrain), not by a trim error. The coupled and guard strategies
         then hold their ballast and their filters until ``manoeuvre_gate.settle_s`` after it ends:
         a manoeuvre's deflection is not a reason to move water. ``lift``: too deep with the bow
-        planes full up, not rising; never held, and with ``trim.lift_assist`` the tanks empty at
-        full rate.
+        planes full up, not rising; never held, and with ``trim.lift_assist``, once that has lasted
+        ``trim.lift_after_s``, the tanks empty at full rate.
         ``no_heavier``: the depth share may not grow (descending over terrain).
         ``pitch_manoeuvre``: with ``trim`` on, the pitch share holds (a commanded pitch)."""
         st = self.strategy
@@ -277,6 +279,9 @@ class VbsControl:
         gated = False
         if lift:
             self._settle_left = 0.0        # a lift is never held by the settling of a manoeuvre
+            self._lift_s += dt
+        else:
+            self._lift_s = 0.0
         if self.gate_on and st in ("coupled", "guard"):
             if manoeuvre:
                 self._settle_left = self.gate_settle_s
@@ -353,7 +358,7 @@ class VbsControl:
                 m_psi = self.m_psi
             else:
                 m_psi = self._share(aft, ap, self.m_psi, 0.5 * (ma - mf), dt, trim)
-            if lift and trim and self.lift_assist:
+            if lift and trim and self.lift_assist and self._lift_s >= self.lift_after_s:
                 # too deep with the bow planes full up: empty now, at the tanks' full rate (the set
                 # point a lead below their mass), the PI continuing from there
                 cap = 0.5 * (mf + ma) - self.lead

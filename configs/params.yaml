@@ -44,7 +44,7 @@ parameters:
   TERR_PITCH_RATE: terrain.pitch_rate_deg_s
   TERR_MAX_DIVE: terrain.max_dive_deg
   TERR_GATE_PITCH: terrain.gate_pitch_deg
-  TERR_DESC_LEAD: terrain.descent_lead_m
+  TERR_DESC_LEAD: terrain.descent_lead
   TERR_D2P_M: terrain.depth_to_pitch_m
   TERR_SLOW_SPD: terrain.slow_speed_mps
   TERR_AVOID_M: terrain.avoid_clearance_m
@@ -94,6 +94,7 @@ parameters:
   VBS_TRIM_RATE: vbs.trim.set_rate_kg_s
   VBS_TRIM_LEAD: vbs.trim.lead_kg
   VBS_TRIM_LIFT: vbs.trim.lift_assist
+  VBS_TRIM_LIFT_S: vbs.trim.lift_after_s
   VBS_GRD_BAND: vbs.guard.band_deg
   VBS_GRD_FC: vbs.guard.filter_rad_s
   VBS_GRD_FKP: vbs.guard.fore_kp_kg_per_deg

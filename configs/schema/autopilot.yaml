@@ -69,7 +69,7 @@ terrain:
   pitch_rate_deg_s: {type: float, unit: deg/s, min: 0.05, max: 30.0, doc: "Rate at which the pitch loop turns (paths over terrain are planned with it)"}
   max_dive_deg: {type: float, unit: deg, min: 1.0, max: 60.0, doc: "Steepest nose-down pitch the guidance orders"}
   gate_pitch_deg: {type: float, unit: deg, min: 0.1, max: 45.0, doc: "Pitch this far from the guidance's set point is a manoeuvre for the VBS's gate"}
-  descent_lead_m: {type: float, unit: m, min: 0.5, max: 1000.0, doc: "Under guidance the depth loop sees a set point at most this far below the vehicle (a carrot): a vehicle far above its set point descends at the guidance's dive, not with its bow planes pinned down"}
+  descent_lead: {type: float, min: 0.1, max: 10.0, doc: "Under guidance the depth loop sees a set point at most as far below the vehicle as makes its P term this fraction of the plane limit (a carrot; the loop then does not integrate): a vehicle far above its set point descends at the guidance's dive, not with its bow planes pinned down and its integrator winding"}
   depth_to_pitch_m: {type: float, unit: m, min: 1.0, max: 1000.0, doc: "A depth error e adds atan(e / this) to the pitch set point"}
   slow_speed_mps: {type: float, unit: m/s, min: 0.1, max: 5.0, doc: "Speed while the terrain ahead is steeper than the vehicle can follow"}
   avoid_clearance_m: {type: float, unit: m, min: 0.0, max: 100.0, doc: "Predicted clearance below this even at the steepest climb: stop and climb (emergency surface)"}
@@ -121,7 +121,8 @@ vbs:
     enabled: {type: bool, doc: "coupled/guard beyond the thesis: the mass set points slew-limited and kept near the tanks' mass, the pitch share held through commanded pitch, a lift assist (docs/guidance.md); the thesis scenarios turn it off"}
     set_rate_kg_s: {type: float, unit: kg/s, min: 0.001, max: 100.0, doc: "The depth and pitch shares of the mass set point move at most this fast"}
     lead_kg: {type: float, unit: kg, min: 0.1, max: 100.0, doc: "... and at most this far from the tanks' own mass (the PI's integrator holds meanwhile): a slow tank does not let the set point run ahead into an overshoot"}
-    lift_assist: {type: bool, doc: "Too deep with the bow planes full up: the depth share empties the tanks at their full rate, whatever the gate"}
+    lift_assist: {type: bool, doc: "Too deep with the bow planes full up and not rising: the depth share empties the tanks at their full rate, whatever the gate"}
+    lift_after_s: {type: float, unit: s, min: 0.0, max: 600.0, doc: "... once that has lasted this long without a break (a climb's transient saturation is not a lack of authority)"}
   guard:
     band_deg: {type: float, unit: deg, min: 0.0, max: 60.0, doc: "Saturation guard: filtered plane angles inside +-band are left to the planes"}
     filter_rad_s: {type: float, unit: rad/s, min: 0.0001, max: 10.0, doc: "Cut-off of the guard's own Bessel low-pass on the plane angles"}

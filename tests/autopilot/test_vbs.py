@@ -210,9 +210,13 @@ def test_lift_assist_empties_at_the_tanks_rate_whatever_the_gate():
     for _ in range(10):                                # a manoeuvre starts the settling countdown
         v.step(s, 50.0, 0.0, True, math.radians(20.0), 0.0, 0.1, manoeuvre=True)
     assert v.gated
-    # too deep, bow planes full up, not rising: lift, never held by the settling
+    # too deep, bow planes full up, not rising: never held by the settling; after lift_after_s
+    # (10 s) of it, a lead below the tanks' mass: they empty at their full rate
     v.step(s, 50.0, 0.0, True, math.radians(20.0), 0.0, 0.1, lift=True)
-    assert not v.gated and v.m_y == pytest.approx(2.0 - 3.0)   # a lead below the tanks: full rate
+    assert not v.gated and v.m_y > 2.0 - 3.0
+    for _ in range(100):
+        v.step(s, 50.0, 0.0, True, math.radians(20.0), 0.0, 0.1, lift=True)
+    assert not v.gated and v.m_y == pytest.approx(2.0 - 3.0)
     assert v.tanks[0].pump_dir == -1 or v.tanks[0].ff_open > 0.0
     # and the PI carries on from there (bumpless): the next plain step does not jump back
     v.step(s, 50.0, 0.0, True, math.radians(20.0), 0.0, 0.1)
