@@ -334,19 +334,9 @@ class VbsControl:
             hold_y = no_heavier and af < 0.0       # it would add mass (docs/guidance.md)
             hold_psi = trim and pitch_manoeuvre    # the stern planes hold a commanded pitch
             if trim and self._held_y and not hold_y:
-                # a share resumes from where it was held: its filters re-primed on the present
-                # angle (the manoeuvre's deflection is not history to act on), its PI bumpless
-                self.f_fore.reset(alpha_f)
-                self.g_fore.reset(alpha_f)
-                af = _outside(alpha_f / DEG, self.band) * k if st == "guard" else alpha_f / DEG * k
-                if fore.ki > 0.0:
-                    fore.i = -self.m_y - fore.kp * af
+                af = self._resume(self.f_fore, self.g_fore, fore, alpha_f, self.m_y, st == "guard", k)
             if trim and self._held_psi and not hold_psi:
-                self.f_aft.reset(alpha_psi)
-                self.g_aft.reset(alpha_psi)
-                ap = _outside(alpha_psi / DEG, self.band) * k if st == "guard" else alpha_psi / DEG * k
-                if aft.ki > 0.0:
-                    aft.i = -self.m_psi - aft.kp * ap
+                ap = self._resume(self.f_aft, self.g_aft, aft, alpha_psi, self.m_psi, st == "guard", k)
             self._held_y, self._held_psi = hold_y, hold_psi
             if hold_y:
                 m_y = self.m_y
@@ -370,6 +360,18 @@ class VbsControl:
             self.mass_set[0] = self._clamp(m_y - m_psi)       # Eq. 5.32
             self.mass_set[1] = self._clamp(m_y + m_psi)       # Eq. 5.33
         self._drive(s, dt)
+
+    def _resume(self, filt: object, gfilt: object, pid: Pid, alpha: float, held: float, guard: bool,
+                k: float) -> float:
+        """A share resumes from where it was held: its filters re-primed on the present angle
+        (the manoeuvre's deflection is not history to act on), its PI bumpless from ``held``.
+        Returns the (scaled) angle the law reads this step."""
+        filt.reset(alpha)
+        gfilt.reset(alpha)
+        a = _outside(alpha / DEG, self.band) * k if guard else alpha / DEG * k
+        if pid.ki > 0.0:
+            pid.i = -held - pid.kp * a
+        return a
 
     def _share(self, pid: Pid, angle: float, prev: float, actual: float, dt: float, trim: bool) -> float:
         """One share of the mass set point (kg) from its PI on the (scaled) plane angle. With
