@@ -209,8 +209,11 @@ def test_ctrl_c_tears_everything_down(tmp_path, sig):
 
     sc = dict(SCENARIO, name="long", duration_s=3000.0, checks=[])
     out = tmp_path / "o"
+    # SIGINT at its default in the child: a shell starts a background job with SIGINT ignored, and
+    # Python then installs no KeyboardInterrupt handler; the test is about Ctrl-C at a terminal
     p = subprocess.Popen([sys.executable, "-m", "sil", "run", str(write(tmp_path, sc)), "--out", str(out)],
-                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=tmp_path)
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=tmp_path,
+                         preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     deadline = time.monotonic() + 60
     while not (out / ".long.progress").exists():     # the plant has stepped: the run is under way
         assert time.monotonic() < deadline and p.poll() is None, "the run did not start"
