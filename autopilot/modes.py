@@ -46,7 +46,7 @@ class Mode:
 
     def run(self, now_us: int, dt: float) -> None:
         t = self.ap.targets
-        t.manoeuvre = t.no_heavier = t.lift = t.pitch_manoeuvre = t.carrot = False
+        t.clear_hints()
         t.brake = True
         t.planes_enabled = True
         t.thrust_off = True
@@ -72,7 +72,7 @@ class ManualMode(Mode):
 
     def run(self, now_us: int, dt: float) -> None:
         t = self.ap.targets
-        t.manoeuvre = t.no_heavier = t.lift = t.pitch_manoeuvre = t.carrot = False
+        t.clear_hints()
         t.brake = True
         t.planes_enabled = True
         t.thrust_off = False
@@ -278,9 +278,7 @@ class AltitudeHoldMode(DepthHoldMode):
         down arrives at the foot of the slope too heavy to pull up at low speed (the envelope
         sweep at 0.8 m/s); a light one only follows the descent later, higher up."""
         ter = self.ap.terrain
-        if not self.guiding():
-            return False
-        return ter.slope_valid and ter.slope > 0.0524
+        return self.guiding() and ter.slope_valid and ter.slope > 0.0524
 
     def pitching(self) -> bool:
         return self.guiding() and abs(self.guide_pitch) > self.gate_pitch
@@ -422,21 +420,18 @@ class AltitudeHoldMode(DepthHoldMode):
     def control_depth(self, depth_set: float) -> None:
         super().control_depth(depth_set)
         t = self.ap.targets
-        if self.guiding() and t.use_depth:
+        kp = self.ap.ctl.depth_pid.kp
+        if self.guiding() and t.use_depth and kp > 0.0:
             # a carrot: the depth loop sees the set point at most as far below the vehicle as gives
             # descent_lead of a full plane from its P term (the gain is the scheduled one), so a
             # vehicle far above it descends at the guidance's dive pitch instead of with its bow
             # planes pinned down and its integrator winding, and arrives without the speed to
             # overshoot onto the seabed (a light vehicle at 0.8 m/s, the envelope sweep). Climbs
             # are never limited
-            ctl = self.ap.ctl
-            kp = ctl.depth_pid.kp
-            carrot = self.ap.sensors.depth + (self.descent_lead * ctl.fin_limit / kp if kp > 0.0 else 1e9)
+            carrot = self.ap.sensors.depth + self.descent_lead * self.ap.ctl.fin_limit / kp
             t.carrot = t.depth > carrot
             if t.carrot:
                 t.depth = carrot
-        else:
-            t.carrot = False
 
     def depth_target(self, now_us: int, dt: float) -> float:
         ap = self.ap
@@ -576,8 +571,8 @@ class SurfaceMode(Mode):
         ap = self.ap
         t = ap.targets
         t.planes_enabled = True
+        t.clear_hints()
         t.manoeuvre = True
-        t.no_heavier = t.lift = t.pitch_manoeuvre = t.carrot = False
         t.brake = False                # going up: more speed is more plane authority, never brake
         if ap.sensors.depth <= self.done_depth:
             if not self.surfaced:

@@ -117,3 +117,7 @@ class Targets:
                                        #   whatever the gate
         self.pitch_manoeuvre = False   # a commanded pitch (a climb or dive over terrain): the stern planes'
                                        #   deflection holds it, not a pitch trim error for the VBS
+
+    def clear_hints(self) -> None:
+        """No manoeuvre, VBS hint or carrot: what a mode that does not fly a depth says."""
+        self.manoeuvre = self.no_heavier = self.lift = self.pitch_manoeuvre = self.carrot = False

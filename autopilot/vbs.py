@@ -132,7 +132,7 @@ class TankControl:
     def step(self, mass_set: float, water_m3: float, flow_m3s: float, p_a: float, p_c: float, p_sw: float,
              dt: float) -> None:
         """One control step: mass set point (kg relative to the reference fill) to hardware commands."""
-        self.mass = (water_m3 - self.ref_water_m3) * self.rho
+        self.mass = self.mass_of(water_m3)
         self.mass_set = mass_set
         # PD on the mass error; the derivative acts on the measured mass rate (the flow)
         sig = self.pd.step(mass_set - self.mass, self.mass, dt, meas_rate=flow_m3s * self.rho)
@@ -147,6 +147,10 @@ class TankControl:
         filling = w != NF and sig > 0.0
         emptying = w != NF and sig < 0.0
         self.valves = self.air.step(w, filling, emptying, p_a, p_sw, p_c)
+
+    def mass_of(self, water_m3: float) -> float:
+        """The tank's mass (kg) relative to its reference fill, holding ``water_m3``."""
+        return (water_m3 - self.ref_water_m3) * self.rho
 
     def idle(self) -> None:
         self.sig = 0.0
@@ -328,9 +332,8 @@ class VbsControl:
             # planes lifting (alpha_f > 0) mean the vehicle is heavy: take mass off (m_y < 0);
             # stern planes pushing the nose down (alpha_psi > 0) mean it is tail heavy: m_psi < 0
             trim = self.trim_on
-            t0, t1 = self.tanks
-            mf = (s.tank_water[0] - t0.ref_water_m3) * t0.rho       # the tanks' mass now (kg)
-            ma = (s.tank_water[1] - t1.ref_water_m3) * t1.rho
+            mf = self.tanks[0].mass_of(s.tank_water[0])      # the tanks' mass now (kg)
+            ma = self.tanks[1].mass_of(s.tank_water[1])
             hold_y = no_heavier and af < 0.0       # it would add mass (docs/guidance.md)
             hold_psi = trim and pitch_manoeuvre    # the stern planes hold a commanded pitch
             if trim and self._held_y and not hold_y:

@@ -65,8 +65,8 @@ terrain:
   max_dive_deg: 15.0            # never steeper nose down: a descent must end in a pull-up the forward
                                 #   sounder has seen room for (a steeper falling seabed is followed late)
   gate_pitch_deg: 2.0           # pitch this far from the guidance's: a manoeuvre for the VBS (vbs.manoeuvre_gate)
-  descent_lead: 0.5             # the depth loop's set point at most as far below the vehicle as gives a full
-                                #   plane from its P term (5 m at 1.5 m/s, 1.4 m at 0.8); climbs are not limited
+  descent_lead: 0.5             # the depth loop's set point at most as far below the vehicle as gives half a
+                                #   full plane from its P term (2.5 m at 1.5 m/s, 0.7 m at 0.8); climbs are not limited
   depth_to_pitch_m: 40.0        # a depth error adds atan(error / this) of pitch
   slow_speed_mps: 0.8           # speed while the terrain ahead is steeper than the vehicle can follow
   avoid_clearance_m: 1.5        # predicted clearance below this at the steepest climb: stop and climb ...

@@ -30,6 +30,9 @@ def test_documented_table_is_the_current_one():
     doc = (ROOT / "docs" / "parameters.md").read_text()
     table = ParamTable().markdown(load_config())
     assert table in doc, "docs/parameters.md is stale: python -m autopilot params --markdown"
+    # the generated part is the whole tail of the page, once (a hand splice had left 7 copies of
+    # its last section behind)
+    assert doc.rstrip().endswith(table.rstrip()) and doc.count(table.splitlines()[0]) == 1
 
 
 def test_bounds_come_from_the_schema():
