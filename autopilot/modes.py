@@ -146,6 +146,7 @@ class DepthHoldMode(Mode):
             or self.manoeuvring()
         t.no_heavier = self.descending()
         t.pitch_manoeuvre = self.pitching()
+        t.carrot = False               # AltitudeHoldMode's guidance may shorten the set point
         # too deep with the bow planes full up and not coming up at the closing rate: the planes
         # alone are not enough, whatever the manoeuvre; the VBS must lift, never held from that,
         # nor by its settling. Too shallow with them full down is left to the gate: a vehicle

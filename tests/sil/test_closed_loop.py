@@ -279,6 +279,32 @@ def test_terrain_guidance_climbs_before_the_cliff():
     assert abs(alt[-1] - 10.0) < 0.5
 
 
+def test_descent_carrot_under_guidance_and_not_after_it():
+    """Under guidance a set point far below the vehicle is seen as a carrot by the depth loop (its
+    integrator held); a depth hold entered from there sees its own set point, not a stale carrot."""
+    bed = {"azimuth_deg": 0.0, "components": [{"type": "flat", "depth": 300.0}]}
+    loop = start(250.0, 1.5, ap=AUTOPILOT_NOW, environment={"seabed": bed})
+    loop.at(DT, lambda lp: lp.ap.hold_altitude(10.0, 0.0, 1.5))
+    seen = {}
+
+    def under_guidance(lp):
+        t = lp.ap.targets
+        seen["guided"] = (t.carrot, t.depth - lp.ap.sensors.depth, lp.ap.altitude_mode.depth_set)
+
+    loop.at(5.0, under_guidance)
+    loop.at(5.1, lambda lp: lp.ap.hold_depth(260.0, 0.0, 1.5))
+
+    def depth_hold(lp):
+        seen["depth"] = (lp.ap.targets.carrot, lp.ap.targets.depth)
+
+    loop.at(6.0, depth_hold)
+    loop.run(6.5)
+    carrot, lead, mode_set = seen["guided"]
+    # 40 m above its set point: the loop sees at most half a full plane of P (2.5 m at 1.5 m/s)
+    assert carrot and 0.0 < lead < 3.0 and mode_set - 250.0 > 10.0
+    assert seen["depth"] == (False, 260.0)
+
+
 def test_altimeter_lost_the_dvl_beams_keep_altitude():
     """With terrain guidance the DVL's beams give the altitude when the altimeter is lost."""
     loop = start(90.0, 1.5, ap=AUTOPILOT_NOW, environment={"seabed": SINUSOID})
