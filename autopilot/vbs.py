@@ -196,6 +196,8 @@ class VbsControl:
         self._settle_left = 0.0
         self._held_y = self._held_psi = False   # a share held last step (trim: re-primed on release)
         self._lift_s = 0.0             # how long ``lift`` has held without a break (s)
+        self._unlift_s = 0.0           # how long since ``lift`` last held (s)
+        self._assist_from: float | None = None   # the depth share before a lift assist took water off
         self.force_scale = 1.0         # (u/u_ref)^2: a degree of plane now is this much of one at u_ref
 
     def configure(self, cfg: dict, ref_water_l: tuple[float, float] | None = None) -> None:
@@ -238,6 +240,7 @@ class VbsControl:
             bessel2_lowpass(g["filter_rad_s"], self.task_dt, into=f)
         if v["strategy"] != self.strategy:
             self.strategy = v["strategy"]
+            self._assist_from = None
             for pid in (self.depth_pid, self.pitch_pid, self.fore_pi, self.aft_p, self.guard_fore, self.guard_aft):
                 pid.reset(0.0)
 
@@ -284,8 +287,10 @@ class VbsControl:
         if lift:
             self._settle_left = 0.0        # a lift is never held by the settling of a manoeuvre
             self._lift_s += dt
+            self._unlift_s = 0.0
         else:
             self._lift_s = 0.0
+            self._unlift_s += dt
         if self.gate_on and st in ("coupled", "guard"):
             if manoeuvre:
                 self._settle_left = self.gate_settle_s
@@ -356,8 +361,25 @@ class VbsControl:
                 # point a lead below their mass), the PI continuing from there
                 cap = 0.5 * (mf + ma) - self.lead
                 if m_y > cap:
+                    if self._assist_from is None:
+                        self._assist_from = self.m_y
                     m_y = cap
                     fore.i = -m_y - fore.p
+            elif self._assist_from is not None and self._unlift_s >= self.lift_after_s:
+                # the lift is over: the assist's water goes back, at the set point's slew and within
+                # the lead, up to where the share was before it, unless the planes now lift (the
+                # vehicle heavy) or the law itself asks for more. Without this, the guard (whose
+                # band reads small deflections as nothing) flew on light over the crest of a slow
+                # climb and rose off the seabed (+10 deg at 0.8 m/s: altitude RMS 5.0 m)
+                back = min(self._assist_from, self.m_y + self.set_rate * dt, 0.5 * (mf + ma) + self.lead)
+                if af > 0.0 or no_heavier or back <= m_y:
+                    if af > 0.0 or m_y >= self._assist_from:
+                        self._assist_from = None
+                else:
+                    m_y = back
+                    fore.i = -m_y - fore.p
+                    if m_y >= self._assist_from:
+                        self._assist_from = None
         if st != "mass":
             self.m_y, self.m_psi = m_y, m_psi
             self.mass_set[0] = self._clamp(m_y - m_psi)       # Eq. 5.32

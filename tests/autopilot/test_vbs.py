@@ -223,6 +223,39 @@ def test_lift_assist_empties_at_the_tanks_rate_whatever_the_gate():
     assert abs(v.m_y - (2.0 - 3.0)) <= 0.2 * 0.1 + 1e-9
 
 
+def test_lift_assist_gives_its_water_back_after_the_lift():
+    """The guard reads small deflections as nothing (its band), so water a lift assist took off
+    stayed off: over the crest of a slow climb the vehicle flew on light and rose off the seabed
+    (+10 deg at 0.8 m/s: altitude RMS 5.0 m). Once the lift has been over for lift_after_s, the
+    share goes back, at the set point's slew, to where it was before the assist."""
+    cfg = load_config(overrides={"vbs": {"strategy": "guard"}})["vbs"]
+    v = VbsControl(cfg, 0.1, (30.0, 30.0))
+    s = _tank_mass(_sensors(), 0.0, 0.0)
+    for _ in range(50):                                # level, planes inside the band: nothing
+        v.step(s, 50.0, 0.0, True, math.radians(2.0), 0.0, 0.1)
+    before = v.m_y
+    for _ in range(150):                               # 15 s of lift: the assist takes water off
+        v.step(s, 50.0, 0.0, True, math.radians(20.0), 0.0, 0.1, lift=True)
+    assert v.m_y == pytest.approx(0.0 - 3.0)
+    s = _tank_mass(_sensors(), -3.0, -3.0)             # the tanks followed
+    for _ in range(99):                                # the lift over, not yet lift_after_s: held
+        v.step(s, 50.0, 0.0, True, math.radians(2.0), 0.0, 0.1)
+    assert v.m_y == pytest.approx(-3.0)
+    v.step(s, 50.0, 0.0, True, math.radians(2.0), 0.0, 0.1)
+    v.step(s, 50.0, 0.0, True, math.radians(2.0), 0.0, 0.1)
+    assert v.m_y == pytest.approx(-3.0 + 0.2 * 0.1)    # back at the slew, 0.2 kg/s
+    for _ in range(300):
+        v.step(s, 50.0, 0.0, True, math.radians(2.0), 0.0, 0.1)
+    assert v.m_y == pytest.approx(before)              # and no further than before the assist
+    # not while the planes lift again (heavy): the give-back stops there
+    v2 = VbsControl(cfg, 0.1, (30.0, 30.0))
+    for _ in range(150):
+        v2.step(_tank_mass(_sensors(), 0.0, 0.0), 50.0, 0.0, True, math.radians(20.0), 0.0, 0.1, lift=True)
+    for _ in range(300):
+        v2.step(s, 50.0, 0.0, True, math.radians(19.0), 0.0, 0.1)
+    assert v2.m_y <= -3.0 + 1e-9
+
+
 def test_no_heavier_holds_the_depth_share_rather_than_dropping_it():
     """Over a falling seabed the depth share may not grow; it holds what it had (it had lost its
     proportional part, making the vehicle lighter on the way down)."""
