@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
 import signal
 import sys
 
@@ -124,8 +125,6 @@ def cmd_run(args: argparse.Namespace) -> int:
     cfg = load_config(args.config, over or None, args.scenario or "--vbs")
     table = None
     if args.params:
-        import os
-
         from autopilot.gcs.params import ParamTable
 
         table = ParamTable()
@@ -138,6 +137,17 @@ def cmd_run(args: argparse.Namespace) -> int:
         from autopilot.gcs.link import read_signing_key
 
         key = read_signing_key(key_file)
+    state = args.signing_state if args.signing_state is not None else cfg["mavlink"]["signing_state_file"]
+    if not state and args.params:
+        state = os.path.join(os.path.dirname(os.path.abspath(args.params)), "signing-state.json")
+    if key is not None:
+        from autopilot.gcs.signing import check_state_file
+
+        if state:
+            check_state_file(state)          # before the bus: a bad file is a configuration error
+        else:
+            print("autopilot: signing without --signing-state (or --params): a captured signed packet can be "
+                  "replayed after a restart", file=sys.stderr)
     contract = Contract()
     bus = open_bus(args.bus)
     port = CanPort(bus, list(contract.by_id))
@@ -145,7 +155,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     if endpoint != "none":
         from autopilot.gcs.link import GroundLink
 
-        ap.link = GroundLink(ap, endpoint, table, args.params, key)
+        ap.link = GroundLink(ap, endpoint, table, args.params, key, signing_state=state or None)
     stop = {"flag": False}
 
     def _stop(*_: object) -> None:
@@ -284,6 +294,8 @@ def build_parser() -> argparse.ArgumentParser:
                                                   "atomically on every parameter set")
     r.add_argument("--signing-key", default=None, help="MAVLink 2 signing key file (mode 0600); default from the "
                                                        "config, '' for none")
+    r.add_argument("--signing-state", default=None, help="file keeping the MAVLink signing timestamps across "
+                                                         "restarts; default from the config, else beside --params")
     r.add_argument("--sched-fifo", type=int, default=None, metavar="PRIO",
                    help="run under SCHED_FIFO at this priority (1-99; needs CAP_SYS_NICE)")
     r.add_argument("--cpus", default=None, help="pin to these CPUs, e.g. 1 or 2-3")

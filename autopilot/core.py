@@ -459,5 +459,7 @@ class Autopilot:
                 "refused_ids": {f"0x{k:03X}": v for k, v in self.io.refused.items()},
                 "frames": self.sensors.frames, "bad_frames": self.sensors.bad_frames,
                 "unknown_frames": self.sensors.unknown_frames, "armed": self.armed,
-                "link": dict(self.link.stats, endpoint=self.link.endpoint) if self.link is not None else None}
+                "link": dict(self.link.stats, endpoint=self.link.endpoint,
+                             signing=dict(self.link.guard.stats) if self.link.guard is not None else None)
+                if self.link is not None else None}
 

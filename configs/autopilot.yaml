@@ -178,6 +178,9 @@ mavlink:
   mission_timeout_s: 5.0              # an upload waiting this long for its next item is abandoned
   signing_key_file: ""                # "": unsigned; else the 32-byte key (raw, 64 hex digits, or a passphrase
                                       #   hashed with SHA-256 as MAVProxy's `signing setup`); mode 0600
+  signing_state_file: ""              # the signing timestamps kept across restarts (JSON, written atomically);
+                                      #   "": signing-state.json beside the --params file, none without one
+  signing_save_period_s: 1.0          # the state is written at most this often while it changes (and at exit)
   rates_hz:
     heartbeat: 1.0
     sys_status: 1.0

@@ -59,3 +59,20 @@ def no_leaked_children(request):
     yield
     leaked = _children() - before
     assert not leaked, f"{request.node.nodeid} left child processes running: {sorted(leaked)}"
+
+
+# the ground link's in-process sessions (tests/gcs, tests/security)
+@pytest.fixture
+def session():
+    from tests.station import Session
+
+    made = []
+
+    def make(**kw):
+        s = Session(**kw)
+        made.append(s)
+        return s
+
+    yield make
+    for s in made:
+        s.close()

@@ -39,7 +39,7 @@ class Session:
     """An in-process closed loop with its ground link, and a pymavlink ground station on loopback."""
 
     def __init__(self, depth=20.0, speed=1.5, key=None, gcs_sysid=255, ap_overrides=None, param_file=None,
-                 plant_overrides=None):
+                 plant_overrides=None, signing_state=None):
         self.gcs = mavutil.mavlink_connection("udpin:127.0.0.1:0", source_system=gcs_sysid, source_component=190,
                                               dialect="common")
         port = self.gcs.port.getsockname()[1]
@@ -52,7 +52,8 @@ class Session:
         ap_ov = configs.deep_merge({"mavlink": {"max_msgs_per_s": 0.0}}, ap_overrides or {})
         self.loop = InProcessLoop(plant_overrides=ov, ap_overrides=ap_ov)
         self.ap = self.loop.ap
-        self.link = GroundLink(self.ap, f"udpout:127.0.0.1:{port}", param_file=param_file, signing_key=key)
+        self.link = GroundLink(self.ap, f"udpout:127.0.0.1:{port}", param_file=param_file, signing_key=key,
+                               signing_state=signing_state)
         self.ap.link = self.link
         self.loop.prime()
         self.ap.hold_depth(depth, 0.0, speed)

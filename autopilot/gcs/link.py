@@ -29,6 +29,7 @@ from pymavlink.dialects.v20 import common as mav  # noqa: E402
 from autopilot import modes as M  # noqa: E402
 from autopilot.gcs import mission as MI  # noqa: E402
 from autopilot.gcs.params import ParamTable  # noqa: E402
+from autopilot.gcs.signing import SigningGuard  # noqa: E402
 from configs import ConfigError  # noqa: E402
 
 # ------------------------------------------------------------------ mode mapping (custom_mode)
@@ -97,7 +98,8 @@ class GroundLink:
     """MAVLink endpoint of the autopilot ``ap``."""
 
     def __init__(self, ap: object, endpoint: str, params: ParamTable | None = None, param_file: str | None = None,
-                 signing_key: bytes | None = None, wall_ns: object = time.monotonic_ns) -> None:
+                 signing_key: bytes | None = None, wall_ns: object = time.monotonic_ns,
+                 signing_state: str | None = None) -> None:
         self.ap = ap
         ml = ap.cfg["mavlink"]
         self.endpoint = endpoint
@@ -125,9 +127,14 @@ class GroundLink:
         self.mav = self.conn.mav
         self._udp = isinstance(self.conn, mavutil.mavudp)
         self.signing = signing_key is not None
+        self.guard: SigningGuard | None = None
         if signing_key is not None:
             self.conn.setup_signing(signing_key, sign_outgoing=True,
                                     allow_unsigned_callback=lambda _m, msg_id: msg_id in UNSIGNED_OK)
+            # the signature verified before a timestamp is kept, and the timestamps kept across
+            # restarts (autopilot/gcs/signing.py)
+            self.guard = SigningGuard(self.mav, signing_state, ml["signing_save_period_s"],
+                                      wall=lambda: wall_ns() * 1e-9)
         self.replies: deque = deque(maxlen=64)          # callables sending one message each
         self.stats = {"rx": 0, "tx": 0, "bad": 0, "rejected_signature": 0, "denied_sysid": 0, "commands": 0,
                       "param_sets": 0, "param_refused": 0, "missions_accepted": 0, "missions_refused": 0,
@@ -175,6 +182,8 @@ class GroundLink:
 
     # ------------------------------------------------------------------ the task
     def close(self) -> None:
+        if self.guard is not None:
+            self.guard.save()
         try:
             self.conn.close()
         except OSError:
@@ -295,7 +304,10 @@ class GroundLink:
             self._reply(lambda p=prm: self._send_param(p))
 
     def after_tick(self) -> None:
-        """Outside the tick (after the actuator frames went out): persist a changed parameter set."""
+        """Outside the tick (after the actuator frames went out): persist a changed parameter set
+        and the signing timestamps."""
+        if self.guard is not None:
+            self.guard.maybe_save()
         if self._params_dirty and self.param_file:
             self._params_dirty = False
             try:

@@ -178,6 +178,8 @@ mavlink:
   max_receives_per_tick: {type: int, min: 1, max: 256, doc: "Most incoming messages handled in one telemetry task run"}
   mission_timeout_s: {type: float, unit: s, min: 0.1, max: 600.0, doc: "An upload abandons after this long without its next item"}
   signing_key_file: {type: str, doc: "MAVLink 2 signing key file ('' for none); refused when others can read it"}
+  signing_state_file: {type: str, doc: "File keeping the signing timestamps across restarts, so a captured signed packet is never accepted again ('' for signing-state.json beside the --params file; none without one)"}
+  signing_save_period_s: {type: float, unit: s, min: 0.1, max: 60.0, doc: "The signing state is written at most this often while it changes, and at exit; on loading, its timestamps are raised by this much (a packet accepted unsaved before a crash)"}
   rates_hz:
     heartbeat: {type: float, unit: Hz, min: 0.0, max: 50.0, doc: "Rate of the heartbeat stream (0: off)"}
     sys_status: {type: float, unit: Hz, min: 0.0, max: 50.0, doc: "Rate of the sys_status stream (0: off)"}
