@@ -236,7 +236,6 @@ def cmd_run(args: argparse.Namespace) -> int:
             with open(args.status_json, "w", encoding="utf-8") as fh:
                 json.dump(st, fh, indent=1, default=str)
         if ap.link is not None:
-            ap.link.after_tick()      # a parameter set in the last tick is not lost
             ap.link.shutdown("end of the run" if status == 0 else f"exit status {status}")
         port.close()
     return status

@@ -176,6 +176,8 @@ mavlink:
                                       #   replies wait and stream samples are skipped beyond it (0: no limit)
   max_receives_per_tick: 16
   mission_timeout_s: 5.0              # an upload waiting this long for its next item is abandoned
+  max_param_sets_per_s: 20.0          # PARAM_SETs taken a wall-clock second (a flood beyond is counted, not taken)
+  param_save_period_s: 1.0            # the parameter file is written at most this often (and at exit)
   signing_key_file: ""                # "": unsigned; else the 32-byte key (raw, 64 hex digits, or a passphrase
                                       #   hashed with SHA-256 as MAVProxy's `signing setup`); mode 0600
   signing_state_file: ""              # the signing timestamps kept across restarts (JSON, written atomically);

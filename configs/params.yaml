@@ -163,6 +163,8 @@ not_parameters:
   mavlink.max_msgs_per_s: "the link's bandwidth, fixed at start"
   mavlink.max_receives_per_tick: "the link task's own budget, fixed at start"
   mavlink.mission_timeout_s: "protocol timing, fixed at start"
+  mavlink.max_param_sets_per_s: "the parameter protocol's own limit: not settable through it"
+  mavlink.param_save_period_s: "the parameter protocol's own limit: not settable through it"
   mavlink.signing_key_file: "the signing key is never set over the link"
   mavlink.signing_state_file: "signing's own state: not settable over the link it protects"
   mavlink.signing_save_period_s: "signing's own state: not settable over the link it protects"

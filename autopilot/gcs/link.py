@@ -138,7 +138,7 @@ class GroundLink:
         self.replies: deque = deque(maxlen=64)          # callables sending one message each
         self.stats = {"rx": 0, "tx": 0, "bad": 0, "rejected_signature": 0, "denied_sysid": 0, "commands": 0,
                       "param_sets": 0, "param_refused": 0, "missions_accepted": 0, "missions_refused": 0,
-                      "unsigned_heartbeats": 0}
+                      "unsigned_heartbeats": 0, "param_sets_too_fast": 0, "param_saves": 0, "replies_dropped": 0}
         self.gcs_last_ns = 0
         self.gcs_sysid = 0
         self._text_id = 0
@@ -146,6 +146,15 @@ class GroundLink:
         self._param_cursor = len(self.params)
         self._pending_params: deque = deque(maxlen=32)   # (param, new cfg) applied between ticks
         self._params_dirty = False
+        # a flood of PARAM_SETs: at most max_param_sets_per_s taken (a token bucket on the wall
+        # clock, a second's worth), the file written at most every param_save_period_s
+        self._set_rate_per_ns = ml["max_param_sets_per_s"] * 1e-9
+        self._set_burst = max(1.0, ml["max_param_sets_per_s"])
+        self._set_tokens = array("d", [self._set_burst])
+        self._set_tokens_ns = array("q", [wall_ns()])
+        self._set_warned_ns = array("q", [0])
+        self._save_period_ns = int(ml["param_save_period_s"] * 1e9)
+        self._saved_ns = wall_ns() - self._save_period_ns
         # missions
         self.raw: list[MI.RawItem] = []
         self.nav_seq: list[int] = []
@@ -194,6 +203,7 @@ class GroundLink:
         in the last ticks, whose MISSION_ITEM_REACHED or STATUSTEXT the per-tick cap had not sent
         yet), then a last STATUSTEXT saying the autopilot stops and why, then the link closes. A
         ground station that has seen that text has seen everything before it (one UDP stream)."""
+        self.after_tick(force=True)                  # parameters set since the last write
         try:
             self._events(self.ap.now_us)
             self._text(SEVERITY_WARNING, f"autopilot stopped: {reason}")
@@ -262,6 +272,13 @@ class GroundLink:
                 budget = int(tokens)
             self._tokens[0] = tokens
         allowed = budget
+        hb = self.streams[0]
+        if budget > 0 and hb.period_us and now_us >= hb.next_us:
+            # the heartbeat first, whatever is queued: a station that loses it thinks the link is
+            # lost (a flood of PARAM_SETs' replies had starved it for 15 s)
+            hb.send(now_us)
+            hb.next_us = now_us + hb.period_us if now_us - hb.next_us >= hb.period_us else hb.next_us + hb.period_us
+            budget -= 1
         replies = self.replies
         while budget > 0 and replies:
             replies.popleft()()
@@ -303,20 +320,28 @@ class GroundLink:
             self._params_dirty = True
             self._reply(lambda p=prm: self._send_param(p))
 
-    def after_tick(self) -> None:
-        """Outside the tick (after the actuator frames went out): persist a changed parameter set
-        and the signing timestamps."""
+    def after_tick(self, force: bool = False) -> None:
+        """Outside the tick (after the actuator frames went out): persist changed parameters, at
+        most every ``param_save_period_s`` (a flood of sets is one write a period, not one a tick)
+        unless ``force`` (at exit), and the signing timestamps."""
         if self.guard is not None:
             self.guard.maybe_save()
         if self._params_dirty and self.param_file:
+            now = self.wall_ns()
+            if not force and now - self._saved_ns < self._save_period_ns:
+                return
             self._params_dirty = False
+            self._saved_ns = now
             try:
                 self.params.save(self.param_file, self.ap.cfg)
+                self.stats["param_saves"] += 1
             except OSError as exc:
                 self._text(SEVERITY_CRITICAL, f"param file not written: {exc.strerror}"[:50])
 
     # ------------------------------------------------------------------ helpers
     def _reply(self, fn: object) -> None:
+        if len(self.replies) == self.replies.maxlen:
+            self.stats["replies_dropped"] += 1       # the oldest goes
         self.replies.append(fn)
 
     def _text(self, severity: int, text: str) -> None:
@@ -396,6 +421,22 @@ class GroundLink:
             self._text(SEVERITY_WARNING, f"{name}: sysid {m.get_srcSystem()} may not set")
             self._reply(lambda: self._send_param(prm))
             return
+        if self._set_rate_per_ns:
+            w = self.wall_ns()
+            tokens = self._set_tokens[0] + (w - self._set_tokens_ns[0]) * self._set_rate_per_ns
+            self._set_tokens_ns[0] = w
+            if tokens > self._set_burst:
+                tokens = self._set_burst
+            if tokens < 1.0:
+                # beyond the rate: not taken and no reply (the station retries a set it got no
+                # PARAM_VALUE for); said once a second at most
+                self._set_tokens[0] = tokens
+                self.stats["param_sets_too_fast"] += 1
+                if w - self._set_warned_ns[0] >= 1_000_000_000:
+                    self._set_warned_ns[0] = w
+                    self._text(SEVERITY_WARNING, "parameter sets too fast: some not taken")
+                return
+            self._set_tokens[0] = tokens - 1.0
         value = float(m.param_value)
         why = self.params.check(prm, value)
         new_cfg = None

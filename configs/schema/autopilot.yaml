@@ -177,6 +177,8 @@ mavlink:
   max_msgs_per_s: {type: float, unit: 1/s, min: 0.0, max: 1.0e6, doc: "The link's bandwidth in messages per wall-clock second (0: no limit): beyond it replies and events wait and stream samples are skipped, so a ground station is never sent more than it reads (a lockstep run at 20x would otherwise send its streams 20 times faster)"}
   max_receives_per_tick: {type: int, min: 1, max: 256, doc: "Most incoming messages handled in one telemetry task run"}
   mission_timeout_s: {type: float, unit: s, min: 0.1, max: 600.0, doc: "An upload abandons after this long without its next item"}
+  max_param_sets_per_s: {type: float, unit: 1/s, min: 0.0, max: 10000.0, doc: "PARAM_SETs taken per wall-clock second (0: no limit); beyond it they are counted and not answered, and a STATUSTEXT says so once a second"}
+  param_save_period_s: {type: float, unit: s, min: 0.0, max: 60.0, doc: "The parameter file is written at most this often while sets arrive, and at exit"}
   signing_key_file: {type: str, doc: "MAVLink 2 signing key file ('' for none); refused when others can read it"}
   signing_state_file: {type: str, doc: "File keeping the signing timestamps across restarts, so a captured signed packet is never accepted again ('' for signing-state.json beside the --params file; none without one)"}
   signing_save_period_s: {type: float, unit: s, min: 0.1, max: 60.0, doc: "The signing state is written at most this often while it changes, and at exit; on loading, its timestamps are raised by this much (a packet accepted unsaved before a crash)"}
