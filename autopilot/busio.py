@@ -88,6 +88,8 @@ class BusIO:
         elif kind == 12:
             s.plant_state, s.plant_faults = int(v[0]), int(v[1])
             s.t_plant = now_us
+            if s.plant_state == 3:
+                s.plant_said_stopped = True        # kept until the failsafe task has seen it
         elif kind == 13:
             b = s.beams
             b[0], b[1], b[2], b[3] = v[0], v[1], v[2], v[3]

@@ -152,6 +152,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     bus = open_bus(args.bus)
     port = CanPort(bus, list(contract.by_id))
     ap = Autopilot(cfg, port, contract, lockstep=not args.realtime)
+    ap.end_with_plant = args.end_with_plant
     if endpoint != "none":
         from autopilot.gcs.link import GroundLink
 
@@ -208,8 +209,8 @@ def cmd_run(args: argparse.Namespace) -> int:
             n = 1
             while not stop["flag"] and (args.steps is None or n < args.steps):
                 if not ap.lockstep_once(args.timeout):
-                    if ap.sensors.plant_state == 3:
-                        break          # the plant said it stopped
+                    if ap.sensors.plant_state == 3 and ap.end_with_plant:
+                        break          # the plant said it stopped, and the harness agreed that ends the run
                     print(f"autopilot: plant quiet for {args.timeout:.1f} s at t = {ap.now_us} us", file=sys.stderr)
                     status = 3
                     break
@@ -286,6 +287,9 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--steps", type=int, default=None, help="stop after this many lockstep exchanges")
     r.add_argument("--duration", type=float, default=None, help="real time: stop after this many seconds")
     r.add_argument("--timeout", type=float, default=5.0, help="lockstep: give up after this long without the plant")
+    r.add_argument("--end-with-plant", action="store_true",
+                   help="SIL harness only: end the run (exit 0) when the plant says it stopped; without it, "
+                        "as on a vehicle, that is a lost plant (the plant failsafe)")
     r.add_argument("--status-json", default=None, help="write task timings and the mode log here at exit")
     r.add_argument("--gcs", default=None, help="MAVLink endpoint (udpout:127.0.0.1:14550, udpin:HOST:PORT, "
                                                "tcp:HOST:PORT, /dev/ttyS0,57600) or none; default from the config")

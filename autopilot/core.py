@@ -70,6 +70,11 @@ class Autopilot:
         self._out_count = 0
         self.now_us = 0
         self.before_tick = None      # optional hook(now_us) run before each lockstep tick (scenarios)
+        # a PLANT_HEARTBEAT saying the plant stopped (state 3) ends the run only when the SIL harness
+        # agreed to it (``autopilot run --end-with-plant``); otherwise, as on a vehicle, a node that
+        # says it stopped is a lost sensor source: the plant failsafe (anyone on a CAN bus can send
+        # that frame; it made a deployed autopilot exit 0, which systemd does not restart)
+        self.end_with_plant = False
         self.tick_lateness_us = array("q", bytes(8 * 65536))   # ring of tick start lateness (real time)
         self.tick_count_rt = 0
 
@@ -368,7 +373,7 @@ class Autopilot:
                 if silent:
                     self.failsafes.clear(PLANT, f"the plant resumed after {time.monotonic() - start:.2f} s")
                 break
-            if self.sensors.plant_state == 3:     # the plant has stopped: the end of the run, not a loss
+            if self.sensors.plant_state == 3 and self.end_with_plant:   # the end of the run, not a loss
                 if silent:
                     self.failsafes.clear(PLANT, "the plant said it stopped")
                 return False
@@ -402,8 +407,9 @@ class Autopilot:
         while end is None or clock() < end:
             if stop is not None and stop():
                 break
-            if self.sensors.plant_state == 3:
-                # the simulator said its run is over (PLANT_HEARTBEAT state 3): stop as in lockstep
+            if self.sensors.plant_state == 3 and self.end_with_plant:
+                # the simulator said its run is over (PLANT_HEARTBEAT state 3) and the harness asked
+                # for that to end the run: stop as in lockstep
                 self.note("the plant stopped: end of the run")
                 break
             now = clock()

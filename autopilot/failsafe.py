@@ -184,6 +184,10 @@ class Failsafes:
         if s.t_rx >= 0 or now >= self.plant_us:
             if self._held(PLANT, lost, now, 0):
                 self.trigger(PLANT, f"no frame from the plant for {self.plant_us / 1e6:g} s", now)
+        if s.plant_said_stopped and not ap.end_with_plant and not self.latched & PLANT:
+            # a node said the plant stopped (PLANT_HEARTBEAT state 3): its sensors are a lost
+            # source, whoever sent it; only the SIL harness may make that the end of a run
+            self.trigger(PLANT, "the plant node said it stopped (PLANT_HEARTBEAT state 3)", now)
         if not lost:
             inv = s.invalid
             stale = (s.t_depth < 0 or now - s.t_depth >= self.sensor_us or

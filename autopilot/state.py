@@ -15,6 +15,7 @@ class Sensors:
     __slots__ = ("pressure", "depth", "altitude_range", "altitude", "invalid", "leak", "roll", "pitch", "yaw",
                  "p", "q", "r", "u", "v", "w", "north", "east", "z_rate", "fin", "thrust", "tank_p_air",
                  "tank_p_charge", "tank_water", "tank_flow", "energy_used", "power", "battery", "plant_state",
+                 "plant_said_stopped",
                  "plant_faults", "t_depth", "t_altitude", "t_attitude", "t_position", "t_tanks", "t_plant", "t_rx",
                  "step", "time_us", "frames", "bad_frames", "unknown_frames", "beams", "t_beams", "forward_range",
                  "forward_depression", "t_forward")
@@ -38,6 +39,7 @@ class Sensors:
         self.energy_used = self.power = 0.0
         self.battery = 100.0
         self.plant_state = 0
+        self.plant_said_stopped = False   # a PLANT_HEARTBEAT with state 3 came (not undone by later ones)
         self.plant_faults = 0
         self.t_depth = self.t_altitude = self.t_attitude = self.t_position = self.t_tanks = self.t_plant = -1
         self.t_rx = -1                 # any good frame from the plant

@@ -38,6 +38,7 @@ class InProcessLoop:
             self._buses = (b1, b2)
         self.node = PlantNode(self.plant, p_port, self.contract)
         self.ap = Autopilot(load_ap_config(overrides=ap_overrides), a_port, self.contract, lockstep=True)
+        self.ap.end_with_plant = True        # the harness: the plant's end is the run's
         self.events: list[tuple[int, Callable[[InProcessLoop], None]]] = []
 
     def at(self, t_s: float, fn: Callable[[InProcessLoop], None]) -> None:

@@ -225,7 +225,7 @@ def run_two_process(duration_s: float, bus: str | None = None, plant_overrides: 
         extra = list(autopilot_args or [])
         if "--gcs" not in extra:
             extra += ["--gcs", "none"]          # no ground link unless asked for
-        ap_argv = [sys.executable, "-m", "autopilot", "run", "--bus", bus, *extra]
+        ap_argv = [sys.executable, "-m", "autopilot", "run", "--bus", bus, "--end-with-plant", *extra]
         ap = group.start("autopilot", ap_argv)
         plant = group.start("plant", plant_argv)
         limit = timeout_s if timeout_s is not None else 60.0 + duration_s

@@ -102,9 +102,11 @@ def run_one(scenario_path: str, out: Path, bus: str | None, group: ProcessGroup,
             if bridge.poll() is not None or time.monotonic() > deadline:
                 raise ChildFailed(f"{name}: the bridge did not start:\n{bridge.tail()}")
             time.sleep(0.05)
-    ap = group.start(f"{name}.autopilot", [sys.executable, "-m", "autopilot", "run", "--bus", ap_bus, "--scenario",
-                                            scenario_path, "--status-json", str(status), *rt, *ap_rt, *ap_gcs,
-                                            *(ap_extra or [])])
+    # --end-with-plant: the harness agrees that the plant's "stopped" ends the run (on a vehicle it
+    # is a lost plant)
+    ap = group.start(f"{name}.autopilot", [sys.executable, "-m", "autopilot", "run", "--bus", ap_bus,
+                                            "--end-with-plant", "--scenario", scenario_path, "--status-json",
+                                            str(status), *rt, *ap_rt, *ap_gcs, *(ap_extra or [])])
     plant = group.start(f"{name}.plant", [sys.executable, "-m", "plant_sim", "node", "--bus", bus, "--scenario",
                                           scenario_path, "--record", str(csv), "--log", str(log), "--progress",
                                           str(prog), *rt, *pace])
