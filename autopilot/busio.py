@@ -16,7 +16,8 @@ from configs.dbc import Contract
 RX = ("PLANT_TIME", "NAV_DEPTH", "NAV_ALTITUDE", "NAV_ATTITUDE", "NAV_RATES", "NAV_VELOCITY", "NAV_POSITION",
       "VBS_FORE_STATE", "VBS_AFT_STATE", "POWER_STATE", "PLANE_FB_1", "PLANE_FB_2", "PLANT_HEARTBEAT",
       "NAV_BEAMS", "NAV_FORWARD")
-TX = ("ACT_PLANES_1", "ACT_PLANES_2", "VBS_FORE_CMD", "VBS_AFT_CMD", "AP_SYNC", "AP_HEARTBEAT", "AP_EMERGENCY")
+TX = ("ACT_THRUST", "ACT_PLANES_1", "ACT_PLANES_2", "VBS_FORE_CMD", "VBS_AFT_CMD", "AP_SYNC", "AP_HEARTBEAT",
+      "AP_EMERGENCY")
 
 
 class BusIO:
@@ -30,6 +31,11 @@ class BusIO:
             cod = contract[name]
             self._dispatch[cod.frame_id] = (i, cod, cod.new_values())
         self._tx = {name: (contract[name], contract[name].new_buffer(), contract[name].new_values()) for name in TX}
+        # the autopilot's own ids: neither SocketCAN (without CAN_RAW_RECV_OWN_MSGS) nor the software
+        # bus gives a node its own frames back, so one of these received was sent by another node
+        self._own = frozenset(contract.ids_sent_by("AUTOPILOT"))
+        self.impostor: dict[int, int] = {}  # own id -> frames of it received from another node
+        self.e2e_rx = tuple(cod for _, cod, _ in self._dispatch.values() if cod.e2e)
         self.encode_errors = 0
         self.refused: dict[int, int] = {}   # ids not on the allow-list (the plant's frames in the DBC): count
         self.rx_nonfinite = 0
@@ -41,6 +47,10 @@ class BusIO:
         s = self.s
         entry = self._dispatch.get(frame_id)
         if entry is None:
+            if frame_id in self._own:
+                s.impostor_frames += 1
+                self.impostor[frame_id] = self.impostor.get(frame_id, 0) + 1
+                return False
             s.unknown_frames += 1
             r = self.refused
             if frame_id in r or len(r) < 64:
@@ -101,6 +111,13 @@ class BusIO:
                 s.t_forward[i] = now_us
         return False
 
+    def e2e_errors(self) -> int:
+        """Received protected frames dropped by their E2E check (CRC, repeat, sequence)."""
+        n = 0
+        for cod in self.e2e_rx:
+            n += cod.e2e_errors()
+        return n
+
     def _put(self, name: str) -> None:
         cod, buf, vals = self._tx[name]
         if not cod.encode_into(vals, buf):
@@ -108,9 +125,12 @@ class BusIO:
         self.port.send(cod.frame_id, buf)
 
     def send_actuators(self, a: Actuators, with_vbs: bool) -> None:
+        v = self._tx["ACT_THRUST"][2]
+        v[0] = a.thrust
+        self._put("ACT_THRUST")
         v = self._tx["ACT_PLANES_1"][2]
         f = a.fin
-        v[0], v[1], v[2], v[3] = a.thrust, f[0], f[1], f[2]
+        v[0], v[1], v[2] = f[0], f[1], f[2]
         self._put("ACT_PLANES_1")
         v = self._tx["ACT_PLANES_2"][2]
         v[0], v[1], v[2] = f[3], f[4], f[5]

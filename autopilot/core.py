@@ -23,6 +23,7 @@ from autopilot.terrain import Terrain
 from autopilot.timeutil import u32_diff
 from autopilot.vbs import VbsControl
 from configs.dbc import Contract
+from configs.e2e import ARM_FRAMES
 
 
 def load_config(path: str | None = None, overrides: dict | None = None, source: str | None = None) -> dict:
@@ -68,6 +69,7 @@ class Autopilot:
         self.faults = 0
         self.hb_counter = 0
         self._out_count = 0
+        self._dw_armed = 0           # AP_EMERGENCY frames sent with the drop weight armed (0 safe, 1 arm, 2 fire)
         self.now_us = 0
         self.before_tick = None      # optional hook(now_us) run before each lockstep tick (scenarios)
         # a PLANT_HEARTBEAT saying the plant stopped (state 3) ends the run only when the SIL harness
@@ -306,7 +308,19 @@ class Autopilot:
     def _task_output(self, now_us: int) -> None:
         self._out_count += 1
         self.io.send_actuators(self.act, with_vbs=(self._out_count % 5 == 1))
-        self.io.send_emergency(self.act.drop_weight, self.failsafe)
+        self.io.send_emergency(self._drop_code(), self.failsafe)
+
+    def _drop_code(self) -> int:
+        """AP_EMERGENCY's drop_weight for the frame being sent: 0 safe; once the release is latched,
+        1 (arm) for ARM_FRAMES frames in sequence, then 2 (fire). The plant's release board lets go
+        only after those arm frames (configs/e2e.py): one forged frame cannot release it."""
+        if not self.act.drop_weight:
+            self._dw_armed = 0
+            return 0
+        if self._dw_armed < ARM_FRAMES:
+            self._dw_armed += 1
+            return 1
+        return 2
 
     def _task_heartbeat(self, now_us: int) -> None:
         self.hb_counter += 1
@@ -353,7 +367,7 @@ class Autopilot:
                     self.plant_lost_wall_s = now - start
                     self.failsafes.trigger(PLANT, f"no PLANT_TIME for {now - start:.2f} s (lockstep)", act=False)
                     self._send_heartbeat(self.faults | 1, 0.0)     # between beats: the counter stays
-                    self.io.send_emergency(self.act.drop_weight, self.failsafe)
+                    self.io.send_emergency(self._drop_code(), self.failsafe)
                     self.io.flush()
                     if self.link is not None:
                         self.link.run(self.now_us)
@@ -465,6 +479,9 @@ class Autopilot:
                 "refused_ids": {f"0x{k:03X}": v for k, v in self.io.refused.items()},
                 "frames": self.sensors.frames, "bad_frames": self.sensors.bad_frames,
                 "unknown_frames": self.sensors.unknown_frames, "armed": self.armed,
+                "impostor_frames": self.sensors.impostor_frames,
+                "impostor_ids": {f"0x{k:03X}": v for k, v in self.io.impostor.items()},
+                "e2e_rx": {c.name: dict(c.e2e_stats) for c in self.io.e2e_rx},
                 "link": dict(self.link.stats, endpoint=self.link.endpoint,
                              signing=dict(self.link.guard.stats) if self.link.guard is not None else None)
                 if self.link is not None else None}

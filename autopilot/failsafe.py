@@ -28,15 +28,16 @@ from autopilot import modes as M
 from autopilot.guidance import ALTITUDE
 
 PLANT, SENSOR, ALTIMETER, GCS, MAX_DEPTH, MIN_ALTITUDE, LEAK, LOW_ENERGY, VBS_NO_FLOW, VBS_PRESSURE, \
-    VBS_CHARGE, OVERRUN, DEPTH_LOSS, VBS_PUMP = (1 << i for i in range(14))
+    VBS_CHARGE, OVERRUN, DEPTH_LOSS, VBS_PUMP, BUS = (1 << i for i in range(15))
 NAMES = {PLANT: "plant", SENSOR: "sensor", ALTIMETER: "altimeter", GCS: "gcs", MAX_DEPTH: "max_depth",
          MIN_ALTITUDE: "min_altitude", LEAK: "leak", LOW_ENERGY: "low_energy", VBS_NO_FLOW: "vbs_no_flow",
          VBS_PRESSURE: "vbs_pressure", VBS_CHARGE: "vbs_charge", OVERRUN: "overrun", DEPTH_LOSS: "depth_loss",
-         VBS_PUMP: "vbs_pump"}
+         VBS_PUMP: "vbs_pump", BUS: "bus"}
 ACTIONS = ("warn", "hold_depth", "surface", "planes_only")
 # the tasks that fly the vehicle: their overruns count towards the overrun failsafe (the failsafe
 # task itself is not among them: it is what would act on them)
 CONTROL_TASKS = ("nav", "mode", "attitude", "thrust", "vbs", "output")
+PLANT_FAULT_BUS = 16        # PLANT_HEARTBEAT.faults bit 4: the plant saw the bus misbehave (plant_sim/node.py)
 # NAV_ALTITUDE validity bits (plant_sim/node.py)
 INV_DEPTH, INV_ALT, INV_ATT, INV_RATES, INV_VEL = 1, 2, 4, 8, 16
 
@@ -90,7 +91,8 @@ class Failsafes:
                         GCS: f["gcs_action"], MAX_DEPTH: "surface", MIN_ALTITUDE: "surface",
                         LEAK: f["leak_action"], LOW_ENERGY: f["low_energy_action"], VBS_NO_FLOW: f["vbs_action"],
                         VBS_PRESSURE: f["vbs_action"], VBS_CHARGE: f["vbs_action"], OVERRUN: f["overrun_action"],
-                        DEPTH_LOSS: dl["action"], VBS_PUMP: f["vbs_action"]}
+                        DEPTH_LOSS: dl["action"], VBS_PUMP: f["vbs_action"], BUS: f["bus_action"]}
+        self.bus_e2e = f["bus_e2e_errors"]
         dw = f["drop_weight"]
         self.dw_enabled = dw["enabled"]
         self.dw_us = int(dw["no_ascent_s"] * us)
@@ -184,6 +186,17 @@ class Failsafes:
         if s.t_rx >= 0 or now >= self.plant_us:
             if self._held(PLANT, lost, now, 0):
                 self.trigger(PLANT, f"no frame from the plant for {self.plant_us / 1e6:g} s", now)
+        if not self.latched & BUS:
+            # the bus's integrity (configs/e2e.py): a CAN bus has no sender authentication, so
+            # another node sending the autopilot's ids, the plant seeing the same of its own or a
+            # second AP_SYNC for a step, or protected frames failing their checks, is what shows
+            # a rogue node (or a broken one) on it
+            if s.impostor_frames:
+                self.trigger(BUS, "frames of the autopilot's own ids from another node", now)
+            elif s.plant_faults & PLANT_FAULT_BUS:
+                self.trigger(BUS, "the plant reports a bus integrity fault", now)
+            elif ap.io.e2e_errors() >= self.bus_e2e:
+                self.trigger(BUS, "protected frames failed their CRC or counter checks", now)
         if s.plant_said_stopped and not ap.end_with_plant and not self.latched & PLANT:
             # a node said the plant stopped (PLANT_HEARTBEAT state 3): its sensors are a lost
             # source, whoever sent it; only the SIL harness may make that the end of a run

@@ -14,6 +14,8 @@ import math
 import struct
 from pathlib import Path
 
+from configs.e2e import MAX_DELTA, RESYNC_FRAMES, crc8
+
 DBC_PATH = Path(__file__).resolve().parent / "can" / "auv.dbc"
 
 _CODES = {(8, False): "B", (8, True): "b", (16, False): "H", (16, True): "h", (32, False): "I", (32, True): "i"}
@@ -27,7 +29,8 @@ class FrameCodec:
     """One frame of the contract: name, id, length and its signals in wire order."""
 
     __slots__ = ("name", "frame_id", "length", "names", "index", "scales", "offsets", "raw_min", "raw_max",
-                 "units", "_struct", "_raw", "sender", "comment", "_fast_encode", "_fast_decode")
+                 "units", "_struct", "_raw", "sender", "comment", "_fast_encode", "_fast_decode", "e2e",
+                 "e2e_counter", "tx_counter", "rx_last", "rx_cand", "rx_cand_n", "e2e_stats")
 
     def __init__(self, message: object) -> None:
         m = message
@@ -74,6 +77,24 @@ class FrameCodec:
         self.units = tuple(units)
         self._raw = [0] * len(names)
         self._fast_encode, self._fast_decode = self._compile()
+        # end-to-end protection (configs/e2e.py): the last signal e2e_crc, after e2e_counter or alone
+        self.e2e = bool(names) and names[-1] == "e2e_crc"
+        self.e2e_counter = self.e2e and len(names) > 1 and names[-2] == "e2e_counter"
+        for i, n in enumerate(names):
+            if n in ("e2e_crc", "e2e_counter"):
+                want = m.length - (1 if n == "e2e_crc" else 2)
+                sig = sigs[i]
+                if not self.e2e or sig.length != 8 or sig.is_signed or sig.start != 8 * want or \
+                        (n == "e2e_counter" and not self.e2e_counter):
+                    raise ContractError(f"{m.name}.{n}: E2E signals are the frame's last bytes, unsigned 8 bit: "
+                                        f"e2e_counter (optional) then e2e_crc")
+        self.tx_counter = 0
+        self.rx_last = -1
+        self.rx_cand = -1        # a sequence out of step with the taken one: taken up if it goes on
+        self.rx_cand_n = 0       # ... for RESYNC_FRAMES frames in a row
+        # crc: CRC failed; repeated: the counter did not move (a frame sent twice); sequence: the
+        # counter jumped beyond MAX_DELTA (two senders, or a sender restarted); lost: frames skipped
+        self.e2e_stats = {"crc": 0, "repeated": 0, "sequence": 0, "lost": 0} if self.e2e else None
 
     def _compile(self) -> tuple:
         """Straight-line encode/decode functions with this frame's constants inlined.
@@ -96,9 +117,16 @@ class FrameCodec:
         """
         try:
             self._fast_encode(values, buf)
-            return True
+            ok = True
         except (ValueError, OverflowError, struct.error):
-            return self._encode_checked(values, buf)
+            ok = self._encode_checked(values, buf)
+        if self.e2e:
+            n = self.length - 1
+            if self.e2e_counter:
+                buf[n - 1] = self.tx_counter
+                self.tx_counter = (self.tx_counter + 1) & 0xFF
+            buf[n] = crc8(self.frame_id, buf, n)
+        return ok
 
     def _encode_checked(self, values: list[float], buf: bytearray) -> bool:
         raw = self._raw
@@ -119,8 +147,56 @@ class FrameCodec:
         """Fill ``out`` (wire order) from ``data``; False (and ``out`` untouched) on a wrong length."""
         if len(data) != self.length:
             return False
+        if self.e2e and not self._e2e_check(data):
+            return False
         self._fast_decode(data, out)
         return True
+
+    def _e2e_check(self, data: bytes | bytearray | memoryview) -> bool:
+        """The CRC, then the counter: True if the frame is to be taken (counted otherwise)."""
+        n = self.length - 1
+        st = self.e2e_stats
+        if data[n] != crc8(self.frame_id, data, n):
+            st["crc"] += 1
+            return False
+        if not self.e2e_counter:
+            return True
+        c = data[n - 1]
+        last = self.rx_last
+        if last < 0:
+            self.rx_last = c
+            return True
+        d = (c - last) & 0xFF
+        if d == 0:
+            st["repeated"] += 1
+            return False
+        if d > MAX_DELTA:
+            # out of step with the sequence taken: another sender, or this one restarted. Dropped;
+            # a sequence is taken up only after RESYNC_FRAMES of it in a row with no frame of the
+            # taken sequence between (a restarted sender), so a second sender interleaved with the
+            # first is ignored and the taken one keeps its place
+            cand = self.rx_cand
+            st["sequence"] += 1
+            if cand >= 0 and 0 < ((c - cand) & 0xFF) <= MAX_DELTA:
+                self.rx_cand_n += 1
+                if self.rx_cand_n >= RESYNC_FRAMES:
+                    self.rx_last = c
+                    self.rx_cand = -1
+                    return True
+            else:
+                self.rx_cand_n = 1
+            self.rx_cand = c
+            return False
+        if d > 1:
+            st["lost"] += d - 1
+        self.rx_last = c
+        self.rx_cand = -1                    # "two in a row" means no frame of the taken one between
+        return True
+
+    def e2e_errors(self) -> int:
+        """CRC, repeat and sequence errors so far (frames dropped by the E2E check)."""
+        st = self.e2e_stats
+        return st["crc"] + st["repeated"] + st["sequence"] if st is not None else 0
 
     def new_buffer(self) -> bytearray:
         return bytearray(self.length)

@@ -130,6 +130,8 @@ parameters:
   FS_OVERRUNS: failsafe.overruns
   FS_OVERRUN_WIN: failsafe.overrun_window_s
   FS_OVERRUN_ACT: failsafe.overrun_action
+  FS_BUS_ACT: failsafe.bus_action
+  FS_BUS_E2E: failsafe.bus_e2e_errors
   FS_DEBOUNCE: failsafe.debounce_s
   FS_DROP_ENABLE: failsafe.drop_weight.enabled
   FS_DROP_AFTER: failsafe.drop_weight.no_ascent_s

@@ -190,6 +190,10 @@ def cmd_node(args: argparse.Namespace) -> int:
                    "rt_factor": (plant.t_us * 1e-6 / wall) if wall > 0 else None, "rx_frames": node.rx_frames,
                    "rx_bad": node.rx_bad, "rx_unknown": node.rx_unknown, "status": status,
                    "refused_ids": {f"0x{k:03X}": v for k, v in node.refused.items()},
+                   "impostor_ids": {f"0x{k:03X}": v for k, v in node.impostor.items()},
+                   "sync_duplicates": node.sync_duplicates,
+                   "e2e_rx": {c.name: dict(c.e2e_stats) for c in node._e2e_rx},
+                   "drop_refused": node.drop_refused,
                    "drop_weight_released_s": plant.drop_weight_released_us * 1e-6
                    if plant.drop_weight_released_us >= 0 else None,
                    "seabed": plant.seabed_summary(), **info}

@@ -10,10 +10,10 @@ Frames with unknown ids, wrong lengths or non-finite contents are counted and ig
 
 from __future__ import annotations
 
-import math
 import time
 
 from configs.dbc import Contract
+from configs.e2e import ARM_FRAMES
 from plant_sim.plant import Plant
 
 # Rates as on a vehicle: pressure, attitude, rates and DVL velocity every step (50 Hz); the
@@ -23,6 +23,10 @@ SLOW = ("NAV_ALTITUDE", "NAV_BEAMS", "NAV_POSITION", "VBS_FORE_STATE", "VBS_AFT_
         "POWER_STATE", "PLANE_FB_1", "PLANE_FB_2")
 TANK_STATE = ("VBS_FORE_STATE", "VBS_AFT_STATE")
 TANK_CMD = ("VBS_FORE_CMD", "VBS_AFT_CMD")
+
+
+FAULT_BUS = 16          # PLANT_HEARTBEAT.faults bit 4: bus integrity (latched)
+E2E_FAULT_AFTER = 3     # the autopilot's protected frames failing their checks this often: that fault
 
 
 class AutopilotLost(RuntimeError):
@@ -45,6 +49,13 @@ class PlantNode:
         self._ids = {n: cod.frame_id for n, cod in self.codec.items()}
         # the allow-list: exactly the frames the DBC says the autopilot sends
         self._rx = {i: self.c.by_id[i].name for i in self.c.ids_sent_by("AUTOPILOT")}
+        # the plant's own ids: received, they were sent by another node (no bus gives a node its own
+        # frames back); with a second AP_SYNC for a step and E2E errors, a bus integrity fault
+        self._own = frozenset(self.c.ids_sent_by("PLANT"))
+        self._e2e_rx = tuple(self.c.by_id[i] for i in self._rx if self.c.by_id[i].e2e)
+        self.impostor: dict[int, int] = {}
+        self.sync_duplicates = 0             # AP_SYNCs for a step already answered, that was not sent again
+        self._resent_step = -1
         self._fwd_bufs = [self.c["NAV_FORWARD"].new_buffer() for _ in plant.sensors.fwd_depressions]
         self.heartbeat_counter = 0
         self.last_sync_step = -1
@@ -57,6 +68,10 @@ class PlantNode:
         self.resends = 0
         self.refused: dict[int, int] = {}      # frame id -> count, of ids not on the allow-list (first 64 ids)
         self.ap_failsafe = 0
+        self._dw_armed = 0                   # the release board: arm frames in sequence so far
+        self._dw_last_counter = -1
+        self.drop_refused = 0                # fire frames refused (not armed in sequence, no failsafe)
+        self.drop_fired = 0
         n_fins = len(plant.fins)
         if n_fins != 6:
             raise ValueError(f"the DBC carries six fins; this plant has {n_fins}")
@@ -143,23 +158,28 @@ class PlantNode:
         """Apply one received frame; returns the step of an AP_SYNC, else None."""
         name = self._rx.get(frame_id)
         if name is None:
+            if frame_id in self._own:
+                self.impostor[frame_id] = self.impostor.get(frame_id, 0) + 1
+                self.faults |= FAULT_BUS
+                return None
             self.rx_unknown += 1
             r = self.refused
             if frame_id in r or len(r) < 64:
                 r[frame_id] = r.get(frame_id, 0) + 1
             return None
         vals = self.val[name]
-        if not self.codec[name].decode_into(data, vals):
+        cod = self.codec[name]
+        if not cod.decode_into(data, vals):
             self.rx_bad += 1
+            if cod.e2e and self.e2e_errors() >= E2E_FAULT_AFTER:
+                self.faults |= FAULT_BUS
             return None
         self.rx_frames += 1
         cmd = self.plant.commands
         if name == "ACT_PLANES_1":
-            if not all(math.isfinite(x) for x in vals):
-                self.rx_bad += 1
-                return None
+            cmd.planes[0], cmd.planes[1], cmd.planes[2] = vals[0], vals[1], vals[2]
+        elif name == "ACT_THRUST":
             cmd.thrust = vals[0]
-            cmd.planes[0], cmd.planes[1], cmd.planes[2] = vals[1], vals[2], vals[3]
         elif name == "ACT_PLANES_2":
             cmd.planes[3], cmd.planes[4], cmd.planes[5] = vals[0], vals[1], vals[2]
         elif name in TANK_CMD:
@@ -173,13 +193,38 @@ class PlantNode:
                 bits = int(vals[3])
                 tc.vent, tc.charge, tc.regen = bool(bits & 1), bool(bits & 2), bool(bits & 4)
         elif name == "AP_SYNC":
+            step = int(vals[0])
+            if step == self.last_sync_step and step != self._resent_step:
+                # a second answer to a step already answered, and not because it was sent again:
+                # another node answering PLANT_TIME (it takes the vehicle if it answers first)
+                self.sync_duplicates += 1
+                self.faults |= FAULT_BUS
+                return None
             self.ap_mode, self.ap_flags = int(vals[1]), int(vals[2])
-            return int(vals[0])
+            return step
         elif name == "AP_EMERGENCY":
             self.ap_failsafe = int(vals[1])
-            if int(vals[0]) & 1:
-                self.plant.release_drop_weight()
+            self._release_board(int(vals[0]), int(vals[2]))
         return None
+
+    def _release_board(self, code: int, counter: int) -> None:
+        """The drop weight's release board: it lets go on 2 (fire) only after ARM_FRAMES frames of
+        1 (arm) in sequence (each counter +1 on the last), with a failsafe latched. Anything else
+        (0, a gap in the counters, fire before the arming) starts the arming again; a refused fire
+        is counted. One forged frame released the weight, irreversibly, before."""
+        in_seq = self._dw_last_counter >= 0 and ((counter - self._dw_last_counter) & 0xFF) == 1
+        self._dw_last_counter = counter
+        if code == 1:
+            self._dw_armed = self._dw_armed + 1 if in_seq or self._dw_armed == 0 else 1
+            return
+        if code == 2:
+            if in_seq and self._dw_armed >= ARM_FRAMES and self.ap_failsafe:
+                if self.plant.release_drop_weight():
+                    self.drop_fired += 1
+                return                        # the arming stands while fire frames come in sequence
+            if not self.plant.drop_weight_released_us >= 0:
+                self.drop_refused += 1
+        self._dw_armed = 0
 
     def wait_sync(self, step: int, resend_s: float = 0.5) -> None:
         """Apply frames until AP_SYNC(step) arrives; raise AutopilotLost after the timeout.
@@ -202,8 +247,7 @@ class PlantNode:
                 if left <= 0.0:
                     raise AutopilotLost(f"no AP_SYNC for step {step} within {self.sync_timeout_s:.1f} s")
                 if now >= resend:
-                    self.resends += 1
-                    self.publish()
+                    self.resend()
                     resend = now + resend_s
                 got = recv(max(0.0, min(left, resend - now, 0.5)))
                 if got is None:
@@ -213,6 +257,20 @@ class PlantNode:
             if s is not None and s == want:
                 self.last_sync_step = step
                 return
+
+    def resend(self) -> None:
+        """Publish the present step again (lockstep, after silence): its AP_SYNC may then come twice,
+        which is not a second node answering."""
+        self.resends += 1
+        self._resent_step = self.plant.step_index & 0xFFFFFFFF
+        self.publish()
+
+    def e2e_errors(self) -> int:
+        """The autopilot's protected frames dropped by their E2E check (CRC, repeat, sequence)."""
+        n = 0
+        for cod in self._e2e_rx:
+            n += cod.e2e_errors()
+        return n
 
     def poll(self) -> None:
         """Apply every frame already waiting (real time)."""

@@ -23,10 +23,11 @@ _C = Contract()
 def _quantise(name: str, values: list[float]) -> list[float]:
     cod = _C[name]
     buf = cod.new_buffer()
-    cod.encode_into(values, buf)
+    n = len(values)
+    cod.encode_into(list(values) + [0.0] * (len(cod.names) - n), buf)   # the E2E bytes are the codec's
     out = cod.new_values()
     cod.decode_into(buf, out)
-    return out
+    return out[:n]
 
 
 class Bench:

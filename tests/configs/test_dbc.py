@@ -10,6 +10,7 @@ from hypothesis import strategies as st
 from configs.dbc import DBC_PATH, Contract, ContractError
 
 C = Contract()
+RX = Contract()          # a receiver of its own: the E2E counters are per sender and per receiver
 DB = cantools.database.load_file(str(DBC_PATH))
 NAMES = sorted(C.frames)
 
@@ -28,10 +29,18 @@ def test_encode_decode_match_cantools(data):
     buf = cod.new_buffer()
     assert cod.encode_into(values, buf)
     msg = DB.get_message_by_name(name)
-    ref = msg.encode(dict(zip(cod.names, values)), scaling=True, strict=False)
+    sig = dict(zip(cod.names, values))
+    if cod.e2e:                  # the codec writes the E2E bytes itself (configs/e2e.py)
+        sig["e2e_crc"] = buf[-1]
+        if cod.e2e_counter:
+            sig["e2e_counter"] = buf[-2]
+        values[-1] = buf[-1]
+        if cod.e2e_counter:
+            values[-2] = buf[-2]
+    ref = msg.encode(sig, scaling=True, strict=False)
     assert bytes(buf) == ref
     out = cod.new_values()
-    assert cod.decode_into(ref, out)
+    assert RX[name].decode_into(ref, out)
     dec = msg.decode(ref, decode_choices=False)
     for n, v in zip(cod.names, out):
         assert v == pytest.approx(dec[n], rel=1e-12, abs=1e-12)
@@ -40,12 +49,12 @@ def test_encode_decode_match_cantools(data):
 def test_out_of_range_clamps_and_nonfinite_is_reported():
     cod = C["ACT_PLANES_1"]
     buf = cod.new_buffer()
-    assert cod.encode_into([1e9, -1e9, 0.0, 0.0], buf)       # clamped into the int16 range
+    assert cod.encode_into([1e9, -1e9, 0.0, 0.0, 0.0], buf)       # clamped into the int16 range
     out = cod.new_values()
-    cod.decode_into(buf, out)
-    assert out[0] == pytest.approx(3276.7) and out[1] == pytest.approx(-3.2768)
-    assert not cod.encode_into([math.nan, 0.0, math.inf, 0.0], buf)
-    cod.decode_into(buf, out)
+    assert cod.decode_into(buf, out)
+    assert out[0] == pytest.approx(3.2767) and out[1] == pytest.approx(-3.2768)
+    assert not cod.encode_into([math.nan, 0.0, math.inf, 0.0, 0.0], buf)
+    assert cod.decode_into(buf, out)
     assert out[0] == 0.0 and out[2] == 0.0
 
 

@@ -62,7 +62,7 @@ def test_target_autopilot_flies_the_simulated_plant(target_venv):
         status = tmp / "status.json"
         ap = g.start("target_ap", [str(venv / "bin/python"), "-m", "autopilot", "run", "--bus", scd, "--mode",
                                    "depth", "--depth", "12", "--speed", "1.5", "--gcs", "none", "--status-json",
-                                   str(status)])
+                                   str(status), "--end-with-plant"])
         plant = g.start("plant", [sys.executable, "-m", "plant_sim", "node", "--bus", f"auvbus:{ports['unix']}",
                                   "--duration", "6"])
         assert plant.wait(120) == 0, plant.tail()

@@ -1,6 +1,7 @@
 """A flood at ten times the plant's frame rate (unknown ids, the plant's ids at the wrong length,
 the autopilot's own ids), in real time: the flood does not make the control tasks overrun, every
-flood frame is counted and refused, and the vehicle flies on. The autopilot runs with its real-time
+flood frame is counted and refused, the autopilot's own ids from another node latch the bus
+failsafe (its action set to 'warn' here), and the vehicle flies on. The autopilot runs with its real-time
 options (SCHED_FIFO, a CPU of its own, the collector frozen), as on a target.
 
 The same flight without the flood runs first, as the reference: the flood frames are read and
@@ -63,7 +64,18 @@ def _fly(tmp_path, name: str, flood_rate: float) -> tuple[dict, int]:
         _, ports = g.start_bus()
         bus = f"auvbus:{ports['unix']}"
         status = tmp_path / f"{name}.json"
-        ap = g.start("ap", [sys.executable, "-m", "autopilot", "run", "--bus", bus, "--realtime", "--duration", "12",
+        # the flood sends the autopilot's own ids too: the bus failsafe latches (a rogue node), here
+        # with the action 'warn', so that both flights fly the same modes and their tasks compare
+        import yaml
+
+        import configs
+
+        cfg = yaml.safe_load(open(configs.path("autopilot.yaml"), encoding="utf-8"))
+        cfg["failsafe"]["bus_action"] = "warn"
+        cfg_path = tmp_path / f"{name}.autopilot.yaml"
+        cfg_path.write_text(yaml.safe_dump(cfg))
+        ap = g.start("ap", [sys.executable, "-m", "autopilot", "run", "--bus", bus, "--config", str(cfg_path),
+                            "--realtime", "--duration", "12",
                             "--mode", "depth", "--depth", "20", "--speed", "1.5", "--gcs", "none", "--sched-fifo",
                             "50", "--cpus", "1", "--gc-freeze", "--status-json", str(status)])
         prog = tmp_path / f"{name}.prog"
@@ -102,8 +114,10 @@ def test_flood_at_ten_times_the_frame_rate(tmp_path):
         print(f"  {name:9s} budget {t['budget_us']:5d} us: median {r['median_us']:6.1f} -> {t['median_us']:6.1f}, "
               f"max {r['max_us']:7.1f} -> {t['max_us']:7.1f} us, overruns {r['overruns']} -> {t['overruns']}")
     assert sent >= 30000
-    assert st["unknown_frames"] + st["bad_frames"] == sent          # every flood frame counted, none taken
-    assert ref["unknown_frames"] + ref["bad_frames"] == 0
+    # every flood frame counted, none taken; the autopilot's own ids from the flood as impostors
+    assert st["unknown_frames"] + st["bad_frames"] + st["impostor_frames"] == sent
+    assert st["impostor_frames"] > 0
+    assert ref["unknown_frames"] + ref["bad_frames"] + ref["impostor_frames"] == 0
     assert sum(st["refused_ids"].values()) <= st["unknown_frames"]
     for name, t in fc.items():
         # the flood's work is outside the tasks; twice the reference and 5 us cover this machine's
@@ -112,5 +126,6 @@ def test_flood_at_ten_times_the_frame_rate(tmp_path):
         assert t["median_us"] <= 2.0 * rc[name]["median_us"] + 5.0, (name, t, rc[name])
         assert t["runs"] >= 0.95 * rc[name]["runs"], (name, t["runs"], rc[name]["runs"])
     assert sum(t["overruns"] for t in fc.values()) <= STALL_ALLOWANCE
-    for s in (ref, st):
-        assert s["failsafes"] == [] and s["mode"] == "depth", s["failsafes"]   # stops before the plant does
+    assert ref["failsafes"] == [] and ref["mode"] == "depth", ref["failsafes"]   # stops before the plant does
+    assert [(f["name"], f["action"]) for f in st["failsafes"]] == [("bus", "warn")] and st["mode"] == "depth", \
+        st["failsafes"]

@@ -27,7 +27,8 @@ def test_autopilot_decoder_survives_anything(fs):
     io = BusIO(C, LocalLink().a, s, None)
     for fid, data in fs:
         io.handle(fid, data, 1000)
-    assert s.frames + s.bad_frames + s.unknown_frames == len(fs)
+    assert s.frames + s.bad_frames + s.unknown_frames + s.impostor_frames == len(fs)
+    assert s.impostor_frames == sum(1 for fid, _ in fs if fid in C.ids_sent_by("AUTOPILOT"))
     own = C.ids_sent_by("AUTOPILOT")
     assert sum(io.refused.values()) <= s.unknown_frames
     assert all(i not in C.ids_sent_by("PLANT") for i in io.refused)         # refused = not the plant's
@@ -44,7 +45,7 @@ def test_plant_node_survives_anything_and_steps_on(fs):
     node = PlantNode(p, LocalLink().a, C)
     for fid, data in fs:
         node.handle(fid, data)
-    assert node.rx_frames + node.rx_bad + node.rx_unknown == len(fs)
+    assert node.rx_frames + node.rx_bad + node.rx_unknown + sum(node.impostor.values()) == len(fs)
     assert all(i not in C.ids_sent_by("AUTOPILOT") for i in node.refused)
     for _ in range(25):          # half a second with whatever commands got through
         p.step()

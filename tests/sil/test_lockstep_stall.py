@@ -72,7 +72,9 @@ def test_a_step_sent_twice_is_answered_not_flown_twice(reference):
     def twice():
         publish()
         if node.plant.step_index == PAUSE_AT:
-            publish()
+            node.publish = publish       # the re-send publishes once more, as after 0.5 s of silence
+            node.resend()
+            node.publish = twice
 
     node.publish = twice
     got = loop.run(STEPS * 0.02).data.copy()
