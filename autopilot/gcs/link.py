@@ -62,12 +62,19 @@ def read_signing_key(path: str) -> bytes:
         st = os.stat(path)
     except OSError as exc:
         raise ConfigError(path, "mavlink.signing_key_file", f"cannot read the key file: {exc.strerror}") from None
+    if not stat.S_ISREG(st.st_mode):
+        # a FIFO would hang the start (and a device or a folder is no key): a regular file only
+        raise ConfigError(path, "mavlink.signing_key_file",
+                          "not a regular file; the key is a regular file of mode 0600")
     if st.st_mode & (stat.S_IRWXG | stat.S_IRWXO):
         raise ConfigError(path, "mavlink.signing_key_file",
                           f"mode {stat.S_IMODE(st.st_mode):04o} lets others read or change the key; "
                           f"only the owner may (chmod 600 {path})")
-    with open(path, "rb") as fh:
-        data = fh.read()
+    try:
+        with open(path, "rb") as fh:
+            data = fh.read(4096)
+    except OSError as exc:
+        raise ConfigError(path, "mavlink.signing_key_file", f"cannot read the key file: {exc.strerror}") from None
     if len(data) == 32:
         return data
     text = data.strip()

@@ -142,3 +142,14 @@ def test_autopilot_refuses_a_state_file_that_is_a_fifo(tmp_path):
                         "--steps", "1"], capture_output=True, text=True, cwd=ROOT, timeout=60)
     assert r.returncode == 2, r.stderr
     assert "not a regular file" in r.stderr and str(fifo) in r.stderr
+
+
+def test_autopilot_refuses_a_key_file_that_is_a_fifo(tmp_path):
+    """A key file that is a FIFO hung the start (open blocks until a writer comes)."""
+    fifo = tmp_path / "key"
+    os.mkfifo(fifo, 0o600)
+    r = subprocess.run([sys.executable, "-m", "autopilot", "run", "--bus", "auvbus:127.0.0.1:9", "--gcs",
+                        "udpout:127.0.0.1:9", "--signing-key", str(fifo), "--steps", "1"], capture_output=True,
+                       text=True, cwd=ROOT, timeout=60)
+    assert r.returncode == 2, r.stderr
+    assert "not a regular file" in r.stderr and str(fifo) in r.stderr
