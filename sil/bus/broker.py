@@ -8,8 +8,8 @@ Two listeners share one bus per channel name:
   16-byte records, forwarded without parsing, for the lockstep speed the SIL needs.
 
 A frame from one client goes to every other client on its channel, in order, never back to its
-sender. Output per client is bounded: a client that does not read loses frames (counted)
-instead of growing the broker's memory. A client that has gone away is still read to its end
+sender. Output is bounded per client and in total: a client that does not read loses frames
+(counted) instead of growing the broker's memory. A client that has gone away is still read to its end
 of file: what it sent before closing (a simulator's last "stopped" heartbeat) is forwarded even
 when a send to it failed first. Binds to loopback only unless told otherwise.
 """
@@ -29,7 +29,11 @@ RECORD = struct.Struct("<IBB2x8s")   # id (bit 31: extended), flags, dlc, pad, d
 REC_LEN = RECORD.size
 HELLO = b"AUVB"
 FLAG_EXT, FLAG_RTR, FLAG_ERR = 1, 2, 4
-MAX_PENDING = 4 * 1024 * 1024
+MAX_PENDING = 1024 * 1024            # bytes queued for one client that does not read (65 536 binary records)
+BEHIND = 16 * 1024                   # a client with this much queued is behind: the total cap drops for it
+                                      #   (so the total is at most MAX_TOTAL_PENDING + clients x BEHIND)
+MAX_TOTAL_PENDING = 32 * 1024 * 1024  # ... and for all of them together: 300 idle clients grew the broker to
+                                      #   1.2 GB at 4 MB each, and slowed lockstep from 46x to 5x
 
 
 class _Client:
@@ -62,8 +66,12 @@ class Broker:
     """Select-loop broker; ``serve_forever`` runs until ``stop()`` or a signal."""
 
     def __init__(self, host: str = "127.0.0.1", scd_port: int = 29536, bin_port: int = 29537,
-                 unix_path: str | None = None) -> None:
+                 unix_path: str | None = None, max_pending: int = MAX_PENDING,
+                 max_total_pending: int = MAX_TOTAL_PENDING) -> None:
         self.sel = selectors.DefaultSelector()
+        self.max_pending = max_pending
+        self.max_total = max_total_pending
+        self.pending = 0                 # bytes queued for all clients
         self.listeners = []
         self.unix_path = unix_path
         if unix_path:
@@ -126,12 +134,17 @@ class Broker:
             self._queue(c, b"< hi >")
 
     def _queue(self, c: _Client, data: bytes) -> None:
-        if len(c.out) + len(data) > MAX_PENDING:
+        n = len(data)
+        q = len(c.out)
+        # the total cap drops only for clients that are behind (a reader keeps its queue near
+        # empty), so idle clients cannot starve the ones that read
+        if q + n > self.max_pending or (self.pending + n > self.max_total and q >= BEHIND):
             c.dropped += 1
             self.dropped += 1
             return
         was_empty = not c.out
         c.out += data
+        self.pending += n
         if was_empty:
             self._flush(c)
 
@@ -139,11 +152,13 @@ class Broker:
         try:
             n = c.sock.send(c.out)
             del c.out[:n]
+            self.pending -= n
         except (BlockingIOError, InterruptedError):
             pass
         except OSError:
             # the peer is gone (EPIPE, ECONNRESET): send it nothing more, but read what it sent
             # before it went, to its end of file; closing now would drop those frames unread
+            self.pending -= len(c.out)
             c.out.clear()
             if c.state != "open":
                 self._close(c)
@@ -159,6 +174,8 @@ class Broker:
                 pass
 
     def _close(self, c: _Client) -> None:
+        self.pending -= len(c.out)
+        c.out.clear()
         try:
             self.sel.unregister(c.sock)
         except (KeyError, ValueError):
