@@ -211,7 +211,12 @@ def cmd_run(args: argparse.Namespace) -> int:
                 if not ap.lockstep_once(args.timeout):
                     if ap.sensors.plant_state == 3 and ap.end_with_plant:
                         break          # the plant said it stopped, and the harness agreed that ends the run
-                    print(f"autopilot: plant quiet for {args.timeout:.1f} s at t = {ap.now_us} us", file=sys.stderr)
+                    if port.lost:
+                        print(f"autopilot: the bus was lost ({port.lost}) at t = {ap.now_us} us; plant failsafe",
+                              file=sys.stderr)
+                    else:
+                        print(f"autopilot: plant quiet for {args.timeout:.1f} s at t = {ap.now_us} us",
+                              file=sys.stderr)
                     status = 3
                     break
                 n += 1

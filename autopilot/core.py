@@ -365,7 +365,9 @@ class Autopilot:
                     # until the plant is back (a stall) or is taken when the wait gives up (gone)
                     silent = True
                     self.plant_lost_wall_s = now - start
-                    self.failsafes.trigger(PLANT, f"no PLANT_TIME for {now - start:.2f} s (lockstep)", act=False)
+                    lost = getattr(self.port, "lost", None)
+                    why = f"the bus was lost ({lost})" if lost else f"no PLANT_TIME for {now - start:.2f} s (lockstep)"
+                    self.failsafes.trigger(PLANT, why, act=False)
                     self._send_heartbeat(self.faults | 1, 0.0)     # between beats: the counter stays
                     self.io.send_emergency(self._drop_code(), self.failsafe)
                     self.io.flush()
@@ -480,6 +482,7 @@ class Autopilot:
                 "frames": self.sensors.frames, "bad_frames": self.sensors.bad_frames,
                 "unknown_frames": self.sensors.unknown_frames, "armed": self.armed,
                 "impostor_frames": self.sensors.impostor_frames,
+                "bus_lost": getattr(self.port, "lost", None),
                 "impostor_ids": {f"0x{k:03X}": v for k, v in self.io.impostor.items()},
                 "e2e_rx": {c.name: dict(c.e2e_stats) for c in self.io.e2e_rx},
                 "link": dict(self.link.stats, endpoint=self.link.endpoint,

@@ -185,7 +185,9 @@ class Failsafes:
         ap.faults = (ap.faults | 1) if lost else (ap.faults & ~1)
         if s.t_rx >= 0 or now >= self.plant_us:
             if self._held(PLANT, lost, now, 0):
-                self.trigger(PLANT, f"no frame from the plant for {self.plant_us / 1e6:g} s", now)
+                gone = getattr(ap.port, "lost", None)
+                self.trigger(PLANT, f"the bus was lost ({gone})" if gone else
+                             f"no frame from the plant for {self.plant_us / 1e6:g} s", now)
         if not self.latched & BUS:
             # the bus's integrity (configs/e2e.py): a CAN bus has no sender authentication, so
             # another node sending the autopilot's ids, the plant seeing the same of its own or a

@@ -11,6 +11,7 @@
 from __future__ import annotations
 
 import os
+import time
 
 FORMS = ("socketcan:IFACE", "socketcand:HOST:PORT[/CHANNEL]", "auvbus:HOST:PORT[/CHANNEL]", "auvbus:/PATH",
          "virtual:NAME",
@@ -108,6 +109,10 @@ class CanPort:
         self.sent = 0
         self.received = 0
         self.errors = 0
+        # the bus itself failed (the software bus' broker gone, an interface down): the first error's
+        # text; the port then drops what it is given and receives nothing, pausing a little each
+        # call, so that the node's own checks (plant lost, no AP_SYNC) take over with a clear message
+        self.lost: str | None = None
 
     def send(self, frame_id: int, data: bytes | bytearray) -> None:
         """Queue a frame. The message object of an id is reused from batch to batch, and it refers
@@ -136,25 +141,38 @@ class CanPort:
             return
         self._in_batch.clear()
         try:
-            if self._send_many is not None:
-                self._send_many(batch)
-            else:
-                for m in batch:
-                    self.bus.send(m)
-            self.sent += len(batch)
-        except Exception:  # python-can raises CanOperationError and OS errors; count, never crash
-            self.errors += 1
-            raise
+            if self.lost is None:
+                if self._send_many is not None:
+                    self._send_many(batch)
+                else:
+                    for m in batch:
+                        self.bus.send(m)
+                self.sent += len(batch)
+        except Exception as exc:  # noqa: BLE001 - python-can raises CanOperationError and OS errors
+            self._fail(exc)
         finally:
             batch.clear()
 
+    def _fail(self, exc: BaseException) -> None:
+        self.errors += 1
+        if self.lost is None:
+            self.lost = f"{type(exc).__name__}: {exc}"
+
     def recv(self, timeout: float | None) -> tuple[int, bytes | bytearray] | None:
-        if self._recv_raw is not None:
-            got = self._recv_raw(timeout)
-            if got is not None:
-                self.received += 1
-            return got
-        m = self.bus.recv(timeout)
+        if self.lost is not None:
+            if timeout:
+                time.sleep(min(timeout, 0.05))
+            return None
+        try:
+            if self._recv_raw is not None:
+                got = self._recv_raw(timeout)
+                if got is not None:
+                    self.received += 1
+                return got
+            m = self.bus.recv(timeout)
+        except Exception as exc:  # noqa: BLE001 - python-can raises CanOperationError and OS errors
+            self._fail(exc)
+            return None
         if m is None:
             return None
         self.received += 1
@@ -163,7 +181,10 @@ class CanPort:
         return (m.arbitration_id, m.data)
 
     def close(self) -> None:
-        self.bus.shutdown()
+        try:
+            self.bus.shutdown()
+        except Exception:  # noqa: BLE001, S110 - a bus already gone has nothing left to shut
+            pass
 
 
 class LocalLink:

@@ -245,6 +245,9 @@ class PlantNode:
                 now = time.monotonic()
                 left = deadline - now
                 if left <= 0.0:
+                    lost = getattr(self.port, "lost", None)
+                    if lost:
+                        raise AutopilotLost(f"the bus was lost ({lost}): no AP_SYNC for step {step}")
                     raise AutopilotLost(f"no AP_SYNC for step {step} within {self.sync_timeout_s:.1f} s")
                 if now >= resend:
                     self.resend()

@@ -112,7 +112,13 @@ def run_one(scenario_path: str, out: Path, bus: str | None, group: ProcessGroup,
                                           str(prog), *rt, *pace])
     t0 = time.monotonic()
     last_line = -math.inf          # the first line as soon as the plant is under way
+    buses = [c for c in group.children if c.name in ("bus", "target_bus")]
     while plant.poll() is None:
+        for b in buses:
+            if b.poll() is not None:
+                # both nodes lose their bus at once; say so rather than blame whichever exits first
+                raise ChildFailed(f"{name}: the software bus ({b.name}) exited with status {b.poll()}: both nodes "
+                                  f"lost their bus; its last output:\n{b.tail()}")
         if ap.poll() not in (None, 0):
             raise ChildFailed(f"{name}: the autopilot exited with status {ap.poll()}; its last output:\n{ap.tail()}",
                               ap.poll())
@@ -133,6 +139,10 @@ def run_one(scenario_path: str, out: Path, bus: str | None, group: ProcessGroup,
         time.sleep(0.2)
     if progress == "bar":
         print()
+    for b in buses:
+        if plant.poll() != 0 and b.poll() is not None:
+            raise ChildFailed(f"{name}: the software bus ({b.name}) exited with status {b.poll()}: both nodes "
+                              f"lost their bus; the plant exited with status {plant.poll()}:\n{plant.tail()}")
     if plant.poll() != 0:
         # what did the autopilot make of it? it notices within its plant timeout and exits after
         # its lockstep timeout, writing its status
