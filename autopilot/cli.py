@@ -239,8 +239,11 @@ def cmd_run(args: argparse.Namespace) -> int:
             st["lateness"] = ap.lateness_stats()
             st["realtime_options"] = rt_outcome
             st["rusage"] = {k: v - usage0.get(k, 0) for k, v in _usage().items()}
-            with open(args.status_json, "w", encoding="utf-8") as fh:
-                json.dump(st, fh, indent=1, default=str)
+            try:
+                with open(args.status_json, "w", encoding="utf-8") as fh:
+                    json.dump(st, fh, indent=1, default=str)
+            except OSError as exc:               # a full disk: said, never a crash (the link still closes)
+                print(f"autopilot: status not written: {args.status_json}: {exc.strerror or exc}", file=sys.stderr)
         if ap.link is not None:
             ap.link.shutdown("end of the run" if status == 0 else f"exit status {status}")
         port.close()

@@ -248,13 +248,24 @@ class LoggingPort:
         self._clock = clock
         self._channel = channel
         self._batch: list = []
+        # a log that cannot be written (a full disk) never takes the node down: the first error is
+        # kept, the frames not logged are counted, and the node flies on
+        self.error: str | None = None
+        self.unlogged = 0
 
     def _log(self, frame_id: int, data: bytes | bytearray, rx: bool) -> None:
         if frame_id < 0:
             return
-        self._writer.on_message_received(self._can.Message(
-            timestamp=self._clock(), arbitration_id=frame_id, is_extended_id=False, data=bytes(data),
-            is_rx=rx, channel=self._channel))
+        if self.error is not None:
+            self.unlogged += 1
+            return
+        try:
+            self._writer.on_message_received(self._can.Message(
+                timestamp=self._clock(), arbitration_id=frame_id, is_extended_id=False, data=bytes(data),
+                is_rx=rx, channel=self._channel))
+        except OSError as exc:
+            self.error = f"{self.path}: {exc.strerror or exc}"
+            self.unlogged += 1
 
     def send(self, frame_id: int, data: bytes | bytearray) -> None:
         self._batch.append((frame_id, bytes(data)))
@@ -275,5 +286,8 @@ class LoggingPort:
     def close(self) -> None:
         try:
             self._writer.stop()
+        except OSError as exc:
+            if self.error is None:
+                self.error = f"{self.path}: {exc.strerror or exc}"
         finally:
             self.port.close()

@@ -126,6 +126,7 @@ def cmd_node(args: argparse.Namespace) -> int:
 
     t0 = time.perf_counter()
     info = {}
+    write_errors: list[str] = []      # files that could not be written (a full disk): reported, never fatal
     try:
         progress = open(args.progress, "w", encoding="ascii") if args.progress else None  # noqa: SIM115
 
@@ -135,9 +136,12 @@ def cmd_node(args: argparse.Namespace) -> int:
 
         def report(k: int) -> None:
             if progress is not None and k % every == 0:
-                progress.seek(0)
-                progress.write(f"{plant.t_us * 1e-6:.1f} {args.duration:.1f}\n")
-                progress.flush()
+                try:
+                    progress.seek(0)
+                    progress.write(f"{plant.t_us * 1e-6:.1f} {args.duration:.1f}\n")
+                    progress.flush()
+                except OSError as exc:       # a full disk: counted, the run goes on
+                    write_errors.append(f"{args.progress}: {exc.strerror or exc}")
 
         if args.realtime:
             def on_step(n: object) -> None:
@@ -165,7 +169,10 @@ def cmd_node(args: argparse.Namespace) -> int:
                 report(k)
             node.publish()
         if progress is not None:
-            progress.close()
+            try:
+                progress.close()
+            except OSError as exc:
+                write_errors.append(f"{args.progress}: {exc.strerror or exc}")
     except AutopilotLost as exc:
         print(f"plant: {exc} (t = {plant.t_us} us)", file=sys.stderr)
         status = 3
@@ -179,12 +186,19 @@ def cmd_node(args: argparse.Namespace) -> int:
         except Exception as exc:  # the bus may be gone already; the result still gets written
             print(f"plant: could not send the stop heartbeat: {exc}", file=sys.stderr)
         port.close()
+        if getattr(port, "error", None):
+            write_errors.append(f"CAN log {port.error}, {port.unlogged} frames not logged")
         if rec is not None:
             import numpy as np
 
             from plant_sim.record import COLUMNS
 
-            np.savetxt(args.record, rec.data[: rec.n], delimiter=",", header=",".join(COLUMNS), comments="")
+            try:
+                np.savetxt(args.record, rec.data[: rec.n], delimiter=",", header=",".join(COLUMNS), comments="")
+            except OSError as exc:
+                write_errors.append(f"{args.record}: {exc.strerror or exc}")
+        for w in write_errors[:1] + ([f"... and {len(write_errors) - 1} more"] if len(write_errors) > 1 else []):
+            print(f"plant: not written: {w}", file=sys.stderr)
         summary = {"steps": plant.step_index, "sim_s": plant.t_us * 1e-6, "wall_s": wall,
                    "energy_kJ": {k: v / 1e3 for k, v in plant.energy.items()}, "events": events.applied,
                    "rt_factor": (plant.t_us * 1e-6 / wall) if wall > 0 else None, "rx_frames": node.rx_frames,
@@ -193,7 +207,7 @@ def cmd_node(args: argparse.Namespace) -> int:
                    "impostor_ids": {f"0x{k:03X}": v for k, v in node.impostor.items()},
                    "sync_duplicates": node.sync_duplicates,
                    "e2e_rx": {c.name: dict(c.e2e_stats) for c in node._e2e_rx},
-                   "drop_refused": node.drop_refused,
+                   "drop_refused": node.drop_refused, "write_errors": len(write_errors),
                    "drop_weight_released_s": plant.drop_weight_released_us * 1e-6
                    if plant.drop_weight_released_us >= 0 else None,
                    "seabed": plant.seabed_summary(), **info}
