@@ -41,6 +41,13 @@ class BusIO:
         self.rx_nonfinite = 0
         self.sync_step = -1
         self.now_us = 0
+        self.depth_gate = 1.0            # configure() sets them from failsafe.depth_gate_*
+        self.depth_gate_rate = 1.0
+
+    def configure(self, cfg: dict) -> None:
+        f = cfg["failsafe"]
+        self.depth_gate = f["depth_gate_m"]
+        self.depth_gate_rate = f["depth_gate_rate_mps"]
 
     def handle(self, frame_id: int, data: bytes | bytearray, now_us: int) -> bool:
         """Apply one frame; returns True when it was PLANT_TIME (the batch is complete)."""
@@ -69,7 +76,17 @@ class BusIO:
                 self.now_us = self.clock.set_wire(s.time_us)
             return True
         if kind == 1:
-            s.pressure, s.depth = v[0], v[1]
+            d = v[1]
+            if s.t_depth >= 0:
+                # plausibility: a depth the vehicle cannot have reached since the last one taken, at
+                # the DVL's vertical speed, is rejected (spoofed frames saying 0 m drove the vehicle
+                # from 10 to 26.6 m); rejected long enough, the sensor failsafe latches (no fresh depth)
+                dt = (now_us - s.t_depth) * 1e-6
+                pred = s.depth + s.z_rate * dt
+                if abs(d - pred) > self.depth_gate + self.depth_gate_rate * (dt if dt > 0.0 else 0.0):
+                    s.depth_rejected += 1
+                    return False
+            s.pressure, s.depth = v[0], d
             s.t_depth = now_us
         elif kind == 2:
             s.altitude_range, s.invalid, s.leak = v[0], int(v[1]), int(v[2])

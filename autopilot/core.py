@@ -45,6 +45,7 @@ class Autopilot:
         wp = cfg["waypoints"]
         self.waypoints = WaypointFollower(wp["hit_radius_lengths"] * L, wp["close_radius_lengths"] * L)
         self.io = BusIO(self.contract, port, self.sensors, self.clock if lockstep else None)
+        self.io.configure(cfg)
         self.port = port
         self.idle_mode = M.Mode(self)
         self.manual_mode = M.ManualMode(self)
@@ -188,6 +189,7 @@ class Autopilot:
             m.configure(cfg)
         self.vbs.configure(cfg["vbs"], tuple(cfg["vbs"]["reference_water_l"]))
         self.failsafes.configure(cfg)
+        self.io.configure(cfg)
         if self.link is not None:
             self.link.configure(cfg)
 
@@ -481,7 +483,7 @@ class Autopilot:
                 "refused_ids": {f"0x{k:03X}": v for k, v in self.io.refused.items()},
                 "frames": self.sensors.frames, "bad_frames": self.sensors.bad_frames,
                 "unknown_frames": self.sensors.unknown_frames, "armed": self.armed,
-                "impostor_frames": self.sensors.impostor_frames,
+                "impostor_frames": self.sensors.impostor_frames, "depth_rejected": self.sensors.depth_rejected,
                 "bus_lost": getattr(self.port, "lost", None),
                 "impostor_ids": {f"0x{k:03X}": v for k, v in self.io.impostor.items()},
                 "e2e_rx": {c.name: dict(c.e2e_stats) for c in self.io.e2e_rx},

@@ -130,6 +130,9 @@ failsafe:
   plant_action: surface
   sensor_timeout_s: 1.0         # depth, attitude or velocity silent or flagged invalid this long
   sensor_action: surface
+  depth_gate_m: 1.0             # a depth sample further than this from the one predicted (the last taken, moved
+  depth_gate_rate_mps: 1.0      #   on by the DVL's vertical speed) plus this much a second since it is rejected,
+                                #   counted; rejected for sensor_timeout_s, the sensor failsafe latches
   altimeter_timeout_s: 10.0     # altimeter invalid this long while keeping altitude (the mode's own
   altimeter_action: surface     #   dropout_action covers shorter losses)
   gcs_timeout_s: 30.0           # no ground-station heartbeat this long, once one was heard

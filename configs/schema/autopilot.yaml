@@ -134,6 +134,8 @@ failsafe:
   plant_timeout_s: {type: float, unit: s, min: 0.05, max: 60.0, doc: "No frame from the plant this long: the plant failsafe"}
   plant_action: {type: str, choices: [warn, hold_depth, surface], doc: "What the plant failsafe does"}
   sensor_timeout_s: {type: float, unit: s, min: 0.05, max: 60.0, doc: "Depth, attitude or velocity silent or invalid this long: the sensor failsafe"}
+  depth_gate_m: {type: float, unit: m, min: 0.05, max: 1000.0, doc: "Depth plausibility: a sample further than this from the predicted depth (the last taken, moved on at the DVL's vertical speed), plus depth_gate_rate_mps a second since, is rejected and counted"}
+  depth_gate_rate_mps: {type: float, unit: m/s, min: 0.0, max: 100.0, doc: "Depth plausibility: how fast the gate widens while samples are rejected (the vertical speed's error)"}
   sensor_action: {type: str, choices: [warn, hold_depth, surface], doc: "What the sensor failsafe does"}
   altimeter_timeout_s: {type: float, unit: s, min: 0.1, max: 3600.0, doc: "Altimeter invalid this long while keeping altitude"}
   altimeter_action: {type: str, choices: [warn, hold_depth, surface], doc: "What the altimeter failsafe does"}
