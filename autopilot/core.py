@@ -20,7 +20,7 @@ from autopilot.guidance import MissionItem, WaypointFollower
 from autopilot.scheduler import Scheduler, Task
 from autopilot.state import Actuators, Sensors, Targets
 from autopilot.terrain import Terrain
-from autopilot.timeutil import u32_diff
+from autopilot.timeutil import u16_diff
 from autopilot.vbs import VbsControl
 from configs.dbc import Contract
 from configs.e2e import ARM_FRAMES
@@ -380,7 +380,7 @@ class Autopilot:
                     continue
             if io.handle(got[0], got[1], self.now_us):
                 step = self.sensors.step
-                if self.answered_step >= 0 and u32_diff(step, self.answered_step) <= 0:
+                if self.answered_step >= 0 and u16_diff(step, self.answered_step) <= 0:
                     # a step already answered, sent again (the plant re-sends after 0.5 s of silence,
                     # or a stale copy): answer it again so a plant that lost the answer can go on,
                     # but run no task: its time has been flown. Then wait for the next step.

@@ -16,6 +16,12 @@ def u32_diff(a: int, b: int) -> int:
     return d - U32 if d >= HALF else d
 
 
+def u16_diff(a: int, b: int) -> int:
+    """Signed difference a - b of two wrapping 16-bit values (the lockstep step), in -2^15 .. 2^15 - 1."""
+    d = (a - b) & 0xFFFF
+    return d - 0x10000 if d >= 0x8000 else d
+
+
 def u32_after(a: int, b: int) -> bool:
     """True if wrapping value a is strictly later than b (within half the range)."""
     return u32_diff(a, b) > 0

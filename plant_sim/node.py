@@ -136,7 +136,7 @@ class PlantNode:
         if k % max(1, round(1e6 / p.dt_us)) == 0:
             self._heartbeat(1)
         t = v["PLANT_TIME"]
-        t[0], t[1] = k & 0xFFFFFFFF, p.t_us & 0xFFFFFFFF
+        t[0], t[1] = k & 0xFFFF, p.t_us & 0xFFFFFFFF
         self._put("PLANT_TIME")
         self.port.flush()
 
@@ -237,7 +237,7 @@ class PlantNode:
         now = time.monotonic()
         deadline = now + self.sync_timeout_s
         resend = now + resend_s
-        want = step & 0xFFFFFFFF
+        want = step & 0xFFFF                 # the wire's step is 16 bits (its sequence)
         recv = self.port.recv
         while True:
             got = recv(0.0)
@@ -258,14 +258,14 @@ class PlantNode:
             resend = time.monotonic() + resend_s
             s = self.handle(*got)
             if s is not None and s == want:
-                self.last_sync_step = step
+                self.last_sync_step = want
                 return
 
     def resend(self) -> None:
         """Publish the present step again (lockstep, after silence): its AP_SYNC may then come twice,
         which is not a second node answering."""
         self.resends += 1
-        self._resent_step = self.plant.step_index & 0xFFFFFFFF
+        self._resent_step = self.plant.step_index & 0xFFFF
         self.publish()
 
     def e2e_errors(self) -> int:

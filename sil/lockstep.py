@@ -69,7 +69,7 @@ class InProcessLoop:
         for _ in range(steps):
             while ev and ev[0][0] <= plant.t_us:
                 ev.pop(0)[1](self)
-            if ap.answered_step != plant.step_index & 0xFFFFFFFF:     # prime() may have exchanged it
+            if ap.answered_step != plant.step_index & 0xFFFF:     # prime() may have exchanged it
                 node.publish()
                 self.exchange()
             plant.step()

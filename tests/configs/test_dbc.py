@@ -74,6 +74,6 @@ def test_contract_ids_and_senders():
 
 def test_bit_fields_rejected(tmp_path):
     bad = tmp_path / "bad.dbc"
-    bad.write_text(DBC_PATH.read_text().replace(" SG_ mode : 32|8@1+", " SG_ mode : 33|7@1+"))
+    bad.write_text(DBC_PATH.read_text().replace(" SG_ mode : 16|8@1+", " SG_ mode : 17|7@1+"))
     with pytest.raises(ContractError, match="AP_SYNC.mode"):
         Contract(bad)

@@ -94,4 +94,5 @@ def test_the_contract_protects_the_safety_frames():
     for name in ("ACT_THRUST", "ACT_PLANES_1", "ACT_PLANES_2", "VBS_FORE_CMD", "VBS_AFT_CMD", "AP_EMERGENCY",
                  "AP_HEARTBEAT", "PLANT_HEARTBEAT"):
         assert c[name].e2e and c[name].e2e_counter, name
-    assert c["AP_SYNC"].e2e and not c["AP_SYNC"].e2e_counter     # its step is its sequence
+    for name in ("AP_SYNC", "PLANT_TIME"):
+        assert c[name].e2e and not c[name].e2e_counter, name     # their step is their sequence

@@ -81,3 +81,16 @@ def test_a_step_sent_twice_is_answered_not_flown_twice(reference):
     loop.close()
     assert loop.ap.stale_syncs == 1
     assert np.array_equal(got, ref)
+
+
+def test_the_16_bit_step_wraps_without_a_hitch():
+    """PLANT_TIME's step is 16 bits (room for its CRC, configs/e2e.py): 65 536 steps are 1311 s at
+    50 Hz, and a run goes on across the wrap, every step answered once."""
+    loop = _loop()
+    loop.run(1400.0, record=False)
+    ap, plant = loop.ap, loop.node.plant
+    assert plant.step_index > 0x10000
+    assert ap.answered_step == (plant.step_index - 1) & 0xFFFF     # the last step flown before the end
+    assert ap.stale_syncs == 0 and not ap.failsafes.latched
+    assert abs(ap.sensors.depth - 22.0) < 0.5
+    loop.close()
