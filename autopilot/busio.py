@@ -43,11 +43,15 @@ class BusIO:
         self.now_us = 0
         self.depth_gate = 1.0            # configure() sets them from failsafe.depth_gate_*
         self.depth_gate_rate = 1.0
+        self.alt_gate = 2.0
+        self.alt_gate_rate = 3.0
 
     def configure(self, cfg: dict) -> None:
         f = cfg["failsafe"]
         self.depth_gate = f["depth_gate_m"]
         self.depth_gate_rate = f["depth_gate_rate_mps"]
+        self.alt_gate = f["altitude_gate_m"]
+        self.alt_gate_rate = f["altitude_gate_rate_mps"]
 
     def handle(self, frame_id: int, data: bytes | bytearray, now_us: int) -> bool:
         """Apply one frame; returns True when it was PLANT_TIME (the batch is complete)."""
@@ -89,7 +93,22 @@ class BusIO:
             s.pressure, s.depth = v[0], d
             s.t_depth = now_us
         elif kind == 2:
-            s.altitude_range, s.invalid, s.leak = v[0], int(v[1]), int(v[2])
+            r = v[0]
+            if r >= 0.0 and s.altitude_range >= 0.0 and s.t_altitude >= 0:
+                # plausibility, one-sided: a range much longer than the last (the seabed falling away
+                # faster than any slope at this speed, beyond the vehicle's own climb) is what a
+                # spoofed "far" would say, and flying on it takes the vehicle down onto the seabed;
+                # rejected, counted, and only its leak bits kept (bad news is never dropped). A
+                # shorter range is always taken: the seabed closer (a cliff ahead) is real enough
+                dt = (now_us - s.t_altitude) * 1e-6
+                if dt < 0.0:
+                    dt = 0.0
+                climb = -s.z_rate if s.z_rate < 0.0 else 0.0
+                if r - s.altitude_range > self.alt_gate + (self.alt_gate_rate + climb) * dt:
+                    s.altitude_rejected += 1
+                    s.leak |= int(v[2])
+                    return False
+            s.altitude_range, s.invalid, s.leak = r, int(v[1]), int(v[2])
             s.t_altitude = now_us
         elif kind == 3:
             s.roll, s.pitch, s.yaw = v[0], v[1], v[2]

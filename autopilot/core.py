@@ -484,6 +484,7 @@ class Autopilot:
                 "frames": self.sensors.frames, "bad_frames": self.sensors.bad_frames,
                 "unknown_frames": self.sensors.unknown_frames, "armed": self.armed,
                 "impostor_frames": self.sensors.impostor_frames, "depth_rejected": self.sensors.depth_rejected,
+                "altitude_rejected": self.sensors.altitude_rejected,
                 "bus_lost": getattr(self.port, "lost", None),
                 "impostor_ids": {f"0x{k:03X}": v for k, v in self.io.impostor.items()},
                 "e2e_rx": {c.name: dict(c.e2e_stats) for c in self.io.e2e_rx},

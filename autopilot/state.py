@@ -18,6 +18,7 @@ class Sensors:
                  "plant_said_stopped",
                  "plant_faults", "t_depth", "t_altitude", "t_attitude", "t_position", "t_tanks", "t_plant", "t_rx",
                  "step", "time_us", "frames", "bad_frames", "unknown_frames", "impostor_frames", "depth_rejected",
+                 "altitude_rejected",
                  "beams", "t_beams",
                  "forward_range",
                  "forward_depression", "t_forward")
@@ -50,6 +51,7 @@ class Sensors:
         self.frames = self.bad_frames = self.unknown_frames = 0
         self.impostor_frames = 0       # frames of the autopilot's own ids, sent by another node
         self.depth_rejected = 0        # NAV_DEPTH samples out of the plausibility gate
+        self.altitude_rejected = 0     # NAV_ALTITUDE samples whose range grew implausibly
         self.beams = [-1.0] * 4        # DVL beam ranges fore, aft, port, starboard (m); -1: no return
         self.forward_range = [-1.0] * N_FWD      # forward sonar, per beam (m); -1: no return
         self.forward_depression = [0.0] * N_FWD  # each beam below the hull's x axis (rad)

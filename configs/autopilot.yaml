@@ -133,6 +133,9 @@ failsafe:
   depth_gate_m: 1.0             # a depth sample further than this from the one predicted (the last taken, moved
   depth_gate_rate_mps: 1.0      #   on by the DVL's vertical speed) plus this much a second since it is rejected,
                                 #   counted; rejected for sensor_timeout_s, the sensor failsafe latches
+  altitude_gate_m: 2.0          # an altimeter range longer than the last by more than this plus
+  altitude_gate_rate_mps: 3.0   #   this much a second (and the vehicle's climb) is rejected: a seabed falling
+                                #   away faster than ~55 deg at 2 m/s; a shorter range is always taken
   altimeter_timeout_s: 10.0     # altimeter invalid this long while keeping altitude (the mode's own
   altimeter_action: surface     #   dropout_action covers shorter losses)
   gcs_timeout_s: 30.0           # no ground-station heartbeat this long, once one was heard

@@ -106,6 +106,8 @@ parameters:
   FS_SENSOR_TOUT: failsafe.sensor_timeout_s
   FS_DEPTH_GATE: failsafe.depth_gate_m
   FS_DEPTH_GATE_R: failsafe.depth_gate_rate_mps
+  FS_ALT_GATE: failsafe.altitude_gate_m
+  FS_ALT_GATE_R: failsafe.altitude_gate_rate_mps
   FS_SENSOR_ACT: failsafe.sensor_action
   FS_ALT_TOUT: failsafe.altimeter_timeout_s
   FS_ALT_ACT: failsafe.altimeter_action

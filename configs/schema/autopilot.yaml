@@ -136,6 +136,8 @@ failsafe:
   sensor_timeout_s: {type: float, unit: s, min: 0.05, max: 60.0, doc: "Depth, attitude or velocity silent or invalid this long: the sensor failsafe"}
   depth_gate_m: {type: float, unit: m, min: 0.05, max: 1000.0, doc: "Depth plausibility: a sample further than this from the predicted depth (the last taken, moved on at the DVL's vertical speed), plus depth_gate_rate_mps a second since, is rejected and counted"}
   depth_gate_rate_mps: {type: float, unit: m/s, min: 0.0, max: 100.0, doc: "Depth plausibility: how fast the gate widens while samples are rejected (the vertical speed's error)"}
+  altitude_gate_m: {type: float, unit: m, min: 0.1, max: 1000.0, doc: "Altitude plausibility (one-sided): a range longer than the last taken by more than this, plus altitude_gate_rate_mps a second and the vehicle's climb, is rejected and counted; a shorter one is always taken"}
+  altitude_gate_rate_mps: {type: float, unit: m/s, min: 0.0, max: 100.0, doc: "Altitude plausibility: how fast the seabed may fall away (the vehicle's speed times the steepest fall followed)"}
   sensor_action: {type: str, choices: [warn, hold_depth, surface], doc: "What the sensor failsafe does"}
   altimeter_timeout_s: {type: float, unit: s, min: 0.1, max: 3600.0, doc: "Altimeter invalid this long while keeping altitude"}
   altimeter_action: {type: str, choices: [warn, hold_depth, surface], doc: "What the altimeter failsafe does"}

@@ -1,7 +1,8 @@
 """Sensor plausibility: ~740 spoofed NAV_DEPTH frames a second saying 0 m drove the vehicle from
 10 m to 26.6 m with no note, and the max-depth check read the spoofed depth. A depth the vehicle
 cannot have reached since the last sample taken (at the DVL's vertical speed) is now rejected
-and counted; rejected for the sensor timeout, the sensor failsafe latches."""
+and counted; rejected for the sensor timeout, the sensor failsafe latches. The altimeter's range
+is gated on one side: a seabed falling away faster than any slope is rejected."""
 
 import json
 import sys
@@ -56,6 +57,29 @@ def test_the_depth_gate_rejects_what_the_vehicle_cannot_do():
     s.z_rate = 1.0                                    # descending at 1 m/s: 1 m in a second is plausible
     io.handle(*_frame(11.0), 1_020_000)
     assert s.depth == 11.0 and s.depth_rejected == 1
+
+
+def _alt(range_m, leak=0):
+    c = Contract()["NAV_ALTITUDE"]
+    buf = c.new_buffer()
+    c.encode_into([range_m, 0, leak], buf)
+    return c.frame_id, bytes(buf)
+
+
+def test_the_altitude_gate_is_one_sided():
+    """A spoofed 'far' makes the vehicle descend onto the seabed; a 'near' is always taken (a
+    cliff ahead is real). A rejected frame's leak bits are still taken: bad news is never lost."""
+    ap = Autopilot(load_config(), LocalLink().a)
+    s, io = ap.sensors, ap.io
+    io.handle(*_alt(10.0), 0)
+    io.handle(*_alt(100.0), 100_000)                  # 90 m further in 0.1 s: rejected
+    assert s.altitude_range == 10.0 and s.altitude_rejected == 1 and s.t_altitude == 0
+    io.handle(*_alt(100.0, leak=1), 100_000)
+    assert s.altitude_range == 10.0 and s.leak == 1
+    io.handle(*_alt(2.0), 200_000)                    # much nearer: taken at once
+    assert s.altitude_range == 2.0 and s.t_altitude == 200_000
+    io.handle(*_alt(2.3), 300_000)                    # a slope falling away: taken
+    assert abs(s.altitude_range - 2.3) < 1e-6 and s.altitude_rejected == 2
 
 
 def test_persistently_implausible_depth_latches_the_sensor_failsafe():
