@@ -76,3 +76,14 @@ def session():
     yield make
     for s in made:
         s.close()
+
+
+@pytest.fixture
+def group(tmp_path):
+    """(ProcessGroup, its software bus' spec, tmp_path): processes started on a bus of their own,
+    all stopped at the end (tests/sil/test_kill.py, tests/security)."""
+    from sil.procs import ProcessGroup
+
+    with ProcessGroup(tmp_path / "logs") as g:
+        _, ports = g.start_bus()
+        yield g, f"auvbus:{ports['unix']}", tmp_path

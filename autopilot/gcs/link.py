@@ -88,6 +88,14 @@ def read_signing_key(path: str) -> bytes:
     return hashlib.sha256(text).digest()
 
 
+def _refill(tokens: array, stamp_ns: array, rate_per_ns: float, burst: float, now_ns: int) -> float:
+    """A token bucket on the wall clock (one-element arrays: nothing allocated per run): the tokens
+    after refilling up to ``now_ns``, at most ``burst``; the caller stores what it spends."""
+    t = tokens[0] + (now_ns - stamp_ns[0]) * rate_per_ns
+    stamp_ns[0] = now_ns
+    return burst if t > burst else t
+
+
 class Stream:
     __slots__ = ("name", "period_us", "next_us", "send")
 
@@ -270,11 +278,7 @@ class GroundLink:
         if self._rate_per_ns:
             # what the link can carry since the last run: replies first, then the parameter list,
             # then the streams (whose samples are skipped, not queued, when there is no room)
-            w = self.wall_ns()
-            tokens = self._tokens[0] + (w - self._tokens_ns[0]) * self._rate_per_ns
-            self._tokens_ns[0] = w
-            if tokens > self._burst:
-                tokens = self._burst
+            tokens = _refill(self._tokens, self._tokens_ns, self._rate_per_ns, self._burst, self.wall_ns())
             if tokens < budget:
                 budget = int(tokens)
             self._tokens[0] = tokens
@@ -430,10 +434,7 @@ class GroundLink:
             return
         if self._set_rate_per_ns:
             w = self.wall_ns()
-            tokens = self._set_tokens[0] + (w - self._set_tokens_ns[0]) * self._set_rate_per_ns
-            self._set_tokens_ns[0] = w
-            if tokens > self._set_burst:
-                tokens = self._set_burst
+            tokens = _refill(self._set_tokens, self._set_tokens_ns, self._set_rate_per_ns, self._set_burst, w)
             if tokens < 1.0:
                 # beyond the rate: not taken and no reply (the station retries a set it got no
                 # PARAM_VALUE for); said once a second at most

@@ -1,11 +1,10 @@
 """The software bus against clients that misbehave: every malformed line is refused (tests/sil/
 test_bus.py), and clients that never read are bounded per client and in total."""
 
-import socket
-
 import pytest
 
-from sil.bus.broker import BEHIND, HELLO, RECORD, Broker
+from sil.bus.broker import BEHIND, RECORD, Broker
+from tests.sil.test_bus import join_unix
 
 
 @pytest.fixture
@@ -15,17 +14,7 @@ def broker(tmp_path):
     socks = []
 
     def join(rcvbuf=None):
-        s = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
-        if rcvbuf:
-            s.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, rcvbuf)
-        s.connect(str(tmp_path / "bus.sock"))
-        s.sendall(HELLO + b"\x01" + bytes([len(b"vcan0")]) + b"vcan0")
-        socks.append(s)
-        n = len(socks)
-        while len([c for c in br.channels.get("vcan0", ()) if c.state == "open"]) < n:
-            br.poll_once(0.5)
-        assert len(s.recv(len(HELLO) + 1)) == len(HELLO) + 1
-        return s
+        return join_unix(br, tmp_path / "bus.sock", socks, rcvbuf)
 
     yield br, join
     for s in socks:

@@ -3,15 +3,10 @@
 named, a clear line from each node, and `sil run` names the bus as what died."""
 
 import json
-import os
 import signal
-import subprocess
 import sys
 
-import yaml
-
 from sil.procs import ProcessGroup
-from tests.procs import commands, mentioning
 from tests.sil.test_kill import progressing
 
 
@@ -36,22 +31,4 @@ def test_both_nodes_say_the_bus_was_lost(tmp_path):
         assert st["bus_lost"] and st["mode"] == "surface"
 
 
-def test_sil_run_names_the_bus_when_it_dies(tmp_path):
-    sc = {"name": "long", "description": "bus killed mid-run", "duration_s": 3000.0,
-          "plant": {"plant": {"initial": {"position_ned": [0.0, 0.0, 20.0], "body_velocity": [1.5, 0.0, 0.0],
-                                          "thrust": 70.0}}},
-          "command": {"mode": "depth", "depth": 20.0}, "events": [], "checks": []}
-    path = tmp_path / "long.yaml"
-    path.write_text(yaml.safe_dump(sc))
-    out = tmp_path / "o"
-    p = subprocess.Popen([sys.executable, "-m", "sil", "run", str(path), "--out", str(out)], stdout=subprocess.PIPE,
-                         stderr=subprocess.PIPE, text=True)
-    progressing(out / ".long.progress")
-    pid = next((q for q, args in commands().items()
-                if args[1:4] == ["-m", "sil", "bus"] and any(str(out) in a for a in args)), None)
-    assert pid is not None
-    os.kill(pid, signal.SIGKILL)
-    _, err = p.communicate(timeout=60)
-    assert p.returncode == 1
-    assert "the software bus (bus) exited with status -9: both nodes lost their bus" in err, err
-    assert not mentioning(str(path)), "processes of the run left behind"
+# sil run naming the bus when it dies: tests/sil/test_kill.py::test_sil_run_reports_a_killed_process[bus]

@@ -10,17 +10,9 @@ import pytest
 
 from configs.bus import open_bus
 from configs.dbc import Contract
-from sil.procs import ProcessGroup
 from tests.sil.test_kill import progressing
 
 PLANT_HEARTBEAT = 0x700
-
-
-@pytest.fixture
-def group(tmp_path):
-    with ProcessGroup(tmp_path / "logs") as g:
-        _, ports = g.start_bus()
-        yield g, f"auvbus:{ports['unix']}", tmp_path
 
 
 def _rogue(bus_spec):

@@ -124,28 +124,38 @@ def test_broker_survives_garbage(software_bus):
         b.shutdown()
 
 
+def join_unix(br, path, socks: list, rcvbuf: int | None = None) -> socket.socket:
+    """A binary-protocol client of the in-process broker ``br`` on channel vcan0, joined once the
+    broker has taken it (driven pass by pass); kept in ``socks`` for closing."""
+    from sil.bus.broker import HELLO
+
+    s = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
+    if rcvbuf:
+        s.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, rcvbuf)
+    s.connect(str(path))
+    s.sendall(HELLO + b"\x01" + bytes([len(b"vcan0")]) + b"vcan0")
+    socks.append(s)
+    n = len(socks)
+    while len([c for c in br.channels.get("vcan0", ()) if c.state == "open"]) < n:
+        br.poll_once(0.5)
+    ack = len(HELLO) + 1
+    assert len(s.recv(ack)) == ack
+    return s
+
+
 def test_last_frames_of_a_client_that_left_are_forwarded(tmp_path):
     """A plant sends its 'stopped' heartbeat and closes at once, with frames for it still coming
     (the autopilot's last AP_SYNC). If the broker tries to send to it first, the send fails; the
     frames it sent before it went must still reach the others (the autopilot waited 5 s for the
     heartbeat that the broker had dropped with the closed socket). Driven pass by pass, in the
     order that lost it."""
-    from sil.bus.broker import HELLO, RECORD, Broker
+    from sil.bus.broker import RECORD, Broker
 
     br = Broker(scd_port=-1, bin_port=-1, unix_path=str(tmp_path / "bus.sock"))
     socks = []
     try:
         def join() -> socket.socket:
-            s = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
-            s.connect(str(tmp_path / "bus.sock"))
-            s.sendall(HELLO + b"\x01" + bytes([len(b"vcan0")]) + b"vcan0")
-            socks.append(s)
-            n = len(socks)
-            while len([c for c in br.channels.get("vcan0", ()) if c.state == "open"]) < n:
-                br.poll_once(0.5)
-            ack = len(HELLO) + 1
-            assert len(s.recv(ack)) == ack
-            return s
+            return join_unix(br, tmp_path / "bus.sock", socks)
 
         plant, ap = join(), join()
         c_plant, c_ap = br.channels["vcan0"]

@@ -16,7 +16,6 @@ import time
 import numpy as np
 import pytest
 
-from sil.procs import ProcessGroup
 from tests.procs import commands, mentioning
 
 
@@ -29,13 +28,6 @@ def progressing(path, sim_s=0.0, timeout=60.0):
             return
         time.sleep(0.05)
     raise AssertionError(f"the run did not reach {sim_s} s")
-
-
-@pytest.fixture
-def group(tmp_path):
-    with ProcessGroup(tmp_path / "logs") as g:
-        _, ports = g.start_bus()
-        yield g, f"auvbus:{ports['unix']}", tmp_path
 
 
 def test_plant_killed_autopilot_failsafe_within_half_a_second(group):
@@ -91,7 +83,7 @@ def test_autopilot_killed_plant_holds_last_commands_in_real_time(group):
     assert tail.max() > 0 and np.allclose(tail, tail[0], atol=1e-6), "the last thrust command is not held"
 
 
-@pytest.mark.parametrize("victim", ["plant_sim", "autopilot"])
+@pytest.mark.parametrize("victim", ["plant_sim", "autopilot", "bus"])
 def test_sil_run_reports_a_killed_process(tmp_path, victim):
     import subprocess
 
@@ -107,13 +99,19 @@ def test_sil_run_reports_a_killed_process(tmp_path, victim):
     p = subprocess.Popen([sys.executable, "-m", "sil", "run", str(path), "--out", str(out)], stdout=subprocess.PIPE,
                          stderr=subprocess.PIPE, text=True)
     progressing(out / ".long.progress")
-    pid = next((p for p, args in commands().items() if victim in args and str(path) in args), None)
+    if victim == "bus":      # the software bus: its ready file is under the run's output folder
+        pid = next((q for q, args in commands().items()
+                    if args[1:4] == ["-m", "sil", "bus"] and any(str(out) in a for a in args)), None)
+    else:
+        pid = next((p for p, args in commands().items() if victim in args and str(path) in args), None)
     assert pid is not None
     os.kill(pid, signal.SIGKILL)
     _, err = p.communicate(timeout=60)
     assert p.returncode == 1
     if victim == "plant_sim":
         assert "the plant exited with status -9" in err and "failsafe plant" in err
+    elif victim == "bus":    # named as what died, not whichever node exits first (issue 16)
+        assert "the software bus (bus) exited with status -9: both nodes lost their bus" in err, err
     else:
         assert "the autopilot exited with status -9" in err
 
