@@ -194,12 +194,21 @@ def _rows_6_3(out: list, nv: dict, cp: dict | None) -> None:
 def _rows_6_10(out: list, raw: dict, filt: dict) -> None:
     out.append(_row("fig6.10", "vbs_energy_kJ", None, raw["vbs_energy_kJ"], "kJ", None,
                     f"raw plane angles; total {raw['energy_kJ']:.0f} kJ (thesis 339 kJ, run length not stated)"))
-    out.append(_row("fig6.12", "vbs_energy_kJ", None, filt["vbs_energy_kJ"], "kJ",
-                    filt["vbs_energy_kJ"] <= 0.8 * raw["vbs_energy_kJ"],
-                    f"Bessel 0.01 rad/s; total {filt['energy_kJ']:.0f} kJ (thesis 264). Criterion: >= 20 % less VBS "
-                    "energy; thrust and planes are the same in both runs and only dilute the total"))
-    out.append(_row("fig6.12", "energy_kJ", 264.0, filt["energy_kJ"], "kJ", None,
-                    f"total over 900 s; raw {raw['energy_kJ']:.0f} kJ"))
+    vbs_less = 1.0 - filt["vbs_energy_kJ"] / raw["vbs_energy_kJ"] if raw["vbs_energy_kJ"] > 0 else math.nan
+    out.append(_row("fig6.12", "vbs_energy_kJ", None, filt["vbs_energy_kJ"], "kJ", None,
+                    f"Bessel 0.01 rad/s: the VBS alone uses {100 * vbs_less:.0f} % less than raw (not the thesis' "
+                    "criterion, which is the total below)"))
+    # the thesis' claim (Section 6.2.2): the filter takes the total from 339 to 264 kJ, 22 % less
+    less = 1.0 - filt["energy_kJ"] / raw["energy_kJ"] if raw["energy_kJ"] > 0 else math.nan
+    holds = bool(less >= 0.2)
+    share = raw["vbs_energy_kJ"] / raw["energy_kJ"] if raw["energy_kJ"] > 0 else math.nan
+    note = (f"thesis: total 339 -> 264 kJ (22 % less); ours {raw['energy_kJ']:.0f} -> {filt['energy_kJ']:.0f} kJ "
+            f"({100 * less:.0f} % less) over 900 s; criterion >= 20 % less total")
+    if not holds:
+        note += (f". Not reproduced: thrust and planes cost the same in both runs, and our VBS is "
+                 f"{100 * share:.0f} % of the raw run's total, so saving {100 * vbs_less:.0f} % of it moves the "
+                 "total less than the thesis' (its VBS is dearer; see the 6.3.1 energy rows)")
+    out.append(_row("fig6.12", "energy_kJ", 264.0, filt["energy_kJ"], "kJ", holds, note))
 
 
 def _rows_6_3_x(out: list, res: dict) -> None:

@@ -15,7 +15,7 @@ density:
       - {name: depth, unit: m, min: 0.0, max: 11000.0}
       - {name: temperature_c, unit: degC, min: -2.5, max: 40.0}
       - {name: practical_salinity, unit: psu, min: 0.0, max: 42.0}
-hull_compressibility: {type: float, unit: 1/m, min: 0.0, max: 1.0e-4, doc: "Relative hull volume lost per metre of depth (STAR II: 2.63e-6; 5.5e-6 gives the shape of Fig. 2.7, see docs)"}
+hull_compressibility: {type: float, unit: 1/m, min: 0.0, max: 1.0e-4, doc: "Relative hull volume lost per metre of depth (STAR II: 2.63e-6; 6.7e-6, shipped, gives the shape of Fig. 2.7 with this T/S profile, where RESULTS.md found 5.5e-6 with another; see docs/model.md)"}
 current_ned: {type: vec3, unit: m/s, min: -5.0, max: 5.0, doc: "Constant water current in the earth frame (north, east, down)"}
 seabed:
   contact:

@@ -21,7 +21,7 @@ HOLD = [("fig5.10.regen.2.5", "energy_kJ"), ("fig5.10.regen.5", "energy_kJ"), ("
         ("fig5.18", "rise_s"), ("fig5.18", "fall_s"), ("fig5.24", "reach_s"),
         ("fig5.26", "depth_reach_s"), ("fig5.26", "pitch_settle_s"), ("fig6.3", "mean_fore_deg"),
         ("fig6.8", "mean_fore_deg"),
-        ("fig6.8", "mean_aft_deg"), ("fig6.12", "vbs_energy_kJ"),
+        ("fig6.8", "mean_aft_deg"),
         ("s6.3.1.novbs", "saturation_s"), ("s6.3.1.vbs", "saturation_s"), ("s6.3.1.guard", "saturation_s"),
         ("s6.3.2.guard", "failure_s"),
         ("s6.3.3.novbs", "failure_s"), ("s6.3.3.vbs", "failure_s"), ("s6.3.3.guard", "failure_s"),
@@ -32,6 +32,18 @@ HOLD = [("fig5.10.regen.2.5", "energy_kJ"), ("fig5.10.regen.5", "energy_kJ"), ("
 def test_thesis_outcome_holds(rows, key):
     r = rows[0][key]
     assert r["holds"] is True, r
+
+
+def test_fig_6_12_is_judged_on_the_total_energy_and_not_reproduced(rows):
+    """The thesis' claim for the 0.01 rad/s filter is the total energy, 339 -> 264 kJ (22 % less).
+    The row used to re-base to the VBS's energy alone and say 'holds'. Ours saves over 20 % of the
+    VBS's energy, but the total only ~13 %: not reproduced, and the row says why."""
+    tot = rows[0][("fig6.12", "energy_kJ")]
+    vbs = rows[0][("fig6.12", "vbs_energy_kJ")]
+    raw = rows[1]["sinusoid:raw"]
+    assert tot["holds"] is False and "Not reproduced" in tot["note"], tot
+    assert 0.05 < 1.0 - tot["ours"] / raw["energy_kJ"] < 0.2, tot          # measured 13 %
+    assert vbs["holds"] is None and vbs["ours"] <= 0.8 * raw["vbs_energy_kJ"], vbs
 
 
 def test_reduced_speed_with_the_thesis_vbs_leaves_the_5_m_band_at_the_true_speed(rows):
