@@ -367,7 +367,7 @@ class Autopilot:
                     # until the plant is back (a stall) or is taken when the wait gives up (gone)
                     silent = True
                     self.plant_lost_wall_s = now - start
-                    lost = getattr(self.port, "lost", None)
+                    lost = self.port.lost
                     why = f"the bus was lost ({lost})" if lost else f"no PLANT_TIME for {now - start:.2f} s (lockstep)"
                     self.failsafes.trigger(PLANT, why, act=False)
                     self._send_heartbeat(self.faults | 1, 0.0)     # between beats: the counter stays
@@ -485,7 +485,7 @@ class Autopilot:
                 "unknown_frames": self.sensors.unknown_frames, "armed": self.armed,
                 "impostor_frames": self.sensors.impostor_frames, "depth_rejected": self.sensors.depth_rejected,
                 "altitude_rejected": self.sensors.altitude_rejected,
-                "bus_lost": getattr(self.port, "lost", None),
+                "bus_lost": self.port.lost,
                 "impostor_ids": {f"0x{k:03X}": v for k, v in self.io.impostor.items()},
                 "e2e_rx": {c.name: dict(c.e2e_stats) for c in self.io.e2e_rx},
                 "link": dict(self.link.stats, endpoint=self.link.endpoint,

@@ -185,7 +185,7 @@ class Failsafes:
         ap.faults = (ap.faults | 1) if lost else (ap.faults & ~1)
         if s.t_rx >= 0 or now >= self.plant_us:
             if self._held(PLANT, lost, now, 0):
-                gone = getattr(ap.port, "lost", None)
+                gone = ap.port.lost
                 self.trigger(PLANT, f"the bus was lost ({gone})" if gone else
                              f"no frame from the plant for {self.plant_us / 1e6:g} s", now)
         if not self.latched & BUS:

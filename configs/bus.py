@@ -201,6 +201,7 @@ class LocalLink:
             self._cap = capacity
             self._pending: list = []
             self.sent = self.received = self.errors = self.dropped = 0
+            self.lost: str | None = None     # as CanPort's: an in-process link is never lost
 
         def send(self, frame_id: int, data: bytes | bytearray) -> None:
             self._pending.append((frame_id, bytes(data)))
@@ -252,6 +253,11 @@ class LoggingPort:
         # kept, the frames not logged are counted, and the node flies on
         self.error: str | None = None
         self.unlogged = 0
+
+    @property
+    def lost(self) -> str | None:
+        """The wrapped port's: the bus lost, whatever the log."""
+        return self.port.lost
 
     def _log(self, frame_id: int, data: bytes | bytearray, rx: bool) -> None:
         if frame_id < 0:

@@ -186,7 +186,7 @@ def cmd_node(args: argparse.Namespace) -> int:
         except Exception as exc:  # the bus may be gone already; the result still gets written
             print(f"plant: could not send the stop heartbeat: {exc}", file=sys.stderr)
         port.close()
-        if getattr(port, "error", None):
+        if isinstance(port, LoggingPort) and port.error:
             write_errors.append(f"CAN log {port.error}, {port.unlogged} frames not logged")
         if rec is not None:
             import numpy as np

@@ -245,7 +245,7 @@ class PlantNode:
                 now = time.monotonic()
                 left = deadline - now
                 if left <= 0.0:
-                    lost = getattr(self.port, "lost", None)
+                    lost = self.port.lost
                     if lost:
                         raise AutopilotLost(f"the bus was lost ({lost}): no AP_SYNC for step {step}")
                     raise AutopilotLost(f"no AP_SYNC for step {step} within {self.sync_timeout_s:.1f} s")

@@ -35,6 +35,8 @@ LOOP_AP_ARGS = ["--mode", "altitude", "--altitude", "10", "--heading-deg", "0", 
 
 
 class _NullPort:
+    lost = None
+
     def send(self, frame_id: int, data: bytes | bytearray) -> None:
         pass
 
