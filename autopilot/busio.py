@@ -86,8 +86,10 @@ class BusIO:
                 # the DVL's vertical speed, is rejected (spoofed frames saying 0 m drove the vehicle
                 # from 10 to 26.6 m); rejected long enough, the sensor failsafe latches (no fresh depth)
                 dt = (now_us - s.t_depth) * 1e-6
+                if dt < 0.0:
+                    dt = 0.0
                 pred = s.depth + s.z_rate * dt
-                if abs(d - pred) > self.depth_gate + self.depth_gate_rate * (dt if dt > 0.0 else 0.0):
+                if abs(d - pred) > self.depth_gate + self.depth_gate_rate * dt:
                     s.depth_rejected += 1
                     return False
             s.pressure, s.depth = v[0], d
@@ -146,13 +148,6 @@ class BusIO:
                 s.forward_range[i], s.forward_depression[i] = v[1], v[2]
                 s.t_forward[i] = now_us
         return False
-
-    def e2e_errors(self) -> int:
-        """Received protected frames dropped by their E2E check (CRC, repeat, sequence)."""
-        n = 0
-        for cod in self.e2e_rx:
-            n += cod.e2e_errors()
-        return n
 
     def _put(self, name: str) -> None:
         cod, buf, vals = self._tx[name]

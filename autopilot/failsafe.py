@@ -26,6 +26,8 @@ from collections import deque
 
 from autopilot import modes as M
 from autopilot.guidance import ALTITUDE
+from configs.dbc import e2e_errors
+from configs.e2e import FAULT_BUS
 
 PLANT, SENSOR, ALTIMETER, GCS, MAX_DEPTH, MIN_ALTITUDE, LEAK, LOW_ENERGY, VBS_NO_FLOW, VBS_PRESSURE, \
     VBS_CHARGE, OVERRUN, DEPTH_LOSS, VBS_PUMP, BUS = (1 << i for i in range(15))
@@ -37,7 +39,6 @@ ACTIONS = ("warn", "hold_depth", "surface", "planes_only")
 # the tasks that fly the vehicle: their overruns count towards the overrun failsafe (the failsafe
 # task itself is not among them: it is what would act on them)
 CONTROL_TASKS = ("nav", "mode", "attitude", "thrust", "vbs", "output")
-PLANT_FAULT_BUS = 16        # PLANT_HEARTBEAT.faults bit 4: the plant saw the bus misbehave (plant_sim/node.py)
 # NAV_ALTITUDE validity bits (plant_sim/node.py)
 INV_DEPTH, INV_ALT, INV_ATT, INV_RATES, INV_VEL = 1, 2, 4, 8, 16
 
@@ -195,9 +196,9 @@ class Failsafes:
             # a rogue node (or a broken one) on it
             if s.impostor_frames:
                 self.trigger(BUS, "frames of the autopilot's own ids from another node", now)
-            elif s.plant_faults & PLANT_FAULT_BUS:
+            elif s.plant_faults & FAULT_BUS:
                 self.trigger(BUS, "the plant reports a bus integrity fault", now)
-            elif ap.io.e2e_errors() >= self.bus_e2e:
+            elif e2e_errors(ap.io.e2e_rx) >= self.bus_e2e:
                 self.trigger(BUS, "protected frames failed their CRC or counter checks", now)
         if s.plant_said_stopped and not ap.end_with_plant and not self.latched & PLANT:
             # a node said the plant stopped (PLANT_HEARTBEAT state 3): its sensors are a lost

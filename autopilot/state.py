@@ -15,12 +15,9 @@ class Sensors:
     __slots__ = ("pressure", "depth", "altitude_range", "altitude", "invalid", "leak", "roll", "pitch", "yaw",
                  "p", "q", "r", "u", "v", "w", "north", "east", "z_rate", "fin", "thrust", "tank_p_air",
                  "tank_p_charge", "tank_water", "tank_flow", "energy_used", "power", "battery", "plant_state",
-                 "plant_said_stopped",
-                 "plant_faults", "t_depth", "t_altitude", "t_attitude", "t_position", "t_tanks", "t_plant", "t_rx",
-                 "step", "time_us", "frames", "bad_frames", "unknown_frames", "impostor_frames", "depth_rejected",
-                 "altitude_rejected",
-                 "beams", "t_beams",
-                 "forward_range",
+                 "plant_said_stopped", "plant_faults", "t_depth", "t_altitude", "t_attitude", "t_position",
+                 "t_tanks", "t_plant", "t_rx", "step", "time_us", "frames", "bad_frames", "unknown_frames",
+                 "impostor_frames", "depth_rejected", "altitude_rejected", "beams", "t_beams", "forward_range",
                  "forward_depression", "t_forward")
 
     def __init__(self) -> None:

@@ -190,7 +190,7 @@ class FrameCodec:
         if d > 1:
             st["lost"] += d - 1
         self.rx_last = c
-        self.rx_cand = -1                    # "two in a row" means no frame of the taken one between
+        self.rx_cand = -1                    # "in a row" means no frame of the taken one between
         return True
 
     def e2e_errors(self) -> int:
@@ -203,6 +203,14 @@ class FrameCodec:
 
     def new_values(self) -> list[float]:
         return [0.0] * len(self.names)
+
+
+def e2e_errors(codecs: tuple[FrameCodec, ...]) -> int:
+    """Frames of the protected ``codecs`` dropped by their E2E check so far (CRC, repeat, sequence)."""
+    n = 0
+    for cod in codecs:
+        n += cod.e2e_errors()
+    return n
 
 
 class Contract:

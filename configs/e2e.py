@@ -23,6 +23,9 @@ RESYNC_FRAMES = 4     # a sequence out of step is taken up after this many of it
 # (counters +1 each), then 2 (fire); the release board resets on anything else. At the output
 # task's 50 Hz that is 0.2 s of arming
 ARM_FRAMES = 10
+# PLANT_HEARTBEAT.faults bit 4: the plant saw the bus misbehave (its own ids from another node, a
+# second AP_SYNC for a step, the autopilot's protected frames failing their checks); latched
+FAULT_BUS = 16
 
 
 def _table() -> tuple[int, ...]:

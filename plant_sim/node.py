@@ -12,8 +12,8 @@ from __future__ import annotations
 
 import time
 
-from configs.dbc import Contract
-from configs.e2e import ARM_FRAMES
+from configs.dbc import Contract, e2e_errors
+from configs.e2e import ARM_FRAMES, FAULT_BUS
 from plant_sim.plant import Plant
 
 # Rates as on a vehicle: pressure, attitude, rates and DVL velocity every step (50 Hz); the
@@ -25,7 +25,6 @@ TANK_STATE = ("VBS_FORE_STATE", "VBS_AFT_STATE")
 TANK_CMD = ("VBS_FORE_CMD", "VBS_AFT_CMD")
 
 
-FAULT_BUS = 16          # PLANT_HEARTBEAT.faults bit 4: bus integrity (latched)
 E2E_FAULT_AFTER = 3     # the autopilot's protected frames failing their checks this often: that fault
 
 
@@ -171,7 +170,7 @@ class PlantNode:
         cod = self.codec[name]
         if not cod.decode_into(data, vals):
             self.rx_bad += 1
-            if cod.e2e and self.e2e_errors() >= E2E_FAULT_AFTER:
+            if cod.e2e and e2e_errors(self._e2e_rx) >= E2E_FAULT_AFTER:
                 self.faults |= FAULT_BUS
             return None
         self.rx_frames += 1
@@ -222,7 +221,7 @@ class PlantNode:
                 if self.plant.release_drop_weight():
                     self.drop_fired += 1
                 return                        # the arming stands while fire frames come in sequence
-            if not self.plant.drop_weight_released_us >= 0:
+            if self.plant.drop_weight_released_us < 0:
                 self.drop_refused += 1
         self._dw_armed = 0
 
@@ -267,13 +266,6 @@ class PlantNode:
         self.resends += 1
         self._resent_step = self.plant.step_index & 0xFFFF
         self.publish()
-
-    def e2e_errors(self) -> int:
-        """The autopilot's protected frames dropped by their E2E check (CRC, repeat, sequence)."""
-        n = 0
-        for cod in self._e2e_rx:
-            n += cod.e2e_errors()
-        return n
 
     def poll(self) -> None:
         """Apply every frame already waiting (real time)."""

@@ -15,13 +15,14 @@ import math
 import os
 import sys
 import time
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
 
 import configs
 from sil.metrics import check_names, evaluate, metrics
-from sil.procs import ChildFailed, ProcessGroup, bus_reachable, out_dir, sigterm_as_interrupt
+from sil.procs import Child, ChildFailed, ProcessGroup, bus_reachable, out_dir, sigterm_as_interrupt
 from sil.report import contact_warning, plots, report, thesis_rows
 
 DEG = 180.0 / math.pi
@@ -113,12 +114,16 @@ def run_one(scenario_path: str, out: Path, bus: str | None, group: ProcessGroup,
     t0 = time.monotonic()
     last_line = -math.inf          # the first line as soon as the plant is under way
     buses = [c for c in group.children if c.name in ("bus", "target_bus")]
-    while plant.poll() is None:
+
+    def bus_died(then: Callable[[Child], str]) -> None:
+        # both nodes lose their bus at once; say so rather than blame whichever exits first
         for b in buses:
             if b.poll() is not None:
-                # both nodes lose their bus at once; say so rather than blame whichever exits first
                 raise ChildFailed(f"{name}: the software bus ({b.name}) exited with status {b.poll()}: both nodes "
-                                  f"lost their bus; its last output:\n{b.tail()}")
+                                  f"lost their bus; {then(b)}")
+
+    while plant.poll() is None:
+        bus_died(lambda b: f"its last output:\n{b.tail()}")
         if ap.poll() not in (None, 0):
             raise ChildFailed(f"{name}: the autopilot exited with status {ap.poll()}; its last output:\n{ap.tail()}",
                               ap.poll())
@@ -139,10 +144,8 @@ def run_one(scenario_path: str, out: Path, bus: str | None, group: ProcessGroup,
         time.sleep(0.2)
     if progress == "bar":
         print()
-    for b in buses:
-        if plant.poll() != 0 and b.poll() is not None:
-            raise ChildFailed(f"{name}: the software bus ({b.name}) exited with status {b.poll()}: both nodes "
-                              f"lost their bus; the plant exited with status {plant.poll()}:\n{plant.tail()}")
+    if plant.poll() != 0:
+        bus_died(lambda _b: f"the plant exited with status {plant.poll()}:\n{plant.tail()}")
     if plant.poll() != 0:
         # what did the autopilot make of it? it notices within its plant timeout and exits after
         # its lockstep timeout, writing its status

@@ -108,6 +108,15 @@ class Stream:
     def set_rate(self, rate_hz: float) -> None:
         self.period_us = int(round(1e6 / rate_hz)) if rate_hz > 0.0 else 0
 
+    def due(self, now_us: int) -> bool:
+        return bool(self.period_us) and now_us >= self.next_us
+
+    def fire(self, now_us: int) -> None:
+        """Send the sample and schedule the next: a period on, or from now if it fell a period behind."""
+        self.send(now_us)
+        self.next_us = now_us + self.period_us if now_us - self.next_us >= self.period_us else \
+            self.next_us + self.period_us
+
 
 class GroundLink:
     """MAVLink endpoint of the autopilot ``ap``."""
@@ -284,11 +293,10 @@ class GroundLink:
             self._tokens[0] = tokens
         allowed = budget
         hb = self.streams[0]
-        if budget > 0 and hb.period_us and now_us >= hb.next_us:
+        if budget > 0 and hb.due(now_us):
             # the heartbeat first, whatever is queued: a station that loses it thinks the link is
             # lost (a flood of PARAM_SETs' replies had starved it for 15 s)
-            hb.send(now_us)
-            hb.next_us = now_us + hb.period_us if now_us - hb.next_us >= hb.period_us else hb.next_us + hb.period_us
+            hb.fire(now_us)
             budget -= 1
         replies = self.replies
         while budget > 0 and replies:
@@ -305,9 +313,8 @@ class GroundLink:
         for s in self.streams:
             if budget <= 0:
                 break
-            if s.period_us and now_us >= s.next_us:
-                s.send(now_us)
-                s.next_us = now_us + s.period_us if now_us - s.next_us >= s.period_us else s.next_us + s.period_us
+            if s.due(now_us):
+                s.fire(now_us)
                 budget -= 1
         self.stats["tx"] += allowed - budget
         if self._rate_per_ns:
