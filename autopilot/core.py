@@ -25,6 +25,8 @@ from autopilot.vbs import VbsControl
 from configs.dbc import Contract
 from configs.e2e import ARM_FRAMES
 
+COAST_THRUST_N = 0.5    # a thrust command at or below this is nothing left for speed control to take away
+
 
 def load_config(path: str | None = None, overrides: dict | None = None, source: str | None = None) -> dict:
     return configs.load("autopilot", path or configs.path("autopilot.yaml"), overrides, source)
@@ -294,8 +296,11 @@ class Autopilot:
                 tank.idle()
         else:
             v.force_scale = self.ctl.force_scale()
+            # coasting: the speed loop has nothing left to take away (thrust at or below zero) and
+            # the vehicle is still over its set speed (vbs.speed_hold)
+            coasting = self.act.thrust <= COAST_THRUST_N and s.u > t.speed and not t.thrust_off
             v.step(s, t.depth, t.pitch, t.use_depth, af, a_pitch, self._dt["vbs"], t.manoeuvre, t.no_heavier,
-                   t.lift, t.pitch_manoeuvre)
+                   t.lift, t.pitch_manoeuvre, coasting)
         a = self.act
         for i, tank in enumerate(v.tanks):
             a.pump_level[i] = tank.pump_level

@@ -198,6 +198,9 @@ class VbsControl:
         self._lift_s = 0.0             # how long ``lift`` has held without a break (s)
         self._unlift_s = 0.0           # how long since ``lift`` last held (s)
         self._assist_from: float | None = None   # the depth share before a lift assist took water off
+        self.coast = 0                 # speed_hold: +1 the depth share may not go lighter, -1 not heavier
+        self.coast_s = 0.0             # time spent so (s), for the run's record
+        self._coast_s = 0.0            # how long the present coasting has lasted (s)
         self.force_scale = 1.0         # (u/u_ref)^2: a degree of plane now is this much of one at u_ref
 
     def configure(self, cfg: dict, ref_water_l: tuple[float, float] | None = None) -> None:
@@ -230,6 +233,10 @@ class VbsControl:
         self.lead = tr["lead_kg"]
         self.lift_assist = tr["lift_assist"]
         self.lift_after_s = tr["lift_after_s"]
+        sh = v["speed_hold"]
+        self.speed_hold = sh["enabled"]
+        self.speed_hold_sin = math.sin(math.radians(sh["path_deg"]))
+        self.speed_hold_after = sh["after_s"]
         g = v["guard"]
         self.band = g["band_deg"]
         self.guard_fore.set_gains(g["fore_kp_kg_per_deg"], g["fore_ki_kg_per_deg_s"], 0.0, -lim, lim)
@@ -254,7 +261,8 @@ class VbsControl:
 
     def step(self, s: object, depth_set: float, pitch_set: float, use_depth: bool,
              alpha_f: float, alpha_psi: float, dt: float, manoeuvre: bool = False,
-             no_heavier: bool = False, lift: bool = False, pitch_manoeuvre: bool = False) -> None:
+             no_heavier: bool = False, lift: bool = False, pitch_manoeuvre: bool = False,
+             coasting: bool = False) -> None:
         """One VBS step from the sensors ``s``, the planes' targets and their measured angles (rad).
 
         ``manoeuvre``: the planes are deflected by a commanded manoeuvre (a depth change, a large
@@ -264,7 +272,11 @@ class VbsControl:
         planes full up, not rising; never held, and with ``trim.lift_assist``, once that has lasted
         ``trim.lift_after_s``, the tanks empty at full rate.
         ``no_heavier``: the depth share may not grow (descending over terrain).
-        ``pitch_manoeuvre``: with ``trim`` on, the pitch share holds (a commanded pitch)."""
+        ``pitch_manoeuvre``: with ``trim`` on, the pitch share holds (a commanded pitch).
+        ``coasting``: the speed loop's thrust is at its floor and the vehicle over its set speed.
+        With ``speed_hold`` on and the flight path more than ``speed_hold.path_deg`` off level,
+        the depth share may not move the way that adds to the push along the path: no lighter
+        climbing, no heavier descending (a lift is never held)."""
         st = self.strategy
         self.alpha_f, self.alpha_psi = alpha_f, alpha_psi
         if self.blow:
@@ -340,6 +352,22 @@ class VbsControl:
             mf = self.tanks[0].mass_of(s.tank_water[0])      # the tanks' mass now (kg)
             ma = self.tanks[1].mass_of(s.tank_water[1])
             hold_y = no_heavier and af < 0.0       # it would add mass (docs/guidance.md)
+            coast = 0
+            if coasting and self.speed_hold and not lift:
+                # the net buoyancy's share along the flight path, (B - W) sin(gamma), pushes the
+                # vehicle past its set speed with the thrust at nothing: ballast that way is more
+                # push (climbing: lighter; descending: heavier) than speed control can take away
+                sin_g = -s.z_rate / max(math.hypot(s.u, s.z_rate), 0.1)
+                if sin_g > self.speed_hold_sin:
+                    coast = 1
+                elif sin_g < -self.speed_hold_sin:
+                    coast = -1
+            self.coast = coast
+            if coast:
+                self.coast_s += dt
+                self._coast_s += dt
+            else:
+                self._coast_s = 0.0
             hold_psi = trim and pitch_manoeuvre    # the stern planes hold a commanded pitch
             if trim and self._held_y and not hold_y:
                 af = self._resume(self.f_fore, self.g_fore, fore, alpha_f, self.m_y, st == "guard", k)
@@ -349,9 +377,22 @@ class VbsControl:
             if hold_y:
                 m_y = self.m_y
             else:
+                i0 = fore.i
                 m_y = self._share(fore, af, self.m_y, 0.5 * (mf + ma), dt, trim)
                 if no_heavier and m_y > self.m_y:
                     m_y = self.m_y
+                if coast and self._coast_s >= self.speed_hold_after:
+                    # speed_hold: coasting this long, the ballast goes the other way at the set
+                    # point's slew (within the lead of the tanks), the PI following bumpless
+                    tgt = self.m_y + coast * self.set_rate * dt
+                    act = 0.5 * (mf + ma)
+                    tgt = min(tgt, act + self.lead) if coast > 0 else max(tgt, act - self.lead)
+                    if coast * (tgt - m_y) > 0.0:
+                        m_y = tgt
+                        fore.i = -m_y - fore.p
+                elif (coast > 0 and m_y < self.m_y) or (coast < 0 and m_y > self.m_y):
+                    m_y = self.m_y             # speed_hold: held, the PI not integrating meanwhile
+                    fore.i = i0
             if hold_psi:
                 m_psi = self.m_psi
             else:

@@ -116,6 +116,13 @@ vbs:
     lead_kg: 3.0                  # the set point at most this far from the tanks' mass
     lift_assist: true             # too deep, bow planes full up, not rising: empty at the tanks' full rate ...
     lift_after_s: 10.0            # ... once that has lasted this long (a climb's transient saturation is not)
+  speed_hold:
+    # the VBS keeps the net buoyancy along the path within what speed control can hold
+    # (docs/guidance.md "Speed held whatever the ballast"): the thruster brakes, but a light
+    # vehicle climbing glides (its weight and lift push it along the path) and braking costs energy
+    enabled: true
+    path_deg: 2.0                 # on a flight path this far from level (the ballast's weight pushes along it)
+    after_s: 5.0                  # coasting this long: the ballast goes the other way until the thrust is back
   guard:
     band_deg: 8.0
     filter_rad_s: 0.05

@@ -95,6 +95,9 @@ parameters:
   VBS_TRIM_LEAD: vbs.trim.lead_kg
   VBS_TRIM_LIFT: vbs.trim.lift_assist
   VBS_TRIM_LIFT_S: vbs.trim.lift_after_s
+  VBS_SPD_HOLD: vbs.speed_hold.enabled
+  VBS_SPD_PATH: vbs.speed_hold.path_deg
+  VBS_SPD_AFTER: vbs.speed_hold.after_s
   VBS_GRD_BAND: vbs.guard.band_deg
   VBS_GRD_FC: vbs.guard.filter_rad_s
   VBS_GRD_FKP: vbs.guard.fore_kp_kg_per_deg

@@ -31,7 +31,8 @@ def _loop(depth: float, speed: float, strategy: str, seabed: dict | None = None,
         pov["vehicle"] = vehicle
     # the thesis' controller: its fixed gains and its altitude keeping (pitch set point 0, the
     # altimeter alone, and its coupled law without the trim limits)
-    aov = {"vbs": dict({"strategy": strategy, "trim": {"enabled": False}}, **(vbs or {})),
+    aov = {"vbs": dict({"strategy": strategy, "trim": {"enabled": False},
+                          "speed_hold": {"enabled": False}}, **(vbs or {})),
            "terrain": {"guidance": False}, "gain_schedule": {"enabled": False}}
     return InProcessLoop(plant_overrides=pov, ap_overrides=aov)
 

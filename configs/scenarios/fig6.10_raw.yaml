@@ -23,6 +23,7 @@ autopilot:
   vbs:
     strategy: coupled
     trim: {enabled: false}
+    speed_hold: {enabled: false}
     coupled: {filter: none}
 command: {mode: altitude, altitude: 10.0, speed: 1.5}
 events: []

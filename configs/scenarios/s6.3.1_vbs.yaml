@@ -17,7 +17,7 @@ autopilot:
   # altimeter alone); the envelope scenarios fly today's autopilot
   gain_schedule: {enabled: false}
   terrain: {guidance: false}
-  vbs: {strategy: coupled, trim: {enabled: false}}
+  vbs: {strategy: coupled, trim: {enabled: false}, speed_hold: {enabled: false}}
 command: {mode: altitude, altitude: 10.0, heading_deg: 0.0, speed: 1.5}
 events: []
 checks:

@@ -25,7 +25,7 @@ autopilot:
   # altimeter alone); the envelope scenarios fly today's autopilot
   gain_schedule: {enabled: false}
   terrain: {guidance: false}
-  vbs: {strategy: coupled, trim: {enabled: false}}
+  vbs: {strategy: coupled, trim: {enabled: false}, speed_hold: {enabled: false}}
 command: {mode: depth, depth: 50.0, speed: 1.5}
 events:
 - {type: payload_rate, t: 10.0, name: cable, rate: -0.09}

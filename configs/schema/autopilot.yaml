@@ -123,6 +123,10 @@ vbs:
     lead_kg: {type: float, unit: kg, min: 0.1, max: 100.0, doc: "... and at most this far from the tanks' own mass (the PI's integrator holds meanwhile): a slow tank does not let the set point run ahead into an overshoot"}
     lift_assist: {type: bool, doc: "Too deep with the bow planes full up and not rising: the depth share empties the tanks at their full rate, whatever the gate"}
     lift_after_s: {type: float, unit: s, min: 0.0, max: 600.0, doc: "... once that has lasted this long without a break (a climb's transient saturation is not a lack of authority)"}
+  speed_hold:
+    enabled: {type: bool, doc: "coupled/guard: while the thrust is at its floor and the vehicle over its set speed, the depth share may not add to the net buoyancy's push along the flight path (no lighter climbing, no heavier descending); a lift is never held. The thesis scenarios turn it off"}
+    path_deg: {type: float, unit: deg, min: 0.0, max: 45.0, doc: "... on a flight path (from the depth rate and the speed) at least this far from level"}
+    after_s: {type: float, unit: s, min: 0.0, max: 600.0, doc: "Coasting so this long, the depth share moves the other way (heavier climbing, lighter descending) at trim.set_rate_kg_s, within trim.lead_kg of the tanks, until the thrust comes back"}
   guard:
     band_deg: {type: float, unit: deg, min: 0.0, max: 60.0, doc: "Saturation guard: filtered plane angles inside +-band are left to the planes"}
     filter_rad_s: {type: float, unit: rad/s, min: 0.0001, max: 10.0, doc: "Cut-off of the guard's own Bessel low-pass on the plane angles"}

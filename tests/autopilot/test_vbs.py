@@ -88,7 +88,8 @@ def _sensors(depth=50.0, pitch=0.0):
     return s
 
 
-THESIS = {"trim": {"enabled": False}}      # the thesis' coupled law, without today's trim limits
+THESIS = {"trim": {"enabled": False}, "speed_hold": {"enabled": False}}   # the thesis' coupled law, without
+#                                                                           today's trim limits and speed hold
 
 
 def test_coupled_signs():
@@ -269,3 +270,44 @@ def test_no_heavier_holds_the_depth_share_rather_than_dropping_it():
     for _ in range(100):                               # bow planes push down: it would add mass
         v.step(s, 50.0, 0.0, True, math.radians(-5.0), 0.0, 0.1, no_heavier=True)
     assert v.m_y == before
+
+
+def test_speed_hold_keeps_the_ballast_from_pushing_a_coasting_vehicle_along_its_path():
+    """speed_hold: with the thrust at its floor and the vehicle over its set speed (coasting), on a
+    climb the depth share may not go lighter (the net buoyancy's share along the path is what pushes
+    it); coasting for after_s, it goes heavier at the set point's slew until the thrust is back. A
+    lift (too deep, planes full up) is never held."""
+    cfg = load_config(overrides={"vbs": {"strategy": "coupled", "coupled": {"filter": "none"}}})["vbs"]
+    assert cfg["speed_hold"]["enabled"] and cfg["speed_hold"]["after_s"] == 5.0
+    s = _sensors()
+    s.u, s.z_rate = 1.2, -0.3                      # climbing at 14 deg
+    v = VbsControl(cfg, 0.1, (30.0, 30.0))
+    for _ in range(20):                            # bow planes up: the law wants lighter ...
+        v.step(s, 50.0, 0.0, True, math.radians(5.0), 0.0, 0.1, coasting=True)
+    assert v.coast == 1 and v.m_y == 0.0           # ... held while coasting
+    assert v.fore_pi.i == pytest.approx(0.0, abs=1e-12)   # and the PI did not integrate
+    for _ in range(40):                            # 6 s of coasting: now heavier, at 0.2 kg/s
+        v.step(s, 50.0, 0.0, True, math.radians(5.0), 0.0, 0.1, coasting=True)
+    # 5 s reached at the 50th or 51st step (0.1 summed in floating point): 10 or 11 steps moved it
+    assert 0.2 * 0.1 * 10 - 1e-9 <= v.m_y <= 0.2 * 0.1 * 11 + 1e-9
+    held = v.m_y
+    v.step(s, 50.0, 0.0, True, math.radians(5.0), 0.0, 0.1)   # the thrust is back: the law again,
+    assert abs(v.m_y - held) <= 0.2 * 0.1 + 1e-9                # from where it was (bumpless)
+    # a lift is never held
+    v = VbsControl(cfg, 0.1, (30.0, 30.0))
+    v.step(s, 50.0, 0.0, True, math.radians(5.0), 0.0, 0.1, coasting=True, lift=True)
+    assert v.coast == 0 and v.m_y < 0.0
+    # descending, coasting: not heavier; level flight: nothing to hold
+    s.z_rate = 0.3
+    v = VbsControl(cfg, 0.1, (30.0, 30.0))
+    v.step(s, 50.0, 0.0, True, math.radians(-5.0), 0.0, 0.1, coasting=True)
+    assert v.coast == -1 and v.m_y == 0.0
+    s.z_rate = 0.0
+    v.step(s, 50.0, 0.0, True, math.radians(-5.0), 0.0, 0.1, coasting=True)
+    assert v.coast == 0 and v.m_y > 0.0
+    # off (the thesis' law): the law alone
+    cfg = load_config(overrides={"vbs": {"strategy": "coupled", "coupled": {"filter": "none"}, **THESIS}})["vbs"]
+    v = VbsControl(cfg, 0.1, (30.0, 30.0))
+    s.z_rate = -0.3
+    v.step(s, 50.0, 0.0, True, math.radians(5.0), 0.0, 0.1, coasting=True)
+    assert v.coast == 0 and v.m_y < 0.0
