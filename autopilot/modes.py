@@ -103,8 +103,16 @@ class DepthHoldMode(Mode):
         self.pitch = 0.0
         self.use_planes = True
         self.large_change = False
+        self.speeding_up = False       # descent_assist: too shallow and not coming down at this speed
+        self._stuck_s = 0.0
+        self._dt = 0.0
 
     def configure(self, cfg: dict) -> None:
+        da = cfg["descent_assist"]
+        self.assist_on = da["enabled"]
+        self.assist_speed = da["speed_mps"]
+        self.assist_err = da["error_m"]
+        self.assist_after = da["after_s"]
         c = cfg["large_depth_change"]
         self.threshold = c["threshold_m"]
         self.hysteresis = c["hysteresis_m"]
@@ -117,6 +125,8 @@ class DepthHoldMode(Mode):
 
     def enter(self, now_us: int) -> None:
         self.large_change = False
+        self.speeding_up = False
+        self._stuck_s = 0.0
 
     def clamp_depth(self, d: float) -> float:
         return min(max(d, self.min_depth), self.max_depth)
@@ -155,6 +165,7 @@ class DepthHoldMode(Mode):
         t.lift = err < 0.0 and closing <= self.gate_rate and ap.ctl.alpha_f >= 0.95 * ap.ctl.fin_limit
         if t.lift:
             t.manoeuvre = False
+        self._descent_assist(err, closing)
         if self.large_change:
             t.use_depth = False
             t.use_fore_fixed = True
@@ -167,10 +178,40 @@ class DepthHoldMode(Mode):
             t.depth_rate = self.depth_rate()
             t.pitch = self.pitch_target()
 
+    def _descent_assist(self, err: float, closing: float) -> None:
+        """Too shallow by more than descent_assist.error_m, with the bow planes full down (or the
+        large depth change's dive) and not coming down at the closing rate, for after_s: a light
+        vehicle the planes cannot push down at this speed (their force goes with u^2; at 0.8 m/s
+        the envelope's 57 N light vehicle rose with its planes full down and its nose 9 deg down).
+        The speed goes up to descent_assist.speed_mps until the error is half of error_m. The VBS
+        is not filled for it: a vehicle made heavy on the way down arrives heavy over the seabed."""
+        ap = self.ap
+        if not self.assist_on or self.speed >= self.assist_speed:
+            self._stuck_s = 0.0
+            if self.speeding_up:
+                self.speeding_up = False
+            return
+        if self.speeding_up:
+            if err < 0.5 * self.assist_err:
+                self.speeding_up = False
+                self._stuck_s = 0.0
+                ap.note(f"descended: back to {self.speed:.1f} m/s")
+            return
+        if err > self.assist_err and closing <= self.gate_rate:
+            self._stuck_s += self._dt
+            if self._stuck_s >= self.assist_after:
+                self.speeding_up = True
+                ap.note(f"cannot descend at {self.speed:.1f} m/s ({err:.1f} m too shallow, not closing):"
+                        f" speeding up to {self.assist_speed:.1f} m/s")
+        else:
+            self._stuck_s = 0.0
+
     def pitch_target(self) -> float:
         return self.pitch
 
     def speed_target(self) -> float:
+        if self.speeding_up and self.speed < self.assist_speed:
+            return self.assist_speed
         return self.speed
 
     def manoeuvring(self) -> bool:
@@ -194,6 +235,7 @@ class DepthHoldMode(Mode):
         t.use_heading = True
         t.heading = self.heading
         t.planes_enabled = self.use_planes
+        self._dt = dt
         self.control_depth(self.depth_target(now_us, dt))
 
 
@@ -236,6 +278,8 @@ class AltitudeHoldMode(DepthHoldMode):
         self.pitch_lag_s = g["pitch_lag_s"]
         self.pitch_rate = g["pitch_rate_deg_s"] * DEG
         self.max_dive = g["max_dive_deg"] * DEG
+        self.dive_frac = g["dive_fraction"]
+        self.dive_floor = g["dive_floor_deg"] * DEG
         self.gate_pitch = g["gate_pitch_deg"] * DEG
         self.descent_lead = g["descent_lead"]
         self.lookahead = g["depth_to_pitch_m"]
@@ -272,6 +316,8 @@ class AltitudeHoldMode(DepthHoldMode):
     def speed_target(self) -> float:
         if self.guidance and self.terrain_state == 1 and self.speed > self.slow_speed:
             return self.slow_speed
+        if self.terrain_state == 0:
+            return super().speed_target()
         return self.speed
 
     def descending(self) -> bool:
@@ -345,8 +391,20 @@ class AltitudeHoldMode(DepthHoldMode):
     def dive_rate(self) -> float:
         """The fastest the vehicle descends at its steepest dive (m/s)."""
         u = self.ap.ctl.speed_filt if self.ap.ctl.speed_filt > 0.1 else 0.1
-        g = self.max_climb(u)
-        return u * math.sin(g if g < self.max_dive else self.max_dive)
+        return u * math.sin(self.max_dive_at(self.max_climb(u)))
+
+    def max_dive_at(self, gmax: float) -> float:
+        """The steepest dive (rad) at a speed whose steepest pitch is ``gmax``: dive_fraction of it,
+        but at least dive_floor_deg and at most max_dive_deg, never beyond ``gmax``. Only a fast
+        vehicle dives steeper than the floor: the pull-out at the foot of a slope needs authority
+        to spare, and a light vehicle needs its bow planes to push it down as well (at 1.2 m/s a
+        25 deg dive limit took the vehicle 33 m high over a -20 deg slope, where 15 deg gave 7 m)."""
+        d = self.dive_frac * gmax
+        if d < self.dive_floor:
+            d = self.dive_floor
+        if d > self.max_dive:
+            d = self.max_dive
+        return d if d < gmax else gmax
 
     def max_climb(self, u: float) -> float:
         """The steepest pitch (rad) the vehicle can hold at speed u: the stern planes' moment goes
@@ -378,7 +436,7 @@ class AltitudeHoldMode(DepthHoldMode):
         # parallel to the seabed, plus a climb (dive) toward the set point over depth_to_pitch_m
         slope = ter.slope if ter.slope_valid else 0.0
         pitch = math.atan(-slope) + math.atan((depth - best) / self.lookahead)
-        dive = gmax if gmax < self.max_dive else self.max_dive
+        dive = self.max_dive_at(gmax)
         self.guide_pitch = gmax if pitch > gmax else (-dive if pitch < -dive else pitch)
         dr = self._dive_rate = self.dive_rate()
         if ter.slope_valid:

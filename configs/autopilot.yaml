@@ -34,6 +34,13 @@ gain_schedule:
   max_scale: 4.0
   speed_tau_s: 5.0
 large_depth_change: {threshold_m: 50.0, hysteresis_m: 2.0, pitch_deg: 45.0}
+descent_assist:
+  # too shallow, the bow planes full down and not coming down: a light vehicle the planes cannot
+  # push down at this speed (force ~ u^2) speeds up, never the VBS filled for it (docs/guidance.md)
+  enabled: true
+  speed_mps: 1.2                # the speed it goes up to (below it only); back once the error is half of error_m
+  error_m: 3.0                  # too shallow by more than this ...
+  after_s: 10.0                 # ... with the planes full down and not descending, this long
 waypoints: {hit_radius_lengths: 2.0, close_radius_lengths: 4.0}
 altitude:
   floor_m: 3.0
@@ -62,8 +69,11 @@ terrain:
   pitch_lag_s: 3.0              # the pitch loop answers after this ...
   pitch_rate_deg_s: 1.0         # ... and turns at this rate (Fig. 3.14: 10 deg in about 15 s): paths
                                 #   over the terrain ahead are planned with these turns
-  max_dive_deg: 15.0            # never steeper nose down: a descent must end in a pull-up the forward
+  max_dive_deg: 25.0            # never steeper nose down: a descent must end in a pull-up the forward
                                 #   sounder has seen room for (a steeper falling seabed is followed late)
+  dive_fraction: 0.55           # dives at most this fraction of the steepest pitch at the speed ...
+  dive_floor_deg: 15.0          # ... but up to this whatever the speed, the planes permitting (25 deg
+                                #   from 1.6 m/s, 15 deg at 1.2, the planes' 11.6 deg at 0.8)
   gate_pitch_deg: 2.0           # pitch this far from the guidance's: a manoeuvre for the VBS (vbs.manoeuvre_gate)
   descent_lead: 0.5             # the depth loop's set point at most as far below the vehicle as gives half a
                                 #   full plane from its P term (2.5 m at 1.5 m/s, 0.7 m at 0.8); climbs are not limited

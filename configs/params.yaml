@@ -23,6 +23,10 @@ parameters:
   LDC_THRESH_M: large_depth_change.threshold_m
   LDC_HYST_M: large_depth_change.hysteresis_m
   LDC_PITCH_DEG: large_depth_change.pitch_deg
+  DSC_ENABLE: descent_assist.enabled
+  DSC_SPEED: descent_assist.speed_mps
+  DSC_ERR_M: descent_assist.error_m
+  DSC_AFTER_S: descent_assist.after_s
   WP_HIT_L: waypoints.hit_radius_lengths
   WP_CLOSE_L: waypoints.close_radius_lengths
   ALT_FLOOR_M: altitude.floor_m
@@ -43,6 +47,8 @@ parameters:
   TERR_PITCH_LAG: terrain.pitch_lag_s
   TERR_PITCH_RATE: terrain.pitch_rate_deg_s
   TERR_MAX_DIVE: terrain.max_dive_deg
+  TERR_DIVE_FRAC: terrain.dive_fraction
+  TERR_DIVE_FLOOR: terrain.dive_floor_deg
   TERR_GATE_PITCH: terrain.gate_pitch_deg
   TERR_DESC_LEAD: terrain.descent_lead
   TERR_D2P_M: terrain.depth_to_pitch_m

@@ -45,6 +45,11 @@ large_depth_change:
   threshold_m: {type: float, unit: m, min: 1.0, max: 10000.0, doc: "Depth error beyond which the vehicle points at the depth (Section 3.4: 50 m)"}
   hysteresis_m: {type: float, unit: m, min: 0.0, max: 100.0, doc: "The strategy ends when the error is below threshold - hysteresis"}
   pitch_deg: {type: float, unit: deg, min: 1.0, max: 80.0, doc: "Pitch held meanwhile, bow planes neutral (Section 3.4: 45 deg)"}
+descent_assist:
+  enabled: {type: bool, doc: "Depth and altitude keeping: too shallow with the bow planes full down (or the large depth change's dive) and not descending, the vehicle speeds up: the planes' force goes with u^2"}
+  speed_mps: {type: float, unit: m/s, min: 0.1, max: 5.0, doc: "The speed it goes up to (a set speed below it only); back to the set speed once the error is half of error_m"}
+  error_m: {type: float, unit: m, min: 0.1, max: 1000.0, doc: "Too shallow by more than this ..."}
+  after_s: {type: float, unit: s, min: 0.0, max: 600.0, doc: "... with the planes full down and not descending at vbs.manoeuvre_gate.closing_rate_mps, this long"}
 waypoints:
   hit_radius_lengths: {type: float, unit: L, min: 0.1, max: 100.0, doc: "r0 in vehicle lengths (Section 3.5: 2)"}
   close_radius_lengths: {type: float, unit: L, min: 0.1, max: 1000.0, doc: "r1, the close-enough radius with the moving-away test, in vehicle lengths"}
@@ -67,7 +72,9 @@ terrain:
   max_pitch_deg: {type: float, unit: deg, min: 1.0, max: 60.0, doc: "Steepest pitch the planes can hold at the reference speed (its sine scales with u^2)"}
   pitch_lag_s: {type: float, unit: s, min: 0.0, max: 120.0, doc: "The pitch loop answers after this (paths over terrain are planned with it)"}
   pitch_rate_deg_s: {type: float, unit: deg/s, min: 0.05, max: 30.0, doc: "Rate at which the pitch loop turns (paths over terrain are planned with it)"}
-  max_dive_deg: {type: float, unit: deg, min: 1.0, max: 60.0, doc: "Steepest nose-down pitch the guidance orders"}
+  max_dive_deg: {type: float, unit: deg, min: 1.0, max: 60.0, doc: "Steepest nose-down pitch the guidance orders, whatever the speed"}
+  dive_fraction: {type: float, min: 0.1, max: 1.0, doc: "... and at most this fraction of the steepest pitch the planes hold at the speed (max_pitch_deg scaled with u^2): a pull-out at the foot of a slope needs authority to spare"}
+  dive_floor_deg: {type: float, unit: deg, min: 0.0, max: 60.0, doc: "... but dives up to this whatever the speed, the planes permitting (the steepest pitch at the speed)"}
   gate_pitch_deg: {type: float, unit: deg, min: 0.1, max: 45.0, doc: "Pitch this far from the guidance's set point is a manoeuvre for the VBS's gate"}
   descent_lead: {type: float, min: 0.1, max: 10.0, doc: "Under guidance the depth loop sees a set point at most as far below the vehicle as makes its P term this fraction of the plane limit (a carrot; the loop then does not integrate): a vehicle far above its set point descends at the guidance's dive, not with its bow planes pinned down and its integrator winding"}
   depth_to_pitch_m: {type: float, unit: m, min: 1.0, max: 1000.0, doc: "A depth error e adds atan(e / this) to the pitch set point"}

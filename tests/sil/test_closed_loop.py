@@ -390,3 +390,26 @@ def test_a_wall_too_tall_to_climb_stops_the_vehicle_short_of_it():
     assert any(n.startswith("terrain ahead cannot be cleared") and n.endswith("stop and climb") for n in notes)
     assert loop.plant.seabed_contact_us == 0 and loop.plant.seabed_clearance_min > 3.0
     assert loop.ap.vbs.blow and loop.ap.mode is loop.ap.surface_mode
+
+
+def test_a_light_vehicle_too_slow_to_descend_speeds_up():
+    """descent_assist: at 0.8 m/s the 57 N light vehicle cannot dive on its planes (their force goes
+    with u^2): over a -10 deg slope it rose with its planes full down and its nose 9 deg down, to
+    100 m above the seabed. Too shallow by 3 m and not closing for 10 s, it speeds up to 1.2 m/s,
+    follows the slope down and goes back to 0.8 m/s once there (no VBS: the planes alone)."""
+    bed = {"azimuth_deg": 0.0, "components": [{"type": "flat", "depth": 300.0},
+                                              {"type": "incline", "slope_deg": -10.0, "start": 150.0, "end": 350.0}]}
+    loop = InProcessLoop(plant_overrides={"plant": {"initial": {"position_ned": [0.0, 0.0, 292.0],
+                                                                "body_velocity": [0.8, 0.0, 0.0], "thrust": 20.0}},
+                                          "environment": {"seabed": bed}})
+    loop.at(DT, lambda lp: lp.ap.hold_altitude(8.0, 0.0, 0.8))
+    r = loop.run(600.0)
+    notes = [n for _, n in loop.ap.notes]
+    assert any(n.startswith("cannot descend at 0.8 m/s") and "speeding up to 1.2 m/s" in n for n in notes), notes
+    assert "descended: back to 0.8 m/s" in notes
+    t, alt = r.col("t"), r.col("seabed") - r.col("depth")
+    assert alt.min() > 3.0                             # never below the floor on the way down
+    # it was 100 m above the seabed; now it peaks about 8 m high (16.2 m measured): the speed-up
+    # waits for 3 m of error not closing for 10 s, and 1.2 m/s dives at 15 deg onto a 10 deg slope
+    assert alt[t > 100.0].max() < 20.0, alt.max()
+    assert abs(r.col("u")[-1] - 0.8) < 0.05            # and back at its set speed
