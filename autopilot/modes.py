@@ -186,7 +186,9 @@ class DepthHoldMode(Mode):
         The speed goes up to descent_assist.speed_mps until the error is half of error_m. The VBS
         is not filled for it: a vehicle made heavy on the way down arrives heavy over the seabed."""
         ap = self.ap
-        if not self.assist_on or self.speed >= self.assist_speed:
+        if not self.assist_on or self.speed >= self.assist_speed or self.speed <= 0.0 or not self.use_planes:
+            # a hover (speed 0) or the planes off (VBS-only depth control, Figs. 5.21-5.26) is
+            # not a vehicle short of plane authority
             self._stuck_s = 0.0
             if self.speeding_up:
                 self.speeding_up = False
