@@ -103,16 +103,20 @@ class DepthHoldMode(Mode):
         self.pitch = 0.0
         self.use_planes = True
         self.large_change = False
-        self.speeding_up = False       # descent_assist: too shallow and not coming down at this speed
+        self.speeding_up = 0           # speed_assist: +1 too shallow, -1 too deep, the planes short at this speed
         self._stuck_s = 0.0
         self._dt = 0.0
 
     def configure(self, cfg: dict) -> None:
-        da = cfg["descent_assist"]
+        da = cfg["speed_assist"]
         self.assist_on = da["enabled"]
-        self.assist_speed = da["speed_mps"]
+        self.descend_speed = da["descend_speed_mps"]
         self.assist_err = da["error_m"]
         self.assist_after = da["after_s"]
+        self.climb_speed = da["climb_speed_mps"]
+        self.climb_planes = da["climb_planes"]
+        self.climb_after = da["climb_after_s"]
+        self.release_planes = da["release_planes"]
         c = cfg["large_depth_change"]
         self.threshold = c["threshold_m"]
         self.hysteresis = c["hysteresis_m"]
@@ -125,7 +129,7 @@ class DepthHoldMode(Mode):
 
     def enter(self, now_us: int) -> None:
         self.large_change = False
-        self.speeding_up = False
+        self.speeding_up = 0
         self._stuck_s = 0.0
 
     def clamp_depth(self, d: float) -> float:
@@ -165,7 +169,7 @@ class DepthHoldMode(Mode):
         t.lift = err < 0.0 and closing <= self.gate_rate and ap.ctl.alpha_f >= 0.95 * ap.ctl.fin_limit
         if t.lift:
             t.manoeuvre = False
-        self._descent_assist(err, closing)
+        self._speed_assist(err, closing)
         if self.large_change:
             t.use_depth = False
             t.use_fore_fixed = True
@@ -178,33 +182,66 @@ class DepthHoldMode(Mode):
             t.depth_rate = self.depth_rate()
             t.pitch = self.pitch_target()
 
-    def _descent_assist(self, err: float, closing: float) -> None:
-        """Too shallow by more than descent_assist.error_m, with the bow planes full down (or the
-        large depth change's dive) and not coming down at the closing rate, for after_s: a light
-        vehicle the planes cannot push down at this speed (their force goes with u^2; at 0.8 m/s
-        the envelope's 57 N light vehicle rose with its planes full down and its nose 9 deg down).
-        The speed goes up to descent_assist.speed_mps until the error is half of error_m. The VBS
-        is not filled for it: a vehicle made heavy on the way down arrives heavy over the seabed."""
+    def _speed_assist(self, err: float, closing: float) -> None:
+        """The planes' force goes with u^2: where they cannot move the vehicle at its set speed,
+        it speeds up (speed_assist; each change a note).
+
+        - Too shallow by more than error_m and not closing for after_s: a light vehicle its
+          planes cannot push down (at 0.8 m/s the envelope's 57 N light vehicle rose with its
+          planes full down and its nose 9 deg down). Up to descend_speed_mps, back once the error
+          is half of error_m. The VBS is not filled for it: a vehicle made heavy on the way down
+          arrives heavy over the seabed.
+        - Too deep with the bow planes lifting at climb_planes of their limit or more for
+          climb_after_s, and the VBS unable to lift (off, held by a fault, or its tanks at their
+          lightest): a heavy vehicle the planes alone will not hold. Up to climb_speed_mps, early:
+          56 kg taken on with the VBS off sank onto the seabed at 1.5 m/s, and sped up only once
+          the planes were pinned it could not accelerate (a heavy vehicle flies at a high angle of
+          attack, its drag eating the thrust); sped up at 70 % it held. Back once within half of
+          error_m with the bow planes at most release_planes of their limit at the set speed (the
+          angle now x (u/u_set)^2) for after_s."""
         ap = self.ap
-        if not self.assist_on or self.speed >= self.assist_speed or self.speed <= 0.0 or not self.use_planes:
+        if not self.assist_on or self.speed <= 0.0 or not self.use_planes:
             # a hover (speed 0) or the planes off (VBS-only depth control, Figs. 5.21-5.26) is
             # not a vehicle short of plane authority
             self._stuck_s = 0.0
-            if self.speeding_up:
-                self.speeding_up = False
+            self.speeding_up = 0
             return
-        if self.speeding_up:
+        lim = ap.ctl.fin_limit
+        af = ap.ctl.alpha_f
+        if self.speeding_up > 0:
             if err < 0.5 * self.assist_err:
-                self.speeding_up = False
+                self.speeding_up = 0
                 self._stuck_s = 0.0
                 ap.note(f"descended: back to {self.speed:.1f} m/s")
             return
-        if err > self.assist_err and closing <= self.gate_rate:
+        if self.speeding_up < 0:
+            u = ap.ctl.speed_filt
+            k = (u / self.speed) ** 2 if u > self.speed else 1.0
+            if err > -0.5 * self.assist_err and af * k <= self.release_planes * lim:
+                self._stuck_s += self._dt
+                if self._stuck_s >= self.assist_after:
+                    self.speeding_up = 0
+                    self._stuck_s = 0.0
+                    ap.note(f"the planes hold the vehicle again: back to {self.speed:.1f} m/s")
+            else:
+                self._stuck_s = 0.0
+            return
+        if err > self.assist_err and closing <= self.gate_rate and self.speed < self.descend_speed:
             self._stuck_s += self._dt
             if self._stuck_s >= self.assist_after:
-                self.speeding_up = True
+                self.speeding_up = 1
+                self._stuck_s = 0.0
                 ap.note(f"cannot descend at {self.speed:.1f} m/s ({err:.1f} m too shallow, not closing):"
-                        f" speeding up to {self.assist_speed:.1f} m/s")
+                        f" speeding up to {self.descend_speed:.1f} m/s")
+        elif err < 0.0 and af >= self.climb_planes * lim and self.speed < self.climb_speed \
+                and not ap.vbs.can_lift(ap.sensors):
+            self._stuck_s += self._dt
+            if self._stuck_s >= self.climb_after:
+                self.speeding_up = -1
+                self._stuck_s = 0.0
+                ap.note(f"the planes alone will not hold the vehicle at {self.speed:.1f} m/s (bow planes at"
+                        f" {af / lim * 100.0:.0f} %, too deep, the VBS cannot lift): speeding up to"
+                        f" {self.climb_speed:.1f} m/s")
         else:
             self._stuck_s = 0.0
 
@@ -212,8 +249,10 @@ class DepthHoldMode(Mode):
         return self.pitch
 
     def speed_target(self) -> float:
-        if self.speeding_up and self.speed < self.assist_speed:
-            return self.assist_speed
+        if self.speeding_up > 0 and self.speed < self.descend_speed:
+            return self.descend_speed
+        if self.speeding_up < 0 and self.speed < self.climb_speed:
+            return self.climb_speed
         return self.speed
 
     def manoeuvring(self) -> bool:

@@ -251,6 +251,14 @@ class VbsControl:
             for pid in (self.depth_pid, self.pitch_pid, self.fore_pi, self.aft_p, self.guard_fore, self.guard_aft):
                 pid.reset(0.0)
 
+    def can_lift(self, s: object) -> bool:
+        """Whether the VBS can make the vehicle lighter now: a strategy that moves ballast, not
+        held by a fault (planes_only), and a tank not yet at its lightest."""
+        if self.strategy in ("off", "mass") or self.hold:
+            return False
+        lim = self.mass_limit - 0.5
+        return any(t.mass_of(s.tank_water[i]) > -lim for i, t in enumerate(self.tanks))
+
     def set_masses(self, fore: float, aft: float) -> None:
         """Mass set points for strategy ``mass`` (kg relative to the reference fill)."""
         self.mass_set[0], self.mass_set[1] = fore, aft

@@ -34,13 +34,19 @@ gain_schedule:
   max_scale: 4.0
   speed_tau_s: 5.0
 large_depth_change: {threshold_m: 50.0, hysteresis_m: 2.0, pitch_deg: 45.0}
-descent_assist:
-  # too shallow, the bow planes full down and not coming down: a light vehicle the planes cannot
-  # push down at this speed (force ~ u^2) speeds up, never the VBS filled for it (docs/guidance.md)
+speed_assist:
+  # the planes' force goes with u^2: where they cannot move the vehicle at its set speed, it speeds
+  # up (docs/guidance.md "Too slow for the planes"); never the VBS filled for a descent
   enabled: true
-  speed_mps: 1.2                # the speed it goes up to (below it only); back once the error is half of error_m
-  error_m: 3.0                  # too shallow by more than this ...
-  after_s: 10.0                 # ... with the planes full down and not descending, this long
+  descend_speed_mps: 1.2        # too shallow by error_m, not closing for after_s: up to this (below it only) ...
+  error_m: 3.0                  # ... back once the error is half of this
+  after_s: 10.0
+  climb_speed_mps: 2.0          # too deep, the bow planes lifting at climb_planes of their limit for
+  climb_planes: 0.7             #   climb_after_s and the VBS unable to lift: up to this (56 kg on the
+  climb_after_s: 3.0            #   planes alone is held at 2.0 m/s, not at 1.5) ...
+  release_planes: 0.3           # ... back once they would be at most this at the set speed, for after_s
+                                #   (0.5 let a vehicle still taking on mass slow down and sink: it could
+                                #   not accelerate again once heavy)
 waypoints: {hit_radius_lengths: 2.0, close_radius_lengths: 4.0}
 altitude:
   floor_m: 3.0

@@ -23,10 +23,14 @@ parameters:
   LDC_THRESH_M: large_depth_change.threshold_m
   LDC_HYST_M: large_depth_change.hysteresis_m
   LDC_PITCH_DEG: large_depth_change.pitch_deg
-  DSC_ENABLE: descent_assist.enabled
-  DSC_SPEED: descent_assist.speed_mps
-  DSC_ERR_M: descent_assist.error_m
-  DSC_AFTER_S: descent_assist.after_s
+  SPA_ENABLE: speed_assist.enabled
+  SPA_DESC_SPD: speed_assist.descend_speed_mps
+  SPA_ERR_M: speed_assist.error_m
+  SPA_AFTER_S: speed_assist.after_s
+  SPA_CLMB_SPD: speed_assist.climb_speed_mps
+  SPA_CLMB_PLN: speed_assist.climb_planes
+  SPA_CLMB_S: speed_assist.climb_after_s
+  SPA_REL_PLN: speed_assist.release_planes
   WP_HIT_L: waypoints.hit_radius_lengths
   WP_CLOSE_L: waypoints.close_radius_lengths
   ALT_FLOOR_M: altitude.floor_m

@@ -13,6 +13,7 @@ autopilot:
   # the thesis' controller: its fixed gains and its altitude keeping (pitch set point 0, the
   # altimeter alone); the envelope scenarios fly today's autopilot
   gain_schedule: {enabled: false}
+  speed_assist: {enabled: false}
   terrain: {guidance: false}
   vbs: {strategy: depth_pitch}
 command: {mode: depth, depth: 1.0, speed: 0.0, use_planes: false}

@@ -18,6 +18,7 @@ autopilot:
   # the thesis' controller: its fixed gains and its altitude keeping (pitch set point 0, the
   # altimeter alone); the envelope scenarios fly today's autopilot
   gain_schedule: {enabled: false}
+  speed_assist: {enabled: false}
   terrain: {guidance: false}
   vbs: {strategy: coupled, trim: {enabled: false}, speed_hold: {enabled: false}}
 command: {mode: depth, depth: 4000.0, speed: 1.5}

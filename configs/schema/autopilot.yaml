@@ -45,11 +45,15 @@ large_depth_change:
   threshold_m: {type: float, unit: m, min: 1.0, max: 10000.0, doc: "Depth error beyond which the vehicle points at the depth (Section 3.4: 50 m)"}
   hysteresis_m: {type: float, unit: m, min: 0.0, max: 100.0, doc: "The strategy ends when the error is below threshold - hysteresis"}
   pitch_deg: {type: float, unit: deg, min: 1.0, max: 80.0, doc: "Pitch held meanwhile, bow planes neutral (Section 3.4: 45 deg)"}
-descent_assist:
-  enabled: {type: bool, doc: "Depth and altitude keeping: too shallow with the bow planes full down (or the large depth change's dive) and not descending, the vehicle speeds up: the planes' force goes with u^2"}
-  speed_mps: {type: float, unit: m/s, min: 0.1, max: 5.0, doc: "The speed it goes up to (a set speed below it only); back to the set speed once the error is half of error_m"}
-  error_m: {type: float, unit: m, min: 0.1, max: 1000.0, doc: "Too shallow by more than this ..."}
-  after_s: {type: float, unit: s, min: 0.0, max: 600.0, doc: "... with the planes full down and not descending at vbs.manoeuvre_gate.closing_rate_mps, this long"}
+speed_assist:
+  enabled: {type: bool, doc: "Depth and altitude keeping: where the planes cannot move the vehicle at its set speed (their force goes with u^2), it speeds up; the thesis scenarios turn it off"}
+  descend_speed_mps: {type: float, unit: m/s, min: 0.1, max: 5.0, doc: "Too shallow by more than error_m and not descending at vbs.manoeuvre_gate.closing_rate_mps for after_s: the speed it goes up to (a set speed below it only)"}
+  error_m: {type: float, unit: m, min: 0.1, max: 1000.0, doc: "The depth error of the descent assist; both assists end within half of it"}
+  after_s: {type: float, unit: s, min: 0.0, max: 600.0, doc: "How long the descent assist waits, and how long the climb assist's release must hold"}
+  climb_speed_mps: {type: float, unit: m/s, min: 0.1, max: 5.0, doc: "Too deep with the bow planes lifting at climb_planes or more for climb_after_s, the VBS unable to lift (off, planes_only, tanks at their lightest): the speed it goes up to"}
+  climb_planes: {type: float, min: 0.1, max: 1.0, doc: "The bow planes' share of their limit, lifting, that starts the climb assist"}
+  climb_after_s: {type: float, unit: s, min: 0.0, max: 600.0, doc: "... held this long"}
+  release_planes: {type: float, min: 0.05, max: 1.0, doc: "The climb assist ends once the bow planes would be at most this share of their limit at the set speed (the angle x (u/u_set)^2) for after_s"}
 waypoints:
   hit_radius_lengths: {type: float, unit: L, min: 0.1, max: 100.0, doc: "r0 in vehicle lengths (Section 3.5: 2)"}
   close_radius_lengths: {type: float, unit: L, min: 0.1, max: 1000.0, doc: "r1, the close-enough radius with the moving-away test, in vehicle lengths"}

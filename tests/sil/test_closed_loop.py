@@ -19,7 +19,7 @@ DT = 0.02
 
 # Chapter 3 is the thesis' controller: its fixed gains and its altitude keeping (pitch set point 0,
 # the altimeter alone). The envelope's additions are tested where they are named (AUTOPILOT_NOW).
-THESIS = {"gain_schedule": {"enabled": False}, "terrain": {"guidance": False}}
+THESIS = {"gain_schedule": {"enabled": False}, "terrain": {"guidance": False}, "speed_assist": {"enabled": False}}
 AUTOPILOT_NOW = {}
 
 
@@ -393,7 +393,7 @@ def test_a_wall_too_tall_to_climb_stops_the_vehicle_short_of_it():
 
 
 def test_a_light_vehicle_too_slow_to_descend_speeds_up():
-    """descent_assist: at 0.8 m/s the 57 N light vehicle cannot dive on its planes (their force goes
+    """speed_assist (descending): at 0.8 m/s the 57 N light vehicle cannot dive on its planes (their force goes
     with u^2): over a -10 deg slope it rose with its planes full down and its nose 9 deg down, to
     100 m above the seabed. Too shallow by 3 m and not closing for 10 s, it speeds up to 1.2 m/s,
     follows the slope down and goes back to 0.8 m/s once there (no VBS: the planes alone)."""
@@ -413,3 +413,34 @@ def test_a_light_vehicle_too_slow_to_descend_speeds_up():
     # waits for 3 m of error not closing for 10 s, and 1.2 m/s dives at 15 deg onto a 10 deg slope
     assert alt[t > 100.0].max() < 20.0, alt.max()
     assert abs(r.col("u")[-1] - 0.8) < 0.05            # and back at its set speed
+
+
+def test_a_vehicle_too_heavy_for_its_planes_speeds_up_before_it_sinks():
+    """speed_assist (climbing): 56 kg (the VBS's whole capacity) taken on at 0.14 kg/s with the VBS
+    off. At 1.5 m/s the planes alone cannot carry it: without the assist, this run sank to 0.33 m
+    over the seabed (the min-altitude failsafe); sped up only once the planes were pinned, the
+    vehicle could not accelerate (a heavy vehicle flies at a high angle of attack). With the bow
+    planes at 70 % for 3 s it speeds up to 2.0 m/s, where the planes hold it, and stays there while
+    the mass is aboard."""
+    bed = {"azimuth_deg": 0.0, "components": [{"type": "flat", "depth": 300.0}]}
+    loop = InProcessLoop(plant_overrides={"plant": {"initial": {"position_ned": [0.0, 0.0, 290.0],
+                                                                "body_velocity": [1.5, 0.0, 0.0], "thrust": 70.6}},
+                                          "environment": {"seabed": bed}})
+    loop.at(DT, lambda lp: lp.ap.hold_altitude(10.0, 0.0, 1.5))
+
+    def take_on(lp):
+        lp.plant.payload_rate[lp.plant.payload_names.index("cable")] = 0.14
+
+    def stop(lp):
+        lp.plant.payload_rate[lp.plant.payload_names.index("cable")] = 0.0
+
+    loop.at(50.0, take_on)
+    loop.at(450.0, stop)
+    r = loop.run(600.0)
+    notes = [n for _, n in loop.ap.notes]
+    assert any(n.startswith("the planes alone will not hold the vehicle at 1.5 m/s") for n in notes), notes
+    alt = r.col("seabed") - r.col("depth")
+    assert alt.min() > 5.0, alt.min()                  # it was on the seabed; measured 7.4 m
+    assert not loop.ap.failsafes.latched
+    assert abs(r.col("u")[-1] - 2.0) < 0.05            # 56 kg still aboard: it keeps the speed
+    assert not any(n.startswith("the planes hold the vehicle again") for n in notes)
