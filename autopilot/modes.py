@@ -196,7 +196,7 @@ class DepthHoldMode(Mode):
           lightest): a heavy vehicle the planes alone will not hold. Up to climb_speed_mps, early:
           56 kg taken on with the VBS off sank onto the seabed at 1.5 m/s, and sped up only once
           the planes were pinned it could not accelerate (a heavy vehicle flies at a high angle of
-          attack, its drag eating the thrust); sped up at 70 % it held. Back once within half of
+          attack, its drag eating the thrust); sped up at 80 % it held. Back once within half of
           error_m with the bow planes at most release_planes of their limit at the set speed (the
           angle now x (u/u_set)^2) for after_s."""
         ap = self.ap

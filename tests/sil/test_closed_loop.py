@@ -420,7 +420,7 @@ def test_a_vehicle_too_heavy_for_its_planes_speeds_up_before_it_sinks():
     off. At 1.5 m/s the planes alone cannot carry it: without the assist, this run sank to 0.33 m
     over the seabed (the min-altitude failsafe); sped up only once the planes were pinned, the
     vehicle could not accelerate (a heavy vehicle flies at a high angle of attack). With the bow
-    planes at 70 % for 3 s it speeds up to 2.0 m/s, where the planes hold it, and stays there while
+    planes at 80 % for 3 s it speeds up to 2.0 m/s, where the planes hold it, and stays there while
     the mass is aboard."""
     bed = {"azimuth_deg": 0.0, "components": [{"type": "flat", "depth": 300.0}]}
     loop = InProcessLoop(plant_overrides={"plant": {"initial": {"position_ned": [0.0, 0.0, 290.0],
