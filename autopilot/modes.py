@@ -167,9 +167,9 @@ class DepthHoldMode(Mode):
         # made heavier while its planes push down arrives heavy at its depth, over the seabed
         # (the envelope sweep at 0.8 m/s: 6 m past the set point, onto the seabed)
         t.lift = err < 0.0 and closing <= self.gate_rate and ap.ctl.alpha_f >= 0.95 * ap.ctl.fin_limit
+        self._speed_assist(err, closing)
         if t.lift:
             t.manoeuvre = False
-        self._speed_assist(err, closing)
         if self.large_change:
             t.use_depth = False
             t.use_fore_fixed = True
@@ -191,14 +191,15 @@ class DepthHoldMode(Mode):
           planes full down and its nose 9 deg down). Up to descend_speed_mps, back once the error
           is half of error_m. The VBS is not filled for it: a vehicle made heavy on the way down
           arrives heavy over the seabed.
-        - Too deep with the bow planes lifting at climb_planes of their limit or more for
-          climb_after_s, and the VBS unable to lift (off, held by a fault, or its tanks at their
-          lightest): a heavy vehicle the planes alone will not hold. Up to climb_speed_mps, early:
-          56 kg taken on with the VBS off sank onto the seabed at 1.5 m/s, and sped up only once
-          the planes were pinned it could not accelerate (a heavy vehicle flies at a high angle of
-          attack, its drag eating the thrust); sped up at 80 % it held. Back once within half of
-          error_m with the bow planes at most release_planes of their limit at the set speed (the
-          angle now x (u/u_set)^2) for after_s."""
+        - Too deep, not closing, with the bow planes lifting at climb_planes of their limit or more
+          for climb_after_s, and the VBS unable to lift (off, held by a fault, or its tanks at
+          their lightest): a heavy vehicle the planes alone will not hold, or a climb they cannot
+          hold at this speed. Up to climb_speed_mps, early: 56 kg taken on with the VBS off sank
+          onto the seabed at 1.5 m/s, and sped up only once the planes were pinned it could not
+          accelerate (a heavy vehicle flies at a high angle of attack, its drag eating the
+          thrust); sped up at 80 % after 6 s it held. Back once within half of error_m, with the
+          bow planes at most release_planes of their limit at the set speed (the angle now x
+          (u/u_set)^2) and the path holdable at it (``holds_at``), for after_s."""
         ap = self.ap
         if not self.assist_on or self.speed <= 0.0 or not self.use_planes:
             # a hover (speed 0) or the planes off (VBS-only depth control, Figs. 5.21-5.26) is
@@ -217,7 +218,7 @@ class DepthHoldMode(Mode):
         if self.speeding_up < 0:
             u = ap.ctl.speed_filt
             k = (u / self.speed) ** 2 if u > self.speed else 1.0
-            if err > -0.5 * self.assist_err and af * k <= self.release_planes * lim:
+            if err > -0.5 * self.assist_err and af * k <= self.release_planes * lim and self.holds_at(self.speed):
                 self._stuck_s += self._dt
                 if self._stuck_s >= self.assist_after:
                     self.speeding_up = 0
@@ -234,7 +235,7 @@ class DepthHoldMode(Mode):
                 ap.note(f"cannot descend at {self.speed:.1f} m/s ({err:.1f} m too shallow, not closing):"
                         f" speeding up to {self.descend_speed:.1f} m/s")
         elif err < 0.0 and af >= self.climb_planes * lim and self.speed < self.climb_speed \
-                and not ap.vbs.can_lift(ap.sensors):
+                and closing <= self.gate_rate and not ap.vbs.can_lift(ap.sensors):
             self._stuck_s += self._dt
             if self._stuck_s >= self.climb_after:
                 self.speeding_up = -1
@@ -244,6 +245,10 @@ class DepthHoldMode(Mode):
                         f" {self.climb_speed:.1f} m/s")
         else:
             self._stuck_s = 0.0
+
+    def holds_at(self, u: float) -> bool:
+        """Whether the path being flown can be held at speed u (subclasses: terrain guidance)."""
+        return True
 
     def pitch_target(self) -> float:
         return self.pitch
@@ -360,6 +365,18 @@ class AltitudeHoldMode(DepthHoldMode):
         if self.terrain_state == 0:
             return super().speed_target()
         return self.speed
+
+    def holds_at(self, u: float) -> bool:
+        """Under guidance, the pitch flown and the seabed's slope both within 80 % of the steepest
+        pitch at speed u: a climb assist that ended on a 30 deg slope at 0.8 m/s (the planes'
+        angle there said nothing of the stern planes' authority) left the vehicle unable to hold
+        the climb, and it braked to 0.09 m over the seabed in the stop-and-climb."""
+        if not self.guiding():
+            return True
+        g = 0.8 * self.max_climb(u)
+        ter = self.ap.terrain
+        slope = abs(math.atan(ter.slope)) if ter.slope_valid else 0.0
+        return abs(self.ap.sensors.pitch) <= g and slope <= g
 
     def descending(self) -> bool:
         """Under guidance, over a seabed falling more than 3 deg: a vehicle made heavy on the way

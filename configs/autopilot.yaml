@@ -43,7 +43,7 @@ speed_assist:
   after_s: 10.0
   climb_speed_mps: 2.0          # too deep, the bow planes lifting at climb_planes of their limit for
   climb_planes: 0.8             #   climb_after_s and the VBS unable to lift: up to this (56 kg on the
-  climb_after_s: 3.0            #   planes alone is held at 2.0 m/s, not at 1.5) ...
+  climb_after_s: 6.0            #   planes alone is held at 2.0 m/s, not at 1.5) ...
   release_planes: 0.3           # ... back once they would be at most this at the set speed, for after_s
                                 #   (0.5 let a vehicle still taking on mass slow down and sink: it could
                                 #   not accelerate again once heavy)

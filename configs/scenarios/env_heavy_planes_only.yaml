@@ -31,10 +31,10 @@ checks:
   - {metric: task_mode_p99_us, kind: max, limit: 1000.0}
   # the envelope's bounds: never on the seabed, never below the altitude floor (3 m)
   - {metric: seabed_contact_s, kind: max, limit: 0.0}
-  - {metric: seabed_clearance_min_m, kind: min, limit: 3.0}   # measured 6.48 m
-  - {metric: altitude_rms_m, kind: max, limit: 0.93}   # measured 0.69 m, +20 % +0.1
-  # measured 0.422 m/s: the vehicle flies at 2.0 m/s for the rest of the run on purpose (a note says
+  - {metric: seabed_clearance_min_m, kind: min, limit: 3.0}   # measured 5.85 m
+  - {metric: altitude_rms_m, kind: max, limit: 1.03}   # measured 0.77 m, +20 % +0.1
+  # measured 0.421 m/s: the vehicle flies at 2.0 m/s for the rest of the run on purpose (a note says
   # so), against the 1.5 m/s commanded; the limit is that, not speed control failing: +10 %
   - {metric: speed_rms_err_mps, kind: max, limit: 0.47}
-  - {metric: energy_total_kj, kind: max, limit: 617.0}   # measured 536 kJ, +15 % +1
+  - {metric: energy_total_kj, kind: max, limit: 620.0}   # measured 538 kJ, +15 % +1
   - {metric: failsafe_first, kind: equals, value: none}
