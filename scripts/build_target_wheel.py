@@ -49,7 +49,7 @@ dependencies = [
 ]
 
 [project.scripts]
-auv-autopilot = "autopilot.cli:main"
+auv-autopilot = "autopilot.__main__:console"
 
 [tool.setuptools]
 packages = {{ find = {{ include = ["autopilot*", "configs*"] }} }}

@@ -61,6 +61,7 @@ def test_wakeup_latency_is_written_and_held(tmp_path, monkeypatch):
     assert "not writable" in rt.hold_wakeup_latency(0, str(dev))
 
 
+@pytest.mark.slow
 def test_wakeup_latency_on_the_command_line(tmp_path):
     """Out of range: exit 2 naming the option. Where this machine has the device and allows it, the
     autopilot's status reports the request held (a 1 s real-time run with no plant: exit 3)."""

@@ -33,6 +33,7 @@ def target_venv(tmp_path_factory):
     return venv, tmp
 
 
+@pytest.mark.slow
 def test_installs_without_the_simulator(target_venv):
     venv, tmp = target_venv
     r = subprocess.run([str(venv / "bin/python"), "-m", "pip", "list", "--format", "freeze"], capture_output=True,
@@ -49,11 +50,14 @@ def test_installs_without_the_simulator(target_venv):
                         "print(autopilot.core.__file__)"], capture_output=True, text=True, cwd=tmp, timeout=60)
     assert r.returncode == 0, r.stderr
     assert str(venv) in r.stdout
-    r = subprocess.run([str(venv / "bin/python"), "-m", "autopilot", "check-config"], capture_output=True, text=True,
-                       cwd=tmp, timeout=60)
-    assert r.returncode == 0 and "ok (9 tasks at 50 Hz)" in r.stdout, r.stderr
+    # the console script the systemd unit runs, and python -m: the same command
+    for cmd in ([str(venv / "bin/auv-autopilot")], [str(venv / "bin/python"), "-m", "autopilot"]):
+        r = subprocess.run(cmd + ["check-config"], capture_output=True, text=True, cwd=tmp, timeout=60)
+        assert r.returncode == 0 and "ok (9 tasks at 50 Hz)" in r.stdout, (cmd, r.stderr)
+    assert not (venv / "bin/auv-plant").exists() and not (venv / "bin/auv-sil").exists()
 
 
+@pytest.mark.slow
 def test_target_autopilot_flies_the_simulated_plant(target_venv):
     venv, tmp = target_venv
     with ProcessGroup(tmp / "logs") as g:
@@ -87,7 +91,25 @@ def test_systemd_unit_runs_commands_the_autopilot_accepts():
     cmds, svc = unit_commands()
     for c in cmds:
         argv = shlex.split(c.replace("\\\n", " "))
-        assert argv[1:3] == ["-m", "autopilot"], argv
-        build_parser().parse_args(argv[3:])          # SystemExit(2) if the unit and the CLI disagree
+        assert argv[0] == "/opt/auv/venv/bin/auv-autopilot", argv     # the target wheel's console script
+        build_parser().parse_args(argv[1:])          # SystemExit(2) if the unit and the CLI disagree
     assert "CAP_SYS_NICE" in svc["AmbientCapabilities"] and svc["RestartPreventExitStatus"] == "2"
     assert os.path.exists(ROOT / "deploy/can0-up.service")
+
+
+def test_console_scripts_are_the_modules_commands():
+    """pyproject's [project.scripts]: each console script is its package's ``python -m``, with the
+    same exit codes (2 for bad arguments)."""
+    import tomllib
+
+    scripts = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]["scripts"]
+    assert scripts == {"auv-autopilot": "autopilot.__main__:console", "auv-plant": "plant_sim.__main__:console",
+                       "auv-sil": "sil.__main__:console", "auv-hil-bridge": "hil_bridge.__main__:console"}
+    bindir = Path(sys.executable).parent
+    for name in scripts:
+        exe = bindir / name
+        assert exe.exists(), f"{exe}: not installed (pip install -e . makes it)"
+        r = subprocess.run([str(exe), "--help"], capture_output=True, text=True, timeout=60)
+        assert r.returncode == 0 and "usage:" in r.stdout, (name, r.stderr)
+        r = subprocess.run([str(exe), "--no-such-option"], capture_output=True, text=True, timeout=60)
+        assert r.returncode == 2, (name, r.returncode, r.stderr)

@@ -21,6 +21,8 @@ import json
 import sys
 import time
 
+import pytest
+
 from autopilot.failsafe import CONTROL_TASKS
 from sil.procs import ProcessGroup
 
@@ -98,6 +100,7 @@ def _control(st: dict) -> dict[str, dict]:
     return {t["name"]: t for t in st["tasks"] if t["name"] in CONTROL_TASKS}
 
 
+@pytest.mark.slow
 def test_flood_at_ten_times_the_frame_rate(tmp_path):
     ref, _ = _fly(tmp_path, "reference", 0)
     # the plant sends 6.4 frames a step at 50 Hz: ~320 frames/s; ten times that

@@ -3,6 +3,7 @@ raises, every frame is counted once, and what the autopilot and the plant do sta
 
 import math
 
+import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
@@ -38,6 +39,7 @@ def test_autopilot_decoder_survives_anything(fs):
     assert all(math.isfinite(x) for x in s.fin + s.tank_p_air + s.tank_water + s.tank_flow)
 
 
+@pytest.mark.slow
 @SETTINGS
 @given(frames)
 def test_plant_node_survives_anything_and_steps_on(fs):
@@ -57,6 +59,7 @@ def test_plant_node_survives_anything_and_steps_on(fs):
         assert 0.0 <= t.cmd.pump_level <= 1.0 and 0.0 <= t.cmd.ff_open <= 1.0
 
 
+@pytest.mark.slow
 @SETTINGS
 @given(frames)
 def test_bridge_forwards_only_the_other_sides_frames(fs):

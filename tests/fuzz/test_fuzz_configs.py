@@ -38,6 +38,7 @@ CASES = [("autopilot", "autopilot.yaml"), ("vehicle", "vehicle.yaml"), ("vbs", "
          ("sensors", "sensors.yaml")]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("kind, fname", CASES)
 @SETTINGS
 @given(data=st.data())

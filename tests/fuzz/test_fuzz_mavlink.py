@@ -91,6 +91,7 @@ def test_garbage_bytes(sess, blobs):
     alive(s)
 
 
+@pytest.mark.slow
 @SETTINGS
 @given(st.lists(messages(), min_size=1, max_size=12))
 def test_messages_with_any_field_values(sess, msgs):

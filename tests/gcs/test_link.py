@@ -193,6 +193,7 @@ REL = mav.MAV_FRAME_GLOBAL_RELATIVE_ALT_INT
 TERRAIN = mav.MAV_FRAME_GLOBAL_TERRAIN_ALT_INT
 
 
+@pytest.mark.slow
 def test_mission_upload_download_set_current_and_reached(session):
     s = session(depth=20.0, speed=2.0)
     items = [(mav.MAV_FRAME_MISSION, mav.MAV_CMD_DO_CHANGE_SPEED, 2.0, 0, 0, 0),
@@ -381,6 +382,7 @@ def test_autopilot_refuses_a_world_readable_key_file(tmp_path):
     assert "lets others read or change the key" in r.stderr and k in r.stderr
 
 
+@pytest.mark.slow
 def test_sil_run_in_real_time_streams_to_a_ground_station(tmp_path):
     """``sil run SCENARIO --realtime --gcs udpout:...``: the station hears the vehicle at the
     configured rates of wall-clock time."""
@@ -440,6 +442,7 @@ def test_serial_endpoint(tmp_path):
         os.close(slave)
 
 
+@pytest.mark.slow
 def test_ground_link_lost_failsafe(session):
     """Once a ground station was heard, its silence beyond failsafe.gcs_timeout_s (wall clock: the
     link's, injected here) latches the gcs failsafe and takes its configured action (here: surface)."""

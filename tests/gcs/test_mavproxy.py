@@ -87,6 +87,7 @@ def _logged(state, text):
     return any(text in f.read_bytes() for f in state.rglob("session.tlog"))
 
 
+@pytest.mark.slow
 def test_mavproxy_session(tmp_path):
     port = free_udp_port()
     state = tmp_path / "mavproxy"

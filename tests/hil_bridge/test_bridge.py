@@ -78,6 +78,7 @@ def receiver(bus, n, out, deadline, cond):
                 cond.notify_all()
 
 
+@pytest.mark.slow
 def test_100k_frames_each_way_in_order_none_lost(two_buses, tmp_path):
     g, sim_spec, target_spec = two_buses
     c = Contract()

@@ -9,9 +9,12 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
+
 ROOT = Path(__file__).resolve().parents[2]
 
 
+@pytest.mark.slow
 def test_hil_real_time_end_to_end(tmp_path):
     out = tmp_path / "o"
     r = subprocess.run([sys.executable, "-m", "sil", "run", str(ROOT / "configs/scenarios/realtime/hil_altitude.yaml"),
@@ -33,6 +36,7 @@ def test_hil_real_time_end_to_end(tmp_path):
     assert all(n.startswith(("overruns", "tick_lateness")) for n in failed), failed
 
 
+@pytest.mark.slow
 def test_hil_ground_link_through_the_bridge(tmp_path):
     """`sil run --hil --gcs EP`: the target autopilot's MAVLink goes to the bridge, which routes it to
     the ground station; the station hears the vehicle at its configured rates."""

@@ -192,6 +192,7 @@ def test_plane_hold_power(make_plant):
     assert p.power["planes_aft"] == 0.0
 
 
+@pytest.mark.slow
 def test_payload_mass_loss(make_plant):
     p = make_plant(vehicle={"payload": [{"name": "cable", "mass": 80.0, "volume_l": 0.0,
                                          "position": [0.0, 0.0, 0.0]}]})

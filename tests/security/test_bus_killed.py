@@ -6,10 +6,13 @@ import json
 import signal
 import sys
 
+import pytest
+
 from sil.procs import ProcessGroup
 from tests.sil.test_kill import progressing
 
 
+@pytest.mark.slow
 def test_both_nodes_say_the_bus_was_lost(tmp_path):
     with ProcessGroup(tmp_path / "logs") as g:
         bus_child, ports = g.start_bus()

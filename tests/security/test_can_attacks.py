@@ -42,6 +42,7 @@ def _say_plant_stopped(rogue):
 _REALTIME = [True]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("realtime", [True, False], ids=["realtime", "lockstep"])
 def test_a_forged_plant_stopped_frame_is_a_lost_plant_not_an_exit(group, realtime):
     """One PLANT_HEARTBEAT with state 3 from any node made `autopilot run` exit 0, in real time and
@@ -112,6 +113,7 @@ bus.shutdown()
 """
 
 
+@pytest.mark.slow
 def test_a_node_answering_plant_time_does_not_take_the_vehicle(group):
     """A node answering each PLANT_TIME with its own AP_SYNC and actuator frames took the vehicle
     over: 10 m to 97 m at ~90 deg pitch, only the min-altitude failsafe reacted. Now the plant

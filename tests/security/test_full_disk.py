@@ -7,9 +7,12 @@ import json
 import os
 import sys
 
+import pytest
+
 from sil.procs import ProcessGroup
 
 
+@pytest.mark.slow
 def test_a_full_disk_is_reported_and_the_run_completes(tmp_path):
     full = {}
     for name in ("plant.asc", "rec.csv", "prog", "ap.json"):

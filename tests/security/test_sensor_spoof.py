@@ -7,6 +7,7 @@ is gated on one side: a seabed falling away faster than any slope is rejected.""
 import json
 import sys
 
+import pytest
 import yaml
 
 import configs
@@ -96,6 +97,7 @@ def test_persistently_implausible_depth_latches_the_sensor_failsafe():
     assert s.depth == 10.0 and s.depth_rejected == 59
 
 
+@pytest.mark.slow
 def test_spoofed_depth_frames_do_not_move_the_vehicle(tmp_path):
     cfg = yaml.safe_load(open(configs.path("autopilot.yaml"), encoding="utf-8"))
     # the plant also sees its own id from another node and reports a bus fault: the bus failsafe

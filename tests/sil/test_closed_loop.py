@@ -13,6 +13,8 @@ import pytest
 from autopilot.guidance import DEPTH, lawnmower
 from sil.lockstep import COLUMNS, InProcessLoop, settle_time
 
+pytestmark = pytest.mark.slow      # closed-loop simulations: pytest -m "not slow" leaves them out
+
 DEG = math.pi / 180.0
 DT = 0.02
 

@@ -19,6 +19,7 @@ import threading
 import time
 from pathlib import Path
 
+import pytest
 import yaml
 
 import configs
@@ -103,6 +104,7 @@ def _run(scenario: Path, out: Path, pause: bool) -> dict:
     return {"metrics": metrics, "pauses": len(pauses), "computing": sum(pauses), "stalled": stalled}
 
 
+@pytest.mark.slow
 def test_a_preempted_autopilot_flies_the_same_in_lockstep(tmp_path):
     sc = _scenario(tmp_path)
     calm = _run(sc, tmp_path / "calm", pause=False)

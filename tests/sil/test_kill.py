@@ -30,6 +30,7 @@ def progressing(path, sim_s=0.0, timeout=60.0):
     raise AssertionError(f"the run did not reach {sim_s} s")
 
 
+@pytest.mark.slow
 def test_plant_killed_autopilot_failsafe_within_half_a_second(group):
     g, bus, tmp = group
     status = tmp / "ap.json"
@@ -48,6 +49,7 @@ def test_plant_killed_autopilot_failsafe_within_half_a_second(group):
     print(f"\nplant killed: the autopilot's failsafe after {st['plant_lost_wall_s']:.3f} s")
 
 
+@pytest.mark.slow
 def test_autopilot_killed_plant_stops_in_lockstep(group):
     g, bus, tmp = group
     ap = g.start("ap", [sys.executable, "-m", "autopilot", "run", "--bus", bus, "--mode", "depth", "--depth", "30",
@@ -61,6 +63,7 @@ def test_autopilot_killed_plant_stops_in_lockstep(group):
     assert "no AP_SYNC" in plant.tail()
 
 
+@pytest.mark.slow
 def test_autopilot_killed_plant_holds_last_commands_in_real_time(group):
     g, bus, tmp = group
     ap = g.start("ap", [sys.executable, "-m", "autopilot", "run", "--bus", bus, "--realtime", "--mode", "manual",
@@ -83,6 +86,7 @@ def test_autopilot_killed_plant_holds_last_commands_in_real_time(group):
     assert tail.max() > 0 and np.allclose(tail, tail[0], atol=1e-6), "the last thrust command is not held"
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("victim", ["plant_sim", "autopilot", "bus"])
 def test_sil_run_reports_a_killed_process(tmp_path, victim):
     import subprocess
@@ -118,6 +122,7 @@ def test_sil_run_reports_a_killed_process(tmp_path, victim):
     assert not mentioning(str(path)), "processes of the run left behind"
 
 
+@pytest.mark.slow
 def test_sil_run_killed_with_9_leaves_nothing_running(tmp_path):
     """``kill -9`` of `sil run` runs no handler of its: its bus, plant and autopilot used to run on
     (the bus forever, with its socket). Each child asks the kernel for SIGTERM when its parent dies

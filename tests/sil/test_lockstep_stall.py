@@ -50,6 +50,7 @@ def reference():
     return _fly(0.0)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("pause_s", [0.6, 3.0])
 def test_pause_leaves_the_flight_identical(reference, pause_s):
     ref, ref_loop = reference
@@ -83,6 +84,7 @@ def test_a_step_sent_twice_is_answered_not_flown_twice(reference):
     assert np.array_equal(got, ref)
 
 
+@pytest.mark.slow
 def test_the_16_bit_step_wraps_without_a_hitch():
     """PLANT_TIME's step is 16 bits (room for its CRC, configs/e2e.py): 65 536 steps are 1311 s at
     50 Hz, and a run goes on across the wrap, every step answered once."""

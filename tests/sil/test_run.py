@@ -40,6 +40,7 @@ def run(args, tmp_path):
                           cwd=tmp_path)
 
 
+@pytest.mark.slow
 def test_run_writes_everything_and_passes(tmp_path, software_bus):
     p = write(tmp_path, SCENARIO)
     out = tmp_path / "out"
@@ -66,6 +67,7 @@ def test_run_writes_everything_and_passes(tmp_path, software_bus):
     assert re.search(r"^short_depth: \d+ of 40 s simulated, \d+x real time$", r.stdout, re.M), r.stdout
 
 
+@pytest.mark.slow
 def test_failed_check_exits_1(tmp_path, software_bus):
     sc = dict(SCENARIO, name="fails", duration_s=5.0,
               checks=[{"metric": "energy_total_kj", "kind": "max", "limit": 0.0}])
@@ -74,6 +76,7 @@ def test_failed_check_exits_1(tmp_path, software_bus):
     assert r.returncode == 1 and "fails: FAILED" in r.stdout
 
 
+@pytest.mark.slow
 def test_bad_scenario_exits_2(tmp_path):
     sc = dict(SCENARIO, duraton_s=5.0)
     r = run([str(write(tmp_path, sc)), "--out", str(tmp_path / "o")], tmp_path)
@@ -86,6 +89,7 @@ def test_bad_scenario_exits_2(tmp_path):
     assert r.returncode == 2 and "vbs.strategy" in r.stderr
 
 
+@pytest.mark.slow
 def test_plant_refusing_its_start_exits_2(tmp_path, software_bus):
     """A scenario that starts the hull inside the seabed passes the schema but not the plant: the
     plant exits 2 naming the key, and so does the harness, with the plant's message."""
@@ -128,6 +132,7 @@ def test_shipped_scenarios_are_valid():
         assert sc["checks"], p
 
 
+@pytest.mark.slow
 def test_unreachable_bus_is_one_line_and_exit_2(tmp_path):
     """A well-formed bus spec that nobody serves is refused before any child starts: one line, exit 2,
     nothing left running (the no_leaked_children fixture). The nodes say the same on their own."""
@@ -184,6 +189,7 @@ BRIEF_CONTACT = {
 }
 
 
+@pytest.mark.slow
 def test_text_checks_and_a_brief_contact_in_the_summary(tmp_path, software_bus):
     out = tmp_path / "out"
     r = run([str(write(tmp_path, BRIEF_CONTACT)), "--out", str(out), "--bus",
@@ -200,6 +206,7 @@ def test_text_checks_and_a_brief_contact_in_the_summary(tmp_path, software_bus):
     assert "Seabed contact" in (out / "report.md").read_text()
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("sig", ["SIGINT", "SIGTERM"])
 def test_ctrl_c_tears_everything_down(tmp_path, sig):
     """SIGINT (Ctrl-C) or SIGTERM (a supervisor, CI) to `sil run` mid-run: exit 1, 'interrupted',
@@ -226,6 +233,7 @@ def test_ctrl_c_tears_everything_down(tmp_path, sig):
     assert not left, f"processes of the interrupted run still alive: {left}"
 
 
+@pytest.mark.slow
 def test_regress_says_how_far_a_metric_drifted(tmp_path):
     """A drift is reported with its figures (baseline, value, allowed), so a CI log tells how far."""
     base = json.loads(configs.path("baselines/fig3.4_speed.json").read_text())

@@ -4,6 +4,8 @@ import csv
 import subprocess
 import sys
 
+import pytest
+
 import configs
 
 
@@ -17,6 +19,7 @@ def rows(path):
         return list(csv.DictReader(fh))
 
 
+@pytest.mark.slow
 def test_grid(tmp_path):
     sc = str(configs.path("scenarios/fig3.4_speed.yaml"))
     r = sweep([sc, "--grid", "autopilot.thrust.kp=300,1000", "--grid", "duration_s=60,80",
@@ -30,6 +33,7 @@ def test_grid(tmp_path):
     assert t[0]["energy_thrust_kj"] != t[2]["energy_thrust_kj"]
 
 
+@pytest.mark.slow
 def test_monte_carlo_is_seeded(tmp_path):
     sc = str(configs.path("scenarios/fig3.8_depth.yaml"))
     a = sweep([sc, "--monte-carlo", "2", "--seed", "3", "--out", str(tmp_path / "a")], tmp_path)
@@ -50,6 +54,7 @@ def test_bad_grid_key_exits_2(tmp_path):
     assert r.returncode == 2 and "kpp" in r.stderr
 
 
+@pytest.mark.slow
 def test_envelope_map_over_list_indices_and_text_values(tmp_path):
     """A grid over a seabed component's slope (a list index in the key), the speed and the VBS
     strategy ('off' stays text), drawn as the envelope map; the rows carry the seabed metrics."""

@@ -8,6 +8,8 @@ import pytest
 
 from sil import compare
 
+pytestmark = pytest.mark.slow      # closed-loop simulations: pytest -m "not slow" leaves them out
+
 
 @pytest.fixture(scope="module")
 def rows():

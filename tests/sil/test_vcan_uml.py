@@ -46,6 +46,7 @@ def in_guest(args, share, timeout=900):
                           timeout=timeout, cwd=ROOT, env=dict(os.environ, VCAN_REQUIRED="1"))
 
 
+@pytest.mark.slow
 def test_bus_conformance_over_vcan(where, tmp_path):
     if where == "native":
         pytest.skip("the host has vcan0: tests/sil/test_bus.py runs these natively")
