@@ -105,7 +105,6 @@ class DepthHoldMode(Mode):
         self.large_change = False
         self.speeding_up = 0           # speed_assist: +1 too shallow, -1 too deep, the planes short at this speed
         self._stuck_s = 0.0
-        self._dt = 0.0
 
     def configure(self, cfg: dict) -> None:
         da = cfg["speed_assist"]
@@ -143,7 +142,7 @@ class DepthHoldMode(Mode):
         """Rate of the depth set point (m/s); a fixed depth has none."""
         return 0.0
 
-    def control_depth(self, depth_set: float) -> None:
+    def control_depth(self, depth_set: float, dt: float) -> None:
         ap = self.ap
         t = ap.targets
         err = depth_set - ap.sensors.depth
@@ -167,7 +166,7 @@ class DepthHoldMode(Mode):
         # made heavier while its planes push down arrives heavy at its depth, over the seabed
         # (the envelope sweep at 0.8 m/s: 6 m past the set point, onto the seabed)
         t.lift = err < 0.0 and closing <= self.gate_rate and ap.ctl.alpha_f >= 0.95 * ap.ctl.fin_limit
-        self._speed_assist(err, closing)
+        self._speed_assist(err, closing, dt)
         if t.lift:
             t.manoeuvre = False
         if self.large_change:
@@ -182,7 +181,7 @@ class DepthHoldMode(Mode):
             t.depth_rate = self.depth_rate()
             t.pitch = self.pitch_target()
 
-    def _speed_assist(self, err: float, closing: float) -> None:
+    def _speed_assist(self, err: float, closing: float, dt: float) -> None:
         """The planes' force goes with u^2: where they cannot move the vehicle at its set speed,
         it speeds up (speed_assist; each change a note).
 
@@ -219,7 +218,7 @@ class DepthHoldMode(Mode):
             u = ap.ctl.speed_filt
             k = (u / self.speed) ** 2 if u > self.speed else 1.0
             if err > -0.5 * self.assist_err and af * k <= self.release_planes * lim and self.holds_at(self.speed):
-                self._stuck_s += self._dt
+                self._stuck_s += dt
                 if self._stuck_s >= self.assist_after:
                     self.speeding_up = 0
                     self._stuck_s = 0.0
@@ -228,7 +227,7 @@ class DepthHoldMode(Mode):
                 self._stuck_s = 0.0
             return
         if err > self.assist_err and closing <= self.gate_rate and self.speed < self.descend_speed:
-            self._stuck_s += self._dt
+            self._stuck_s += dt
             if self._stuck_s >= self.assist_after:
                 self.speeding_up = 1
                 self._stuck_s = 0.0
@@ -236,7 +235,7 @@ class DepthHoldMode(Mode):
                         f" speeding up to {self.descend_speed:.1f} m/s")
         elif err < 0.0 and af >= self.climb_planes * lim and self.speed < self.climb_speed \
                 and closing <= self.gate_rate and not ap.vbs.can_lift(ap.sensors):
-            self._stuck_s += self._dt
+            self._stuck_s += dt
             if self._stuck_s >= self.climb_after:
                 self.speeding_up = -1
                 self._stuck_s = 0.0
@@ -281,8 +280,7 @@ class DepthHoldMode(Mode):
         t.use_heading = True
         t.heading = self.heading
         t.planes_enabled = self.use_planes
-        self._dt = dt
-        self.control_depth(self.depth_target(now_us, dt))
+        self.control_depth(self.depth_target(now_us, dt), dt)
 
 
 class AltitudeHoldMode(DepthHoldMode):
@@ -534,8 +532,8 @@ class AltitudeHoldMode(DepthHoldMode):
             ap.note("terrain ahead can be followed again: cruise speed")
         return best
 
-    def control_depth(self, depth_set: float) -> None:
-        super().control_depth(depth_set)
+    def control_depth(self, depth_set: float, dt: float) -> None:
+        super().control_depth(depth_set, dt)
         t = self.ap.targets
         kp = self.ap.ctl.depth_pid.kp
         if self.guiding() and t.use_depth and kp > 0.0:

@@ -199,7 +199,6 @@ class VbsControl:
         self._unlift_s = 0.0           # how long since ``lift`` last held (s)
         self._assist_from: float | None = None   # the depth share before a lift assist took water off
         self.coast = 0                 # speed_hold: +1 the depth share may not go lighter, -1 not heavier
-        self.coast_s = 0.0             # time spent so (s), for the run's record
         self._coast_s = 0.0            # how long the present coasting has lasted (s)
         self.force_scale = 1.0         # (u/u_ref)^2: a degree of plane now is this much of one at u_ref
 
@@ -359,6 +358,7 @@ class VbsControl:
             trim = self.trim_on
             mf = self.tanks[0].mass_of(s.tank_water[0])      # the tanks' mass now (kg)
             ma = self.tanks[1].mass_of(s.tank_water[1])
+            m_tanks = 0.5 * (mf + ma)                        # ... as a depth share
             hold_y = no_heavier and af < 0.0       # it would add mass (docs/guidance.md)
             coast = 0
             if coasting and self.speed_hold and not lift:
@@ -371,11 +371,7 @@ class VbsControl:
                 elif sin_g < -self.speed_hold_sin:
                     coast = -1
             self.coast = coast
-            if coast:
-                self.coast_s += dt
-                self._coast_s += dt
-            else:
-                self._coast_s = 0.0
+            self._coast_s = self._coast_s + dt if coast else 0.0
             hold_psi = trim and pitch_manoeuvre    # the stern planes hold a commanded pitch
             if trim and self._held_y and not hold_y:
                 af = self._resume(self.f_fore, self.g_fore, fore, alpha_f, self.m_y, st == "guard", k)
@@ -386,15 +382,13 @@ class VbsControl:
                 m_y = self.m_y
             else:
                 i0 = fore.i
-                m_y = self._share(fore, af, self.m_y, 0.5 * (mf + ma), dt, trim)
+                m_y = self._share(fore, af, self.m_y, m_tanks, dt, trim)
                 if no_heavier and m_y > self.m_y:
                     m_y = self.m_y
                 if coast and self._coast_s >= self.speed_hold_after:
                     # speed_hold: coasting this long, the ballast goes the other way at the set
                     # point's slew (within the lead of the tanks), the PI following bumpless
-                    tgt = self.m_y + coast * self.set_rate * dt
-                    act = 0.5 * (mf + ma)
-                    tgt = min(tgt, act + self.lead) if coast > 0 else max(tgt, act - self.lead)
+                    tgt = self._toward(self.m_y, coast, m_tanks, dt)
                     if coast * (tgt - m_y) > 0.0:
                         m_y = tgt
                         fore.i = -m_y - fore.p
@@ -408,7 +402,7 @@ class VbsControl:
             if lift and trim and self.lift_assist and self._lift_s >= self.lift_after_s:
                 # too deep with the bow planes full up: empty now, at the tanks' full rate (the set
                 # point a lead below their mass), the PI continuing from there
-                cap = 0.5 * (mf + ma) - self.lead
+                cap = m_tanks - self.lead
                 if m_y > cap:
                     if self._assist_from is None:
                         self._assist_from = self.m_y
@@ -420,7 +414,7 @@ class VbsControl:
                 # vehicle heavy) or the law itself asks for more. Without this, the guard (whose
                 # band reads small deflections as nothing) flew on light over the crest of a slow
                 # climb and rose off the seabed (+10 deg at 0.8 m/s: altitude RMS 5.0 m)
-                back = min(self._assist_from, self.m_y + self.set_rate * dt, 0.5 * (mf + ma) + self.lead)
+                back = min(self._assist_from, self._toward(self.m_y, 1, m_tanks, dt))
                 if af > 0.0 or no_heavier or back <= m_y:
                     if af > 0.0 or m_y >= self._assist_from:
                         self._assist_from = None
@@ -434,6 +428,16 @@ class VbsControl:
             self.mass_set[0] = self._clamp(m_y - m_psi)       # Eq. 5.32
             self.mass_set[1] = self._clamp(m_y + m_psi)       # Eq. 5.33
         self._drive(s, dt)
+
+    def _toward(self, prev: float, direction: int, actual: float, dt: float) -> float:
+        """The share moved from ``prev`` as far as the trim allows in ``direction`` (+1 heavier,
+        -1 lighter): set_rate_kg_s for this step, and no further than lead_kg past the tanks'
+        ``actual`` mass (the speed hold's turn-back and the lift assist's give-back)."""
+        if direction > 0:
+            m = prev + self.set_rate * dt
+            return m if m < actual + self.lead else actual + self.lead
+        m = prev - self.set_rate * dt
+        return m if m > actual - self.lead else actual - self.lead
 
     def _resume(self, filt: object, gfilt: object, pid: Pid, alpha: float, held: float, guard: bool,
                 k: float) -> float:
