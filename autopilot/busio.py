@@ -1,6 +1,6 @@
 """The autopilot's side of the wire contract: decode sensor frames, encode actuator frames.
 
-Everything is compiled at start-up (configs.dbc); per frame the work is one struct unpack or
+Everything is compiled at start-up (configs.wire); per frame the work is one struct unpack or
 pack into preallocated buffers and value lists. Unknown ids, wrong lengths and non-finite
 values are counted and ignored; the last good value is kept.
 """
@@ -11,7 +11,7 @@ import math
 
 from autopilot.clock import LockstepClock
 from autopilot.state import N_TANKS, Actuators, Sensors
-from configs.dbc import Contract
+from configs.wire import Contract
 
 RX = ("PLANT_TIME", "NAV_DEPTH", "NAV_ALTITUDE", "NAV_ATTITUDE", "NAV_RATES", "NAV_VELOCITY", "NAV_POSITION",
       "VBS_FORE_STATE", "VBS_AFT_STATE", "POWER_STATE", "PLANE_FB_1", "PLANE_FB_2", "PLANT_HEARTBEAT",

@@ -10,7 +10,7 @@ import signal
 import sys
 
 from configs import ConfigError
-from configs.bus import BusSpecError
+from configs.wire import BusSpecError
 
 MODES = ("idle", "depth", "altitude", "manual", "mission", "surface")
 
@@ -111,8 +111,7 @@ def _usage() -> dict[str, int]:
 
 def cmd_run(args: argparse.Namespace) -> int:
     from autopilot.core import Autopilot, load_config
-    from configs.bus import CanPort, open_bus
-    from configs.dbc import Contract
+    from configs.wire import CanPort, Contract, open_bus
 
     scenario = None
     if args.scenario:
@@ -266,7 +265,7 @@ def cmd_params(args: argparse.Namespace) -> int:
 
 def cmd_check_config(args: argparse.Namespace) -> int:
     from autopilot.core import Autopilot, load_config
-    from configs.bus import LocalLink
+    from configs.wire import LocalLink
 
     cfg = load_config(args.config)
     Autopilot(cfg, LocalLink().a)          # builds the task table: rates, budgets, controllers

@@ -22,8 +22,7 @@ from autopilot.state import Actuators, Sensors, Targets
 from autopilot.terrain import Terrain
 from autopilot.timeutil import u16_diff
 from autopilot.vbs import VbsControl
-from configs.dbc import Contract
-from configs.e2e import ARM_FRAMES
+from configs.wire import ARM_FRAMES, Contract
 
 COAST_THRUST_N = 0.5    # a thrust command at or below this is nothing left for speed control to take away
 
@@ -320,7 +319,7 @@ class Autopilot:
     def _drop_code(self) -> int:
         """AP_EMERGENCY's drop_weight for the frame being sent: 0 safe; once the release is latched,
         1 (arm) for ARM_FRAMES frames in sequence, then 2 (fire). The plant's release board lets go
-        only after those arm frames (configs/e2e.py): one forged frame cannot release it."""
+        only after those arm frames (configs/wire/e2e.py): one forged frame cannot release it."""
         if not self.act.drop_weight:
             self._dw_armed = 0
             return 0

@@ -26,8 +26,7 @@ from collections import deque
 
 from autopilot import modes as M
 from autopilot.guidance import ALTITUDE
-from configs.dbc import e2e_errors
-from configs.e2e import FAULT_BUS
+from configs.wire import FAULT_BUS, e2e_errors
 
 PLANT, SENSOR, ALTIMETER, GCS, MAX_DEPTH, MIN_ALTITUDE, LEAK, LOW_ENERGY, VBS_NO_FLOW, VBS_PRESSURE, \
     VBS_CHARGE, OVERRUN, DEPTH_LOSS, VBS_PUMP, BUS = (1 << i for i in range(15))
@@ -190,7 +189,7 @@ class Failsafes:
                 self.trigger(PLANT, f"the bus was lost ({gone})" if gone else
                              f"no frame from the plant for {self.plant_us / 1e6:g} s", now)
         if not self.latched & BUS:
-            # the bus's integrity (configs/e2e.py): a CAN bus has no sender authentication, so
+            # the bus's integrity (configs/wire/e2e.py): a CAN bus has no sender authentication, so
             # another node sending the autopilot's ids, the plant seeing the same of its own or a
             # second AP_SYNC for a step, or protected frames failing their checks, is what shows
             # a rogue node (or a broken one) on it

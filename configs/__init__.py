@@ -1,8 +1,9 @@
 """The project's configuration: YAML data with declared schemas, and the loader both sides use.
 
-``configs/`` holds the wire contract and every tunable number. Its Python part is deliberately
-tiny (schema validation only) so the autopilot and the plant can both import it without
-importing each other.
+``configs/`` holds the wire contract (``can/auv.dbc``) and every tunable number, and the code
+that validates them (``schema.py``). The code that carries the contract's frames (codec, E2E
+protection, bus spec and ports) is the subpackage ``configs.wire``: shared by the autopilot and
+the plant, which never import each other, and kept out of the data's folder.
 """
 
 from pathlib import Path

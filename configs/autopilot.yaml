@@ -187,7 +187,7 @@ failsafe:
   overruns: 25                  # this many control-task overruns ...
   overrun_window_s: 5.0         # ... within this window
   overrun_action: surface
-  bus_action: surface           # the bus's integrity (configs/e2e.py): another node sending the autopilot's
+  bus_action: surface           # the bus's integrity (configs/wire/e2e.py): another node sending the autopilot's
                                 #   ids, the plant reporting the same of its own, or protected frames failing
   bus_e2e_errors: 3             #   their CRC or counter checks this many times
   debounce_s: 1.0               # depth, altitude, battery and tank-pressure limits must hold this long

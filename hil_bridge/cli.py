@@ -9,7 +9,7 @@ import sys
 import time
 
 from configs import ConfigError
-from configs.bus import BusSpecError
+from configs.wire import BusSpecError
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -33,8 +33,7 @@ def main(argv: list[str] | None = None) -> int:
     if args.mavlink and not args.mavlink_vehicle:
         print("hil_bridge: --mavlink needs --mavlink-vehicle (where the target's autopilot is)", file=sys.stderr)
         return 2
-    from configs.bus import open_bus
-    from configs.dbc import Contract
+    from configs.wire import Contract, open_bus
     from hil_bridge.bridge import CanBridge, MavlinkRouter
 
     try:

@@ -8,7 +8,7 @@ import math
 import sys
 
 from configs import ConfigError
-from configs.bus import BusSpecError
+from configs.wire import BusSpecError
 
 
 def _fmt(v: float | None) -> str:
@@ -73,8 +73,7 @@ def cmd_node(args: argparse.Namespace) -> int:
     import signal
 
     from configs import read_yaml
-    from configs.bus import CanPort, LoggingPort, open_bus
-    from configs.dbc import Contract
+    from configs.wire import CanPort, Contract, LoggingPort, open_bus
     from plant_sim.node import AutopilotLost, PlantNode
     from plant_sim.plant import Plant, PlantDiverged, load_plant_config
 

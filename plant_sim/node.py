@@ -12,8 +12,7 @@ from __future__ import annotations
 
 import time
 
-from configs.dbc import Contract, e2e_errors
-from configs.e2e import ARM_FRAMES, FAULT_BUS
+from configs.wire import ARM_FRAMES, FAULT_BUS, Contract, e2e_errors
 from plant_sim.plant import Plant
 
 # Rates as on a vehicle: pressure, attitude, rates and DVL velocity every step (50 Hz); the

@@ -21,8 +21,8 @@ import tomllib
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-CONFIG_FILES = ["__init__.py", "schema.py", "bus.py", "dbc.py", "e2e.py", "autopilot.yaml", "params.yaml"]
-CONFIG_DIRS = ["schema", "can"]
+CONFIG_FILES = ["__init__.py", "schema.py", "autopilot.yaml", "params.yaml"]
+CONFIG_DIRS = ["schema", "can", "wire"]
 
 
 def stage(dst: Path) -> str:

@@ -124,7 +124,7 @@ def alloc_blocks(n: int = 10_000, link: bool = False) -> int:
 
 ECHO = r"""
 import sys
-from configs.bus import open_bus
+from configs.wire import open_bus
 bus = open_bus(sys.argv[1]); raw = bus.recv_raw
 print("ready", flush=True)
 while True:
@@ -143,7 +143,7 @@ bus.shutdown()
 def bus_rtt(n: int = 2000) -> dict:
     import can
 
-    from configs.bus import open_bus
+    from configs.wire import open_bus
     from sil.procs import ProcessGroup
 
     with ProcessGroup() as g:

@@ -1,6 +1,6 @@
 """Closed loop in one process: plant node and autopilot joined by a bus, stepped in lockstep.
 
-Transport ``local`` hands frames over in memory (configs.bus.LocalLink); ``virtual:NAME`` and
+Transport ``local`` hands frames over in memory (configs.wire.LocalLink); ``virtual:NAME`` and
 any other bus spec go through python-can. Either way the frames and codecs are the contract's,
 so the trajectory is the one two processes produce over the software bus.
 """
@@ -14,8 +14,7 @@ import numpy as np
 
 from autopilot.core import Autopilot
 from autopilot.core import load_config as load_ap_config
-from configs.bus import CanPort, LocalLink, open_bus
-from configs.dbc import Contract
+from configs.wire import CanPort, Contract, LocalLink, open_bus
 from plant_sim.node import PlantNode
 from plant_sim.plant import Plant, load_plant_config
 from plant_sim.record import COLUMNS, Recorder

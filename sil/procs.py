@@ -113,7 +113,7 @@ def bus_reachable(spec: str | None, prog: str, option: str = "--bus") -> bool:
     when it cannot be opened (a broker nobody started, no such interface). None: ours to start."""
     if spec is None:
         return True
-    from configs.bus import BusSpecError, open_bus
+    from configs.wire import BusSpecError, open_bus
 
     try:
         open_bus(spec).shutdown()

@@ -12,7 +12,7 @@ import math
 
 from autopilot.core import load_config as load_ap_config
 from autopilot.vbs import TankControl
-from configs.dbc import Contract
+from configs.wire import Contract
 from plant_sim.plant import load_plant_config
 from plant_sim.vbs import VbsParams, VbsTank
 

@@ -10,7 +10,7 @@ from tests.procs import children
 
 
 def _reachable(spec: str) -> bool:
-    from configs.bus import parse
+    from configs.wire import parse
 
     kw = parse(spec)
     try:

@@ -180,7 +180,7 @@ failsafe:
   overruns: {type: int, min: 1, max: 100000, doc: "Control-task overruns within the window that count as sustained"}
   overrun_window_s: {type: float, unit: s, min: 0.1, max: 3600.0, doc: "The window for sustained overruns"}
   overrun_action: {type: str, choices: [warn, hold_depth, surface], doc: "What sustained overruns do"}
-  bus_action: {type: str, choices: [warn, hold_depth, surface], doc: "What a bus integrity fault does: frames of the autopilot's own ids from another node, the plant reporting the same of its ids or a second AP_SYNC for a step, or protected frames failing their checks (configs/e2e.py)"}
+  bus_action: {type: str, choices: [warn, hold_depth, surface], doc: "What a bus integrity fault does: frames of the autopilot's own ids from another node, the plant reporting the same of its ids or a second AP_SYNC for a step, or protected frames failing their checks (configs/wire/e2e.py)"}
   bus_e2e_errors: {type: int, min: 1, max: 1000000, doc: "Protected frames dropped by their CRC or counter check before the bus failsafe latches"}
   debounce_s: {type: float, unit: s, min: 0.0, max: 60.0, doc: "How long a depth, altitude, battery or pressure limit must be exceeded"}
   drop_weight:

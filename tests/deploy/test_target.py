@@ -43,7 +43,7 @@ def test_installs_without_the_simulator(target_venv):
     assert {"auv-autopilot-target", "pymavlink", "python-can", "cantools"} <= installed
     # from a folder outside the repository: only the installed packages are importable
     r = subprocess.run([str(venv / "bin/python"), "-c",
-                        "import sys, autopilot.core, autopilot.gcs.link, autopilot.rt, configs.dbc\n"
+                        "import sys, autopilot.core, autopilot.gcs.link, autopilot.rt, configs.wire\n"
                         "import importlib.util as u\n"
                         "assert u.find_spec('plant_sim') is None and u.find_spec('sil') is None\n"
                         "assert not {'numpy', 'scipy'} & set(sys.modules), sorted(sys.modules)\n"

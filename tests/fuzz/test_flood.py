@@ -28,8 +28,8 @@ from sil.procs import ProcessGroup
 
 FLOOD = r"""
 import sys, time, can
-from configs.bus import open_bus
-from configs.dbc import Contract
+from configs.wire import open_bus
+from configs.wire import Contract
 c = Contract()
 bus = open_bus(sys.argv[1])
 rate, seconds = float(sys.argv[2]), float(sys.argv[3])

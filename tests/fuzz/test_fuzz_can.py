@@ -9,8 +9,7 @@ from hypothesis import strategies as st
 
 from autopilot.busio import BusIO
 from autopilot.state import Sensors
-from configs.bus import LocalLink
-from configs.dbc import Contract
+from configs.wire import Contract, LocalLink
 from plant_sim.node import PlantNode
 from plant_sim.plant import Plant, load_plant_config
 
@@ -65,7 +64,7 @@ def test_plant_node_survives_anything_and_steps_on(fs):
 def test_bridge_forwards_only_the_other_sides_frames(fs):
     import can
 
-    from configs.bus import open_bus
+    from configs.wire import open_bus
     from hil_bridge.bridge import CanBridge
 
     ch = f"fuzz{abs(hash(tuple(fs))) % 10**9}"

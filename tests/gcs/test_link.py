@@ -416,7 +416,7 @@ def test_serial_endpoint(tmp_path):
 
     from autopilot.core import Autopilot, load_config
     from autopilot.gcs.link import GroundLink
-    from configs.bus import LocalLink
+    from configs.wire import LocalLink
 
     master, slave = pty.openpty()
     tty.setraw(master)

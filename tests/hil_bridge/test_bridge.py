@@ -14,8 +14,7 @@ import time
 import can
 import pytest
 
-from configs.bus import open_bus
-from configs.dbc import Contract
+from configs.wire import Contract, open_bus
 from sil.procs import ProcessGroup
 
 N = 100_000

@@ -8,8 +8,7 @@ import time
 import can
 import pytest
 
-from configs.bus import open_bus
-from configs.dbc import Contract
+from configs.wire import Contract, open_bus
 from tests.sil.test_kill import progressing
 
 PLANT_HEARTBEAT = 0x700
@@ -82,8 +81,8 @@ def test_a_forged_plant_stopped_frame_is_a_lost_plant_not_an_exit(group, realtim
 
 ROGUE = r"""
 import sys, can
-from configs.bus import open_bus
-from configs.dbc import Contract
+from configs.wire import open_bus
+from configs.wire import Contract
 c = Contract()
 bus = open_bus(sys.argv[1])
 answers = 0

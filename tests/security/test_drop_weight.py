@@ -4,9 +4,7 @@ frames (1) in sequence, each counter +1 on the last, with a failsafe latched in 
 
 import pytest
 
-from configs.bus import LocalLink
-from configs.dbc import Contract
-from configs.e2e import ARM_FRAMES
+from configs.wire import ARM_FRAMES, Contract, LocalLink
 from plant_sim.node import PlantNode
 from plant_sim.plant import Plant, load_plant_config
 

@@ -13,15 +13,14 @@ import yaml
 import configs
 from autopilot.core import Autopilot, load_config
 from autopilot.failsafe import SENSOR
-from configs.bus import LocalLink
-from configs.dbc import Contract
+from configs.wire import Contract, LocalLink
 from sil.procs import ProcessGroup
 from tests.sil.test_kill import progressing
 
 SPOOF = r"""
 import sys, time, can
-from configs.bus import open_bus
-from configs.dbc import Contract
+from configs.wire import open_bus
+from configs.wire import Contract
 c = Contract()["NAV_DEPTH"]
 bus = open_bus(sys.argv[1])
 buf = c.new_buffer()

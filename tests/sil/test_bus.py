@@ -11,7 +11,7 @@ import socket
 import can
 import pytest
 
-from configs.bus import open_bus
+from configs.wire import open_bus
 
 
 def _vcan_available() -> str | None:
@@ -108,7 +108,7 @@ def test_software_bus_interoperates(software_bus):
 
 
 def test_broker_survives_garbage(software_bus):
-    from configs.bus import parse
+    from configs.wire import parse
 
     kw = parse(software_bus["socketcand"])
     s = socket.create_connection((kw["host"], kw["port"]), timeout=2)

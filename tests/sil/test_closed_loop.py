@@ -240,7 +240,7 @@ def test_two_processes_match_one_process(tmp_path, software_bus):
     import can
     import cantools
 
-    from configs.dbc import DBC_PATH
+    from configs.wire import DBC_PATH
 
     db = cantools.database.load_file(str(DBC_PATH))
     frames = list(can.LogReader(str(log)))
@@ -339,7 +339,7 @@ def test_mode_changes_are_recorded_with_reasons():
 def test_bus_log_formats(tmp_path, ext):
     import can
 
-    from configs.bus import LocalLink, LoggingPort
+    from configs.wire import LocalLink, LoggingPort
 
     link = LocalLink()
     t = {"now": 0.0}

@@ -86,7 +86,7 @@ def test_a_step_sent_twice_is_answered_not_flown_twice(reference):
 
 @pytest.mark.slow
 def test_the_16_bit_step_wraps_without_a_hitch():
-    """PLANT_TIME's step is 16 bits (room for its CRC, configs/e2e.py): 65 536 steps are 1311 s at
+    """PLANT_TIME's step is 16 bits (room for its CRC, configs/wire/e2e.py): 65 536 steps are 1311 s at
     50 Hz, and a run goes on across the wrap, every step answered once."""
     loop = _loop()
     loop.run(1400.0, record=False)

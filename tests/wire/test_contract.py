@@ -7,7 +7,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from configs.dbc import DBC_PATH, Contract, ContractError
+from configs.wire import DBC_PATH, Contract, ContractError
 
 C = Contract()
 RX = Contract()          # a receiver of its own: the E2E counters are per sender and per receiver
@@ -30,7 +30,7 @@ def test_encode_decode_match_cantools(data):
     assert cod.encode_into(values, buf)
     msg = DB.get_message_by_name(name)
     sig = dict(zip(cod.names, values))
-    if cod.e2e:                  # the codec writes the E2E bytes itself (configs/e2e.py)
+    if cod.e2e:                  # the codec writes the E2E bytes itself (configs/wire/e2e.py)
         sig["e2e_crc"] = buf[-1]
         if cod.e2e_counter:
             sig["e2e_counter"] = buf[-2]

@@ -1,6 +1,6 @@
 import pytest
 
-from configs.bus import BusSpecError, parse
+from configs.wire import BusSpecError, parse
 
 
 @pytest.mark.parametrize("spec,kw", [
@@ -30,7 +30,7 @@ def test_two_frames_of_one_id_in_a_batch_both_arrive():
     contents (the port reuses one message object per id, which had sent the last beam three times)."""
     import can
 
-    from configs.bus import CanPort
+    from configs.wire import CanPort
 
     a = can.Bus(interface="virtual", channel="same-id-batch", receive_own_messages=False)
     b = can.Bus(interface="virtual", channel="same-id-batch", receive_own_messages=False)

@@ -1,92 +1,28 @@
-"""One bus spec string chooses the bus everywhere (CLI, configs, environment).
+"""The frame ports a node talks through: a python-can bus, an in-process lockstep link, a log.
 
-    socketcan:vcan0                 kernel SocketCAN (vcan or a real interface)
-    socketcand:HOST:PORT[/CHANNEL]  the socketcand protocol (the project's software bus, or the real daemon)
-    auvbus:HOST:PORT[/CHANNEL]      the software bus' fast binary protocol (python-can plugin of this project)
-    auvbus:/PATH[#CHANNEL]          the same over a Unix socket (lowest latency on one machine)
-    virtual:NAME                    python-can's in-process virtual bus
-    slcan:/dev/ttyACM0@500000       any other python-can interface: IFACE:CHANNEL[@BITRATE]
+Every port has the same five members (``BusPort``): ``send`` queues a frame of the current batch,
+``flush`` puts the batch on the wire, ``recv`` returns ``(id, data)`` or None, ``close``, and
+``lost``: None, or the first error of a bus that failed.
 """
 
 from __future__ import annotations
 
-import os
 import time
-
-FORMS = ("socketcan:IFACE", "socketcand:HOST:PORT[/CHANNEL]", "auvbus:HOST:PORT[/CHANNEL]", "auvbus:/PATH",
-         "virtual:NAME",
-         "IFACE:CHANNEL[@BITRATE]")
-ENV_VAR = "AUV_BUS"
+from typing import Protocol
 
 
-class BusSpecError(ValueError):
-    """A bus spec string is malformed, or names a bus that cannot be opened."""
+class BusPort(Protocol):
+    """What the autopilot, the plant node and the SIL harness need of a bus."""
 
+    lost: str | None
 
-def _host_port(spec: str, rest: str) -> tuple[str, int, str]:
-    channel = "vcan0"
-    if "/" in rest:
-        rest, channel = rest.split("/", 1)
-    host, sep, port = rest.rpartition(":")
-    if not sep or not host:
-        raise BusSpecError(f"bus spec {spec!r}: expected HOST:PORT after the interface; allowed: {', '.join(FORMS)}")
-    host = host.strip("[]")
-    try:
-        p = int(port)
-    except ValueError:
-        raise BusSpecError(f"bus spec {spec!r}: port {port!r} is not a number") from None
-    if not 0 < p < 65536:
-        raise BusSpecError(f"bus spec {spec!r}: port {p} out of range 1..65535")
-    return host, p, channel
+    def send(self, frame_id: int, data: bytes | bytearray) -> None: ...
 
+    def flush(self) -> None: ...
 
-def parse(spec: str) -> dict:
-    """The python-can keyword arguments for ``spec`` (``interface``, ``channel``, ...)."""
-    if not isinstance(spec, str) or ":" not in spec:
-        raise BusSpecError(f"bus spec {spec!r}: expected INTERFACE:..., one of {', '.join(FORMS)}")
-    iface, rest = spec.split(":", 1)
-    if not iface or not rest:
-        raise BusSpecError(f"bus spec {spec!r}: empty interface or channel; allowed: {', '.join(FORMS)}")
-    if iface == "auvbus" and rest.startswith("/"):
-        path, _, channel = rest.partition("#")
-        return {"interface": "auvbus", "path": path, "channel": channel or "vcan0"}
-    if iface in ("socketcand", "auvbus"):
-        host, port, channel = _host_port(spec, rest)
-        kw = {"interface": iface, "host": host, "port": port, "channel": channel}
-        if iface == "socketcand":
-            kw["tcp_tune"] = True
-        return kw
-    if iface == "virtual":
-        return {"interface": "virtual", "channel": rest}
-    if iface == "socketcan":
-        return {"interface": "socketcan", "channel": rest}
-    kw: dict = {"interface": iface}
-    if "@" in rest:
-        rest, rate = rest.rsplit("@", 1)
-        try:
-            kw["bitrate"] = int(rate)
-        except ValueError:
-            raise BusSpecError(f"bus spec {spec!r}: bitrate {rate!r} is not a number") from None
-    kw["channel"] = rest
-    return kw
+    def recv(self, timeout: float | None) -> tuple[int, bytes | bytearray] | None: ...
 
-
-def open_bus(spec: str, **extra: object):  # noqa: ANN201 - returns can.BusABC
-    """Open the python-can bus that ``spec`` names."""
-    import can
-
-    kw = parse(spec)
-    kw.update(extra)
-    try:
-        return can.Bus(**kw)
-    except (can.CanError, OSError) as exc:
-        # a well-formed spec of a bus nobody serves (a broker not started, no such interface)
-        raise BusSpecError(f"bus {spec!r} cannot be opened: {exc}") from None
-
-
-def default_spec() -> str:
-    """The bus from $AUV_BUS, else the software bus on its default loopback port."""
-    return os.environ.get(ENV_VAR, "auvbus:127.0.0.1:29537")
+    def close(self) -> None: ...
 
 
 class CanPort:

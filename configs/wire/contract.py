@@ -14,9 +14,9 @@ import math
 import struct
 from pathlib import Path
 
-from configs.e2e import MAX_DELTA, RESYNC_FRAMES, crc8
+from configs.wire.e2e import MAX_DELTA, RESYNC_FRAMES, crc8
 
-DBC_PATH = Path(__file__).resolve().parent / "can" / "auv.dbc"
+DBC_PATH = Path(__file__).resolve().parents[1] / "can" / "auv.dbc"
 
 _CODES = {(8, False): "B", (8, True): "b", (16, False): "H", (16, True): "h", (32, False): "I", (32, True): "i"}
 
@@ -77,7 +77,7 @@ class FrameCodec:
         self.units = tuple(units)
         self._raw = [0] * len(names)
         self._fast_encode, self._fast_decode = self._compile()
-        # end-to-end protection (configs/e2e.py): the last signal e2e_crc, after e2e_counter or alone
+        # end-to-end protection (configs/wire/e2e.py): the last signal e2e_crc, after e2e_counter or alone
         self.e2e = bool(names) and names[-1] == "e2e_crc"
         self.e2e_counter = self.e2e and len(names) > 1 and names[-2] == "e2e_counter"
         for i, n in enumerate(names):

@@ -1,10 +1,10 @@
-"""End-to-end protection of the safety-relevant frames (configs/e2e.py): the CRC and the alive
+"""End-to-end protection of the safety-relevant frames (configs/wire/e2e.py): the CRC and the alive
 counter as the receiver's codec checks them."""
 
 import pytest
 
-from configs.dbc import DBC_PATH, Contract, ContractError
-from configs.e2e import MAX_DELTA, RESYNC_FRAMES, TABLE, crc8
+from configs.wire import DBC_PATH, MAX_DELTA, RESYNC_FRAMES, Contract, ContractError, crc8
+from configs.wire.e2e import TABLE
 
 
 def test_crc8_is_sae_j1850():
