@@ -8,29 +8,43 @@ values are counted and ignored; the last good value is kept.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 
 from autopilot.clock import LockstepClock
 from autopilot.state import N_TANKS, Actuators, Sensors
-from configs.wire import Contract
+from configs.wire import BusPort, Contract, FrameCodec
 
-RX = ("PLANT_TIME", "NAV_DEPTH", "NAV_ALTITUDE", "NAV_ATTITUDE", "NAV_RATES", "NAV_VELOCITY", "NAV_POSITION",
-      "VBS_FORE_STATE", "VBS_AFT_STATE", "POWER_STATE", "PLANE_FB_1", "PLANE_FB_2", "PLANT_HEARTBEAT",
-      "NAV_BEAMS", "NAV_FORWARD")
+# the autopilot's transmit frames: (codec, its preallocated buffer, its value list) each
 TX = ("ACT_THRUST", "ACT_PLANES_1", "ACT_PLANES_2", "VBS_FORE_CMD", "VBS_AFT_CMD", "AP_SYNC", "AP_HEARTBEAT",
       "AP_EMERGENCY")
 
 
 class BusIO:
-    def __init__(self, contract: Contract, port: object, sensors: Sensors, clock: LockstepClock | None) -> None:
+    """Frames in: each received id goes to the handler named for its frame (``RX``), which copies
+    the decoded values into ``Sensors``. Frames out: ``send_*`` fill a transmit frame's values."""
+
+    # received frame -> the method that takes it: handler(values, now_us) -> True when it closes the batch
+    RX = {"PLANT_TIME": "_on_plant_time", "NAV_DEPTH": "_on_depth", "NAV_ALTITUDE": "_on_altitude",
+          "NAV_ATTITUDE": "_on_attitude", "NAV_RATES": "_on_rates", "NAV_VELOCITY": "_on_velocity",
+          "NAV_POSITION": "_on_position", "VBS_FORE_STATE": "_on_fore_tank", "VBS_AFT_STATE": "_on_aft_tank",
+          "POWER_STATE": "_on_power", "PLANE_FB_1": "_on_planes_1", "PLANE_FB_2": "_on_planes_2",
+          "PLANT_HEARTBEAT": "_on_plant_heartbeat", "NAV_BEAMS": "_on_beams", "NAV_FORWARD": "_on_forward"}
+
+    def __init__(self, contract: Contract, port: BusPort, sensors: Sensors, clock: LockstepClock | None) -> None:
         self.c = contract
         self.port = port
         self.s = sensors
         self.clock = clock
-        self._dispatch = {}
-        for i, name in enumerate(RX):
+        # id -> (bound handler, codec, its value list): built once, nothing allocated per frame
+        self._dispatch: dict[int, tuple[Callable[[list[float], int], bool], FrameCodec, list[float]]] = {}
+        for name, method in self.RX.items():
             cod = contract[name]
-            self._dispatch[cod.frame_id] = (i, cod, cod.new_values())
+            self._dispatch[cod.frame_id] = (getattr(self, method), cod, cod.new_values())
         self._tx = {name: (contract[name], contract[name].new_buffer(), contract[name].new_values()) for name in TX}
+        # NAV_ALTITUDE's validity bits, by their names in the DBC's value table
+        bits = contract.bits("NAV_ALTITUDE", "invalid")
+        self._inv_depth, self._inv_alt = bits["DEPTH"], bits["ALTITUDE"]
+        self._inv_att, self._inv_vel = bits["ATTITUDE"], bits["VELOCITY"]
         # the autopilot's own ids: neither SocketCAN (without CAN_RAW_RECV_OWN_MSGS) nor the software
         # bus gives a node its own frames back, so one of these received was sent by another node
         self._own = frozenset(contract.ids_sent_by("AUTOPILOT"))
@@ -67,87 +81,141 @@ class BusIO:
             if frame_id in r or len(r) < 64:
                 r[frame_id] = r.get(frame_id, 0) + 1
             return False
-        kind, cod, v = entry
+        handler, cod, v = entry
         if not cod.decode_into(data, v):
             s.bad_frames += 1
             return False
         s.frames += 1
         s.t_rx = now_us
-        if kind == 0:  # PLANT_TIME
-            s.step = int(v[0])
-            s.time_us = int(v[1])
-            if self.clock is not None:
-                self.now_us = self.clock.set_wire(s.time_us)
-            return True
-        if kind == 1:
-            d = v[1]
-            if s.t_depth >= 0:
-                # plausibility: a depth the vehicle cannot have reached since the last one taken, at
-                # the DVL's vertical speed, is rejected (spoofed frames saying 0 m drove the vehicle
-                # from 10 to 26.6 m); rejected long enough, the sensor failsafe latches (no fresh depth)
-                dt = (now_us - s.t_depth) * 1e-6
-                if dt < 0.0:
-                    dt = 0.0
-                pred = s.depth + s.z_rate * dt
-                if abs(d - pred) > self.depth_gate + self.depth_gate_rate * dt:
-                    s.depth_rejected += 1
-                    return False
-            s.pressure, s.depth = v[0], d
-            s.t_depth = now_us
-        elif kind == 2:
-            r = v[0]
-            if r >= 0.0 and s.altitude_range >= 0.0 and s.t_altitude >= 0:
-                # plausibility, one-sided: a range much longer than the last (the seabed falling away
-                # faster than any slope at this speed, beyond the vehicle's own climb) is what a
-                # spoofed "far" would say, and flying on it takes the vehicle down onto the seabed;
-                # rejected, counted, and only its leak bits kept (bad news is never dropped). A
-                # shorter range is always taken: the seabed closer (a cliff ahead) is real enough
-                dt = (now_us - s.t_altitude) * 1e-6
-                if dt < 0.0:
-                    dt = 0.0
-                climb = -s.z_rate if s.z_rate < 0.0 else 0.0
-                if r - s.altitude_range > self.alt_gate + (self.alt_gate_rate + climb) * dt:
-                    s.altitude_rejected += 1
-                    s.leak |= int(v[2])
-                    return False
-            s.altitude_range, s.invalid, s.leak = r, int(v[1]), int(v[2])
-            s.t_altitude = now_us
-        elif kind == 3:
-            s.roll, s.pitch, s.yaw = v[0], v[1], v[2]
-            s.t_attitude = now_us
-        elif kind == 4:
-            s.p, s.q, s.r = v[0], v[1], v[2]
-        elif kind == 5:
-            s.u, s.v, s.w = v[0], v[1], v[2]
-        elif kind == 6:
-            s.north, s.east = v[0], v[1]
-            s.t_position = now_us
-        elif kind in (7, 8):
-            i = kind - 7
-            s.tank_p_air[i], s.tank_p_charge[i], s.tank_water[i], s.tank_flow[i] = v[0], v[1], v[2], v[3]
-            s.t_tanks = now_us
-        elif kind == 9:
-            s.energy_used, s.power, s.battery = v[0], v[1], v[2]
-        elif kind == 10:
-            f = s.fin
-            f[0], f[1], f[2], f[3] = v[0], v[1], v[2], v[3]
-        elif kind == 11:
-            s.fin[4], s.fin[5], s.thrust = v[0], v[1], v[2]
-        elif kind == 12:
-            s.plant_state, s.plant_faults = int(v[0]), int(v[1])
-            s.t_plant = now_us
-            if s.plant_state == 3:
-                s.plant_said_stopped = True        # kept until the failsafe task has seen it
-        elif kind == 13:
-            b = s.beams
-            b[0], b[1], b[2], b[3] = v[0], v[1], v[2], v[3]
-            s.t_beams = now_us
-        elif kind == 14:
-            i = int(v[0])
-            if i < len(s.t_forward):
-                s.forward_range[i], s.forward_depression[i] = v[1], v[2]
-                s.t_forward[i] = now_us
+        return handler(v, now_us)
+
+    # -- the received frames' handlers ------------------------------------------------------------
+
+    def _on_plant_time(self, v: list[float], now_us: int) -> bool:
+        s = self.s
+        s.step = int(v[0])
+        s.time_us = int(v[1])
+        if self.clock is not None:
+            self.now_us = self.clock.set_wire(s.time_us)
+        return True
+
+    def _on_depth(self, v: list[float], now_us: int) -> bool:
+        s = self.s
+        d = v[1]
+        if s.t_depth >= 0:
+            # plausibility: a depth the vehicle cannot have reached since the last one taken, at
+            # the DVL's vertical speed, is rejected (spoofed frames saying 0 m drove the vehicle
+            # from 10 to 26.6 m); rejected long enough, the sensor failsafe latches (no fresh depth)
+            dt = (now_us - s.t_depth) * 1e-6
+            if dt < 0.0:
+                dt = 0.0
+            pred = s.depth + s.z_rate * dt
+            if abs(d - pred) > self.depth_gate + self.depth_gate_rate * dt:
+                s.depth_rejected += 1
+                return False
+        s.pressure, s.depth = v[0], d
+        s.t_depth = now_us
         return False
+
+    def _on_altitude(self, v: list[float], now_us: int) -> bool:
+        s = self.s
+        r = v[0]
+        if r >= 0.0 and s.altitude_range >= 0.0 and s.t_altitude >= 0:
+            # plausibility, one-sided: a range much longer than the last (the seabed falling away
+            # faster than any slope at this speed, beyond the vehicle's own climb) is what a
+            # spoofed "far" would say, and flying on it takes the vehicle down onto the seabed;
+            # rejected, counted, and only its leak bits kept (bad news is never dropped). A
+            # shorter range is always taken: the seabed closer (a cliff ahead) is real enough
+            dt = (now_us - s.t_altitude) * 1e-6
+            if dt < 0.0:
+                dt = 0.0
+            climb = -s.z_rate if s.z_rate < 0.0 else 0.0
+            if r - s.altitude_range > self.alt_gate + (self.alt_gate_rate + climb) * dt:
+                s.altitude_rejected += 1
+                s.leak |= int(v[2])
+                return False
+        inv = int(v[1])
+        s.altitude_range, s.invalid, s.leak = r, inv, int(v[2])
+        s.depth_ok = not inv & self._inv_depth
+        s.altitude_ok = not inv & self._inv_alt
+        s.attitude_ok = not inv & self._inv_att
+        s.velocity_ok = not inv & self._inv_vel
+        s.t_altitude = now_us
+        return False
+
+    def _on_attitude(self, v: list[float], now_us: int) -> bool:
+        s = self.s
+        s.roll, s.pitch, s.yaw = v[0], v[1], v[2]
+        s.t_attitude = now_us
+        return False
+
+    def _on_rates(self, v: list[float], now_us: int) -> bool:
+        s = self.s
+        s.p, s.q, s.r = v[0], v[1], v[2]
+        return False
+
+    def _on_velocity(self, v: list[float], now_us: int) -> bool:
+        s = self.s
+        s.u, s.v, s.w = v[0], v[1], v[2]
+        return False
+
+    def _on_position(self, v: list[float], now_us: int) -> bool:
+        s = self.s
+        s.north, s.east = v[0], v[1]
+        s.t_position = now_us
+        return False
+
+    def _tank(self, i: int, v: list[float], now_us: int) -> bool:
+        s = self.s
+        s.tank_p_air[i], s.tank_p_charge[i], s.tank_water[i], s.tank_flow[i] = v[0], v[1], v[2], v[3]
+        s.t_tanks = now_us
+        return False
+
+    def _on_fore_tank(self, v: list[float], now_us: int) -> bool:
+        return self._tank(0, v, now_us)
+
+    def _on_aft_tank(self, v: list[float], now_us: int) -> bool:
+        return self._tank(1, v, now_us)
+
+    def _on_power(self, v: list[float], now_us: int) -> bool:
+        s = self.s
+        s.energy_used, s.power, s.battery = v[0], v[1], v[2]
+        return False
+
+    def _on_planes_1(self, v: list[float], now_us: int) -> bool:
+        f = self.s.fin
+        f[0], f[1], f[2], f[3] = v[0], v[1], v[2], v[3]
+        return False
+
+    def _on_planes_2(self, v: list[float], now_us: int) -> bool:
+        s = self.s
+        s.fin[4], s.fin[5], s.thrust = v[0], v[1], v[2]
+        return False
+
+    def _on_plant_heartbeat(self, v: list[float], now_us: int) -> bool:
+        s = self.s
+        s.plant_state, s.plant_faults = int(v[0]), int(v[1])
+        s.t_plant = now_us
+        if s.plant_state == 3:
+            s.plant_said_stopped = True        # kept until the failsafe task has seen it
+        return False
+
+    def _on_beams(self, v: list[float], now_us: int) -> bool:
+        s = self.s
+        b = s.beams
+        b[0], b[1], b[2], b[3] = v[0], v[1], v[2], v[3]
+        s.t_beams = now_us
+        return False
+
+    def _on_forward(self, v: list[float], now_us: int) -> bool:
+        s = self.s
+        i = int(v[0])
+        if i < len(s.t_forward):
+            s.forward_range[i], s.forward_depression[i] = v[1], v[2]
+            s.t_forward[i] = now_us
+        return False
+
+    # -- the transmitted frames ---------------------------------------------------------------------
 
     def _put(self, name: str) -> None:
         cod, buf, vals = self._tx[name]

@@ -39,7 +39,6 @@ ACTIONS = ("warn", "hold_depth", "surface", "planes_only")
 # task itself is not among them: it is what would act on them)
 CONTROL_TASKS = ("nav", "mode", "attitude", "thrust", "vbs", "output")
 # NAV_ALTITUDE validity bits (plant_sim/node.py)
-INV_DEPTH, INV_ALT, INV_ATT, INV_RATES, INV_VEL = 1, 2, 4, 8, 16
 
 
 class Failsafes:
@@ -204,10 +203,9 @@ class Failsafes:
             # source, whoever sent it; only the SIL harness may make that the end of a run
             self.trigger(PLANT, "the plant node said it stopped (PLANT_HEARTBEAT state 3)", now)
         if not lost:
-            inv = s.invalid
             stale = (s.t_depth < 0 or now - s.t_depth >= self.sensor_us or
                      s.t_attitude < 0 or now - s.t_attitude >= self.sensor_us)
-            bad = bool(inv & (INV_DEPTH | INV_ATT | INV_VEL)) if s.t_altitude >= 0 else False
+            bad = not (s.depth_ok and s.attitude_ok and s.velocity_ok) if s.t_altitude >= 0 else False
             if self._held(SENSOR, stale or bad, now, self.sensor_us if bad and not stale else 0):
                 self.trigger(SENSOR, "depth, attitude or velocity sensor silent or invalid", now)
             uses_alt = ap.mode.number == M.ALTITUDE_HOLD or (

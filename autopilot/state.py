@@ -18,12 +18,14 @@ class Sensors:
                  "plant_said_stopped", "plant_faults", "t_depth", "t_altitude", "t_attitude", "t_position",
                  "t_tanks", "t_plant", "t_rx", "step", "time_us", "frames", "bad_frames", "unknown_frames",
                  "impostor_frames", "depth_rejected", "altitude_rejected", "beams", "t_beams", "forward_range",
-                 "forward_depression", "t_forward")
+                 "forward_depression", "t_forward", "depth_ok", "altitude_ok", "attitude_ok", "velocity_ok")
 
     def __init__(self) -> None:
         self.pressure = self.depth = 0.0
         self.altitude_range = self.altitude = -1.0
-        self.invalid = 0xFF
+        self.invalid = 0xFF            # NAV_ALTITUDE's validity bits as sent (their names: the DBC's VAL_)
+        # the plant's validity flags, decoded from ``invalid`` by the bus I/O (busio.BusIO)
+        self.depth_ok = self.altitude_ok = self.attitude_ok = self.velocity_ok = False
         self.leak = 0
         self.roll = self.pitch = self.yaw = 0.0
         self.p = self.q = self.r = 0.0
@@ -57,7 +59,12 @@ class Sensors:
 
     @property
     def altitude_valid(self) -> bool:
-        return not (self.invalid & 2) and self.altitude >= 0.0
+        return self.altitude_ok and self.altitude >= 0.0
+
+    def mark_valid(self) -> None:
+        """Every sensor flagged valid (benches and tests that fill the measurements by hand)."""
+        self.invalid = 0
+        self.depth_ok = self.altitude_ok = self.attitude_ok = self.velocity_ok = True
 
     def derive(self) -> None:
         """Vertical speed and vertical altitude from the body measurements."""

@@ -92,7 +92,7 @@ class Terrain:
                 pa[n], pc[n], pz[n] = r * vx, r * vy, depth + r * vz
                 n += 1
         ar = s.altitude_range
-        if ar > 0.0 and not (s.invalid & 2):
+        if ar > 0.0 and s.altitude_ok:
             vx, vy, vz = self._level(0.0, 0.0, 1.0, sr, cr, sp, cp)
             pa[n], pc[n], pz[n] = ar * vx, ar * vy, depth + ar * vz
             n += 1

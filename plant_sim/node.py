@@ -44,6 +44,10 @@ class PlantNode:
         self.codec = {n: self.c[n] for n in self.c.frames}
         self.buf = {n: cod.new_buffer() for n, cod in self.codec.items()}
         self.val = {n: cod.new_values() for n, cod in self.codec.items()}
+        # NAV_ALTITUDE's validity bits by their names in the DBC's value table
+        bits = self.c.bits("NAV_ALTITUDE", "invalid")
+        self._inv = tuple(bits[n] for n in ("DEPTH", "ALTITUDE", "ATTITUDE", "RATES", "VELOCITY", "POSITION",
+                                            "FORE_TANK", "AFT_TANK"))
         self._ids = {n: cod.frame_id for n, cod in self.codec.items()}
         # the allow-list: exactly the frames the DBC says the autopilot sends
         self._rx = {i: self.c.by_id[i].name for i in self.c.ids_sent_by("AUTOPILOT")}
@@ -87,11 +91,12 @@ class PlantNode:
         d = v["NAV_DEPTH"]
         d[0], d[1] = f.pressure, f.depth
         a = v["NAV_ALTITUDE"]
-        inv = (0 if f.depth_valid else 1) | (0 if f.altitude_valid else 2) | (0 if f.attitude_valid else 4) \
-            | (0 if f.rates_valid else 8) | (0 if f.velocity_valid else 16) | (0 if f.position_valid else 32)
+        b = self._inv
+        inv = (0 if f.depth_valid else b[0]) | (0 if f.altitude_valid else b[1]) | (0 if f.attitude_valid else b[2]) \
+            | (0 if f.rates_valid else b[3]) | (0 if f.velocity_valid else b[4]) | (0 if f.position_valid else b[5])
         for i, ok in enumerate(f.tank_valid[:2]):
             if not ok:
-                inv |= 64 << i
+                inv |= b[6 + i]
         a[0], a[1], a[2] = (f.altitude if f.altitude_valid else -1.0), inv, p.leak
         x = v["NAV_ATTITUDE"]
         x[0], x[1], x[2] = f.roll, f.pitch, f.yaw

@@ -59,7 +59,8 @@ def _ticking_autopilot(link: bool = False) -> object:
     # the VBS task in the table and working (the thesis' coupled controller, regen air)
     ap = Autopilot(load_config(overrides={"vbs": {"strategy": "coupled"}}), _NullPort(), lockstep=True)
     s = ap.sensors
-    s.depth, s.altitude_range, s.invalid, s.u, s.t_depth = 90.0, 10.0, 0, 1.5, 0
+    s.depth, s.altitude_range, s.u, s.t_depth = 90.0, 10.0, 1.5, 0
+    s.mark_valid()
     ap.hold_altitude(10.0, 0.0, 1.5)
     if link:
         # the ground link streaming to a loopback socket that nobody reads (the kernel drops what

@@ -30,7 +30,7 @@ class FrameCodec:
 
     __slots__ = ("name", "frame_id", "length", "names", "index", "scales", "offsets", "raw_min", "raw_max",
                  "units", "_struct", "_raw", "sender", "comment", "_fast_encode", "_fast_decode", "e2e",
-                 "e2e_counter", "tx_counter", "rx_last", "rx_cand", "rx_cand_n", "e2e_stats")
+                 "e2e_counter", "tx_counter", "rx_last", "rx_cand", "rx_cand_n", "e2e_stats", "choices")
 
     def __init__(self, message: object) -> None:
         m = message
@@ -76,6 +76,8 @@ class FrameCodec:
         self.raw_max = tuple(hi)
         self.units = tuple(units)
         self._raw = [0] * len(names)
+        # the DBC's value tables (VAL_): signal -> {name: raw value}
+        self.choices = {s.name: {str(n): int(v) for v, n in s.choices.items()} for s in sigs if s.choices}
         self._fast_encode, self._fast_decode = self._compile()
         # end-to-end protection (configs/wire/e2e.py): the last signal e2e_crc, after e2e_counter or alone
         self.e2e = bool(names) and names[-1] == "e2e_crc"
@@ -232,6 +234,17 @@ class Contract:
 
     def __getitem__(self, name: str) -> FrameCodec:
         return self.frames[name]
+
+    def bits(self, frame: str, signal: str) -> dict[str, int]:
+        """The named bits of a bit-field signal, from its value table in the DBC (``VAL_``): the one
+        place their names are written. Every value must be a single bit."""
+        table = self.frames[frame].choices.get(signal)
+        if not table:
+            raise ContractError(f"{self.path}: {frame}.{signal} has no value table (VAL_) naming its bits")
+        for name, v in table.items():
+            if v <= 0 or v & (v - 1):
+                raise ContractError(f"{self.path}: {frame}.{signal} value {name}={v} is not a single bit")
+        return dict(table)
 
     def ids_sent_by(self, node: str) -> frozenset[int]:
         """Frame ids whose sender is ``node`` (allow-lists and bridge filters)."""

@@ -11,7 +11,7 @@ def _descend(lead_s: float, start_m: float = 10.0, rate_m_s: float = 0.6, floor_
     ap = Autopilot(load_config(overrides={"failsafe": {"min_altitude_lead_s": lead_s}}), _NullPort(), lockstep=True)
     s, fs = ap.sensors, ap.failsafes
     s.roll = s.pitch = 0.0
-    s.invalid = 0
+    s.mark_valid()
     alt = start_m
     for k in range(400):
         s.t_altitude = k * 100_000
@@ -50,7 +50,7 @@ def test_an_invalid_ping_resets_the_rate():
     ap = Autopilot(load_config(), _NullPort(), lockstep=True)
     s, fs = ap.sensors, ap.failsafes
     s.roll = s.pitch = 0.0
-    s.invalid = 0
+    s.mark_valid()
     for k in range(50):
         s.t_altitude = k * 100_000
         s.altitude_range = 20.0 - 0.6 * 0.1 * k
@@ -65,7 +65,7 @@ def test_an_invalid_ping_resets_the_rate():
 def _ap(**over):
     ap = Autopilot(load_config(overrides=over or None), _NullPort(), lockstep=True)
     s = ap.sensors
-    s.invalid = 0
+    s.mark_valid()
     s.t_rx = s.t_depth = s.t_attitude = s.t_altitude = s.t_tanks = 0
     for i in range(2):
         s.tank_p_air[i], s.tank_p_charge[i], s.tank_water[i] = 500e3, 30e6, 0.030

@@ -77,3 +77,44 @@ def test_bit_fields_rejected(tmp_path):
     bad.write_text(DBC_PATH.read_text().replace(" SG_ mode : 16|8@1+", " SG_ mode : 17|7@1+"))
     with pytest.raises(ContractError, match="AP_SYNC.mode"):
         Contract(bad)
+
+
+def test_validity_bits_are_named_in_the_dbc_only():
+    """NAV_ALTITUDE's validity bits have one set of names, the DBC's value table; the plant encodes
+    and the autopilot decodes by those names."""
+    bits = C.bits("NAV_ALTITUDE", "invalid")
+    assert set(bits) == {"DEPTH", "ALTITUDE", "ATTITUDE", "RATES", "VELOCITY", "POSITION", "FORE_TANK", "AFT_TANK"}
+    assert sorted(bits.values()) == [1 << i for i in range(8)]
+    with pytest.raises(ContractError, match="NAV_DEPTH.depth has no value table"):
+        C.bits("NAV_DEPTH", "depth")
+    bad = DBC_PATH.read_text().replace('2 "ALTITUDE"', '3 "ALTITUDE"')
+    import tempfile
+    from pathlib import Path
+
+    with tempfile.TemporaryDirectory() as d:
+        tmp = Path(d) / "bad.dbc"
+        tmp.write_text(bad)
+        with pytest.raises(ContractError, match="ALTITUDE=3 is not a single bit"):
+            Contract(tmp).bits("NAV_ALTITUDE", "invalid")
+
+
+def test_the_autopilot_decodes_the_validity_bits_by_name():
+    from autopilot.busio import BusIO
+    from autopilot.state import Sensors
+
+    s = Sensors()
+    io = BusIO(Contract(), None, s, None)
+    tx = Contract()
+    cod = tx["NAV_ALTITUDE"]
+    bits = tx.bits("NAV_ALTITUDE", "invalid")
+    buf = cod.new_buffer()
+    cod.encode_into([12.0, bits["ATTITUDE"] | bits["POSITION"], 0], buf)
+    io.handle(cod.frame_id, buf, 1000)
+    assert (s.depth_ok, s.altitude_ok, s.attitude_ok, s.velocity_ok) == (True, True, False, True)
+    s.derive()
+    assert s.altitude_valid and s.altitude_range == pytest.approx(12.0, abs=0.01)
+    cod.encode_into([12.0, bits["DEPTH"] | bits["ALTITUDE"], 0], buf)
+    io.handle(cod.frame_id, buf, 2000)
+    assert (s.depth_ok, s.altitude_ok, s.attitude_ok, s.velocity_ok) == (False, False, True, True)
+    s.derive()
+    assert not s.altitude_valid
