@@ -8,9 +8,13 @@ import math
 import os
 import signal
 import sys
+from typing import TYPE_CHECKING, Protocol
 
 from configs import ConfigError
 from configs.wire import BusSpecError
+
+if TYPE_CHECKING:
+    from autopilot.core import Autopilot
 
 MODES = ("idle", "depth", "altitude", "manual", "mission", "surface")
 
@@ -69,32 +73,15 @@ def apply_command(ap: object, args: argparse.Namespace) -> None:
         ap.set_mode(SURFACE, "command line")
 
 
-def scenario_mission(scenario: dict) -> list:
-    """The mission items of a validated scenario's ``mission`` list."""
-    from autopilot.guidance import ALTITUDE, DEPTH, MissionItem
+class RunDriver(Protocol):
+    """What a caller of ``cmd_run`` may add to a run: the SIL harness' scenario driver
+    (sil.driver.ScenarioDriver). The autopilot itself takes its mode from the command line."""
 
-    return [MissionItem(w["north"], w["east"], ALTITUDE if w["kind"] == "altitude" else DEPTH, w["value"],
-                        w["speed"]) for w in scenario["mission"]]
+    overrides: dict          # config overrides, merged before the command line's --vbs
+    path: str                # where they come from, for errors
 
-
-def _command_from(ap: object, c: dict, reason: str) -> None:
-    """Apply a scenario command (the 'command' section or a command event)."""
-    d = math.radians
-    mode = c["mode"]
-    if mode == "depth":
-        ap.hold_depth(c["depth"], d(c["heading_deg"]), c["speed"], reason, d(c["pitch_deg"]), c["use_planes"])
-    elif mode == "altitude":
-        ap.hold_altitude(c["altitude"], d(c["heading_deg"]), c["speed"], reason, d(c["pitch_deg"]), c["use_planes"])
-    elif mode == "manual":
-        ap.manual(c["speed"], d(c["pitch_deg"]), d(c["heading_deg"]), reason=reason)
-    elif mode == "surface":
-        from autopilot.modes import SURFACE
-
-        ap.set_mode(SURFACE, reason)
-    elif mode == "idle":
-        from autopilot.modes import IDLE
-
-        ap.set_mode(IDLE, reason)
+    def start(self, ap: Autopilot, lockstep: bool) -> None:
+        """Called once the plant's state is known, instead of the command line's mode."""
 
 
 def _usage() -> dict[str, int]:
@@ -109,19 +96,15 @@ def _usage() -> dict[str, int]:
             "involuntary_switches": u.ru_nivcsw}
 
 
-def cmd_run(args: argparse.Namespace) -> int:
+def cmd_run(args: argparse.Namespace, driver: RunDriver | None = None) -> int:
+    """``autopilot run``; ``driver`` (a harness') sets the mode instead of the command line."""
     from autopilot.core import Autopilot, load_config
     from configs.wire import CanPort, Contract, open_bus
 
-    scenario = None
-    if args.scenario:
-        import configs
-
-        scenario = configs.load("scenario", args.scenario)
-    over = dict(scenario["autopilot"]) if scenario else {}
+    over = dict(driver.overrides) if driver is not None else {}
     if args.vbs:
         over = configs_merge(over, {"vbs": {"strategy": args.vbs}})
-    cfg = load_config(args.config, over or None, args.scenario or "--vbs")
+    cfg = load_config(args.config, over or None, driver.path if driver is not None else "--vbs")
     table = None
     if args.params:
         from autopilot.gcs.params import ParamTable
@@ -183,26 +166,8 @@ def cmd_run(args: argparse.Namespace) -> int:
             if not ap.lockstep_once(args.timeout):
                 print(f"autopilot: no PLANT_TIME on {args.bus} within {args.timeout:.1f} s", file=sys.stderr)
                 return 3
-            if scenario is not None:
-                if scenario["command"]["mode"] == "mission":
-                    items = scenario_mission(scenario)
-                    if not items:
-                        raise ConfigError(args.scenario, "mission", "mode mission needs at least one waypoint")
-                    ap.start_mission(items, reason="scenario")
-                else:
-                    _command_from(ap, scenario["command"], "scenario")
-                pending = sorted((e for e in scenario["events"] if e["type"] in ("command", "inject")),
-                                 key=lambda e: e["t"])
-
-                def before_tick(now_us: int) -> None:
-                    while pending and pending[0]["t"] * 1e6 <= now_us + 1:
-                        e = pending.pop(0)
-                        if e["type"] == "inject":
-                            ap.inject_busy(e["task"], e["busy_us"])
-                        else:
-                            _command_from(ap, e, "scenario event")
-
-                ap.before_tick = before_tick
+            if driver is not None:
+                driver.start(ap, lockstep=True)
             else:
                 apply_command(ap, args)
             n = 1
@@ -227,8 +192,8 @@ def cmd_run(args: argparse.Namespace) -> int:
                     return 0
                 print(f"autopilot: no plant data on {args.bus} within {args.timeout:.1f} s", file=sys.stderr)
                 return 3
-            if scenario is not None:
-                _command_from(ap, scenario["command"], "scenario")
+            if driver is not None:
+                driver.start(ap, lockstep=False)
             else:
                 apply_command(ap, args)
             ap.run_realtime(args.duration, stop=lambda: stop["flag"])
@@ -273,10 +238,8 @@ def cmd_check_config(args: argparse.Namespace) -> int:
     return 0
 
 
-def build_parser() -> argparse.ArgumentParser:
-    ap = argparse.ArgumentParser(prog="python -m autopilot", description="AUV autopilot")
-    sub = ap.add_subparsers(dest="cmd", required=True)
-    r = sub.add_parser("run", help="run the autopilot on a bus")
+def add_run_arguments(r: argparse.ArgumentParser) -> None:
+    """The arguments of ``autopilot run`` (sil.apnode takes the same, and a scenario)."""
     r.add_argument("--bus", required=True, help="bus spec: socketcan:vcan0, socketcand:HOST:PORT, auvbus:HOST:PORT, "
                                                 "virtual:NAME, slcan:DEV@BITRATE")
     r.add_argument("--config", default=None, help="autopilot config (default configs/autopilot.yaml)")
@@ -288,7 +251,6 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--pitch-deg", type=float, default=0.0, help="pitch set point, mode manual")
     r.add_argument("--speed", type=float, default=None, help="speed set point (m/s)")
     r.add_argument("--mission", default=None, help="mission YAML, mode mission")
-    r.add_argument("--scenario", default=None, help="scenario YAML: autopilot overrides, command and command events")
     r.add_argument("--vbs", default=None, help="VBS strategy (off, mass, depth, pitch, depth_pitch, naive, coupled, "
                                                "guard); default from the config")
     r.add_argument("--steps", type=int, default=None, help="stop after this many lockstep exchanges")
@@ -313,6 +275,13 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--wakeup-latency", type=int, default=None, metavar="US",
                    help="hold the CPUs' wake-up latency at most US microseconds (/dev/cpu_dma_latency; 0: idle "
                         "CPUs poll instead of sleeping)")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    ap = argparse.ArgumentParser(prog="python -m autopilot", description="AUV autopilot")
+    sub = ap.add_subparsers(dest="cmd", required=True)
+    r = sub.add_parser("run", help="run the autopilot on a bus")
+    add_run_arguments(r)
     r.set_defaults(func=cmd_run)
     pm = sub.add_parser("params", help="list the MAVLink parameters")
     pm.add_argument("--markdown", action="store_true", help="the documented table (docs/parameters.md)")

@@ -61,7 +61,7 @@ class Autopilot:
         self.notes: deque = deque(maxlen=256)        # (time_us, text)
         self.items_reached: deque = deque(maxlen=1024)
         self.mode_changes = self.notes_total = self.items_reached_total = 0    # totals (the rings forget)
-        self.mission_items: list[MissionItem] = []     # the last mission loaded (ground link, scenario)
+        self.mission_items: list[MissionItem] = []     # the last mission loaded (ground link, command line)
         self.link = None             # the ground link (autopilot/gcs), if any
         self.answered_step = -1      # lockstep: the last step ticked and answered with AP_SYNC
         self.stale_syncs = 0         # lockstep: PLANT_TIMEs of a step already answered (re-sent or stale)
@@ -73,7 +73,7 @@ class Autopilot:
         self._out_count = 0
         self._dw_armed = 0           # AP_EMERGENCY frames sent with the drop weight armed (0 safe, 1 arm, 2 fire)
         self.now_us = 0
-        self.before_tick = None      # optional hook(now_us) run before each lockstep tick (scenarios)
+        self.before_tick = None      # optional hook(now_us) run before each lockstep tick (a harness')
         # a PLANT_HEARTBEAT saying the plant stopped (state 3) ends the run only when the SIL harness
         # agreed to it (``autopilot run --end-with-plant``); otherwise, as on a vehicle, a node that
         # says it stopped is a lost sensor source: the plant failsafe (anyone on a CAN bus can send
@@ -136,29 +136,6 @@ class Autopilot:
     def on_item_reached(self, index: int) -> None:
         self.items_reached.append((self.now_us, index))
         self.items_reached_total += 1
-
-    def inject_busy(self, task: str, busy_us: int) -> None:
-        """Fault injection (scenario event 'inject'): ``task`` takes ``busy_us`` longer from now on."""
-        for t in self.scheduler.tasks:
-            if t.name == task:
-                fn = getattr(t, "_orig_fn", t.fn)
-                if busy_us <= 0:
-                    t.fn = fn
-                    return
-                perf = self.scheduler.timer      # busy on the clock the budgets are measured on
-                extra = busy_us * 1000
-
-                def slow(now_us: int, fn: object = fn, perf: object = perf, extra: int = extra) -> None:
-                    fn(now_us)
-                    end = perf() + extra
-                    while perf() < end:
-                        pass
-
-                t._orig_fn = fn
-                t.fn = slow
-                self.note(f"fault injected: task {task} +{busy_us} us")
-                return
-        raise ValueError(f"no task {task!r}")
 
     def arm(self, armed: bool, reason: str) -> None:
         """Armed: the actuators follow the mode. Disarmed: thrust off, planes neutral, VBS holding."""

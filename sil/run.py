@@ -105,7 +105,7 @@ def run_one(scenario_path: str, out: Path, bus: str | None, group: ProcessGroup,
             time.sleep(0.05)
     # --end-with-plant: the harness agrees that the plant's "stopped" ends the run (on a vehicle it
     # is a lost plant)
-    ap = group.start(f"{name}.autopilot", [sys.executable, "-m", "autopilot", "run", "--bus", ap_bus,
+    ap = group.start(f"{name}.autopilot", [sys.executable, "-m", "sil.apnode", "--bus", ap_bus,
                                             "--end-with-plant", "--scenario", scenario_path, "--status-json",
                                             str(status), *rt, *ap_rt, *ap_gcs, *(ap_extra or [])])
     plant = group.start(f"{name}.plant", [sys.executable, "-m", "plant_sim", "node", "--bus", bus, "--scenario",

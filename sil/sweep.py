@@ -68,28 +68,18 @@ def _value(tok: str) -> object:
 
 def run_variant(sc: dict) -> dict:
     """One scenario (validated dict) in one process; returns its metrics and checks."""
-    from autopilot.cli import _command_from, scenario_mission
     from plant_sim.events import PlantEvents
+    from sil.driver import ScenarioDriver
     from sil.lockstep import InProcessLoop
     from sil.metrics import evaluate, metrics
 
     loop = InProcessLoop(plant_overrides=sc["plant"] or None, ap_overrides=sc["autopilot"] or None)
     ap, plant = loop.ap, loop.plant
     events = PlantEvents(sc["events"], plant)
-    pending = sorted((e for e in sc["events"] if e["type"] == "command"), key=lambda e: e["t"])
-
-    def before_tick(now_us: int) -> None:
-        while pending and pending[0]["t"] * 1e6 <= now_us + 1:
-            _command_from(ap, pending.pop(0), "sweep event")
-
-    ap.before_tick = before_tick
-
-    def command() -> None:
-        c = sc["command"]
-        if c["mode"] == "mission":
-            ap.start_mission(scenario_mission(sc), reason="sweep")
-        else:
-            _command_from(ap, c, "sweep")
+    # the scenario's command events from the first tick, its command after the first exchange
+    driver = ScenarioDriver(sc, kinds=("command",), reason="sweep")
+    driver.ap = ap
+    ap.before_tick = driver.before_tick
 
     steps = int(round(sc["duration_s"] * 1e6 / plant.dt_us))
     from plant_sim.record import Recorder
@@ -99,7 +89,7 @@ def run_variant(sc: dict) -> dict:
     node = loop.node
     for k in range(steps):
         if k == 1:               # as `autopilot run`: the command after the first exchange
-            command()
+            driver.start(ap)
         events.apply_due()
         node.publish()
         loop.exchange()

@@ -34,3 +34,19 @@ def test_configs_imports_neither():
     bad = {f: n & {"autopilot", "plant_sim", "sil", "hil_bridge"} for f, n in imports("configs").items()
            if n & {"autopilot", "plant_sim", "sil", "hil_bridge"}}
     assert not bad, bad
+
+
+def test_flight_code_carries_no_harness_code():
+    """Scenarios and fault injection are the SIL's (sil/driver.py, sil/apnode.py): `autopilot run`
+    takes no --scenario and the Autopilot has no fault-injection hook, so a target has neither."""
+    import subprocess
+    import sys
+
+    from autopilot.core import Autopilot
+
+    assert not hasattr(Autopilot, "inject_busy")
+    r = subprocess.run([sys.executable, "-m", "autopilot", "run", "--bus", "virtual:x", "--scenario", "s.yaml"],
+                       capture_output=True, text=True, cwd=ROOT)
+    assert r.returncode == 2 and "unrecognized arguments: --scenario" in r.stderr
+    code = "\n".join(f.read_text() for f in (ROOT / "autopilot").rglob("*.py"))
+    assert "configs.load(\"scenario\"" not in code and "'scenario'" not in code
