@@ -9,6 +9,13 @@ from __future__ import annotations
 
 import math
 import random
+from typing import TYPE_CHECKING
+
+from plant_sim.kinematics import body_to_ned, quat_to_euler
+
+if TYPE_CHECKING:
+    from plant_sim.plant import Plant
+    from plant_sim.seabed import Seabed
 
 
 class Channel:
@@ -128,3 +135,122 @@ class SensorSuite:
                                                 *self.water_volume, *self.flow, self.dvl, self.fwd))
         self._t1, self._t2, self._t3 = [0.0], [0.0, 0.0], [0.0, 0.0, 0.0]
         self._o1, self._o2, self._o3 = [0.0], [0.0, 0.0], [0.0, 0.0, 0.0]
+
+    # -- sampling: the plant's true state through every channel, into its SensorFrame ----------------
+
+    def altitude_true(self, seabed: Seabed, pos: list[float], quat: list[float]) -> float:
+        """Range along the altimeter beam to the seabed, or -1 when out of range."""
+        q0, q1, q2, q3 = quat
+        if self.beam_vertical:
+            dx, dy, dz = 0.0, 0.0, 1.0
+        else:
+            dx = 2.0 * (q1 * q3 + q0 * q2)
+            dy = 2.0 * (q2 * q3 - q0 * q1)
+            dz = 1.0 - 2.0 * (q1 * q1 + q2 * q2)
+        x, y, z = pos
+        r = seabed.range_along(x, y, z, dx, dy, dz, self.max_range)
+        if r < 0.0:
+            # the fixed-point iteration gives up where the beam is steep to the seabed (a pitched
+            # hull over a slope): the ray cast finds it if it is there
+            r = seabed.ray(x, y, z, dx, dy, dz, self.max_range)
+        return r
+
+    def beams_true(self, seabed: Seabed, pos: list[float], quat: list[float], out: list[float],
+                   fwd: list[float] | None = None) -> None:
+        """The four DVL beam ranges into ``out`` and the forward sonar's into ``fwd``; -1: none."""
+        q0, q1, q2, q3 = quat
+        x, y, z = pos
+        for i, d in enumerate(self.dvl_dirs):
+            nx, ny, nz = body_to_ned(q0, q1, q2, q3, d[0], d[1], d[2])
+            out[i] = seabed.ray(x, y, z, nx, ny, nz, self.dvl_range)
+        if fwd is not None:
+            for i, d in enumerate(self.fwd_dirs):
+                nx, ny, nz = body_to_ned(q0, q1, q2, q3, d[0], d[1], d[2])
+                fwd[i] = seabed.ray(x, y, z, nx, ny, nz, self.fwd_range)
+
+    def _sample_beams(self, p: Plant, f: SensorFrame) -> None:
+        if self.all_ideal:
+            self.beams_true(p.seabed, p.pos, p.quat, f.beams, f.forward)
+            return
+        t4, o4, t8, o8 = self._t4, self._o4, self._t8, self._o8
+        self.beams_true(p.seabed, p.pos, p.quat, t4, t8)
+        ok = self.dvl.sample(t4, o4)
+        for i in range(4):
+            f.beams[i] = o4[i] if ok and t4[i] >= 0.0 and o4[i] >= 0.0 else -1.0
+        ok = self.fwd.sample(t8, o8)
+        for i in range(len(t8)):
+            f.forward[i] = o8[i] if ok and t8[i] >= 0.0 and o8[i] >= 0.0 else -1.0
+
+    def sample(self, p: Plant, f: SensorFrame) -> SensorFrame:
+        """The plant's state of this step through every channel, into ``f``."""
+        f.t_us = p.t_us
+        if self.all_ideal:
+            return self._sample_ideal(p, f)
+        t1, o1, t3, o3, t2, o2 = self._t1, self._o1, self._t3, self._o3, self._t2, self._o2
+        t1[0] = p.pos[2]
+        f.depth_valid = self.depth.sample(t1, o1)
+        f.depth = o1[0]
+        f.pressure = p.sea.pressure(o1[0])
+        if p.step_index % self.altimeter_every == 0:
+            alt = self.altitude_true(p.seabed, p.pos, p.quat)
+            t1[0] = alt
+            f.altitude_valid = self.altitude.sample(t1, o1) and alt >= 0.0
+            f.altitude = o1[0] if alt >= 0.0 else -1.0
+            self._sample_beams(p, f)
+        t3[0], t3[1], t3[2] = quat_to_euler(*p.quat)
+        f.attitude_valid = self.attitude.sample(t3, o3)
+        f.roll, f.pitch, f.yaw = o3
+        nu = p.nu
+        t3[0], t3[1], t3[2] = nu[3], nu[4], nu[5]
+        f.rates_valid = self.rates.sample(t3, o3)
+        f.p, f.q, f.r = o3
+        t3[0], t3[1], t3[2] = nu[0], nu[1], nu[2]
+        f.velocity_valid = self.velocity.sample(t3, o3)
+        f.u, f.v, f.w = o3
+        t3[0], t3[1], t3[2] = p.pos
+        f.position_valid = self.position.sample(t3, o3)
+        f.north, f.east, f.down = o3
+        for i, t in enumerate(p.tanks):
+            t2[0], t2[1] = t.p_a, t.p_c
+            ok = self.tank_pressure[i].sample(t2, o2)
+            f.tank_p_air[i], f.tank_p_charge[i] = o2
+            t1[0] = t.v_w
+            ok = self.water_volume[i].sample(t1, o1) and ok
+            f.tank_water[i] = o1[0]
+            t1[0] = t.q_pump + t.q_ff
+            ok = self.flow[i].sample(t1, o1) and ok
+            f.tank_flow[i] = o1[0]
+            f.tank_valid[i] = ok
+        f.energy_used = p.pwr.e_total
+        f.power = p.pwr.p_total
+        return f
+
+    def _sample_ideal(self, p: Plant, f: SensorFrame) -> SensorFrame:
+        """The true state, as perfect sensors give it (the shipped default)."""
+        x, y, z = p.pos
+        f.depth = z
+        f.pressure = p.sea.pressure(z)
+        f.depth_valid = True
+        if p.step_index % self.altimeter_every == 0:     # a ping; held in between
+            alt = self.altitude_true(p.seabed, p.pos, p.quat)
+            f.altitude = alt
+            f.altitude_valid = alt >= 0.0
+            self._sample_beams(p, f)
+        f.roll, f.pitch, f.yaw = quat_to_euler(*p.quat)
+        f.attitude_valid = True
+        nu = p.nu
+        f.u, f.v, f.w, f.p, f.q, f.r = nu
+        f.velocity_valid = f.rates_valid = True
+        f.north, f.east, f.down = x, y, z
+        f.position_valid = True
+        i = 0
+        for t in p.tanks:
+            f.tank_p_air[i] = t.p_a
+            f.tank_p_charge[i] = t.p_c
+            f.tank_water[i] = t.v_w
+            f.tank_flow[i] = t.q_pump + t.q_ff
+            f.tank_valid[i] = True
+            i += 1
+        f.energy_used = p.pwr.e_total
+        f.power = p.pwr.p_total
+        return f

@@ -103,8 +103,8 @@ def test_vbs_water_forward_pitches_nose_down(make_plant):
     p.tanks[0].set_state(water_l=50.0, sea_density=p.sea.density(50.0))
     p.tanks[1].set_state(water_l=10.0, sea_density=p.sea.density(50.0))
     p._refresh_mass()
-    p._m_tot = p.total_mass()
-    p._h_grav = p._h
+    p.mass.m_tot = p.total_mass()
+    p.mass.h_grav = p.mass.h
     assert p.accelerations()[4] < 0.0
 
 
@@ -258,7 +258,7 @@ def test_seabed_check_far_from_the_bottom_only_observes(make_plant):
     """Far from the bottom the check observes only: stepping is the same as with no contact model."""
     a = forward(make_plant)
     b = forward(make_plant)
-    b.contact_on = b._contact_near = False                                   # no contact force ever
+    b.contact.enabled = b.contact.near = False                                   # no contact force ever
     for _ in range(200):
         a.step()
         b.step()
@@ -376,9 +376,9 @@ def test_seabed_contact_numbers_fit_the_step(make_plant):
     make_plant(plant={"initial": {"position_ned": [0.0, 0.0, 200.0]}},
                environment={"seabed": {"contact": {"enabled": False}}})            # passes through, allowed
     p = make_plant(environment={"seabed": {"contact": {"damping": 1.0e5}}})
-    assert p._c_max == pytest.approx(10264.0, rel=0.01)
+    assert p.contact.c_max == pytest.approx(10264.0, rel=0.01)
     lean = make_plant(vehicle={"model": {"added_mass": False}})
-    assert lean._c_max == pytest.approx(4752.0, rel=0.01)
+    assert lean.contact.c_max == pytest.approx(4752.0, rel=0.01)
 
 
 @pytest.mark.parametrize("w", [0.05, 0.2, 0.6])

@@ -1,0 +1,134 @@
+"""Mass properties: the dry hull at its CoG, the VBS tanks' water and gas and the payload as point
+masses; their total, first moment, rigid-body and added mass matrices and the inverse of the sum.
+
+Config slices: ``vehicle.mass``, ``vehicle.hull`` (CoG, size, surge added mass), ``vehicle.planes``
+(strip theory), ``vehicle.payload``. Gravity always uses the exact masses (summed every step by the plant);
+the inertia is rebuilt (``refresh``) when the mass or the water's density has moved (0.1 kg,
+0.05 kg/m^3), so only it lags, by < 0.1 kg of ~2.5 t (4e-5).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from plant_sim.hull import added_mass_matrix, cylinder_inertia, strip_sections
+from plant_sim.vbs import VbsTank
+
+
+def _skew(a: np.ndarray) -> np.ndarray:
+    return np.array([[0.0, -a[2], a[1]], [a[2], 0.0, -a[0]], [-a[1], a[0], 0.0]])
+
+
+class MassProperties:
+    """What the dynamics read: ``m_tot``, ``h_grav`` (exact, this step), ``h``, ``io``, ``ma``
+    (the added-mass terms of the Coriolis matrix), ``ma_lin``, ``minv`` (at the last refresh).
+    The plant's step sums ``m_tot`` and ``h_grav`` itself, inline in its hot path."""
+
+    def __init__(self, vehicle: dict, tanks: list[VbsTank], use_added_mass: bool) -> None:
+        hull = vehicle["hull"]
+        self.length, self.radius = hull["length"], hull["radius"]
+        self.m_dry = vehicle["mass"]
+        self.r_g = tuple(hull["cog"])
+        self.i_dry = cylinder_inertia(self.m_dry, self.radius, self.length)
+        self.tanks = tanks
+        self.use_added_mass = use_added_mass
+        self._planes = vehicle["planes"]
+        self._surge_fraction = hull["surge_added_mass_fraction"]
+        # payload point masses (a cable paid out, a drop weight)
+        pay = vehicle["payload"]
+        self.payload_names = [p["name"] for p in pay]
+        self.payload_mass = [p["mass"] for p in pay]
+        self.payload_volume = [p["volume_l"] * 1e-3 for p in pay]
+        self.payload_pos = [tuple(p["position"]) for p in pay]
+        self.payload_rate = [0.0] * len(self.payload_mass)
+        self.payload_floor = [0.0] * len(self.payload_mass)
+        self.any_payload_volume = any(self.payload_volume)
+        self.drop_weight_released_us = -1
+        self.key = (0.0, 0.0)              # (mass, density) of the last refresh
+        self._ma_unit: np.ndarray | None = None
+        self.mobility: float | None = None
+        self.m_tot = self.total()
+        self.h_grav = tuple(self.m_dry * c for c in self.r_g)
+
+    def point_masses(self) -> list[tuple[float, tuple[float, float, float]]]:
+        pts = [(t.mass, t.position) for t in self.tanks]
+        pts += list(zip(self.payload_mass, self.payload_pos))
+        return pts
+
+    def total(self) -> float:
+        return self.m_dry + sum(t.mass for t in self.tanks) + sum(self.payload_mass)
+
+    def refresh(self, rho: float) -> None:
+        """Rebuild M_RB, M_A and the inverse mass matrix at the water density ``rho``."""
+        m_tot = self.total()
+        self.m_tot = m_tot
+        self.key = (m_tot, rho)
+        rg = np.array(self.r_g)
+        h = self.m_dry * rg
+        io = np.diag(self.i_dry) + self.m_dry * (rg @ rg * np.eye(3) - np.outer(rg, rg))
+        for m, pos in self.point_masses():
+            rp = np.array(pos)
+            h = h + m * rp
+            io = io + m * (rp @ rp * np.eye(3) - np.outer(rp, rp))
+        m_rb = np.zeros((6, 6))
+        m_rb[:3, :3] = m_tot * np.eye(3)
+        sh = _skew(h)
+        m_rb[:3, 3:] = -sh
+        m_rb[3:, :3] = sh
+        m_rb[3:, 3:] = io
+        if self.use_added_mass:
+            if self._ma_unit is None:     # strip theory is linear in the density: build it once
+                pl = self._planes
+                secs = strip_sections(self.length, self.radius, pl["span"], pl["chord"],
+                                      [(g["x"], g["fins_deg"]) for g in pl["groups"]], 1.0)
+                self._ma_unit = added_mass_matrix(secs, 0.0)
+            m_a = rho * self._ma_unit
+            m_a[0, 0] = self._surge_fraction * self.m_dry
+        else:
+            m_a = np.zeros((6, 6))
+        self.m_rb = m_rb
+        self.m_a = m_a
+        minv = np.linalg.inv(m_rb + m_a)
+        self.minv = tuple(tuple(float(v) for v in row) for row in minv)
+        if self.mobility is None:
+            # mobility (1 / effective mass) of the hull's ends and middle, on the axis and a radius
+            # below it, to a force along each body axis: the largest bounds the seabed contact's
+            # stiffness and damping. Once, from the mass at the start: the VBS moves it by a few per
+            # cent, well inside the contact cap's factor of 4 (and this runs whenever the mass moves)
+            mob = 0.0
+            for bx in (-0.5 * self.length, 0.0, 0.5 * self.length):
+                for rp in (np.array([bx, 0.0, 0.0]), np.array([bx, 0.0, self.radius]),
+                           np.array([bx, self.radius, 0.0])):
+                    for e in np.eye(3):
+                        a = minv @ np.concatenate([e, np.cross(rp, e)])
+                        mob = max(mob, float(e @ (a[:3] + np.cross(a[3:], rp))))
+            self.mobility = mob
+        self.h = tuple(float(v) for v in h)
+        self.h_grav = self.h
+        self.io = tuple(tuple(float(v) for v in row) for row in io)
+        self.ma = tuple(float(m_a[i, j]) for i, j in ((0, 0), (1, 1), (2, 2), (3, 3), (4, 4), (5, 5),
+                                                        (1, 5), (2, 4)))
+        self.ma_lin = tuple(tuple(float(v) for v in m_a[:, i]) for i in range(3))
+
+    def step_payload(self, dt: float) -> None:
+        """Payload mass changes over one step (a cable paid out, down to its floor)."""
+        for j, rate in enumerate(self.payload_rate):
+            if rate:
+                m = self.payload_mass[j] + rate * dt
+                if m <= self.payload_floor[j]:
+                    m = self.payload_floor[j]
+                    self.payload_rate[j] = 0.0
+                self.payload_mass[j] = m
+
+    def release_drop_weight(self, t_us: int) -> bool:
+        """Let go of the payload named ``drop_weight`` (its mass and volume leave the vehicle).
+        False if the vehicle carries none or it has gone already."""
+        if "drop_weight" not in self.payload_names or self.drop_weight_released_us >= 0:
+            return False
+        j = self.payload_names.index("drop_weight")
+        self.payload_mass[j] = 0.0
+        self.payload_volume[j] = 0.0
+        self.payload_rate[j] = 0.0
+        self.payload_floor[j] = 0.0
+        self.drop_weight_released_us = t_us
+        return True
