@@ -78,7 +78,7 @@ def test_mode_changes_and_failsafe_reach_the_ground_station(session):
 def test_link_task_sends_no_more_than_its_cap_per_run(session):
     s = session()
     link = s.link
-    link._param_cursor = 0                      # a parameter list pending, and every stream due
+    link.params._param_cursor = 0                      # a parameter list pending, and every stream due
     for st in link.streams:
         st.next_us = 0
     tx = link.stats["tx"]
@@ -114,9 +114,9 @@ def test_parameter_set_lands_between_ticks_and_is_persisted(session, tmp_path):
     link = s.link
     for _ in range(100):
         link.run(s.ap.now_us)
-        if link._pending_params:
+        if link.params._pending_params:
             break
-    assert link._pending_params and s.ap.ctl.depth_pid.kp == kp0
+    assert link.params._pending_params and s.ap.ctl.depth_pid.kp == kp0
     s.run(0.1)
     assert s.ap.ctl.depth_pid.kp == pytest.approx(4.5 * math.pi / 180)
     assert s.ap.cfg["depth"]["kp_deg_per_m"] == 4.5
@@ -251,7 +251,7 @@ def test_mission_is_validated_before_it_is_accepted(session, item, result, text)
     ack = upload(s, [(REL, WP, 0, 60.0, 0.0, -20.0), item])
     assert ack.type == result
     assert any(text in t for t in s.texts()), text
-    assert s.ap.mission_items == [] and s.link.raw == []
+    assert s.ap.mission_items == [] and s.link.mission.raw == []
 
 
 def test_mission_too_long_and_other_types(session):
@@ -508,8 +508,8 @@ def test_bandwidth_limit_on_the_wall_clock(session):
         return wall[0]
 
     s.link.wall_ns = clock
-    s.link._tokens_ns[0] = wall[0]
-    s.link._tokens[0] = 0.0
+    s.link.transport._tokens_ns[0] = wall[0]
+    s.link.transport._tokens[0] = 0.0
     s.ap.note("a note the station must get")
     tx0 = s.link.stats["tx"]
     s.run(10.0)                      # 500 runs, 0.5 s of wall time: at most 50 messages

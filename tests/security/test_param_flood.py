@@ -18,9 +18,9 @@ def _fake_wall(s):
 
     link = s.link
     link.wall_ns = clock
-    link._tokens_ns[0] = link._set_tokens_ns[0] = wall[0]
-    link._tokens[0] = 0.0
-    link._saved_ns = wall[0]
+    link.transport._tokens_ns[0] = link.params._set_tokens_ns[0] = wall[0]
+    link.transport._tokens[0] = 0.0
+    link.params._saved_ns = wall[0]
     return wall
 
 

@@ -1,0 +1,121 @@
+"""What each part of the autopilot may see of the rest: narrow interfaces as ``typing.Protocol``s.
+
+PX4's modules see only their uORB topics; here the modes, the failsafes and the ground link each
+get a protocol naming the state they read and the commands they may give, and ``Autopilot``
+satisfies all of them (the type checker, ``make test``'s mypy, holds both sides to it). A part that
+needs more has to say so here first.
+
+    Commands      the command interface: hold depth or altitude, manual, mission, modes, arming
+    ModeHost      what a flight mode reads (state topics, controllers) and may ask (a mode change)
+    FailsafeHost  what the failsafe monitor reads (bus, scheduler, link) and the actions it takes
+    GroundHost    what the ground link shows and may command, and the parameters it may apply
+"""
+
+from __future__ import annotations
+
+from collections import deque
+from typing import TYPE_CHECKING, Protocol
+
+if TYPE_CHECKING:
+    from autopilot.busio import BusIO
+    from autopilot.controllers import HydroplaneControl
+    from autopilot.failsafe import Failsafes
+    from autopilot.guidance import MissionItem, WaypointFollower
+    from autopilot.modes import Mode
+    from autopilot.scheduler import Scheduler
+    from autopilot.state import Actuators, Sensors, Targets
+    from autopilot.terrain import Terrain
+    from autopilot.vbs import VbsControl
+    from configs.wire import BusPort
+
+
+class Commands(Protocol):
+    """The autopilot's command interface (the ground link, the command line, a harness)."""
+
+    def hold_depth(self, depth: float, heading: float | None = None, speed: float | None = None,
+                   reason: str = "command", pitch: float = 0.0, use_planes: bool = True) -> bool: ...
+
+    def hold_altitude(self, altitude: float, heading: float | None = None, speed: float | None = None,
+                      reason: str = "command", pitch: float = 0.0, use_planes: bool = True) -> bool: ...
+
+    def manual(self, speed: float, pitch: float = 0.0, heading: float | None = None, fore: float = 0.0,
+               reason: str = "command") -> bool: ...
+
+    def start_mission(self, items: list[MissionItem], reason: str = "command") -> bool: ...
+
+    def set_mode(self, number: int, reason: str) -> bool: ...
+
+    def arm(self, armed: bool, reason: str) -> None: ...
+
+    def note(self, text: str) -> None: ...
+
+
+class ModeHost(Protocol):
+    """A flight mode's view: the state topics and controllers it drives, and a mode change request."""
+
+    cfg: dict
+    sensors: Sensors
+    targets: Targets
+    ctl: HydroplaneControl
+    terrain: Terrain
+    vbs: VbsControl
+    waypoints: WaypointFollower
+    failsafes: Failsafes
+    depth_mode: Mode
+    surface_mode: Mode
+
+    def note(self, text: str) -> None: ...
+
+    def on_item_reached(self, index: int) -> None: ...
+
+    def request_mode(self, number: int, reason: str) -> None: ...
+
+
+class FailsafeHost(Commands, Protocol):
+    """The failsafe monitor's view: what it watches, and the commands of its actions."""
+
+    cfg: dict
+    sensors: Sensors
+    targets: Targets
+    ctl: HydroplaneControl
+    vbs: VbsControl
+    waypoints: WaypointFollower
+    io: BusIO
+    port: BusPort
+    scheduler: Scheduler
+    link: object | None          # the ground link, if any (its last heartbeat from a station)
+    mode: Mode
+    surface_mode: Mode
+    armed: bool
+    failsafe: int
+    faults: int
+    now_us: int
+    end_with_plant: bool
+
+
+class GroundHost(Commands, Protocol):
+    """The ground link's view: what it shows, what it may command, the parameters it applies."""
+
+    cfg: dict
+    sensors: Sensors
+    act: Actuators
+    ctl: HydroplaneControl
+    vbs: VbsControl
+    scheduler: Scheduler
+    waypoints: WaypointFollower
+    mode: Mode
+    mission_mode: Mode
+    mission_items: list[MissionItem]
+    armed: bool
+    failsafe: int
+    faults: int
+    now_us: int
+    # the event rings the link reports from (and their totals: the rings forget)
+    mode_log: deque
+    notes: deque
+    items_reached: deque
+    mode_changes: int
+    notes_total: int
+    items_reached_total: int
+
+    def configure(self, cfg: dict) -> None: ...
