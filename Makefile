@@ -30,6 +30,7 @@ validate: $(VENV)/.run-installed
 
 test: $(VENV)/.dev-installed
 	$(PY) -m ruff check .
+	$(PY) -m mypy
 	$(PY) -m pytest -q
 
 bench: $(VENV)/.run-installed

@@ -15,6 +15,7 @@ from configs.wire import BusSpecError
 
 if TYPE_CHECKING:
     from autopilot.core import Autopilot
+    from autopilot.interfaces import Commands
 
 MODES = ("idle", "depth", "altitude", "manual", "mission", "surface")
 
@@ -53,7 +54,7 @@ def _mission_items(path: str) -> list:
     return items
 
 
-def apply_command(ap: object, args: argparse.Namespace) -> None:
+def apply_command(ap: Commands, args: argparse.Namespace) -> None:
     """Set the initial mode and set points from the command line."""
     d = math.radians
     heading = d(args.heading_deg) if args.heading_deg is not None else 0.0

@@ -9,6 +9,8 @@ from __future__ import annotations
 import time
 from array import array
 from collections import deque
+from collections.abc import Callable
+from typing import TYPE_CHECKING
 
 import configs
 from autopilot import modes as M
@@ -22,7 +24,10 @@ from autopilot.state import Actuators, Sensors, Targets
 from autopilot.terrain import Terrain
 from autopilot.timeutil import u16_diff
 from autopilot.vbs import VbsControl
-from configs.wire import ARM_FRAMES, Contract
+from configs.wire import ARM_FRAMES, BusPort, Contract
+
+if TYPE_CHECKING:
+    from autopilot.gcs.link import GroundLink
 
 COAST_THRUST_N = 0.5    # a thrust command at or below this is nothing left for speed control to take away
 
@@ -32,11 +37,12 @@ def load_config(path: str | None = None, overrides: dict | None = None, source: 
 
 
 class Autopilot:
-    def __init__(self, cfg: dict, port: object, contract: Contract | None = None, lockstep: bool = True) -> None:
+    def __init__(self, cfg: dict, port: BusPort, contract: Contract | None = None, lockstep: bool = True) -> None:
         self.cfg = cfg
         self.contract = contract or Contract()
         self.lockstep = lockstep
-        self.clock = LockstepClock() if lockstep else MonotonicClock()
+        wire_clock = LockstepClock() if lockstep else None     # time from the plant's frames
+        self.clock: LockstepClock | MonotonicClock = wire_clock if wire_clock is not None else MonotonicClock()
         self.sensors = Sensors()
         self.act = Actuators()
         self.targets = Targets()
@@ -45,7 +51,7 @@ class Autopilot:
         L = cfg["vehicle_length"]
         wp = cfg["waypoints"]
         self.waypoints = WaypointFollower(wp["hit_radius_lengths"] * L, wp["close_radius_lengths"] * L)
-        self.io = BusIO(self.contract, port, self.sensors, self.clock if lockstep else None)
+        self.io = BusIO(self.contract, port, self.sensors, wire_clock)
         self.io.configure(cfg)
         self.port = port
         self.idle_mode = M.Mode(self)
@@ -62,7 +68,7 @@ class Autopilot:
         self.items_reached: deque = deque(maxlen=1024)
         self.mode_changes = self.notes_total = self.items_reached_total = 0    # totals (the rings forget)
         self.mission_items: list[MissionItem] = []     # the last mission loaded (ground link, command line)
-        self.link = None             # the ground link (autopilot/gcs), if any
+        self.link: GroundLink | None = None     # the ground link (autopilot/gcs), if any
         self.answered_step = -1      # lockstep: the last step ticked and answered with AP_SYNC
         self.stale_syncs = 0         # lockstep: PLANT_TIMEs of a step already answered (re-sent or stale)
         self._pending_mode: tuple[int, str] | None = None
@@ -73,7 +79,8 @@ class Autopilot:
         self._out_count = 0
         self._dw_armed = 0           # AP_EMERGENCY frames sent with the drop weight armed (0 safe, 1 arm, 2 fire)
         self.now_us = 0
-        self.before_tick = None      # optional hook(now_us) run before each lockstep tick (a harness')
+        # optional hook(now_us) run before each lockstep tick (a harness': sil/driver.py)
+        self.before_tick: Callable[[int], None] | None = None
         # a PLANT_HEARTBEAT saying the plant stopped (state 3) ends the run only when the SIL harness
         # agreed to it (``autopilot run --end-with-plant``); otherwise, as on a vehicle, a node that
         # says it stopped is a lost sensor source: the plant failsafe (anyone on a CAN bus can send
@@ -104,7 +111,7 @@ class Autopilot:
         vdt = self._dt.get("vbs", 0.1)
         self.vbs = VbsControl(cfg["vbs"], vdt, tuple(cfg["vbs"]["reference_water_l"]))
         self.failsafes = Failsafes(self, cfg)
-        self.plant_lost_wall_s = None        # lockstep: how long the plant had been silent when noticed
+        self.plant_lost_wall_s: float | None = None        # lockstep: how long the plant had been silent when noticed
         fins = cfg["fins"]
         self._fore_idx = tuple(fins["fore"])
         self._aft1_idx = tuple(fins["aft_1"])
@@ -396,7 +403,7 @@ class Autopilot:
             n += 1
         return n
 
-    def run_realtime(self, duration_s: float | None = None, stop: object = None) -> None:
+    def run_realtime(self, duration_s: float | None = None, stop: Callable[[], bool] | None = None) -> None:
         """Tick on the monotonic clock at the table's base rate; frames are read in between."""
         period = self.scheduler.tick_us
         clock = self.clock
@@ -427,7 +434,7 @@ class Autopilot:
                 self.io.handle(got[0], got[1], clock())
                 got = recv(0.0)
 
-    def wait_for_plant(self, timeout_s: float, stop: object = None) -> bool:
+    def wait_for_plant(self, timeout_s: float, stop: Callable[[], bool] | None = None) -> bool:
         """Real time: read frames until the depth sensor has spoken (True) or ``timeout_s`` passes."""
         clock = self.clock
         deadline = time.monotonic() + timeout_s
@@ -468,7 +475,7 @@ class Autopilot:
                 "altitude_rejected": self.sensors.altitude_rejected,
                 "bus_lost": self.port.lost,
                 "impostor_ids": {f"0x{k:03X}": v for k, v in self.io.impostor.items()},
-                "e2e_rx": {c.name: dict(c.e2e_stats) for c in self.io.e2e_rx},
+                "e2e_rx": {c.name: dict(c.e2e_stats or {}) for c in self.io.e2e_rx},
                 "link": dict(self.link.stats, endpoint=self.link.endpoint,
                              signing=dict(self.link.guard.stats) if self.link.guard is not None else None)
                 if self.link is not None else None}

@@ -23,10 +23,14 @@ from __future__ import annotations
 
 import time
 from collections import deque
+from typing import TYPE_CHECKING
 
 from autopilot import modes as M
 from autopilot.guidance import ALTITUDE
 from configs.wire import FAULT_BUS, e2e_errors
+
+if TYPE_CHECKING:
+    from autopilot.interfaces import FailsafeHost
 
 PLANT, SENSOR, ALTIMETER, GCS, MAX_DEPTH, MIN_ALTITUDE, LEAK, LOW_ENERGY, VBS_NO_FLOW, VBS_PRESSURE, \
     VBS_CHARGE, OVERRUN, DEPTH_LOSS, VBS_PUMP, BUS = (1 << i for i in range(15))
@@ -41,8 +45,11 @@ CONTROL_TASKS = ("nav", "mode", "attitude", "thrust", "vbs", "output")
 # NAV_ALTITUDE validity bits (plant_sim/node.py)
 
 
+OVERRUN_MARKS = 1024           # overrun times kept (the window's count is of these)
+
+
 class Failsafes:
-    def __init__(self, ap: object, cfg: dict) -> None:
+    def __init__(self, ap: FailsafeHost, cfg: dict) -> None:
         self.ap = ap
         self.latched = 0
         self.events: deque = deque(maxlen=64)    # (time_us, name, reason, action, wall_ns)
@@ -51,7 +58,7 @@ class Failsafes:
         self.stalls = 0                             # lockstep plant silences that ended (see clear)
         self._surf_best = 0.0
         self._surf_best_us = 0
-        self._overrun_marks: deque = deque(maxlen=1024)
+        self._overrun_marks: deque[int] = deque(maxlen=OVERRUN_MARKS)
         self._overruns_seen = 0
         self.alt_rate = 0.0                         # filtered d(altitude)/dt, m/s (negative: closing)
         self._alt_prev = -1.0
@@ -232,8 +239,8 @@ class Failsafes:
             self._depth_loss(now)
         link = ap.link
         if link is not None and link.gcs_last_ns > 0:
-            gone = link.wall_ns() - link.gcs_last_ns >= self.gcs_ns     # the clock that stamped the heartbeat
-            if self._held(GCS, gone, now, 0):
+            silent = link.wall_ns() - link.gcs_last_ns >= self.gcs_ns   # the clock that stamped the heartbeat
+            if self._held(GCS, silent, now, 0):
                 self.trigger(GCS, f"no ground-station heartbeat for {self.gcs_ns / 1e9:g} s", now)
         self._overruns(now)
         self._escalate(now)
@@ -328,7 +335,7 @@ class Failsafes:
             if t.name in CONTROL_TASKS:
                 n += t.overruns
         marks = self._overrun_marks
-        for _ in range(min(n - self._overruns_seen, marks.maxlen)):
+        for _ in range(min(n - self._overruns_seen, OVERRUN_MARKS)):
             marks.append(now)
         self._overruns_seen = n
         while marks and now - marks[0] > self.overrun_window_us:

@@ -20,8 +20,9 @@ if TYPE_CHECKING:
     from autopilot.busio import BusIO
     from autopilot.controllers import HydroplaneControl
     from autopilot.failsafe import Failsafes
+    from autopilot.gcs.link import GroundLink
     from autopilot.guidance import MissionItem, WaypointFollower
-    from autopilot.modes import Mode
+    from autopilot.modes import DepthHoldMode, MissionMode, Mode, SurfaceMode
     from autopilot.scheduler import Scheduler
     from autopilot.state import Actuators, Sensors, Targets
     from autopilot.terrain import Terrain
@@ -61,8 +62,8 @@ class ModeHost(Protocol):
     vbs: VbsControl
     waypoints: WaypointFollower
     failsafes: Failsafes
-    depth_mode: Mode
-    surface_mode: Mode
+    depth_mode: DepthHoldMode
+    surface_mode: SurfaceMode
 
     def note(self, text: str) -> None: ...
 
@@ -83,9 +84,9 @@ class FailsafeHost(Commands, Protocol):
     io: BusIO
     port: BusPort
     scheduler: Scheduler
-    link: object | None          # the ground link, if any (its last heartbeat from a station)
+    link: GroundLink | None      # the ground link, if any (its last heartbeat from a station)
     mode: Mode
-    surface_mode: Mode
+    surface_mode: SurfaceMode
     armed: bool
     failsafe: int
     faults: int
@@ -104,7 +105,7 @@ class GroundHost(Commands, Protocol):
     scheduler: Scheduler
     waypoints: WaypointFollower
     mode: Mode
-    mission_mode: Mode
+    mission_mode: MissionMode
     mission_items: list[MissionItem]
     armed: bool
     failsafe: int

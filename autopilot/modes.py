@@ -11,7 +11,7 @@ from typing import TYPE_CHECKING
 from autopilot.guidance import ALTITUDE
 
 if TYPE_CHECKING:
-    from autopilot.core import Autopilot
+    from autopilot.interfaces import ModeHost
 
 DEG = math.pi / 180.0
 
@@ -23,8 +23,9 @@ BY_NAME = {v: k for k, v in NAMES.items()}
 
 class Mode:
     number = IDLE
+    on_dvl = False     # the altitude modes: flying on the DVL beams' fit (the altimeter lost)
 
-    def __init__(self, ap: Autopilot) -> None:
+    def __init__(self, ap: ModeHost) -> None:
         self.ap = ap
 
     @property
@@ -62,7 +63,7 @@ class ManualMode(Mode):
 
     number = MANUAL
 
-    def __init__(self, ap: Autopilot) -> None:
+    def __init__(self, ap: ModeHost) -> None:
         super().__init__(ap)
         self.speed = 0.0
         self.pitch = 0.0
@@ -94,7 +95,7 @@ class DepthHoldMode(Mode):
 
     number = DEPTH_HOLD
 
-    def __init__(self, ap: Autopilot) -> None:
+    def __init__(self, ap: ModeHost) -> None:
         super().__init__(ap)
         self.configure(ap.cfg)
         self.depth = 0.0
@@ -291,7 +292,7 @@ class AltitudeHoldMode(DepthHoldMode):
 
     number = ALTITUDE_HOLD
 
-    def __init__(self, ap: Autopilot) -> None:
+    def __init__(self, ap: ModeHost) -> None:
         super().__init__(ap)
         self.altitude = 10.0
         self.depth_set = 0.0
@@ -644,8 +645,8 @@ class MissionMode(AltitudeHoldMode):
             ap.request_mode(DEPTH_HOLD, "mission complete")
             return
         self.heading = hdg
-        wp = wpf.active
-        self.speed = wp.speed if wp.speed > 0.0 else ap.cfg["cruise_speed"]
+        wp = wpf.active                  # not done: an item is active
+        self.speed = wp.speed if wp is not None and wp.speed > 0.0 else ap.cfg["cruise_speed"]
         super().run(now_us, dt)
 
 
@@ -654,7 +655,7 @@ class SurfaceMode(Mode):
 
     number = SURFACE
 
-    def __init__(self, ap: Autopilot) -> None:
+    def __init__(self, ap: ModeHost) -> None:
         super().__init__(ap)
         self.configure(ap.cfg)
         self.surfaced = False

@@ -13,6 +13,8 @@ from __future__ import annotations
 
 import math
 
+from autopilot.state import Sensors
+
 RING = 64
 
 
@@ -72,7 +74,7 @@ class Terrain:
         vz0 = sr * by + cr * bz
         return cp * bx + sp * vz0, vy, -sp * bx + cp * vz0
 
-    def update(self, s: object, dt: float, now_us: int) -> None:
+    def update(self, s: Sensors, dt: float, now_us: int) -> None:
         """One update from the sensors ``s`` (autopilot.state.Sensors)."""
         sr, cr = math.sin(s.roll), math.cos(s.roll)
         sp, cp = math.sin(s.pitch), math.cos(s.pitch)
@@ -87,8 +89,8 @@ class Terrain:
         for i in range(4):
             r = b[i]
             if r > 0.0 and math.isfinite(r):
-                d = self.beam_dirs[i]
-                vx, vy, vz = self._level(d[0], d[1], d[2], sr, cr, sp, cp)
+                bd = self.beam_dirs[i]
+                vx, vy, vz = self._level(bd[0], bd[1], bd[2], sr, cr, sp, cp)
                 pa[n], pc[n], pz[n] = r * vx, r * vy, depth + r * vz
                 n += 1
         ar = s.altitude_range
@@ -113,13 +115,13 @@ class Terrain:
         fx, fz, fl, ft = self._fx, self._fz, self._fl, self._ft
         ux, uz = self._ux, self._uz
         m = n_up = 0
-        for b in range(len(tf)):
-            if tf[b] < 0 or tf[b] == seen[b]:
+        for bi in range(len(tf)):
+            if tf[bi] < 0 or tf[bi] == seen[bi]:
                 continue
-            seen[b] = tf[b]
-            dep = s.forward_depression[b]
+            seen[bi] = tf[bi]
+            dep = s.forward_depression[bi]
             vx, vy, vz = self._level(math.cos(dep), 0.0, math.sin(dep), sr, cr, sp, cp)
-            r = s.forward_range[b]
+            r = s.forward_range[bi]
             if r > 0.0 and math.isfinite(r):
                 fx[m], fz[m], fl[m], ft[m] = r * vx, depth + r * vz, -self.wall_sin < vz < self.wall_sin, vz
                 m += 1

@@ -27,8 +27,9 @@ from __future__ import annotations
 
 import math
 
-from autopilot.control.filters import bessel2_lowpass
+from autopilot.control.filters import Biquad, bessel2_lowpass
 from autopilot.control.pid import Pid
+from autopilot.state import Sensors
 
 DEG = math.pi / 180.0
 NF, FF, PIN, POUT = 0, 1, 2, 3
@@ -250,7 +251,7 @@ class VbsControl:
             for pid in (self.depth_pid, self.pitch_pid, self.fore_pi, self.aft_p, self.guard_fore, self.guard_aft):
                 pid.reset(0.0)
 
-    def can_lift(self, s: object) -> bool:
+    def can_lift(self, s: Sensors) -> bool:
         """Whether the VBS can make the vehicle lighter now: a strategy that moves ballast, not
         held by a fault (planes_only), and a tank not yet at its lightest."""
         if self.strategy in ("off", "mass") or self.hold:
@@ -266,7 +267,7 @@ class VbsControl:
         lim = self.mass_limit
         return lim if m > lim else (-lim if m < -lim else m)
 
-    def step(self, s: object, depth_set: float, pitch_set: float, use_depth: bool,
+    def step(self, s: Sensors, depth_set: float, pitch_set: float, use_depth: bool,
              alpha_f: float, alpha_psi: float, dt: float, manoeuvre: bool = False,
              no_heavier: bool = False, lift: bool = False, pitch_manoeuvre: bool = False,
              coasting: bool = False) -> None:
@@ -439,7 +440,7 @@ class VbsControl:
         m = prev - self.set_rate * dt
         return m if m > actual - self.lead else actual - self.lead
 
-    def _resume(self, filt: object, gfilt: object, pid: Pid, alpha: float, held: float, guard: bool,
+    def _resume(self, filt: Biquad, gfilt: Biquad, pid: Pid, alpha: float, held: float, guard: bool,
                 k: float) -> float:
         """A share resumes from where it was held: its filters re-primed on the present angle
         (the manoeuvre's deflection is not history to act on), its PI bumpless from ``held``.
@@ -474,7 +475,7 @@ class VbsControl:
             pid.i = i0
         return lim
 
-    def _drive(self, s: object, dt: float) -> None:
+    def _drive(self, s: Sensors, dt: float) -> None:
         """Each tank's mass loop toward its set point in ``mass_set``."""
         for i, t in enumerate(self.tanks):
             t.step(self.mass_set[i], s.tank_water[i], s.tank_flow[i], s.tank_p_air[i], s.tank_p_charge[i],

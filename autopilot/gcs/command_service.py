@@ -16,7 +16,7 @@ from autopilot import modes as M
 from autopilot.gcs import mission as MI
 from autopilot.gcs.mission_service import MissionService
 from autopilot.gcs.streams import MODE_OF_CUSTOM
-from autopilot.gcs.transport import SEVERITY_WARNING, Transport
+from autopilot.gcs.transport import SEVERITY_WARNING, MavMsg, Transport
 from autopilot.interfaces import GroundHost
 
 FORCE_ARM = 21196
@@ -31,22 +31,22 @@ class CommandService:
     """Commands and mode changes from an authorised ground station."""
 
     def __init__(self, ap: GroundHost, tr: Transport, mission: MissionService,
-                 others: dict[int, Callable[[object], int]]) -> None:
+                 others: dict[int, Callable[[MavMsg], int]]) -> None:
         self.ap = ap
         self.tr = tr
         self.mission = mission
         self.stats = tr.stats
-        self.table: dict[int, Callable[[object], int]] = {
+        self.table: dict[int, Callable[[MavMsg], int]] = {
             mav.MAV_CMD_COMPONENT_ARM_DISARM: self.cmd_arm,
             mav.MAV_CMD_DO_SET_MODE: self.cmd_do_set_mode,
             mav.MAV_CMD_DO_CHANGE_ALTITUDE: self.cmd_change_altitude,
             mav.MAV_CMD_DO_CHANGE_SPEED: self.cmd_change_speed,
             **others}
 
-    def messages(self) -> dict[str, Callable[[object], None]]:
+    def messages(self) -> dict[str, Callable[[MavMsg], None]]:
         return {"COMMAND_LONG": self.command, "COMMAND_INT": self.command, "SET_MODE": self.set_mode_msg}
 
-    def command(self, m: object) -> None:
+    def command(self, m: MavMsg) -> None:
         self.stats["commands"] += 1
         cmd = m.command
         sys_, comp = m.get_srcSystem(), m.get_srcComponent()
@@ -57,7 +57,7 @@ class CommandService:
             result = mav.MAV_RESULT_UNSUPPORTED if fn is None else fn(m)
         self.tr.reply(lambda: self.tr.mav.command_ack_send(cmd, result, 0, 0, sys_, comp))
 
-    def set_mode_msg(self, m: object) -> None:
+    def set_mode_msg(self, m: MavMsg) -> None:
         if m.target_system != self.tr.sysid:
             return
         if not self.tr.authorised(m):
@@ -89,7 +89,7 @@ class CommandService:
             ok = ap.set_mode(number, "ground station")
         return mav.MAV_RESULT_ACCEPTED if ok else mav.MAV_RESULT_DENIED
 
-    def cmd_arm(self, m: object) -> int:
+    def cmd_arm(self, m: MavMsg) -> int:
         ap = self.ap
         if m.param1 >= 0.5:
             if ap.faults & 1 and int(m.param2) != FORCE_ARM:
@@ -100,12 +100,12 @@ class CommandService:
             ap.arm(False, "ground station")
         return mav.MAV_RESULT_ACCEPTED
 
-    def cmd_do_set_mode(self, m: object) -> int:
+    def cmd_do_set_mode(self, m: MavMsg) -> int:
         if not int(m.param1) & mav.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED:
             return mav.MAV_RESULT_DENIED
         return self.set_mode(int(m.param2))
 
-    def cmd_change_altitude(self, m: object) -> int:
+    def cmd_change_altitude(self, m: MavMsg) -> int:
         ap = self.ap
         frame = int(m.param2)
         value = float(m.param1)
@@ -129,7 +129,7 @@ class CommandService:
             return mav.MAV_RESULT_DENIED
         return mav.MAV_RESULT_ACCEPTED if ok else mav.MAV_RESULT_FAILED
 
-    def cmd_change_speed(self, m: object) -> int:
+    def cmd_change_speed(self, m: MavMsg) -> int:
         v = float(m.param2)
         if not (math.isfinite(v) and 0.0 <= v <= 5.0):
             return mav.MAV_RESULT_DENIED

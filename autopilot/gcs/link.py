@@ -31,7 +31,7 @@ from autopilot.gcs.mission_service import MissionService
 from autopilot.gcs.param_service import ParameterService
 from autopilot.gcs.params import ParamTable
 from autopilot.gcs.streams import CUSTOM_MODE, MODE_LABEL, MODE_OF_CUSTOM, VBS_NAMES, TelemetryStreams
-from autopilot.gcs.transport import SEVERITY_WARNING, Transport, mav, read_signing_key
+from autopilot.gcs.transport import SEVERITY_WARNING, MavMsg, Transport, mav, read_signing_key
 from autopilot.interfaces import GroundHost
 
 __all__ = ["CUSTOM_MODE", "MODE_LABEL", "MODE_OF_CUSTOM", "VBS_NAMES", "GroundLink", "read_signing_key"]
@@ -59,7 +59,7 @@ class GroundLink:
         self.commands = CommandService(ap, tr, self.mission, {**self.mission.commands(),
                                                               **self.telemetry.commands()})
         # one dispatch: a message's type -> the handler of the service it belongs to
-        self.handlers: dict[str, Callable[[object], None]] = {
+        self.handlers: dict[str, Callable[[MavMsg], None]] = {
             **self.params.messages(), **self.mission.messages(), **self.commands.messages(),
             "FILE_TRANSFER_PROTOCOL": self._ftp}
 
@@ -145,7 +145,7 @@ class GroundLink:
         self.mission.report_reached()
         self.telemetry.report_events()
 
-    def _dispatch(self, m: object) -> None:
+    def _dispatch(self, m: MavMsg) -> None:
         t = m.get_type()
         if t == "BAD_DATA":
             reason = getattr(m, "reason", "")
@@ -168,7 +168,7 @@ class GroundLink:
         if h is not None and self.transport.for_us(m):
             h(m)
 
-    def _ftp(self, m: object) -> None:
+    def _ftp(self, m: MavMsg) -> None:
         # MAVLink FTP is not served: answer NAK (FileNotFound) at once, so that a ground station
         # falls back to the parameter protocol instead of waiting for its FTP timeout
         p = bytearray(m.payload)

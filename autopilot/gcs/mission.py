@@ -17,6 +17,7 @@ latitude: under 0.1 % error within 100 km, further items are refused).
 from __future__ import annotations
 
 import math
+from typing import Any
 
 from pymavlink.dialects.v20 import common as mav  # noqa: E402  (the message set only, no link)
 
@@ -38,6 +39,9 @@ EARTH_RADIUS = 6_371_000.0
 MAX_RANGE_M = 100_000.0
 
 
+MavMsg = Any     # a pymavlink message (no type information)
+
+
 class RawItem:
     """One MISSION_ITEM_INT as uploaded (kept for download)."""
 
@@ -51,7 +55,7 @@ class RawItem:
         self.x, self.y, self.z = x, y, z
 
     @classmethod
-    def from_msg(cls, m: object) -> RawItem:
+    def from_msg(cls, m: MavMsg) -> RawItem:
         if m.get_type() == "MISSION_ITEM":           # float lat/lon (deprecated): to degE7
             x, y = int(round(m.x * 1e7)), int(round(m.y * 1e7))
         else:

@@ -7,11 +7,12 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
+from functools import partial
 
 from pymavlink.dialects.v20 import common as mav
 
 from autopilot.gcs import mission as MI
-from autopilot.gcs.transport import SEVERITY_INFO, SEVERITY_WARNING, Transport
+from autopilot.gcs.transport import SEVERITY_INFO, SEVERITY_WARNING, MavMsg, Transport
 from autopilot.interfaces import GroundHost
 
 
@@ -34,23 +35,23 @@ class MissionService:
         self._up_asked_ns = 0            # when the next item was last requested
         self._reached_seen = ap.items_reached_total
 
-    def messages(self) -> dict[str, Callable[[object], None]]:
+    def messages(self) -> dict[str, Callable[[MavMsg], None]]:
         return {"MISSION_COUNT": self.count, "MISSION_ITEM_INT": self.item, "MISSION_ITEM": self.item,
                 "MISSION_REQUEST_LIST": self.request_list, "MISSION_REQUEST_INT": self.request,
                 "MISSION_REQUEST": self.request, "MISSION_CLEAR_ALL": self.clear_all,
                 "MISSION_SET_CURRENT": self.set_current_msg}
 
-    def commands(self) -> dict[int, Callable[[object], int]]:
+    def commands(self) -> dict[int, Callable[[MavMsg], int]]:
         return {mav.MAV_CMD_MISSION_START: self.cmd_mission_start,
                 mav.MAV_CMD_DO_SET_MISSION_CURRENT: self.cmd_set_current}
 
     # -- upload
-    def _ack(self, m: object, result: int) -> None:
+    def _ack(self, m: MavMsg, result: int) -> None:
         sys_, comp = m.get_srcSystem(), m.get_srcComponent()
         mt = getattr(m, "mission_type", 0)
         self.tr.reply(lambda: self.tr.mav.mission_ack_send(sys_, comp, result, mt))
 
-    def count(self, m: object) -> None:
+    def count(self, m: MavMsg) -> None:
         if getattr(m, "mission_type", 0) != mav.MAV_MISSION_TYPE_MISSION:
             self._ack(m, mav.MAV_MISSION_UNSUPPORTED)
             return
@@ -91,7 +92,7 @@ class MissionService:
             self._up_asked_ns = now            # re-request once a second until the timeout
             self._request_next()
 
-    def item(self, m: object) -> None:
+    def item(self, m: MavMsg) -> None:
         up = self._up
         if up is None or getattr(m, "mission_type", 0) != 0 or \
                 (m.get_srcSystem(), m.get_srcComponent()) != self._up_from:
@@ -128,13 +129,13 @@ class MissionService:
         self._ack(m, mav.MAV_MISSION_ACCEPTED)
 
     # -- download, clear, current
-    def request_list(self, m: object) -> None:
+    def request_list(self, m: MavMsg) -> None:
         sys_, comp = m.get_srcSystem(), m.get_srcComponent()
         mt = getattr(m, "mission_type", 0)
         n = len(self.raw) if mt == mav.MAV_MISSION_TYPE_MISSION else 0
         self.tr.reply(lambda: self.tr.mav.mission_count_send(sys_, comp, n, mt))
 
-    def request(self, m: object) -> None:
+    def request(self, m: MavMsg) -> None:
         if getattr(m, "mission_type", 0) != 0 or not 0 <= m.seq < len(self.raw):
             self._ack(m, mav.MAV_MISSION_INVALID_SEQUENCE)
             return
@@ -145,7 +146,7 @@ class MissionService:
             sys_, comp, it.seq, it.frame, it.command, cur, it.autocontinue, it.param1, it.param2, it.param3,
             it.param4, it.x, it.y, it.z, 0))
 
-    def clear_all(self, m: object) -> None:
+    def clear_all(self, m: MavMsg) -> None:
         if getattr(m, "mission_type", 0) != 0:
             self._ack(m, mav.MAV_MISSION_UNSUPPORTED)
             return
@@ -173,7 +174,7 @@ class MissionService:
         self.tr.reply(lambda: self.send_current(self.ap.now_us))
         return True
 
-    def set_current_msg(self, m: object) -> None:
+    def set_current_msg(self, m: MavMsg) -> None:
         if self.tr.authorised(m):
             self.set_current(m.seq)
 
@@ -191,11 +192,11 @@ class MissionService:
             ap.waypoints.set_index(self.nav_seq.index(seq))
         return mav.MAV_RESULT_ACCEPTED if ok else mav.MAV_RESULT_DENIED
 
-    def cmd_mission_start(self, m: object) -> int:
+    def cmd_mission_start(self, m: MavMsg) -> int:
         first = int(m.param1) if math.isfinite(m.param1) else 0
         return self.start(self.nav_seq[0] if first <= 0 and self.nav_seq else first)
 
-    def cmd_set_current(self, m: object) -> int:
+    def cmd_set_current(self, m: MavMsg) -> int:
         return mav.MAV_RESULT_ACCEPTED if self.set_current(int(m.param1)) else mav.MAV_RESULT_DENIED
 
     # -- reports
@@ -209,7 +210,7 @@ class MissionService:
         for k in range(new, 0, -1):
             _, index = ap.items_reached[-k]
             seq = self.nav_seq[index] if index < len(self.nav_seq) else index
-            self.tr.reply(lambda s=seq: self.tr.mav.mission_item_reached_send(s))
+            self.tr.reply(partial(self.tr.mav.mission_item_reached_send, seq))
             nxt = index + 1
             if nxt < len(self.nav_seq):
                 self.current_seq = self.nav_seq[nxt]

@@ -6,9 +6,10 @@ from __future__ import annotations
 from array import array
 from collections import deque
 from collections.abc import Callable
+from functools import partial
 
 from autopilot.gcs.params import Param, ParamTable
-from autopilot.gcs.transport import SEVERITY_CRITICAL, SEVERITY_WARNING, Transport, refill
+from autopilot.gcs.transport import SEVERITY_CRITICAL, SEVERITY_WARNING, MavMsg, Transport, refill
 from autopilot.interfaces import GroundHost
 from configs import ConfigError
 
@@ -43,7 +44,7 @@ class ParameterService:
         self._save_period_ns = int(ml["param_save_period_s"] * 1e9)
         self._saved_ns = tr.wall_ns() - self._save_period_ns
 
-    def messages(self) -> dict[str, Callable[[object], None]]:
+    def messages(self) -> dict[str, Callable[[MavMsg], None]]:
         return {"PARAM_REQUEST_LIST": self.request_list, "PARAM_REQUEST_READ": self.request_read,
                 "PARAM_SET": self.set}
 
@@ -60,10 +61,10 @@ class ParameterService:
             budget -= 1
         return budget
 
-    def request_list(self, m: object) -> None:
+    def request_list(self, m: MavMsg) -> None:
         self._param_cursor = 0
 
-    def request_read(self, m: object) -> None:
+    def request_read(self, m: MavMsg) -> None:
         if m.param_index >= 0:
             prm = self.params.params[m.param_index] if m.param_index < len(self.params) else None
         else:
@@ -71,7 +72,7 @@ class ParameterService:
         if prm is not None:
             self.tr.reply(lambda: self.send(prm))
 
-    def set(self, m: object) -> None:
+    def set(self, m: MavMsg) -> None:
         tr = self.tr
         name = param_name(m.param_id)
         prm = self.params.lookup(name)
@@ -124,11 +125,11 @@ class ParameterService:
                 ap.configure(old)
                 self.stats["param_refused"] += 1
                 tr.text(SEVERITY_WARNING, f"{prm.name} refused: {exc}"[:50])
-                tr.reply(lambda p=prm: self.send(p))
+                tr.reply(partial(self.send, prm))
                 continue
             self.stats["param_sets"] += 1
             self._params_dirty = True
-            tr.reply(lambda p=prm: self.send(p))
+            tr.reply(partial(self.send, prm))
 
     def save(self, force: bool = False) -> None:
         """Persist changed parameters, at most every ``param_save_period_s`` (a flood of sets is one

@@ -27,6 +27,8 @@ import json
 import os
 import stat
 import time
+from collections.abc import Callable
+from typing import Any
 
 from autopilot.fileio import write_atomically
 from configs import ConfigError
@@ -56,8 +58,8 @@ class SigningGuard:
     ``signing.secret_key`` is set) and keeps its timestamps in ``state_path`` (None: not kept,
     as pymavlink does)."""
 
-    def __init__(self, mav: object, state_path: str | None, save_period_s: float = 1.0,
-                 wall: object = time.monotonic) -> None:
+    def __init__(self, mav: Any, state_path: str | None, save_period_s: float = 1.0,
+                 wall: Callable[[], float] = time.monotonic) -> None:
         self.mav = mav
         self.signing = mav.signing
         self.path = state_path

@@ -12,7 +12,7 @@ from pymavlink.dialects.v20 import common as mav
 
 from autopilot import modes as M
 from autopilot.gcs.mission_service import MissionService
-from autopilot.gcs.transport import SEVERITY_CRITICAL, SEVERITY_INFO, SEVERITY_WARNING, Transport
+from autopilot.gcs.transport import SEVERITY_CRITICAL, SEVERITY_INFO, SEVERITY_WARNING, MavMsg, Transport
 from autopilot.interfaces import GroundHost
 
 # ArduSub's numbers where the meaning is the same, so a ground station with ArduSub's table names
@@ -93,7 +93,7 @@ class TelemetryStreams:
                                mav.MAVLINK_MSG_ID_BATTERY_STATUS: 8, mav.MAVLINK_MSG_ID_SERVO_OUTPUT_RAW: 9,
                                mav.MAVLINK_MSG_ID_NAMED_VALUE_FLOAT: 10, mav.MAVLINK_MSG_ID_MISSION_CURRENT: 11}
 
-    def commands(self) -> dict[int, Callable[[object], int]]:
+    def commands(self) -> dict[int, Callable[[MavMsg], int]]:
         return {mav.MAV_CMD_SET_MESSAGE_INTERVAL: self.cmd_set_interval,
                 mav.MAV_CMD_REQUEST_MESSAGE: self.cmd_request_message,
                 mav.MAV_CMD_REQUEST_AUTOPILOT_CAPABILITIES: self.cmd_capabilities}
@@ -118,7 +118,7 @@ class TelemetryStreams:
         return budget
 
     # -- commands
-    def cmd_set_interval(self, m: object) -> int:
+    def cmd_set_interval(self, m: MavMsg) -> int:
         idx = self._stream_by_msg.get(int(m.param1))
         if idx is None:
             return mav.MAV_RESULT_DENIED
@@ -134,7 +134,7 @@ class TelemetryStreams:
             return mav.MAV_RESULT_DENIED
         return mav.MAV_RESULT_ACCEPTED
 
-    def cmd_request_message(self, m: object) -> int:
+    def cmd_request_message(self, m: MavMsg) -> int:
         msg_id = int(m.param1)
         if msg_id == mav.MAVLINK_MSG_ID_AUTOPILOT_VERSION:
             self.tr.reply(self.autopilot_version)
@@ -146,7 +146,7 @@ class TelemetryStreams:
         self.tr.reply(lambda: s.send(self.ap.now_us))
         return mav.MAV_RESULT_ACCEPTED
 
-    def cmd_capabilities(self, m: object) -> int:
+    def cmd_capabilities(self, m: MavMsg) -> int:
         self.tr.reply(self.autopilot_version)
         return mav.MAV_RESULT_ACCEPTED
 

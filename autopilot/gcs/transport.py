@@ -15,6 +15,8 @@ import time
 from array import array
 from collections import deque
 from collections.abc import Callable
+from functools import partial
+from typing import Any
 
 os.environ.setdefault("MAVLINK20", "1")
 
@@ -23,6 +25,9 @@ from pymavlink.dialects.v20 import common as mav  # noqa: E402
 
 from autopilot.gcs.signing import SigningGuard  # noqa: E402
 from configs import ConfigError  # noqa: E402
+
+# a pymavlink message: its classes are generated at run time and carry no type information
+MavMsg = Any
 
 # Messages that may arrive unsigned while signing is on: presence only, they cannot command.
 UNSIGNED_OK = (mav.MAVLINK_MSG_ID_HEARTBEAT, mav.MAVLINK_MSG_ID_RADIO_STATUS)
@@ -117,11 +122,11 @@ class Transport:
         except OSError:
             pass
 
-    def recv(self) -> object:
+    def recv(self) -> MavMsg | None:
         """One message, or None; a UDP link parses whole datagrams (``_recv_udp``)."""
         return self._recv_udp() if self._udp else self.conn.recv_msg()
 
-    def _recv_udp(self) -> object:
+    def _recv_udp(self) -> MavMsg | None:
         """One message from a UDP link. A datagram holds whole messages: a frame left incomplete
         by one (garbage with a start byte, a truncated packet) is dropped before the next is
         parsed, instead of swallowing the next datagram's first bytes as pymavlink's stream
@@ -178,16 +183,16 @@ class Transport:
         tid = self._text_id
         for k in range(0, len(t) + 1, 50):          # a text of exactly 100 ends with an empty chunk
             part = t[k:k + 50]
-            self.reply(lambda p=part, q=k // 50: self.mav.statustext_send(severity, p, tid, q))
+            self.reply(partial(self.mav.statustext_send, severity, part, tid, k // 50))
 
-    def authorised(self, m: object) -> bool:
+    def authorised(self, m: MavMsg) -> bool:
         """The sender is one of the ground stations that may command (mavlink.gcs_system_ids)."""
         if m.get_srcSystem() in self.gcs_ids:
             return True
         self.stats["denied_sysid"] += 1
         return False
 
-    def for_us(self, m: object) -> bool:
+    def for_us(self, m: MavMsg) -> bool:
         ts = getattr(m, "target_system", 0)
         tc = getattr(m, "target_component", 0)
         return ts in (0, self.sysid) and tc in (0, self.compid, mav.MAV_COMP_ID_ALL)

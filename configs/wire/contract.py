@@ -13,6 +13,7 @@ from __future__ import annotations
 import math
 import struct
 from pathlib import Path
+from typing import Any
 
 from configs.wire.e2e import MAX_DELTA, RESYNC_FRAMES, crc8
 
@@ -32,7 +33,7 @@ class FrameCodec:
                  "units", "_struct", "_raw", "sender", "comment", "_fast_encode", "_fast_decode", "e2e",
                  "e2e_counter", "tx_counter", "rx_last", "rx_cand", "rx_cand_n", "e2e_stats", "choices")
 
-    def __init__(self, message: object) -> None:
+    def __init__(self, message: Any) -> None:     # a cantools Message
         m = message
         self.name = m.name
         self.frame_id = m.frame_id
@@ -158,6 +159,7 @@ class FrameCodec:
         """The CRC, then the counter: True if the frame is to be taken (counted otherwise)."""
         n = self.length - 1
         st = self.e2e_stats
+        assert st is not None                # only a protected frame (self.e2e) is checked
         if data[n] != crc8(self.frame_id, data, n):
             st["crc"] += 1
             return False
@@ -226,6 +228,8 @@ class Contract:
             db = cantools.database.load_file(str(self.path), strict=True)
         except Exception as exc:  # cantools raises several types for a bad file
             raise ContractError(f"{self.path}: {exc}") from exc
+        if not isinstance(db, cantools.database.can.Database):
+            raise ContractError(f"{self.path}: not a CAN database (a DBC)")
         self.db = db
         self.frames = {m.name: FrameCodec(m) for m in db.messages}
         self.by_id = {c.frame_id: c for c in self.frames.values()}

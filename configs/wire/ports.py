@@ -8,13 +8,17 @@ Every port has the same five members (``BusPort``): ``send`` queues a frame of t
 from __future__ import annotations
 
 import time
-from typing import Protocol
+from collections import deque
+from collections.abc import Callable
+from typing import Any, Protocol
 
 
 class BusPort(Protocol):
     """What the autopilot, the plant node and the SIL harness need of a bus."""
 
-    lost: str | None
+    @property
+    def lost(self) -> str | None:
+        """None, or the first error of a bus that failed."""
 
     def send(self, frame_id: int, data: bytes | bytearray) -> None: ...
 
@@ -32,7 +36,7 @@ class CanPort:
     (one system call where the bus supports ``send_many``). ``recv`` returns ``(id, data)``.
     """
 
-    def __init__(self, bus: object, frame_ids: list[int] | tuple[int, ...] = ()) -> None:
+    def __init__(self, bus: Any, frame_ids: list[int] | tuple[int, ...] = ()) -> None:     # a can.BusABC
         import can
 
         self.bus = bus
@@ -66,7 +70,7 @@ class CanPort:
 
             m = self._msgs[frame_id] = can.Message(arbitration_id=frame_id, is_extended_id=False,
                                                    data=bytearray(8), check=False)
-        m.data = data
+        m.data = data      # type: ignore[assignment]  # python-can takes bytes as well
         m.dlc = len(data)
         self._in_batch.add(frame_id)
         self._batch.append(m)
@@ -131,11 +135,12 @@ class LocalLink:
     """
 
     class End:
-        def __init__(self, inbox: object, outbox: object, capacity: int) -> None:
+        def __init__(self, inbox: deque[tuple[int, bytes]], outbox: deque[tuple[int, bytes]],
+                     capacity: int) -> None:
             self._in = inbox
             self._out = outbox
             self._cap = capacity
-            self._pending: list = []
+            self._pending: list[tuple[int, bytes]] = []
             self.sent = self.received = self.errors = self.dropped = 0
             self.lost: str | None = None     # as CanPort's: an in-process link is never lost
 
@@ -162,10 +167,8 @@ class LocalLink:
             self._in.clear()
 
     def __init__(self, capacity: int = 4096) -> None:
-        from collections import deque
-
-        a_to_b: deque = deque()
-        b_to_a: deque = deque()
+        a_to_b: deque[tuple[int, bytes]] = deque()
+        b_to_a: deque[tuple[int, bytes]] = deque()
         self.a = LocalLink.End(b_to_a, a_to_b, capacity)
         self.b = LocalLink.End(a_to_b, b_to_a, capacity)
 
@@ -175,7 +178,7 @@ class LoggingPort:
     (``.asc``, ``.blf`` or candump ``.log``, chosen by the extension), stamped with ``clock()``
     seconds (simulation time in lockstep, so the log is the same on every machine)."""
 
-    def __init__(self, port: object, path: str, clock: object, channel: str = "vcan0") -> None:
+    def __init__(self, port: BusPort, path: str, clock: Callable[[], float], channel: str = "vcan0") -> None:
         import can
 
         self.port = port

@@ -51,10 +51,10 @@ def parse(spec: str) -> dict:
         return {"interface": "auvbus", "path": path, "channel": channel or "vcan0"}
     if iface in ("socketcand", "auvbus"):
         host, port, channel = _host_port(spec, rest)
-        kw = {"interface": iface, "host": host, "port": port, "channel": channel}
+        net: dict = {"interface": iface, "host": host, "port": port, "channel": channel}
         if iface == "socketcand":
-            kw["tcp_tune"] = True
-        return kw
+            net["tcp_tune"] = True
+        return net
     if iface == "virtual":
         return {"interface": "virtual", "channel": rest}
     if iface == "socketcan":
