@@ -10,7 +10,7 @@ from __future__ import annotations
 import time
 from collections import deque
 from collections.abc import Callable
-from typing import Any, Protocol
+from typing import TYPE_CHECKING, Any, Protocol
 
 
 class BusPort(Protocol):
@@ -236,3 +236,9 @@ class LoggingPort:
                 self.error = f"{self.path}: {exc.strerror or exc}"
         finally:
             self.port.close()
+
+
+if TYPE_CHECKING:
+    def _every_port_is_a_bus_port(a: CanPort, b: LocalLink.End, c: LoggingPort) -> tuple[BusPort, ...]:
+        """Never called: mypy (make test) checks here that each port satisfies BusPort."""
+        return a, b, c
