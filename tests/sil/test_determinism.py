@@ -59,7 +59,7 @@ def _run(scenario: Path, out: Path, pause: bool) -> dict:
     def pauser() -> None:
         rnd = random.Random(7)
         while not stop.is_set():
-            pid = _child(proc.pid, "autopilot run")
+            pid = _child(proc.pid, "sil.apnode")     # the autopilot as sil run starts it
             if pid is None:
                 time.sleep(0.02)
                 continue
