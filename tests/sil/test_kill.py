@@ -87,7 +87,8 @@ def test_autopilot_killed_plant_holds_last_commands_in_real_time(group):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("victim", ["plant_sim", "sil.apnode", "bus"])   # sil.apnode: the autopilot as the harness runs it
+# sil.apnode: the autopilot as the harness runs it
+@pytest.mark.parametrize("victim", ["plant_sim", "sil.apnode", "bus"])
 def test_sil_run_reports_a_killed_process(tmp_path, victim):
     import subprocess
 
