@@ -28,7 +28,8 @@ class BusIO:
           "NAV_ATTITUDE": "_on_attitude", "NAV_RATES": "_on_rates", "NAV_VELOCITY": "_on_velocity",
           "NAV_POSITION": "_on_position", "VBS_FORE_STATE": "_on_fore_tank", "VBS_AFT_STATE": "_on_aft_tank",
           "POWER_STATE": "_on_power", "PLANE_FB_1": "_on_planes_1", "PLANE_FB_2": "_on_planes_2",
-          "PLANT_HEARTBEAT": "_on_plant_heartbeat", "NAV_BEAMS": "_on_beams", "NAV_FORWARD": "_on_forward"}
+          "PLANT_HEARTBEAT": "_on_plant_heartbeat", "NAV_BEAMS": "_on_beams", "NAV_FORWARD": "_on_forward",
+          "NAV_DVL": "_on_dvl", "NAV_FIX_INFO": "_on_fix_info", "NAV_FIX": "_on_fix"}
 
     def __init__(self, contract: Contract, port: BusPort, sensors: Sensors, clock: LockstepClock | None) -> None:
         self.c = contract
@@ -213,6 +214,24 @@ class BusIO:
         if i < len(s.t_forward):
             s.forward_range[i], s.forward_depression[i] = v[1], v[2]
             s.t_forward[i] = now_us
+        return False
+
+    def _on_dvl(self, v: list[float], now_us: int) -> bool:
+        s = self.s
+        s.u_water, s.v_water, s.w_water, s.dvl_lock = v[0], v[1], v[2], int(v[3])
+        s.t_dvl = now_us
+        return False
+
+    def _on_fix_info(self, v: list[float], now_us: int) -> bool:
+        s = self.s
+        s.fix_source, s.fix_age_us, s.fix_sigma, s.fix_info_seq = int(v[0]), int(v[1] * 1e6), v[2], int(v[3])
+        return False
+
+    def _on_fix(self, v: list[float], now_us: int) -> bool:
+        s = self.s
+        s.fix_lat, s.fix_lon = v[0], v[1]
+        s.t_fix = now_us
+        s.fixes += 1
         return False
 
     # -- the transmitted frames ---------------------------------------------------------------------

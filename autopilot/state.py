@@ -18,7 +18,9 @@ class Sensors:
                  "plant_said_stopped", "plant_faults", "t_depth", "t_altitude", "t_attitude", "t_position",
                  "t_tanks", "t_plant", "t_rx", "step", "time_us", "frames", "bad_frames", "unknown_frames",
                  "impostor_frames", "depth_rejected", "altitude_rejected", "beams", "t_beams", "forward_range",
-                 "forward_depression", "t_forward", "depth_ok", "altitude_ok", "attitude_ok", "velocity_ok")
+                 "forward_depression", "t_forward", "depth_ok", "altitude_ok", "attitude_ok", "velocity_ok",
+                 "u_water", "v_water", "w_water", "dvl_lock", "t_dvl", "fix_source", "fix_age_us", "fix_sigma",
+                 "fix_info_seq", "fix_lat", "fix_lon", "t_fix", "fixes")
 
     def __init__(self) -> None:
         self.pressure = self.depth = 0.0
@@ -56,6 +58,16 @@ class Sensors:
         self.forward_depression = [0.0] * N_FWD  # each beam below the hull's x axis (rad)
         self.t_forward = [-1] * N_FWD            # when each beam last reported
         self.t_beams = -1
+        self.u_water = self.v_water = self.w_water = 0.0   # DVL water track, body axes (NAV_DVL)
+        self.dvl_lock = 0              # the DVL's lock (names: the DBC's VAL_ of NAV_DVL lock)
+        self.t_dvl = -1
+        self.fix_source = 0            # the last NAV_FIX_INFO: source (VAL_ of NAV_FIX_INFO source), age, 1-sigma
+        self.fix_age_us = 0
+        self.fix_sigma = 0.0
+        self.fix_info_seq = -1
+        self.fix_lat = self.fix_lon = 0.0   # the last NAV_FIX (deg)
+        self.t_fix = -1                # when it came
+        self.fixes = 0                 # fixes received
 
     @property
     def altitude_valid(self) -> bool:

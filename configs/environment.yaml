@@ -1,5 +1,7 @@
 # Seawater, gravity, hull compression, current and seabed. Schema: configs/schema/environment.yaml.
 gravity: 9.81                   # m/s^2
+origin_lat_deg: 17.0            # where the NED origin is on the globe: GPS and USBL fixes (NAV_FIX) are
+origin_lon_deg: -162.0          #   latitude and longitude about it (the autopilot's mavlink.origin_*)
 density:
   model: teos10
   constant: 1022.7              # kg/m^3, used only with model: constant

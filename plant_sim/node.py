@@ -13,11 +13,12 @@ from __future__ import annotations
 import time
 
 from configs.wire import ARM_FRAMES, FAULT_BUS, Contract, e2e_errors
+from configs.wire.geo import Origin
 from plant_sim.plant import Plant
 
 # Rates as on a vehicle: pressure, attitude, rates and DVL velocity every step (50 Hz); the
 # altimeter with the validity flags, position, tanks, power and fin feedback every 5th (10 Hz).
-FAST = ("NAV_DEPTH", "NAV_ATTITUDE", "NAV_RATES", "NAV_VELOCITY")
+FAST = ("NAV_DEPTH", "NAV_ATTITUDE", "NAV_RATES", "NAV_VELOCITY", "NAV_DVL")
 SLOW = ("NAV_ALTITUDE", "NAV_BEAMS", "NAV_POSITION", "VBS_FORE_STATE", "VBS_AFT_STATE",
         "POWER_STATE", "PLANE_FB_1", "PLANE_FB_2")
 TANK_STATE = ("VBS_FORE_STATE", "VBS_AFT_STATE")
@@ -49,6 +50,8 @@ class PlantNode:
         self._inv = tuple(bits[n] for n in ("DEPTH", "ALTITUDE", "ATTITUDE", "RATES", "VELOCITY", "POSITION",
                                             "FORE_TANK", "AFT_TANK"))
         self._ids = {n: cod.frame_id for n, cod in self.codec.items()}
+        env = plant.cfg["environment"]
+        self.origin = Origin(env["origin_lat_deg"], env["origin_lon_deg"])   # the fixes' latitude and longitude
         # the allow-list: exactly the frames the DBC says the autopilot sends
         self._rx = {i: self.c.by_id[i].name for i in self.c.ids_sent_by("AUTOPILOT")}
         # the plant's own ids: received, they were sent by another node (no bus gives a node its own
@@ -104,8 +107,18 @@ class PlantNode:
         x[0], x[1], x[2] = f.p, f.q, f.r
         x = v["NAV_VELOCITY"]
         x[0], x[1], x[2] = f.u, f.v, f.w
+        x = v["NAV_DVL"]
+        x[0], x[1], x[2], x[3] = f.u_water, f.v_water, f.w_water, f.dvl_lock
         for name in FAST:
             self._put(name)
+        if f.fix_new:
+            # the fix's description first, then the fix (latitude and longitude about the origin)
+            x = v["NAV_FIX_INFO"]
+            x[0], x[1], x[2], x[3] = f.fix_source, min(f.fix_age_us * 1e-6, 65.5), min(f.fix_sigma, 655.0), f.fix_seq
+            self._put("NAV_FIX_INFO")
+            x = v["NAV_FIX"]
+            x[0], x[1] = self.origin.to_latlon(f.fix_north, f.fix_east)
+            self._put("NAV_FIX")
         k = p.step_index
         if k % self.slow_every == 0:
             x = v["NAV_POSITION"]

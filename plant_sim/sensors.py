@@ -73,7 +73,8 @@ class SensorFrame:
                  "roll", "pitch", "yaw", "attitude_valid", "p", "q", "r", "rates_valid",
                  "u", "v", "w", "velocity_valid", "north", "east", "down", "position_valid",
                  "tank_p_air", "tank_p_charge", "tank_water", "tank_flow", "tank_valid",
-                 "energy_used", "power", "beams", "forward")
+                 "energy_used", "power", "beams", "forward", "dvl_lock", "u_water", "v_water", "w_water",
+                 "fix_new", "fix_source", "fix_north", "fix_east", "fix_age_us", "fix_sigma", "fix_seq")
 
     def __init__(self, n_tanks: int) -> None:
         self.t_us = 0
@@ -93,6 +94,14 @@ class SensorFrame:
         self.power = 0.0
         self.beams = [-1.0] * 4        # DVL beam ranges fore, aft, port, starboard (m); -1: no return
         self.forward = [-1.0] * 8      # forward sonar beam ranges (m), as many as it has; -1: no return
+        self.dvl_lock = 1              # the DVL: 1 bottom lock, 2 water track only, 0 neither (NAV_DVL)
+        self.u_water = self.v_water = self.w_water = 0.0     # water-track velocity, body axes (m/s)
+        self.fix_new = False           # a position fix this step (GPS at the surface, USBL when it arrives)
+        self.fix_source = 0            # 1 GPS, 2 USBL (NAV_FIX_INFO)
+        self.fix_north = self.fix_east = 0.0
+        self.fix_age_us = 0            # how old the fix is on arrival (the acoustic path of a USBL fix)
+        self.fix_sigma = 0.0           # its stated 1-sigma per axis (m)
+        self.fix_seq = 0
 
 
 class SensorSuite:
@@ -102,7 +111,11 @@ class SensorSuite:
                  "water_volume", "flow", "max_range", "beam_vertical", "all_ideal", "altimeter_every", "_t1",
                  "_t2", "_t3", "_o1", "_o2", "_o3", "dvl", "fwd", "dvl_dirs", "dvl_range", "fwd_dirs", "fwd_range",
                  "fwd_depressions",
-                 "_t4", "_o4", "_t8", "_o8")
+                 "_t4", "_o4", "_t8", "_o8", "heading_offset", "dvl_k", "dvl_c", "dvl_s", "dvl_errors",
+                 "min_beams", "water_velocity", "_tw", "_ow", "nav_rng", "gps_every", "gps_depth", "gps_ttff_us",
+                 "gps_sigma", "surfaced_us", "usbl_on", "usbl_every_us", "usbl_next_us", "usbl_ship", "usbl_frac",
+                 "usbl_min", "usbl_latency_us", "usbl_drop", "usbl_c", "usbl_fix", "usbl_due_us", "fix_seq",
+                 "dt_us")
 
     def __init__(self, cfg: dict, n_tanks: int, dt_us: int) -> None:
         rng = random.Random(cfg["seed"])
@@ -135,6 +148,38 @@ class SensorSuite:
                                                 *self.water_volume, *self.flow, self.dvl, self.fwd))
         self._t1, self._t2, self._t3 = [0.0], [0.0, 0.0], [0.0, 0.0, 0.0]
         self._o1, self._o2, self._o3 = [0.0], [0.0, 0.0], [0.0, 0.0, 0.0]
+        # navigation sensors (their errors default to none: the thesis' perfect sensors), drawn from a
+        # generator of their own, so that the fixes leave the other channels' noise as it was
+        self.dt_us = dt_us
+        self.nav_rng = random.Random(cfg["seed"] + 7919)
+        ah = cfg["ahrs"]
+        self.heading_offset = math.radians(ah["heading_bias_deg"] - ah["magnetic_variation_deg"])
+        dv = cfg["dvl"]
+        mis = math.radians(dv["misalignment_deg"])
+        self.dvl_k = 1.0 + dv["scale_factor"]
+        self.dvl_c, self.dvl_s = math.cos(mis), math.sin(mis)
+        self.dvl_errors = dv["scale_factor"] != 0.0 or mis != 0.0
+        self.min_beams = dv["min_beams"]
+        self.water_velocity = Channel(ch["water_velocity"], 3, dt_us, rng)
+        self._tw, self._ow = [0.0, 0.0, 0.0], [0.0, 0.0, 0.0]
+        g = cfg["gps"]
+        self.gps_every = max(1, int(round(1e6 / (g["rate_hz"] * dt_us))))
+        self.gps_depth = g["antenna_depth_m"]
+        self.gps_ttff_us = int(g["time_to_fix_s"] * 1e6)
+        self.gps_sigma = g["noise_m"]
+        self.surfaced_us = 0
+        u = cfg["usbl"]
+        self.usbl_on = bool(u["enabled"])
+        self.usbl_every_us = int(u["interval_s"] * 1e6)
+        self.usbl_next_us = self.usbl_every_us
+        self.usbl_ship = tuple(u["ship_ned"])
+        self.usbl_frac, self.usbl_min = u["noise_fraction"], u["noise_min_m"]
+        self.usbl_latency_us = int(u["latency_s"] * 1e6)
+        self.usbl_drop = u["dropout"]
+        self.usbl_c = u["sound_speed"]
+        self.usbl_fix = [0.0, 0.0, 0.0, 0.0]     # north, east, sigma, the time it is of (us): one in flight
+        self.usbl_due_us = -1
+        self.fix_seq = 0
 
     # -- sampling: the plant's true state through every channel, into its SensorFrame ----------------
 
@@ -223,6 +268,7 @@ class SensorSuite:
             f.tank_valid[i] = ok
         f.energy_used = p.pwr.e_total
         f.power = p.pwr.p_total
+        self._sample_nav(p, f)
         return f
 
     def _sample_ideal(self, p: Plant, f: SensorFrame) -> SensorFrame:
@@ -253,4 +299,83 @@ class SensorSuite:
             i += 1
         f.energy_used = p.pwr.e_total
         f.power = p.pwr.p_total
+        self._sample_nav(p, f)
         return f
+
+    def _sample_nav(self, p: Plant, f: SensorFrame) -> None:
+        """The navigation sensors of this step: the AHRS heading's error, the DVL's errors, its lock
+        and water track, a GPS fix at the surface, a USBL fix when one arrives."""
+        if self.heading_offset:
+            y = f.yaw + self.heading_offset
+            f.yaw = y - 2.0 * math.pi if y > math.pi else (y + 2.0 * math.pi if y < -math.pi else y)
+        k, c, sn = self.dvl_k, self.dvl_c, self.dvl_s
+        if self.dvl_errors:
+            u, v = f.u, f.v
+            f.u, f.v, f.w = k * (c * u - sn * v), k * (sn * u + c * v), k * f.w
+        n = 0
+        for r in f.beams:
+            if r >= 0.0:
+                n += 1
+        z = p.pos[2]
+        f.dvl_lock = 1 if n >= self.min_beams else (2 if z > 2.0 else 0)
+        # water track: the velocity through the water, body axes (the current turned into them)
+        nu = p.nu
+        cn, ce, cd = p.current_ned
+        if cn or ce or cd:
+            q0, q1, q2, q3 = p.quat
+            # NED -> body: the transpose of body_to_ned's matrix
+            ub = ((1.0 - 2.0 * (q2 * q2 + q3 * q3)) * cn + 2.0 * (q1 * q2 + q0 * q3) * ce
+                  + 2.0 * (q1 * q3 - q0 * q2) * cd)
+            vb = (2.0 * (q1 * q2 - q0 * q3) * cn + (1.0 - 2.0 * (q1 * q1 + q3 * q3)) * ce
+                  + 2.0 * (q2 * q3 + q0 * q1) * cd)
+            wb = (2.0 * (q1 * q3 + q0 * q2) * cn + 2.0 * (q2 * q3 - q0 * q1) * ce
+                  + (1.0 - 2.0 * (q1 * q1 + q2 * q2)) * cd)
+        else:
+            ub = vb = wb = 0.0
+        ur, vr, wr = nu[0] - ub, nu[1] - vb, nu[2] - wb
+        if self.dvl_errors:
+            ur, vr, wr = k * (c * ur - sn * vr), k * (sn * ur + c * vr), k * wr
+        tw, ow = self._tw, self._ow
+        tw[0], tw[1], tw[2] = ur, vr, wr
+        if not self.water_velocity.sample(tw, ow) and f.dvl_lock == 2:
+            f.dvl_lock = 0
+        f.u_water, f.v_water, f.w_water = ow[0], ow[1], ow[2]
+        # position fixes: at most one a step (a GPS fix first; a USBL fix that is due waits a step)
+        f.fix_new = False
+        t = p.t_us
+        if z <= self.gps_depth:
+            self.surfaced_us += self.dt_us
+            if self.surfaced_us >= self.gps_ttff_us and p.step_index % self.gps_every == 0:
+                g = self.gps_sigma
+                rng = self.nav_rng
+                self._fix(f, 1, p.pos[0] + (rng.gauss(0.0, g) if g else 0.0),
+                          p.pos[1] + (rng.gauss(0.0, g) if g else 0.0), g, 0)
+        else:
+            self.surfaced_us = 0
+        if not self.usbl_on:
+            return
+        if self.usbl_due_us < 0 and t >= self.usbl_next_us:
+            self.usbl_next_us += self.usbl_every_us
+            sx, sy, sz = self.usbl_ship
+            dx, dy, dz = p.pos[0] - sx, p.pos[1] - sy, z - sz
+            slant = math.sqrt(dx * dx + dy * dy + dz * dz)
+            rng = self.nav_rng
+            if rng.random() >= self.usbl_drop:
+                sig = self.usbl_frac * slant
+                if sig < self.usbl_min:
+                    sig = self.usbl_min
+                fx = self.usbl_fix
+                fx[0], fx[1] = p.pos[0] + rng.gauss(0.0, sig), p.pos[1] + rng.gauss(0.0, sig)
+                fx[2], fx[3] = sig, float(t)
+                # the reply's way back to the ship, the processing, the modem's way down
+                self.usbl_due_us = t + int(2.0 * slant / self.usbl_c * 1e6) + self.usbl_latency_us
+        if 0 <= self.usbl_due_us <= t and not f.fix_new:
+            fx = self.usbl_fix
+            self._fix(f, 2, fx[0], fx[1], fx[2], t - int(fx[3]))
+            self.usbl_due_us = -1
+
+    def _fix(self, f: SensorFrame, source: int, north: float, east: float, sigma: float, age_us: int) -> None:
+        self.fix_seq = (self.fix_seq + 1) & 0xFF
+        f.fix_new = True
+        f.fix_source, f.fix_north, f.fix_east, f.fix_sigma, f.fix_age_us = source, north, east, sigma, age_us
+        f.fix_seq = self.fix_seq

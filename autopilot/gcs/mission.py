@@ -22,6 +22,7 @@ from typing import Any
 from pymavlink.dialects.v20 import common as mav  # noqa: E402  (the message set only, no link)
 
 from autopilot.guidance import ALTITUDE, DEPTH, MAX_ITEMS, MissionItem
+from configs.wire.geo import Origin
 
 MAV_CMD_NAV_WAYPOINT = mav.MAV_CMD_NAV_WAYPOINT
 MAV_CMD_DO_CHANGE_SPEED = mav.MAV_CMD_DO_CHANGE_SPEED
@@ -35,7 +36,6 @@ ACCEPTED, ERROR, UNSUPPORTED_FRAME = mav.MAV_MISSION_ACCEPTED, mav.MAV_MISSION_E
 UNSUPPORTED, NO_SPACE, INVALID = mav.MAV_MISSION_UNSUPPORTED, mav.MAV_MISSION_NO_SPACE, mav.MAV_MISSION_INVALID
 INVALID_PARAM2, INVALID_PARAM7 = mav.MAV_MISSION_INVALID_PARAM2, mav.MAV_MISSION_INVALID_PARAM7
 INVALID_PARAM5_X, INVALID_PARAM6_Y = mav.MAV_MISSION_INVALID_PARAM5_X, mav.MAV_MISSION_INVALID_PARAM6_Y
-EARTH_RADIUS = 6_371_000.0
 MAX_RANGE_M = 100_000.0
 
 
@@ -62,26 +62,6 @@ class RawItem:
             x, y = int(m.x), int(m.y)
         return cls(m.seq, m.frame, m.command, m.current, m.autocontinue, m.param1, m.param2, m.param3, m.param4,
                    x, y, float(m.z))
-
-
-class Origin:
-    __slots__ = ("lat", "lon", "coslat")
-
-    def __init__(self, lat_deg: float, lon_deg: float) -> None:
-        self.lat, self.lon = lat_deg, lon_deg
-        self.coslat = math.cos(math.radians(lat_deg))
-
-    def to_ne(self, lat_deg: float, lon_deg: float) -> tuple[float, float]:
-        dlon = (lon_deg - self.lon + 180.0) % 360.0 - 180.0
-        n = math.radians(lat_deg - self.lat) * EARTH_RADIUS
-        e = math.radians(dlon) * EARTH_RADIUS * self.coslat
-        return n, e
-
-    def to_latlon(self, north: float, east: float) -> tuple[float, float]:
-        lat = self.lat + math.degrees(north / EARTH_RADIUS)
-        lon = self.lon + math.degrees(east / (EARTH_RADIUS * self.coslat)) if self.coslat > 1e-9 else self.lon
-        lon = (lon + 180.0) % 360.0 - 180.0
-        return lat, lon
 
 
 class MissionError(ValueError):

@@ -1,4 +1,6 @@
 # Schema of configs/environment.yaml: seawater, gravity, hull compression, current, seabed.
+origin_lat_deg: {type: float, unit: deg, min: -89.0, max: 89.0, doc: "Latitude of the NED origin (the position fixes NAV_FIX carry latitude and longitude about it)"}
+origin_lon_deg: {type: float, unit: deg, min: -180.0, max: 180.0, doc: "Longitude of the NED origin"}
 gravity: {type: float, unit: m/s^2, min: 9.7, max: 9.9, doc: "Acceleration due to gravity (Eq. 4.10: 9.81)"}
 density:
   model: {type: str, choices: [teos10, constant], doc: "teos10: in-situ density from the T/S profile with gsw; constant: one density everywhere (Appendix A/B runs)"}

@@ -239,6 +239,13 @@ class Contract:
     def __getitem__(self, name: str) -> FrameCodec:
         return self.frames[name]
 
+    def choices(self, frame: str, signal: str) -> dict[str, int]:
+        """The named values of an enumerated signal, from its value table in the DBC (``VAL_``)."""
+        table = self.frames[frame].choices.get(signal)
+        if not table:
+            raise ContractError(f"{self.path}: {frame}.{signal} has no value table (VAL_) naming its values")
+        return dict(table)
+
     def bits(self, frame: str, signal: str) -> dict[str, int]:
         """The named bits of a bit-field signal, from its value table in the DBC (``VAL_``): the one
         place their names are written. Every value must be a single bit."""
