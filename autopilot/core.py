@@ -19,12 +19,14 @@ from autopilot.clock import LockstepClock, MonotonicClock
 from autopilot.controllers import HydroplaneControl
 from autopilot.failsafe import PLANT, Failsafes
 from autopilot.guidance import MissionItem, WaypointFollower
+from autopilot.navigation import Navigator
 from autopilot.scheduler import Scheduler, Task
 from autopilot.state import Actuators, Sensors, Targets
 from autopilot.terrain import Terrain
 from autopilot.timeutil import u16_diff
 from autopilot.vbs import VbsControl
 from configs.wire import ARM_FRAMES, BusPort, Contract
+from configs.wire.geo import Origin
 
 if TYPE_CHECKING:
     from autopilot.gcs.link import GroundLink
@@ -108,6 +110,8 @@ class Autopilot:
         timer = time.thread_time_ns if lockstep else time.perf_counter_ns
         self.scheduler = Scheduler(tasks, tick_us, timer=timer, skip_late=not lockstep)
         self._dt = {t.name: t.period_us * 1e-6 for t in self.scheduler.tasks}
+        ml = cfg["mavlink"]
+        self.nav = Navigator(cfg, Origin(ml["origin_lat_deg"], ml["origin_lon_deg"]), self._dt.get("nav", 0.02))
         vdt = self._dt.get("vbs", 0.1)
         self.vbs = VbsControl(cfg["vbs"], vdt, tuple(cfg["vbs"]["reference_water_l"]))
         self.failsafes = Failsafes(self, cfg)
@@ -170,6 +174,7 @@ class Autopilot:
         self.waypoints.r0, self.waypoints.r1 = r0, r1
         self.ctl.configure(cfg)
         self.terrain.configure(cfg)
+        self.nav.configure(cfg)
         for m in self.modes.values():
             m.configure(cfg)
         self.vbs.configure(cfg["vbs"], tuple(cfg["vbs"]["reference_water_l"]))
@@ -213,6 +218,7 @@ class Autopilot:
     # ------------------------------------------------------------------ tasks
     def _task_nav(self, now_us: int) -> None:
         self.sensors.derive()
+        self.nav.update(self.sensors, now_us)
 
     def _task_failsafe(self, now_us: int) -> None:
         self.failsafes.check(now_us)
@@ -476,6 +482,9 @@ class Autopilot:
                 "bus_lost": self.port.lost,
                 "impostor_ids": {f"0x{k:03X}": v for k, v in self.io.impostor.items()},
                 "e2e_rx": {c.name: dict(c.e2e_stats or {}) for c in self.io.e2e_rx},
+                "navigation": {"north_m": self.nav.north, "east_m": self.nav.east, "sigma_h_m": self.nav.sigma_h,
+                               "current_ned_mps": list(self.nav.current), "mode": self.nav.mode,
+                               "fixes_taken": self.nav.fixes_taken, "fixes_refused": self.nav.fixes_refused},
                 "link": dict(self.link.stats, endpoint=self.link.endpoint,
                              signing=dict(self.link.guard.stats) if self.link.guard is not None else None)
                 if self.link is not None else None}

@@ -48,6 +48,18 @@ speed_assist:
                                 #   (0.5 let a vehicle still taking on mass slow down and sink: it could
                                 #   not accelerate again once heavy)
 waypoints: {hit_radius_lengths: 2.0, close_radius_lengths: 4.0}
+navigation:                         # the position estimate (autopilot/navigation.py): DVL dead reckoning,
+                                    #   the water current, GPS and USBL fixes
+  start_north_m: 0.0                # the launch point, as the operator enters it before the dive (the
+  start_east_m: 0.0                 #   SIL harness sets it from the scenario's start), and its 1-sigma
+  start_sigma_m: 1.0
+  magnetic_variation_deg: 0.0       # added to the AHRS heading (0: an AHRS that gives true heading)
+  dvl_sigma_mps: 0.01               # the bottom-track velocity error per axis the filter assumes (1-sigma)
+  water_sigma_mps: 0.03             # the water track's
+  current_walk: 0.001               # m/s per sqrt(s): how fast the current may change
+  current_sigma_mps: 0.3            # the current's 1-sigma before anything is known of it
+  fix_gate: 13.8                    # a fix whose normalised innovation exceeds this is refused (chi-square,
+                                    #   2 degrees of freedom: 99.9 %)
 altitude:
   floor_m: 3.0
   floor_pitch_deg: 15.0

@@ -33,6 +33,11 @@ parameters:
   SPA_REL_PLN: speed_assist.release_planes
   WP_HIT_L: waypoints.hit_radius_lengths
   WP_CLOSE_L: waypoints.close_radius_lengths
+  NAV_MAG_VAR: navigation.magnetic_variation_deg
+  NAV_DVL_SIG: navigation.dvl_sigma_mps
+  NAV_WTR_SIG: navigation.water_sigma_mps
+  NAV_CUR_WALK: navigation.current_walk
+  NAV_FIX_GATE: navigation.fix_gate
   ALT_FLOOR_M: altitude.floor_m
   ALT_FLOOR_PITCH: altitude.floor_pitch_deg
   ALT_DROP_S: altitude.dropout_timeout_s
@@ -169,6 +174,10 @@ parameters:
 not_parameters:
   tick_hz: "the executive's base rate: the task table is built from it at start"
   tasks: "the static task table (rates, budgets, priorities) is fixed at start"
+  navigation.start_north_m: "the launch point: the estimate starts there, at start"
+  navigation.start_east_m: "the launch point: the estimate starts there, at start"
+  navigation.start_sigma_m: "the launch point's uncertainty, taken at start"
+  navigation.current_sigma_mps: "the current's initial uncertainty, taken at start"
   fins.fore: "wiring: which bus fins are the bow planes"
   fins.aft_1: "wiring: the first X diagonal"
   fins.aft_2: "wiring: the second X diagonal"

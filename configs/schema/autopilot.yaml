@@ -57,6 +57,16 @@ speed_assist:
 waypoints:
   hit_radius_lengths: {type: float, unit: L, min: 0.1, max: 100.0, doc: "r0 in vehicle lengths (Section 3.5: 2)"}
   close_radius_lengths: {type: float, unit: L, min: 0.1, max: 1000.0, doc: "r1, the close-enough radius with the moving-away test, in vehicle lengths"}
+navigation:
+  start_north_m: {type: float, unit: m, min: -1.0e7, max: 1.0e7, doc: "Launch point north of the origin: where the estimate starts"}
+  start_east_m: {type: float, unit: m, min: -1.0e7, max: 1.0e7, doc: "Launch point east of the origin"}
+  start_sigma_m: {type: float, unit: m, min: 0.0, max: 10000.0, doc: "1-sigma per axis of the launch point"}
+  magnetic_variation_deg: {type: float, unit: deg, min: -180.0, max: 180.0, doc: "Added to the AHRS heading for the true heading the estimate turns the DVL's velocity by"}
+  dvl_sigma_mps: {type: float, unit: m/s, min: 0.0001, max: 1.0, doc: "Bottom-track velocity error per axis the filter assumes (1-sigma)"}
+  water_sigma_mps: {type: float, unit: m/s, min: 0.0001, max: 1.0, doc: "Water-track velocity error per axis the filter assumes (1-sigma)"}
+  current_walk: {type: float, unit: m/s/sqrt(s), min: 0.0, max: 1.0, doc: "Random walk of the water current"}
+  current_sigma_mps: {type: float, unit: m/s, min: 0.0, max: 5.0, doc: "1-sigma of the current before anything is known of it"}
+  fix_gate: {type: float, unit: "-", min: 0.0, max: 1000.0, doc: "Normalised innovation (chi-square, 2 dof) beyond which a GPS or USBL fix is refused; 0: none refused"}
 altitude:
   floor_m: {type: float, unit: m, min: 0.0, max: 1000.0, doc: "Never go closer to the seabed than this: below it the vehicle climbs"}
   floor_pitch_deg: {type: float, unit: deg, min: 0.0, max: 60.0, doc: "Pitch-up held while below the floor"}

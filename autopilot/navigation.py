@@ -1,0 +1,252 @@
+"""The autopilot's own position: DVL dead reckoning with the water current, corrected by fixes.
+
+A four-state linear Kalman filter, run by the ``nav`` task (50 Hz), in plain floats on
+preallocated storage (nothing allocated per tick; the target has no numpy).
+
+State and covariance::
+
+    x = [n, e, c_n, c_e]      horizontal position (m, NED about the origin) and water current (m/s)
+    P = 4 x 4                 stored as four 2 x 2 blocks: A (position), B (position-current), C (current)
+
+The DVL's velocity is turned into NED by the AHRS attitude (heading + ``magnetic_variation_deg``):
+``v = R(phi, theta, psi) v_body``, its horizontal part. Propagation over dt (Fossen 2021, Handbook
+of Marine Craft Hydrodynamics and Motion Control, 2nd ed., ch. 13; Kinsey, Eustice and Whitcomb
+2006, "A survey of underwater vehicle navigation", IFAC MCMC):
+
+* bottom lock (velocity over ground ``v_g``):  ``p += v_g dt``;  F = I;  Q_p = (s_dvl dt)^2 I
+* water track only (``v_w`` through the water): ``p += (v_w + c) dt``;  F = [[I, dt I], [0, I]];
+  Q_p = (s_water dt)^2 I: the current estimate carries the position, and its error grows it
+* neither: ``p += (v_last + ...) dt`` on the last ground velocity, Q_p = (s_lost dt)^2 I
+* always: the current is a random walk, Q_c = q_c^2 dt I
+
+Measurements, ``z = H x + r``, ``K = P H' (H P H' + R)^-1``, ``x += K (z - H x)``, ``P -= K H P``:
+
+* with bottom lock and water track both: ``z = v_g - v_w = c`` (H picks the current), R = s_dvl^2 + s_water^2
+* a fix (GPS at the surface, USBL over the acoustic link): ``z = p(t_fix)`` (H picks the
+  position), R = sigma_fix^2. A fix is ``age`` old on arrival: its innovation is taken against the
+  estimate of then (a ring of the last 80 s of estimates) and applied now, the usual approximation
+  for a delayed measurement of a slowly varying error. A fix whose normalised innovation
+  ``y' S^-1 y`` exceeds ``fix_gate`` (chi-square, 2 degrees of freedom) is refused and counted.
+
+``sigma_h = sqrt(P_nn + P_ee)`` is the horizontal uncertainty (DRMS) the failsafe and the ground
+link report.
+"""
+
+from __future__ import annotations
+
+import math
+from array import array
+
+from autopilot.state import Sensors
+from configs.wire.geo import Origin
+
+RING_S = 80.0            # the estimates kept for delayed fixes (a NAV_FIX_INFO age is at most 65.5 s)
+LOST_SIGMA = 0.5         # m/s: the velocity error assumed while the DVL has no lock of any kind
+BOTTOM, WATER = 1, 2     # NAV_DVL lock (the DBC's VAL_; the autopilot's BusIO checks the names)
+
+
+class Navigator:
+    """Horizontal position, velocity over ground and the current, with their uncertainty."""
+
+    def __init__(self, cfg: dict, origin: Origin, dt: float) -> None:
+        self.origin = origin
+        self.dt = dt
+        n = int(RING_S / dt) + 2
+        self._rt = array("q", bytes(8 * n))         # ring of past estimates: time (us), north, east
+        self._rn = array("d", bytes(8 * n))
+        self._re = array("d", bytes(8 * n))
+        self._head = 0
+        self._filled = 0
+        self.x = [0.0, 0.0, 0.0, 0.0]
+        # P as blocks: A = [a0 a1; a1 a2] (position), B = [b0 b1; b2 b3], C = [c0 c1; c1 c2]
+        self.P = [0.0] * 10
+        self._k = [0.0] * 8                          # a gain, 4 x 2
+        self.vn = self.ve = 0.0                      # velocity over ground, NED
+        self.mode = 0                                # 1 bottom lock, 2 water track, 0 neither
+        self.fixes_taken = self.fixes_refused = 0
+        self.last_fix_us = -1
+        self.last_fix_source = 0
+        self.last_innovation_m = 0.0
+        self._fixes_seen = 0
+        self.configure(cfg)
+        self.reset(cfg["navigation"]["start_north_m"], cfg["navigation"]["start_east_m"],
+                   cfg["navigation"]["start_sigma_m"])
+
+    def configure(self, cfg: dict) -> None:
+        c = cfg["navigation"]
+        self.variation = math.radians(c["magnetic_variation_deg"])
+        self.s_dvl = c["dvl_sigma_mps"]
+        self.s_water = c["water_sigma_mps"]
+        self.q_c = c["current_walk"]
+        self.s_cur0 = c["current_sigma_mps"]
+        self.gate = c["fix_gate"]
+
+    def reset(self, north: float, east: float, sigma: float) -> None:
+        """Start over at a known point (the launch point) with a 1-sigma of ``sigma`` per axis."""
+        x = self.x
+        x[0], x[1], x[2], x[3] = north, east, 0.0, 0.0
+        P = self.P
+        for i in range(10):
+            P[i] = 0.0
+        P[0] = P[2] = sigma * sigma
+        P[7] = P[9] = self.s_cur0 * self.s_cur0
+        self._filled = 0
+
+    # -- the outputs
+    @property
+    def north(self) -> float:
+        return self.x[0]
+
+    @property
+    def east(self) -> float:
+        return self.x[1]
+
+    @property
+    def current(self) -> tuple[float, float]:
+        return self.x[2], self.x[3]
+
+    @property
+    def sigma_h(self) -> float:
+        """Horizontal uncertainty, sqrt(P_nn + P_ee) (m)."""
+        return math.sqrt(self.P[0] + self.P[2])
+
+    # -- the task
+    def update(self, s: Sensors, now_us: int) -> None:
+        dt = self.dt
+        x, P = self.x, self.P
+        sr, cr = math.sin(s.roll), math.cos(s.roll)
+        sp, cp = math.sin(s.pitch), math.cos(s.pitch)
+        psi = s.yaw + self.variation
+        sy, cy = math.sin(psi), math.cos(psi)
+        # the horizontal rows of R(phi, theta, psi), body -> NED
+        r00, r01, r02 = cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr
+        r10, r11, r12 = sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr
+        lock = s.dvl_lock if s.t_dvl >= 0 else BOTTOM        # no NAV_DVL at all: NAV_VELOCITY alone
+        qc = self.q_c * self.q_c * dt
+        if lock == BOTTOM:
+            vn = r00 * s.u + r01 * s.v + r02 * s.w
+            ve = r10 * s.u + r11 * s.v + r12 * s.w
+            self.vn, self.ve = vn, ve
+            x[0] += vn * dt
+            x[1] += ve * dt
+            q = self.s_dvl * dt
+            P[0] += q * q
+            P[2] += q * q
+            P[7] += qc
+            P[9] += qc
+            self.mode = BOTTOM
+            if s.t_dvl >= 0:
+                # bottom and water track together observe the current
+                wn = r00 * s.u_water + r01 * s.v_water + r02 * s.w_water
+                we = r10 * s.u_water + r11 * s.v_water + r12 * s.w_water
+                rc = self.s_dvl * self.s_dvl + self.s_water * self.s_water
+                self._update(2, vn - wn - x[2], ve - we - x[3], rc, 0.0)
+        else:
+            if lock == WATER:
+                wn = r00 * s.u_water + r01 * s.v_water + r02 * s.w_water
+                we = r10 * s.u_water + r11 * s.v_water + r12 * s.w_water
+                vn, ve = wn + x[2], we + x[3]
+                q = self.s_water * dt
+            else:                                        # no lock of any kind: the last velocity
+                vn, ve = self.vn, self.ve
+                q = LOST_SIGMA * dt
+            self.vn, self.ve = vn, ve
+            x[0] += vn * dt
+            x[1] += ve * dt
+            self.mode = lock
+            if lock == WATER:
+                # P = F P F' with F = [[I, dt I], [0, I]]: A += dt (B + B') + dt^2 C; B += dt C
+                a0, a1, a2 = P[0], P[1], P[2]
+                b0, b1, b2, b3 = P[3], P[4], P[5], P[6]
+                c0, c1, c2 = P[7], P[8], P[9]
+                d2 = dt * dt
+                P[0] = a0 + 2.0 * dt * b0 + d2 * c0
+                P[1] = a1 + dt * (b1 + b2) + d2 * c1
+                P[2] = a2 + 2.0 * dt * b3 + d2 * c2
+                P[3], P[4], P[5], P[6] = b0 + dt * c0, b1 + dt * c1, b2 + dt * c1, b3 + dt * c2
+            P[0] += q * q
+            P[2] += q * q
+            P[7] += qc
+            P[9] += qc
+        # this estimate, for fixes that will arrive later
+        h = self._head
+        self._rt[h], self._rn[h], self._re[h] = now_us, x[0], x[1]
+        self._head = h + 1 if h + 1 < len(self._rt) else 0
+        if self._filled < len(self._rt):
+            self._filled += 1
+        if s.fixes != self._fixes_seen:
+            self._fixes_seen = s.fixes
+            self._fix(s, now_us)
+
+    def _fix(self, s: Sensors, now_us: int) -> None:
+        zn, ze = self.origin.to_ne(s.fix_lat, s.fix_lon)
+        then = now_us - s.fix_age_us
+        # the estimate of the fix's time: back through the ring (one entry a tick)
+        pn, pe = self.x[0], self.x[1]
+        n = len(self._rt)
+        i = self._head - 1
+        for _ in range(self._filled):
+            if i < 0:
+                i += n
+            if self._rt[i] <= then:
+                pn, pe = self._rn[i], self._re[i]
+                break
+            i -= 1
+        sig = s.fix_sigma if s.fix_sigma > 0.1 else 0.1
+        if self._update(0, zn - pn, ze - pe, sig * sig, self.gate):
+            self.fixes_taken += 1
+            self.last_fix_us = now_us
+            self.last_fix_source = s.fix_source
+            self.last_innovation_m = math.hypot(zn - pn, ze - pe)
+        else:
+            self.fixes_refused += 1
+
+    def _update(self, k0: int, y0: float, y1: float, r: float, gate: float) -> bool:
+        """The measurement of states k0, k0 + 1 (0: position, 2: current) with innovation (y0, y1)
+        and noise r I; refused (False) if ``gate`` > 0 and y' S^-1 y exceeds it."""
+        P = self.P
+        a0, a1, a2 = P[0], P[1], P[2]
+        b0, b1, b2, b3 = P[3], P[4], P[5], P[6]
+        c0, c1, c2 = P[7], P[8], P[9]
+        # rows of P for the full state, as 4 x 4 entries P[i][j] written out: columns k0, k0+1
+        if k0 == 0:
+            s00, s01, s11 = a0 + r, a1, a2 + r
+            # P H' (4 x 2): column 0 = P[:, 0], column 1 = P[:, 1]
+            h00, h01 = a0, a1
+            h10, h11 = a1, a2
+            h20, h21 = b0, b2
+            h30, h31 = b1, b3
+        else:
+            s00, s01, s11 = c0 + r, c1, c2 + r
+            h00, h01 = b0, b1
+            h10, h11 = b2, b3
+            h20, h21 = c0, c1
+            h30, h31 = c1, c2
+        det = s00 * s11 - s01 * s01
+        if det <= 0.0:
+            return False
+        i00, i01, i11 = s11 / det, -s01 / det, s00 / det
+        if gate > 0.0 and y0 * (i00 * y0 + i01 * y1) + y1 * (i01 * y0 + i11 * y1) > gate:
+            return False
+        k = self._k
+        k[0], k[1] = h00 * i00 + h01 * i01, h00 * i01 + h01 * i11
+        k[2], k[3] = h10 * i00 + h11 * i01, h10 * i01 + h11 * i11
+        k[4], k[5] = h20 * i00 + h21 * i01, h20 * i01 + h21 * i11
+        k[6], k[7] = h30 * i00 + h31 * i01, h30 * i01 + h31 * i11
+        x = self.x
+        x[0] += k[0] * y0 + k[1] * y1
+        x[1] += k[2] * y0 + k[3] * y1
+        x[2] += k[4] * y0 + k[5] * y1
+        x[3] += k[6] * y0 + k[7] * y1
+        # P -= K (H P) with H P = (P H')' : entry (i, j) -= k[i,0] h[j,0] + k[i,1] h[j,1]
+        P[0] = a0 - (k[0] * h00 + k[1] * h01)
+        P[1] = a1 - (k[0] * h10 + k[1] * h11)
+        P[2] = a2 - (k[2] * h10 + k[3] * h11)
+        P[3] = b0 - (k[0] * h20 + k[1] * h21)
+        P[4] = b1 - (k[0] * h30 + k[1] * h31)
+        P[5] = b2 - (k[2] * h20 + k[3] * h21)
+        P[6] = b3 - (k[2] * h30 + k[3] * h31)
+        P[7] = c0 - (k[4] * h20 + k[5] * h21)
+        P[8] = c1 - (k[4] * h30 + k[5] * h31)
+        P[9] = c2 - (k[6] * h30 + k[7] * h31)
+        return True

@@ -1,0 +1,98 @@
+"""The navigation filter (autopilot/navigation.py): dead reckoning on the DVL, the water current from
+bottom and water track, delayed fixes, the gate."""
+
+import math
+
+import pytest
+
+from autopilot.core import load_config
+from autopilot.navigation import BOTTOM, WATER, Navigator
+from autopilot.state import Sensors
+from configs.wire import Contract
+from configs.wire.geo import Origin
+
+ORIGIN = Origin(17.0, -162.0)
+DT = 0.02
+
+
+def _nav(**over) -> Navigator:
+    return Navigator(load_config(overrides={"navigation": over} if over else None), ORIGIN, DT)
+
+
+def _moving(s: Sensors, heading: float, u: float, current: tuple[float, float], lock: int) -> None:
+    """A level vehicle at speed u through the water, heading ``heading``, in ``current`` (NED)."""
+    s.yaw, s.roll, s.pitch = heading, 0.0, 0.0
+    ch, sh = math.cos(heading), math.sin(heading)
+    # over ground = through the water + current, in body axes
+    cu = ch * current[0] + sh * current[1]
+    cv = -sh * current[0] + ch * current[1]
+    s.u, s.v, s.w = u + cu, cv, 0.0
+    s.u_water, s.v_water, s.w_water = u, 0.0, 0.0
+    s.dvl_lock, s.t_dvl = lock, 0
+
+
+def test_the_dvl_lock_names_are_the_dbcs():
+    ch = Contract().choices("NAV_DVL", "lock")
+    assert (ch["BOTTOM"], ch["WATER"]) == (BOTTOM, WATER)
+
+
+def test_dead_reckoning_on_bottom_track_integrates_the_velocity():
+    nav, s = _nav(), Sensors()
+    _moving(s, math.radians(45.0), 1.5, (0.0, 0.0), BOTTOM)
+    for k in range(5000):                       # 100 s
+        nav.update(s, k * 20_000)
+    d = 1.5 * 100.0 / math.sqrt(2.0)
+    assert (nav.north, nav.east) == pytest.approx((d, d), abs=1e-6)
+    # its uncertainty grows as the assumed velocity error integrates: sqrt(2 N) s_dvl dt on top of the start
+    assert nav.sigma_h == pytest.approx(math.sqrt(2.0 * (1.0 + 5000 * (0.01 * DT) ** 2)), rel=1e-6)
+
+
+def test_the_current_is_learnt_in_bottom_lock_and_carries_the_position_in_water_track():
+    nav, s = _nav(), Sensors()
+    cur = (0.3, -0.1)
+    _moving(s, math.radians(90.0), 1.5, cur, BOTTOM)
+    t = 0
+    for _ in range(3000):                       # 60 s in bottom lock
+        nav.update(s, t)
+        t += 20_000
+    assert nav.current == pytest.approx(cur, abs=1e-3)
+    n0, e0 = nav.north, nav.east
+    _moving(s, math.radians(90.0), 1.5, cur, WATER)
+    for _ in range(30000):                      # 600 s on water track alone
+        nav.update(s, t)
+        t += 20_000
+    assert nav.mode == WATER
+    # the true track: (1.5 east + current) for 600 s
+    assert (nav.north - n0, nav.east - e0) == pytest.approx((0.3 * 600.0, (1.5 - 0.1) * 600.0), abs=0.6)
+    assert nav.sigma_h > 2.0                    # and it says it is less sure
+
+
+def test_a_delayed_fix_corrects_against_the_estimate_of_its_time():
+    nav, s = _nav(start_sigma_m=20.0), Sensors()
+    nav.reset(10.0, 0.0, 20.0)                  # launched 10 m north of where it truly was
+    _moving(s, 0.0, 1.5, (0.0, 0.0), BOTTOM)
+    t = 0
+    for _ in range(500):                        # 10 s: truly at 15 m north, estimated 25
+        nav.update(s, t)
+        t += 20_000
+    # a USBL fix of the position 2 s ago (12 m north), arriving now, 0.5 m 1-sigma
+    s.fix_lat, s.fix_lon = ORIGIN.to_latlon(12.0, 0.0)
+    s.fix_age_us, s.fix_sigma, s.fix_source = 2_000_000, 0.5, 2
+    s.fixes += 1
+    sig0 = nav.sigma_h
+    nav.update(s, t)
+    assert nav.fixes_taken == 1 and nav.last_innovation_m == pytest.approx(10.0, abs=0.05)
+    assert nav.north == pytest.approx(15.0 + 1.5 * DT, abs=0.05)     # the offset gone, not 2 s of travel
+    assert nav.sigma_h < 1.0 < sig0
+
+
+def test_a_fix_far_outside_the_gate_is_refused():
+    nav, s = _nav(), Sensors()
+    _moving(s, 0.0, 1.5, (0.0, 0.0), BOTTOM)
+    nav.update(s, 0)
+    s.fix_lat, s.fix_lon = ORIGIN.to_latlon(500.0, 0.0)
+    s.fix_age_us, s.fix_sigma, s.fix_source = 0, 1.0, 1
+    s.fixes += 1
+    nav.update(s, 20_000)
+    assert (nav.fixes_taken, nav.fixes_refused) == (0, 1)
+    assert nav.north == pytest.approx(1.5 * 2 * DT, abs=1e-9)
