@@ -13,7 +13,8 @@ The DVL's velocity is turned into NED by the AHRS attitude (heading + ``magnetic
 of Marine Craft Hydrodynamics and Motion Control, 2nd ed., ch. 13; Kinsey, Eustice and Whitcomb
 2006, "A survey of underwater vehicle navigation", IFAC MCMC):
 
-* bottom lock (velocity over ground ``v_g``):  ``p += v_g dt``;  F = I;  Q_p = (s_dvl dt)^2 I
+* bottom lock (velocity over ground ``v_g``):  ``p += v_g dt`` (the trapezoid of two ticks'
+  velocities);  F = I;  Q_p = (s_dvl dt)^2 I
 * water track only (``v_w`` through the water): ``p += (v_w + c) dt``;  F = [[I, dt I], [0, I]];
   Q_p = (s_water dt)^2 I: the current estimate carries the position, and its error grows it
 * neither: ``p += (v_last + ...) dt`` on the last ground velocity, Q_p = (s_lost dt)^2 I
@@ -62,6 +63,7 @@ class Navigator:
         self.P = [0.0] * 10
         self._k = [0.0] * 8                          # a gain, 4 x 2
         self.vn = self.ve = 0.0                      # velocity over ground, NED
+        self._started = False                        # a velocity of the last tick to average with
         self.mode = 0                                # 1 bottom lock, 2 water track, 0 neither
         self.fixes_taken = self.fixes_refused = 0
         self.last_fix_us = -1
@@ -91,6 +93,7 @@ class Navigator:
         P[0] = P[2] = sigma * sigma
         P[7] = P[9] = self.s_cur0 * self.s_cur0
         self._filled = 0
+        self._started = False
 
     # -- the outputs
     @property
@@ -126,9 +129,13 @@ class Navigator:
         if lock == BOTTOM:
             vn = r00 * s.u + r01 * s.v + r02 * s.w
             ve = r10 * s.u + r11 * s.v + r12 * s.w
+            if self._started:                    # the trapezoid over the step, as the plant integrates
+                x[0] += 0.5 * (self.vn + vn) * dt
+                x[1] += 0.5 * (self.ve + ve) * dt
+            else:
+                x[0] += vn * dt
+                x[1] += ve * dt
             self.vn, self.ve = vn, ve
-            x[0] += vn * dt
-            x[1] += ve * dt
             q = self.s_dvl * dt
             P[0] += q * q
             P[2] += q * q
@@ -150,9 +157,9 @@ class Navigator:
             else:                                        # no lock of any kind: the last velocity
                 vn, ve = self.vn, self.ve
                 q = LOST_SIGMA * dt
+            x[0] += 0.5 * (self.vn + vn) * dt if self._started else vn * dt
+            x[1] += 0.5 * (self.ve + ve) * dt if self._started else ve * dt
             self.vn, self.ve = vn, ve
-            x[0] += vn * dt
-            x[1] += ve * dt
             self.mode = lock
             if lock == WATER:
                 # P = F P F' with F = [[I, dt I], [0, I]]: A += dt (B + B') + dt^2 C; B += dt C
@@ -168,6 +175,7 @@ class Navigator:
             P[2] += q * q
             P[7] += qc
             P[9] += qc
+        self._started = True
         # this estimate, for fixes that will arrive later
         h = self._head
         self._rt[h], self._rn[h], self._re[h] = now_us, x[0], x[1]

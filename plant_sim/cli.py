@@ -145,7 +145,7 @@ def cmd_node(args: argparse.Namespace) -> int:
         if args.realtime:
             def on_step(n: object) -> None:
                 if rec is not None:
-                    rec.record(n.plant, None)
+                    rec.record(n.plant, None, n.nav_estimate())
                 events.apply_due()            # due before the next step, as in lockstep
                 report(n.plant.step_index - 1)
 
@@ -164,7 +164,7 @@ def cmd_node(args: argparse.Namespace) -> int:
                 events.apply_due()
                 node.step_lockstep()
                 if rec is not None:
-                    rec.record(plant, None)
+                    rec.record(plant, None, node.nav_estimate())
                 report(k)
             node.publish()
         if progress is not None:

@@ -60,6 +60,7 @@ class PlantNode:
         self._e2e_rx = tuple(self.c.by_id[i] for i in self._rx if self.c.by_id[i].e2e)
         self.impostor: dict[int, int] = {}
         self.sync_duplicates = 0             # AP_SYNCs for a step already answered, that was not sent again
+        self.nav_rx = 0                      # AP_NAV frames received (the autopilot's position estimate)
         self._resent_step = -1
         self._fwd_bufs = [self.c["NAV_FORWARD"].new_buffer() for _ in plant.sensors.fwd_depressions]
         self.heartbeat_counter = 0
@@ -221,7 +222,17 @@ class PlantNode:
         elif name == "AP_EMERGENCY":
             self.ap_failsafe = int(vals[1])
             self._release_board(int(vals[0]), int(vals[2]))
+        elif name == "AP_NAV":
+            self.nav_rx += 1
         return None
+
+    def nav_estimate(self) -> tuple[float, float, float] | None:
+        """The autopilot's last navigation solution (AP_NAV, AP_NAV_STATUS): north, east, sigma; None
+        before the first (the records' truth beside it gives the navigation error)."""
+        if not self.nav_rx:
+            return None
+        a, b = self.val["AP_NAV"], self.val["AP_NAV_STATUS"]
+        return a[0], a[1], b[0]
 
     def _release_board(self, code: int, counter: int) -> None:
         """The drop weight's release board: it lets go on 2 (fire) only after ARM_FRAMES frames of

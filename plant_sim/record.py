@@ -9,7 +9,7 @@ from plant_sim.plant import Plant
 COLUMNS = ("t", "north", "east", "depth", "roll", "pitch", "yaw", "u", "v", "w", "p", "q", "r",
            "fin0", "fin1", "fin2", "fin3", "fin4", "fin5", "thrust", "altitude", "seabed", "energy",
            "mass_fore", "mass_aft", "mode", "p_air_fore", "p_air_aft", "p_charge_fore", "p_charge_aft",
-           "water_fore", "water_aft")
+           "water_fore", "water_aft", "nav_north", "nav_east", "nav_sigma")
 
 
 class Recorder:
@@ -19,7 +19,9 @@ class Recorder:
         self.data = np.zeros((n + 1, len(COLUMNS)))
         self.n = 0
 
-    def record(self, plant: Plant, ap: object | None) -> None:
+    def record(self, plant: Plant, ap: object | None, nav: tuple[float, float, float] | None = None) -> None:
+        """One row. The autopilot's navigation estimate comes from ``ap.nav`` in one process, or
+        ``nav`` (its AP_NAV frames, as the plant node last received them); NaN if neither."""
         if self.n >= len(self.data):
             return
         row = self.data[self.n]
@@ -41,6 +43,13 @@ class Recorder:
             t0, t1 = plant.tanks[0], plant.tanks[1]
             row[26], row[27], row[28], row[29] = t0.p_a, t1.p_a, t0.p_c, t1.p_c
             row[30], row[31] = t0.v_w * 1e3, t1.v_w * 1e3          # litres of water
+        est = getattr(ap, "nav", None)
+        if est is not None:
+            row[32], row[33], row[34] = est.north, est.east, est.sigma_h
+        elif nav is not None:
+            row[32], row[33], row[34] = nav
+        else:
+            row[32] = row[33] = row[34] = np.nan
         self.n += 1
 
     def col(self, name: str) -> np.ndarray:

@@ -43,7 +43,8 @@ VEHICLE = (
     "failsafes", "failsafe_bits", "failsafe_first", "failsafe_first_s", "failsafe_delay_s", "surfaced_t_s",
     "surface_after_failsafe_s", "refused", "refused_frames", "seabed_clearance_min_m", "seabed_contact_s",
     "seabed_first_contact_s", "seabed_force_max_kn", "drop_weight_released_s", "tick_lateness_p99_us",
-    "tick_lateness_max_us")
+    "tick_lateness_max_us", "nav_error_rms_m", "nav_error_max_m", "nav_error_final_m", "nav_sigma_final_m",
+    "nav_distance_m", "nav_drift_pct", "cross_track_rms_m", "cross_track_max_m")
 CONSUMERS = ("thrust", "planes_fore", "planes_aft", "hotel", "pump_fore", "valves_fore", "pump_aft", "valves_aft")
 FAMILIES = (
     (re.compile(r"energy_(" + "|".join(CONSUMERS) + r")_kj"), "energy_thrust_kj"),
@@ -244,7 +245,49 @@ def metrics(data: np.ndarray, scenario: dict, plant_summary: dict, ap_status: di
             out["seabed_force_max_kn"] = float(bed["force_max_n"]) * 1e-3
     if plant_summary.get("drop_weight_released_s") is not None:
         out["drop_weight_released_s"] = plant_summary["drop_weight_released_s"]
+    _navigation(out, col, scenario, reached)
     return out
+
+
+def _navigation(out: dict, col: dict, scenario: dict, reached: list[tuple[float, int]]) -> None:
+    """The autopilot's navigation error against the plant's truth (its AP_NAV estimate, recorded by
+    the plant), the drift over the distance travelled, and, in a mission, the true track's distance
+    from the mission's lines (the start, then each waypoint in turn) until the last is acquired."""
+    n, e = col["north"], col["east"]
+    if len(n) < 2:
+        return
+    step = np.hypot(np.diff(n), np.diff(e))
+    dist = float(np.sum(step))
+    est_n, est_e = col["nav_north"], col["nav_east"]
+    ok = np.isfinite(est_n) & np.isfinite(est_e)
+    if ok.any():
+        err = np.hypot(n[ok] - est_n[ok], e[ok] - est_e[ok])
+        out["nav_error_rms_m"] = float(np.sqrt(np.mean(err ** 2)))
+        out["nav_error_max_m"] = float(np.max(err))
+        out["nav_error_final_m"] = float(err[-1])
+        out["nav_sigma_final_m"] = float(col["nav_sigma"][ok][-1])
+        out["nav_distance_m"] = dist
+        if dist >= 100.0:
+            out["nav_drift_pct"] = 100.0 * float(err[-1]) / dist
+    items = scenario.get("mission") or []
+    if scenario["command"]["mode"] != "mission" or not items:
+        return
+    last = max((ts for ts, i in reached if i == len(items) - 1), default=None)
+    if last is not None:
+        keep = col["t"] <= last
+        n, e = n[keep], e[keep]
+    vx = np.array([n[0]] + [w["north"] for w in items])
+    vy = np.array([e[0]] + [w["east"] for w in items])
+    best = np.full(len(n), np.inf)
+    for k in range(len(vx) - 1):
+        ax, ay, bx, by = vx[k], vy[k], vx[k + 1], vy[k + 1]
+        dx, dy = bx - ax, by - ay
+        L2 = dx * dx + dy * dy
+        u = np.clip(((n - ax) * dx + (e - ay) * dy) / L2, 0.0, 1.0) if L2 > 0 else np.zeros(len(n))
+        d = np.hypot(n - (ax + u * dx), e - (ay + u * dy))
+        best = np.minimum(best, d)
+    out["cross_track_rms_m"] = float(np.sqrt(np.mean(best ** 2)))
+    out["cross_track_max_m"] = float(np.max(best))
 
 
 def _mission(out: dict, scenario: dict, reached: list[tuple[float, int]], t: np.ndarray, kind: np.ndarray,
