@@ -26,7 +26,7 @@ class BusIO:
     # received frame -> the method that takes it: handler(values, now_us) -> True when it closes the batch
     RX = {"PLANT_TIME": "_on_plant_time", "NAV_DEPTH": "_on_depth", "NAV_ALTITUDE": "_on_altitude",
           "NAV_ATTITUDE": "_on_attitude", "NAV_RATES": "_on_rates", "NAV_VELOCITY": "_on_velocity",
-          "NAV_POSITION": "_on_position", "VBS_FORE_STATE": "_on_fore_tank", "VBS_AFT_STATE": "_on_aft_tank",
+          "VBS_FORE_STATE": "_on_fore_tank", "VBS_AFT_STATE": "_on_aft_tank",
           "POWER_STATE": "_on_power", "PLANE_FB_1": "_on_planes_1", "PLANE_FB_2": "_on_planes_2",
           "PLANT_HEARTBEAT": "_on_plant_heartbeat", "NAV_BEAMS": "_on_beams", "NAV_FORWARD": "_on_forward",
           "NAV_DVL": "_on_dvl", "NAV_FIX_INFO": "_on_fix_info", "NAV_FIX": "_on_fix"}
@@ -49,6 +49,10 @@ class BusIO:
         # the autopilot's own ids: neither SocketCAN (without CAN_RAW_RECV_OWN_MSGS) nor the software
         # bus gives a node its own frames back, so one of these received was sent by another node
         self._own = frozenset(contract.ids_sent_by("AUTOPILOT"))
+        # the simulation's truth (the DBC's HarnessOnly frames: the true position): no vehicle has
+        # it; refused like any id off the allow-list, but counted apart, as expected traffic
+        self._truth = contract.harness_only()
+        self.truth_frames = 0
         self.impostor: dict[int, int] = {}  # own id -> frames of it received from another node
         self.e2e_rx = tuple(cod for _, cod, _ in self._dispatch.values() if cod.e2e)
         self.encode_errors = 0
@@ -73,6 +77,9 @@ class BusIO:
         s = self.s
         entry = self._dispatch.get(frame_id)
         if entry is None:
+            if frame_id in self._truth:
+                self.truth_frames += 1
+                return False
             if frame_id in self._own:
                 s.impostor_frames += 1
                 self.impostor[frame_id] = self.impostor.get(frame_id, 0) + 1
@@ -158,12 +165,6 @@ class BusIO:
     def _on_velocity(self, v: list[float], now_us: int) -> bool:
         s = self.s
         s.u, s.v, s.w = v[0], v[1], v[2]
-        return False
-
-    def _on_position(self, v: list[float], now_us: int) -> bool:
-        s = self.s
-        s.north, s.east = v[0], v[1]
-        s.t_position = now_us
         return False
 
     def _tank(self, i: int, v: list[float], now_us: int) -> bool:

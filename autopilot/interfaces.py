@@ -23,6 +23,7 @@ if TYPE_CHECKING:
     from autopilot.gcs.link import GroundLink
     from autopilot.guidance import MissionItem, WaypointFollower
     from autopilot.modes import DepthHoldMode, MissionMode, Mode, SurfaceMode
+    from autopilot.navigation import Navigator
     from autopilot.scheduler import Scheduler
     from autopilot.state import Actuators, Sensors, Targets
     from autopilot.terrain import Terrain
@@ -61,6 +62,7 @@ class ModeHost(Protocol):
     terrain: Terrain
     vbs: VbsControl
     waypoints: WaypointFollower
+    nav: Navigator
     failsafes: Failsafes
     depth_mode: DepthHoldMode
     surface_mode: SurfaceMode
@@ -102,6 +104,7 @@ class GroundHost(Commands, Protocol):
     act: Actuators
     ctl: HydroplaneControl
     vbs: VbsControl
+    nav: Navigator
     scheduler: Scheduler
     waypoints: WaypointFollower
     mode: Mode

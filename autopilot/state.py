@@ -15,7 +15,7 @@ class Sensors:
     __slots__ = ("pressure", "depth", "altitude_range", "altitude", "invalid", "leak", "roll", "pitch", "yaw",
                  "p", "q", "r", "u", "v", "w", "north", "east", "z_rate", "fin", "thrust", "tank_p_air",
                  "tank_p_charge", "tank_water", "tank_flow", "energy_used", "power", "battery", "plant_state",
-                 "plant_said_stopped", "plant_faults", "t_depth", "t_altitude", "t_attitude", "t_position",
+                 "plant_said_stopped", "plant_faults", "t_depth", "t_altitude", "t_attitude",
                  "t_tanks", "t_plant", "t_rx", "step", "time_us", "frames", "bad_frames", "unknown_frames",
                  "impostor_frames", "depth_rejected", "altitude_rejected", "beams", "t_beams", "forward_range",
                  "forward_depression", "t_forward", "depth_ok", "altitude_ok", "attitude_ok", "velocity_ok",
@@ -32,7 +32,6 @@ class Sensors:
         self.roll = self.pitch = self.yaw = 0.0
         self.p = self.q = self.r = 0.0
         self.u = self.v = self.w = 0.0
-        self.north = self.east = 0.0
         self.z_rate = 0.0
         self.fin = [0.0] * N_FINS
         self.thrust = 0.0
@@ -45,7 +44,7 @@ class Sensors:
         self.plant_state = 0
         self.plant_said_stopped = False   # a PLANT_HEARTBEAT with state 3 came (not undone by later ones)
         self.plant_faults = 0
-        self.t_depth = self.t_altitude = self.t_attitude = self.t_position = self.t_tanks = self.t_plant = -1
+        self.t_depth = self.t_altitude = self.t_attitude = self.t_tanks = self.t_plant = -1
         self.t_rx = -1                 # any good frame from the plant
         self.step = -1
         self.time_us = 0

@@ -90,6 +90,20 @@ def inject_busy(ap: object, task: str, busy_us: int, originals: dict[str, Callab
     raise ValueError(f"no task {task!r}")
 
 
+def launch_point(scenario: dict) -> dict:
+    """The scenario's autopilot overrides, with the launch point the operator enters before the dive
+    (``navigation.start_north_m/east_m``) where the plant starts, unless the scenario sets it."""
+    from configs import deep_merge
+    from plant_sim.plant import load_plant_config
+
+    over = dict(scenario["autopilot"] or {})
+    nav = over.get("navigation") or {}
+    if "start_north_m" in nav or "start_east_m" in nav:
+        return over
+    start = load_plant_config(overrides=scenario["plant"] or None)["plant"]["initial"]["position_ned"]
+    return deep_merge(over, {"navigation": {"start_north_m": float(start[0]), "start_east_m": float(start[1])}})
+
+
 class ScenarioDriver:
     """A scenario's command (after the first exchange) and its timed events, on one autopilot.
 
@@ -101,7 +115,7 @@ class ScenarioDriver:
         self.scenario = scenario
         self.path = path
         self.reason = reason
-        self.overrides = dict(scenario["autopilot"] or {})
+        self.overrides = launch_point(scenario)
         self.pending = sorted((e for e in scenario["events"] if e["type"] in kinds), key=lambda e: e["t"])
         self.ap: object | None = None
         self._originals: dict[str, Callable[[int], None]] = {}

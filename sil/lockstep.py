@@ -38,6 +38,12 @@ class InProcessLoop:
         self.node = PlantNode(self.plant, p_port, self.contract)
         self.ap = Autopilot(load_ap_config(overrides=ap_overrides), a_port, self.contract, lockstep=True)
         self.ap.end_with_plant = True        # the harness: the plant's end is the run's
+        # the launch point, as an operator enters it before the dive: where the plant starts (unless
+        # the autopilot's own overrides say otherwise); from here on the autopilot navigates itself
+        nav_over = (ap_overrides or {}).get("navigation") or {}
+        if "start_north_m" not in nav_over and "start_east_m" not in nav_over:
+            n = self.ap.cfg["navigation"]
+            self.ap.nav.reset(self.plant.pos[0], self.plant.pos[1], n["start_sigma_m"])
         self.events: list[tuple[int, Callable[[InProcessLoop], None]]] = []
 
     def at(self, t_s: float, fn: Callable[[InProcessLoop], None]) -> None:

@@ -233,11 +233,12 @@ class TelemetryStreams:
     def _local_position(self, now_us: int) -> None:
         s = self.ap.sensors
         vn, ve, vd = self._ned_velocity()
-        self.tr.mav.local_position_ned_send(self._boot_ms(), s.north, s.east, s.depth, vn, ve, vd)
+        nav = self.ap.nav                      # the estimate: no vehicle knows its true position
+        self.tr.mav.local_position_ned_send(self._boot_ms(), nav.north, nav.east, s.depth, vn, ve, vd)
 
     def _global_position(self, now_us: int) -> None:
         s = self.ap.sensors
-        lat, lon = self.origin.to_latlon(s.north, s.east)
+        lat, lon = self.origin.to_latlon(self.ap.nav.north, self.ap.nav.east)
         vn, ve, vd = self._ned_velocity()
         alt_mm = int(-s.depth * 1000)
         hdg = int(round(math.degrees(s.yaw) % 360.0 * 100)) % 36000

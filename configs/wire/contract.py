@@ -31,7 +31,8 @@ class FrameCodec:
 
     __slots__ = ("name", "frame_id", "length", "names", "index", "scales", "offsets", "raw_min", "raw_max",
                  "units", "_struct", "_raw", "sender", "comment", "_fast_encode", "_fast_decode", "e2e",
-                 "e2e_counter", "tx_counter", "rx_last", "rx_cand", "rx_cand_n", "e2e_stats", "choices")
+                 "e2e_counter", "tx_counter", "rx_last", "rx_cand", "rx_cand_n", "e2e_stats", "choices",
+                 "harness_only")
 
     def __init__(self, message: Any) -> None:     # a cantools Message
         m = message
@@ -77,6 +78,10 @@ class FrameCodec:
         self.raw_max = tuple(hi)
         self.units = tuple(units)
         self._raw = [0] * len(names)
+        # a frame of the simulation's truth, for the harness only (BA_ "HarnessOnly"): no node of a
+        # vehicle may take it (the autopilot's allow-list refuses it)
+        attrs = m.dbc.attributes if m.dbc is not None else {}
+        self.harness_only = bool(attrs["HarnessOnly"].value) if "HarnessOnly" in attrs else False
         # the DBC's value tables (VAL_): signal -> {name: raw value}
         self.choices = {s.name: {str(n): int(v) for v, n in s.choices.items()} for s in sigs if s.choices}
         self._fast_encode, self._fast_decode = self._compile()
@@ -256,6 +261,10 @@ class Contract:
             if v <= 0 or v & (v - 1):
                 raise ContractError(f"{self.path}: {frame}.{signal} value {name}={v} is not a single bit")
         return dict(table)
+
+    def harness_only(self) -> frozenset[int]:
+        """Frame ids of the simulation's truth (BA_ "HarnessOnly"): for the harness and its records."""
+        return frozenset(c.frame_id for c in self.frames.values() if c.harness_only)
 
     def ids_sent_by(self, node: str) -> frozenset[int]:
         """Frame ids whose sender is ``node`` (allow-lists and bridge filters)."""

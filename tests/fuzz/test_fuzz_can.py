@@ -27,13 +27,16 @@ def test_autopilot_decoder_survives_anything(fs):
     io = BusIO(C, LocalLink().a, s, None)
     for fid, data in fs:
         io.handle(fid, data, 1000)
-    assert s.frames + s.bad_frames + s.unknown_frames + s.impostor_frames == len(fs)
+    # every frame counted once: taken, bad, unknown, impostor, or the simulation's truth (refused)
+    assert s.frames + s.bad_frames + s.unknown_frames + s.impostor_frames + io.truth_frames == len(fs)
+    assert io.truth_frames == sum(1 for fid, _ in fs if fid in C.harness_only())
     assert s.impostor_frames == sum(1 for fid, _ in fs if fid in C.ids_sent_by("AUTOPILOT"))
     own = C.ids_sent_by("AUTOPILOT")
     assert sum(io.refused.values()) <= s.unknown_frames
     assert all(i not in C.ids_sent_by("PLANT") for i in io.refused)         # refused = not the plant's
     assert all(i in own or i not in C.by_id for i in io.refused)
-    for name in ("depth", "pressure", "roll", "pitch", "yaw", "u", "v", "w", "north", "east", "battery"):
+    for name in ("depth", "pressure", "roll", "pitch", "yaw", "u", "v", "w", "u_water", "fix_lat", "fix_lon",
+                 "battery"):
         assert math.isfinite(getattr(s, name))
     assert all(math.isfinite(x) for x in s.fin + s.tank_p_air + s.tank_water + s.tank_flow)
 

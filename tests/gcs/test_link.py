@@ -44,9 +44,12 @@ def test_streams_at_their_rates_and_what_they_say(session):
     sen = s.ap.sensors
     gp = s.take("GLOBAL_POSITION_INT")[-1]
     assert gp.relative_alt == pytest.approx(-sen.depth * 1000, abs=100)
-    assert gp.lat == pytest.approx(latlon(sen.north, sen.east)[0], abs=20)
+    nav = s.ap.nav                       # the autopilot's estimate: it has no true position
+    assert gp.lat == pytest.approx(latlon(nav.north, nav.east)[0], abs=20)
+    assert nav.north == pytest.approx(s.loop.plant.pos[0], abs=1.0)      # 10 s of dead reckoning at 1.5 m/s
     lp = s.take("LOCAL_POSITION_NED")[-1]
     assert lp.z == pytest.approx(sen.depth, abs=0.1) and lp.vx == pytest.approx(1.5, abs=0.1)
+    assert lp.x == pytest.approx(nav.north, abs=0.5)
     sp = s.take("SCALED_PRESSURE")[-1]
     assert sp.press_abs == pytest.approx(sen.pressure / 100.0, rel=1e-3)
     ds = s.take("DISTANCE_SENSOR")[-1]
