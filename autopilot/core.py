@@ -52,7 +52,8 @@ class Autopilot:
         self.terrain = Terrain(cfg)
         L = cfg["vehicle_length"]
         wp = cfg["waypoints"]
-        self.waypoints = WaypointFollower(wp["hit_radius_lengths"] * L, wp["close_radius_lengths"] * L)
+        self.waypoints = WaypointFollower(wp["hit_radius_lengths"] * L, wp["close_radius_lengths"] * L,
+                                          wp["guidance"] == "ilos", wp["lookahead_lengths"] * L, wp["ilos_gain"])
         self.io = BusIO(self.contract, port, self.sensors, wire_clock)
         self.io.configure(cfg)
         self.port = port
@@ -172,6 +173,8 @@ class Autopilot:
             raise ValueError("depth limits: need LIM_DEPTH_MIN < LIM_DEPTH_MAX")
         self.cfg = cfg
         self.waypoints.r0, self.waypoints.r1 = r0, r1
+        self.waypoints.ilos = wp["guidance"] == "ilos"
+        self.waypoints.lookahead, self.waypoints.sigma = wp["lookahead_lengths"] * L, wp["ilos_gain"]
         self.ctl.configure(cfg)
         self.terrain.configure(cfg)
         self.nav.configure(cfg)

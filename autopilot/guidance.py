@@ -2,7 +2,16 @@
 
 A waypoint is acquired when the vehicle is within the hit radius r0 (Eq. 3.18), or when it is
 within the close-enough radius r1 and moving away, having come as close as it will (Eqs. 3.20-3.21).
-Heading is the line of sight to the active waypoint (Eq. 3.15, NED: atan2(dE, dN)).
+
+Heading, two ways (``waypoints.guidance``):
+
+* ``aim``: the line of sight to the active waypoint (the thesis' Eq. 3.15, NED: atan2(dE, dN)), from
+  wherever the vehicle is. A current or a wide turn leaves it off the line between waypoints.
+* ``ilos``: integral line-of-sight along the leg from the previous waypoint (the mission's start for
+  the first) to the active one (Borhaug, Pavlov and Pettersen 2008; Fossen 2021, Sec. 12.4.3): with
+  the leg's angle alpha and the cross-track error e (positive to starboard of the leg),
+  ``psi_d = alpha - atan((e + sigma y_int) / Delta)``, ``y_int' = Delta e / ((e + sigma y_int)^2 + Delta^2)``;
+  the integral takes up the crab angle a cross current needs, so the line is held, not just aimed at.
 """
 
 from __future__ import annotations
@@ -32,9 +41,10 @@ class MissionItem:
 
 class WaypointFollower:
     __slots__ = ("r0", "r1", "items", "index", "d_min", "reached", "last_reason", "distance", "_events",
-                 "_n_events")
+                 "_n_events", "ilos", "lookahead", "sigma", "y_int", "leg_n", "leg_e", "leg_set", "cross_track")
 
-    def __init__(self, hit_radius: float, close_radius: float) -> None:
+    def __init__(self, hit_radius: float, close_radius: float, ilos: bool = False, lookahead: float = 30.0,
+                 sigma: float = 0.2) -> None:
         if hit_radius <= 0 or close_radius < hit_radius:
             raise ValueError("need 0 < hit radius <= close-enough radius")
         self.r0 = hit_radius
@@ -47,6 +57,13 @@ class WaypointFollower:
         self.distance = math.inf
         self._events = [(0, 0, 0.0)] * 64      # (index, 0 hit / 1 close enough, closest distance) ring
         self._n_events = 0
+        self.ilos = ilos                  # integral line of sight along the legs (else: aim, Eq. 3.15)
+        self.lookahead = lookahead        # Delta (m)
+        self.sigma = sigma                # the integral's gain
+        self.y_int = 0.0
+        self.leg_n = self.leg_e = 0.0     # where the active leg starts
+        self.leg_set = False              # the first leg starts where the vehicle is when it begins
+        self.cross_track = 0.0            # e of the active leg (m, + starboard)
 
     def load(self, items: list[MissionItem]) -> None:
         if len(items) > MAX_ITEMS:
@@ -56,12 +73,20 @@ class WaypointFollower:
         self.d_min = math.inf
         self.reached = 0
         self.distance = math.inf
+        self.leg_set = False
+        self.y_int = 0.0
 
     def set_index(self, index: int) -> None:
         """Make item ``index`` the active one (MAVLink: set current)."""
         self.index = min(max(int(index), 0), len(self.items))
         self.d_min = math.inf
         self.distance = math.inf
+        if 0 < self.index <= len(self.items):
+            prev = self.items[self.index - 1]
+            self.leg_n, self.leg_e, self.leg_set = prev.north, prev.east, True
+        else:
+            self.leg_set = False
+        self.y_int = 0.0
 
     @property
     def active(self) -> MissionItem | None:
@@ -71,8 +96,11 @@ class WaypointFollower:
     def done(self) -> bool:
         return self.index >= len(self.items)
 
-    def update(self, north: float, east: float) -> float:
-        """Advance if the active waypoint is acquired; returns the heading to the active one (rad)."""
+    def update(self, north: float, east: float, dt: float = 0.0) -> float:
+        """Advance if the active waypoint is acquired; returns the heading to steer (rad): to the
+        active waypoint, or along its leg (ilos, whose integral advances by ``dt``)."""
+        if not self.leg_set:
+            self.leg_n, self.leg_e, self.leg_set = north, east, True
         while self.index < len(self.items):
             wp = self.items[self.index]
             dn = wp.north - north
@@ -87,13 +115,27 @@ class WaypointFollower:
                 continue
             if d < self.d_min:
                 self.d_min = d
-            return math.atan2(de, dn)
+            if not self.ilos:
+                return math.atan2(de, dn)
+            ln, le = wp.north - self.leg_n, wp.east - self.leg_e
+            if ln * ln + le * le < 1e-6:
+                return math.atan2(de, dn)
+            alpha = math.atan2(le, ln)
+            e = -(north - self.leg_n) * math.sin(alpha) + (east - self.leg_e) * math.cos(alpha)
+            self.cross_track = e
+            D = self.lookahead
+            u = e + self.sigma * self.y_int
+            self.y_int += dt * D * e / (u * u + D * D)
+            return alpha - math.atan(u / D)
         return math.nan
 
     def _advance(self, how: int, d: float) -> None:
         self._events[self._n_events & 63] = (self.index, how, d)
         self._n_events += 1
         self.last_reason = "hit" if how == 0 else "close enough"
+        wp = self.items[self.index]
+        self.leg_n, self.leg_e, self.leg_set = wp.north, wp.east, True    # the next leg starts here
+        self.y_int = 0.0
         self.index += 1
         self.reached += 1
         self.d_min = math.inf

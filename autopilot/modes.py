@@ -635,7 +635,7 @@ class MissionMode(AltitudeHoldMode):
         ap = self.ap
         s = ap.sensors
         wpf = ap.waypoints
-        hdg = wpf.update(ap.nav.north, ap.nav.east)      # the autopilot's own estimate
+        hdg = wpf.update(ap.nav.north, ap.nav.east, dt)      # on the autopilot's own estimate
         while self._reported < wpf.reached:
             ap.on_item_reached(self._reported)
             self._reported += 1

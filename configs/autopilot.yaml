@@ -47,7 +47,13 @@ speed_assist:
   release_planes: 0.3           # ... back once they would be at most this at the set speed, for after_s
                                 #   (0.5 let a vehicle still taking on mass slow down and sink: it could
                                 #   not accelerate again once heavy)
-waypoints: {hit_radius_lengths: 2.0, close_radius_lengths: 4.0}
+waypoints:
+  hit_radius_lengths: 2.0
+  close_radius_lengths: 4.0
+  guidance: ilos                    # ilos: hold the line between waypoints (integral line of sight);
+                                    #   aim: steer at the waypoint from wherever the vehicle is (Eq. 3.15)
+  lookahead_lengths: 4.0            # ilos: Delta, in vehicle lengths (30 m)
+  ilos_gain: 0.2                    # ilos: sigma, the integral's weight (takes up a cross current's crab)
 navigation:                         # the position estimate (autopilot/navigation.py): DVL dead reckoning,
                                     #   the water current, GPS and USBL fixes
   start_north_m: 0.0                # the launch point, as the operator enters it before the dive (the

@@ -33,6 +33,9 @@ parameters:
   SPA_REL_PLN: speed_assist.release_planes
   WP_HIT_L: waypoints.hit_radius_lengths
   WP_CLOSE_L: waypoints.close_radius_lengths
+  WP_GUIDE: waypoints.guidance
+  WP_LOOKAHEAD_L: waypoints.lookahead_lengths
+  WP_ILOS_GAIN: waypoints.ilos_gain
   NAV_MAG_VAR: navigation.magnetic_variation_deg
   NAV_DVL_SIG: navigation.dvl_sigma_mps
   NAV_WTR_SIG: navigation.water_sigma_mps

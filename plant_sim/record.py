@@ -20,8 +20,9 @@ class Recorder:
         self.n = 0
 
     def record(self, plant: Plant, ap: object | None, nav: tuple[float, float, float] | None = None) -> None:
-        """One row. The autopilot's navigation estimate comes from ``ap.nav`` in one process, or
-        ``nav`` (its AP_NAV frames, as the plant node last received them); NaN if neither."""
+        """One row. ``nav`` is the autopilot's navigation estimate as the plant node last received it
+        (AP_NAV, AP_NAV_STATUS: ``PlantNode.nav_estimate``), the same in one process and over a bus;
+        NaN before the first."""
         if self.n >= len(self.data):
             return
         row = self.data[self.n]
@@ -43,10 +44,7 @@ class Recorder:
             t0, t1 = plant.tanks[0], plant.tanks[1]
             row[26], row[27], row[28], row[29] = t0.p_a, t1.p_a, t0.p_c, t1.p_c
             row[30], row[31] = t0.v_w * 1e3, t1.v_w * 1e3          # litres of water
-        est = getattr(ap, "nav", None)
-        if est is not None:
-            row[32], row[33], row[34] = est.north, est.east, est.sigma_h
-        elif nav is not None:
+        if nav is not None:
             row[32], row[33], row[34] = nav
         else:
             row[32] = row[33] = row[34] = np.nan

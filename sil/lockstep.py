@@ -70,7 +70,7 @@ class InProcessLoop:
         node, ap, plant = self.node, self.ap, self.plant
         ev = list(self.events)
         if record:
-            rec.record(plant, ap)
+            rec.record(plant, ap, self.node.nav_estimate())
         for _ in range(steps):
             while ev and ev[0][0] <= plant.t_us:
                 ev.pop(0)[1](self)
@@ -79,7 +79,7 @@ class InProcessLoop:
                 self.exchange()
             plant.step()
             if record:
-                rec.record(plant, ap)
+                rec.record(plant, ap, self.node.nav_estimate())
         return rec
 
     def close(self) -> None:

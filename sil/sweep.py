@@ -85,7 +85,7 @@ def run_variant(sc: dict) -> dict:
     from plant_sim.record import Recorder
 
     rec = Recorder(steps)
-    rec.record(plant, ap)
+    rec.record(plant, ap, loop.node.nav_estimate())
     node = loop.node
     for k in range(steps):
         if k == 1:               # as `autopilot run`: the command after the first exchange
@@ -94,7 +94,7 @@ def run_variant(sc: dict) -> dict:
         node.publish()
         loop.exchange()
         plant.step()
-        rec.record(plant, ap)
+        rec.record(plant, ap, node.nav_estimate())
     psum = {"energy_kJ": {k: v / 1e3 for k, v in plant.energy.items()}, "seabed": plant.seabed_summary(),
             "drop_weight_released_s": plant.drop_weight_released_us * 1e-6
             if plant.drop_weight_released_us >= 0 else None}

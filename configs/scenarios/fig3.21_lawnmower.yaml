@@ -10,6 +10,8 @@ plant:
       position_ned: [0.0, 0.0, 20.0]
       body_velocity: [2.0, 0.0, 0.0]
       thrust: 125.6
+autopilot:
+  waypoints: {guidance: aim}      # the thesis' guidance: the line of sight to each waypoint (Eq. 3.15)
 command: {mode: mission, speed: 2.0}
 mission:
   - {north: 100.0, east: 0.0, kind: depth, value: 20.0}

@@ -57,6 +57,9 @@ speed_assist:
 waypoints:
   hit_radius_lengths: {type: float, unit: L, min: 0.1, max: 100.0, doc: "r0 in vehicle lengths (Section 3.5: 2)"}
   close_radius_lengths: {type: float, unit: L, min: 0.1, max: 1000.0, doc: "r1, the close-enough radius with the moving-away test, in vehicle lengths"}
+  guidance: {type: str, choices: [ilos, aim], doc: "ilos: integral line of sight along the leg from the previous waypoint (holds the line in a current); aim: the thesis' line of sight to the waypoint (Eq. 3.15)"}
+  lookahead_lengths: {type: float, unit: L, min: 0.5, max: 100.0, doc: "ILOS look-ahead distance Delta, in vehicle lengths"}
+  ilos_gain: {type: float, unit: "-", min: 0.0, max: 10.0, doc: "ILOS integral weight sigma (0: proportional LOS only)"}
 navigation:
   start_north_m: {type: float, unit: m, min: -1.0e7, max: 1.0e7, doc: "Launch point north of the origin: where the estimate starts"}
   start_east_m: {type: float, unit: m, min: -1.0e7, max: 1.0e7, doc: "Launch point east of the origin"}

@@ -45,3 +45,37 @@ def test_bad_items():
         MissionItem(float("nan"), 0, DEPTH, 1)
     with pytest.raises(ValueError):
         WaypointFollower(10, 5)
+
+
+def _fly_leg(follower, current_east: float, steps: int = 12000, dt: float = 0.1):
+    """A kinematic vehicle at 1.5 m/s through the water, steering exactly the commanded heading,
+    in a current to the east; the leg runs north from (0, 0) to (0 + 2 km, 0)."""
+    from autopilot.guidance import DEPTH, MissionItem
+
+    follower.load([MissionItem(2000.0, 0.0, DEPTH, 20.0)])
+    n = e = 0.0
+    worst_late = 0.0
+    for _ in range(steps):
+        h = follower.update(n, e, dt)
+        if follower.done:
+            break
+        n += 1.5 * math.cos(h) * dt
+        e += (1.5 * math.sin(h) + current_east) * dt
+        if n > 1000.0:                                 # the second half of the leg: settled
+            worst_late = max(worst_late, abs(e))
+    return worst_late
+
+
+def test_ilos_holds_the_line_in_a_cross_current_where_aiming_does_not():
+    """0.3 m/s across a 2 km leg at 1.5 m/s (a crab of 11.5 deg): aiming at the waypoint drifts off
+    the line and curves back; line of sight without the integral settles beside it; integral line
+    of sight settles on it."""
+    from autopilot.guidance import WaypointFollower
+
+    aim = _fly_leg(WaypointFollower(14.8, 29.6), 0.3)
+    los = _fly_leg(WaypointFollower(14.8, 29.6, ilos=True, lookahead=30.0, sigma=0.0), 0.3)
+    ilos = _fly_leg(WaypointFollower(14.8, 29.6, ilos=True, lookahead=30.0, sigma=0.2), 0.3)
+    assert aim > 20.0                       # well off the line half-way down it
+    assert 4.0 < los < 8.0                  # Delta tan(crab) = 30 tan(11.5 deg) = 6.1 m beside it
+    assert ilos < 0.5                       # the integral took the crab up
+    assert _fly_leg(WaypointFollower(14.8, 29.6, ilos=True), 0.0) < 1e-6     # no current: on the line

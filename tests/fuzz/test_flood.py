@@ -33,7 +33,7 @@ from configs.wire import Contract
 c = Contract()
 bus = open_bus(sys.argv[1])
 rate, seconds = float(sys.argv[2]), float(sys.argv[3])
-plant_ids = sorted(c.ids_sent_by("PLANT"))
+plant_ids = sorted(c.ids_sent_by("PLANT") - c.harness_only())   # frames the autopilot decodes
 own = sorted(c.ids_sent_by("AUTOPILOT"))
 frames = []
 for k in range(64):

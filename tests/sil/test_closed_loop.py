@@ -213,7 +213,7 @@ def test_virtual_bus_matches_in_memory_link():
         loop.at(DT, lambda lp: lp.ap.hold_depth(25.0, 10 * DEG, 2.0))
         runs.append(loop.run(30.0).data)
         loop.close()
-    assert np.array_equal(runs[0], runs[1])
+    assert np.array_equal(runs[0], runs[1], equal_nan=True)     # nav columns: NaN before the first AP_NAV
 
 
 def test_two_processes_match_one_process(tmp_path, software_bus):
@@ -235,7 +235,8 @@ def test_two_processes_match_one_process(tmp_path, software_bus):
     one = loop.run(60.0).data
     cols = [i for i, c in enumerate(COLUMNS) if c != "mode"]   # the plant process does not know the mode
     assert two.shape == one.shape
-    assert np.array_equal(two[:, cols], one[:, cols])
+    # the navigation columns are NaN until the autopilot's first AP_NAV (in both)
+    assert np.array_equal(two[:, cols], one[:, cols], equal_nan=True)
     # the bus log reads back with python-can and decodes with cantools
     import can
     import cantools

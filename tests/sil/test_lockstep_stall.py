@@ -56,7 +56,8 @@ def test_pause_leaves_the_flight_identical(reference, pause_s):
     ref, ref_loop = reference
     got, loop = _fly(pause_s)
     assert got.shape == ref.shape
-    assert np.array_equal(got, ref), f"max difference {np.nanmax(np.abs(got - ref))}"
+    # equal_nan: the navigation columns are NaN until the autopilot's first AP_NAV, in both
+    assert np.array_equal(got, ref, equal_nan=True), f"max difference {np.nanmax(np.abs(got - ref))}"
     assert loop.ap.mode.name == ref_loop.ap.mode.name
     assert not loop.ap.failsafes.latched
 
@@ -81,7 +82,7 @@ def test_a_step_sent_twice_is_answered_not_flown_twice(reference):
     got = loop.run(STEPS * 0.02).data.copy()
     loop.close()
     assert loop.ap.stale_syncs == 1
-    assert np.array_equal(got, ref)
+    assert np.array_equal(got, ref, equal_nan=True)
 
 
 @pytest.mark.slow

@@ -70,4 +70,5 @@ def test_lockstep_scenario_over_vcan_matches_the_software_bus(where, tmp_path, s
     assert g.returncode == 0, g.stdout + g.stderr
     a = np.loadtxt(host_out / "fig3.4_speed.csv", delimiter=",", skiprows=1)
     b = np.loadtxt(guest_out / "fig3.4_speed.csv", delimiter=",", skiprows=1)
-    assert a.shape == b.shape and np.array_equal(a, b), "the trajectory over vcan0 differs from the software bus'"
+    same = a.shape == b.shape and np.array_equal(a, b, equal_nan=True)      # nav: NaN before the first AP_NAV
+    assert same, "the trajectory over vcan0 differs from the software bus'"
