@@ -126,55 +126,42 @@ class Navigator:
         r10, r11, r12 = sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr
         lock = s.dvl_lock if s.t_dvl >= 0 else BOTTOM        # no NAV_DVL at all: NAV_VELOCITY alone
         qc = self.q_c * self.q_c * dt
+        # the water track in NED (the whole rotation: its w counts where the hull is pitched)
+        wn = r00 * s.u_water + r01 * s.v_water + r02 * s.w_water
+        we = r10 * s.u_water + r11 * s.v_water + r12 * s.w_water
         if lock == BOTTOM:
             vn = r00 * s.u + r01 * s.v + r02 * s.w
             ve = r10 * s.u + r11 * s.v + r12 * s.w
-            if self._started:                    # the trapezoid over the step, as the plant integrates
-                x[0] += 0.5 * (self.vn + vn) * dt
-                x[1] += 0.5 * (self.ve + ve) * dt
-            else:
-                x[0] += vn * dt
-                x[1] += ve * dt
-            self.vn, self.ve = vn, ve
             q = self.s_dvl * dt
-            P[0] += q * q
-            P[2] += q * q
-            P[7] += qc
-            P[9] += qc
-            self.mode = BOTTOM
-            if s.t_dvl >= 0:
-                # bottom and water track together observe the current
-                wn = r00 * s.u_water + r01 * s.v_water + r02 * s.w_water
-                we = r10 * s.u_water + r11 * s.v_water + r12 * s.w_water
-                rc = self.s_dvl * self.s_dvl + self.s_water * self.s_water
-                self._update(2, vn - wn - x[2], ve - we - x[3], rc, 0.0)
-        else:
-            if lock == WATER:
-                wn = r00 * s.u_water + r01 * s.v_water + r02 * s.w_water
-                we = r10 * s.u_water + r11 * s.v_water + r12 * s.w_water
-                vn, ve = wn + x[2], we + x[3]
-                q = self.s_water * dt
-            else:                                        # no lock of any kind: the last velocity
-                vn, ve = self.vn, self.ve
-                q = LOST_SIGMA * dt
-            x[0] += 0.5 * (self.vn + vn) * dt if self._started else vn * dt
-            x[1] += 0.5 * (self.ve + ve) * dt if self._started else ve * dt
-            self.vn, self.ve = vn, ve
-            self.mode = lock
-            if lock == WATER:
-                # P = F P F' with F = [[I, dt I], [0, I]]: A += dt (B + B') + dt^2 C; B += dt C
-                a0, a1, a2 = P[0], P[1], P[2]
-                b0, b1, b2, b3 = P[3], P[4], P[5], P[6]
-                c0, c1, c2 = P[7], P[8], P[9]
-                d2 = dt * dt
-                P[0] = a0 + 2.0 * dt * b0 + d2 * c0
-                P[1] = a1 + dt * (b1 + b2) + d2 * c1
-                P[2] = a2 + 2.0 * dt * b3 + d2 * c2
-                P[3], P[4], P[5], P[6] = b0 + dt * c0, b1 + dt * c1, b2 + dt * c1, b3 + dt * c2
-            P[0] += q * q
-            P[2] += q * q
-            P[7] += qc
-            P[9] += qc
+        elif lock == WATER:
+            vn, ve = wn + x[2], we + x[3]
+            q = self.s_water * dt
+        else:                                            # no lock of any kind: the last velocity
+            vn, ve = self.vn, self.ve
+            q = LOST_SIGMA * dt
+        # the trapezoid over the step, as the plant integrates
+        x[0] += 0.5 * (self.vn + vn) * dt if self._started else vn * dt
+        x[1] += 0.5 * (self.ve + ve) * dt if self._started else ve * dt
+        self.vn, self.ve = vn, ve
+        self.mode = lock
+        if lock == WATER:
+            # P = F P F' with F = [[I, dt I], [0, I]]: A += dt (B + B') + dt^2 C; B += dt C
+            a0, a1, a2 = P[0], P[1], P[2]
+            b0, b1, b2, b3 = P[3], P[4], P[5], P[6]
+            c0, c1, c2 = P[7], P[8], P[9]
+            d2 = dt * dt
+            P[0] = a0 + 2.0 * dt * b0 + d2 * c0
+            P[1] = a1 + dt * (b1 + b2) + d2 * c1
+            P[2] = a2 + 2.0 * dt * b3 + d2 * c2
+            P[3], P[4], P[5], P[6] = b0 + dt * c0, b1 + dt * c1, b2 + dt * c1, b3 + dt * c2
+        P[0] += q * q
+        P[2] += q * q
+        P[7] += qc
+        P[9] += qc
+        if lock == BOTTOM and s.t_dvl >= 0:
+            # bottom and water track together observe the current
+            rc = self.s_dvl * self.s_dvl + self.s_water * self.s_water
+            self._update(2, vn - wn - x[2], ve - we - x[3], rc, 0.0)
         self._started = True
         # this estimate, for fixes that will arrive later
         h = self._head

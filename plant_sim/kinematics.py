@@ -29,3 +29,14 @@ def body_to_ned(q0: float, q1: float, q2: float, q3: float, bx: float, by: float
     return ((1.0 - 2.0 * (q2 * q2 + q3 * q3)) * bx + 2.0 * (q1 * q2 - q0 * q3) * by + 2.0 * (q1 * q3 + q0 * q2) * bz,
             2.0 * (q1 * q2 + q0 * q3) * bx + (1.0 - 2.0 * (q1 * q1 + q3 * q3)) * by + 2.0 * (q2 * q3 - q0 * q1) * bz,
             2.0 * (q1 * q3 - q0 * q2) * bx + 2.0 * (q2 * q3 + q0 * q1) * by + (1.0 - 2.0 * (q1 * q1 + q2 * q2)) * bz)
+
+
+def ned_to_body(q0: float, q1: float, q2: float, q3: float, n: float, e: float,
+                d: float) -> tuple[float, float, float]:
+    """The NED vector (n, e, d) in body axes: the transpose of ``body_to_ned``'s rotation."""
+    return (((1.0 - 2.0 * (q2 * q2 + q3 * q3)) * n + 2.0 * (q1 * q2 + q0 * q3) * e
+             + 2.0 * (q1 * q3 - q0 * q2) * d),
+            (2.0 * (q1 * q2 - q0 * q3) * n + (1.0 - 2.0 * (q1 * q1 + q3 * q3)) * e
+             + 2.0 * (q2 * q3 + q0 * q1) * d),
+            (2.0 * (q1 * q3 + q0 * q2) * n + 2.0 * (q2 * q3 - q0 * q1) * e
+             + (1.0 - 2.0 * (q1 * q1 + q2 * q2)) * d))

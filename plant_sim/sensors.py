@@ -11,7 +11,7 @@ import math
 import random
 from typing import TYPE_CHECKING
 
-from plant_sim.kinematics import body_to_ned, quat_to_euler
+from plant_sim.kinematics import body_to_ned, ned_to_body, quat_to_euler
 
 if TYPE_CHECKING:
     from plant_sim.plant import Plant
@@ -322,14 +322,7 @@ class SensorSuite:
         nu = p.nu
         cn, ce, cd = p.current_ned
         if cn or ce or cd:
-            q0, q1, q2, q3 = p.quat
-            # NED -> body: the transpose of body_to_ned's matrix
-            ub = ((1.0 - 2.0 * (q2 * q2 + q3 * q3)) * cn + 2.0 * (q1 * q2 + q0 * q3) * ce
-                  + 2.0 * (q1 * q3 - q0 * q2) * cd)
-            vb = (2.0 * (q1 * q2 - q0 * q3) * cn + (1.0 - 2.0 * (q1 * q1 + q3 * q3)) * ce
-                  + 2.0 * (q2 * q3 + q0 * q1) * cd)
-            wb = (2.0 * (q1 * q3 + q0 * q2) * cn + 2.0 * (q2 * q3 - q0 * q1) * ce
-                  + (1.0 - 2.0 * (q1 * q1 + q2 * q2)) * cd)
+            ub, vb, wb = ned_to_body(p.quat[0], p.quat[1], p.quat[2], p.quat[3], cn, ce, cd)
         else:
             ub = vb = wb = 0.0
         ur, vr, wr = nu[0] - ub, nu[1] - vb, nu[2] - wb

@@ -254,13 +254,11 @@ class Contract:
     def bits(self, frame: str, signal: str) -> dict[str, int]:
         """The named bits of a bit-field signal, from its value table in the DBC (``VAL_``): the one
         place their names are written. Every value must be a single bit."""
-        table = self.frames[frame].choices.get(signal)
-        if not table:
-            raise ContractError(f"{self.path}: {frame}.{signal} has no value table (VAL_) naming its bits")
+        table = self.choices(frame, signal)
         for name, v in table.items():
             if v <= 0 or v & (v - 1):
                 raise ContractError(f"{self.path}: {frame}.{signal} value {name}={v} is not a single bit")
-        return dict(table)
+        return table
 
     def harness_only(self) -> frozenset[int]:
         """Frame ids of the simulation's truth (BA_ "HarnessOnly"): for the harness and its records."""
