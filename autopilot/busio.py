@@ -16,7 +16,7 @@ from configs.wire import BusPort, Contract, FrameCodec
 
 # the autopilot's transmit frames: (codec, its preallocated buffer, its value list) each
 TX = ("ACT_THRUST", "ACT_PLANES_1", "ACT_PLANES_2", "VBS_FORE_CMD", "VBS_AFT_CMD", "AP_SYNC", "AP_HEARTBEAT",
-      "AP_EMERGENCY", "AP_NAV", "AP_NAV_STATUS")
+      "AP_EMERGENCY", "AP_NAV", "AP_NAV_STATUS", "AP_NAV_COV")
 
 
 class BusIO:
@@ -260,13 +260,17 @@ class BusIO:
                 v[0], v[1], v[2], v[3] = a.pump_level[i], a.pump_dir[i], a.ff_open[i], a.valves[i]
                 self._put(name)
 
-    def send_nav(self, north: float, east: float, sigma: float, cur_n: float, cur_e: float, mode: int) -> None:
+    def send_nav(self, north: float, east: float, sigma: float, cur_n: float, cur_e: float, mode: int,
+                 sig_n: float, sig_e: float, rho: float, sig_c: float) -> None:
         v = self._tx["AP_NAV"][2]
         v[0], v[1] = north, east
         self._put("AP_NAV")
         v = self._tx["AP_NAV_STATUS"][2]
         v[0], v[1], v[2], v[3] = sigma, cur_n, cur_e, mode
         self._put("AP_NAV_STATUS")
+        v = self._tx["AP_NAV_COV"][2]
+        v[0], v[1], v[2], v[3] = sig_n, sig_e, rho, sig_c
+        self._put("AP_NAV_COV")
 
     def send_emergency(self, drop_weight: int, failsafe: int) -> None:
         v = self._tx["AP_EMERGENCY"][2]

@@ -310,7 +310,8 @@ class Autopilot:
         self.io.send_emergency(self._drop_code(), self.failsafe)
         nav = self.nav                         # the navigation solution, with every output
         x = nav.x
-        self.io.send_nav(x[0], x[1], nav.sigma_h, x[2], x[3], nav.mode)
+        sn, se, rho, sc = nav.ellipse()
+        self.io.send_nav(x[0], x[1], nav.sigma_h, x[2], x[3], nav.mode, sn, se, rho, sc)
 
     def _drop_code(self) -> int:
         """AP_EMERGENCY's drop_weight for the frame being sent: 0 safe; once the release is latched,

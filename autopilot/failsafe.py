@@ -14,9 +14,15 @@ MAV_STATE_CRITICAL and a STATUSTEXT), the event is recorded with its reason, and
 * ``planes_only`` (VBS faults): the VBS holds the water it has (valves shut, pumps off) and the
   planes fly on; the fault is reported. A vehicle holding its depth on the planes is not surfaced
   for a VBS it does not need; the depth-loss failsafe surfaces it if the planes cannot hold;
+* ``surface_fix`` (the navigation's uncertainty): surface (not an emergency: the VBS keeps its
+  water), wait at the surface for fixes (GPS) to bring the uncertainty below ``fix_sigma_m``,
+  then resume the mission at the item it left (``resume``) or end it there; no good fix within
+  ``fix_timeout_s`` ends it there too. A good fix un-latches the failsafe (recovered: its event
+  stays in the record), so a mission can surface for a fix as often as it needs;
 * ``warn``: record and tell the ground station only.
 
-A latched failsafe stays latched (and its action is not repeated) until the vehicle is disarmed.
+A latched failsafe stays latched (and its action is not repeated) until the vehicle is disarmed,
+but for the navigation failsafe's recovery above.
 """
 
 from __future__ import annotations
@@ -33,12 +39,12 @@ if TYPE_CHECKING:
     from autopilot.interfaces import FailsafeHost
 
 PLANT, SENSOR, ALTIMETER, GCS, MAX_DEPTH, MIN_ALTITUDE, LEAK, LOW_ENERGY, VBS_NO_FLOW, VBS_PRESSURE, \
-    VBS_CHARGE, OVERRUN, DEPTH_LOSS, VBS_PUMP, BUS = (1 << i for i in range(15))
+    VBS_CHARGE, OVERRUN, DEPTH_LOSS, VBS_PUMP, BUS, NAV = (1 << i for i in range(16))
 NAMES = {PLANT: "plant", SENSOR: "sensor", ALTIMETER: "altimeter", GCS: "gcs", MAX_DEPTH: "max_depth",
          MIN_ALTITUDE: "min_altitude", LEAK: "leak", LOW_ENERGY: "low_energy", VBS_NO_FLOW: "vbs_no_flow",
          VBS_PRESSURE: "vbs_pressure", VBS_CHARGE: "vbs_charge", OVERRUN: "overrun", DEPTH_LOSS: "depth_loss",
-         VBS_PUMP: "vbs_pump", BUS: "bus"}
-ACTIONS = ("warn", "hold_depth", "surface", "planes_only")
+         VBS_PUMP: "vbs_pump", BUS: "bus", NAV: "nav"}
+ACTIONS = ("warn", "hold_depth", "surface", "planes_only", "surface_fix")
 # the tasks that fly the vehicle: their overruns count towards the overrun failsafe (the failsafe
 # task itself is not among them: it is what would act on them)
 CONTROL_TASKS = ("nav", "mode", "attitude", "thrust", "vbs", "output")
@@ -65,6 +71,9 @@ class Failsafes:
         self._alt_prev_us = -1
         self.pump_bad_us = [0, 0]                   # per tank: time a commanded pump moved no water
         self._pump_prev_us = -1
+        self.fixing = False                         # surface_fix under way (navigation failsafe)
+        self._fix_t0 = -1                           # when it reached the surface (us), -1 not yet
+        self.nav_recoveries = 0                     # navigation failsafes ended by a good fix
         self.configure(cfg)
 
     def configure(self, cfg: dict) -> None:
@@ -97,7 +106,13 @@ class Failsafes:
                         GCS: f["gcs_action"], MAX_DEPTH: "surface", MIN_ALTITUDE: "surface",
                         LEAK: f["leak_action"], LOW_ENERGY: f["low_energy_action"], VBS_NO_FLOW: f["vbs_action"],
                         VBS_PRESSURE: f["vbs_action"], VBS_CHARGE: f["vbs_action"], OVERRUN: f["overrun_action"],
-                        DEPTH_LOSS: dl["action"], VBS_PUMP: f["vbs_action"], BUS: f["bus_action"]}
+                        DEPTH_LOSS: dl["action"], VBS_PUMP: f["vbs_action"], BUS: f["bus_action"],
+                        NAV: f["nav"]["action"]}
+        nv = f["nav"]
+        self.nav_sigma = nv["sigma_max_m"]
+        self.nav_resume = nv["resume"]
+        self.fix_sigma = nv["fix_sigma_m"]
+        self.fix_timeout_us = int(nv["fix_timeout_s"] * us)
         self.bus_e2e = f["bus_e2e_errors"]
         dw = f["drop_weight"]
         self.dw_enabled = dw["enabled"]
@@ -156,10 +171,23 @@ class Failsafes:
             self.emergency_surface(f"failsafe {NAMES[bit]}")
         elif action == "hold_depth" and ap.mode.number not in (M.SURFACE, M.IDLE):
             ap.hold_depth(max(ap.sensors.depth, ap.cfg["limits"]["min_depth_m"]), reason=f"failsafe {NAMES[bit]}")
+        elif action == "surface_fix":
+            self.fixing = True
+            self._fix_t0 = -1
+            if ap.mode is not ap.surface_mode:
+                ap.set_mode(M.SURFACE, f"failsafe {NAMES[bit]}: surfacing for a fix")
         elif action == "planes_only":
             if not ap.vbs.hold:
                 ap.vbs.hold = True
                 ap.note(f"VBS holds its water (failsafe {NAMES[bit]}): the planes fly on")
+
+    def recover(self, bit: int, reason: str) -> None:
+        """Un-latch ``bit`` because its cause is gone (the navigation failsafe after a good fix); its
+        event stays in the record."""
+        if self.latched & bit:
+            self.latched &= ~bit
+            self.ap.failsafe = self.latched
+            self.ap.note(f"failsafe {NAMES[bit]} recovered: {reason}")
 
     def emergency_surface(self, reason: str) -> None:
         ap = self.ap
@@ -182,6 +210,7 @@ class Failsafes:
         self.ap.vbs.hold = False
         self.ap.surface_mode.emergency = False
         self.pump_bad_us[0] = self.pump_bad_us[1] = 0
+        self.fixing = False
 
     # ------------------------------------------------------------------ the task
     def check(self, now: int) -> None:
@@ -237,6 +266,7 @@ class Failsafes:
                 self.trigger(LOW_ENERGY, f"battery {s.battery:.1f} % below {self.low_energy:g} %", now)
             self._vbs(now)
             self._depth_loss(now)
+        self._nav(now)
         link = ap.link
         if link is not None and link.gcs_last_ns > 0:
             silent = link.wall_ns() - link.gcs_last_ns >= self.gcs_ns   # the clock that stamped the heartbeat
@@ -327,6 +357,43 @@ class Failsafes:
         if self._held(DEPTH_LOSS, cond, now, self.loss_us):
             self.trigger(DEPTH_LOSS, f"{-err:.1f} m too deep, the bow planes full up and the vehicle not rising"
                                      f" ({s.z_rate:+.2f} m/s down) for {self.loss_us / 1e6:g} s", now)
+
+    def _nav(self, now: int) -> None:
+        """The navigation's horizontal uncertainty beyond ``nav.sigma_max_m`` in a mission (the modes
+        that steer by the estimate); then, for surface_fix, the wait at the surface for the fix."""
+        ap = self.ap
+        nav = ap.nav
+        if self.fixing:
+            self._surface_fix(now)
+            return
+        cond = self.nav_sigma > 0.0 and ap.mode.number == M.MISSION and nav.sigma_h > self.nav_sigma
+        if self._held(NAV, cond, now, self.debounce_us):
+            self.trigger(NAV, f"navigation uncertainty {nav.sigma_h:.1f} m beyond {self.nav_sigma:g} m", now)
+
+    def _surface_fix(self, now: int) -> None:
+        ap = self.ap
+        sm = ap.surface_mode
+        if ap.mode is not sm:                    # the operator (or another failsafe) took over
+            self.fixing = False
+            return
+        if not sm.surfaced:
+            return
+        nav = ap.nav
+        if self._fix_t0 < 0:
+            self._fix_t0 = now
+            ap.note(f"at the surface for a fix: sigma {nav.sigma_h:.1f} m")
+        if nav.last_fix_us >= self._fix_t0 and nav.sigma_h < self.fix_sigma:
+            self.fixing = False
+            self.nav_recoveries += 1
+            self.recover(NAV, f"sigma {nav.sigma_h:.1f} m after {nav.fixes_taken} fixes, "
+                              f"{(now - self._fix_t0) / 1e6:.0f} s at the surface")
+            if self.nav_resume and not ap.waypoints.done:
+                ap.set_mode(M.MISSION, "position fixed: mission resumed")
+            else:
+                ap.note("position fixed: the mission ends at the surface")
+        elif now - self._fix_t0 >= self.fix_timeout_us:
+            self.fixing = False
+            ap.note(f"no good fix in {self.fix_timeout_us / 1e6:g} s at the surface: the mission ends there")
 
     def _overruns(self, now: int) -> None:
         sched = self.ap.scheduler

@@ -83,6 +83,7 @@ class FailsafeHost(Commands, Protocol):
     ctl: HydroplaneControl
     vbs: VbsControl
     waypoints: WaypointFollower
+    nav: Navigator
     io: BusIO
     port: BusPort
     scheduler: Scheduler

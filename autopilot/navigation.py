@@ -19,6 +19,11 @@ of Marine Craft Hydrodynamics and Motion Control, 2nd ed., ch. 13; Kinsey, Eusti
   Q_p = (s_water dt)^2 I: the current estimate carries the position, and its error grows it
 * neither: ``p += (v_last + ...) dt`` on the last ground velocity, Q_p = (s_lost dt)^2 I
 * always: the current is a random walk, Q_c = q_c^2 dt I
+* always: the sensors' systematic errors (the AHRS heading bias and the DVL's scale factor and
+  misalignment), which no state models, grow the error in proportion to the distance run, not as
+  the square root of time: each axis' sigma grows by ``drift_fraction`` of the distance of the step,
+  ``P_ii += 2 sqrt(P_ii) k ds + (k ds)^2`` (the linear growth of a bias's error; the "percent of
+  distance travelled" that DVL-aided navigation is specified by, Kinsey et al. 2006 Sec. 3)
 
 Measurements, ``z = H x + r``, ``K = P H' (H P H' + R)^-1``, ``x += K (z - H x)``, ``P -= K H P``:
 
@@ -30,7 +35,8 @@ Measurements, ``z = H x + r``, ``K = P H' (H P H' + R)^-1``, ``x += K (z - H x)`
   ``y' S^-1 y`` exceeds ``fix_gate`` (chi-square, 2 degrees of freedom) is refused and counted.
 
 ``sigma_h = sqrt(P_nn + P_ee)`` is the horizontal uncertainty (DRMS) the failsafe and the ground
-link report.
+link report. An external fix from the ground station (MAVLink GPS_INPUT, the underwater-GPS
+convention) is taken the same way as one from the bus (``external_fix``).
 """
 
 from __future__ import annotations
@@ -82,6 +88,7 @@ class Navigator:
         self.q_c = c["current_walk"]
         self.s_cur0 = c["current_sigma_mps"]
         self.gate = c["fix_gate"]
+        self.k_drift = c["drift_fraction"]
 
     def reset(self, north: float, east: float, sigma: float) -> None:
         """Start over at a known point (the launch point) with a 1-sigma of ``sigma`` per axis."""
@@ -112,6 +119,14 @@ class Navigator:
     def sigma_h(self) -> float:
         """Horizontal uncertainty, sqrt(P_nn + P_ee) (m)."""
         return math.sqrt(self.P[0] + self.P[2])
+
+    def ellipse(self) -> tuple[float, float, float, float]:
+        """The position's 1-sigma north and east (m), their correlation, and the current's 1-sigma
+        per axis (m/s): what AP_NAV_COV carries."""
+        P = self.P
+        sn, se = math.sqrt(P[0]), math.sqrt(P[2])
+        rho = P[1] / (sn * se) if sn > 0.0 and se > 0.0 else 0.0
+        return sn, se, rho, math.sqrt(0.5 * (P[7] + P[9]))
 
     # -- the task
     def update(self, s: Sensors, now_us: int) -> None:
@@ -156,6 +171,10 @@ class Navigator:
             P[3], P[4], P[5], P[6] = b0 + dt * c0, b1 + dt * c1, b2 + dt * c1, b3 + dt * c2
         P[0] += q * q
         P[2] += q * q
+        ks = self.k_drift * math.sqrt(vn * vn + ve * ve) * dt
+        if ks > 0.0:
+            P[0] += ks * (2.0 * math.sqrt(P[0]) + ks)
+            P[2] += ks * (2.0 * math.sqrt(P[2]) + ks)
         P[7] += qc
         P[9] += qc
         if lock == BOTTOM and s.t_dvl >= 0:
@@ -175,7 +194,17 @@ class Navigator:
 
     def _fix(self, s: Sensors, now_us: int) -> None:
         zn, ze = self.origin.to_ne(s.fix_lat, s.fix_lon)
-        then = now_us - s.fix_age_us
+        self.take_fix(zn, ze, s.fix_sigma, s.fix_age_us, s.fix_source, now_us)
+
+    def external_fix(self, lat: float, lon: float, sigma: float, age_us: int, source: int, now_us: int) -> bool:
+        """A fix from outside the bus (the ground link's GPS_INPUT): taken as a bus fix is; False if
+        the gate refused it."""
+        zn, ze = self.origin.to_ne(lat, lon)
+        return self.take_fix(zn, ze, sigma, age_us, source, now_us)
+
+    def take_fix(self, zn: float, ze: float, sigma: float, age_us: int, source: int, now_us: int) -> bool:
+        """The position fix (zn, ze) of 1-sigma ``sigma`` per axis, ``age_us`` old: True if taken."""
+        then = now_us - age_us
         # the estimate of the fix's time: back through the ring (one entry a tick)
         pn, pe = self.x[0], self.x[1]
         n = len(self._rt)
@@ -187,14 +216,15 @@ class Navigator:
                 pn, pe = self._rn[i], self._re[i]
                 break
             i -= 1
-        sig = s.fix_sigma if s.fix_sigma > 0.1 else 0.1
+        sig = sigma if sigma > 0.1 else 0.1
         if self._update(0, zn - pn, ze - pe, sig * sig, self.gate):
             self.fixes_taken += 1
             self.last_fix_us = now_us
-            self.last_fix_source = s.fix_source
+            self.last_fix_source = source
             self.last_innovation_m = math.hypot(zn - pn, ze - pe)
-        else:
-            self.fixes_refused += 1
+            return True
+        self.fixes_refused += 1
+        return False
 
     def _update(self, k0: int, y0: float, y1: float, r: float, gate: float) -> bool:
         """The measurement of states k0, k0 + 1 (0: position, 2: current) with innovation (y0, y1)

@@ -8,7 +8,7 @@ the plant, which never import each other, and kept out of the data's folder.
 
 from pathlib import Path
 
-from configs.schema import ConfigError, deep_merge, load, read_yaml, validate
+from configs.schema import ConfigError, deep_merge, load, perfect_overrides, read_yaml, validate
 
 CONFIG_DIR = Path(__file__).resolve().parent
 
@@ -18,4 +18,4 @@ def path(name: str) -> Path:
     return CONFIG_DIR / name
 
 
-__all__ = ["CONFIG_DIR", "ConfigError", "deep_merge", "load", "path", "read_yaml", "validate"]
+__all__ = ["CONFIG_DIR", "ConfigError", "deep_merge", "load", "path", "perfect_overrides", "read_yaml", "validate"]

@@ -66,6 +66,9 @@ navigation:                         # the position estimate (autopilot/navigatio
   current_sigma_mps: 0.3            # the current's 1-sigma before anything is known of it
   fix_gate: 13.8                    # a fix whose normalised innovation exceeds this is refused (chi-square,
                                     #   2 degrees of freedom: 99.9 %)
+  drift_fraction: 0.0025            # the sensors' systematic error, per axis, a fraction of the distance run:
+                                    #   the mid-grade sensors of configs/sensors.yaml (heading 0.1 deg + DVL
+                                    #   misalignment 0.05 deg across, scale 0.2 % along) make 0.33 % DRMS
 altitude:
   floor_m: 3.0
   floor_pitch_deg: 15.0
@@ -209,6 +212,13 @@ failsafe:
                                 #   ids, the plant reporting the same of its own, or protected frames failing
   bus_e2e_errors: 3             #   their CRC or counter checks this many times
   debounce_s: 1.0               # depth, altitude, battery and tank-pressure limits must hold this long
+  nav:                          # the navigation's horizontal uncertainty (sigma_h, DRMS) in a mission
+    sigma_max_m: 100.0          # beyond this (for debounce_s): the action; 0: never
+    action: warn                # warn, hold_depth, surface, or surface_fix: surface, wait at the surface for
+                                #   fixes (GPS) to bring sigma_h below fix_sigma_m, then resume or end the mission
+    resume: true                # surface_fix: after the fix, back to the mission at the item it left
+    fix_sigma_m: 10.0           # surface_fix: the fix is good once sigma_h is below this
+    fix_timeout_s: 300.0        # surface_fix: at the surface this long without it: stay there, mission ended
   drop_weight:
     enabled: false              # the vehicle carries a drop weight (vehicle.yaml payload 'drop_weight')
     no_ascent_s: 60.0           # surfacing in a failsafe and risen less than min_ascent_m in this long:
@@ -246,3 +256,4 @@ mavlink:
     servo_output_raw: 2.0
     vbs: 1.0                          # NAMED_VALUE_FLOAT set of both tanks (docs/ground-link.md)
     mission_current: 1.0
+    estimator_status: 1.0             # the navigation's health: sigma_h and its ratio to failsafe.nav.sigma_max_m

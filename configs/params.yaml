@@ -41,6 +41,7 @@ parameters:
   NAV_WTR_SIG: navigation.water_sigma_mps
   NAV_CUR_WALK: navigation.current_walk
   NAV_FIX_GATE: navigation.fix_gate
+  NAV_DRIFT: navigation.drift_fraction
   ALT_FLOOR_M: altitude.floor_m
   ALT_FLOOR_PITCH: altitude.floor_pitch_deg
   ALT_DROP_S: altitude.dropout_timeout_s
@@ -152,6 +153,11 @@ parameters:
   FS_DLOSS_ERR: failsafe.depth_loss.error_m
   FS_DLOSS_S: failsafe.depth_loss.time_s
   FS_DLOSS_ACT: failsafe.depth_loss.action
+  FS_NAV_SIGMA: failsafe.nav.sigma_max_m
+  FS_NAV_ACT: failsafe.nav.action
+  FS_NAV_RESUME: failsafe.nav.resume
+  FS_NAV_FIX_SIG: failsafe.nav.fix_sigma_m
+  FS_NAV_FIX_TOUT: failsafe.nav.fix_timeout_s
   FS_OVERRUNS: failsafe.overruns
   FS_OVERRUN_WIN: failsafe.overrun_window_s
   FS_OVERRUN_ACT: failsafe.overrun_action
@@ -173,6 +179,7 @@ parameters:
   SR_SERVO_OUT: mavlink.rates_hz.servo_output_raw
   SR_VBS: mavlink.rates_hz.vbs
   SR_MISSION_CUR: mavlink.rates_hz.mission_current
+  SR_EST_STATUS: mavlink.rates_hz.estimator_status
 # Keys of autopilot.yaml that are not parameters, and why: structure fixed at start, not a tuning.
 not_parameters:
   tick_hz: "the executive's base rate: the task table is built from it at start"

@@ -309,6 +309,25 @@ def deep_merge(base: Mapping, override: Mapping) -> dict:
     return out
 
 
+def perfect_overrides(kind: str = "sensors") -> dict:
+    """Overrides setting every key its schema marks ``error: true`` to 0: the thesis' perfect
+    sensors (no noise, bias, latency, dropout, misalignment or scale error), whatever the defaults."""
+    def walk(spec: Mapping) -> dict:
+        out: dict = {}
+        for k, v in spec.items():
+            if not isinstance(v, Mapping):
+                continue
+            if _is_leaf(v):
+                if v.get("error"):
+                    out[k] = 0.0
+            else:
+                sub = walk(v)
+                if sub:
+                    out[k] = sub
+        return out
+    return walk(load_schema(kind))
+
+
 def load(kind: str, path: str | os.PathLike, overrides: Mapping | None = None,
          overrides_source: str | None = None) -> dict:
     """Read, merge overrides into, and validate one config file of schema ``kind``.
@@ -325,8 +344,13 @@ def load(kind: str, path: str | os.PathLike, overrides: Mapping | None = None,
         schema = load_schema(kind)
         _check_override_keys(src, "", overrides, schema)
         data = deep_merge(data, overrides)
-        return validate(kind, data, f"{p} (with overrides from {src})", p.parent)
-    return validate(kind, data, str(p), p.parent)
+        out = validate(kind, data, f"{p} (with overrides from {src})", p.parent)
+    else:
+        out = validate(kind, data, str(p), p.parent)
+    if kind == "scenario" and out.get("sensors") == "perfect":
+        # the thesis' sensors: every error zeroed, the scenario's own sensor overrides on top
+        out["plant"] = deep_merge({"sensors": perfect_overrides("sensors")}, out["plant"])
+    return out
 
 
 def _check_override_keys(source: str, key: str, over: Mapping, spec: Any) -> None:

@@ -1,20 +1,23 @@
-# Sensor imperfections: all zero, so the autopilot sees the true state (as the thesis assumes).
+# The sensors of a mid-grade survey AUV: the navigation sensors' systematic errors (AHRS heading, DVL
+# scale and misalignment) and the DVL's noise, with their sources; the other channels are ideal
+# (their errors are the failsafe and robustness scenarios' to set). The thesis assumed perfect
+# sensors: its scenarios say `sensors: perfect` (every key the schema marks as an error set to 0).
 # Schema: configs/schema/sensors.yaml.
 seed: 1
 altimeter_max_range: 200.0      # m
 altimeter_rate_hz: 10.0       # a sonar altimeter's ping rate
 altimeter_beam: body_down
 ahrs:                           # attitude and heading reference: NAV_ATTITUDE's yaw is its heading
-  heading_bias_deg: 0.0         # after calibration. A fibre-optic AHRS (iXblue Octans): 0.1 deg sec(lat);
-                                #   a magnetic/MEMS one (TCM, Xsens): 0.5-1 deg. 0: the thesis' sensors
+  heading_bias_deg: 0.1         # after calibration. A fibre-optic AHRS (iXblue Octans): 0.1 deg sec(lat);
+                                #   a magnetic/MEMS one (TCM, Xsens): 0.5-1 deg
   magnetic_variation_deg: 0.0   # a magnetic heading reads true - variation (the autopilot adds it back)
 dvl:                            # the DVL's four Janus beams, fore/aft/port/starboard in the hull's frame
   beam_angle_deg: 30.0          # from the hull's z axis (RDI Workhorse and Nortek DVL1000: 30 deg)
   max_range: 150.0              # m, bottom lock (a 300 kHz unit: ~150-200 m)
   min_beams: 3                  # bottom lock: at least this many beams with a return (3 solve the velocity)
-  scale_factor: 0.0             # velocity scale error, a fraction (RDI Workhorse 600 kHz: 0.2 %, Nortek
+  scale_factor: 0.002           # velocity scale error, a fraction (RDI Workhorse 600 kHz: 0.2 %, Nortek
                                 #   DVL1000: 0.1 %); bottom and water track alike
-  misalignment_deg: 0.0         # DVL-to-AHRS yaw after calibration (0.05-0.1 deg)
+  misalignment_deg: 0.05        # DVL-to-AHRS yaw after calibration (0.05-0.1 deg)
 gps:                            # at the surface only: the antenna out of the water
   rate_hz: 1.0
   antenna_depth_m: 0.3          # the antenna is clear of the water at depths above this
@@ -38,8 +41,10 @@ channels:
   altitude:      {noise_std: 0.0, bias: 0.0, latency_ms: 0.0, dropout: 0.0}
   attitude:      {noise_std: 0.0, bias: 0.0, latency_ms: 0.0, dropout: 0.0}
   rates:         {noise_std: 0.0, bias: 0.0, latency_ms: 0.0, dropout: 0.0}
-  velocity:      {noise_std: 0.0, bias: 0.0, latency_ms: 0.0, dropout: 0.0}   # DVL bottom track, m/s
-  water_velocity: {noise_std: 0.0, bias: 0.0, latency_ms: 0.0, dropout: 0.0}  # DVL water track, m/s
+  velocity:      {noise_std: 0.003, bias: 0.0, latency_ms: 0.0, dropout: 0.0}   # DVL bottom track, m/s
+                                # (a 600 kHz DVL at 1.5 m/s: ~3 mm/s a sample after its averaging)
+  water_velocity: {noise_std: 0.005, bias: 0.0, latency_ms: 0.0, dropout: 0.0}  # DVL water track, m/s
+                                # (the water layer's own turbulence on top)
   position:      {noise_std: 0.0, bias: 0.0, latency_ms: 0.0, dropout: 0.0}
   tank_pressure: {noise_std: 0.0, bias: 0.0, latency_ms: 0.0, dropout: 0.0}
   water_volume:  {noise_std: 0.0, bias: 0.0, latency_ms: 0.0, dropout: 0.0}

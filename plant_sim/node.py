@@ -226,13 +226,14 @@ class PlantNode:
             self.nav_rx += 1
         return None
 
-    def nav_estimate(self) -> tuple[float, float, float] | None:
-        """The autopilot's last navigation solution (AP_NAV, AP_NAV_STATUS): north, east, sigma; None
-        before the first (the records' truth beside it gives the navigation error)."""
+    def nav_estimate(self) -> tuple[float, ...] | None:
+        """The autopilot's last navigation solution (AP_NAV, AP_NAV_STATUS, AP_NAV_COV): north, east,
+        sigma_h, the 1-sigma north and east and their correlation; None before the first (the records'
+        truth beside it gives the navigation error)."""
         if not self.nav_rx:
             return None
-        a, b = self.val["AP_NAV"], self.val["AP_NAV_STATUS"]
-        return a[0], a[1], b[0]
+        a, b, c = self.val["AP_NAV"], self.val["AP_NAV_STATUS"], self.val["AP_NAV_COV"]
+        return a[0], a[1], b[0], c[0], c[1], c[2]
 
     def _release_board(self, code: int, counter: int) -> None:
         """The drop weight's release board: it lets go on 2 (fire) only after ARM_FRAMES frames of

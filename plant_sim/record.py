@@ -9,7 +9,8 @@ from plant_sim.plant import Plant
 COLUMNS = ("t", "north", "east", "depth", "roll", "pitch", "yaw", "u", "v", "w", "p", "q", "r",
            "fin0", "fin1", "fin2", "fin3", "fin4", "fin5", "thrust", "altitude", "seabed", "energy",
            "mass_fore", "mass_aft", "mode", "p_air_fore", "p_air_aft", "p_charge_fore", "p_charge_aft",
-           "water_fore", "water_aft", "nav_north", "nav_east", "nav_sigma")
+           "water_fore", "water_aft", "nav_north", "nav_east", "nav_sigma", "nav_sig_n", "nav_sig_e", "nav_rho",
+           "gps_fixes")
 
 
 class Recorder:
@@ -19,10 +20,10 @@ class Recorder:
         self.data = np.zeros((n + 1, len(COLUMNS)))
         self.n = 0
 
-    def record(self, plant: Plant, ap: object | None, nav: tuple[float, float, float] | None = None) -> None:
+    def record(self, plant: Plant, ap: object | None, nav: tuple[float, ...] | None = None) -> None:
         """One row. ``nav`` is the autopilot's navigation estimate as the plant node last received it
-        (AP_NAV, AP_NAV_STATUS: ``PlantNode.nav_estimate``), the same in one process and over a bus;
-        NaN before the first."""
+        (AP_NAV, AP_NAV_STATUS, AP_NAV_COV: ``PlantNode.nav_estimate``), the same in one process and
+        over a bus; NaN before the first. ``gps_fixes`` counts the GPS fixes the plant has sent."""
         if self.n >= len(self.data):
             return
         row = self.data[self.n]
@@ -45,9 +46,10 @@ class Recorder:
             row[26], row[27], row[28], row[29] = t0.p_a, t1.p_a, t0.p_c, t1.p_c
             row[30], row[31] = t0.v_w * 1e3, t1.v_w * 1e3          # litres of water
         if nav is not None:
-            row[32], row[33], row[34] = nav
+            row[32:38] = nav
         else:
-            row[32] = row[33] = row[34] = np.nan
+            row[32:38] = np.nan
+        row[38] = plant.sensors.gps_fixes
         self.n += 1
 
     def col(self, name: str) -> np.ndarray:

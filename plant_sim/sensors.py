@@ -115,7 +115,7 @@ class SensorSuite:
                  "min_beams", "water_velocity", "_tw", "_ow", "nav_rng", "gps_every", "gps_depth", "gps_ttff_us",
                  "gps_sigma", "surfaced_us", "usbl_on", "usbl_every_us", "usbl_next_us", "usbl_ship", "usbl_frac",
                  "usbl_min", "usbl_latency_us", "usbl_drop", "usbl_c", "usbl_fix", "usbl_due_us", "fix_seq",
-                 "dt_us")
+                 "gps_fixes", "dt_us")
 
     def __init__(self, cfg: dict, n_tanks: int, dt_us: int) -> None:
         rng = random.Random(cfg["seed"])
@@ -168,6 +168,7 @@ class SensorSuite:
         self.gps_ttff_us = int(g["time_to_fix_s"] * 1e6)
         self.gps_sigma = g["noise_m"]
         self.surfaced_us = 0
+        self.gps_fixes = 0                       # GPS fixes sent so far (the records' gps_fixes)
         u = cfg["usbl"]
         self.usbl_on = bool(u["enabled"])
         self.usbl_every_us = int(u["interval_s"] * 1e6)
@@ -369,6 +370,8 @@ class SensorSuite:
 
     def _fix(self, f: SensorFrame, source: int, north: float, east: float, sigma: float, age_us: int) -> None:
         self.fix_seq = (self.fix_seq + 1) & 0xFF
+        if source == 1:
+            self.gps_fixes += 1
         f.fix_new = True
         f.fix_source, f.fix_north, f.fix_east, f.fix_sigma, f.fix_age_us = source, north, east, sigma, age_us
         f.fix_seq = self.fix_seq

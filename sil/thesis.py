@@ -10,6 +10,7 @@ import math
 
 import numpy as np
 
+import configs
 from sil.lockstep import InProcessLoop, settle_time
 from sil.vbsbench import cycle, mass_step
 
@@ -21,7 +22,8 @@ SAT_DEG = 19.9          # a plane at or beyond this counts as saturated (limit 2
 def _loop(depth: float, speed: float, strategy: str, seabed: dict | None = None, vbs: dict | None = None,
           vehicle: dict | None = None, env: dict | None = None) -> InProcessLoop:
     pov = {"plant": {"initial": {"position_ned": [0.0, 0.0, depth], "body_velocity": [speed, 0.0, 0.0],
-                                 "thrust": round(31.4 * speed * speed, 1)}}}
+                                 "thrust": round(31.4 * speed * speed, 1)}},
+           "sensors": configs.perfect_overrides("sensors")}         # the thesis' perfect sensors
     e = dict(env or {})
     if seabed is not None:
         e["seabed"] = seabed

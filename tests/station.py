@@ -43,10 +43,12 @@ class Session:
         self.gcs = mavutil.mavlink_connection("udpin:127.0.0.1:0", source_system=gcs_sysid, source_component=190,
                                               dialect="common")
         port = self.gcs.port.getsockname()[1]
+        # perfect sensors: these tests are of the link, and compare what it shows with the state
         ov = {"plant": {"initial": {"position_ned": [0.0, 0.0, depth], "body_velocity": [speed, 0.0, 0.0],
-                                    "thrust": 31.4 * speed * speed}}}
+                                    "thrust": 31.4 * speed * speed}},
+              "sensors": configs.perfect_overrides("sensors")}
         if plant_overrides:
-            ov.update(plant_overrides)
+            ov = configs.deep_merge(ov, plant_overrides)
         # the loop runs many times faster than real time and the streams' rates are checked in
         # simulated time: no wall-clock bandwidth limit here (tests/gcs/test_link.py tests the limit)
         ap_ov = configs.deep_merge({"mavlink": {"max_msgs_per_s": 0.0}}, ap_overrides or {})

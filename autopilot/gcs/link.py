@@ -13,6 +13,7 @@ the budgeted run and dispatches every message by its type to the one handler tha
     param_service.py    the parameter protocol
     mission_service.py  the mission protocol and the mission's commands
     command_service.py  COMMAND_LONG/INT (arming, modes, set points) and SET_MODE
+    nav_service.py      the estimator's health (ESTIMATOR_STATUS) and external fixes (GPS_INPUT)
     streams.py          the telemetry streams, requested messages, events as STATUSTEXT
 
 The autopilot is seen through ``autopilot.interfaces.GroundHost`` only. What it shows, how modes
@@ -28,6 +29,7 @@ from collections.abc import Callable
 
 from autopilot.gcs.command_service import CommandService
 from autopilot.gcs.mission_service import MissionService
+from autopilot.gcs.nav_service import NavService
 from autopilot.gcs.param_service import ParameterService
 from autopilot.gcs.params import ParamTable
 from autopilot.gcs.streams import CUSTOM_MODE, MODE_LABEL, MODE_OF_CUSTOM, VBS_NAMES, TelemetryStreams
@@ -55,12 +57,13 @@ class GroundLink:
         self.gcs_sysid = 0
         self.params = ParameterService(ap, tr, ml, params, param_file)
         self.mission = MissionService(ap, tr, ml)
-        self.telemetry = TelemetryStreams(ap, tr, self.mission, ml["rates_hz"])
+        self.nav = NavService(ap, tr, self.stats)
+        self.telemetry = TelemetryStreams(ap, tr, self.mission, ml["rates_hz"], self.nav)
         self.commands = CommandService(ap, tr, self.mission, {**self.mission.commands(),
                                                               **self.telemetry.commands()})
         # one dispatch: a message's type -> the handler of the service it belongs to
         self.handlers: dict[str, Callable[[MavMsg], None]] = {
-            **self.params.messages(), **self.mission.messages(), **self.commands.messages(),
+            **self.params.messages(), **self.mission.messages(), **self.commands.messages(), **self.nav.messages(),
             "FILE_TRANSFER_PROTOCOL": self._ftp}
 
     @property

@@ -1,4 +1,4 @@
-"""Telemetry: the twelve streams (rates in mavlink.rates_hz, changed by SET_MESSAGE_INTERVAL), the
+"""Telemetry: the thirteen streams (rates in mavlink.rates_hz, changed by SET_MESSAGE_INTERVAL), the
 messages a station may request once (REQUEST_MESSAGE), and the autopilot's events as STATUSTEXT
 (mode changes, notes, failsafes). What each message carries: docs/ground-link.md.
 """
@@ -12,6 +12,7 @@ from pymavlink.dialects.v20 import common as mav
 
 from autopilot import modes as M
 from autopilot.gcs.mission_service import MissionService
+from autopilot.gcs.nav_service import NavService
 from autopilot.gcs.transport import SEVERITY_CRITICAL, SEVERITY_INFO, SEVERITY_WARNING, MavMsg, Transport
 from autopilot.interfaces import GroundHost
 
@@ -64,7 +65,8 @@ def _pwm(x: float) -> int:
 class TelemetryStreams:
     """The streams, sent in the budget the link's run leaves them, and the event texts."""
 
-    def __init__(self, ap: GroundHost, tr: Transport, mission: MissionService, rates_hz: dict) -> None:
+    def __init__(self, ap: GroundHost, tr: Transport, mission: MissionService, rates_hz: dict,
+                 nav: NavService) -> None:
         self.ap = ap
         self.tr = tr
         self.mission = mission
@@ -85,13 +87,15 @@ class TelemetryStreams:
                         Stream("battery_status", r["battery_status"], self._battery_status),
                         Stream("servo_output_raw", r["servo_output_raw"], self._servo_output),
                         Stream("vbs", r["vbs"], self._vbs_start),
-                        Stream("mission_current", r["mission_current"], mission.send_current)]
+                        Stream("mission_current", r["mission_current"], mission.send_current),
+                        Stream("estimator_status", r["estimator_status"], nav.send_status)]
         self._stream_by_msg = {mav.MAVLINK_MSG_ID_HEARTBEAT: 0, mav.MAVLINK_MSG_ID_SYS_STATUS: 1,
                                mav.MAVLINK_MSG_ID_ATTITUDE: 2, mav.MAVLINK_MSG_ID_LOCAL_POSITION_NED: 3,
                                mav.MAVLINK_MSG_ID_GLOBAL_POSITION_INT: 4, mav.MAVLINK_MSG_ID_VFR_HUD: 5,
                                mav.MAVLINK_MSG_ID_SCALED_PRESSURE: 6, mav.MAVLINK_MSG_ID_DISTANCE_SENSOR: 7,
                                mav.MAVLINK_MSG_ID_BATTERY_STATUS: 8, mav.MAVLINK_MSG_ID_SERVO_OUTPUT_RAW: 9,
-                               mav.MAVLINK_MSG_ID_NAMED_VALUE_FLOAT: 10, mav.MAVLINK_MSG_ID_MISSION_CURRENT: 11}
+                               mav.MAVLINK_MSG_ID_NAMED_VALUE_FLOAT: 10, mav.MAVLINK_MSG_ID_MISSION_CURRENT: 11,
+                               mav.MAVLINK_MSG_ID_ESTIMATOR_STATUS: 12}
 
     def commands(self) -> dict[int, Callable[[MavMsg], int]]:
         return {mav.MAV_CMD_SET_MESSAGE_INTERVAL: self.cmd_set_interval,

@@ -3,6 +3,7 @@
 name: fig3.14_pitch
 description: Pitch 0 to 10 deg at 30 s at 2 m/s (PID 1.5/0.05/4)
 duration_s: 120.0
+sensors: perfect               # the thesis assumes perfect sensors
 plant:
   plant:
     initial:

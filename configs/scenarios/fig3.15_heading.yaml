@@ -3,6 +3,7 @@
 name: fig3.15_heading
 description: Heading 0 to 10 deg at 30 s at 2 m/s (PID 3/0.1/3)
 duration_s: 120.0
+sensors: perfect               # the thesis assumes perfect sensors
 plant:
   plant:
     initial:

@@ -3,6 +3,7 @@
 name: fig3.16_dive
 description: Large depth change, 1000 m at 2 m/s; bow planes neutral beyond 50 m
 duration_s: 1150.0
+sensors: perfect               # the thesis assumes perfect sensors
 plant:
   plant:
     initial:

@@ -4,6 +4,7 @@
 name: fig3.21_lawnmower
 description: Lawnmower survey at 2 m/s and 20 m depth; every hit zone entered
 duration_s: 3000.0
+sensors: perfect               # the thesis assumes perfect sensors
 plant:
   plant:
     initial:

@@ -3,6 +3,7 @@
 name: fig3.4_speed
 description: Surge speed step 0 to 2 m/s (PI 1000/200)
 duration_s: 80.0
+sensors: perfect               # the thesis assumes perfect sensors
 plant:
   plant:
     initial:

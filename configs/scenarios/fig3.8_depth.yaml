@@ -3,6 +3,7 @@
 name: fig3.8_depth
 description: Depth 1 to 21 m at 30 s on the bow planes (PID 4/0.05/4)
 duration_s: 200.0
+sensors: perfect               # the thesis assumes perfect sensors
 plant:
   plant:
     initial:

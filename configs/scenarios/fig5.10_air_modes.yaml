@@ -4,6 +4,7 @@
 name: fig5.10_air_modes
 description: VBS cycling energy of the four air modes at seven sea pressures (thesis Fig 5.10)
 duration_s: 30000.0
+sensors: perfect               # the thesis assumes perfect sensors
 kind: tank_bench
 bench: {test: cycle, modes: [static, expanded, assist, regen], pressures_mpa: [2.5, 5, 10, 15, 20, 30, 40]}
 command: {mode: idle}

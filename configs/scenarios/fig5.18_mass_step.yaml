@@ -4,6 +4,7 @@
 name: fig5.18_mass_step
 description: VBS mass step response at 1000 m (thesis Fig 5.18)
 duration_s: 600.0
+sensors: perfect               # the thesis assumes perfect sensors
 kind: tank_bench
 bench: {test: mass_step, air_mode: regen, p_sw_mpa: 10.0, target_kg: 20.0, t_up: 30.0, t_down: 160.0}
 command: {mode: idle}

@@ -3,6 +3,7 @@
 name: fig5.21_vbs_depth
 description: VBS-only depth, 20 m deeper, hovering (planes neutral)
 duration_s: 800.0
+sensors: perfect               # the thesis assumes perfect sensors
 plant:
   plant:
     initial:

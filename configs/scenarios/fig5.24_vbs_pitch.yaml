@@ -3,6 +3,7 @@
 name: fig5.24_vbs_pitch
 description: VBS-only pitch to 10 deg, hovering (planes neutral)
 duration_s: 800.0
+sensors: perfect               # the thesis assumes perfect sensors
 plant:
   plant:
     initial:

@@ -3,6 +3,7 @@
 name: fig5.26_vbs_depth_pitch
 description: VBS-only depth and pitch together, hovering (planes neutral)
 duration_s: 800.0
+sensors: perfect               # the thesis assumes perfect sensors
 plant:
   plant:
     initial:

@@ -3,6 +3,7 @@
 name: fig6.10_raw
 description: coupled VBS on raw plane angles over the sinusoid
 duration_s: 900.0
+sensors: perfect               # the thesis assumes perfect sensors
 plant:
   plant:
     initial:

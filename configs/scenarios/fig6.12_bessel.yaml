@@ -3,6 +3,7 @@
 name: fig6.12_bessel
 description: coupled VBS with the Bessel 0.01 rad/s filter over the sinusoid
 duration_s: 900.0
+sensors: perfect               # the thesis assumes perfect sensors
 plant:
   plant:
     initial:

@@ -3,6 +3,7 @@
 name: fig6.3_naive
 description: planes and VBS on the same depth and pitch errors, 15 deg incline
 duration_s: 900.0
+sensors: perfect               # the thesis assumes perfect sensors
 plant:
   plant:
     initial:

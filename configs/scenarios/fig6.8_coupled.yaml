@@ -3,6 +3,7 @@
 name: fig6.8_coupled
 description: VBS on the plane deflections (Section 6.2), 15 deg incline
 duration_s: 900.0
+sensors: perfect               # the thesis assumes perfect sensors
 plant:
   plant:
     initial:

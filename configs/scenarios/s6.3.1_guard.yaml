@@ -3,6 +3,7 @@
 name: s6.3.1_guard
 description: Incline with sinusoid at 1.5 m/s, hydroplanes and the saturation-guard VBS
 duration_s: 900.0
+sensors: perfect               # the thesis assumes perfect sensors
 plant:
   plant:
     initial:

@@ -3,6 +3,7 @@
 name: s6.3.1_novbs
 description: "Incline with sinusoid at 1.5 m/s, hydroplanes only (thesis Fig 6.14)"
 duration_s: 900.0
+sensors: perfect               # the thesis assumes perfect sensors
 plant:
   plant: {initial: {position_ned: [0.0, 0.0, 420.0], body_velocity: [1.5, 0.0, 0.0], thrust: 70.6}}
   environment:

@@ -3,6 +3,7 @@
 name: s6.3.2_novbs
 description: Reduced speed on the incline, VBS strategy off
 duration_s: 900.0
+sensors: perfect               # the thesis assumes perfect sensors
 plant:
   plant:
     initial:

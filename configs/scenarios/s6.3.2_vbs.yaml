@@ -3,6 +3,7 @@
 name: s6.3.2_vbs
 description: Reduced speed on the incline, VBS strategy coupled
 duration_s: 900.0
+sensors: perfect               # the thesis assumes perfect sensors
 plant:
   plant:
     initial:

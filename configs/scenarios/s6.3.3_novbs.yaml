@@ -3,6 +3,7 @@
 name: s6.3.3_novbs
 description: Continuous mass loss at 50 m, VBS strategy off
 duration_s: 1200.0
+sensors: perfect               # the thesis assumes perfect sensors
 plant:
   plant:
     initial:

@@ -3,6 +3,7 @@
 name: s6.3.3_vbs
 description: Continuous mass loss at 50 m, VBS strategy coupled
 duration_s: 1200.0
+sensors: perfect               # the thesis assumes perfect sensors
 plant:
   plant:
     initial:

@@ -3,6 +3,7 @@
 name: s6.3.4_vbs
 description: Deep level flight, VBS strategy coupled
 duration_s: 1500.0
+sensors: perfect               # the thesis assumes perfect sensors
 plant:
   plant:
     initial:

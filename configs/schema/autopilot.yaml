@@ -70,6 +70,7 @@ navigation:
   current_walk: {type: float, unit: m/s/sqrt(s), min: 0.0, max: 1.0, doc: "Random walk of the water current"}
   current_sigma_mps: {type: float, unit: m/s, min: 0.0, max: 5.0, doc: "1-sigma of the current before anything is known of it"}
   fix_gate: {type: float, unit: "-", min: 0.0, max: 1000.0, doc: "Normalised innovation (chi-square, 2 dof) beyond which a GPS or USBL fix is refused; 0: none refused"}
+  drift_fraction: {type: float, unit: "-", min: 0.0, max: 0.2, doc: "The sensors' systematic error (heading bias, DVL scale and misalignment) per axis as a fraction of the distance run: each axis' sigma grows by this much a metre"}
 altitude:
   floor_m: {type: float, unit: m, min: 0.0, max: 1000.0, doc: "Never go closer to the seabed than this: below it the vehicle climbs"}
   floor_pitch_deg: {type: float, unit: deg, min: 0.0, max: 60.0, doc: "Pitch-up held while below the floor"}
@@ -196,6 +197,12 @@ failsafe:
   bus_action: {type: str, choices: [warn, hold_depth, surface], doc: "What a bus integrity fault does: frames of the autopilot's own ids from another node, the plant reporting the same of its ids or a second AP_SYNC for a step, or protected frames failing their checks (configs/wire/e2e.py)"}
   bus_e2e_errors: {type: int, min: 1, max: 1000000, doc: "Protected frames dropped by their CRC or counter check before the bus failsafe latches"}
   debounce_s: {type: float, unit: s, min: 0.0, max: 60.0, doc: "How long a depth, altitude, battery or pressure limit must be exceeded"}
+  nav:
+    sigma_max_m: {type: float, unit: m, min: 0.0, max: 100000.0, doc: "The navigation's horizontal uncertainty (sigma_h) beyond which, in a mission, the navigation failsafe latches; 0: never"}
+    action: {type: str, choices: [warn, hold_depth, surface, surface_fix], doc: "What the navigation failsafe does; surface_fix: surface, wait for fixes, then resume or end the mission"}
+    resume: {type: bool, doc: "surface_fix: after the fix, resume the mission at the item it left (false: stay surfaced, mission ended)"}
+    fix_sigma_m: {type: float, unit: m, min: 0.1, max: 10000.0, doc: "surface_fix: sigma_h below this is a good fix"}
+    fix_timeout_s: {type: float, unit: s, min: 1.0, max: 86400.0, doc: "surface_fix: at the surface this long without a good fix: stay there, mission ended"}
   drop_weight:
     enabled: {type: bool, doc: "The vehicle carries a drop weight the failsafe may release"}
     no_ascent_s: {type: float, unit: s, min: 1.0, max: 3600.0, doc: "Surfacing in a failsafe and not rising for this long: release"}
@@ -229,3 +236,4 @@ mavlink:
     servo_output_raw: {type: float, unit: Hz, min: 0.0, max: 50.0, doc: "Rate of the servo_output_raw stream (0: off)"}
     vbs: {type: float, unit: Hz, min: 0.0, max: 50.0, doc: "Rate of the vbs stream (0: off)"}
     mission_current: {type: float, unit: Hz, min: 0.0, max: 50.0, doc: "Rate of the mission_current stream (0: off)"}
+    estimator_status: {type: float, unit: Hz, min: 0.0, max: 50.0, doc: "Rate of the estimator_status stream (0: off)"}

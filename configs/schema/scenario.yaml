@@ -7,6 +7,7 @@ bench:
   type: any
   default: {}
   doc: "tank_bench only: {test: cycle, modes: [...], pressures_mpa: [...]} (Fig 5.10) or {test: mass_step, air_mode, p_sw_mpa, target_kg, t_up, t_down} (Fig 5.18)"
+sensors: {type: str, choices: [vehicle, perfect], default: vehicle, doc: "vehicle: the sensors of configs/sensors.yaml (a mid-grade survey AUV's); perfect: every sensor error zeroed (the thesis' assumption), the scenario's own plant.sensors overrides on top"}
 plant: {type: any, default: {}, doc: "Overrides of the plant's files, keyed plant / vehicle / vbs / environment / sensors (each validated against its schema)"}
 autopilot: {type: any, default: {}, doc: "Overrides of configs/autopilot.yaml (gains, VBS strategy, task table)"}
 command:

@@ -37,7 +37,7 @@ def test_the_dvl_lock_names_are_the_dbcs():
 
 
 def test_dead_reckoning_on_bottom_track_integrates_the_velocity():
-    nav, s = _nav(), Sensors()
+    nav, s = _nav(drift_fraction=0.0), Sensors()
     _moving(s, math.radians(45.0), 1.5, (0.0, 0.0), BOTTOM)
     for k in range(5000):                       # 100 s
         nav.update(s, k * 20_000)
@@ -45,6 +45,21 @@ def test_dead_reckoning_on_bottom_track_integrates_the_velocity():
     assert (nav.north, nav.east) == pytest.approx((d, d), abs=1e-6)
     # its uncertainty grows as the assumed velocity error integrates: sqrt(2 N) s_dvl dt on top of the start
     assert nav.sigma_h == pytest.approx(math.sqrt(2.0 * (1.0 + 5000 * (0.01 * DT) ** 2)), rel=1e-6)
+
+
+def test_the_sensors_systematic_error_grows_the_uncertainty_with_the_distance_run():
+    k = 0.0025
+    nav, s = _nav(drift_fraction=k), Sensors()
+    _moving(s, math.radians(30.0), 1.5, (0.0, 0.0), BOTTOM)
+    for i in range(5000):                       # 100 s, 150 m
+        nav.update(s, i * 20_000)
+    # each axis' sigma: 1 m at the start + k of the 150 m run (the white part, 0.014 m^2, aside)
+    per_axis = 1.0 + k * 150.0
+    assert nav.sigma_h == pytest.approx(math.sqrt(2.0) * per_axis, rel=2e-3)
+    # linear in the distance, not in its square root: another 150 m adds the same again
+    for i in range(5000, 10000):
+        nav.update(s, i * 20_000)
+    assert nav.sigma_h == pytest.approx(math.sqrt(2.0) * (per_axis + k * 150.0), rel=2e-3)
 
 
 def test_the_current_is_learnt_in_bottom_lock_and_carries_the_position_in_water_track():

@@ -10,6 +10,7 @@ import math
 import numpy as np
 import pytest
 
+import configs
 from autopilot.guidance import DEPTH, lawnmower
 from sil.lockstep import COLUMNS, InProcessLoop, settle_time
 
@@ -27,8 +28,9 @@ AUTOPILOT_NOW = {}
 
 def start(depth, u, transport="local", ap=None, **extra):
     ov = {"plant": {"initial": {"position_ned": [0.0, 0.0, depth], "body_velocity": [u, 0.0, 0.0],
-                                "thrust": 31.4 * u * u}}}
-    ov.update(extra)
+                                "thrust": 31.4 * u * u}},
+          "sensors": configs.perfect_overrides("sensors")}           # the thesis' perfect sensors
+    ov = configs.deep_merge(ov, extra)
     return InProcessLoop(plant_overrides=ov, transport=transport, ap_overrides=THESIS if ap is None else ap or None)
 
 
