@@ -489,6 +489,7 @@ class Autopilot:
                 "bus_lost": self.port.lost,
                 "impostor_ids": {f"0x{k:03X}": v for k, v in self.io.impostor.items()},
                 "truth_frames": self.io.truth_frames,
+                "nav_recoveries": self.failsafes.nav_recoveries,
                 "e2e_rx": {c.name: dict(c.e2e_stats or {}) for c in self.io.e2e_rx},
                 "navigation": {"north_m": self.nav.north, "east_m": self.nav.east, "sigma_h_m": self.nav.sigma_h,
                                "current_ned_mps": list(self.nav.current), "mode": self.nav.mode,

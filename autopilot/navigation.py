@@ -17,7 +17,10 @@ of Marine Craft Hydrodynamics and Motion Control, 2nd ed., ch. 13; Kinsey, Eusti
   velocities);  F = I;  Q_p = (s_dvl dt)^2 I
 * water track only (``v_w`` through the water): ``p += (v_w + c) dt``;  F = [[I, dt I], [0, I]];
   Q_p = (s_water dt)^2 I: the current estimate carries the position, and its error grows it
-* neither: ``p += (v_last + ...) dt`` on the last ground velocity, Q_p = (s_lost dt)^2 I
+* neither (within 2 m of the surface the DVL has no water layer to track; both tracks dropped):
+  the vehicle's own velocity is unknown, so it is taken to drift with the current estimate,
+  ``p += c dt`` (F as on water track), and each axis' sigma grows by ``no_lock_sigma_mps`` a
+  second, linearly (the error of a velocity that is not known, not a noise that averages out)
 * always: the current is a random walk, Q_c = q_c^2 dt I
 * always: the sensors' systematic errors (the AHRS heading bias and the DVL's scale factor and
   misalignment), which no state models, grow the error in proportion to the distance run, not as
@@ -48,7 +51,6 @@ from autopilot.state import Sensors
 from configs.wire.geo import Origin
 
 RING_S = 80.0            # the estimates kept for delayed fixes (a NAV_FIX_INFO age is at most 65.5 s)
-LOST_SIGMA = 0.5         # m/s: the velocity error assumed while the DVL has no lock of any kind
 BOTTOM, WATER = 1, 2     # NAV_DVL lock (the DBC's VAL_; the autopilot's BusIO checks the names)
 
 
@@ -89,6 +91,7 @@ class Navigator:
         self.s_cur0 = c["current_sigma_mps"]
         self.gate = c["fix_gate"]
         self.k_drift = c["drift_fraction"]
+        self.s_lost = c["no_lock_sigma_mps"]
 
     def reset(self, north: float, east: float, sigma: float) -> None:
         """Start over at a known point (the launch point) with a 1-sigma of ``sigma`` per axis."""
@@ -151,15 +154,15 @@ class Navigator:
         elif lock == WATER:
             vn, ve = wn + x[2], we + x[3]
             q = self.s_water * dt
-        else:                                            # no lock of any kind: the last velocity
-            vn, ve = self.vn, self.ve
-            q = LOST_SIGMA * dt
+        else:                                            # no lock of any kind: drifting with the current
+            vn, ve = x[2], x[3]
+            q = 0.0
         # the trapezoid over the step, as the plant integrates
         x[0] += 0.5 * (self.vn + vn) * dt if self._started else vn * dt
         x[1] += 0.5 * (self.ve + ve) * dt if self._started else ve * dt
         self.vn, self.ve = vn, ve
         self.mode = lock
-        if lock == WATER:
+        if lock != BOTTOM:
             # P = F P F' with F = [[I, dt I], [0, I]]: A += dt (B + B') + dt^2 C; B += dt C
             a0, a1, a2 = P[0], P[1], P[2]
             b0, b1, b2, b3 = P[3], P[4], P[5], P[6]
@@ -172,6 +175,8 @@ class Navigator:
         P[0] += q * q
         P[2] += q * q
         ks = self.k_drift * math.sqrt(vn * vn + ve * ve) * dt
+        if lock != BOTTOM and lock != WATER:
+            ks += self.s_lost * dt
         if ks > 0.0:
             P[0] += ks * (2.0 * math.sqrt(P[0]) + ks)
             P[2] += ks * (2.0 * math.sqrt(P[2]) + ks)

@@ -69,6 +69,8 @@ navigation:                         # the position estimate (autopilot/navigatio
   drift_fraction: 0.0025            # the sensors' systematic error, per axis, a fraction of the distance run:
                                     #   the mid-grade sensors of configs/sensors.yaml (heading 0.1 deg + DVL
                                     #   misalignment 0.05 deg across, scale 0.2 % along) make 0.33 % DRMS
+  no_lock_sigma_mps: 0.5            # no DVL lock of any kind (near the surface): the vehicle is taken to drift
+                                    #   with the current, each axis' sigma growing this much a second
 altitude:
   floor_m: 3.0
   floor_pitch_deg: 15.0

@@ -42,6 +42,7 @@ parameters:
   NAV_CUR_WALK: navigation.current_walk
   NAV_FIX_GATE: navigation.fix_gate
   NAV_DRIFT: navigation.drift_fraction
+  NAV_NOLOCK_SIG: navigation.no_lock_sigma_mps
   ALT_FLOOR_M: altitude.floor_m
   ALT_FLOOR_PITCH: altitude.floor_pitch_deg
   ALT_DROP_S: altitude.dropout_timeout_s

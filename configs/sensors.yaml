@@ -20,7 +20,8 @@ dvl:                            # the DVL's four Janus beams, fore/aft/port/star
   misalignment_deg: 0.05        # DVL-to-AHRS yaw after calibration (0.05-0.1 deg)
 gps:                            # at the surface only: the antenna out of the water
   rate_hz: 1.0
-  antenna_depth_m: 0.3          # the antenna is clear of the water at depths above this
+  antenna_depth_m: 0.6          # the antenna is clear of the water at depths above this (the depth sensor
+                                #   on the centreline: the hull's radius 0.37 m and a 0.25 m mast)
   time_to_fix_s: 30.0           # from breaking the surface to the first fix (a warm start: 25-35 s)
   noise_m: 2.5                  # 1-sigma per axis (a single-frequency receiver: CEP ~2.5 m)
 usbl:                           # fixes from a support vessel's USBL, sent to the vehicle by acoustic modem

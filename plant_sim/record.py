@@ -10,7 +10,7 @@ COLUMNS = ("t", "north", "east", "depth", "roll", "pitch", "yaw", "u", "v", "w",
            "fin0", "fin1", "fin2", "fin3", "fin4", "fin5", "thrust", "altitude", "seabed", "energy",
            "mass_fore", "mass_aft", "mode", "p_air_fore", "p_air_aft", "p_charge_fore", "p_charge_aft",
            "water_fore", "water_aft", "nav_north", "nav_east", "nav_sigma", "nav_sig_n", "nav_sig_e", "nav_rho",
-           "gps_fixes")
+           "gps_fixes", "dvl_lock")
 
 
 class Recorder:
@@ -23,7 +23,8 @@ class Recorder:
     def record(self, plant: Plant, ap: object | None, nav: tuple[float, ...] | None = None) -> None:
         """One row. ``nav`` is the autopilot's navigation estimate as the plant node last received it
         (AP_NAV, AP_NAV_STATUS, AP_NAV_COV: ``PlantNode.nav_estimate``), the same in one process and
-        over a bus; NaN before the first. ``gps_fixes`` counts the GPS fixes the plant has sent."""
+        over a bus; NaN before the first. ``gps_fixes`` counts the GPS fixes the plant has sent; ``dvl_lock`` is the
+        DVL's lock as sent (NAV_DVL: 0 none, 1 bottom, 2 water)."""
         if self.n >= len(self.data):
             return
         row = self.data[self.n]
@@ -50,6 +51,7 @@ class Recorder:
         else:
             row[32:38] = np.nan
         row[38] = plant.sensors.gps_fixes
+        row[39] = plant.frame.dvl_lock
         self.n += 1
 
     def col(self, name: str) -> np.ndarray:

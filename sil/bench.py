@@ -60,6 +60,7 @@ def _ticking_autopilot(link: bool = False) -> object:
     ap = Autopilot(load_config(overrides={"vbs": {"strategy": "coupled"}}), _NullPort(), lockstep=True)
     s = ap.sensors
     s.depth, s.altitude_range, s.u, s.t_depth = 90.0, 10.0, 1.5, 0
+    s.u_water, s.dvl_lock, s.t_dvl = 1.4, 1, 0     # bottom lock and water track: the filter's longest path
     s.mark_valid()
     ap.hold_altitude(10.0, 0.0, 1.5)
     if link:
@@ -211,7 +212,10 @@ def link_figures(n: int = 5000) -> dict:
 
 
 def run(sim_s: float = 600.0) -> dict:
-    return {"tick_us": tick_times(), "bus_rtt_us": bus_rtt(),
+    st: dict = {}
+    tick = tick_times(stats=st)
+    tasks = {k: {"avg": round(v["avg_us"], 1), "p99": round(v["p99_us"], 1)} for k, v in st.items()}
+    return {"tick_us": tick, "tasks_us": tasks, "bus_rtt_us": bus_rtt(),
             "rt_factor_inprocess": round(rt_inprocess(sim_s), 1), "rt_factor_bus": round(rt_bus(sim_s), 1),
             "alloc_blocks_per_10k_ticks": alloc_blocks(), "sim_s": sim_s, "with_ground_link": link_figures()}
 

@@ -44,7 +44,9 @@ VEHICLE = (
     "surface_after_failsafe_s", "refused", "refused_frames", "seabed_clearance_min_m", "seabed_contact_s",
     "seabed_first_contact_s", "seabed_force_max_kn", "drop_weight_released_s", "tick_lateness_p99_us",
     "tick_lateness_max_us", "nav_error_rms_m", "nav_error_max_m", "nav_error_final_m", "nav_sigma_final_m",
-    "nav_distance_m", "nav_drift_pct", "cross_track_rms_m", "cross_track_max_m")
+    "nav_distance_m", "nav_drift_pct", "cross_track_rms_m", "cross_track_max_m", "nav_drift_bound_pct",
+    "nav_drift_margin_pct", "nav_water_track_s", "nav_error_water_track_growth_m", "nav_error_at_fix_m",
+    "nav_fix_settle_s", "line_rms_m", "line_max_m", "nav_error_rms_late_m", "nav_recoveries")
 CONSUMERS = ("thrust", "planes_fore", "planes_aft", "hotel", "pump_fore", "valves_fore", "pump_aft", "valves_aft")
 FAMILIES = (
     (re.compile(r"energy_(" + "|".join(CONSUMERS) + r")_kj"), "energy_thrust_kj"),
@@ -245,30 +247,63 @@ def metrics(data: np.ndarray, scenario: dict, plant_summary: dict, ap_status: di
             out["seabed_force_max_kn"] = float(bed["force_max_n"]) * 1e-3
     if plant_summary.get("drop_weight_released_s") is not None:
         out["drop_weight_released_s"] = plant_summary["drop_weight_released_s"]
-    _navigation(out, col, scenario, reached)
+    _navigation(out, col, scenario, reached, ap_cfg)
+    if "nav_recoveries" in st:
+        out["nav_recoveries"] = float(st["nav_recoveries"])
     return out
 
 
-def _navigation(out: dict, col: dict, scenario: dict, reached: list[tuple[float, int]]) -> None:
+def drift_bound(sens: dict, ap_cfg: dict, distance: float, duration: float) -> float:
+    """The dead-reckoning error (m) that the configured sensor errors bound on bottom track, after
+    ``distance`` m in ``duration`` s: the DVL's scale error along the track and the heading error
+    (the AHRS bias, the magnetic variation the autopilot does not take out, the DVL's misalignment)
+    across it, worst case all in one direction, ``(|s| + |theta| (1 + |s|)) d``; plus three sigma of
+    the DVL's white noise integrated by the navigation task, ``3 sqrt(2) s_v sqrt(dt T)``. ``sens``
+    is the run's sensors config."""
+    ahrs, dvl = sens["ahrs"], sens["dvl"]
+    heading = ahrs["heading_bias_deg"] - ahrs["magnetic_variation_deg"] + ap_cfg["navigation"]["magnetic_variation_deg"]
+    theta = abs(math.radians(heading)) + abs(math.radians(dvl["misalignment_deg"]))
+    sf = abs(dvl["scale_factor"])
+    nav_hz = next((t["rate_hz"] for t in ap_cfg["tasks"] if t["name"] == "nav"), 50.0)
+    noise = 3.0 * math.sqrt(2.0) * sens["channels"]["velocity"]["noise_std"] * math.sqrt(duration / nav_hz)
+    return (sf + theta * (1.0 + sf)) * distance + noise
+
+
+def _navigation(out: dict, col: dict, scenario: dict, reached: list[tuple[float, int]], ap_cfg: dict) -> None:
     """The autopilot's navigation error against the plant's truth (its AP_NAV estimate, recorded by
-    the plant), the drift over the distance travelled, and, in a mission, the true track's distance
-    from the mission's lines (the start, then each waypoint in turn) until the last is acquired."""
-    n, e = col["north"], col["east"]
+    the plant), the drift over the distance travelled and the bound the sensor errors set on it,
+    the error's growth without bottom lock, the correction by the first GPS fix, and, in a mission,
+    the true track's distance from the mission's lines (the start, then each waypoint in turn) until
+    the last is acquired, and from each survey line beyond its run-in."""
+    from plant_sim.plant import load_plant_config
+
+    n, e, t = col["north"], col["east"], col["t"]
     if len(n) < 2:
         return
+    sens = load_plant_config(overrides=scenario.get("plant") or None)["sensors"]
     step = np.hypot(np.diff(n), np.diff(e))
     dist = float(np.sum(step))
     est_n, est_e = col["nav_north"], col["nav_east"]
     ok = np.isfinite(est_n) & np.isfinite(est_e)
     if ok.any():
-        err = np.hypot(n[ok] - est_n[ok], e[ok] - est_e[ok])
+        err_all = np.full(len(n), np.nan)
+        err_all[ok] = np.hypot(n[ok] - est_n[ok], e[ok] - est_e[ok])
+        err = err_all[ok]
         out["nav_error_rms_m"] = float(np.sqrt(np.mean(err ** 2)))
         out["nav_error_max_m"] = float(np.max(err))
         out["nav_error_final_m"] = float(err[-1])
         out["nav_sigma_final_m"] = float(col["nav_sigma"][ok][-1])
         out["nav_distance_m"] = dist
+        late = ok & (t >= 2.0 * t[-1] / 3.0)
+        if late.any():
+            out["nav_error_rms_late_m"] = float(np.sqrt(np.mean(err_all[late] ** 2)))
         if dist >= 100.0:
             out["nav_drift_pct"] = 100.0 * float(err[-1]) / dist
+            bound = 100.0 * drift_bound(sens, ap_cfg, dist, float(t[-1])) / dist
+            out["nav_drift_bound_pct"] = bound
+            out["nav_drift_margin_pct"] = bound - out["nav_drift_pct"]
+        _water_track(out, t, col["dvl_lock"], err_all)
+        _first_fix(out, t, col["gps_fixes"], err_all, sens["gps"]["noise_m"])
     items = scenario.get("mission") or []
     if scenario["command"]["mode"] != "mission" or not items:
         return
@@ -288,6 +323,69 @@ def _navigation(out: dict, col: dict, scenario: dict, reached: list[tuple[float,
         best = np.minimum(best, d)
     out["cross_track_rms_m"] = float(np.sqrt(np.mean(best ** 2)))
     out["cross_track_max_m"] = float(np.max(best))
+    _lines(out, col, items, reached, float(scenario.get("line_run_in_m", 200.0)),
+           float(scenario.get("line_min_length_m", 500.0)))
+
+
+FIX_SETTLED_DRMS = 2.0    # the estimate is corrected once within this many of the GPS's DRMS
+
+
+def _water_track(out: dict, t: np.ndarray, lock: np.ndarray, err: np.ndarray) -> None:
+    """Time without bottom lock, and the error's growth over the longest stretch of it."""
+    off = lock != 1
+    if not off.any():
+        return
+    dt = float(t[1] - t[0])
+    out["nav_water_track_s"] = float(off.sum() * dt)
+    edges = np.flatnonzero(np.diff(np.concatenate(([0], off.astype(np.int8), [0]))))
+    starts, ends = edges[::2], edges[1::2] - 1
+    k = int(np.argmax(ends - starts))
+    a, b = starts[k], ends[k]
+    if np.isfinite(err[a]) and np.isfinite(err[b]):
+        out["nav_error_water_track_growth_m"] = float(err[b] - err[a])
+
+
+def _first_fix(out: dict, t: np.ndarray, fixes: np.ndarray, err: np.ndarray, gps_sigma: float) -> None:
+    """The error when the first GPS fix was sent, and how long after it the estimate came within
+    FIX_SETTLED_DRMS times the GPS's DRMS (2 x sqrt(2) x 2.5 m = 7.1 m with the shipped receiver;
+    at least 1 m)."""
+    first = np.flatnonzero(fixes > 0)
+    if not len(first):
+        return
+    i = int(first[0])
+    out["nav_error_at_fix_m"] = float(err[i - 1] if i > 0 and np.isfinite(err[i - 1]) else err[i])
+    out["nav_fix_settle_s"] = math.inf
+    within = np.flatnonzero(err[i:] <= max(1.0, FIX_SETTLED_DRMS * math.sqrt(2.0) * gps_sigma))
+    if len(within):
+        out["nav_fix_settle_s"] = float(t[i + int(within[0])] - t[i])
+
+
+def _lines(out: dict, col: dict, items: list[dict], reached: list[tuple[float, int]], run_in: float,
+           min_length: float) -> None:
+    """Line keeping on the survey lines: the true track's cross-track distance from each leg
+    between two waypoints (k-1 to k) of at least ``min_length`` m (a shorter one joins two lines:
+    the vehicle turns on it) while it is the active one, beyond ``run_in`` m along it (the turn onto
+    the line is not the line)."""
+    t, n, e = col["t"], col["north"], col["east"]
+    acq = {i: ts for ts, i in reached}
+    parts = []
+    for k in range(1, len(items)):
+        if k - 1 not in acq:
+            break
+        t0, t1 = acq[k - 1], acq.get(k, math.inf)
+        ax, ay, bx, by = items[k - 1]["north"], items[k - 1]["east"], items[k]["north"], items[k]["east"]
+        L = math.hypot(bx - ax, by - ay)
+        if L <= run_in or L < min_length:
+            continue
+        ux, uy = (bx - ax) / L, (by - ay) / L
+        sel = (t >= t0) & (t < t1)
+        along = (n[sel] - ax) * ux + (e[sel] - ay) * uy
+        cross = -(n[sel] - ax) * uy + (e[sel] - ay) * ux
+        parts.append(cross[(along >= run_in) & (along <= L)])
+    d = np.concatenate(parts) if parts else np.zeros(0)
+    if len(d):
+        out["line_rms_m"] = float(np.sqrt(np.mean(d ** 2)))
+        out["line_max_m"] = float(np.max(np.abs(d)))
 
 
 def _mission(out: dict, scenario: dict, reached: list[tuple[float, int]], t: np.ndarray, kind: np.ndarray,

@@ -9,6 +9,7 @@ run's checks and metrics.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -211,7 +212,8 @@ def report(results: list[dict], out: Path, figs: list[str], thesis: list[dict] |
 
 def plots(results: list[dict], out: Path) -> list[str]:
     """trajectory.png (depth and seabed, altitude, pitch, planes, speed and thrust, VBS), one colour
-    per run across every panel; energy_pressure.png; energy_by_consumer.png."""
+    per run across every panel; energy_pressure.png; energy_by_consumer.png; navigation.png where a
+    run moved 100 m or more over ground."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -313,4 +315,60 @@ def plots(results: list[dict], out: Path) -> list[str]:
     fig.savefig(out / "energy_by_consumer.png", dpi=80)
     plt.close(fig)
     files.append("energy_by_consumer.png")
+    nav = [r for r in results if r["metrics"].get("nav_distance_m", 0.0) >= 100.0]
+    if nav:
+        files.append(navigation_plot(nav, out / "navigation.png", col))
     return files
+
+
+ELLIPSES = 12             # uncertainty ellipses drawn along each estimated track
+
+
+def navigation_plot(results: list[dict], path: Path, col: Callable[[dict, str], np.ndarray]) -> str:
+    """True and estimated track with the estimate's 2-sigma ellipse (AP_NAV_COV, 86 % of the fixes
+    of a 2-D Gaussian) at ELLIPSES points, and the error against the filter's sigma_h over time."""
+    import matplotlib.pyplot as plt
+    from matplotlib.patches import Ellipse
+
+    fig, ax = plt.subplots(1, 2, figsize=(14, 6.5), gridspec_kw={"width_ratios": [1.2, 1]})
+    for i, r in enumerate(results):
+        c, name = f"C{i}", r["name"]
+        t, n, e = col(r, "t"), col(r, "north"), col(r, "east")
+        en, ee = col(r, "nav_north"), col(r, "nav_east")
+        ok = np.isfinite(en) & np.isfinite(ee)
+        ax[0].plot(e, n, color=c, lw=1.2, label=f"{name} true")
+        ax[0].plot(ee[ok], en[ok], "--", color=c, lw=0.9, label=f"{name} estimated")
+        sn, se, rho = col(r, "nav_sig_n"), col(r, "nav_sig_e"), col(r, "nav_rho")
+        for k in np.flatnonzero(ok)[:: max(1, int(ok.sum()) // ELLIPSES)][1:]:
+            # the 2 x 2 covariance in (east, north) axes; its eigenvectors are the ellipse's axes
+            cov = np.array([[se[k] ** 2, rho[k] * sn[k] * se[k]], [rho[k] * sn[k] * se[k], sn[k] ** 2]])
+            w, v = np.linalg.eigh(cov)
+            w = np.sqrt(np.maximum(w, 0.0))
+            ang = np.degrees(np.arctan2(v[1, 1], v[0, 1]))
+            ax[0].add_patch(Ellipse((ee[k], en[k]), 4.0 * w[1], 4.0 * w[0], angle=ang, fill=False, color=c,
+                                    lw=0.8, alpha=0.8))
+        err = np.hypot(n - en, e - ee)
+        ax[1].plot(t[ok], err[ok], color=c, label=f"{name} error")
+        ax[1].plot(t[ok], col(r, "nav_sigma")[ok], ":", color=c, label=f"{name} sigma_h (filter)")
+        fixes = col(r, "gps_fixes")
+        if fixes[-1] > 0:
+            t0 = t[np.flatnonzero(fixes > 0)[0]]
+            ax[1].axvline(t0, color=c, lw=0.7, alpha=0.6, label=f"{name} first GPS fix")
+        lost = col(r, "dvl_lock") != 1
+        if lost.any():
+            ax[1].fill_between(t, 0, 1, where=lost, color=c, alpha=0.08, transform=ax[1].get_xaxis_transform(),
+                               label=f"{name} no bottom lock")
+    ax[0].set_xlabel("east (m)")
+    ax[0].set_ylabel("north (m)")
+    ax[0].set_aspect("equal", adjustable="datalim")
+    ax[0].set_title("track: true, estimated, 2-sigma ellipses")
+    ax[1].set_xlabel("time (s)")
+    ax[1].set_ylabel("horizontal error (m)")
+    ax[1].set_title("navigation error and the filter's uncertainty")
+    for a in ax:
+        a.grid(True, alpha=0.3)
+        a.legend(fontsize=7, loc="best")
+    fig.tight_layout()
+    fig.savefig(path, dpi=80)
+    plt.close(fig)
+    return path.name

@@ -70,6 +70,7 @@ navigation:
   current_walk: {type: float, unit: m/s/sqrt(s), min: 0.0, max: 1.0, doc: "Random walk of the water current"}
   current_sigma_mps: {type: float, unit: m/s, min: 0.0, max: 5.0, doc: "1-sigma of the current before anything is known of it"}
   fix_gate: {type: float, unit: "-", min: 0.0, max: 1000.0, doc: "Normalised innovation (chi-square, 2 dof) beyond which a GPS or USBL fix is refused; 0: none refused"}
+  no_lock_sigma_mps: {type: float, unit: m/s, min: 0.0, max: 10.0, doc: "With no DVL lock of any kind (near the surface) the vehicle is taken to drift with the current; each axis' sigma grows this much a second"}
   drift_fraction: {type: float, unit: "-", min: 0.0, max: 0.2, doc: "The sensors' systematic error (heading bias, DVL scale and misalignment) per axis as a fraction of the distance run: each axis' sigma grows by this much a metre"}
 altitude:
   floor_m: {type: float, unit: m, min: 0.0, max: 1000.0, doc: "Never go closer to the seabed than this: below it the vehicle climbs"}

@@ -7,6 +7,8 @@ bench:
   type: any
   default: {}
   doc: "tank_bench only: {test: cycle, modes: [...], pressures_mpa: [...]} (Fig 5.10) or {test: mass_step, air_mode, p_sw_mpa, target_kg, t_up, t_down} (Fig 5.18)"
+line_min_length_m: {type: float, unit: m, min: 0.0, max: 1.0e7, default: 500.0, doc: "Line keeping (line_rms_m): only mission legs at least this long are survey lines; a shorter one joins two lines (the vehicle turns on it)"}
+line_run_in_m: {type: float, unit: m, min: 0.0, max: 100000.0, default: 200.0, doc: "Line keeping (line_rms_m): each mission leg's cross-track is counted beyond this far along it (the turn onto the line is not the line)"}
 sensors: {type: str, choices: [vehicle, perfect], default: vehicle, doc: "vehicle: the sensors of configs/sensors.yaml (a mid-grade survey AUV's); perfect: every sensor error zeroed (the thesis' assumption), the scenario's own plant.sensors overrides on top"}
 plant: {type: any, default: {}, doc: "Overrides of the plant's files, keyed plant / vehicle / vbs / environment / sensors (each validated against its schema)"}
 autopilot: {type: any, default: {}, doc: "Overrides of configs/autopilot.yaml (gains, VBS strategy, task table)"}

@@ -134,3 +134,71 @@ def test_depth_loss_not_while_recovering():
         depth -= 0.01
         now += 100_000
     assert not fs.latched & DEPTH_LOSS
+
+
+def _surface_fix_ap(**nav):
+    from autopilot.guidance import DEPTH, MissionItem
+    ap = _ap(failsafe={"nav": {"sigma_max_m": 10.0, "action": "surface_fix", "fix_sigma_m": 5.0, **nav}})
+    ap.arm(True, "test")
+    assert ap.start_mission([MissionItem(1000.0, 0.0, DEPTH, 20.0), MissionItem(2000.0, 0.0, DEPTH, 20.0)])
+    ap.nav.P[0] = ap.nav.P[2] = 60.0          # sigma_h 11 m: beyond the 10 m limit
+    return ap
+
+
+def _check(ap, now):
+    s = ap.sensors
+    s.t_rx = s.t_depth = s.t_attitude = s.t_altitude = s.t_tanks = now
+    ap.now_us = now
+    ap.failsafes.check(now)
+
+
+def test_the_navigation_failsafe_surfaces_for_a_fix_and_resumes_the_mission():
+    from autopilot import modes as M
+    from autopilot.failsafe import NAV
+    ap = _surface_fix_ap()
+    fs, s = ap.failsafes, ap.sensors
+    s.depth = 20.0
+    now = 0
+    while not fs.latched & NAV and now < 5_000_000:
+        _check(ap, now)
+        now += 100_000
+    # after the debounce (1 s) it latches and surfaces, not as an emergency: the VBS keeps its water
+    assert fs.latched & NAV and 1_000_000 <= now <= 1_200_000
+    assert ap.mode.number == M.SURFACE and not ap.vbs.blow and fs.fixing
+    ap.surface_mode.surfaced = True            # the surface mode saw its done depth
+    _check(ap, now)
+    ap.nav.take_fix(0.0, 0.0, 2.5, 0, 1, now)  # a GPS fix: sigma_h 11 -> 3.5 m
+    assert ap.nav.sigma_h < 5.0
+    _check(ap, now + 100_000)
+    assert not fs.latched & NAV and fs.nav_recoveries == 1      # recovered: it may trip again
+    assert ap.mode.number == M.MISSION and ap.waypoints.index == 0   # resumed at the item it left
+    assert [e[1] for e in fs.events] == ["nav"]                 # the event stays in the record
+
+
+def test_the_navigation_failsafe_ends_the_mission_without_a_good_fix():
+    from autopilot import modes as M
+    ap = _surface_fix_ap(fix_timeout_s=60.0)
+    fs = ap.failsafes
+    now = 0
+    while ap.mode.number != M.SURFACE:
+        _check(ap, now)
+        now += 100_000
+    ap.surface_mode.surfaced = True
+    t_surf = now
+    while fs.fixing and now < t_surf + 120_000_000:
+        _check(ap, now)
+        now += 100_000
+    assert not fs.fixing and 60_000_000 <= now - t_surf <= 60_300_000
+    assert ap.mode.number == M.SURFACE and fs.nav_recoveries == 0      # stays surfaced, still latched
+    assert any("no good fix" in n for _, n in ap.notes)
+
+
+def test_the_navigation_failsafe_only_watches_missions():
+    from autopilot.failsafe import NAV
+    ap = _ap(failsafe={"nav": {"sigma_max_m": 10.0, "action": "surface_fix"}})
+    ap.arm(True, "test")
+    ap.hold_depth(20.0)
+    ap.nav.P[0] = ap.nav.P[2] = 60.0
+    for k in range(50):
+        _check(ap, k * 100_000)
+    assert not ap.failsafes.latched & NAV     # depth hold does not steer by the position

@@ -111,3 +111,23 @@ def test_a_fix_far_outside_the_gate_is_refused():
     nav.update(s, 20_000)
     assert (nav.fixes_taken, nav.fixes_refused) == (0, 1)
     assert nav.north == pytest.approx(1.5 * 2 * DT, abs=1e-9)
+
+
+def test_without_any_lock_the_vehicle_drifts_with_the_current_and_its_sigma_grows_linearly():
+    nav, s = _nav(drift_fraction=0.0, no_lock_sigma_mps=0.5), Sensors()
+    cur = (0.1, 0.2)
+    _moving(s, 0.0, 1.5, cur, BOTTOM)
+    t = 0
+    for _ in range(3000):                       # the current learnt in bottom lock
+        nav.update(s, t)
+        t += 20_000
+    n0, e0, sig0 = nav.north, nav.east, nav.sigma_h
+    _moving(s, 0.0, 0.0, cur, 0)                # at the surface: no lock, thrust off, drifting
+    for _ in range(500):                        # 10 s
+        nav.update(s, t)
+        t += 20_000
+    # it moved with the current only (not on at its last 1.5 m/s): 1 m north, 2 m east
+    assert (nav.north - n0, nav.east - e0) == pytest.approx((1.0, 2.0), abs=0.05)
+    # each axis' sigma grew by 0.5 m/s x 10 s (and the current's, a little)
+    per_axis0 = sig0 / math.sqrt(2.0)
+    assert nav.sigma_h / math.sqrt(2.0) == pytest.approx(per_axis0 + 5.0, abs=0.2)

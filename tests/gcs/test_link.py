@@ -537,3 +537,61 @@ def test_with_signing_only_a_signed_heartbeat_proves_the_station_is_there(sessio
     s.gcs.mav.heartbeat_send(mav.MAV_TYPE_GCS, mav.MAV_AUTOPILOT_INVALID, 0, 0, 0)
     s.run(0.2)
     assert s.link.gcs_last_ns > 0 and s.link.gcs_sysid == 255
+
+
+# ------------------------------------------------------------------ navigation
+def test_estimator_status_says_the_filters_uncertainty(session):
+    s = session(depth=20.0)
+    s.inbox.clear()
+    s.run(5.0)
+    es = s.take("ESTIMATOR_STATUS")
+    rate = s.ap.cfg["mavlink"]["rates_hz"]["estimator_status"]
+    assert abs(len(es) - rate * 5.0) <= 1
+    m = es[-1]
+    nav, limit = s.ap.nav, s.ap.cfg["failsafe"]["nav"]["sigma_max_m"]
+    assert m.pos_horiz_accuracy == pytest.approx(nav.sigma_h, abs=0.05)
+    assert m.pos_horiz_ratio == pytest.approx(nav.sigma_h / limit, abs=1e-3)
+    want = (mav.ESTIMATOR_ATTITUDE | mav.ESTIMATOR_VELOCITY_HORIZ | mav.ESTIMATOR_POS_HORIZ_REL
+            | mav.ESTIMATOR_POS_HORIZ_ABS | mav.ESTIMATOR_POS_VERT_ABS)
+    assert m.flags & want == want                      # bottom lock, well within the limit
+
+
+def _gps_input(s, north, east, acc=1.0, fix_type=3):
+    lat, lon = latlon(north, east)
+    s.gcs.mav.gps_input_send(0, 0, 0, 0, 0, fix_type, lat, lon, 0.0, 1.0, 1.0, 0, 0, 0, 0, acc, 0, 10)
+
+
+def test_gps_input_is_taken_only_signed_and_from_an_allowed_station(session, tmp_path):
+    key = read_signing_key(key_file(tmp_path, "sea trial key"))
+    s = session(key=key)
+    stats, nav = s.link.stats, s.ap.nav
+    truth_n, truth_e = s.loop.plant.pos[0], s.loop.plant.pos[1]
+    # unsigned: refused by the signature (a fix steers the vehicle: anyone could send one)
+    _gps_input(s, truth_n + 5.0, truth_e)
+    s.run(0.5)
+    assert stats["gps_input"] == 0 and nav.fixes_taken == 0
+    # signed, from the station: taken (the estimate moves toward it)
+    s.gcs.setup_signing(key, sign_outgoing=True)
+    n0 = nav.north
+    _gps_input(s, s.loop.plant.pos[0] + 5.0, s.loop.plant.pos[1])
+    s.run(0.5)
+    assert stats["gps_input"] == 1 and nav.fixes_taken == 1 and nav.last_fix_source == 3
+    assert nav.north > n0 + 1.0
+    # a 2-D fix, or one that says nothing of its accuracy: refused
+    _gps_input(s, s.loop.plant.pos[0], s.loop.plant.pos[1], fix_type=2)
+    s.run(0.5)
+    assert stats["gps_input_refused"] == 1 and nav.fixes_taken == 1
+    # far from where the filter is sure it is: refused by its gate
+    _gps_input(s, s.loop.plant.pos[0] + 500.0, s.loop.plant.pos[1])
+    s.run(0.5)
+    assert stats["gps_input_gated"] == 1 and nav.fixes_refused == 1
+
+
+def test_gps_input_from_a_station_not_allowed_is_refused(session, tmp_path):
+    key = read_signing_key(key_file(tmp_path, "sea trial key"))
+    s = session(key=key, gcs_sysid=77)            # signed with the key, but not one of gcs_system_ids
+    s.gcs.setup_signing(key, sign_outgoing=True)
+    _gps_input(s, s.loop.plant.pos[0] + 5.0, s.loop.plant.pos[1])
+    s.run(0.5)
+    assert s.link.stats["gps_input"] == 0 and s.link.stats["gps_input_refused"] == 1
+    assert s.ap.nav.fixes_taken == 0

@@ -224,7 +224,8 @@ def test_two_processes_match_one_process(tmp_path, software_bus):
     from sil.procs import run_two_process
 
     ov = {"plant": {"initial": {"position_ned": [0.0, 0.0, 5.0], "body_velocity": [2.0, 0.0, 0.0],
-                                "thrust": 125.6}}}
+                                "thrust": 125.6}},
+          "sensors": configs.perfect_overrides("sensors")}      # as start() gives the one-process run
     csv = tmp_path / "two.csv"
     log = tmp_path / "bus.asc"
     summary = run_two_process(60.0, bus=software_bus.get("unix", software_bus["auvbus"]), plant_overrides=ov,
