@@ -31,6 +31,9 @@ from configs.wire.geo import Origin
 if TYPE_CHECKING:
     from autopilot.gcs.link import GroundLink
 
+NAV_MODE_HOLD_US = 2_000_000   # the navigation's mode is reported once it has held this long
+NAV_MODE_TEXT = {0: "no DVL lock of any kind: drifting with the current estimate", 1: "bottom lock",
+                 2: "bottom lock lost: water track and the current estimate"}
 COAST_THRUST_N = 0.5    # a thrust command at or below this is nothing left for speed control to take away
 
 
@@ -112,6 +115,8 @@ class Autopilot:
         self.scheduler = Scheduler(tasks, tick_us, timer=timer, skip_late=not lockstep)
         self._dt = {t.name: t.period_us * 1e-6 for t in self.scheduler.tasks}
         ml = cfg["mavlink"]
+        self._nav_noted = 1                    # the filter's mode last reported (bottom lock at the start)
+        self._nav_since = -1
         self.nav = Navigator(cfg, Origin(ml["origin_lat_deg"], ml["origin_lon_deg"]), self._dt.get("nav", 0.02))
         vdt = self._dt.get("vbs", 0.1)
         self.vbs = VbsControl(cfg["vbs"], vdt, tuple(cfg["vbs"]["reference_water_l"]))
@@ -221,7 +226,18 @@ class Autopilot:
     # ------------------------------------------------------------------ tasks
     def _task_nav(self, now_us: int) -> None:
         self.sensors.derive()
-        self.nav.update(self.sensors, now_us)
+        nav = self.nav
+        nav.update(self.sensors, now_us)
+        # the filter's mode changes, visibly (STATUSTEXT): once it has held NAV_MODE_HOLD_US, so that
+        # a beam flickering at the edge of its range does not flood the link
+        if nav.mode == self._nav_noted:
+            self._nav_since = -1
+        elif self._nav_since < 0:
+            self._nav_since = now_us
+        elif now_us - self._nav_since >= NAV_MODE_HOLD_US:
+            self._nav_noted = nav.mode
+            self._nav_since = -1
+            self.note(f"navigation: {NAV_MODE_TEXT.get(nav.mode, nav.mode)} (sigma {nav.sigma_h:.1f} m)")
 
     def _task_failsafe(self, now_us: int) -> None:
         self.failsafes.check(now_us)

@@ -334,6 +334,10 @@ class SensorSuite:
         if not self.water_velocity.sample(tw, ow) and f.dvl_lock == 2:
             f.dvl_lock = 0
         f.u_water, f.v_water, f.w_water = ow[0], ow[1], ow[2]
+        if f.dvl_lock == 2:
+            # no bottom: the DVL's velocity output is its water track (a DVL has no velocity over
+            # ground without the bottom; NAV_VELOCITY said the truth here before)
+            f.u, f.v, f.w = ow[0], ow[1], ow[2]
         # position fixes: at most one a step (a GPS fix first; a USBL fix that is due waits a step)
         f.fix_new = False
         t = p.t_us

@@ -19,6 +19,11 @@ plant:
       - {type: flat, depth: 1000.0}
 autopilot:
   vbs: {strategy: coupled}
+  # deep water from the launch: water track only and a current never observed, so the navigation's
+  # sigma_h grows past 100 m (to ~510 m) as it should; the navigation failsafe's warning is not what
+  # this scenario is about (nav_bottom_lost, nav_gps_surface are), and a failsafe ends the tracking
+  # metrics' window
+  failsafe: {nav: {sigma_max_m: 0.0}}
 command: {mode: mission, speed: 1.5}
 events: []
 mission:

@@ -131,3 +131,31 @@ def test_without_any_lock_the_vehicle_drifts_with_the_current_and_its_sigma_grow
     # each axis' sigma grew by 0.5 m/s x 10 s (and the current's, a little)
     per_axis0 = sig0 / math.sqrt(2.0)
     assert nav.sigma_h / math.sqrt(2.0) == pytest.approx(per_axis0 + 5.0, abs=0.2)
+
+
+def test_losing_bottom_lock_is_told_once_it_has_held():
+    from autopilot.core import Autopilot
+    from sil.bench import _NullPort
+    ap = Autopilot(load_config(), _NullPort(), lockstep=True)
+    s = ap.sensors
+    s.mark_valid()
+    _moving(s, 0.0, 1.5, (0.0, 0.0), BOTTOM)
+    now = 0
+    for _ in range(100):                          # 2 s of ticks (50 Hz) in bottom lock
+        now += 20_000
+        ap.tick(now)
+    s.dvl_lock = 0                                # a flicker of 1 s: not told
+    for _ in range(50):
+        now += 20_000
+        ap.tick(now)
+    s.dvl_lock = BOTTOM
+    for _ in range(50):
+        now += 20_000
+        ap.tick(now)
+    assert not [n for _, n in ap.notes if n.startswith("navigation:")]
+    s.dvl_lock = WATER                            # held: told once, 2 s after
+    for _ in range(200):
+        now += 20_000
+        ap.tick(now)
+    told = [(t, n) for t, n in ap.notes if n.startswith("navigation:")]
+    assert len(told) == 1 and told[0][1].startswith("navigation: bottom lock lost: water track")

@@ -31,7 +31,9 @@ def test_dvl_bottom_lock_water_track_and_its_errors(make_plant):
     assert f.dvl_lock == 1                                  # 10 m over the seabed: bottom lock
     assert f.u == pytest.approx(1.5) and f.u_water == pytest.approx(1.2)   # over ground / through the water
     p = make_plant(**_at(90.0, environment={**DEEP, **cur}))
-    assert p.sample_sensors().dvl_lock == 2                 # 1910 m over it: water track only
+    f = p.sample_sensors()
+    assert f.dvl_lock == 2                                  # 1910 m over it: water track only ...
+    assert f.u == pytest.approx(1.2) == f.u_water           # ... and no velocity over ground
     err = {"dvl": {"scale_factor": 0.01, "misalignment_deg": 1.0}}
     p = make_plant(**_at(90.0, environment=SHALLOW, sensors=err))
     f = p.sample_sensors()
