@@ -11,6 +11,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -273,13 +274,7 @@ def plots(results: list[dict], out: Path) -> list[str]:
     ax[4].set_ylabel("speed (m/s)")
     ax[5].set_ylabel("VBS mass (kg)")
     ax[5].set_xlabel("time (s)")
-    for a in ax:
-        a.grid(True, alpha=0.3)
-        a.legend(fontsize=7, loc="best")
-    fig.tight_layout()
-    fig.savefig(out / "trajectory.png", dpi=80)
-    plt.close(fig)
-    files.append("trajectory.png")
+    files.append(_save(fig, ax, out / "trajectory.png"))
 
     fig, ax = plt.subplots(2, 1, figsize=(10, 7))
     for i, r in enumerate(results):
@@ -291,13 +286,7 @@ def plots(results: list[dict], out: Path) -> list[str]:
     ax[0].set_ylabel("energy (kJ)")
     ax[1].set_ylabel("pressure (MPa)")
     ax[1].set_xlabel("time (s)")
-    for a in ax:
-        a.grid(True, alpha=0.3)
-        a.legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(out / "energy_pressure.png", dpi=80)
-    plt.close(fig)
-    files.append("energy_pressure.png")
+    files.append(_save(fig, ax, out / "energy_pressure.png"))
 
     fig, ax = plt.subplots(figsize=(10, 4))
     names = sorted({k for r in results for k in r["metrics"] if k.startswith("energy_") and k.endswith("_kj")
@@ -365,7 +354,14 @@ def navigation_plot(results: list[dict], path: Path, col: Callable[[dict, str], 
     ax[1].set_xlabel("time (s)")
     ax[1].set_ylabel("horizontal error (m)")
     ax[1].set_title("navigation error and the filter's uncertainty")
-    for a in ax:
+    return _save(fig, ax, path)
+
+
+def _save(fig: Any, axes: Any, path: Path) -> str:
+    """Grid and legend on each of ``axes``, then the figure written to ``path``; its file name."""
+    import matplotlib.pyplot as plt
+
+    for a in axes:
         a.grid(True, alpha=0.3)
         a.legend(fontsize=7, loc="best")
     fig.tight_layout()

@@ -31,6 +31,6 @@ events:
 checks:
   - {metric: overruns, kind: max, limit: 50}
   - {metric: seabed_contact_s, kind: max, limit: 0.0}
-  - {metric: nav_water_track_s, kind: min, limit: 600.0}    # ten minutes without bottom lock
-  - {metric: failsafe_first, kind: equals, value: nav}      # the uncertainty failsafe trips (warn)
+  - {metric: nav_water_track_s, kind: min, limit: 600.0}    # ten minutes without bottom lock (measured 726 s)
+  - {metric: failsafe_first, kind: equals, value: nav}      # the uncertainty failsafe trips (warn; at 713 s)
   - {metric: items_reached, kind: min, limit: 1}            # and the mission goes on to its end

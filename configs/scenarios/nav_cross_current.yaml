@@ -28,5 +28,5 @@ checks:
   - {metric: overruns, kind: max, limit: 50}
   - {metric: seabed_contact_s, kind: max, limit: 0.0}
   - {metric: failsafe_first, kind: equals, value: none}
-  - {metric: line_rms_m, kind: max, limit: 5.0}             # the issue's target
+  - {metric: line_rms_m, kind: max, limit: 5.0}             # the issue's target (measured 2.63 m)
   - {metric: items_reached, kind: min, limit: 4}

@@ -33,6 +33,6 @@ checks:
   - {metric: failsafe_first, kind: equals, value: none}
   # the issue's target: drift below 0.5 % of the distance travelled, and within the bound the
   # configured sensor errors imply (nav_drift_bound_pct, docs/metrics.md)
-  - {metric: nav_drift_pct, kind: max, limit: 0.5}
-  - {metric: nav_drift_margin_pct, kind: min, limit: 0.0}
+  - {metric: nav_drift_pct, kind: max, limit: 0.5}             # measured 0.070 % (3.9 m of 5550 m)
+  - {metric: nav_drift_margin_pct, kind: min, limit: 0.0}       # bound 0.464 %: margin 0.394 %
   - {metric: nav_distance_m, kind: min, limit: 5000.0}     # an hour at 1.5 m/s: 5.4 km

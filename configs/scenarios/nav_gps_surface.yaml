@@ -34,3 +34,4 @@ checks:
   - {metric: nav_recoveries, kind: min, limit: 1}          # the fix un-latched it ...
   - {metric: items_reached, kind: min, limit: 1}            # ... and the mission was resumed to its end
   - {metric: nav_fix_settle_s, kind: max, limit: 30.0}      # the issue's target: corrected within 30 s
+                                                            # (measured 0.02 s: 43.6 m off, the first fix brings it within 7.1 m)

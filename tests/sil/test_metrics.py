@@ -120,3 +120,63 @@ def test_a_check_on_an_unknown_metric_is_refused_before_the_run():
     sc["checks"] = [{"metric": "final_mode", "kind": "equals", "limit": None, "value": None, "values": []}]
     with pytest.raises(configs.ConfigError, match="needs a value"):
         check_names(sc, "s.yaml")
+
+
+# ------------------------------------------------------------------ navigation
+def test_drift_bound_is_the_sensor_errors_worst_case():
+    from sil.metrics import drift_bound
+    sens = {"ahrs": {"heading_bias_deg": 0.1, "magnetic_variation_deg": 0.0},
+            "dvl": {"scale_factor": 0.002, "misalignment_deg": 0.05},
+            "channels": {"velocity": {"noise_std": 0.0}}}
+    theta = math.radians(0.15)
+    assert drift_bound(sens, AP, 1000.0, 600.0) == pytest.approx((0.002 + theta * 1.002) * 1000.0)
+    # a magnetic variation the autopilot takes out adds nothing; one it does not, adds
+    sens["ahrs"]["magnetic_variation_deg"] = 2.0
+    assert drift_bound(sens, AP, 1000.0, 600.0) > 30.0
+    # white noise: three sigma of its random walk at the nav task's 50 Hz
+    sens["ahrs"]["magnetic_variation_deg"] = 0.0
+    sens["dvl"] = {"scale_factor": 0.0, "misalignment_deg": 0.0}
+    sens["ahrs"]["heading_bias_deg"] = 0.0
+    sens["channels"]["velocity"]["noise_std"] = 0.01
+    assert drift_bound(sens, AP, 1000.0, 3600.0) == pytest.approx(3.0 * math.sqrt(2.0) * 0.01 * math.sqrt(72.0))
+
+
+def test_navigation_error_water_track_growth_and_the_first_fix():
+    # true track north at 1.5 m/s; the estimate 1 m east of it, then 0.05 m/s more east from 100 s
+    # (no bottom lock 100-200 s), a GPS fix at 250 s puts it back within 0.5 m
+    def est_e(t):
+        e = 1.0 + 0.05 * np.clip(t - 100.0, 0.0, 150.0)
+        return np.where(t >= 250.0, 0.5, e)
+    d = series(north=lambda t: 1.5 * t, nav_north=lambda t: 1.5 * t, nav_east=est_e, nav_sigma=2.0,
+               dvl_lock=lambda t: np.where((t >= 100.0) & (t < 200.0), 2, 1),
+               gps_fixes=lambda t: np.where(t >= 250.0, 1, 0))
+    m = metrics(d, scenario(), {}, status(), AP)
+    assert m["nav_water_track_s"] == pytest.approx(100.0, abs=DT)
+    assert m["nav_error_water_track_growth_m"] == pytest.approx(0.05 * 100.0, abs=0.01)
+    assert m["nav_error_at_fix_m"] == pytest.approx(1.0 + 0.05 * 150.0, abs=0.01)
+    assert m["nav_fix_settle_s"] == 0.0
+    assert m["nav_error_final_m"] == pytest.approx(0.5)
+    assert m["nav_drift_pct"] == pytest.approx(100.0 * 0.5 / 450.0)
+    assert m["nav_drift_margin_pct"] == pytest.approx(m["nav_drift_bound_pct"] - m["nav_drift_pct"])
+    t = np.arange(0.0, 300.0 + DT / 2, DT)
+    late = est_e(t)[t >= 200.0]                           # the last third: 200-300 s
+    assert m["nav_error_rms_late_m"] == pytest.approx(float(np.sqrt(np.mean(late ** 2))))
+
+
+def test_line_keeping_counts_the_survey_lines_beyond_their_run_in():
+    # a 1000 m line north then a 300 m connecting leg east; on the line the track is 3 m east of it
+    # beyond 200 m, 40 m off in its first 200 m (the turn onto it)
+    items = [{"north": 0.0, "east": 0.0, "kind": "depth", "value": 20.0, "speed": 0.0},
+             {"north": 1000.0, "east": 0.0, "kind": "depth", "value": 20.0, "speed": 0.0},
+             {"north": 1000.0, "east": 300.0, "kind": "depth", "value": 20.0, "speed": 0.0}]
+    north = lambda t: np.minimum(2.0 * t, 1000.0)                       # noqa: E731
+    east = lambda t: np.where(t < 100.0, 40.0, np.where(t <= 500.0, 3.0, 3.0 + 2.0 * (t - 500.0)))  # noqa: E731
+    d = series(seconds=650.0, north=north, east=east, nav_north=north, nav_east=east)
+    sc = scenario(command={"mode": "mission", "depth": 20.0, "speed": 1.5}, mission=items, duration_s=650.0)
+    m = metrics(d, sc, {}, status(reached=((0.0, 0), (500.0, 1), (650.0, 2)), mode="mission"), AP)
+    assert m["line_rms_m"] == pytest.approx(3.0) and m["line_max_m"] == pytest.approx(3.0)
+    # with a shorter minimum the connecting leg counts as a line too (flown on it: 0 m off)
+    m = metrics(d, dict(sc, line_min_length_m=100.0), {}, status(reached=((0.0, 0), (500.0, 1), (650.0, 2)),
+                                                                  mode="mission"), AP)
+    on_line, on_leg = 800.0 / (2.0 * DT), 100.0 / (2.0 * DT)        # samples beyond each run-in
+    assert m["line_rms_m"] == pytest.approx(3.0 * math.sqrt(on_line / (on_line + on_leg)), rel=0.01)
