@@ -98,8 +98,10 @@ def tick_times(n: int = 5000, link: bool = False, stats: dict | None = None) -> 
     return {"median": round(statistics.median(times) / 1000.0, 2), "p99": round(times[int(0.99 * (n - 1))] / 1000.0, 2)}
 
 
-def alloc_blocks(n: int = 10_000, link: bool = False) -> int:
-    # trace from before the warm-up, so values replaced during the run were traced when made
+def alloc_windows(n: int = 10_000, link: bool = False, windows: int = 2) -> list[tuple[int, list[str]]]:
+    """Blocks left by files in autopilot/ over each of ``windows`` successive windows of ``n`` ticks
+    (every task due), and where they were made (file:line, for a report). Traced from before the
+    warm-up, so values replaced during a window were traced when made."""
     tracemalloc.start(1)
     ap = _ticking_autopilot(link)
     # the tasks are timed on a clock that advances 1 us a reading, not on the wall clock: what is
@@ -111,17 +113,28 @@ def alloc_blocks(n: int = 10_000, link: bool = False) -> int:
     for _ in range(500):
         now += 1_000_000
         ap.tick(now)
-    gc.collect()
-    before = tracemalloc.take_snapshot()
-    for _ in range(n):
-        now += 1_000_000
-        ap.tick(now)
-    gc.collect()
-    after = tracemalloc.take_snapshot()
-    tracemalloc.stop()
     flt = [tracemalloc.Filter(True, AUTOPILOT_DIR + "/*")]
-    diff = after.filter_traces(flt).compare_to(before.filter_traces(flt), "filename")
-    return sum(d.count_diff for d in diff)
+    out = []
+    gc.collect()
+    before = tracemalloc.take_snapshot().filter_traces(flt)
+    for _ in range(windows):
+        for _ in range(n):
+            now += 1_000_000
+            ap.tick(now)
+        gc.collect()
+        after = tracemalloc.take_snapshot().filter_traces(flt)
+        diff = after.compare_to(before, "lineno")
+        out.append((sum(d.count_diff for d in diff),
+                    [f"{d.traceback[0].filename}:{d.traceback[0].lineno} {d.count_diff:+d}" for d in diff
+                     if d.count_diff]))
+        before = after
+    tracemalloc.stop()
+    return out
+
+
+def alloc_blocks(n: int = 10_000, link: bool = False) -> int:
+    """Blocks left by autopilot/ after ``n`` ticks (the first window of ``alloc_windows``)."""
+    return alloc_windows(n, link, windows=1)[0][0]
 
 
 ECHO = r"""

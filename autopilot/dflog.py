@@ -1,0 +1,181 @@
+"""The onboard flight log, in ArduPilot's DataFlash format (``.bin``).
+
+Each record is ``A3 95 <type>`` and its fields packed little-endian by the format of its FMT
+record; FMT (type 128) describes every message, FMTU gives each field's unit and multiplier by the
+ids of the UNIT and MULT records, as ArduPilot's AP_Logger writes them. pymavlink's ``DFReader``,
+``mavlogdump.py`` and MAVExplorer read the file with no code of ours.
+
+Embedded rules: ``write`` packs a record into a preallocated ring (``struct.Struct.pack_into`` on a
+per-message scratch buffer, then a copy into the ring); it never blocks and allocates nothing that
+outlives the call. A writer thread drains the ring to the file (``os.write`` releases the GIL). When
+the ring is full the record is dropped and counted (``dropped``): control is never delayed by the
+disk. A log cut off by a kill or a power loss reads back up to its last complete record: records
+are whole in the ring, and the file only ever receives whole records.
+"""
+
+from __future__ import annotations
+
+import os
+import struct
+import threading
+from array import array
+from collections.abc import Sequence
+from pathlib import Path
+
+HEAD1, HEAD2 = 0xA3, 0x95
+FMT_TYPE = 128
+# DataFlash field types -> struct codes (pymavlink DFReader.FORMAT_TO_STRUCT)
+STRUCT = {"b": "b", "B": "B", "h": "h", "H": "H", "i": "i", "I": "I", "f": "f", "d": "d", "n": "4s",
+          "N": "16s", "Z": "64s", "c": "h", "C": "H", "e": "i", "E": "I", "L": "i", "M": "B", "q": "q",
+          "Q": "Q"}
+# ArduPilot's unit ids (AP_Logger/LogStructure.h) for the units this log uses
+UNITS = {"-": "", "s": "s", "m": "m", "n": "m/s", "d": "deg", "k": "deg/s", "r": "rad", "E": "rad/s",
+         "N": "N", "P": "Pa", "%": "%", "l": "l", "w": "W", "J": "J", "v": "m^3/s", "K": "kg", "#": "instance"}
+MULTS = {"-": 0.0, "?": 1.0, "0": 1.0, "F": 1e-6, "C": 1e-2, "B": 1e-2, "A": 1e-1}
+
+
+class Message:
+    """One message type: its id, name, DataFlash format, columns, units and multipliers."""
+
+    __slots__ = ("type", "name", "fmt", "columns", "units", "mults", "struct", "length", "scratch")
+
+    def __init__(self, mtype: int, name: str, fmt: str, columns: str, units: str, mults: str) -> None:
+        if len(name) > 4 or len(fmt) > 16 or len(columns) > 64:
+            raise ValueError(f"log message {name}: name <= 4, format <= 16, columns <= 64 characters")
+        n = len(columns.split(","))
+        if not (len(fmt) == n == len(units) == len(mults)):
+            raise ValueError(f"log message {name}: {len(fmt)} format characters, {n} columns, "
+                             f"{len(units)} units, {len(mults)} multipliers: they must agree")
+        self.type, self.name, self.fmt, self.columns = mtype, name, fmt, columns
+        self.units, self.mults = units, mults
+        self.struct = struct.Struct("<BBB" + "".join(STRUCT[c] for c in fmt))
+        self.length = self.struct.size
+        self.scratch = bytearray(self.length)
+
+
+class LogWriter:
+    """A DataFlash log written by a thread from a ring the control loop fills."""
+
+    def __init__(self, path: str | os.PathLike, ring_bytes: int = 1 << 20, drain_s: float = 0.05) -> None:
+        self.path = Path(path)
+        self.fd = os.open(self.path, os.O_WRONLY | os.O_CREAT | os.O_TRUNC, 0o644)
+        self._ring = bytearray(ring_bytes)
+        self._mv = memoryview(self._ring)
+        self._size = ring_bytes
+        # head (written by the loop) and tail (by the thread), bytes since the start; in an array so
+        # that advancing them makes no int objects
+        self._ix = array("q", [0, 0])
+        self.counts = array("q", [0, 0, 0])        # records, dropped, bytes written to the file
+        self.messages: dict[str, Message] = {}
+        self._next_type = 1                        # 0 is no type to DFReader (its "none yet")
+        self._drain_s = drain_s
+        self._wake = threading.Event()
+        self._stop = False
+        self.write_error: OSError | None = None
+        self._fmt = Message(FMT_TYPE, "FMT", "BBnNZ", "Type,Length,Name,Format,Columns", "-----", "-----")
+        self._thread = threading.Thread(target=self._drain, name="dflog", daemon=True)
+        f = self._fmt                                # FMT's own FMT first, as AP_Logger writes it
+        self._put(f, (FMT_TYPE, f.length, b"FMT", f.fmt.encode(), f.columns.encode()))
+        self._unit = self.define("UNIT", "QbZ", "TimeUS,Id,Label", "s--", "F--")
+        self._mult = self.define("MULT", "Qbd", "TimeUS,Id,Mult", "s--", "F--")
+        self._fmtu = self.define("FMTU", "QBNN", "TimeUS,FmtType,UnitIds,MultIds", "s---", "F---")
+        for k, label in UNITS.items():
+            self.write(self._unit, 0, ord(k), label.encode())
+        for k, mult in MULTS.items():
+            self.write(self._mult, 0, ord(k), mult)
+        for m in (self._unit, self._mult, self._fmtu):
+            self._write_fmtu(m)
+        self._thread.start()
+
+    # ------------------------------------------------------------------ set-up (not in the loop)
+    def define(self, name: str, fmt: str, columns: str, units: str, mults: str) -> Message:
+        """A new message type, its FMT and FMTU written at once (before the records that use it)."""
+        if name in self.messages:
+            raise ValueError(f"log message {name} defined twice")
+        while self._next_type in (FMT_TYPE,) or self._next_type in {m.type for m in self.messages.values()}:
+            self._next_type += 1
+        if self._next_type > 255:
+            raise ValueError("more than 255 log message types")
+        m = Message(self._next_type, name, fmt, columns, units, mults)
+        self.messages[name] = m
+        self._put(self._fmt, (m.type, m.length, name.encode(), fmt.encode(), columns.encode()))
+        if hasattr(self, "_fmtu"):
+            self._write_fmtu(m)
+        return m
+
+    def _write_fmtu(self, m: Message) -> None:
+        self.write(self._fmtu, 0, m.type, m.units.encode(), m.mults.encode())
+
+    # ------------------------------------------------------------------ the loop's side
+    def write(self, m: Message, *values: object) -> bool:
+        """One record of ``m``; False (and counted) if the ring had no room for it."""
+        return self._put(m, values)
+
+    def _put(self, m: Message, values: Sequence[object]) -> bool:
+        ix = self._ix
+        n = m.length
+        if ix[0] - ix[1] + n > self._size:
+            self.counts[1] += 1
+            return False
+        try:
+            m.struct.pack_into(m.scratch, 0, HEAD1, HEAD2, m.type, *values)
+        except struct.error as exc:
+            raise ValueError(f"log message {m.name}: {exc} (values {values!r})") from None
+        h = ix[0] % self._size
+        first = self._size - h
+        mv = self._mv
+        if first >= n:
+            mv[h:h + n] = m.scratch
+        else:
+            mv[h:] = m.scratch[:first]
+            mv[:n - first] = m.scratch[first:]
+        ix[0] += n
+        self.counts[0] += 1
+        return True
+
+    # ------------------------------------------------------------------ the thread
+    def _drain(self) -> None:
+        while True:
+            self._wake.wait(self._drain_s)
+            self._wake.clear()
+            self._flush_ring()
+            if self._stop:
+                self._flush_ring()
+                return
+
+    def _flush_ring(self) -> None:
+        ix, size, mv = self._ix, self._size, self._mv
+        head, tail = ix[0], ix[1]
+        while tail < head and self.write_error is None:
+            t = tail % size
+            end = min(size, t + (head - tail))
+            try:
+                done = os.write(self.fd, mv[t:end])
+            except OSError as exc:           # a full or failed disk: stop writing, keep counting
+                self.write_error = exc
+                return
+            tail += done
+            ix[1] = tail
+            self.counts[2] += done
+
+    def close(self) -> None:
+        """Drain what is in the ring, then close the file (at exit, after the last tick)."""
+        if self._thread.is_alive():
+            self._stop = True
+            self._wake.set()
+            self._thread.join()
+        else:
+            self._flush_ring()
+        try:
+            os.fsync(self.fd)
+        except OSError:
+            pass
+        os.close(self.fd)
+
+    @property
+    def records(self) -> int:
+        return self.counts[0]
+
+    @property
+    def dropped(self) -> int:
+        return self.counts[1]

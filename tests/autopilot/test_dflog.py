@@ -1,0 +1,64 @@
+"""The DataFlash log writer (autopilot/dflog.py): pymavlink's DFReader reads what it writes, with
+units; a full ring drops and counts, never blocks; a file cut mid-record reads back to its last
+whole record."""
+
+import os
+
+import pytest
+from pymavlink import DFReader
+
+from autopilot.dflog import LogWriter
+
+
+def _read(path):
+    r = DFReader.DFReader_binary(str(path))
+    out = []
+    while True:
+        m = r.recv_msg()
+        if m is None:
+            return r, out
+        out.append(m)
+
+
+def test_dfreader_reads_the_records_with_their_units(tmp_path):
+    p = tmp_path / "a.bin"
+    log = LogWriter(p)
+    dpth = log.define("DPTH", "Qff", "TimeUS,DSet,Depth", "smm", "F00")
+    note = log.define("MSG", "QZ", "TimeUS,Message", "s-", "F-")
+    for k in range(100):
+        assert log.write(dpth, k * 20_000, 20.0, 20.0 + 0.01 * k)
+    log.write(note, 2_000_000, b"surfaced")
+    log.close()
+    r, msgs = _read(p)
+    d = [m for m in msgs if m.get_type() == "DPTH"]
+    assert len(d) == 100 and d[-1].TimeUS == 99 * 20_000
+    assert d[-1].Depth == pytest.approx(20.99, abs=1e-5)
+    assert [m.Message for m in msgs if m.get_type() == "MSG"] == ["surfaced"]
+    fmt = r.formats[r.name_to_id["DPTH"]]
+    assert fmt.units[1] == "m"                       # FMTU and UNIT: the field's unit
+    assert log.records == 100 + 1 + len([m for m in msgs if m.get_type() in ("FMT", "UNIT", "MULT", "FMTU")])
+
+
+def test_a_full_ring_drops_and_counts_and_never_blocks(tmp_path):
+    p = tmp_path / "b.bin"
+    log = LogWriter(p, ring_bytes=4096, drain_s=3600.0)     # a thread that never drains in time
+    m = log.define("BIG", "QZ", "TimeUS,Text", "s-", "F-")
+    ok = sum(log.write(m, k, b"x" * 60) for k in range(200))
+    assert 0 < ok < 200 and log.dropped == 200 - ok
+    log.close()
+    _, msgs = _read(p)
+    assert len([x for x in msgs if x.get_type() == "BIG"]) == ok     # what was kept is whole
+
+
+def test_a_log_cut_mid_record_reads_to_its_last_whole_record(tmp_path):
+    p = tmp_path / "c.bin"
+    log = LogWriter(p)
+    m = log.define("DPTH", "Qff", "TimeUS,DSet,Depth", "smm", "F00")
+    for k in range(50):
+        log.write(m, k, 1.0, 2.0)
+    log.close()
+    size = os.path.getsize(p)
+    with open(p, "r+b") as f:                        # power lost in the middle of the last record
+        f.truncate(size - 5)
+    _, msgs = _read(p)
+    assert [x.TimeUS for x in msgs if x.get_type() == "DPTH"] == list(range(49))
