@@ -58,6 +58,9 @@ class BusIO:
         self.encode_errors = 0
         self.refused: dict[int, int] = {}   # ids not on the allow-list (the plant's frames in the DBC): count
         self.rx_nonfinite = 0
+        # the flight log's taps (autopilot/flightlog.py): (now_us, id, data) received, (id, data) sent
+        self.on_rx: Callable[[int, int, bytes | bytearray], None] | None = None
+        self.on_tx: Callable[[int, bytes | bytearray], None] | None = None
         self.sync_step = -1
         self.now_us = 0
         self.depth_gate = 1.0            # configure() sets them from failsafe.depth_gate_*
@@ -75,6 +78,8 @@ class BusIO:
     def handle(self, frame_id: int, data: bytes | bytearray, now_us: int) -> bool:
         """Apply one frame; returns True when it was PLANT_TIME (the batch is complete)."""
         s = self.s
+        if self.on_rx is not None:                   # the flight log: every frame, refused ones too
+            self.on_rx(now_us, frame_id, data)
         entry = self._dispatch.get(frame_id)
         if entry is None:
             if frame_id in self._truth:
@@ -242,6 +247,8 @@ class BusIO:
         if not cod.encode_into(vals, buf):
             self.encode_errors += 1
         self.port.send(cod.frame_id, buf)
+        if self.on_tx is not None:
+            self.on_tx(cod.frame_id, buf)
 
     def send_actuators(self, a: Actuators, with_vbs: bool) -> None:
         v = self._tx["ACT_THRUST"][2]

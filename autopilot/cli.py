@@ -15,6 +15,8 @@ from configs.wire import BusSpecError
 
 if TYPE_CHECKING:
     from autopilot.core import Autopilot
+    from autopilot.flightlog import FlightLog
+    from autopilot.gcs.params import ParamTable
     from autopilot.interfaces import Commands
 
 MODES = ("idle", "depth", "altitude", "manual", "mission", "surface")
@@ -140,6 +142,7 @@ def cmd_run(args: argparse.Namespace, driver: RunDriver | None = None) -> int:
         from autopilot.gcs.link import GroundLink
 
         ap.link = GroundLink(ap, endpoint, table, args.params, key, signing_state=state or None)
+    flog = _open_log(args, ap, cfg, table)
     stop = {"flag": False}
 
     def _stop(*_: object) -> None:
@@ -199,8 +202,13 @@ def cmd_run(args: argparse.Namespace, driver: RunDriver | None = None) -> int:
                 apply_command(ap, args)
             ap.run_realtime(args.duration, stop=lambda: stop["flag"])
     finally:
+        if flog is not None:
+            flog.close()                     # drained: the log holds every record the ring took
         if args.status_json:
             st = ap.status()
+            if flog is not None:
+                st["log"] = {"path": str(flog.path), "records": flog.records, "dropped": flog.dropped,
+                             "write_error": str(flog.w.write_error) if flog.w.write_error else None}
             st["lateness"] = ap.lateness_stats()
             st["realtime_options"] = rt_outcome
             st["rusage"] = {k: v - usage0.get(k, 0) for k, v in _usage().items()}
@@ -213,6 +221,33 @@ def cmd_run(args: argparse.Namespace, driver: RunDriver | None = None) -> int:
             ap.link.shutdown("end of the run" if status == 0 else f"exit status {status}")
         port.close()
     return status
+
+
+def _open_log(args: argparse.Namespace, ap: Autopilot, cfg: dict, table: ParamTable | None) -> FlightLog | None:
+    """The flight log of ``--log FILE`` or ``--log-dir DIR`` (a new NNNNNNNN.BIN there), started:
+    the version, the config's hash, every parameter."""
+    if not (args.log or args.log_dir):
+        return None
+    import hashlib
+    from importlib import metadata
+
+    from autopilot.flightlog import FlightLog, next_log_path
+    from autopilot.gcs.params import ParamTable
+
+    try:
+        path = args.log or next_log_path(args.log_dir)
+        flog = FlightLog(path)
+    except OSError as exc:
+        raise ConfigError("command line", "--log" if args.log else "--log-dir",
+                          f"cannot write the flight log: {exc.strerror or exc}") from None
+    try:
+        version = metadata.version("auv-vbs-autopilot")
+    except metadata.PackageNotFoundError:
+        version = "unknown"
+    digest = hashlib.sha256(json.dumps(cfg, sort_keys=True, default=str).encode()).hexdigest()
+    ap.attach_log(flog)
+    flog.start(ap, f"auv-vbs-autopilot {version}", digest, list((table or ParamTable()).values(cfg).items()))
+    return flog
 
 
 def cmd_params(args: argparse.Namespace) -> int:
@@ -261,6 +296,9 @@ def add_run_arguments(r: argparse.ArgumentParser) -> None:
                    help="SIL harness only: end the run (exit 0) when the plant says it stopped; without it, "
                         "as on a vehicle, that is a lost plant (the plant failsafe)")
     r.add_argument("--status-json", default=None, help="write task timings and the mode log here at exit")
+    r.add_argument("--log", default=None, help="write the flight log (DataFlash .bin) to this file")
+    r.add_argument("--log-dir", default=None, help="write the flight log to a new NNNNNNNN.BIN in this folder "
+                                                   "(ArduPilot's naming, LASTLOG.TXT beside it)")
     r.add_argument("--gcs", default=None, help="MAVLink endpoint (udpout:127.0.0.1:14550, udpin:HOST:PORT, "
                                                "tcp:HOST:PORT, /dev/ttyS0,57600) or none; default from the config")
     r.add_argument("--params", default=None, help="parameter file: loaded at start if it exists, rewritten "

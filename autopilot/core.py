@@ -29,6 +29,7 @@ from configs.wire import ARM_FRAMES, BusPort, Contract
 from configs.wire.geo import Origin
 
 if TYPE_CHECKING:
+    from autopilot.flightlog import FlightLog
     from autopilot.gcs.link import GroundLink
 
 NAV_MODE_HOLD_US = 2_000_000   # the navigation's mode is reported once it has held this long
@@ -75,6 +76,7 @@ class Autopilot:
         self.mode_changes = self.notes_total = self.items_reached_total = 0    # totals (the rings forget)
         self.mission_items: list[MissionItem] = []     # the last mission loaded (ground link, command line)
         self.link: GroundLink | None = None     # the ground link (autopilot/gcs), if any
+        self.flight_log: FlightLog | None = None   # the onboard log (autopilot/flightlog.py), if any
         self.answered_step = -1      # lockstep: the last step ticked and answered with AP_SYNC
         self.stale_syncs = 0         # lockstep: PLANT_TIMEs of a step already answered (re-sent or stale)
         self._pending_mode: tuple[int, str] | None = None
@@ -238,6 +240,8 @@ class Autopilot:
             self._nav_noted = nav.mode
             self._nav_since = -1
             self.note(f"navigation: {NAV_MODE_TEXT.get(nav.mode, nav.mode)} (sigma {nav.sigma_h:.1f} m)")
+        if self.flight_log is not None:
+            self.flight_log.navigation(self, now_us)
 
     def _task_failsafe(self, now_us: int) -> None:
         self.failsafes.check(now_us)
@@ -274,6 +278,8 @@ class Autopilot:
             ctl.pitch_pid.reset(0.0, s.pitch)
             ctl.heading_pid.reset(0.0, s.yaw)
         ctl.mix(self.act.fin, af, ap, ah)
+        if self.flight_log is not None:
+            self.flight_log.attitude(self, now_us)
 
     def _task_thrust(self, now_us: int) -> None:
         t = self.targets
@@ -315,6 +321,8 @@ class Autopilot:
             a.pump_dir[i] = tank.pump_dir
             a.ff_open[i] = tank.ff_open
             a.valves[i] = tank.valves
+        if self.flight_log is not None:
+            self.flight_log.vbs_state(self, now_us)
 
     def _task_telemetry(self, now_us: int) -> None:
         if self.link is not None:
@@ -344,14 +352,26 @@ class Autopilot:
     def _task_heartbeat(self, now_us: int) -> None:
         self.hb_counter += 1
         self._send_heartbeat(self.faults, 100.0 * self.scheduler.load)
+        log = self.flight_log
+        if log is not None:
+            log.events(self, now_us)
+            log.performance(self, now_us)
 
     def _send_heartbeat(self, faults: int, load_pct: float) -> None:
         self.io.send_heartbeat(self.mode.number, 1 if self.armed else 0, self.failsafe, faults, load_pct,
                                self.hb_counter)
 
     # ------------------------------------------------------------------ loops
+    def attach_log(self, log: FlightLog) -> None:
+        """Write the flight log from now on: the bus's frames as they pass, each task's records."""
+        self.flight_log = log
+        self.io.on_rx = log.rx
+        self.io.on_tx = log.tx
+
     def tick(self, now_us: int) -> None:
         self.now_us = now_us
+        if self.flight_log is not None:
+            self.flight_log.t_us = now_us
         if self.link is not None:
             self.link.apply_pending()           # parameter sets land between ticks
         self.scheduler.run(now_us)

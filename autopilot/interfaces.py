@@ -20,6 +20,7 @@ if TYPE_CHECKING:
     from autopilot.busio import BusIO
     from autopilot.controllers import HydroplaneControl
     from autopilot.failsafe import Failsafes
+    from autopilot.flightlog import FlightLog
     from autopilot.gcs.link import GroundLink
     from autopilot.guidance import MissionItem, WaypointFollower
     from autopilot.modes import DepthHoldMode, MissionMode, Mode, SurfaceMode
@@ -101,6 +102,7 @@ class GroundHost(Commands, Protocol):
     """The ground link's view: what it shows, what it may command, the parameters it applies."""
 
     cfg: dict
+    flight_log: FlightLog | None
     sensors: Sensors
     act: Actuators
     ctl: HydroplaneControl

@@ -107,7 +107,8 @@ def run_one(scenario_path: str, out: Path, bus: str | None, group: ProcessGroup,
     # is a lost plant)
     ap = group.start(f"{name}.autopilot", [sys.executable, "-m", "sil.apnode", "--bus", ap_bus,
                                             "--end-with-plant", "--scenario", scenario_path, "--status-json",
-                                            str(status), *rt, *ap_rt, *ap_gcs, *(ap_extra or [])])
+                                            str(status), "--log", str(out / f"{name}.autopilot.bin"), *rt, *ap_rt,
+                                            *ap_gcs, *(ap_extra or [])])
     plant = group.start(f"{name}.plant", [sys.executable, "-m", "plant_sim", "node", "--bus", bus, "--scenario",
                                           scenario_path, "--record", str(csv), "--log", str(log), "--progress",
                                           str(prog), *rt, *pace])

@@ -129,6 +129,8 @@ class ParameterService:
                 continue
             self.stats["param_sets"] += 1
             self._params_dirty = True
+            if ap.flight_log is not None:
+                ap.flight_log.param(ap.now_us, prm.name, self.params.get(ap.cfg, prm))
             tr.reply(partial(self.send, prm))
 
     def save(self, force: bool = False) -> None:

@@ -62,3 +62,40 @@ def test_a_log_cut_mid_record_reads_to_its_last_whole_record(tmp_path):
         f.truncate(size - 5)
     _, msgs = _read(p)
     assert [x.TimeUS for x in msgs if x.get_type() == "DPTH"] == list(range(49))
+
+
+def test_the_autopilots_flight_log_holds_what_it_received_decided_and_sent(tmp_path):
+    from autopilot.core import Autopilot, load_config
+    from autopilot.flightlog import FlightLog
+    from autopilot.gcs.params import ParamTable
+    from sil.bench import _NullPort
+
+    cfg = load_config()
+    ap = Autopilot(cfg, _NullPort(), lockstep=True)
+    s = ap.sensors
+    s.mark_valid()
+    s.depth, s.u, s.t_depth, s.t_rx = 20.0, 1.5, 0, 0
+    log = FlightLog(tmp_path / "f.bin")
+    ap.attach_log(log)
+    log.start(ap, "test", "0" * 64, list(ParamTable().values(cfg).items()))
+    ap.hold_depth(25.0, 0.0, 1.5)
+    ap.io.handle(0x101, bytes(8), 0)                  # a frame received (NAV_DEPTH)
+    now = 0
+    for _ in range(300):                              # 3 s at 100 Hz
+        now += 10_000
+        ap.tick(now)
+    log.close()
+    _, msgs = _read(tmp_path / "f.bin")
+    by = {}
+    for m in msgs:
+        by.setdefault(m.get_type(), []).append(m)
+    assert len(by["PARM"]) == len(ParamTable())
+    assert by["VER"][0].Version == "test"
+    assert by["CANR"][0].Id == 0x101
+    ctun = by["CTUN"]
+    rate = next(t["rate_hz"] for t in cfg["tasks"] if t["name"] == "attitude")
+    assert abs(len(ctun) - 3 * rate) <= 1
+    assert ctun[-1].DSet == pytest.approx(ap.targets.depth, abs=1e-5) and ctun[-1].D == pytest.approx(20.0)
+    assert by["ACT"] and by["NAV"] and by["PM"] and by["CANT"]
+    assert any("mode depth" in m.Message for m in by["MSG"]) and by["MODE"][0].ModeNum == 1
+    assert log.dropped == 0

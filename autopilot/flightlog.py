@@ -1,0 +1,161 @@
+"""The autopilot's flight log: what it received, decided and sent, in ArduPilot's DataFlash format.
+
+Messages (units and multipliers in the log's FMTU records; ``mavlogdump.py --types NAME LOG.bin``):
+
+====  =====================================================================================
+VER   at start: the software version and the config's hash (SHA-256 of the merged config)
+PARM  at start, every parameter; again at every change
+CANR  every frame received from the bus (id, length, the data as a little-endian integer)
+CANT  every frame sent to the bus
+CTUN  at the attitude task's rate: depth, altitude, pitch, heading and speed, set point and measured
+ACT   at the attitude task's rate: the six plane commands and the thrust
+VBS   at the VBS task's rate: each tank's mass, set point, water, air and charge pressure, modes
+NAV   at the nav task's rate: the estimate, its sigma_h, the current, the filter's mode
+MODE  each mode change (ModeNum the autopilot's, Rsn a hash-free index into the reasons' text in MSG)
+MSG   notes, failsafes and mode reasons, as text
+PM    once a second per task: runs, average and largest time (us), overruns
+LOGS  once a second: the log's own records and dropped records (the ring full: never waiting)
+====  =====================================================================================
+
+Writing costs the tick a ``struct.pack_into`` per record into a preallocated ring; a thread writes
+the ring to the file (``autopilot/dflog.py``).
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+from autopilot.dflog import LogWriter
+from autopilot.modes import BY_NAME
+
+if TYPE_CHECKING:
+    from autopilot.core import Autopilot
+
+DEG = 180.0 / 3.141592653589793
+
+
+def next_log_path(directory: str | os.PathLike) -> Path:
+    """``DIR/NNNNNNNN.BIN``, one more than the highest there, and LASTLOG.TXT updated (ArduPilot's
+    naming, which ground stations' log lists expect)."""
+    d = Path(directory)
+    d.mkdir(parents=True, exist_ok=True)
+    nums = [int(p.stem) for p in d.glob("*.BIN") if p.stem.isdigit()]
+    n = max(nums, default=0) + 1
+    tmp = d / "LASTLOG.TXT.tmp"
+    tmp.write_text(f"{n}\n")
+    os.replace(tmp, d / "LASTLOG.TXT")
+    return d / f"{n:08d}.BIN"
+
+
+class FlightLog:
+    """The records of one autopilot run, written through a :class:`LogWriter`."""
+
+    def __init__(self, path: str | os.PathLike, ring_bytes: int = 1 << 20) -> None:
+        self.path = Path(path)
+        w = self.w = LogWriter(path, ring_bytes)
+        self.ver = w.define("VER", "QZZ", "TimeUS,Version,ConfigHash", "s--", "F--")
+        self.parm = w.define("PARM", "QNf", "TimeUS,Name,Value", "s--", "F--")
+        self.canr = w.define("CANR", "QIBQ", "TimeUS,Id,Len,Data", "s---", "F---")
+        self.cant = w.define("CANT", "QIBQ", "TimeUS,Id,Len,Data", "s---", "F---")
+        self.ctun = w.define("CTUN", "Qffffffffff", "TimeUS,DSet,D,ASet,Alt,PSet,P,HSet,H,SSet,S",
+                             "smmmmddddnn", "F0000000000")
+        self.act = w.define("ACT", "Qfffffff", "TimeUS,F0,F1,F2,F3,F4,F5,Thr", "sddddddN", "F0000000")
+        self.vbs = w.define("VBS", "QffffffffffBBBB",
+                            "TimeUS,MF,MA,SF,SA,WF,WA,PaF,PaA,PcF,PcA,WmF,WmA,AmF,AmA",
+                            "sKKKKllPPPP----", "F00000000000000")
+        self.nav = w.define("NAV", "QfffffB", "TimeUS,N,E,Sig,CN,CE,Mode", "smmmnn-", "F000000")
+        self.mode = w.define("MODE", "QMBB", "TimeUS,Mode,ModeNum,Rsn", "s---", "F---")
+        self.msg = w.define("MSG", "QZ", "TimeUS,Message", "s-", "F-")
+        self.pm = w.define("PM", "QNIffI", "TimeUS,Task,Runs,Avg,Max,Ovr", "s-----", "F-----")
+        self.logs = w.define("LOGS", "QQQ", "TimeUS,Records,Dropped", "s--", "F--")
+        self._notes_seen = 0
+        self._modes_seen = 0
+        self._reasons: dict[str, int] = {}
+        self.t_us = 0                         # the tick's time (the autopilot sets it): CANT's stamp
+
+    # ------------------------------------------------------------------ at start and on changes
+    def start(self, ap: Autopilot, version: str, config_hash: str, params: list[tuple[str, float]]) -> None:
+        w = self.w
+        w.write(self.ver, ap.now_us, version.encode()[:64], config_hash.encode()[:64])
+        for name, value in params:
+            self.param(ap.now_us, name, value)
+        self._notes_seen = ap.notes_total
+        self._modes_seen = ap.mode_changes
+
+    def param(self, t_us: int, name: str, value: float) -> None:
+        self.w.write(self.parm, t_us, name.encode()[:16], float(value))
+
+    # ------------------------------------------------------------------ the bus
+    def rx(self, t_us: int, frame_id: int, data: bytes | bytearray) -> None:
+        self.w.write(self.canr, t_us, frame_id, len(data), int.from_bytes(data[:8], "little"))
+
+    def tx(self, frame_id: int, data: bytes | bytearray) -> None:
+        self.w.write(self.cant, self.t_us, frame_id, len(data), int.from_bytes(data[:8], "little"))
+
+    # ------------------------------------------------------------------ the tasks
+    def attitude(self, ap: Autopilot, t_us: int) -> None:
+        s, t, a = ap.sensors, ap.targets, ap.act
+        w = self.w
+        w.write(self.ctun, t_us, t.depth, s.depth, ap.altitude_mode.altitude, s.altitude, t.pitch * DEG,
+                s.pitch * DEG, t.heading * DEG, s.yaw * DEG, t.speed, s.u)
+        f = a.fin
+        w.write(self.act, t_us, f[0] * DEG, f[1] * DEG, f[2] * DEG, f[3] * DEG, f[4] * DEG, f[5] * DEG, a.thrust)
+
+    def vbs_state(self, ap: Autopilot, t_us: int) -> None:
+        s = ap.sensors
+        tk = ap.vbs.tanks
+        if len(tk) < 2:
+            return
+        f, b = tk[0], tk[1]
+        self.w.write(self.vbs, t_us, f.mass, b.mass, f.mass_set, b.mass_set, s.tank_water[0] * 1e3,
+                     s.tank_water[1] * 1e3, s.tank_p_air[0], s.tank_p_air[1], s.tank_p_charge[0],
+                     s.tank_p_charge[1], f.water, b.water, f.air.state, b.air.state)
+
+    def navigation(self, ap: Autopilot, t_us: int) -> None:
+        n = ap.nav
+        x = n.x
+        self.w.write(self.nav, t_us, x[0], x[1], n.sigma_h, x[2], x[3], n.mode)
+
+    def events(self, ap: Autopilot, t_us: int) -> None:
+        """New notes and mode changes since the last call (the heartbeat task's rate is enough:
+        the rings keep 256)."""
+        w = self.w
+        new = ap.notes_total - self._notes_seen
+        if new > 0:
+            notes = ap.notes
+            for k in range(min(new, len(notes)), 0, -1):
+                t, text = notes[-k]
+                w.write(self.msg, t, text.encode()[:64])
+            self._notes_seen = ap.notes_total
+        new = ap.mode_changes - self._modes_seen
+        if new > 0:
+            ml = ap.mode_log
+            for k in range(min(new, len(ml)), 0, -1):
+                t, _old, name, reason = ml[-k]
+                rsn = self._reasons.setdefault(reason, len(self._reasons) & 0xFF)
+                num = BY_NAME[name]
+                w.write(self.mode, t, num, num, rsn)
+                w.write(self.msg, t, f"mode {name}: {reason}".encode()[:64])
+            self._modes_seen = ap.mode_changes
+
+    def performance(self, ap: Autopilot, t_us: int) -> None:
+        w = self.w
+        for task in ap.scheduler.tasks:
+            runs = task.runs
+            avg = task.t_sum_ns / runs * 1e-3 if runs else 0.0
+            w.write(self.pm, t_us, task.name.encode()[:16], runs & 0xFFFFFFFF, avg, task.t_max_ns * 1e-3,
+                    task.overruns & 0xFFFFFFFF)
+        w.write(self.logs, t_us, w.records, w.dropped)
+
+    def close(self) -> None:
+        self.w.close()
+
+    @property
+    def records(self) -> int:
+        return self.w.records
+
+    @property
+    def dropped(self) -> int:
+        return self.w.dropped
