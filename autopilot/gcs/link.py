@@ -14,6 +14,7 @@ the budgeted run and dispatches every message by its type to the one handler tha
     mission_service.py  the mission protocol and the mission's commands
     command_service.py  COMMAND_LONG/INT (arming, modes, set points) and SET_MODE
     nav_service.py      the estimator's health (ESTIMATOR_STATUS) and external fixes (GPS_INPUT)
+    log_service.py      the flight logs: list, download, erase (LOG_*)
     streams.py          the telemetry streams, requested messages, events as STATUSTEXT
 
 The autopilot is seen through ``autopilot.interfaces.GroundHost`` only. What it shows, how modes
@@ -28,6 +29,7 @@ import time
 from collections.abc import Callable
 
 from autopilot.gcs.command_service import CommandService
+from autopilot.gcs.log_service import LogService
 from autopilot.gcs.mission_service import MissionService
 from autopilot.gcs.nav_service import NavService
 from autopilot.gcs.param_service import ParameterService
@@ -58,12 +60,14 @@ class GroundLink:
         self.params = ParameterService(ap, tr, ml, params, param_file)
         self.mission = MissionService(ap, tr, ml)
         self.nav = NavService(ap, tr, self.stats)
+        self.logs = LogService(ap, tr, self.stats)
         self.telemetry = TelemetryStreams(ap, tr, self.mission, ml["rates_hz"], self.nav)
         self.commands = CommandService(ap, tr, self.mission, {**self.mission.commands(),
                                                               **self.telemetry.commands()})
         # one dispatch: a message's type -> the handler of the service it belongs to
         self.handlers: dict[str, Callable[[MavMsg], None]] = {
             **self.params.messages(), **self.mission.messages(), **self.commands.messages(), **self.nav.messages(),
+            **self.logs.messages(),
             "FILE_TRANSFER_PROTOCOL": self._ftp}
 
     @property
@@ -130,6 +134,7 @@ class GroundLink:
             budget -= 1
         budget = self.params.send_list(budget)
         budget = self.telemetry.send(now_us, budget)
+        budget = self.logs.send(budget)             # a log download: what the streams left
         tr.spent(allowed - budget)
 
     def apply_pending(self) -> None:

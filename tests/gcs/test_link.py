@@ -595,3 +595,60 @@ def test_gps_input_from_a_station_not_allowed_is_refused(session, tmp_path):
     s.run(0.5)
     assert s.link.stats["gps_input"] == 0 and s.link.stats["gps_input_refused"] == 1
     assert s.ap.nav.fixes_taken == 0
+
+
+# ------------------------------------------------------------------ flight logs
+def _logging_session(session, tmp_path, **kw):
+    from autopilot.flightlog import FlightLog, next_log_path
+    s = session(**kw)
+    log = FlightLog(next_log_path(tmp_path / "logs"))
+    s.ap.attach_log(log)
+    log.start(s.ap, "test", "0" * 64, list(ParamTable().values(s.ap.cfg).items()))
+    return s, log
+
+
+def test_a_flight_log_is_listed_and_downloaded_while_the_vehicle_flies(session, tmp_path):
+    (tmp_path / "logs").mkdir()
+    (tmp_path / "logs" / "00000007.BIN").write_bytes(b"\xa3\x95" + bytes(300))     # an older log
+    s, log = _logging_session(session, tmp_path)                                     # this one: 8
+    s.run(2.0)
+    s.inbox.clear()
+    s.gcs.mav.log_request_list_send(1, 1, 0, 0xFFFF)
+    s.run(0.5)
+    entries = sorted(s.take("LOG_ENTRY"), key=lambda m: m.id)
+    assert [e.id for e in entries] == [7, 8] and all(e.num_logs == 2 and e.last_log_num == 8 for e in entries)
+    assert entries[0].size == 302
+    # the log being written: fetched whole as of the request, in 90-byte LOG_DATA, while it flies
+    size = entries[1].size
+    s.gcs.mav.log_request_data_send(1, 1, 8, 0, 0xFFFFFFFF)
+    got, t = {}, 0.0
+    while t < 600.0:
+        s.run(0.5)
+        t += 0.5
+        for m in s.take("LOG_DATA"):
+            got[m.ofs] = bytes(m.data[:m.count])
+        if got and max(got) + len(got[max(got)]) >= size and any(len(v) < 90 for v in got.values()):
+            break
+    data = b"".join(got[k] for k in sorted(got))
+    assert len(data) >= size
+    with open(log.path, "rb") as f:
+        assert data == f.read(len(data))                    # byte for byte the file's
+    assert s.ap.scheduler.tasks and all(t.overruns == 0 for t in s.ap.scheduler.tasks if t.name != "telemetry")
+    # erased: every log but the one being written
+    s.gcs.mav.log_erase_send(1, 1)
+    s.run(0.5)
+    assert not (tmp_path / "logs" / "00000007.BIN").exists() and log.path.exists()
+    log.close()
+
+
+def test_only_an_allowed_station_may_list_fetch_or_erase_logs(session, tmp_path):
+    s, log = _logging_session(session, tmp_path, gcs_sysid=77)
+    s.run(1.0)
+    s.inbox.clear()
+    s.gcs.mav.log_request_list_send(1, 1, 0, 0xFFFF)
+    s.gcs.mav.log_request_data_send(1, 1, 1, 0, 0xFFFFFFFF)
+    s.gcs.mav.log_erase_send(1, 1)
+    s.run(1.0)
+    assert not s.take("LOG_ENTRY") and not s.take("LOG_DATA") and log.path.exists()
+    assert s.link.stats["denied_sysid"] >= 3
+    log.close()
