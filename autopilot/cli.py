@@ -234,9 +234,11 @@ def _open_log(args: argparse.Namespace, ap: Autopilot, cfg: dict, table: ParamTa
     from autopilot.flightlog import FlightLog, next_log_path
     from autopilot.gcs.params import ParamTable
 
+    lc = cfg["log"]
     try:
-        path = args.log or next_log_path(args.log_dir)
-        flog = FlightLog(path)
+        path = args.log or next_log_path(args.log_dir, lc["max_files"])
+        flog = FlightLog(path, lc["ring_kb"] * 1024, directory=None if args.log else args.log_dir,
+                         max_file_bytes=lc["max_file_mb"] << 20, max_files=lc["max_files"])
     except OSError as exc:
         raise ConfigError("command line", "--log" if args.log else "--log-dir",
                           f"cannot write the flight log: {exc.strerror or exc}") from None

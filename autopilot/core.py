@@ -164,11 +164,16 @@ class Autopilot:
             if not armed:
                 self.failsafes.reset()
                 self.act.drop_weight = 0
+            elif self.flight_log is not None:
+                self.flight_log.rotate(self, f"armed ({reason})")   # a new log at each arming
 
     def configure(self, cfg: dict) -> None:
         """Take a new validated config (a parameter set) between ticks, keeping every loop's state.
 
         Raises ValueError if a controller refuses the numbers; the caller restores the old config."""
+        if self.flight_log is not None:        # LOG_FILE_MB, LOG_MAX_FILES take effect at once
+            self.flight_log.max_file_bytes = cfg["log"]["max_file_mb"] << 20
+            self.flight_log.max_files = cfg["log"]["max_files"]
         L = cfg["vehicle_length"]
         wp = cfg["waypoints"]
         r0, r1 = wp["hit_radius_lengths"] * L, wp["close_radius_lengths"] * L

@@ -19,7 +19,7 @@ import os
 import struct
 import threading
 from array import array
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
 
 HEAD1, HEAD2 = 0xA3, 0x95
@@ -72,6 +72,11 @@ class LogWriter:
         self._wake = threading.Event()
         self._stop = False
         self.write_error: OSError | None = None
+        self._header = b""                        # the format records, written again at each new file
+        self._rot_at = -1                         # ring position where the next file begins (-1: none)
+        self._rot_path: Callable[[], Path] | None = None
+        self.file_bytes = array("q", [0])          # bytes in the present file
+        self.rotations = 0
         self._fmt = Message(FMT_TYPE, "FMT", "BBnNZ", "Type,Length,Name,Format,Columns", "-----", "-----")
         self._thread = threading.Thread(target=self._drain, name="dflog", daemon=True)
         f = self._fmt                                # FMT's own FMT first, as AP_Logger writes it
@@ -102,6 +107,21 @@ class LogWriter:
         if hasattr(self, "_fmtu"):
             self._write_fmtu(m)
         return m
+
+    def seal_header(self) -> None:
+        """The records written so far (FMT, UNIT, MULT, FMTU of every message) are the header each
+        new file of a rotation starts with. Call once every message is defined."""
+        self._header = bytes(self._ring[:self._ix[0]])
+
+    def rotate(self, next_path: Callable[[], Path]) -> bool:
+        """From the next record on, a new file: the thread finishes this one up to here, opens
+        ``next_path()``, writes the header, goes on. False if a rotation is still under way."""
+        if self._rot_at >= 0 or not self._header:
+            return False
+        self._rot_path = next_path
+        self._rot_at = self._ix[0]
+        self._wake.set()
+        return True
 
     def _write_fmtu(self, m: Message) -> None:
         self.write(self._fmtu, 0, m.type, m.units.encode(), m.mults.encode())
@@ -145,18 +165,41 @@ class LogWriter:
 
     def _flush_ring(self) -> None:
         ix, size, mv = self._ix, self._size, self._mv
-        head, tail = ix[0], ix[1]
-        while tail < head and self.write_error is None:
-            t = tail % size
-            end = min(size, t + (head - tail))
-            try:
-                done = os.write(self.fd, mv[t:end])
-            except OSError as exc:           # a full or failed disk: stop writing, keep counting
-                self.write_error = exc
+        while self.write_error is None:
+            head, tail = ix[0], ix[1]
+            rot = self._rot_at
+            stop = rot if 0 <= rot < head else head
+            while tail < stop and self.write_error is None:
+                t = tail % size
+                end = min(size, t + (stop - tail))
+                try:
+                    done = os.write(self.fd, mv[t:end])
+                except OSError as exc:           # a full or failed disk: stop writing, keep counting
+                    self.write_error = exc
+                    return
+                tail += done
+                ix[1] = tail
+                self.counts[2] += done
+                self.file_bytes[0] += done
+            if rot < 0 or tail < rot:
                 return
-            tail += done
-            ix[1] = tail
-            self.counts[2] += done
+            self._next_file()
+
+    def _next_file(self) -> None:
+        """In the thread: close this file, open the next, write the header."""
+        try:
+            os.fsync(self.fd)
+            os.close(self.fd)
+            assert self._rot_path is not None
+            self.path = self._rot_path()
+            self.fd = os.open(self.path, os.O_WRONLY | os.O_CREAT | os.O_TRUNC, 0o644)
+            os.write(self.fd, self._header)
+            self.file_bytes[0] = len(self._header)
+            self.rotations += 1
+        except OSError as exc:
+            self.write_error = exc
+        self._rot_path = None
+        self._rot_at = -1
 
     def close(self) -> None:
         """Drain what is in the ring, then close the file (at exit, after the last tick)."""

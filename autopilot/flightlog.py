@@ -36,13 +36,20 @@ if TYPE_CHECKING:
 DEG = 180.0 / 3.141592653589793
 
 
-def next_log_path(directory: str | os.PathLike) -> Path:
+def next_log_path(directory: str | os.PathLike, keep: int = 0) -> Path:
     """``DIR/NNNNNNNN.BIN``, one more than the highest there, and LASTLOG.TXT updated (ArduPilot's
-    naming, which ground stations' log lists expect)."""
+    naming, which ground stations' log lists expect); with ``keep`` > 0 the oldest are removed so
+    that ``keep`` remain with the new one."""
     d = Path(directory)
     d.mkdir(parents=True, exist_ok=True)
-    nums = [int(p.stem) for p in d.glob("*.BIN") if p.stem.isdigit()]
-    n = max(nums, default=0) + 1
+    nums = sorted(int(p.stem) for p in d.glob("*.BIN") if p.stem.isdigit())
+    n = (nums[-1] if nums else 0) + 1
+    if keep > 0:
+        for old in nums[:max(0, len(nums) - (keep - 1))]:
+            try:
+                (d / f"{old:08d}.BIN").unlink()
+            except OSError:
+                pass
     tmp = d / "LASTLOG.TXT.tmp"
     tmp.write_text(f"{n}\n")
     os.replace(tmp, d / "LASTLOG.TXT")
@@ -52,8 +59,13 @@ def next_log_path(directory: str | os.PathLike) -> Path:
 class FlightLog:
     """The records of one autopilot run, written through a :class:`LogWriter`."""
 
-    def __init__(self, path: str | os.PathLike, ring_bytes: int = 1 << 20) -> None:
-        self.path = Path(path)
+    def __init__(self, path: str | os.PathLike, ring_bytes: int = 1 << 20, directory: str | os.PathLike | None = None,
+                 max_file_bytes: int = 0, max_files: int = 0) -> None:
+        """``directory``: the log rotates there (a new NNNNNNNN.BIN at each arming and beyond
+        ``max_file_bytes``, keeping ``max_files``); without it, one file."""
+        self.directory = Path(directory) if directory is not None else None
+        self.max_file_bytes = max_file_bytes
+        self.max_files = max_files
         w = self.w = LogWriter(path, ring_bytes)
         self.ver = w.define("VER", "QZZ", "TimeUS,Version,ConfigHash", "s--", "F--")
         self.parm = w.define("PARM", "QNf", "TimeUS,Name,Value", "s--", "F--")
@@ -70,13 +82,36 @@ class FlightLog:
         self.msg = w.define("MSG", "QZ", "TimeUS,Message", "s-", "F-")
         self.pm = w.define("PM", "QNIffI", "TimeUS,Task,Runs,Avg,Max,Ovr", "s-----", "F-----")
         self.logs = w.define("LOGS", "QQQ", "TimeUS,Records,Dropped", "s--", "F--")
+        w.seal_header()
+        self._start: tuple[str, str, list[tuple[str, float]]] | None = None
         self._notes_seen = 0
         self._modes_seen = 0
         self._reasons: dict[str, int] = {}
         self.t_us = 0                         # the tick's time (the autopilot sets it): CANT's stamp
 
     # ------------------------------------------------------------------ at start and on changes
+    @property
+    def path(self) -> Path:
+        """The file being written."""
+        return self.w.path
+
+    def rotate(self, ap: Autopilot, reason: str) -> bool:
+        """A new file from here on (``--log-dir`` only), starting as a log does: VER, the parameters
+        as they are now. The thread makes the switch: nothing here waits on the disk."""
+        if self.directory is None or self._start is None:
+            return False
+        d, keep = self.directory, self.max_files
+        if not self.w.rotate(lambda: next_log_path(d, keep)):
+            return False
+        version, digest, _ = self._start
+        from autopilot.gcs.params import ParamTable
+
+        self.start(ap, version, digest, list(ParamTable().values(ap.cfg).items()))
+        self.w.write(self.msg, ap.now_us, f"new log: {reason}".encode()[:64])
+        return True
+
     def start(self, ap: Autopilot, version: str, config_hash: str, params: list[tuple[str, float]]) -> None:
+        self._start = (version, config_hash, [])
         w = self.w
         w.write(self.ver, ap.now_us, version.encode()[:64], config_hash.encode()[:64])
         for name, value in params:
@@ -148,6 +183,8 @@ class FlightLog:
             w.write(self.pm, t_us, task.name.encode()[:16], runs & 0xFFFFFFFF, avg, task.t_max_ns * 1e-3,
                     task.overruns & 0xFFFFFFFF)
         w.write(self.logs, t_us, w.records, w.dropped)
+        if self.max_file_bytes and w.file_bytes[0] > self.max_file_bytes:
+            self.rotate(ap, f"beyond {self.max_file_bytes >> 20} MiB")
 
     def close(self) -> None:
         self.w.close()

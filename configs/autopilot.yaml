@@ -225,6 +225,10 @@ failsafe:
     enabled: false              # the vehicle carries a drop weight (vehicle.yaml payload 'drop_weight')
     no_ascent_s: 60.0           # surfacing in a failsafe and risen less than min_ascent_m in this long:
     min_ascent_m: 2.0           #   release it (the last resort)
+log:                            # the flight log (autopilot/flightlog.py; --log-dir DIR rotates there)
+  max_file_mb: 256              # a new file beyond this size (and at each arming)
+  max_files: 50                 # the oldest removed beyond this many
+  ring_kb: 1024                 # the buffer between the tick and the writer thread: a full one drops records
 mavlink:
   # The ground link (MAVLink 2, autopilot/gcs/). "none" turns it off; `autopilot run --gcs` overrides.
   endpoint: "udpout:127.0.0.1:14550"   # QGroundControl and MAVProxy listen here; serial: /dev/ttyS0,57600

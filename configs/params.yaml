@@ -42,6 +42,8 @@ parameters:
   NAV_CUR_WALK: navigation.current_walk
   NAV_FIX_GATE: navigation.fix_gate
   NAV_DRIFT: navigation.drift_fraction
+  LOG_FILE_MB: log.max_file_mb
+  LOG_MAX_FILES: log.max_files
   NAV_NOLOCK_SIG: navigation.no_lock_sigma_mps
   ALT_FLOOR_M: altitude.floor_m
   ALT_FLOOR_PITCH: altitude.floor_pitch_deg
@@ -183,6 +185,7 @@ parameters:
   SR_EST_STATUS: mavlink.rates_hz.estimator_status
 # Keys of autopilot.yaml that are not parameters, and why: structure fixed at start, not a tuning.
 not_parameters:
+  log.ring_kb: "the log's buffer is allocated at start"
   tick_hz: "the executive's base rate: the task table is built from it at start"
   tasks: "the static task table (rates, budgets, priorities) is fixed at start"
   navigation.start_north_m: "the launch point: the estimate starts there, at start"

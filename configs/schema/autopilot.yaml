@@ -208,6 +208,10 @@ failsafe:
     enabled: {type: bool, doc: "The vehicle carries a drop weight the failsafe may release"}
     no_ascent_s: {type: float, unit: s, min: 1.0, max: 3600.0, doc: "Surfacing in a failsafe and not rising for this long: release"}
     min_ascent_m: {type: float, unit: m, min: 0.0, max: 100.0, doc: "Rising less than this counts as not rising"}
+log:
+  max_file_mb: {type: int, unit: MiB, min: 1, max: 65536, doc: "The flight log starts a new file beyond this size (and at each arming), with --log-dir"}
+  max_files: {type: int, min: 1, max: 100000, doc: "The oldest flight logs are removed beyond this many, with --log-dir"}
+  ring_kb: {type: int, unit: KiB, min: 16, max: 1048576, doc: "The buffer between the tick and the log's writer thread; a full one drops records (counted)"}
 mavlink:
   endpoint: {type: str, doc: "pymavlink connection string (udpout:HOST:PORT, udpin:HOST:PORT, tcp:HOST:PORT, /dev/ttyX,BAUD) or none"}
   system_id: {type: int, min: 1, max: 255, doc: "MAVLink system id of the vehicle"}

@@ -99,3 +99,62 @@ def test_the_autopilots_flight_log_holds_what_it_received_decided_and_sent(tmp_p
     assert by["ACT"] and by["NAV"] and by["PM"] and by["CANT"]
     assert any("mode depth" in m.Message for m in by["MSG"]) and by["MODE"][0].ModeNum == 1
     assert log.dropped == 0
+
+
+def test_a_new_log_at_each_arming_and_beyond_its_size_each_readable_alone(tmp_path):
+    from autopilot.core import Autopilot, load_config
+    from autopilot.flightlog import FlightLog, next_log_path
+    from autopilot.gcs.params import ParamTable
+    from sil.bench import _NullPort
+
+    cfg = load_config()
+    ap = Autopilot(cfg, _NullPort(), lockstep=True)
+    ap.sensors.mark_valid()
+    d = tmp_path / "logs"
+    log = FlightLog(next_log_path(d), directory=d, max_file_bytes=100_000, max_files=3)
+    ap.attach_log(log)
+    log.start(ap, "test", "0" * 64, list(ParamTable().values(cfg).items()))
+    now = 0
+
+    def run(n):
+        nonlocal now
+        for _ in range(n):
+            now += 10_000
+            ap.tick(now)
+
+    run(50)
+    ap.arm(False, "test")
+    run(50)
+    ap.arm(True, "test")                      # a new log
+    run(50)
+    _wait_rotated(log, 1)
+    for _ in range(20):                       # 20 s, a second at a time, each drained to its file as
+        run(100)                              # it would be in real time: beyond 100 kB, a new file
+        _wait_drained(log)
+    log.close()
+    files = sorted(p.name for p in d.glob("*.BIN"))
+    assert log.w.rotations >= 3 and len(files) == 3           # the oldest removed: 3 kept
+    assert (d / "LASTLOG.TXT").read_text().strip() == str(int(files[-1][:8]))
+    for f in files:                            # each file starts with the formats, then VER and PARM
+        _, msgs = _read(d / f)
+        names = [m.get_type() for m in msgs]
+        assert names.count("VER") == 1 and names.count("PARM") == len(ParamTable()), f
+        assert "CTUN" in names or f == files[-1]
+
+
+def _wait_drained(log):
+    import time
+    t0 = time.monotonic()
+    w = log.w
+    while w._ix[1] < w._ix[0] or w._rot_at >= 0:
+        w._wake.set()
+        assert time.monotonic() - t0 < 30.0, "the writer thread did not drain"
+        time.sleep(0.005)
+
+
+def _wait_rotated(log, n):
+    import time
+    t0 = time.monotonic()
+    while log.w.rotations < n:                 # the writer thread makes the switch
+        assert time.monotonic() - t0 < 30.0, "the writer thread did not rotate"
+        time.sleep(0.01)
