@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import gc
 import itertools
+import os
 import statistics
 import sys
 import time
@@ -53,7 +54,10 @@ class _NullPort:
 _sinks: list = []
 
 
-def _ticking_autopilot(link: bool = False) -> object:
+_logs: list = []             # flight logs of the bench's autopilots, closed at exit
+
+
+def _ticking_autopilot(link: bool = False, log: bool = False) -> object:
     from autopilot.core import Autopilot, load_config
 
     # the VBS task in the table and working (the thesis' coupled controller, regen air)
@@ -76,11 +80,37 @@ def _ticking_autopilot(link: bool = False) -> object:
         # the link's wall clock is the ticks' (1 s apart here): its bandwidth limit refills in
         # step, so the send cap is reached every tick as on a link with room to spare
         ap.link = GroundLink(ap, f"udpout:127.0.0.1:{sink.getsockname()[1]}", wall_ns=lambda: ap.now_us * 1000)
+    if log:
+        # the flight log to a temporary file, its writer thread draining it as on a vehicle
+        import atexit
+        import tempfile
+
+        from autopilot.flightlog import FlightLog
+        from autopilot.gcs.params import ParamTable
+
+        fd, path = tempfile.mkstemp(suffix=".bin", prefix="bench-")
+        os.close(fd)
+        flog = FlightLog(path)
+        ap.attach_log(flog)
+        flog.start(ap, "bench", "0" * 64, list(ParamTable().values(ap.cfg).items()))
+        _logs.append((flog, path))
+        if len(_logs) == 1:
+            atexit.register(_close_logs)
     return ap
 
 
-def tick_times(n: int = 5000, link: bool = False, stats: dict | None = None) -> dict:
-    ap = _ticking_autopilot(link)
+def _close_logs() -> None:
+    while _logs:
+        flog, path = _logs.pop()
+        flog.close()
+        try:
+            os.unlink(path)
+        except OSError:
+            pass
+
+
+def tick_times(n: int = 5000, link: bool = False, stats: dict | None = None, log: bool = False) -> dict:
+    ap = _ticking_autopilot(link, log)
     now = 0
     for _ in range(200):
         now += 1_000_000
@@ -98,12 +128,13 @@ def tick_times(n: int = 5000, link: bool = False, stats: dict | None = None) -> 
     return {"median": round(statistics.median(times) / 1000.0, 2), "p99": round(times[int(0.99 * (n - 1))] / 1000.0, 2)}
 
 
-def alloc_windows(n: int = 10_000, link: bool = False, windows: int = 2) -> list[tuple[int, list[str]]]:
+def alloc_windows(n: int = 10_000, link: bool = False, windows: int = 2,
+                  log: bool = False) -> list[tuple[int, list[str]]]:
     """Blocks left by files in autopilot/ over each of ``windows`` successive windows of ``n`` ticks
     (every task due), and where they were made (file:line, for a report). Traced from before the
     warm-up, so values replaced during a window were traced when made."""
     tracemalloc.start(1)
-    ap = _ticking_autopilot(link)
+    ap = _ticking_autopilot(link, log)
     # the tasks are timed on a clock that advances 1 us a reading, not on the wall clock: what is
     # counted here is allocation, and on a loaded machine real overruns pushed the overrun counters
     # past CPython's cached small ints (256), each crossing counted as a block (CI saw 1; 2-4 with
@@ -228,7 +259,12 @@ def run(sim_s: float = 600.0) -> dict:
     st: dict = {}
     tick = tick_times(stats=st)
     tasks = {k: {"avg": round(v["avg_us"], 1), "p99": round(v["p99_us"], 1)} for k, v in st.items()}
-    return {"tick_us": tick, "tasks_us": tasks, "bus_rtt_us": bus_rtt(),
+    st_log: dict = {}
+    tick_log = tick_times(stats=st_log, log=True)
+    tasks_log = {k: {"avg": round(v["avg_us"], 1), "p99": round(v["p99_us"], 1)} for k, v in st_log.items()}
+    with_log = {"tick_us": tick_log, "tasks_us": tasks_log,
+                "alloc_blocks_per_10k_ticks": alloc_windows(10 * 1024, log=True, windows=2)[1][0]}
+    return {"tick_us": tick, "tasks_us": tasks, "with_flight_log": with_log, "bus_rtt_us": bus_rtt(),
             "rt_factor_inprocess": round(rt_inprocess(sim_s), 1), "rt_factor_bus": round(rt_bus(sim_s), 1),
             "alloc_blocks_per_10k_ticks": alloc_blocks(), "sim_s": sim_s, "with_ground_link": link_figures()}
 

@@ -18,6 +18,11 @@ def cmd_bench(args: argparse.Namespace) -> int:
     print(f"autopilot tick, every task due: median {tick['median']:.1f} us, p99 {tick['p99']:.1f} us")
     print("  its tasks, avg/p99 (us): " + ", ".join(f"{k} {v['avg']:.1f}/{v['p99']:.1f}"
                                                     for k, v in res["tasks_us"].items()))
+    fl = res["with_flight_log"]
+    print(f"with the flight log writing (a file, its writer thread): tick median {fl['tick_us']['median']:.1f} us, "
+          f"p99 {fl['tick_us']['p99']:.1f} us; blocks left after 10 240 ticks {fl['alloc_blocks_per_10k_ticks']}")
+    print("  its tasks, avg/p99 (us): " + ", ".join(f"{k} {v['avg']:.1f}/{v['p99']:.1f}"
+                                                    for k, v in fl["tasks_us"].items()))
     print(f"bus round trip (software bus, two processes): median {res['bus_rtt_us']['median']:.0f} us, "
           f"p99 {res['bus_rtt_us']['p99']:.0f} us")
     print(f"closed loop, {args.sim_s:.0f} s simulated: {res['rt_factor_inprocess']:.0f}x real time in one process, "

@@ -19,8 +19,8 @@ import pytest
 from sil.bench import alloc_windows
 
 
-def _steady(link: bool) -> None:
-    (first, where1), (second, where2) = alloc_windows(10 * 1024, link=link)
+def _steady(link: bool, log: bool = False) -> None:
+    (first, where1), (second, where2) = alloc_windows(10 * 1024, link=link, log=log)
     if first:
         print(f"one-off blocks in the first window: {first} at {where1}")
     assert second == 0, f"blocks left per 10 000 ticks: {second} at {where2} (first window {first} at {where1})"
@@ -36,3 +36,9 @@ def test_no_net_allocation_in_10k_ticks():
 def test_no_net_allocation_with_the_ground_link_streaming():
     """The link's encoding is pymavlink's; what autopilot/gcs keeps between ticks is bounded."""
     _steady(link=True)
+
+
+@pytest.mark.slow
+def test_no_net_allocation_with_the_flight_log_writing():
+    """Every task's records packed into the log's ring, its thread writing them to a file."""
+    _steady(link=False, log=True)
