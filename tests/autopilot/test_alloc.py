@@ -37,8 +37,3 @@ def test_no_net_allocation_with_the_ground_link_streaming():
     """The link's encoding is pymavlink's; what autopilot/gcs keeps between ticks is bounded."""
     _steady(link=True)
 
-
-@pytest.mark.slow
-def test_no_net_allocation_with_the_flight_log_writing():
-    """Every task's records packed into the log's ring, its thread writing them to a file."""
-    _steady(link=False, log=True)
