@@ -328,6 +328,11 @@ def build_parser() -> argparse.ArgumentParser:
     pm.add_argument("--markdown", action="store_true", help="the documented table (docs/parameters.md)")
     pm.add_argument("--config", default=None)
     pm.set_defaults(func=cmd_params)
+    rp = sub.add_parser("replay", help="replay a flight log into the autopilot and compare its outputs to the bit")
+    from autopilot import replay
+
+    replay.add_arguments(rp)
+    rp.set_defaults(func=replay.cmd_replay)
     c = sub.add_parser("check-config", help="validate the autopilot config and build the task table")
     c.add_argument("--config", default=None)
     c.set_defaults(func=cmd_check_config)

@@ -6,11 +6,12 @@ events (mode changes, notes) go to bounded rings.
 
 from __future__ import annotations
 
+import functools
 import time
 from array import array
 from collections import deque
 from collections.abc import Callable
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any, TypeVar, cast
 
 import configs
 from autopilot import modes as M
@@ -36,6 +37,55 @@ NAV_MODE_HOLD_US = 2_000_000   # the navigation's mode is reported once it has h
 NAV_MODE_TEXT = {0: "no DVL lock of any kind: drifting with the current estimate", 1: "bottom lock",
                  2: "bottom lock lost: water track and the current estimate"}
 COAST_THRUST_N = 0.5    # a thrust command at or below this is nothing left for speed control to take away
+# when a command comes from outside the tasks (the flight log's CMD phase; autopilot/flightlog.py):
+# between ticks (command line, harness), parameter sets before a tick's tasks, the ground link in
+# the telemetry task; INSIDE: from the tasks themselves (failsafes, modes), not journaled
+BETWEEN, PENDING, LINK, INSIDE = 0, 1, 2, -1
+
+
+_F = TypeVar("_F", bound=Callable[..., Any])
+
+
+def journaled(fn: _F) -> _F:
+    """A command that the flight log journals (CMD) when it comes from outside the tasks, so that a
+    replay gives it again at the same point; a command it gives in turn is not journaled twice."""
+    name = fn.__name__
+
+    @functools.wraps(fn)
+    def command(self: Autopilot, *args: object, **kwargs: object) -> object:
+        phase = self._cmd_phase
+        if phase == INSIDE:
+            return fn(self, *args, **kwargs)
+        if self.flight_log is not None:
+            self.flight_log.command(self.now_us, phase, name, (_plain(args), _plain(kwargs)))
+        self._cmd_phase = INSIDE
+        try:
+            return fn(self, *args, **kwargs)
+        finally:
+            self._cmd_phase = phase
+    return cast(_F, command)
+
+
+def _plain(x: object) -> object:
+    """A command's arguments as JSON takes them (mission items as their fields)."""
+    if isinstance(x, MissionItem):
+        return {"__item__": [x.north, x.east, x.kind, x.value, x.speed]}
+    if isinstance(x, (list, tuple)):
+        return [_plain(v) for v in x]
+    if isinstance(x, dict):
+        return {k: _plain(v) for k, v in x.items()}
+    return x
+
+
+def unplain(x: object) -> object:
+    """The inverse of _plain (a replay's arguments)."""
+    if isinstance(x, dict):
+        if "__item__" in x:
+            return MissionItem(*x["__item__"])
+        return {k: unplain(v) for k, v in x.items()}
+    if isinstance(x, list):
+        return [unplain(v) for v in x]
+    return x
 
 
 def load_config(path: str | None = None, overrides: dict | None = None, source: str | None = None) -> dict:
@@ -80,6 +130,7 @@ class Autopilot:
         self.answered_step = -1      # lockstep: the last step ticked and answered with AP_SYNC
         self.stale_syncs = 0         # lockstep: PLANT_TIMEs of a step already answered (re-sent or stale)
         self._pending_mode: tuple[int, str] | None = None
+        self._cmd_phase = BETWEEN       # where a command comes from (the flight log's CMD phase)
         self.armed = bool(cfg["start_armed"])
         self.failsafe = 0
         self.faults = 0
@@ -130,6 +181,7 @@ class Autopilot:
         self._aft2_idx = tuple(fins["aft_2"])
 
     # ------------------------------------------------------------------ modes and events
+    @journaled
     def set_mode(self, number: int, reason: str) -> bool:
         new = self.modes[number]
         why_not = new.can_enter()
@@ -148,6 +200,7 @@ class Autopilot:
         """Change mode after the running mode's step (safe to call from inside a mode)."""
         self._pending_mode = (number, reason)
 
+    @journaled
     def note(self, text: str) -> None:
         self.notes.append((self.now_us, text))
         self.notes_total += 1
@@ -156,6 +209,7 @@ class Autopilot:
         self.items_reached.append((self.now_us, index))
         self.items_reached_total += 1
 
+    @journaled
     def arm(self, armed: bool, reason: str) -> None:
         """Armed: the actuators follow the mode. Disarmed: thrust off, planes neutral, VBS holding."""
         if armed != self.armed:
@@ -207,16 +261,19 @@ class Autopilot:
         m.speed = self.cfg["cruise_speed"] if speed is None else speed
         return self.mode is m or self.set_mode(m.number, reason)
 
+    @journaled
     def hold_depth(self, depth: float, heading: float | None = None, speed: float | None = None,
                    reason: str = "command", pitch: float = 0.0, use_planes: bool = True) -> bool:
         self.depth_mode.depth = depth
         return self._hold(self.depth_mode, heading, speed, pitch, use_planes, reason)
 
+    @journaled
     def hold_altitude(self, altitude: float, heading: float | None = None, speed: float | None = None,
                       reason: str = "command", pitch: float = 0.0, use_planes: bool = True) -> bool:
         self.altitude_mode.altitude = altitude
         return self._hold(self.altitude_mode, heading, speed, pitch, use_planes, reason)
 
+    @journaled
     def manual(self, speed: float, pitch: float = 0.0, heading: float | None = None, fore: float = 0.0,
                reason: str = "command") -> bool:
         m = self.manual_mode
@@ -225,10 +282,36 @@ class Autopilot:
         m.heading = self.sensors.yaw if heading is None else heading
         return self.mode is m or self.set_mode(M.MANUAL, reason)
 
+    @journaled
     def start_mission(self, items: list[MissionItem], reason: str = "command") -> bool:
         self.mission_items = list(items)
         self.waypoints.load(items)
         return self.set_mode(M.MISSION, reason)
+
+    @journaled
+    def set_mission_index(self, index: int) -> None:
+        """Go on from mission item ``index`` (MISSION_SET_CURRENT)."""
+        self.waypoints.set_index(index)
+
+    @journaled
+    def set_speed(self, speed: float) -> bool:
+        """The running mode's speed set point (MAV_CMD_DO_CHANGE_SPEED); False if it has none."""
+        mode = self.mode
+        if not hasattr(mode, "speed") or mode.number == M.SURFACE:
+            return False
+        mode.speed = speed
+        return True
+
+    @journaled
+    def external_fix(self, lat_deg: float, lon_deg: float, sigma_m: float, age_us: int, source: int) -> bool:
+        """A position fix from the ground link (GPS_INPUT), taken now; False if the filter's gate refused it."""
+        return self.nav.external_fix(lat_deg, lon_deg, sigma_m, age_us, source, self.now_us)
+
+    def journal(self, name: str, *args: object) -> None:
+        """A change given from outside that is not a command method (a parameter set): the flight
+        log's CMD, for a replay to make again."""
+        if self._cmd_phase != INSIDE and self.flight_log is not None:
+            self.flight_log.command(self.now_us, self._cmd_phase, name, (_plain(args), {}))
 
     # ------------------------------------------------------------------ tasks
     def _task_nav(self, now_us: int) -> None:
@@ -245,8 +328,6 @@ class Autopilot:
             self._nav_noted = nav.mode
             self._nav_since = -1
             self.note(f"navigation: {NAV_MODE_TEXT.get(nav.mode, nav.mode)} (sigma {nav.sigma_h:.1f} m)")
-        if self.flight_log is not None:
-            self.flight_log.navigation(self, now_us)
 
     def _task_failsafe(self, now_us: int) -> None:
         self.failsafes.check(now_us)
@@ -283,8 +364,6 @@ class Autopilot:
             ctl.pitch_pid.reset(0.0, s.pitch)
             ctl.heading_pid.reset(0.0, s.yaw)
         ctl.mix(self.act.fin, af, ap, ah)
-        if self.flight_log is not None:
-            self.flight_log.attitude(self, now_us)
 
     def _task_thrust(self, now_us: int) -> None:
         t = self.targets
@@ -326,12 +405,14 @@ class Autopilot:
             a.pump_dir[i] = tank.pump_dir
             a.ff_open[i] = tank.ff_open
             a.valves[i] = tank.valves
-        if self.flight_log is not None:
-            self.flight_log.vbs_state(self, now_us)
 
     def _task_telemetry(self, now_us: int) -> None:
         if self.link is not None:
-            self.link.run(now_us)
+            self._cmd_phase = LINK
+            try:
+                self.link.run(now_us)
+            finally:
+                self._cmd_phase = INSIDE
 
     def _task_output(self, now_us: int) -> None:
         self._out_count += 1
@@ -357,10 +438,6 @@ class Autopilot:
     def _task_heartbeat(self, now_us: int) -> None:
         self.hb_counter += 1
         self._send_heartbeat(self.faults, 100.0 * self.scheduler.load)
-        log = self.flight_log
-        if log is not None:
-            log.events(self, now_us)
-            log.performance(self, now_us)
 
     def _send_heartbeat(self, faults: int, load_pct: float) -> None:
         self.io.send_heartbeat(self.mode.number, 1 if self.armed else 0, self.failsafe, faults, load_pct,
@@ -368,7 +445,8 @@ class Autopilot:
 
     # ------------------------------------------------------------------ loops
     def attach_log(self, log: FlightLog) -> None:
-        """Write the flight log from now on: the bus's frames as they pass, each task's records."""
+        """Write the flight log from now on: the bus's frames as they pass, after each tick the
+        records of the tasks that ran (``after_tick``)."""
         self.flight_log = log
         self.io.on_rx = log.rx
         self.io.on_tx = log.tx
@@ -378,11 +456,22 @@ class Autopilot:
         if self.flight_log is not None:
             self.flight_log.t_us = now_us
         if self.link is not None:
-            self.link.apply_pending()           # parameter sets land between ticks
-        self.scheduler.run(now_us)
+            self._cmd_phase = PENDING
+            try:
+                self.link.apply_pending()           # parameter sets land between ticks
+            finally:
+                self._cmd_phase = INSIDE
+        self._cmd_phase = INSIDE
+        try:
+            self.scheduler.run(now_us)
+        finally:
+            self._cmd_phase = BETWEEN
 
     def after_tick(self) -> None:
-        """Work that must not delay a tick's tasks (persisting parameters): run after its frames went out."""
+        """Work that must not delay a tick's tasks or frames (the flight log's records, persisting
+        parameters): run after its frames went out."""
+        if self.flight_log is not None:
+            self.flight_log.after_tick(self)
         if self.link is not None:
             self.link.after_tick()
 

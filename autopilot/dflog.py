@@ -202,7 +202,9 @@ class LogWriter:
         self._rot_at = -1
 
     def close(self) -> None:
-        """Drain what is in the ring, then close the file (at exit, after the last tick)."""
+        """Drain what is in the ring, then close the file (at exit, after the last tick); again: nothing."""
+        if self.fd < 0:
+            return
         if self._thread.is_alive():
             self._stop = True
             self._wake.set()
@@ -214,6 +216,7 @@ class LogWriter:
         except OSError:
             pass
         os.close(self.fd)
+        self.fd = -1
 
     @property
     def records(self) -> int:
@@ -222,3 +225,53 @@ class LogWriter:
     @property
     def dropped(self) -> int:
         return self.counts[1]
+
+
+def read(path: str | os.PathLike, names: Sequence[str] | None = None) -> list[tuple[str, tuple]]:
+    """The records of a DataFlash log, in order, as (name, values) with ``n``/``N``/``Z`` fields
+    as bytes without their padding; only ``names`` if given. A record cut short at the end (a kill,
+    a power loss) ends the log; bytes that are not a record are skipped to the next header, as
+    DFReader does."""
+    data = Path(path).read_bytes()
+    fmts: dict[int, tuple[str, struct.Struct, tuple[int, ...]]] = {}
+    fmt0 = struct.Struct("<BB4s16s64s")
+    want = set(names) if names is not None else None
+    out: list[tuple[str, tuple]] = []
+    i, n = 0, len(data)
+    while i + 3 <= n:
+        if data[i] != HEAD1 or data[i + 1] != HEAD2:
+            i += 1
+            continue
+        mtype = data[i + 2]
+        if mtype == FMT_TYPE:
+            if i + 3 + fmt0.size > n:
+                break
+            t, length, name, fmt, cols = fmt0.unpack_from(data, i + 3)
+            fmt_s = fmt.rstrip(b"\0").decode()
+            st = struct.Struct("<" + "".join(STRUCT[c] for c in fmt_s))
+            text = tuple(k for k, c in enumerate(fmt_s) if c in "nNZ")
+            fmts[t] = (name.rstrip(b"\0").decode(), st, text)
+            i += 3 + fmt0.size
+            continue
+        entry = fmts.get(mtype)
+        if entry is None:
+            i += 1
+            continue
+        name, st, text = entry
+        if i + 3 + st.size > n:
+            break
+        if want is None or name in want:
+            vals = st.unpack_from(data, i + 3)
+            if text:
+                v = list(vals)
+                for k in text:
+                    v[k] = v[k].rstrip(b"\0")
+                vals = tuple(v)
+            out.append((name, vals))
+        i += 3 + st.size
+    return out
+
+
+def join_pieces(pieces: list[bytes]) -> str:
+    """The text of a CFG or CMD record's pieces, in order."""
+    return b"".join(pieces).decode()

@@ -3,7 +3,8 @@
 Messages (units and multipliers in the log's FMTU records; ``mavlogdump.py --types NAME LOG.bin``):
 
 ====  =====================================================================================
-VER   at start: the software version and the config's hash (SHA-256 of the merged config)
+VER   at start: the software version, the config's hash (SHA-256 of the merged config), Flags: 1 lockstep,
+      2 the run ends with the plant's (``--end-with-plant``)
 PARM  at start, every parameter; again at every change
 CANR  every frame received from the bus (id, length, the data as a little-endian integer)
 CANT  every frame sent to the bus
@@ -15,25 +16,41 @@ MODE  each mode change (ModeNum the autopilot's, Rsn a hash-free index into the 
 MSG   notes, failsafes and mode reasons, as text
 PM    once a second per task: runs, average and largest time (us), overruns
 LOGS  once a second: the log's own records and dropped records (the ring full: never waiting)
+CFG   at start: the whole merged config as JSON, in pieces (a replay rebuilds the autopilot from it)
+CMD   every command given from outside the tasks (command line, harness, ground link), as JSON
+TICK  each tick: its busy time (ns) and the tasks that overran or were skipped (bits by table order)
 ====  =====================================================================================
 
-Writing costs the tick a ``struct.pack_into`` per record into a preallocated ring; a thread writes
-the ring to the file (``autopilot/dflog.py``).
+The control tasks write nothing: the tick notes what it sent (a copy of each frame into a
+preallocated area), and after the tick's frames went out (``Autopilot.after_tick``) the records of
+the tasks that ran are packed with ``struct.pack_into`` into a preallocated ring; a thread writes
+the ring to the file (``autopilot/dflog.py``). So the tasks' times and the tick's frames are the
+same with the log as without it; the log's own work comes after them.
+
+CANR, CMD, TICK and CFG are everything that reaches the autopilot from outside: ``python -m
+autopilot replay LOG.bin`` (``autopilot/replay.py``) feeds them to a new autopilot and checks that
+what it sends is CANT's to the bit.
 """
 
 from __future__ import annotations
 
+import json
 import os
+from array import array
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from autopilot.dflog import LogWriter
+from autopilot.dflog import LogWriter, Message
 from autopilot.modes import BY_NAME
 
 if TYPE_CHECKING:
     from autopilot.core import Autopilot
 
 DEG = 180.0 / 3.141592653589793
+TEXT = 64            # a Z field's bytes: CFG and CMD texts longer than this go in pieces
+TX_PENDING = 64      # frames sent in one tick, kept until the tick is over (more: written at once)
+# CMD's phase: when, relative to the tick, the command was given (a replay gives it there again)
+BETWEEN, PENDING, LINK = 0, 1, 2
 
 
 def next_log_path(directory: str | os.PathLike, keep: int = 0) -> Path:
@@ -67,7 +84,7 @@ class FlightLog:
         self.max_file_bytes = max_file_bytes
         self.max_files = max_files
         w = self.w = LogWriter(path, ring_bytes)
-        self.ver = w.define("VER", "QZZ", "TimeUS,Version,ConfigHash", "s--", "F--")
+        self.ver = w.define("VER", "QZZB", "TimeUS,Version,ConfigHash,Flags", "s---", "F---")
         self.parm = w.define("PARM", "QNf", "TimeUS,Name,Value", "s--", "F--")
         self.canr = w.define("CANR", "QIBQ", "TimeUS,Id,Len,Data", "s---", "F---")
         self.cant = w.define("CANT", "QIBQ", "TimeUS,Id,Len,Data", "s---", "F---")
@@ -82,7 +99,17 @@ class FlightLog:
         self.msg = w.define("MSG", "QZ", "TimeUS,Message", "s-", "F-")
         self.pm = w.define("PM", "QNIffI", "TimeUS,Task,Runs,Avg,Max,Ovr", "s-----", "F-----")
         self.logs = w.define("LOGS", "QQQ", "TimeUS,Records,Dropped", "s--", "F--")
+        self.cfgm = w.define("CFG", "QHHZ", "TimeUS,Seq,Of,Text", "s---", "F---")
+        self.cmd = w.define("CMD", "QBHHZ", "TimeUS,Phase,Seq,Of,Text", "s----", "F----")
+        self.tickm = w.define("TICK", "QIHH", "TimeUS,Busy,Ovr,Skip", "s---", "F---")
         w.seal_header()
+        # the frames the tick sent, written as CANT after it (the tasks write nothing)
+        self._tx_ids = array("I", bytes(4 * TX_PENDING))
+        self._tx_lens = array("B", bytes(TX_PENDING))
+        self._tx_data = bytearray(8 * TX_PENDING)
+        self._tx_n = 0
+        self._tasks: tuple = ()            # (task, its writer) for the tasks whose state is logged
+        self._runs_seen = array("q")
         self._start: tuple[str, str, list[tuple[str, float]]] | None = None
         self._notes_seen = 0
         self._modes_seen = 0
@@ -113,21 +140,79 @@ class FlightLog:
     def start(self, ap: Autopilot, version: str, config_hash: str, params: list[tuple[str, float]]) -> None:
         self._start = (version, config_hash, [])
         w = self.w
-        w.write(self.ver, ap.now_us, version.encode()[:64], config_hash.encode()[:64])
+        w.write(self.ver, ap.now_us, version.encode()[:64], config_hash.encode()[:64],
+                (1 if ap.lockstep else 0) | (2 if ap.end_with_plant else 0))
+        self._pieces(self.cfgm, ap.now_us, None, json.dumps(ap.cfg, separators=(",", ":")))
         for name, value in params:
             self.param(ap.now_us, name, value)
+        writers = {"attitude": self.attitude, "vbs": self.vbs_state, "nav": self.navigation,
+                   "heartbeat": self._heartbeat}
+        self._tasks = tuple((t, writers[t.name]) for t in ap.scheduler.tasks if t.name in writers)
+        self._runs_seen = array("q", [t.runs for t, _ in self._tasks])
         self._notes_seen = ap.notes_total
         self._modes_seen = ap.mode_changes
 
     def param(self, t_us: int, name: str, value: float) -> None:
         self.w.write(self.parm, t_us, name.encode()[:16], float(value))
 
+    def _pieces(self, m: Message, t_us: int, phase: int | None, text: str) -> None:
+        """A text in 64-byte pieces (CFG, CMD), each numbered, so that a reader joins them."""
+        raw = text.encode()
+        n = max(1, -(-len(raw) // TEXT))
+        w = self.w
+        for k in range(n):
+            piece = raw[k * TEXT:(k + 1) * TEXT]
+            if phase is None:
+                w.write(m, t_us, k, n, piece)
+            else:
+                w.write(m, t_us, phase, k, n, piece)
+
+    def command(self, t_us: int, phase: int, name: str, args: tuple) -> None:
+        """A command given from outside the tasks, with its arguments (JSON: floats to the bit)."""
+        self.flush_tx()                    # frames sent before it stay before it
+        self._pieces(self.cmd, t_us, phase, json.dumps([name, *args], separators=(",", ":")))
+
     # ------------------------------------------------------------------ the bus
     def rx(self, t_us: int, frame_id: int, data: bytes | bytearray) -> None:
         self.w.write(self.canr, t_us, frame_id, len(data), int.from_bytes(data[:8], "little"))
 
     def tx(self, frame_id: int, data: bytes | bytearray) -> None:
-        self.w.write(self.cant, self.t_us, frame_id, len(data), int.from_bytes(data[:8], "little"))
+        """A frame sent: copied aside (a few stores), written as CANT after the tick."""
+        k = self._tx_n
+        if k == TX_PENDING:
+            self.flush_tx()
+            k = 0
+        n = len(data)
+        self._tx_ids[k] = frame_id
+        self._tx_lens[k] = n
+        self._tx_data[8 * k:8 * k + n] = data
+        self._tx_n = k + 1
+
+    def flush_tx(self) -> None:
+        w, m, t = self.w, self.cant, self.t_us
+        ids, lens, data = self._tx_ids, self._tx_lens, self._tx_data
+        for k in range(self._tx_n):
+            n = lens[k]
+            w.write(m, t, ids[k], n, int.from_bytes(data[8 * k:8 * k + n], "little"))
+        self._tx_n = 0
+
+    def after_tick(self, ap: Autopilot) -> None:
+        """After the tick's frames went out: CANT for them, the records of the tasks that ran, TICK."""
+        self.flush_tx()
+        t_us = self.t_us
+        seen = self._runs_seen
+        k = 0
+        for task, writer in self._tasks:
+            if task.runs != seen[k]:
+                seen[k] = task.runs
+                writer(ap, t_us)
+            k += 1
+        sch = ap.scheduler
+        self.w.write(self.tickm, t_us, sch.last_tick_ns & 0xFFFFFFFF, sch.tick_ovr, sch.tick_skip)
+
+    def _heartbeat(self, ap: Autopilot, t_us: int) -> None:
+        self.events(ap, t_us)
+        self.performance(ap, t_us)
 
     # ------------------------------------------------------------------ the tasks
     def attitude(self, ap: Autopilot, t_us: int) -> None:
@@ -187,6 +272,7 @@ class FlightLog:
             self.rotate(ap, f"beyond {self.max_file_bytes >> 20} MiB")
 
     def close(self) -> None:
+        self.flush_tx()
         self.w.close()
 
     @property

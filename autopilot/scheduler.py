@@ -77,6 +77,12 @@ class Scheduler:
         self.last_tick_ns = 0
         self.max_tick_ns = 0
         self.tick_overruns = 0
+        if len(self.tasks) > 16:
+            raise ValueError("at most 16 tasks (the flight log's TICK record has a bit for each)")
+        # this tick's tasks that overran and that were skipped, a bit each by table order (the
+        # flight log's TICK record, from which a replay reproduces the timing: autopilot/replay.py)
+        self.tick_ovr = 0
+        self.tick_skip = 0
 
     def run(self, now_us: int) -> int:
         """Run the tasks due at ``now_us``; returns the number run."""
@@ -87,7 +93,10 @@ class Scheduler:
         t_prev = t_start
         skip_late = self.skip_late
         late = False
+        ovr = skip = 0
+        i = -1
         for task in self.tasks:
+            i += 1
             last = task.last_us
             if last is not None and now_us - last < task.period_us:
                 continue
@@ -95,6 +104,7 @@ class Scheduler:
             if ran and (t_prev - t_start) + budget_ns > limit_ns:
                 if skip_late:
                     task.skips += 1
+                    skip |= 1 << i
                     continue
                 late = True
             if last is not None and now_us - last >= 2 * task.period_us:
@@ -114,10 +124,13 @@ class Scheduler:
                 task.t_max_ns = dt
             if dt > budget_ns:
                 task.overruns += 1
+                ovr |= 1 << i
             task._hist[task._hist_i] = dt
             task._hist_i = (task._hist_i + 1) & 1023
             ran += 1
         busy = timer() - t_start
+        self.tick_ovr = ovr
+        self.tick_skip = skip
         self.last_tick_ns = busy
         if busy > self.max_tick_ns:
             self.max_tick_ns = busy

@@ -39,7 +39,7 @@ class Session:
     """An in-process closed loop with its ground link, and a pymavlink ground station on loopback."""
 
     def __init__(self, depth=20.0, speed=1.5, key=None, gcs_sysid=255, ap_overrides=None, param_file=None,
-                 plant_overrides=None, signing_state=None):
+                 plant_overrides=None, signing_state=None, flight_log=None):
         self.gcs = mavutil.mavlink_connection("udpin:127.0.0.1:0", source_system=gcs_sysid, source_component=190,
                                               dialect="common")
         port = self.gcs.port.getsockname()[1]
@@ -54,6 +54,14 @@ class Session:
         ap_ov = configs.deep_merge({"mavlink": {"max_msgs_per_s": 0.0}}, ap_overrides or {})
         self.loop = InProcessLoop(plant_overrides=ov, ap_overrides=ap_ov)
         self.ap = self.loop.ap
+        self.flight_log = None
+        if flight_log is not None:             # from the start, as autopilot run --log: replayable
+            from autopilot.flightlog import FlightLog
+            from autopilot.gcs.params import ParamTable
+
+            self.flight_log = FlightLog(flight_log)
+            self.ap.attach_log(self.flight_log)
+            self.flight_log.start(self.ap, "test", "0" * 64, list(ParamTable().values(self.ap.cfg).items()))
         self.link = GroundLink(self.ap, f"udpout:127.0.0.1:{port}", param_file=param_file, signing_key=key,
                                signing_state=signing_state)
         self.ap.link = self.link
@@ -115,6 +123,8 @@ class Session:
         return out
 
     def close(self):
+        if self.flight_log is not None:
+            self.flight_log.close()
         self.link.close()
         self.gcs.close()
         self.loop.close()

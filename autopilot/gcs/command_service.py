@@ -133,8 +133,4 @@ class CommandService:
         v = float(m.param2)
         if not (math.isfinite(v) and 0.0 <= v <= 5.0):
             return mav.MAV_RESULT_DENIED
-        mode = self.ap.mode
-        if not hasattr(mode, "speed") or mode.number == M.SURFACE:
-            return mav.MAV_RESULT_DENIED
-        mode.speed = v
-        return mav.MAV_RESULT_ACCEPTED
+        return mav.MAV_RESULT_ACCEPTED if self.ap.set_speed(v) else mav.MAV_RESULT_DENIED

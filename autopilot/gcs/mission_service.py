@@ -170,7 +170,7 @@ class MissionService:
         self.current_seq = seq
         ap = self.ap
         if ap.mode is ap.mission_mode:
-            ap.waypoints.set_index(self.nav_seq.index(seq))
+            ap.set_mission_index(self.nav_seq.index(seq))
         self.tr.reply(lambda: self.send_current(self.ap.now_us))
         return True
 
@@ -189,7 +189,7 @@ class MissionService:
         ok = ap.start_mission(ap.mission_items, reason="ground station")
         if ok:
             self.current_seq = seq
-            ap.waypoints.set_index(self.nav_seq.index(seq))
+            ap.set_mission_index(self.nav_seq.index(seq))
         return mav.MAV_RESULT_ACCEPTED if ok else mav.MAV_RESULT_DENIED
 
     def cmd_mission_start(self, m: MavMsg) -> int:

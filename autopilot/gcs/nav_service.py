@@ -70,7 +70,7 @@ class NavService:
             self.stats["gps_input_refused"] += 1    # a fix that says nothing of its accuracy
             return
         ap = self.ap
-        if ap.nav.external_fix(m.lat * 1e-7, m.lon * 1e-7, sigma, 0, SOURCE_EXTERNAL, ap.now_us):
+        if ap.external_fix(m.lat * 1e-7, m.lon * 1e-7, sigma, 0, SOURCE_EXTERNAL):
             self.stats["gps_input"] += 1
         else:
             self.stats["gps_input_gated"] += 1

@@ -14,6 +14,24 @@ from autopilot.interfaces import GroundHost
 from configs import ConfigError
 
 
+def apply_param(ap: GroundHost, params: ParamTable, prm: Param, value: float) -> str | None:
+    """Set one parameter on a running autopilot, between ticks: journaled (the flight log's CMD,
+    so a replay sets it at the same point), then the new config, or the old one back if a
+    controller refuses it. None if taken, else why not."""
+    ap.journal("param", prm.name, value)
+    old = ap.cfg
+    try:
+        new_cfg = params.with_value(old, prm, value)
+    except ConfigError as exc:
+        return f"{prm.name}: {exc.problem}"
+    try:
+        ap.configure(new_cfg)
+    except ValueError as exc:            # cross-key rules of the controllers (r0 <= r1, min < max)
+        ap.configure(old)
+        return f"{prm.name} refused: {exc}"
+    return None
+
+
 def param_name(param_id: object) -> str:
     if isinstance(param_id, bytes):
         param_id = param_id.decode("ascii", "replace")
@@ -32,7 +50,7 @@ class ParameterService:
         self.stats = tr.stats
         # the list is streamed with the replies' leftover budget
         self._param_cursor = len(self.params)
-        self._pending_params: deque[tuple[Param, dict]] = deque(maxlen=32)   # (param, new cfg) between ticks
+        self._pending_params: deque[tuple[Param, float]] = deque(maxlen=32)   # (param, value) between ticks
         self._params_dirty = False
         # a flood of PARAM_SETs: at most max_param_sets_per_s taken (a token bucket on the wall
         # clock, a second's worth), the file written at most every param_save_period_s
@@ -110,21 +128,20 @@ class ParameterService:
             tr.text(SEVERITY_WARNING, why or f"{name}: refused")
             tr.reply(lambda: self.send(prm))       # the unchanged value: the set was refused
             return
-        self._pending_params.append((prm, new_cfg))
+        # applied before the next tick's tasks, on the config as it is then (two sets in one tick
+        # both land: a new config computed here would lose the first)
+        self._pending_params.append((prm, value))
 
     def apply_pending(self) -> None:
         """Before a tick's tasks: parameter sets take effect between ticks."""
         ap = self.ap
         tr = self.tr
         while self._pending_params:
-            prm, new_cfg = self._pending_params.popleft()
-            old = ap.cfg
-            try:
-                ap.configure(new_cfg)
-            except ValueError as exc:            # cross-key rules of the controllers (r0 <= r1, min < max)
-                ap.configure(old)
+            prm, value = self._pending_params.popleft()
+            why = apply_param(ap, self.params, prm, value)
+            if why is not None:
                 self.stats["param_refused"] += 1
-                tr.text(SEVERITY_WARNING, f"{prm.name} refused: {exc}"[:50])
+                tr.text(SEVERITY_WARNING, why[:50])
                 tr.reply(partial(self.send, prm))
                 continue
             self.stats["param_sets"] += 1

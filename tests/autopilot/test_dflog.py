@@ -84,6 +84,7 @@ def test_the_autopilots_flight_log_holds_what_it_received_decided_and_sent(tmp_p
     for _ in range(300):                              # 3 s at 100 Hz
         now += 10_000
         ap.tick(now)
+        ap.after_tick()
     log.close()
     _, msgs = _read(tmp_path / "f.bin")
     by = {}
@@ -121,6 +122,7 @@ def test_a_new_log_at_each_arming_and_beyond_its_size_each_readable_alone(tmp_pa
         for _ in range(n):
             now += 10_000
             ap.tick(now)
+            ap.after_tick()
 
     run(50)
     ap.arm(False, "test")
