@@ -56,7 +56,10 @@ class Message:
 class LogWriter:
     """A DataFlash log written by a thread from a ring the control loop fills."""
 
-    def __init__(self, path: str | os.PathLike, ring_bytes: int = 1 << 20, drain_s: float = 0.05) -> None:
+    def __init__(self, path: str | os.PathLike, ring_bytes: int = 1 << 20, drain_s: float = 0.05,
+                 thread: bool = True) -> None:
+        """``thread`` False: no writer thread; whoever owns the log calls ``drain`` (a measurement
+        that must see one thread only: sil.bench's allocation count)."""
         self.path = Path(path)
         self.fd = os.open(self.path, os.O_WRONLY | os.O_CREAT | os.O_TRUNC, 0o644)
         self._ring = bytearray(ring_bytes)
@@ -90,7 +93,12 @@ class LogWriter:
             self.write(self._mult, 0, ord(k), mult)
         for m in (self._unit, self._mult, self._fmtu):
             self._write_fmtu(m)
-        self._thread.start()
+        if thread:
+            self._thread.start()
+
+    def drain(self) -> None:
+        """Write what is in the ring now, in the caller's thread (a log without its writer thread)."""
+        self._flush_ring()
 
     # ------------------------------------------------------------------ set-up (not in the loop)
     def define(self, name: str, fmt: str, columns: str, units: str, mults: str) -> Message:

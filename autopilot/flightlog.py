@@ -77,13 +77,13 @@ class FlightLog:
     """The records of one autopilot run, written through a :class:`LogWriter`."""
 
     def __init__(self, path: str | os.PathLike, ring_bytes: int = 1 << 20, directory: str | os.PathLike | None = None,
-                 max_file_bytes: int = 0, max_files: int = 0) -> None:
+                 max_file_bytes: int = 0, max_files: int = 0, thread: bool = True) -> None:
         """``directory``: the log rotates there (a new NNNNNNNN.BIN at each arming and beyond
         ``max_file_bytes``, keeping ``max_files``); without it, one file."""
         self.directory = Path(directory) if directory is not None else None
         self.max_file_bytes = max_file_bytes
         self.max_files = max_files
-        w = self.w = LogWriter(path, ring_bytes)
+        w = self.w = LogWriter(path, ring_bytes, thread=thread)
         self.ver = w.define("VER", "QZZB", "TimeUS,Version,ConfigHash,Flags", "s---", "F---")
         self.parm = w.define("PARM", "QNf", "TimeUS,Name,Value", "s--", "F--")
         self.canr = w.define("CANR", "QIBQ", "TimeUS,Id,Len,Data", "s---", "F---")

@@ -21,6 +21,7 @@ import sys
 import time
 import tracemalloc
 from pathlib import Path
+from typing import Any
 
 from autopilot.failsafe import CONTROL_TASKS
 
@@ -57,7 +58,7 @@ _sinks: list = []
 _logs: list = []             # flight logs of the bench's autopilots, closed at exit
 
 
-def _ticking_autopilot(link: bool = False, log: bool = False) -> object:
+def _ticking_autopilot(link: bool = False, log: bool | str = False) -> Any:
     from autopilot.core import Autopilot, load_config
 
     # the VBS task in the table and working (the thesis' coupled controller, regen air)
@@ -90,7 +91,7 @@ def _ticking_autopilot(link: bool = False, log: bool = False) -> object:
 
         fd, path = tempfile.mkstemp(suffix=".bin", prefix="bench-")
         os.close(fd)
-        flog = FlightLog(path)
+        flog = FlightLog(path, thread=log != "no_thread")
         ap.attach_log(flog)
         flog.start(ap, "bench", "0" * 64, list(ParamTable().values(ap.cfg).items()))
         _logs.append((flog, path))
@@ -109,49 +110,70 @@ def _close_logs() -> None:
             pass
 
 
-def tick_times(n: int = 5000, link: bool = False, stats: dict | None = None, log: bool = False) -> dict:
+def tick_times(n: int = 5000, link: bool = False, stats: dict | None = None, log: bool = False,
+               after: dict | None = None) -> dict:
+    """The tick's time (its tasks), every task due; ``after``: filled with the time of the work after
+    the tick (``Autopilot.after_tick``: the flight log's records, the link's parameter file)."""
     ap = _ticking_autopilot(link, log)
     now = 0
     for _ in range(200):
         now += 1_000_000
         ap.tick(now)
+        ap.after_tick()
     perf = time.perf_counter_ns
     times = []
+    after_t = []
     for _ in range(n):
         now += 1_000_000           # every task is due: the slowest rate is 1 Hz
         t0 = perf()
         ap.tick(now)
-        times.append(perf() - t0)
+        t1 = perf()
+        ap.after_tick()
+        after_t.append(perf() - t1)
+        times.append(t1 - t0)
     times.sort()
+    after_t.sort()
     if stats is not None:
         stats.update({t["name"]: t for t in ap.scheduler.stats()})
+    if after is not None:
+        after.update(median=round(statistics.median(after_t) / 1000.0, 2),
+                     p99=round(after_t[int(0.99 * (n - 1))] / 1000.0, 2))
     return {"median": round(statistics.median(times) / 1000.0, 2), "p99": round(times[int(0.99 * (n - 1))] / 1000.0, 2)}
 
 
 def alloc_windows(n: int = 10_000, link: bool = False, windows: int = 2,
                   log: bool = False) -> list[tuple[int, list[str]]]:
     """Blocks left by files in autopilot/ over each of ``windows`` successive windows of ``n`` ticks
-    (every task due), and where they were made (file:line, for a report). Traced from before the
-    warm-up, so values replaced during a window were traced when made."""
+    (every task due, and the work after each tick), and where they were made (file:line, for a
+    report). Traced from before the warm-up, so values replaced during a window were traced when
+    made. With ``log`` the flight log is written and drained to its file from this thread every
+    50 ticks (its writer thread's locals, alive at a snapshot, are not the tick's)"""
     tracemalloc.start(1)
-    ap = _ticking_autopilot(link, log)
+    ap = _ticking_autopilot(link, "no_thread" if log else False)
+    drain = ap.flight_log.w.drain if ap.flight_log is not None else None
     # the tasks are timed on a clock that advances 1 us a reading, not on the wall clock: what is
     # counted here is allocation, and on a loaded machine real overruns pushed the overrun counters
     # past CPython's cached small ints (256), each crossing counted as a block (CI saw 1; 2-4 with
     # three CPU hogs). Timing is measured by tick_times, on the real clock.
     ap.scheduler.timer = itertools.count(0, 1000).__next__
     now = 0
-    for _ in range(500):
+    for k in range(500):
         now += 1_000_000
         ap.tick(now)
+        ap.after_tick()
+        if drain is not None and k % 50 == 0:
+            drain()
     flt = [tracemalloc.Filter(True, AUTOPILOT_DIR + "/*")]
     out = []
     gc.collect()
     before = tracemalloc.take_snapshot().filter_traces(flt)
     for _ in range(windows):
-        for _ in range(n):
+        for k in range(n):
             now += 1_000_000
             ap.tick(now)
+            ap.after_tick()
+            if drain is not None and k % 50 == 0:
+                drain()
         gc.collect()
         after = tracemalloc.take_snapshot().filter_traces(flt)
         diff = after.compare_to(before, "lineno")
@@ -260,9 +282,10 @@ def run(sim_s: float = 600.0) -> dict:
     tick = tick_times(stats=st)
     tasks = {k: {"avg": round(v["avg_us"], 1), "p99": round(v["p99_us"], 1)} for k, v in st.items()}
     st_log: dict = {}
-    tick_log = tick_times(stats=st_log, log=True)
+    after: dict = {}
+    tick_log = tick_times(stats=st_log, log=True, after=after)
     tasks_log = {k: {"avg": round(v["avg_us"], 1), "p99": round(v["p99_us"], 1)} for k, v in st_log.items()}
-    with_log = {"tick_us": tick_log, "tasks_us": tasks_log,
+    with_log = {"tick_us": tick_log, "tasks_us": tasks_log, "after_tick_us": after,
                 "alloc_blocks_per_10k_ticks": alloc_windows(10 * 1024, log=True, windows=2)[1][0]}
     return {"tick_us": tick, "tasks_us": tasks, "with_flight_log": with_log, "bus_rtt_us": bus_rtt(),
             "rt_factor_inprocess": round(rt_inprocess(sim_s), 1), "rt_factor_bus": round(rt_bus(sim_s), 1),

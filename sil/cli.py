@@ -20,7 +20,9 @@ def cmd_bench(args: argparse.Namespace) -> int:
                                                     for k, v in res["tasks_us"].items()))
     fl = res["with_flight_log"]
     print(f"with the flight log writing (a file, its writer thread): tick median {fl['tick_us']['median']:.1f} us, "
-          f"p99 {fl['tick_us']['p99']:.1f} us; blocks left after 10 240 ticks {fl['alloc_blocks_per_10k_ticks']}")
+          f"p99 {fl['tick_us']['p99']:.1f} us; its records after the tick's frames went out: median "
+          f"{fl['after_tick_us']['median']:.1f} us, p99 {fl['after_tick_us']['p99']:.1f} us; blocks left after "
+          f"10 240 ticks {fl['alloc_blocks_per_10k_ticks']}")
     print("  its tasks, avg/p99 (us): " + ", ".join(f"{k} {v['avg']:.1f}/{v['p99']:.1f}"
                                                     for k, v in fl["tasks_us"].items()))
     print(f"bus round trip (software bus, two processes): median {res['bus_rtt_us']['median']:.0f} us, "

@@ -37,3 +37,11 @@ def test_no_net_allocation_with_the_ground_link_streaming():
     """The link's encoding is pymavlink's; what autopilot/gcs keeps between ticks is bounded."""
     _steady(link=True)
 
+
+
+@pytest.mark.slow
+def test_no_net_allocation_with_the_flight_log_writing():
+    """The log's records after each tick (sil.bench drains its ring to the file from the measuring
+    thread: a writer thread's locals alive at a snapshot are not the tick's; the test with the
+    thread running failed in CI once on such a local)."""
+    _steady(link=False, log=True)
