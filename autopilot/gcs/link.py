@@ -132,9 +132,14 @@ class GroundLink:
         while budget > 0 and replies:
             replies.popleft()()
             budget -= 1
+        if budget > 0 and self.logs.active:
+            # a log download under way gets half of what is left first, the streams the rest:
+            # on a link the streams fill (a radio's 100 messages/s) it would otherwise never move
+            share = (budget + 1) // 2
+            budget -= share - self.logs.send(share)
         budget = self.params.send_list(budget)
         budget = self.telemetry.send(now_us, budget)
-        budget = self.logs.send(budget)             # a log download: what the streams left
+        budget = self.logs.send(budget)             # and what the streams left
         tr.spent(allowed - budget)
 
     def apply_pending(self) -> None:

@@ -103,6 +103,11 @@ class LogService:
         if self.tr.authorised(m):
             self._close()
 
+    @property
+    def active(self) -> bool:
+        """A download is under way."""
+        return self._fd >= 0
+
     def _close(self) -> None:
         if self._fd >= 0:
             os.close(self._fd)

@@ -180,3 +180,64 @@ def test_mavproxy_session(tmp_path):
     assert vehicle_hb, "no HEARTBEAT with MAV_TYPE_SUBMARINE in the tlog"
     reached = [m["data"]["seq"] for m in msgs if m["meta"]["type"] == "MISSION_ITEM_REACHED"]
     assert reached == [1, 2, 3]              # the MAVLink sequence numbers of the three waypoints
+
+
+@pytest.mark.slow
+def test_mavproxy_lists_and_downloads_the_flight_log_while_the_vehicle_flies(tmp_path):
+    """MAVProxy's log module: ``log list`` (LOG_ENTRY), ``log download`` (LOG_DATA, its own gap
+    requests), as from ArduSub. The log is the one being written (sil run's NAME.autopilot.bin,
+    log 1); what arrives is the file as the vehicle listed it, byte for byte, and the vehicle flies
+    on: the download takes half of what the link's budget (a radio's 100 messages/s) leaves after
+    the heartbeat and the replies, the streams the rest."""
+    port = free_udp_port()
+    state = tmp_path / "mavproxy"
+    state.mkdir()
+    mp = subprocess.Popen([MAVPROXY, f"--master=udpin:127.0.0.1:{port}", "--source-system", "255",
+                           "--state-basedir", str(state), "--default-modules", "log,misc"],
+                          stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                          cwd=tmp_path)
+    sil = None
+    out = tmp_path / "out"
+    got = tmp_path / "fetched.bin"
+    try:
+        con = Console(mp)
+        sil = subprocess.Popen([sys.executable, "-m", "sil", "run", str(ROOT / "configs/scenarios/gcs_mission.yaml"),
+                                "--out", str(out), "--pace", "5", "--gcs", f"udpout:127.0.0.1:{port}"],
+                               stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, cwd=ROOT)
+        con.expect(r"Detected vehicle 1:1", 60.0)
+        con.send("log list")
+        m = con.expect(r"Log 1\s+numLogs 1 lastLog 1 size (\d+)", 30.0)
+        listed = int(m.group(1))
+        assert listed > 10_000
+        con.send(f"log download 1 {got}")
+        m = con.expect(r"Finished downloading \S+ \((\d+) bytes ([\d.]+) seconds, ([\d.]+) kbyte/sec (\d+) retries",
+                       120.0)
+        assert sil.poll() is None, "the run ended before the download: it was not fetched while flying"
+        print(f"\nMAVProxy: log listed at {listed} bytes, downloaded {m.group(1)} bytes in {m.group(2)} s "
+              f"({m.group(3)} kB/s, {m.group(4)} retries) while the vehicle flew")
+        time.sleep(2.0)                            # flying on a little after the download
+        sil.terminate()                            # SIGTERM: sil run stops its nodes, the log is closed
+        text, _ = sil.communicate(timeout=60)
+        con.send("exit")
+        mp.stdin.close()
+        mp.wait(20)
+    finally:
+        for p in (sil, mp):
+            if p is not None and p.poll() is None:
+                p.terminate()
+                try:
+                    p.wait(20)
+                except subprocess.TimeoutExpired:
+                    p.kill()
+                    p.wait(10)
+    data = got.read_bytes()
+    final = (out / "gcs_mission.autopilot.bin").read_bytes()
+    assert len(data) >= listed and len(final) > len(data)        # the file as of the request; it grew on
+    assert data == final[:len(data)]                             # byte for byte
+    status = json.loads((out / "gcs_mission.autopilot.json").read_text())
+    assert status["log"]["dropped"] == 0 and status["log"]["write_error"] is None
+    ctl = {t["name"]: t for t in status["tasks"]}
+    print(f"after {status['time_us'] / 1e6:.0f} s: log records {status['log']['records']}, dropped "
+          f"{status['log']['dropped']}; p99 attitude {ctl['attitude']['p99_us']:.0f} us, output "
+          f"{ctl['output']['p99_us']:.0f} us, telemetry {ctl['telemetry']['p99_us']:.0f} us")
+    assert status["mode"] == "depth" and status["failsafes"] == []     # it flew on, undisturbed
