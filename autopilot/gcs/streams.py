@@ -27,6 +27,7 @@ CAPABILITIES = (mav.MAV_PROTOCOL_CAPABILITY_MISSION_INT | mav.MAV_PROTOCOL_CAPAB
                 | mav.MAV_PROTOCOL_CAPABILITY_PARAM_ENCODE_C_CAST | mav.MAV_PROTOCOL_CAPABILITY_MAVLINK2)
 VBS_NAMES = ("VBS_F_KG", "VBS_A_KG", "VBS_F_SET", "VBS_A_SET", "VBS_F_L", "VBS_A_L", "VBS_F_PA", "VBS_A_PA",
              "VBS_F_PC", "VBS_A_PC", "VBS_F_WAT", "VBS_A_WAT", "VBS_F_AIR", "VBS_A_AIR")
+LOG_TELL_US = 10_000_000      # flight log records dropped: said at most this often (STATUSTEXT)
 SENSORS = (mav.MAV_SYS_STATUS_SENSOR_3D_GYRO | mav.MAV_SYS_STATUS_SENSOR_3D_ACCEL | mav.MAV_SYS_STATUS_SENSOR_3D_MAG
            | mav.MAV_SYS_STATUS_SENSOR_ABSOLUTE_PRESSURE | mav.MAV_SYS_STATUS_SENSOR_LASER_POSITION)
 
@@ -75,6 +76,9 @@ class TelemetryStreams:
         self._mode_seen = ap.mode_changes
         self._notes_seen = ap.notes_total
         self._last_failsafe = 0
+        self._log_dropped_told = 0          # the flight log's dropped records last said (STATUSTEXT)
+        self._log_told_us = -LOG_TELL_US
+        self._log_error_told = False
         r = rates_hz
         self.streams = [Stream("heartbeat", r["heartbeat"], self._heartbeat),
                         Stream("sys_status", r["sys_status"], self._sys_status),
@@ -181,6 +185,16 @@ class TelemetryStreams:
             else:
                 tr.text(SEVERITY_INFO, "failsafe cleared")
             self._last_failsafe = ap.failsafe
+        log = ap.flight_log
+        if log is not None:
+            d = log.dropped
+            if d > self._log_dropped_told and ap.now_us - self._log_told_us >= LOG_TELL_US:
+                tr.text(SEVERITY_WARNING, f"log: {d - self._log_dropped_told} records dropped ({d} in all)")
+                self._log_dropped_told = d
+                self._log_told_us = ap.now_us
+            if log.w.write_error is not None and not self._log_error_told:
+                tr.text(SEVERITY_CRITICAL, f"log not written: {log.w.write_error.strerror or log.w.write_error}"[:50])
+                self._log_error_told = True
 
     # -- the streams
     def _boot_ms(self) -> int:
@@ -216,8 +230,10 @@ class TelemetryStreams:
             health &= ~mav.MAV_SYS_STATUS_SENSOR_LASER_POSITION
         load = min(int(ap.scheduler.load * 1000), 1000)
         errors = min(s.bad_frames, 0xFFFF)
+        # errors_count1: the flight log's records dropped (its ring full: the disk not keeping up)
+        dropped = min(ap.flight_log.dropped, 0xFFFF) if ap.flight_log is not None else 0
         self.tr.mav.sys_status_send(SENSORS, SENSORS, health, load, 0xFFFF, -1, int(max(0, min(100, s.battery))),
-                                 0, errors, 0, 0, 0, 0)
+                                 0, errors, dropped, 0, 0, 0)
 
     def _attitude(self, now_us: int) -> None:
         s = self.ap.sensors

@@ -652,3 +652,23 @@ def test_only_an_allowed_station_may_list_fetch_or_erase_logs(session, tmp_path)
     assert not s.take("LOG_ENTRY") and not s.take("LOG_DATA") and log.path.exists()
     assert s.link.stats["denied_sysid"] >= 3
     log.close()
+
+
+def test_records_the_flight_log_dropped_are_said_in_sys_status_and_statustext(session, tmp_path):
+    """A disk that cannot keep up: here a log whose ring is never drained (no writer thread), so
+    that it fills within a second and every record after is dropped, as on a stalled disk."""
+    from autopilot.flightlog import FlightLog
+
+    s = session()
+    log = FlightLog(tmp_path / "stalled.bin", ring_bytes=1 << 16, thread=False)
+    s.ap.attach_log(log)
+    log.start(s.ap, "test", "0" * 64, list(ParamTable().values(s.ap.cfg).items()))
+    s.run(3.0)
+    assert log.dropped > 1000
+    st = s.take("SYS_STATUS")[-1]
+    assert st.errors_count1 == min(log.dropped, 0xFFFF) or st.errors_count1 > 1000
+    told = [t for t in s.texts() if t.startswith("log: ")]
+    assert len(told) == 1 and "records dropped" in told[0]        # once, then at most every 10 s
+    s.run(11.0)
+    assert len([t for t in s.texts() if t.startswith("log: ")]) == 1
+    assert s.ap.mode.name == "depth" and not s.ap.failsafe          # control goes on
