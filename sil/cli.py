@@ -55,6 +55,9 @@ def main(argv: list[str] | None = None) -> int:
     be.add_argument("--json", action="store_true")
     be.add_argument("--sim-s", type=float, default=600.0, help="length of the closed-loop runs (simulated s)")
     be.set_defaults(func=cmd_bench)
+    rp = sub.add_parser("report", help="metrics, figures and report from an autopilot's flight log (.bin)",
+                        add_help=False)
+    rp.set_defaults(func=None)
     co = sub.add_parser("compare", help="Chapters 5 and 6 rerun beside the thesis")
     co.add_argument("--json", action="store_true")
     co.add_argument("--workers", type=int, default=2)
@@ -66,6 +69,10 @@ def main(argv: list[str] | None = None) -> int:
         from sil.bus.broker import main as bus_main
 
         return bus_main(argv[1:])
+    if argv and argv[0] == "report":
+        from sil.fromlog import main as report_main
+
+        return report_main(argv[1:])
     if argv and argv[0] == "run":
         from sil.run import main as run_main
 

@@ -133,8 +133,12 @@ def _err(out: dict, name: str, err: np.ndarray, part: str = "") -> None:
 
 
 def metrics(data: np.ndarray, scenario: dict, plant_summary: dict, ap_status: dict | None,
-            ap_cfg: dict | None = None) -> dict:
-    """The metrics of one vehicle run (see the module's docstring and docs/metrics.md)."""
+            ap_cfg: dict | None = None, sp: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None,
+            truth: bool = True) -> dict:
+    """The metrics of one vehicle run (see the module's docstring and docs/metrics.md). ``sp``: the
+    set points (kind, target, speed) at each sample where they are known otherwise than from the
+    scenario (a flight log's CTUN); ``truth`` False: the data are what the vehicle measured (a
+    flight log, sil.fromlog), so no navigation error against a truth."""
     if ap_cfg is None:
         from autopilot.core import load_config
 
@@ -149,7 +153,8 @@ def metrics(data: np.ndarray, scenario: dict, plant_summary: dict, ap_status: di
     t_fs = fs[0]["t_s"] if fs else math.inf
     before = t < t_fs
     reached = [(t_us * 1e-6, i) for t_us, i in st.get("items_reached", [])]
-    kind, target, speed_set = set_points(t, scenario, reached, ap_cfg["cruise_speed"], col["depth"])
+    kind, target, speed_set = sp if sp is not None else set_points(t, scenario, reached, ap_cfg["cruise_speed"],
+                                                                    col["depth"])
     alt = col["seabed"] - col["depth"]
 
     # tracking: up to the first failsafe, and over the whole run
@@ -247,7 +252,8 @@ def metrics(data: np.ndarray, scenario: dict, plant_summary: dict, ap_status: di
             out["seabed_force_max_kn"] = float(bed["force_max_n"]) * 1e-3
     if plant_summary.get("drop_weight_released_s") is not None:
         out["drop_weight_released_s"] = plant_summary["drop_weight_released_s"]
-    _navigation(out, col, scenario, reached, ap_cfg)
+    if truth:
+        _navigation(out, col, scenario, reached, ap_cfg)
     if "nav_recoveries" in st:
         out["nav_recoveries"] = float(st["nav_recoveries"])
     return out

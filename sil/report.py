@@ -167,14 +167,17 @@ def chapter3_rows(results: list[dict]) -> list[dict]:
 def report(results: list[dict], out: Path, figs: list[str], thesis: list[dict] | None = None) -> None:
     names = [r["name"] for r in results]
     n_ok = sum(r["passed"] for r in results)
-    lines = [f"# SIL report: {', '.join(names)}", "",
-             f"**{n_ok} of {len(results)} run{'s' if len(results) != 1 else ''} passed every check.**", ""]
+    lines = [f"# SIL report: {', '.join(names)}", ""]
+    if any(r["checks"] for r in results):
+        lines += [f"**{n_ok} of {len(results)} run{'s' if len(results) != 1 else ''} passed every check.**", ""]
     for r in results:
         touched = contact_warning(r["metrics"])
-        lines.append(f"- **{r['name']}** ({'PASSED' if r['passed'] else 'FAILED'}): {r['description']}"
+        verdict = "" if not r["checks"] else f" ({'PASSED' if r['passed'] else 'FAILED'})"
+        lines.append(f"- **{r['name']}**{verdict}: {r['description']}"
                      + (f" **Seabed contact:** {touched}." if touched else ""))
     lines += ["", "## The runs side by side", ""]
-    rows = [["checks passed"] + [f"{sum(c['passed'] for c in r['checks'])}/{len(r['checks'])}" for r in results]]
+    rows = [["checks passed"] + [f"{sum(c['passed'] for c in r['checks'])}/{len(r['checks'])}" for r in results]] \
+        if any(r["checks"] for r in results) else []
     for label, key, spec in SIDE_BY_SIDE:
         if any(key in r["metrics"] for r in results):
             rows.append([label] + [_fmt(r["metrics"].get(key), spec) for r in results])
@@ -194,15 +197,22 @@ def report(results: list[dict], out: Path, figs: list[str], thesis: list[dict] |
         how = ("the autopilot's tank controller against the plant's tank at a fixed sea pressure"
                if r.get("kind") == "tank_bench" else
                "plant and autopilot as separate processes over the bus, in lockstep")
-        lines += [f"## {r['name']}: {'PASSED' if r['passed'] else 'FAILED'}", "", r["description"], "",
-                  f"Scenario `{r['scenario']}`; {r['metrics']['duration_s']:.0f} s simulated in {r['wall_s']:.1f} s "
-                  f"wall, {how}.", ""]
+        if r.get("kind") == "flight_log":
+            lines += [f"## {r['name']}", "", r["description"], "",
+                      f"From the autopilot's flight log `{r['scenario']}`: {r['metrics']['duration_s']:.0f} s flown, "
+                      "what the autopilot measured and decided (no simulation's truth: no navigation error, the "
+                      "seabed is the depth plus the altimeter's range).", ""]
+        else:
+            lines += [f"## {r['name']}: {'PASSED' if r['passed'] else 'FAILED'}", "", r["description"], "",
+                      f"Scenario `{r['scenario']}`; {r['metrics']['duration_s']:.0f} s simulated in {r['wall_s']:.1f} "
+                      f"s wall, {how}.", ""]
         touched = contact_warning(r["metrics"])
         if touched:
             lines += [f"**Seabed contact:** {touched}.", ""]
-        lines += _table(["check", "value", "limit", "passed"],
-                        [[c["name"], _fmt(c["value"]), _fmt(c["limit"], "g"), "yes" if c["passed"] else "NO"]
-                         for c in r["checks"]]) + [""]
+        if r["checks"]:
+            lines += _table(["check", "value", "limit", "passed"],
+                            [[c["name"], _fmt(c["value"]), _fmt(c["limit"], "g"), "yes" if c["passed"] else "NO"]
+                             for c in r["checks"]]) + [""]
         plain = {k: v for k, v in r["metrics"].items() if not isinstance(v, dict)}
         lines += _table(["metric", "value"], [[k, _fmt(v)] for k, v in plain.items()]) + [""]
         for k, v in r["metrics"].items():
@@ -235,8 +245,9 @@ def plots(results: list[dict], out: Path) -> list[str]:
         n = r["name"]
         t = col(r, "t")
         cfg = load_config(None, r["scenario_dict"]["autopilot"] or None, "report")
-        kind, target, speed = set_points(t, r["scenario_dict"], r.get("reached", []), cfg["cruise_speed"],
-                                         col(r, "depth"))
+        sp = r.get("set_points")          # a flight log's own (sil.fromlog), else the scenario's
+        kind, target, speed = sp if sp is not None else set_points(t, r["scenario_dict"], r.get("reached", []),
+                                                                   cfg["cruise_speed"], col(r, "depth"))
         ax[0].plot(t, col(r, "depth"), color=c, label=f"{n} depth")
         # each run has its own seabed under it: the runs need not cover the same distance
         ax[0].plot(t, col(r, "seabed"), color=c, lw=0.8, alpha=0.5, label=f"{n} seabed")

@@ -45,6 +45,21 @@ def test_a_regression_scenarios_log_replays_bit_for_bit_and_a_changed_gain_diver
     assert first["frame"] == "ACT_PLANES_1" and first["t_s"] < 30.0
     assert r["signals"]["ACT_PLANES_1.fin0"]["max_diff"] > 0.01      # rad
     assert r["frames_replayed"] == r["frames_logged"]                  # the same ticks, other values
+    # the SIL's report from the log alone: the figures the run's own metrics (from the plant's truth) gave
+    p = subprocess.run([sys.executable, "-m", "sil", "report", str(log), "--out", str(tmp_path / "fromlog")],
+                       capture_output=True, text=True, timeout=300)
+    assert p.returncode == 0, p.stdout + p.stderr
+    sim = json.loads((out / "fig3.8_depth.metrics.json").read_text())
+    got = json.loads((tmp_path / "fromlog" / "fig3.8_depth.autopilot.metrics.json").read_text())
+    assert (tmp_path / "fromlog" / "report.md").exists() and (tmp_path / "fromlog" / "trajectory.png").exists()
+    # measured (the log) against true (the plant): the thesis' scenarios have perfect sensors. The
+    # speed's error is small and sampled differently (the log's u is the DVL's as the attitude task
+    # had it, at its rate; the plant's every step): 10-20 % apart, hence its wider tolerance
+    for k, tol in (("depth_rms_m", 0.01), ("depth_max_err_m", 0.01), ("pitch_max_deg", 0.01),
+                   ("energy_total_kj", 0.01), ("speed_rms_err_mps", 0.2), ("saturation_fore_s", 0.05)):
+        assert got[k] == pytest.approx(sim[k], rel=tol, abs=1e-3), (k, got[k], sim[k])
+    assert got["final_mode"] == sim["final_mode"] and got["mode_changes"] == sim["mode_changes"]
+    assert "nav_error_rms_m" not in got          # no truth in a log: not guessed
 
 
 def _upload(s, items):
