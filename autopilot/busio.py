@@ -8,6 +8,7 @@ values are counted and ignored; the last good value is kept.
 from __future__ import annotations
 
 import math
+from array import array
 from collections.abc import Callable
 
 from autopilot.clock import LockstepClock
@@ -41,7 +42,13 @@ class BusIO:
         for name, method in self.RX.items():
             cod = contract[name]
             self._dispatch[cod.frame_id] = (getattr(self, method), cod, cod.new_values())
-        self._tx = {name: (contract[name], contract[name].new_buffer(), contract[name].new_values()) for name in TX}
+        self._tx = {name: (contract[name], contract[name].new_buffer(), contract[name].new_values(), k)
+                    for k, name in enumerate(TX)}
+        # what was sent, for the flight log: a count per transmit frame (one array store a frame); at
+        # each flush the log reads the frames whose count moved from their buffers, which the port
+        # holds unchanged until its flush (configs/wire/ports.py), so the tasks copy nothing
+        self.tx_count = array("q", bytes(8 * len(TX)))
+        self.tx_frames = tuple((self._tx[name][0].frame_id, self._tx[name][1]) for name in TX)
         # NAV_ALTITUDE's validity bits, by their names in the DBC's value table
         bits = contract.bits("NAV_ALTITUDE", "invalid")
         self._inv_depth, self._inv_alt = bits["DEPTH"], bits["ALTITUDE"]
@@ -58,9 +65,10 @@ class BusIO:
         self.encode_errors = 0
         self.refused: dict[int, int] = {}   # ids not on the allow-list (the plant's frames in the DBC): count
         self.rx_nonfinite = 0
-        # the flight log's taps (autopilot/flightlog.py): (now_us, id, data) received, (id, data) sent
+        # the flight log's taps (autopilot/flightlog.py): (now_us, id, data) received; after each
+        # flush, the frames it put out (tx_count, tx_frames)
         self.on_rx: Callable[[int, int, bytes | bytearray], None] | None = None
-        self.on_tx: Callable[[int, bytes | bytearray], None] | None = None
+        self.on_flush: Callable[[], None] | None = None
         self.sync_step = -1
         self.now_us = 0
         self.depth_gate = 1.0            # configure() sets them from failsafe.depth_gate_*
@@ -243,12 +251,11 @@ class BusIO:
     # -- the transmitted frames ---------------------------------------------------------------------
 
     def _put(self, name: str) -> None:
-        cod, buf, vals = self._tx[name]
+        cod, buf, vals, k = self._tx[name]
         if not cod.encode_into(vals, buf):
             self.encode_errors += 1
         self.port.send(cod.frame_id, buf)
-        if self.on_tx is not None:
-            self.on_tx(cod.frame_id, buf)
+        self.tx_count[k] += 1
 
     def send_actuators(self, a: Actuators, with_vbs: bool) -> None:
         v = self._tx["ACT_THRUST"][2]
@@ -296,3 +303,18 @@ class BusIO:
 
     def flush(self) -> None:
         self.port.flush()
+        if self.on_flush is not None:
+            self.on_flush()
+
+    def sent_since(self, seen: array, emit: Callable[[int, bytearray], None]) -> None:
+        """``emit(id, data)`` for each frame sent since ``seen`` (a copy of ``tx_count``, brought up to
+        date), in the transmit table's order, from its buffer: call it after a flush, before the next
+        send (the port holds a frame's buffer unchanged until its flush)."""
+        count, frames = self.tx_count, self.tx_frames
+        for k in range(len(frames)):
+            d = count[k] - seen[k]
+            if d:
+                seen[k] = count[k]
+                fid, buf = frames[k]
+                for _ in range(d):          # sent twice before one flush (the autopilot does not): each
+                    emit(fid, buf)

@@ -449,7 +449,8 @@ class Autopilot:
         records of the tasks that ran (``after_tick``)."""
         self.flight_log = log
         self.io.on_rx = log.rx
-        self.io.on_tx = log.tx
+        log.watch(self.io)
+        self.io.on_flush = log.sent
 
     def tick(self, now_us: int) -> None:
         self.now_us = now_us

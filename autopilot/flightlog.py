@@ -21,9 +21,9 @@ CMD   every command given from outside the tasks (command line, harness, ground 
 TICK  each tick: its busy time (ns) and the tasks that overran or were skipped (bits by table order)
 ====  =====================================================================================
 
-The control tasks write nothing: the tick notes what it sent (a copy of each frame into a
-preallocated area), and after the tick's frames went out (``Autopilot.after_tick``) the records of
-the tasks that ran are packed with ``struct.pack_into`` into a preallocated ring; a thread writes
+The control tasks write nothing: sending a frame counts it (one array store), each flush writes
+CANT for the frames it put out from their buffers, and after the tick (``Autopilot.after_tick``)
+the records of the tasks that ran are packed with ``struct.pack_into`` into a preallocated ring; a thread writes
 the ring to the file (``autopilot/dflog.py``). So the tasks' times and the tick's frames are the
 same with the log as without it; the log's own work comes after them.
 
@@ -44,11 +44,11 @@ from autopilot.dflog import LogWriter, Message
 from autopilot.modes import BY_NAME
 
 if TYPE_CHECKING:
+    from autopilot.busio import BusIO
     from autopilot.core import Autopilot
 
 DEG = 180.0 / 3.141592653589793
 TEXT = 64            # a Z field's bytes: CFG and CMD texts longer than this go in pieces
-TX_PENDING = 64      # frames sent in one tick, kept until the tick is over (more: written at once)
 # CMD's phase: when, relative to the tick, the command was given (a replay gives it there again)
 BETWEEN, PENDING, LINK = 0, 1, 2
 
@@ -103,11 +103,8 @@ class FlightLog:
         self.cmd = w.define("CMD", "QBHHZ", "TimeUS,Phase,Seq,Of,Text", "s----", "F----")
         self.tickm = w.define("TICK", "QIHH", "TimeUS,Busy,Ovr,Skip", "s---", "F---")
         w.seal_header()
-        # the frames the tick sent, written as CANT after it (the tasks write nothing)
-        self._tx_ids = array("I", bytes(4 * TX_PENDING))
-        self._tx_lens = array("B", bytes(TX_PENDING))
-        self._tx_data = bytearray(8 * TX_PENDING)
-        self._tx_n = 0
+        self._io: BusIO | None = None          # whose sent frames CANT records (``sent``)
+        self._tx_seen = array("q")
         self._tasks: tuple = ()            # (task, its writer) for the tasks whose state is logged
         self._runs_seen = array("q")
         self._start: tuple[str, str, list[tuple[str, float]]] | None = None
@@ -169,36 +166,27 @@ class FlightLog:
 
     def command(self, t_us: int, phase: int, name: str, args: tuple) -> None:
         """A command given from outside the tasks, with its arguments (JSON: floats to the bit)."""
-        self.flush_tx()                    # frames sent before it stay before it
         self._pieces(self.cmd, t_us, phase, json.dumps([name, *args], separators=(",", ":")))
 
     # ------------------------------------------------------------------ the bus
     def rx(self, t_us: int, frame_id: int, data: bytes | bytearray) -> None:
         self.w.write(self.canr, t_us, frame_id, len(data), int.from_bytes(data[:8], "little"))
 
-    def tx(self, frame_id: int, data: bytes | bytearray) -> None:
-        """A frame sent: copied aside (a few stores), written as CANT after the tick."""
-        k = self._tx_n
-        if k == TX_PENDING:
-            self.flush_tx()
-            k = 0
-        n = len(data)
-        self._tx_ids[k] = frame_id
-        self._tx_lens[k] = n
-        self._tx_data[8 * k:8 * k + n] = data
-        self._tx_n = k + 1
+    def watch(self, io: BusIO) -> None:
+        """CANT from ``io``'s flushes on (``Autopilot.attach_log``)."""
+        self._io = io
+        self._tx_seen = array("q", io.tx_count)
 
-    def flush_tx(self) -> None:
-        w, m, t = self.w, self.cant, self.t_us
-        ids, lens, data = self._tx_ids, self._tx_lens, self._tx_data
-        for k in range(self._tx_n):
-            n = lens[k]
-            w.write(m, t, ids[k], n, int.from_bytes(data[8 * k:8 * k + n], "little"))
-        self._tx_n = 0
+    def sent(self) -> None:
+        """After a flush: CANT for each frame put out since the last (``BusIO.sent_since``)."""
+        if self._io is not None:
+            self._io.sent_since(self._tx_seen, self._cant)
+
+    def _cant(self, frame_id: int, data: bytearray) -> None:
+        self.w.write(self.cant, self.t_us, frame_id, len(data), int.from_bytes(data, "little"))
 
     def after_tick(self, ap: Autopilot) -> None:
-        """After the tick's frames went out: CANT for them, the records of the tasks that ran, TICK."""
-        self.flush_tx()
+        """After the tick's frames went out: the records of the tasks that ran, TICK."""
         t_us = self.t_us
         seen = self._runs_seen
         k = 0
@@ -272,7 +260,7 @@ class FlightLog:
             self.rotate(ap, f"beyond {self.max_file_bytes >> 20} MiB")
 
     def close(self) -> None:
-        self.flush_tx()
+        self.sent()
         self.w.close()
 
     @property

@@ -30,6 +30,7 @@ import argparse
 import json
 import math
 import sys
+from array import array
 from pathlib import Path
 from typing import TYPE_CHECKING, cast
 
@@ -233,14 +234,14 @@ class ReplayLink:
 
 
 class ReplayPort:
-    """A bus port whose received frames are the log's CANR; what is sent goes to ``sent``."""
+    """A bus port whose received frames are the log's CANR; what is sent is taken at each flush
+    (``BusIO.sent_since``), as the flight log takes it."""
 
     lost = None
 
     def __init__(self, ap_holder: list, inputs: Inputs) -> None:
         self._ap = ap_holder
         self.inputs = inputs
-        self.sent: list[tuple[int, int, bytes]] = []
 
     def recv(self, timeout: float | None = None) -> tuple[int, bytes] | None:
         if self._ap:
@@ -249,7 +250,7 @@ class ReplayPort:
         return None if got is None else (got[0], got[1])
 
     def send(self, frame_id: int, data: bytes | bytearray) -> None:
-        self.sent.append((self._ap[0].now_us if self._ap else 0, frame_id, bytes(data)))
+        pass
 
     def flush(self) -> None:
         pass
@@ -282,6 +283,10 @@ def replay(path: str | Path, params: dict[str, float] | None = None) -> dict:
     holder.append(ap)
     ap.scheduler = ReplayScheduler(ap.scheduler, inputs)
     ap.link = ReplayLink(ap, inputs)           # type: ignore[assignment]
+    # what it sends, as the flight log takes it: after each flush, in the transmit table's order
+    sent: list[tuple[int, int, bytes]] = []
+    seen = array("q", ap.io.tx_count)
+    ap.io.on_flush = lambda: ap.io.sent_since(seen, lambda fid, buf: sent.append((ap.now_us, fid, bytes(buf))))
     ticks = 0
     if inputs.lockstep:
         ap.before_tick = lambda now_us: inputs.commands(ap, BETWEEN)
@@ -312,7 +317,7 @@ def replay(path: str | Path, params: dict[str, float] | None = None) -> dict:
                 io.flush()
                 ap.after_tick()
                 ticks += 1
-    r = compare(inputs, port.sent, ticks, ap)
+    r = compare(inputs, sent, ticks, ap)
     r["params"] = dict(params or {})
     return r
 
