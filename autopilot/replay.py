@@ -36,7 +36,6 @@ from typing import TYPE_CHECKING, cast
 
 from autopilot.dflog import read
 from autopilot.flightlog import BETWEEN, LINK, PENDING
-from autopilot.scheduler import Scheduler
 
 if TYPE_CHECKING:
     from autopilot.core import Autopilot
@@ -162,47 +161,6 @@ def give(ap: Autopilot, cmd: list) -> None:
     getattr(ap, name)(*args, **kwargs)
 
 
-class ReplayScheduler(Scheduler):
-    """The task table run with the log's timing: which tasks overran or were skipped, and the
-    tick's busy time (the load), instead of measuring them; everything else as ``Scheduler.run``."""
-
-    def __init__(self, base: Scheduler, inputs: Inputs) -> None:
-        super().__init__(base.tasks, base.tick_us, timer=base.timer, skip_late=base.skip_late)
-        self.inputs = inputs
-
-    def run(self, now_us: int) -> int:
-        busy, ovr, skip = self.inputs.take_tick(now_us)
-        limit_ns = self.tick_us * 1000
-        ran = 0
-        i = -1
-        for task in self.tasks:
-            i += 1
-            last = task.last_us
-            if last is not None and now_us - last < task.period_us:
-                continue
-            if skip >> i & 1:
-                task.skips += 1
-                continue
-            if last is not None and now_us - last >= 2 * task.period_us:
-                task.slips += 1
-                task.last_us = now_us
-            else:
-                task.last_us = now_us if last is None else last + task.period_us
-            task.fn(now_us)
-            task.runs += 1
-            if ovr >> i & 1:
-                task.overruns += 1
-            ran += 1
-        self.tick_ovr, self.tick_skip = ovr, skip
-        self.last_tick_ns = busy
-        self.max_tick_ns = max(self.max_tick_ns, busy)
-        if busy > limit_ns:
-            self.tick_overruns += 1
-        self.load += 0.05 * (busy / limit_ns - self.load)
-        self.ticks += 1
-        return ran
-
-
 class ReplayLink:
     """Stands for the ground link: gives the link's journaled commands where the link gave them."""
 
@@ -281,7 +239,7 @@ def replay(path: str | Path, params: dict[str, float] | None = None) -> dict:
     ap = Autopilot(cfg, port, lockstep=inputs.lockstep)
     ap.end_with_plant = inputs.end_with_plant
     holder.append(ap)
-    ap.scheduler = ReplayScheduler(ap.scheduler, inputs)
+    ap.scheduler.replay = inputs.take_tick        # the logged timing, not the timer's
     ap.link = ReplayLink(ap, inputs)           # type: ignore[assignment]
     # what it sends, as the flight log takes it: after each flush, in the transmit table's order
     sent: list[tuple[int, int, bytes]] = []

@@ -83,10 +83,16 @@ class Scheduler:
         # flight log's TICK record, from which a replay reproduces the timing: autopilot/replay.py)
         self.tick_ovr = 0
         self.tick_skip = 0
+        # a replay (autopilot/replay.py): now_us -> the logged tick's (busy ns, overran, skipped), which
+        # then decide the skips, the overruns and the load instead of the timer's readings
+        self.replay: Callable[[int], tuple[int, int, int]] | None = None
 
     def run(self, now_us: int) -> int:
         """Run the tasks due at ``now_us``; returns the number run."""
         timer = self.timer
+        replay = self.replay
+        if replay is not None:
+            busy_log, ovr_log, skip_log = replay(now_us)
         t_start = timer()
         limit_ns = self.tick_us * 1000
         ran = 0
@@ -101,7 +107,12 @@ class Scheduler:
             if last is not None and now_us - last < task.period_us:
                 continue
             budget_ns = task.budget_us * 1000
-            if ran and (t_prev - t_start) + budget_ns > limit_ns:
+            if replay is not None:
+                if skip_log >> i & 1:
+                    task.skips += 1
+                    skip |= 1 << i
+                    continue
+            elif ran and (t_prev - t_start) + budget_ns > limit_ns:
                 if skip_late:
                     task.skips += 1
                     skip |= 1 << i
@@ -122,13 +133,13 @@ class Scheduler:
                 task.t_min_ns = dt
             if dt > task.t_max_ns:
                 task.t_max_ns = dt
-            if dt > budget_ns:
+            if (dt > budget_ns) if replay is None else (ovr_log >> i & 1):
                 task.overruns += 1
                 ovr |= 1 << i
             task._hist[task._hist_i] = dt
             task._hist_i = (task._hist_i + 1) & 1023
             ran += 1
-        busy = timer() - t_start
+        busy = timer() - t_start if replay is None else busy_log
         self.tick_ovr = ovr
         self.tick_skip = skip
         self.last_tick_ns = busy

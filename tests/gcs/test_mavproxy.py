@@ -205,9 +205,13 @@ def test_mavproxy_lists_and_downloads_the_flight_log_while_the_vehicle_flies(tmp
                                 "--out", str(out), "--pace", "5", "--gcs", f"udpout:127.0.0.1:{port}"],
                                stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, cwd=ROOT)
         con.expect(r"Detected vehicle 1:1", 60.0)
-        con.send("log list")
-        m = con.expect(r"Log 1\s+numLogs 1 lastLog 1 size (\d+)", 30.0)
-        listed = int(m.group(1))
+        listed = 0
+        for _ in range(60):                  # listed again until the writer thread has put the start out
+            con.send("log list")
+            listed = int(con.expect(r"Log 1\s+numLogs 1 lastLog 1 size (\d+)", 30.0).group(1))
+            if listed > 10_000:
+                break
+            time.sleep(0.25)
         assert listed > 10_000
         con.send(f"log download 1 {got}")
         m = con.expect(r"Finished downloading \S+ \((\d+) bytes ([\d.]+) seconds, ([\d.]+) kbyte/sec (\d+) retries",
