@@ -129,8 +129,20 @@ def rows(res: dict[str, dict]) -> list[dict]:
         holds = None
         note = "thesis: bars of Fig 5.10, no numbers in the text"
         if mode == "regen":
-            holds = c["energy_J"] <= cyc[f"assist.{p}"]["energy_J"] * (1 + 1e-9) and c["completed"]
-            note = "criterion: regen <= assist at every pressure"
+            assist = cyc[f"assist.{p}"]["energy_J"]
+            if p == "15":
+                # the thesis' bars: regen visibly below assist at 15 MPa
+                holds = c["energy_J"] < 0.99 * assist and c["completed"]
+                note = "Fig 5.10 shows regen cheaper than assist at 15 MPa; criterion regen < 0.99 x assist there"
+                if not holds:
+                    cheaper = [k.split(".", 1)[1] for k, v in cyc.items() if k.startswith("regen.")
+                               and v["energy_J"] < 0.99 * cyc["assist." + k.split(".", 1)[1]]["energy_J"]]
+                    note += (f". Not reproduced: regen {c['energy_J'] / 1e3:.2f} kJ, assist {assist / 1e3:.2f} kJ; "
+                             f"regen is cheaper only at {', '.join(cheaper) or 'no'} MPa of the seven: elsewhere "
+                             "its cycle regenerates nothing measurable (not examined further yet)")
+            else:
+                holds = c["energy_J"] <= assist * (1 + 1e-9) and c["completed"]
+                note = "criterion: regen <= assist at every other pressure"
         out.append(_row(f"fig5.10.{mode}.{p}", "energy_kJ", None, c["energy_J"] / 1e3, "kJ", holds, note))
         if mode == "static" and p == "40":
             out.append(_row(f"fig5.10.{mode}.{p}", "failure_s", None, c.get("failure_s"), "s",
@@ -143,6 +155,9 @@ def rows(res: dict[str, dict]) -> list[dict]:
         p = res["fig5.24"]
         out.append(_row("fig5.24", "reach_s", 400.0, p["reach_s"], "s", p["reach_s"] <= 400.0,
                         "VBS-only pitch 10 deg; thesis 'within ~400 s'; criterion 9.5 deg by 400 s"))
+        out.append(_row("fig5.24", "rise_m", None, p["rise_m"], "m", None,
+                        f"its depth left alone, the vehicle rises {p['rise_m']:.0f} m while it pitches (the thesis "
+                        "does not say)"))
     if "fig5.26" in res:
         _rows_5_26(out, res["fig5.26"])
     if "incline:naive" in res:
@@ -171,8 +186,12 @@ def _rows_5_21(out: list, d: dict) -> None:
 
 
 def _rows_5_26(out: list, c: dict) -> None:
-    out.append(_row("fig5.26", "depth_reach_s", 430.0, c["depth_reach_s"], "s", c["depth_reach_s"] <= 645.0,
-                    "depth and pitch together; thesis 430 s; criterion <= 1.5x"))
+    # one measure for both figures (the thesis: 5.26 repeats 5.21's depth response): within 0.5 m for good
+    out.append(_row("fig5.26", "depth_settle_s", 430.0, c["depth_settle_s"], "s", c["depth_settle_s"] <= 645.0,
+                    "depth and pitch together; thesis 430 s; measured as Fig 5.21 (within 0.5 m of the new depth "
+                    "for good); criterion <= 1.5x"))
+    out.append(_row("fig5.26", "depth_reach_s", None, c["depth_reach_s"], "s", None,
+                    "first within 0.5 m (before any overshoot): not the thesis' measure"))
     out.append(_row("fig5.26", "pitch_settle_s", None, c["pitch_settle_s"], "s", math.isfinite(c["pitch_settle_s"]),
                     "thesis: pitch achieved 'in a slightly longer time'; criterion: within 1 deg by the end"))
 
@@ -184,11 +203,31 @@ def _rows_6_3(out: list, nv: dict, cp: dict | None) -> None:
                     "kg", None, "thesis: 'a small offset'"))
     if cp is None:
         return
-    out.append(_row("fig6.8", "mean_fore_deg", 5.0, cp["mean_fore_deg"], "deg",
-                    cp["mean_fore_deg"] < 0.75 * nv["mean_fore_deg"],
-                    "plane-deflection feedback: mean fore falls toward 0; criterion < 0.75 x the naive run's"))
+    # the thesis: the fore planes from ~15 deg (naive) to ~5 deg; read off its figure to +-1.5 deg
+    holds = bool(cp["mean_fore_deg"] <= 6.5)
+    note = "plane-deflection feedback: thesis fore planes ~15 -> ~5 deg; criterion mean fore <= 6.5 deg"
+    if not holds:
+        first = cp.get("vbs_limit_first_s")
+        lim = (f"a tank is at its 28 kg limit from {first:.0f} s ({cp['vbs_at_limit_s']:.0f} s of the run), so the "
+               "VBS has no lift left to unload the planes further" if first is not None else "no tank at its limit")
+        note += (f". Not reproduced: ours {cp['mean_fore_deg']:.1f} deg (naive {nv['mean_fore_deg']:.1f}); {lim}; "
+                 f"after 300 s the vehicle runs {cp['speed_mean_late_mps']:.2f} m/s against 1.5 with the thrust at or "
+                 f"below 0 N (coasting or braking) {cp['thrust_zero_late_pct']:.0f} % of the time: the buoyancy the "
+                 "VBS adds pushes it up the incline (the thesis' runs have our speed hold off)")
+    out.append(_row("fig6.8", "mean_fore_deg", 5.0, cp["mean_fore_deg"], "deg", holds, note))
+    out.append(_row("fig6.8", "mean_fore_vs_naive", None, cp["mean_fore_deg"] / nv["mean_fore_deg"], "", None,
+                    "ours over the naive run's (the earlier, re-based criterion was < 0.75)"))
+    _limit_row(out, "fig6.8", cp)
     out.append(_row("fig6.8", "mean_aft_deg", None, cp["mean_aft_deg"], "deg", cp["mean_aft_deg"] < nv["mean_aft_deg"],
                     "thesis: aft angle 'begins to reduce'; criterion below the naive run's"))
+
+
+def _limit_row(out: list, id_: str, r: dict) -> None:
+    """Every VBS run: the time a tank spends at its mass limit (28 kg each way), no verdict: the
+    thesis gives no tank size limit for these runs."""
+    first = r.get("vbs_limit_first_s")
+    out.append(_row(id_, "vbs_at_limit_s", None, r.get("vbs_at_limit_s"), "s", None,
+                    f"a tank at its mass limit, first at {first:.0f} s" if first is not None else "never at the limit"))
 
 
 def _rows_6_10(out: list, raw: dict, filt: dict) -> None:
@@ -209,6 +248,8 @@ def _rows_6_10(out: list, raw: dict, filt: dict) -> None:
                  f"{100 * share:.0f} % of the raw run's total, so saving {100 * vbs_less:.0f} % of it moves the "
                  "total less than the thesis' (its VBS is dearer; see the 6.3.1 energy rows)")
     out.append(_row("fig6.12", "energy_kJ", 264.0, filt["energy_kJ"], "kJ", holds, note))
+    _limit_row(out, "fig6.10", raw)
+    _limit_row(out, "fig6.12", filt)
 
 
 def _rows_6_3_x(out: list, res: dict) -> None:
@@ -237,6 +278,8 @@ def _rows_6_3_x(out: list, res: dict) -> None:
             if th_e and abs(r["energy_kJ"] - th_e) > 0.25 * th_e:
                 why = "; differs by more than 25 %: " + _WHY.get(iid, "")
             out.append(_row(iid, "energy_kJ", th_e, r["energy_kJ"], "kJ", None, _consumers(r) + why))
+            if suffix != ".novbs":
+                _limit_row(out, iid, r)
             note = _NOTE[sc]
             out.append(_row(iid, "saturation_s", None, r["saturation_s"], "s", h_sat,
                             note if h_sat is not None else ""))

@@ -100,8 +100,10 @@ def fig5_24(speed: float = 0.0, duration: float = 800.0) -> dict:
 def measure_5_24(r: object, energy_j: dict) -> dict:
     t, th = r.col("t"), r.col("pitch") / DEG
     first = t[np.argmax(th >= 9.5)] - 30.0 if (th >= 9.5).any() else math.inf
+    z = r.col("depth")
+    after = t >= 30.0
     return {"reach_s": float(first), "settle_s": settle_time(t, th, 10.0, 1.0, 30.0) - 30.0,
-            "final_deg": float(th[-1]), **energy_metrics(energy_j)}
+            "final_deg": float(th[-1]), "rise_m": float(z[after][0] - z[after].min()), **energy_metrics(energy_j)}
 
 
 def fig5_26(speed: float = 0.0, duration: float = 900.0) -> dict:
@@ -185,10 +187,26 @@ def measure_level(r: object, energy_j: dict, depth: float) -> dict:
 
 
 def _run_metrics(r: object, energy_j: dict) -> dict:
-    """What every Chapter 6 run reports besides its tracking: planes, energy, VBS mass change."""
+    """What every Chapter 6 run reports besides its tracking: planes, energy, VBS mass change, the
+    time a tank spends at its mass limit (and when it first gets there), and the speed and the
+    thrust at zero after 300 s (a vehicle the VBS pushes along its path coasts)."""
+    from autopilot.core import load_config
+    from sil.metrics import THRUST_ZERO_N, VBS_LIMIT_BAND_KG
+
+    v = load_config()["vbs"]
+    t = r.col("t")
+    at = np.zeros(len(t), dtype=bool)
+    for i, name in enumerate(("fore", "aft")):
+        m_rel = (r.col(f"water_{name}") - v["reference_water_l"][i]) * 1e-3 * v["water_density"]
+        at |= np.abs(m_rel) >= v["mass_limit_kg"] - VBS_LIMIT_BAND_KG
+    late = t >= 300.0
     return {**_plane_metrics(r, 60.0), **energy_metrics(energy_j),
             "mass_fore_change_kg": float(r.col("mass_fore")[-1] - r.col("mass_fore")[0]),
-            "mass_aft_change_kg": float(r.col("mass_aft")[-1] - r.col("mass_aft")[0])}
+            "mass_aft_change_kg": float(r.col("mass_aft")[-1] - r.col("mass_aft")[0]),
+            "vbs_at_limit_s": float(at.sum() * DT), "vbs_limit_first_s": float(t[np.argmax(at)]) if at.any() else None,
+            "speed_mean_late_mps": float(r.col("u")[late].mean()) if late.any() else math.nan,
+            "thrust_zero_late_pct": float(100.0 * np.mean(r.col("thrust")[late] <= THRUST_ZERO_N))
+            if late.any() else math.nan}
 
 
 CABLE = {"payload": [{"name": "cable", "mass": 80.0, "volume_l": 0.0, "position": [0.0, 0.0, 0.0]}]}

@@ -18,11 +18,10 @@ def rows():
 
 
 HOLD = [("fig5.10.regen.2.5", "energy_kJ"), ("fig5.10.regen.5", "energy_kJ"), ("fig5.10.regen.10", "energy_kJ"),
-        ("fig5.10.regen.15", "energy_kJ"), ("fig5.10.regen.20", "energy_kJ"), ("fig5.10.regen.30", "energy_kJ"),
+        ("fig5.10.regen.20", "energy_kJ"), ("fig5.10.regen.30", "energy_kJ"),
         ("fig5.10.regen.40", "energy_kJ"), ("fig5.10.static.40", "failure_s"),
         ("fig5.18", "rise_s"), ("fig5.18", "fall_s"), ("fig5.24", "reach_s"),
-        ("fig5.26", "depth_reach_s"), ("fig5.26", "pitch_settle_s"), ("fig6.3", "mean_fore_deg"),
-        ("fig6.8", "mean_fore_deg"),
+        ("fig5.26", "depth_settle_s"), ("fig5.26", "pitch_settle_s"), ("fig6.3", "mean_fore_deg"),
         ("fig6.8", "mean_aft_deg"),
         ("s6.3.1.novbs", "saturation_s"), ("s6.3.1.vbs", "saturation_s"), ("s6.3.1.guard", "saturation_s"),
         ("s6.3.2.guard", "failure_s"),
@@ -46,6 +45,35 @@ def test_fig_6_12_is_judged_on_the_total_energy_and_not_reproduced(rows):
     assert tot["holds"] is False and "Not reproduced" in tot["note"], tot
     assert 0.05 < 1.0 - tot["ours"] / raw["energy_kJ"] < 0.2, tot          # measured 13 %
     assert vbs["holds"] is None and vbs["ours"] <= 0.8 * raw["vbs_energy_kJ"], vbs
+
+
+def test_fig_6_8_is_judged_on_the_thesis_5_deg_and_not_reproduced(rows):
+    """The thesis: plane-deflection feedback takes the fore planes from ~15 to ~5 deg. The row used
+    to judge 'below 0.75 x the naive run' and say holds. Ours falls to ~7 deg (0.43 x naive), but a
+    tank sits at its 28 kg limit for the last ~380 s and the vehicle coasts or brakes almost all the
+    time after 300 s; the row says so (issue 21)."""
+    r = rows[0][("fig6.8", "mean_fore_deg")]
+    assert r["holds"] is False and "Not reproduced" in r["note"] and "28 kg limit" in r["note"], r
+    assert 6.5 < r["ours"] < 10.0, r                                      # measured 7.1 deg
+    lim = rows[0][("fig6.8", "vbs_at_limit_s")]
+    assert lim["ours"] > 200.0, lim                                       # measured 381 s
+
+
+def test_fig_5_10_regen_is_judged_at_15_mpa_where_the_thesis_shows_it_cheaper(rows):
+    """Regen and assist cost the same at 6 of 7 pressures; the thesis shows regen cheaper at 15 MPa.
+    Judged there strictly (< 0.99 x assist): not reproduced, and the row says where it is cheaper."""
+    r = rows[0][("fig5.10.regen.15", "energy_kJ")]
+    assert r["holds"] is False and "cheaper only at 10 MPa" in r["note"], r
+
+
+def test_figs_5_21_and_5_26_are_measured_alike(rows):
+    """One measure for both (within 0.5 m of the new depth for good): 5.21 494 s (not reproduced:
+    thesis ~250 s), 5.26 568 s (holds: thesis 430 s, within 1.5x); the first reach is kept as
+    information only. Fig 5.24 says how far the vehicle rises while it pitches."""
+    a, b = rows[0][("fig5.21", "settle_s")], rows[0][("fig5.26", "depth_settle_s")]
+    assert a["holds"] is False and b["holds"] is True and b["ours"] > rows[0][("fig5.26", "depth_reach_s")]["ours"]
+    assert rows[0][("fig5.26", "depth_reach_s")]["holds"] is None
+    assert rows[0][("fig5.24", "rise_m")]["ours"] > 20.0                 # measured 50 m
 
 
 def test_reduced_speed_with_the_thesis_vbs_leaves_the_5_m_band_at_the_true_speed(rows):
