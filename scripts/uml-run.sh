@@ -7,7 +7,8 @@
 #
 # The guest's root is the host's, read-only through hostfs (so .venv works inside), /tmp is a tmpfs,
 # DIR (default: a fresh folder) is mounted read-write at the same path, the CAN modules are loaded
-# from the package's tree (can, can-raw, vcan with insmod, in that order: no modules.dep is shipped),
+# from the package's tree (can, can-raw, can-dev, vcan with insmod, in that order: no modules.dep is shipped; vcan needs
+# can-dev since Linux 6.0),
 # vcan0 is brought up, and COMMAND runs in the current directory with this environment. Its output
 # and exit status come back; exit 77 means the guest could not run it (the reason on stderr).
 # Needs: apt-get install user-mode-linux busybox-static. UML's RAM file goes to /dev/shm (a tmpfs).
@@ -55,8 +56,12 @@ B=$BUSYBOX
 \$B mkdir -p "$share" 2>/dev/null
 \$B mount -t hostfs -o "$share" none "$share"
 K=$mods/kernel
-for m in net/can/can.ko net/can/can-raw.ko drivers/net/can/vcan.ko; do \$B insmod \$K/\$m || echo "insmod \$m failed" >> "$share/.out"; done
-\$B ip link add dev vcan0 type vcan && \$B ip link set up vcan0
+for m in net/can/can.ko net/can/can-raw.ko drivers/net/can/dev/can-dev.ko drivers/net/can/vcan.ko; do \$B insmod \$K/\$m || echo "insmod \$m failed" >> "$share/.out"; done
+# socket buffers as a host's: the guest's defaults (~200 kB) drop a burst of a few hundred frames
+# at a reader, which a lockstep run then misses (its commands lost: another flight)
+echo 8388608 > /proc/sys/net/core/rmem_max; echo 8388608 > /proc/sys/net/core/rmem_default
+echo 8388608 > /proc/sys/net/core/wmem_max; echo 8388608 > /proc/sys/net/core/wmem_default
+\$B ip link add dev vcan0 type vcan && \$B ip link set up vcan0 && \$B ip link set vcan0 txqueuelen 10000
 . "$work/env"
 cd "$PWD"
 ( sh -c "\$(cat $work/cmd)" ) >> "$share/.out" 2>&1

@@ -4,6 +4,7 @@ trajectory compared with the same scenario over the software bus on the host. Wh
 kernel has vcan the conformance tests run natively (tests/sil/test_bus.py) and so does the
 scenario here; where the guest cannot run, the tests skip with the reason (VCAN_REQUIRED=1: fail)."""
 
+import json
 import os
 import socket
 import subprocess
@@ -67,7 +68,17 @@ def test_lockstep_scenario_over_vcan_matches_the_software_bus(where, tmp_path, s
         g = subprocess.run(cmd, capture_output=True, text=True, timeout=600, cwd=ROOT)
     else:
         g = in_guest(cmd, tmp_path)
-    assert g.returncode == 0, g.stdout + g.stderr
+    if where == "native":
+        assert g.returncode == 0, g.stdout + g.stderr
+    else:
+        # in a user-mode Linux guest every system call is a ptrace trap on the host, which the
+        # autopilot's thread CPU time counts: its timing checks (overruns, task p99) are the guest's,
+        # not a vehicle's (105-178 overruns here against the check's 50). Any other check failing is
+        # a failure; the flight itself is compared bit for bit below.
+        assert g.returncode in (0, 1), g.stdout + g.stderr
+        summary = json.loads((guest_out / "summary.json").read_text())
+        failed = [c["name"] for c in summary["checks"] if not c["passed"]]
+        assert all(n.startswith("overruns") or "_p99_us" in n for n in failed), (failed, g.stdout)
     a = np.loadtxt(host_out / "fig3.4_speed.csv", delimiter=",", skiprows=1)
     b = np.loadtxt(guest_out / "fig3.4_speed.csv", delimiter=",", skiprows=1)
     same = a.shape == b.shape and np.array_equal(a, b, equal_nan=True)      # nav: NaN before the first AP_NAV
