@@ -456,14 +456,11 @@ class Autopilot:
         self.now_us = now_us
         if self.flight_log is not None:
             self.flight_log.t_us = now_us
-        if self.link is not None:
-            self._cmd_phase = PENDING
-            try:
-                self.link.apply_pending()           # parameter sets land between ticks
-            finally:
-                self._cmd_phase = INSIDE
-        self._cmd_phase = INSIDE
         try:
+            if self.link is not None:
+                self._cmd_phase = PENDING
+                self.link.apply_pending()           # parameter sets land between ticks
+            self._cmd_phase = INSIDE
             self.scheduler.run(now_us)
         finally:
             self._cmd_phase = BETWEEN

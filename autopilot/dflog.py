@@ -279,7 +279,3 @@ def read(path: str | os.PathLike, names: Sequence[str] | None = None) -> list[tu
         i += 3 + st.size
     return out
 
-
-def join_pieces(pieces: list[bytes]) -> str:
-    """The text of a CFG or CMD record's pieces, in order."""
-    return b"".join(pieces).decode()

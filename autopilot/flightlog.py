@@ -49,8 +49,6 @@ if TYPE_CHECKING:
 
 DEG = 180.0 / 3.141592653589793
 TEXT = 64            # a Z field's bytes: CFG and CMD texts longer than this go in pieces
-# CMD's phase: when, relative to the tick, the command was given (a replay gives it there again)
-BETWEEN, PENDING, LINK = 0, 1, 2
 
 
 def next_log_path(directory: str | os.PathLike, keep: int = 0) -> Path:

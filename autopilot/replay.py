@@ -27,6 +27,7 @@ the controllers' state unknown to it: replay the run's first file.
 from __future__ import annotations
 
 import argparse
+import functools
 import json
 import math
 import sys
@@ -34,11 +35,12 @@ from array import array
 from pathlib import Path
 from typing import TYPE_CHECKING, cast
 
+from autopilot.core import BETWEEN, LINK, PENDING, unplain
 from autopilot.dflog import read
-from autopilot.flightlog import BETWEEN, LINK, PENDING
 
 if TYPE_CHECKING:
     from autopilot.core import Autopilot
+    from autopilot.gcs.params import ParamTable
 
 CANR, CMD, TICK = 0, 1, 2
 
@@ -141,18 +143,23 @@ class Inputs:
         return sum(1 for x in self.stream[self.head:] if x is not None)
 
 
+@functools.cache
+def _params() -> ParamTable:
+    """The parameter table (read from configs/params.yaml once, not at every logged set)."""
+    from autopilot.gcs.params import ParamTable
+
+    return ParamTable()
+
+
 def give(ap: Autopilot, cmd: list) -> None:
     """One journaled command, again."""
-    from autopilot.core import unplain
-
     name = cmd[0]
     args = cast(list, unplain(cmd[1]))
     kwargs = cast(dict, unplain(cmd[2]))
     if name == "param":
         from autopilot.gcs.param_service import apply_param
-        from autopilot.gcs.params import ParamTable
 
-        table = ParamTable()
+        table = _params()
         prm = table.lookup(args[0])
         if prm is None:
             raise ReplayError(f"the log sets parameter {args[0]}, which this autopilot does not have")
@@ -220,12 +227,11 @@ class ReplayPort:
 def replay(path: str | Path, params: dict[str, float] | None = None) -> dict:
     """Replay ``path``; the outputs compared with the log's. ``params``: NAME -> value changed first."""
     from autopilot.core import Autopilot
-    from autopilot.gcs.params import ParamTable
     from configs import ConfigError
 
     inputs = Inputs(path)
     cfg = inputs.cfg
-    table = ParamTable()
+    table = _params()
     for name, value in (params or {}).items():
         prm = table.lookup(name)
         if prm is None:
@@ -305,12 +311,12 @@ def compare(inputs: Inputs, sent: list[tuple[int, int, bytes]], ticks: int, ap: 
                                                "unit": ""})["frames"] += 1
             continue
         cod = c.by_id.get(fid)
-        if cod is None or ln != cod.length:
+        if cod is None:
             continue
         a = va.setdefault(fid, cod.new_values())
         b = vb.setdefault(fid, cod.new_values())
-        cod._fast_decode(data.to_bytes(8, "little")[:ln], a)
-        cod._fast_decode(raw, b)
+        if not (cod.decode_logged(data, ln, a) and cod.decode_logged(mine, len(raw), b)):
+            continue
         for i, sig in enumerate(cod.names):
             if a[i] != b[i] and sig not in ("e2e_crc", "e2e_counter"):
                 d = diffs.setdefault(f"{cod.name}.{sig}", {"frames": 0, "first_s": t / 1e6, "max_diff": 0.0,

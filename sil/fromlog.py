@@ -92,11 +92,9 @@ def load(path: str | Path) -> dict:
         fname = want.get(v[1])
         if fname is None:
             continue
-        cod = c[fname]
-        if v[2] != cod.length:
+        vals = c[fname].new_values()
+        if not c[fname].decode_logged(v[3], v[2], vals):
             continue
-        vals = cod.new_values()
-        cod._fast_decode(int(v[3]).to_bytes(8, "little")[:v[2]], vals)
         series.setdefault(fname, []).append((v[0] * 1e-6, list(vals)))
     for fname, rows in series.items():
         ts = np.array([r[0] for r in rows])

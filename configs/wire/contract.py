@@ -160,6 +160,15 @@ class FrameCodec:
         self._fast_decode(data, out)
         return True
 
+    def decode_logged(self, data: int, length: int, out: list[float]) -> bool:
+        """Fill ``out`` from a frame as a flight log holds it (its bytes as a little-endian integer):
+        no E2E check, no receive state changed (a reader of a log, not a receiver). False on a
+        wrong length."""
+        if length != self.length:
+            return False
+        self._fast_decode(int(data).to_bytes(8, "little")[:length], out)
+        return True
+
     def _e2e_check(self, data: bytes | bytearray | memoryview) -> bool:
         """The CRC, then the counter: True if the frame is to be taken (counted otherwise)."""
         n = self.length - 1

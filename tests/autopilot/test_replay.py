@@ -6,7 +6,6 @@ import json
 import signal
 import subprocess
 import sys
-import time
 
 import pytest
 from pymavlink import DFReader
@@ -151,8 +150,7 @@ def test_a_log_cut_off_by_a_kill_reads_to_its_last_whole_record(group):
     progressing(prog, 60.0)                    # a minute flown: the writer thread has written ~1.5 MB
     size_before = log.stat().st_size
     ap.proc.send_signal(signal.SIGKILL)        # mid-write: no close, no flush of the ring
-    ap.wait(20)
-    time.sleep(0.1)
+    ap.wait(20)                                # dead: the file is as the kill left it
     size = log.stat().st_size
     assert size >= size_before > 100_000
     recs = read(log)

@@ -219,7 +219,11 @@ def test_mavproxy_lists_and_downloads_the_flight_log_while_the_vehicle_flies(tmp
         assert sil.poll() is None, "the run ended before the download: it was not fetched while flying"
         print(f"\nMAVProxy: log listed at {listed} bytes, downloaded {m.group(1)} bytes in {m.group(2)} s "
               f"({m.group(3)} kB/s, {m.group(4)} retries) while the vehicle flew")
-        time.sleep(2.0)                            # flying on a little after the download
+        flown = out / "gcs_mission.autopilot.bin"  # flying on after the download: its log grows past it
+        deadline = time.monotonic() + 60.0
+        while flown.stat().st_size <= int(m.group(1)) + 50_000:
+            assert time.monotonic() < deadline and sil.poll() is None, "the vehicle did not fly on"
+            time.sleep(0.05)
         sil.terminate()                            # SIGTERM: sil run stops its nodes, the log is closed
         text, _ = sil.communicate(timeout=60)
         con.send("exit")
