@@ -11,7 +11,8 @@
 # can-dev since Linux 6.0),
 # vcan0 is brought up, and COMMAND runs in the current directory with this environment. Its output
 # and exit status come back; exit 77 means the guest could not run it (the reason on stderr).
-# Needs: apt-get install user-mode-linux busybox-static. UML's RAM file goes to /dev/shm (a tmpfs).
+# Needs: apt-get install user-mode-linux busybox-static, or the kernel scripts/uml-setup.sh finds
+# (UML, UML_MODULES, UML_PRELOAD from its uml.env). UML's RAM file goes to /dev/shm (a tmpfs).
 set -euo pipefail
 
 UML="${UML:-$(command -v linux || true)}"
@@ -34,8 +35,9 @@ skip() { echo "uml-run: $*" >&2; exit 77; }
 [ -n "$UML" ] && [ -x "$UML" ] || skip "no user-mode Linux kernel (apt-get install user-mode-linux)"
 [ -x "$BUSYBOX" ] || skip "no static busybox at $BUSYBOX (apt-get install busybox-static)"
 kver="$("$UML" --version 2>/dev/null | tail -1 | tr -d '\r' || true)"
-mods="$(ls -d /usr/lib/uml/modules/* 2>/dev/null | head -1)"
-[ -n "$mods" ] || skip "no UML module tree in /usr/lib/uml/modules"
+# the kernel's module tree (UML_MODULES: another kernel's, e.g. one unpacked from a newer package)
+mods="${UML_MODULES:-$(ls -d /usr/lib/uml/modules/* 2>/dev/null | head -1)}"
+[ -n "$mods" ] && [ -d "$mods/kernel" ] || skip "no UML module tree (${mods:-/usr/lib/uml/modules/*}; set UML_MODULES)"
 
 # the init script must be visible in the guest's root (the host's /): not under /tmp or /dev,
 # which the guest mounts over
@@ -44,7 +46,9 @@ trap 'rm -rf "$work"' EXIT
 [ -n "$share" ] || share="$work/share"
 mkdir -p "$share"
 share="$(cd "$share" && pwd)"
-export -p > "$work/env"
+# the environment for the guest's busybox sh: POSIX 'export NAME=value' lines (bash's own export -p
+# writes 'declare -x', which busybox rejects, and the guest got none of the host's variables)
+(set -o posix; export -p) > "$work/env"
 printf '%q ' "$@" > "$work/cmd"
 cat > "$work/init" <<EOF
 #!$BUSYBOX sh
@@ -57,10 +61,10 @@ B=$BUSYBOX
 \$B mount -t hostfs -o "$share" none "$share"
 K=$mods/kernel
 for m in net/can/can.ko net/can/can-raw.ko drivers/net/can/dev/can-dev.ko drivers/net/can/vcan.ko; do \$B insmod \$K/\$m || echo "insmod \$m failed" >> "$share/.out"; done
-# socket buffers as a host's: the guest's defaults (~200 kB) drop a burst of a few hundred frames
-# at a reader, which a lockstep run then misses (its commands lost: another flight)
-echo 8388608 > /proc/sys/net/core/rmem_max; echo 8388608 > /proc/sys/net/core/rmem_default
-echo 8388608 > /proc/sys/net/core/wmem_max; echo 8388608 > /proc/sys/net/core/wmem_default
+# the default socket buffers stay the kernel's (~200 kB, a few hundred frames): the bus ports ask
+# for their own (configs/wire/spec.py SOCKETCAN_RCVBUF), as on a vehicle; the ceilings are raised so
+# a port that asks with SO_RCVBUF rather than SO_RCVBUFFORCE gets it too
+echo 8388608 > /proc/sys/net/core/rmem_max; echo 8388608 > /proc/sys/net/core/wmem_max
 \$B ip link add dev vcan0 type vcan && \$B ip link set up vcan0 && \$B ip link set vcan0 txqueuelen 10000
 . "$work/env"
 cd "$PWD"
@@ -72,8 +76,8 @@ EOF
 chmod +x "$work/init"
 rm -f "$share/.out" "$share/.status"
 # (a subshell: a kernel that aborts must not make this shell print "Aborted")
-{ ( TMPDIR=/dev/shm exec timeout "$timeout_s" "$UML" mem=1024M root=/dev/root rootfstype=hostfs rootflags=/ ro \
-    init="$work/init" con=null con0=fd:0,fd:1 < /dev/null > "$work/console.log" 2>&1 ); } 2>/dev/null || true
+{ ( TMPDIR=/dev/shm exec env ${UML_PRELOAD:+LD_PRELOAD="$UML_PRELOAD"} timeout "$timeout_s" "$UML" mem=1024M root=/dev/root rootfstype=hostfs rootflags=/ ro \
+    init="$work/init" ${UML_ARGS:-} con=null con0=fd:0,fd:1 < /dev/null > "$work/console.log" 2>&1 ); } 2>/dev/null || true
 if [ -f "$share/.status" ]; then
     [ $check -eq 1 ] || cat "$share/.out"
     exit "$(cat "$share/.status")"

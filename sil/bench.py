@@ -193,7 +193,11 @@ def alloc_blocks(n: int = 10_000, link: bool = False) -> int:
 ECHO = r"""
 import sys
 from configs.wire import open_bus
-bus = open_bus(sys.argv[1]); raw = bus.recv_raw
+bus = open_bus(sys.argv[1])
+def raw(timeout):    # the software bus' raw receive; any other python-can bus's Message
+    m = bus.recv(timeout)
+    return None if m is None else (m.arbitration_id, bytes(m.data))
+raw = getattr(bus, "recv_raw", raw)
 print("ready", flush=True)
 while True:
     got = raw(5.0)
@@ -208,15 +212,18 @@ bus.shutdown()
 """
 
 
-def bus_rtt(n: int = 2000) -> dict:
+def bus_rtt(n: int = 2000, spec: str | None = None) -> dict:
+    """Frame round trips (send, the echo process answers, receive) over ``spec``, default a private
+    software bus: median and p99 in microseconds."""
     import can
 
     from configs.wire import open_bus
     from sil.procs import ProcessGroup
 
     with ProcessGroup() as g:
-        _, ports = g.start_bus()
-        spec = f"auvbus:{ports['unix']}"
+        if spec is None:
+            _, ports = g.start_bus()
+            spec = f"auvbus:{ports['unix']}"
         echo = g.start("echo", [sys.executable, "-c", ECHO, spec])
         deadline = time.monotonic() + 10
         while "ready" not in echo.out_path.read_text():
@@ -224,13 +231,14 @@ def bus_rtt(n: int = 2000) -> dict:
                 raise RuntimeError(f"echo process did not start:\n{echo.tail()}")
             time.sleep(0.01)
         bus = open_bus(spec)
+        recv = getattr(bus, "recv_raw", bus.recv)       # the software bus' raw receive, else python-can's
         msg = can.Message(arbitration_id=0x100, data=bytes(8), is_extended_id=False)
         times = []
         perf = time.perf_counter_ns
         for _ in range(n + 100):
             t0 = perf()
             bus.send(msg)
-            got = bus.recv_raw(2.0)
+            got = recv(2.0)
             if got is None:
                 raise RuntimeError("echo lost a frame")
             times.append(perf() - t0)
@@ -253,10 +261,10 @@ def rt_inprocess(sim_s: float) -> float:
     return sim_s / (time.perf_counter() - t0)
 
 
-def rt_bus(sim_s: float) -> float:
+def rt_bus(sim_s: float, spec: str | None = None) -> float:
     from sil.procs import run_two_process
 
-    summary = run_two_process(sim_s, plant_overrides=LOOP_OVERRIDES, autopilot_args=LOOP_AP_ARGS)
+    summary = run_two_process(sim_s, bus=spec, plant_overrides=LOOP_OVERRIDES, autopilot_args=LOOP_AP_ARGS)
     return float(summary["rt_factor"])
 
 
@@ -275,6 +283,13 @@ def link_figures(n: int = 5000) -> dict:
                                               "max": round(tel["max_us"], 1)},
             "control_us": {k: round(st[k]["p99_us"], 1) for k in REPORTED_TASKS},
             "alloc_blocks_per_10k_ticks": alloc_blocks(link=True)}
+
+
+def run_bus(spec: str, sim_s: float = 600.0) -> dict:
+    """The figures that depend on the bus, over ``spec`` (e.g. socketcan:vcan0): the frame round trip
+    and the two-process lockstep loop. The autopilot's own tick costs do not depend on it."""
+    return {"bus": spec, "bus_rtt_us": bus_rtt(spec=spec), "rt_factor_bus": round(rt_bus(sim_s, spec), 1),
+            "sim_s": sim_s}
 
 
 def run(sim_s: float = 600.0) -> dict:

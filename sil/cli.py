@@ -10,6 +10,23 @@ import sys
 def cmd_bench(args: argparse.Namespace) -> int:
     from sil import bench
 
+    if args.bus:
+        from configs.wire import BusSpecError, open_bus
+
+        try:
+            open_bus(args.bus).shutdown()
+        except BusSpecError as exc:
+            print(f"sil bench: --bus {args.bus}: {exc}", file=sys.stderr)
+            return 2
+        res = bench.run_bus(args.bus, sim_s=args.sim_s)
+        if args.json:
+            print(json.dumps(res))
+            return 0
+        print(f"bus round trip over {args.bus} (two processes): median {res['bus_rtt_us']['median']:.0f} us, "
+              f"p99 {res['bus_rtt_us']['p99']:.0f} us")
+        print(f"closed loop, {args.sim_s:.0f} s simulated, plant and autopilot in lockstep over {args.bus}: "
+              f"{res['rt_factor_bus']:.0f}x real time")
+        return 0
     res = bench.run(sim_s=args.sim_s)
     if args.json:
         print(json.dumps(res))
@@ -54,6 +71,9 @@ def main(argv: list[str] | None = None) -> int:
     be = sub.add_parser("bench", help="tick, bus and closed-loop speed, allocations")
     be.add_argument("--json", action="store_true")
     be.add_argument("--sim-s", type=float, default=600.0, help="length of the closed-loop runs (simulated s)")
+    be.add_argument("--bus", default=None, help="only the figures that depend on the bus (round trip, "
+                    "two-process lockstep), over this bus spec, e.g. socketcan:vcan0 (default: every figure, "
+                    "a private software bus)")
     be.set_defaults(func=cmd_bench)
     rp = sub.add_parser("report", help="metrics, figures and report from an autopilot's flight log (.bin)",
                         add_help=False)

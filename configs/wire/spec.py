@@ -70,17 +70,42 @@ def parse(spec: str) -> dict:
     return kw
 
 
+# A SocketCAN socket's receive buffer. Linux's default (net.core.rmem_default, 212992 bytes) holds
+# about 250 CAN frames (each costs a ~850-byte skb): a lockstep step's burst of a few hundred frames,
+# or a reader a few milliseconds late, loses frames (half of a 500-frame burst over vcan0). 1 MiB
+# (the kernel doubles it) holds ~2400. python-can leaves the default, so open_bus sets it.
+SOCKETCAN_RCVBUF = 1 << 20
+
+
+def _grow_rcvbuf(sock, want: int) -> int:  # noqa: ANN001 - a socket.socket
+    """Ask for ``want`` bytes of receive buffer: SO_RCVBUFFORCE (CAP_NET_ADMIN) past net.core.rmem_max,
+    else SO_RCVBUF (capped at rmem_max). Returns what the kernel granted (its doubled figure)."""
+    import socket
+
+    force = getattr(socket, "SO_RCVBUFFORCE", 33)
+    try:
+        sock.setsockopt(socket.SOL_SOCKET, force, want)
+    except OSError:
+        sock.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, want)
+    return int(sock.getsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF))
+
+
 def open_bus(spec: str, **extra: object):  # noqa: ANN201 - returns can.BusABC
-    """Open the python-can bus that ``spec`` names."""
+    """Open the python-can bus that ``spec`` names (a SocketCAN socket with SOCKETCAN_RCVBUF of
+    receive buffer, where the kernel grants it; ``bus.rcvbuf`` says what it granted)."""
     import can
 
     kw = parse(spec)
     kw.update(extra)
     try:
-        return can.Bus(**kw)
+        bus = can.Bus(**kw)
     except (can.CanError, OSError) as exc:
         # a well-formed spec of a bus nobody serves (a broker not started, no such interface)
         raise BusSpecError(f"bus {spec!r} cannot be opened: {exc}") from None
+    sock = getattr(bus, "socket", None) if kw["interface"] == "socketcan" else None
+    if sock is not None:
+        bus.rcvbuf = _grow_rcvbuf(sock, SOCKETCAN_RCVBUF)
+    return bus
 
 
 def default_spec() -> str:

@@ -13,6 +13,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import yaml
 
 ROOT = Path(__file__).resolve().parents[2]
 UML = ROOT / "scripts" / "uml-run.sh"
@@ -57,13 +58,27 @@ def test_bus_conformance_over_vcan(where, tmp_path):
     assert "passed" in r.stdout and "skipped" not in r.stdout
 
 
+def warn_on_overruns(scenario: Path, folder: Path) -> Path:
+    """The scenario with its overrun failsafe set to warn: in a user-mode Linux guest the autopilot's
+    CPU-time clock advances in 10 ms steps and the guest runs several times slower than the host, so
+    the overrun failsafe latched there (273 'overruns' in 5 s, surfacing at 5.2 s: another flight).
+    Both runs fly this same configuration, so the comparison below stays bit for bit; warn changes
+    nothing in the control."""
+    s = yaml.safe_load(scenario.read_text())
+    s.setdefault("autopilot", {}).setdefault("failsafe", {})["overrun_action"] = "warn"
+    out = folder / scenario.name
+    out.write_text(yaml.safe_dump(s, sort_keys=False))
+    return out
+
+
 def test_lockstep_scenario_over_vcan_matches_the_software_bus(where, tmp_path, software_bus):
     host_out, guest_out = tmp_path / "host", tmp_path / "guest"
-    r = subprocess.run([sys.executable, "-m", "sil", "run", str(SCENARIO), "--out", str(host_out), "--bus",
+    scenario = warn_on_overruns(SCENARIO, tmp_path)
+    r = subprocess.run([sys.executable, "-m", "sil", "run", str(scenario), "--out", str(host_out), "--bus",
                         software_bus.get("unix", software_bus["auvbus"])], capture_output=True, text=True,
                        timeout=600, cwd=ROOT)
     assert r.returncode == 0, r.stderr
-    cmd = [sys.executable, "-m", "sil", "run", str(SCENARIO), "--out", str(guest_out), "--bus", "socketcan:vcan0"]
+    cmd = [sys.executable, "-m", "sil", "run", str(scenario), "--out", str(guest_out), "--bus", "socketcan:vcan0"]
     if where == "native":
         g = subprocess.run(cmd, capture_output=True, text=True, timeout=600, cwd=ROOT)
     else:
@@ -71,10 +86,10 @@ def test_lockstep_scenario_over_vcan_matches_the_software_bus(where, tmp_path, s
     if where == "native":
         assert g.returncode == 0, g.stdout + g.stderr
     else:
-        # in a user-mode Linux guest every system call is a ptrace trap on the host, which the
-        # autopilot's thread CPU time counts: its timing checks (overruns, task p99) are the guest's,
-        # not a vehicle's (105-178 overruns here against the check's 50). Any other check failing is
-        # a failure; the flight itself is compared bit for bit below.
+        # in a user-mode Linux guest the autopilot's thread CPU time advances in 10 ms steps and every
+        # system call is a ptrace trap on the host: its timing checks (overruns, task p99) are the
+        # guest's clock's, not a vehicle's (105-273 overruns here against the check's 50). Any other
+        # check failing is a failure; the flight itself is compared bit for bit below.
         assert g.returncode in (0, 1), g.stdout + g.stderr
         summary = json.loads((guest_out / "summary.json").read_text())
         failed = [c["name"] for c in summary["checks"] if not c["passed"]]
