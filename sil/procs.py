@@ -113,10 +113,13 @@ def bus_reachable(spec: str | None, prog: str, option: str = "--bus") -> bool:
     when it cannot be opened (a broker nobody started, no such interface). None: ours to start."""
     if spec is None:
         return True
-    from configs.wire import BusSpecError, open_bus
+    from configs.wire import BusSpecError, open_bus, parse
 
+    # the software bus' client retries its connect for 10 s (a node started before its broker);
+    # here the broker is the user's and should be up already: 2 s
+    extra = {"connect_timeout": 2.0} if parse(spec)["interface"] == "auvbus" else {}
     try:
-        open_bus(spec).shutdown()
+        open_bus(spec, **extra).shutdown()
     except BusSpecError as exc:
         print(f"{prog}: {option} {spec}: {exc}", file=sys.stderr)
         return False

@@ -4,6 +4,10 @@ Where our model does not reproduce the thesis the test pins what it does instead
 so a change that moves it shows up (docs/model.md, "VBS control").
 """
 
+import os
+import shutil
+from pathlib import Path
+
 import pytest
 
 from sil import compare
@@ -11,9 +15,15 @@ from sil import compare
 pytestmark = pytest.mark.slow      # closed-loop simulations: pytest -m "not slow" leaves them out
 
 
+# CI runs the scenario regression before the tests and names its output folder here: the vehicle runs
+# are then read from it (`sil compare --from`, the same lockstep runs, deterministic) instead of being
+# flown a second time; test_compare_reads_the_regression_runs checks that the two agree to the bit
+REGRESS_OUT = os.environ.get("AUV_REGRESS_OUT")
+
+
 @pytest.fixture(scope="module")
 def rows():
-    res = compare.run_all(workers=2)
+    res = compare.run_all(workers=2, from_dir=REGRESS_OUT) if REGRESS_OUT else compare.run_all(workers=2)
     return {(r["id"], r["metric"]): r for r in compare.rows(res)}, res
 
 
@@ -150,9 +160,13 @@ def test_compare_reads_the_regression_runs(tmp_path):
 
     from sil import compare, thesis
 
-    r = subprocess.run([sys.executable, "-m", "sil", "regress", "--only", "fig5.24_vbs_pitch", "--out", str(tmp_path)],
-                       capture_output=True, text=True, timeout=300)
-    assert r.returncode == 0, r.stdout + r.stderr
+    if REGRESS_OUT:        # CI's regression made it already: its fig5.24 run alone
+        for f in Path(REGRESS_OUT).glob("fig5.24_vbs_pitch.*"):
+            shutil.copy(f, tmp_path / f.name)
+    else:
+        r = subprocess.run([sys.executable, "-m", "sil", "regress", "--only", "fig5.24_vbs_pitch", "--out",
+                            str(tmp_path)], capture_output=True, text=True, timeout=300)
+        assert r.returncode == 0, r.stdout + r.stderr
     _, from_run = compare._from_run("fig5.24", tmp_path)
     direct = thesis.fig5_24()
     for k in ("reach_s", "settle_s", "final_deg", "energy_kJ", "vbs_energy_kJ"):
