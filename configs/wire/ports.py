@@ -184,7 +184,14 @@ class LoggingPort:
         self.port = port
         self.path = path
         self._can = can
-        self._writer = can.Logger(path)
+        if str(path).lower().endswith(".asc"):
+            from configs.wire.asclog import AscFrameWriter
+
+            self._writer = AscFrameWriter(path, channel)
+            self._frame: Callable[[float, int, bytes | bytearray, bool], None] | None = self._writer.frame
+        else:
+            self._writer = can.Logger(path)
+            self._frame = None
         self._clock = clock
         self._channel = channel
         self._batch: list = []
@@ -205,9 +212,12 @@ class LoggingPort:
             self.unlogged += 1
             return
         try:
-            self._writer.on_message_received(self._can.Message(
-                timestamp=self._clock(), arbitration_id=frame_id, is_extended_id=False, data=bytes(data),
-                is_rx=rx, channel=self._channel))
+            if self._frame is not None:
+                self._frame(self._clock(), frame_id, data, rx)
+            else:
+                self._writer.on_message_received(self._can.Message(
+                    timestamp=self._clock(), arbitration_id=frame_id, is_extended_id=False, data=bytes(data),
+                    is_rx=rx, channel=self._channel))
         except OSError as exc:
             self.error = f"{self.path}: {exc.strerror or exc}"
             self.unlogged += 1
