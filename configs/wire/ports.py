@@ -187,7 +187,7 @@ class LoggingPort:
         if str(path).lower().endswith(".asc"):
             from configs.wire.asclog import AscFrameWriter
 
-            self._writer = AscFrameWriter(path, channel)
+            self._writer: Any = AscFrameWriter(path, channel)
             self._frame: Callable[[float, int, bytes | bytearray, bool], None] | None = self._writer.frame
         else:
             self._writer = can.Logger(path)

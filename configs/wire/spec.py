@@ -104,7 +104,7 @@ def open_bus(spec: str, **extra: object):  # noqa: ANN201 - returns can.BusABC
         raise BusSpecError(f"bus {spec!r} cannot be opened: {exc}") from None
     sock = getattr(bus, "socket", None) if kw["interface"] == "socketcan" else None
     if sock is not None:
-        bus.rcvbuf = _grow_rcvbuf(sock, SOCKETCAN_RCVBUF)
+        bus.rcvbuf = _grow_rcvbuf(sock, SOCKETCAN_RCVBUF)  # type: ignore[attr-defined]
     return bus
 
 
