@@ -149,7 +149,15 @@ def chapter3_rows(results: list[dict]) -> list[dict]:
             peak = float(y[t >= ev["t"]].max())
             out.append(_row(name, "peak_deg", target, peak, "deg", peak <= 1.05 * target,
                             "'the derivative term ... remove[s] the overshoot'; criterion peak within 5 % "
-                            "(ours: the 1 deg/s planes, docs/model.md)"))
+                            "(ours: the planes' 1 deg/s of Section 3.2; at 1 rad/s, 57.3 deg/s, fig3.15 peaks at "
+                            "10.0 deg and settles in 8.3 s: docs/model.md)"))
+            from sil.lockstep import settle_time
+
+            settle = settle_time(t, y, target, 0.05 * target, ev["t"]) - ev["t"]
+            settle_v = settle if math.isfinite(settle) else None
+            out.append(_row(name, "settle_s", 20.0, settle_v, "s", settle_v is not None and settle_v <= 20.0,
+                            f"at {target:g} deg 'within 20 seconds' with no overshoot: criterion within 5 % "
+                            f"({0.05 * target:g} deg) for good within 20 s"))
         elif name == "fig3.16" and ev:
             z = d[:, COLUMNS.index("depth")]
             reach = _first_at(t, z >= ev["depth"] - 1.0, ev["t"])

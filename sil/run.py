@@ -281,6 +281,7 @@ def main(argv: list[str] | None = None) -> int:
     else:
         summary["metrics"] = {f"{r['name']}.{k}": v for r in results for k, v in r["metrics"].items()}
         summary["checks"] = [dict(c, name=f"{r['name']}: {c['name']}") for r in results for c in r["checks"]]
+    summary["thesis"] = thesis          # the report's 'beside the thesis' rows
     (out / "summary.json").write_text(json.dumps(summary, indent=1, default=str), encoding="utf-8")
     for r in results:
         flag = "passed" if r["passed"] else "FAILED"
