@@ -154,6 +154,33 @@ def appendix_b(config: str | None = None) -> list[dict]:
     return rows
 
 
+def table_5_2(config: str | None = None, p1: float = 1.0e6) -> list[dict]:
+    """Table 5.2, static vs expanded volume: the tank half full (V1 = 30 L of air, as large as the
+    charge tank: the thesis' V_c = V1), its air and the charge air at P1; the pump fills it to 75 %
+    (V2 = 0.5 V1) or empties it to 25 % (V3 = 1.5 V1) against a sea at P1, the charge valve shut
+    (static) or open both ways (expanded: charge and regen, the air flowing through the orifice
+    whichever way the pressures say), then 60 s to settle. P_a as a percentage of P1."""
+    par = VbsParams(load_plant_config(config)["vbs"])
+    v1 = par.v_tank / 2.0
+    note = f"V_c = {par.v_charge * 1e3:g} L, V1 = {v1 * 1e3:g} L (the thesis: V_c = V1)"
+    rows = []
+    for mode, thesis, open_valve in (("static", (200.0, 66.6), False), ("expanded", (133.3, 80.0), True)):
+        for label, water_l, d, want in (("V2", 75.0, +1, thesis[0]), ("V3", 25.0, -1, thesis[1])):
+            t = _tank(config, water_l=v1 * 1e3, air_pressure=p1, charge_pressure=p1)
+            t.cmd.charge = t.cmd.regen = open_valve
+            t.cmd.pump_dir, t.cmd.pump_level = d, 1.0
+            target = water_l / 100.0 * par.v_tank
+            for _ in range(200_000):              # 4000 s: far more than 15 L at the pump's rate
+                if (t.v_w - target) * d >= 0.0:
+                    break
+                t.step(0.02, p1, RHO_A)
+            t.cmd.pump_dir, t.cmd.pump_level = 0, 0.0
+            run_tank(t, p1, 60.0)
+            rows.append(_row(f"table5.2.{mode}.{label}", want, 100.0 * t.p_a / p1, "%", 0.005,
+                             f"{note}; water {t.v_w * 1e3:.2f} L", decimals=1))
+    return rows
+
+
 def crossing_dp(config: str | None = None) -> float:
     """dP (Pa) where fully open free fill equals the no-load pump flow (Fig. 5.3)."""
     par = VbsParams(load_plant_config(config)["vbs"])
@@ -256,7 +283,7 @@ def convergence(duration: float = 60.0, dt_us: int = 20000, config: str | None =
 
 def run_all(config: str | None = None) -> dict:
     """Every experiment on the plant described by ``config`` (default configs/plant.yaml)."""
-    results = appendix_a(config) + appendix_b(config) + speed_and_buoyancy(config)
+    results = appendix_a(config) + appendix_b(config) + table_5_2(config) + speed_and_buoyancy(config)
     curve = buoyancy_curve(step=250.0, config=config)
     star = buoyancy_features(buoyancy_curve(compressibility=2.63e-6, config=config))
     return {"results": results,

@@ -36,6 +36,10 @@ def _run(job: str) -> tuple[str, dict]:
         return job, {f"{m}.{p:g}": v for (m, p), v in T.fig5_10().items()}
     if kind == "fig5.18":
         return job, T.fig5_18()
+    if kind == "table5.2":
+        from plant_sim.validate import table_5_2
+
+        return job, {r["id"]: r for r in table_5_2()}
     if kind == "fig5.21":
         return job, T.fig5_21()
     if kind == "fig5.24":
@@ -95,7 +99,7 @@ def _from_run(job: str, folder: Path) -> tuple[str, dict]:
     return job, T.measure_follow(rec, energy_j, 10.0)
 
 
-JOBS = ["fig5.10", "fig5.18", "fig5.21", "fig5.24", "fig5.26", "incline:naive", "incline:coupled",
+JOBS = ["fig5.10", "fig5.18", "table5.2", "fig5.21", "fig5.24", "fig5.26", "incline:naive", "incline:coupled",
         "sinusoid:raw", "sinusoid:bessel"] + [f"{s}:{v}" for s in ("s6.3.1", "s6.3.2", "s6.3.3", "s6.3.4")
                                                for v in ("off", "coupled", "guard")]
 
@@ -147,6 +151,10 @@ def rows(res: dict[str, dict]) -> list[dict]:
         if mode == "static" and p == "40":
             out.append(_row(f"fig5.10.{mode}.{p}", "failure_s", None, c.get("failure_s"), "s",
                             not c["completed"], "criterion: static mode fails at 40 MPa (eta_v = 0)"))
+    for rid, r in res.get("table5.2", {}).items():
+        out.append(_row(rid, "pressure_pct", r["thesis"], r["ours"], "%", r["holds"],
+                        f"P_a as a percentage of P1, the tank pumped from 50 % to {75 if rid.endswith('V2') else 25} "
+                        f"% full; criterion: the printed value +-0.5 % ({r['note']})"))
     if "fig5.18" in res:
         _rows_5_18(out, res["fig5.18"])
     if "fig5.21" in res:

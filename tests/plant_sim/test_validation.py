@@ -26,6 +26,18 @@ def test_appendix_b_within_tolerance(rid):
     assert r["holds"], r
 
 
+def test_table_5_2_static_and_expanded_pressures():
+    """Table 5.2 (Boyle's law with the charge tank's 30 L as extra volume when its valve is open both
+    ways): 200 % and 66.6 % static, 133.3 % and 80 % expanded, from the pump's own flow and the charge
+    orifice's equalisation, not set by hand."""
+    rows = {r["id"]: r for r in validate.table_5_2()}
+    assert set(rows) == {f"table5.2.{m}.{v}" for m in ("static", "expanded") for v in ("V2", "V3")}
+    for r in rows.values():
+        assert r["holds"], r
+    assert abs(rows["table5.2.expanded.V2"]["ours"] - 400.0 / 3.0) < 0.05      # 4/3 P1, Eq. 5.11
+    assert abs(rows["table5.2.expanded.V3"]["ours"] - 80.0) < 0.05             # 4/5 P1, Eq. 5.12
+
+
 def test_a1_matches_one_dimensional_estimate():
     """Independent check of A.1: integrate m u_dot = 25 - 0.5 rho Cd S u^2 finely by hand."""
     m, rho, cd, r, L = 2200.0, 1022.7, 0.003, 0.37, 7.4

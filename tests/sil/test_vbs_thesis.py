@@ -27,7 +27,9 @@ def rows():
     return {(r["id"], r["metric"]): r for r in compare.rows(res)}, res
 
 
-HOLD = [("fig5.10.regen.2.5", "energy_kJ"), ("fig5.10.regen.5", "energy_kJ"), ("fig5.10.regen.10", "energy_kJ"),
+HOLD = [("table5.2.static.V2", "pressure_pct"), ("table5.2.static.V3", "pressure_pct"),
+        ("table5.2.expanded.V2", "pressure_pct"), ("table5.2.expanded.V3", "pressure_pct"),
+        ("fig5.10.regen.2.5", "energy_kJ"), ("fig5.10.regen.5", "energy_kJ"), ("fig5.10.regen.10", "energy_kJ"),
         ("fig5.10.regen.20", "energy_kJ"), ("fig5.10.regen.30", "energy_kJ"),
         ("fig5.10.regen.40", "energy_kJ"), ("fig5.10.static.40", "failure_s"),
         ("fig5.18", "rise_s"), ("fig5.18", "fall_s"), ("fig5.24", "reach_s"),
