@@ -29,7 +29,7 @@ def cmd_validate(args: argparse.Namespace) -> int:
     print(f"{'id':22} {'thesis':>9} {'ours':>10} {'unit':8} {'error':>8} {'tol':>6}  holds")
     for r in report["results"]:
         err = "-" if r["rel_error"] is None else f"{100 * r['rel_error']:.2f}%"
-        tol = "-" if r["tolerance"] is None else f"{100 * r['tolerance']:.0f}%"
+        tol = "-" if r["tolerance"] is None else f"{100 * r['tolerance']:.3g}%"
         holds = {True: "yes", False: "NO", None: "reported"}[r["holds"]]
         print(f"{r['id']:22} {_fmt(r['thesis']):>9} {_fmt(r['ours']):>10} {r['unit']:8} {err:>8} {tol:>6}  {holds}")
     notes = {r["note"] for r in report["results"] if r["note"]}
