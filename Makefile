@@ -5,6 +5,9 @@
 VENV ?= .venv
 PYTHON ?= python3
 PY := $(VENV)/bin/python
+# make test: the tests in this many pytest-xdist workers, a test file per worker at a time (module
+# fixtures run once); many tests wait on processes and real time, so two halve the wall time on 2 cores
+TEST_WORKERS ?= 2
 
 .PHONY: run test validate bench clean
 
@@ -31,7 +34,7 @@ validate: $(VENV)/.run-installed
 test: $(VENV)/.dev-installed
 	$(PY) -m ruff check .
 	$(PY) -m mypy
-	$(PY) -m pytest -q
+	$(PY) -m pytest -q -n $(TEST_WORKERS) --dist loadfile
 
 bench: $(VENV)/.run-installed
 	$(PY) -m plant_sim bench

@@ -67,6 +67,7 @@ for m in net/can/can.ko net/can/can-raw.ko drivers/net/can/dev/can-dev.ko driver
 echo 8388608 > /proc/sys/net/core/rmem_max; echo 8388608 > /proc/sys/net/core/wmem_max
 \$B ip link add dev vcan0 type vcan && \$B ip link set up vcan0 && \$B ip link set vcan0 txqueuelen 10000
 . "$work/env"
+export AUV_UML_GUEST=1
 cd "$PWD"
 ( sh -c "\$(cat $work/cmd)" ) >> "$share/.out" 2>&1
 echo \$? > "$share/.status"

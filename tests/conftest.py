@@ -26,15 +26,28 @@ def _reachable(spec: str) -> bool:
         return False
 
 
+def _own_channel(spec: str) -> str:
+    """``spec`` on a channel of this pytest-xdist worker's own (gw0, gw1, ...): the workers share CI's
+    broker, and two runs on one channel would see each other's frames."""
+    worker = os.environ.get("PYTEST_XDIST_WORKER")
+    if not worker:
+        return spec
+    iface, rest = spec.split(":", 1)
+    if iface == "auvbus" and rest.startswith("/"):
+        return f"{spec.split('#', 1)[0]}#{worker}"
+    host_port = rest.split("/", 1)[0]
+    return f"{iface}:{host_port}/{worker}"
+
+
 @pytest.fixture(scope="session")
 def software_bus():
     """{'auvbus': spec, 'socketcand': spec}: CI's bus ($AUV_BUS, $AUV_BUS_SOCKETCAND) or our own."""
     env_bin, env_scd = os.environ.get("AUV_BUS"), os.environ.get("AUV_BUS_SOCKETCAND")
     env_unix = os.environ.get("AUV_BUS_UNIX")
     if env_bin and env_scd and _reachable(env_bin) and _reachable(env_scd):
-        out = {"auvbus": env_bin, "socketcand": env_scd, "started": False}
+        out = {"auvbus": _own_channel(env_bin), "socketcand": _own_channel(env_scd), "started": False}
         if env_unix and _reachable(env_unix):
-            out["unix"] = env_unix
+            out["unix"] = _own_channel(env_unix)
         yield out
         return
     from sil.procs import ProcessGroup

@@ -40,8 +40,12 @@ def spec(request, software_bus):
     if request.param == "vcan":
         why = _vcan_available()
         if why:
+            # VCAN_REQUIRED=1: inside the user-mode Linux guest (scripts/uml-run.sh sets AUV_UML_GUEST)
+            # vcan0 must be there; on a host without it, tests/sil/test_vcan_uml.py runs these in a guest
+            if os.environ.get("VCAN_REQUIRED") == "1" and os.environ.get("AUV_UML_GUEST") == "1":
+                pytest.fail(f"VCAN_REQUIRED=1 in the guest but {why}")
             if os.environ.get("VCAN_REQUIRED") == "1":
-                pytest.fail(f"VCAN_REQUIRED=1 but {why}")
+                pytest.skip(f"{why}: tests/sil/test_vcan_uml.py runs these in a user-mode Linux guest")
             pytest.skip(why)
         return "socketcan:vcan0"
     specs = dict(_specs(software_bus))
