@@ -46,6 +46,8 @@ def _run(job: str) -> tuple[str, dict]:
         return job, T.fig5_24()
     if kind == "fig5.26":
         return job, T.fig5_26()
+    if kind == "pitch":
+        return job, T.pitch_step(arg)
     if kind == "incline":
         return job, _clean(T.bottom_follow(arg, T.incline(15.0, 200.0, 0.0)))
     if kind == "sinusoid":
@@ -66,6 +68,7 @@ def _run(job: str) -> tuple[str, dict]:
 # NAME.csv and NAME.metrics.json; `sil compare --from DIR` reads them instead of running again)
 SCENARIO_OF = {
     "fig5.21": "fig5.21_vbs_depth", "fig5.24": "fig5.24_vbs_pitch", "fig5.26": "fig5.26_vbs_depth_pitch",
+    "pitch:naive": "fig6.1_pitch_naive", "pitch:coupled": "fig6.6_pitch_coupled",
     "incline:naive": "fig6.3_naive", "incline:coupled": "fig6.8_coupled",
     "sinusoid:raw": "fig6.10_raw", "sinusoid:bessel": "fig6.12_bessel",
     **{f"{s}:{v}": f"{s}_{n}" for s in ("s6.3.1", "s6.3.2", "s6.3.3", "s6.3.4")
@@ -94,12 +97,15 @@ def _from_run(job: str, folder: Path) -> tuple[str, dict]:
         return job, T.measure_5_24(rec, energy_j)
     if kind == "fig5.26":
         return job, T.measure_5_26(rec, energy_j)
+    if kind == "pitch":
+        return job, T.measure_pitch_step(rec, energy_j)
     if kind in ("s6.3.3", "s6.3.4"):
         return job, T.measure_level(rec, energy_j, 50.0 if kind == "s6.3.3" else 4000.0)
     return job, T.measure_follow(rec, energy_j, 10.0)
 
 
-JOBS = ["fig5.10", "fig5.18", "table5.2", "fig5.21", "fig5.24", "fig5.26", "incline:naive", "incline:coupled",
+JOBS = ["fig5.10", "fig5.18", "table5.2", "fig5.21", "fig5.24", "fig5.26", "pitch:naive", "pitch:coupled",
+        "incline:naive", "incline:coupled",
         "sinusoid:raw", "sinusoid:bessel"] + [f"{s}:{v}" for s in ("s6.3.1", "s6.3.2", "s6.3.3", "s6.3.4")
                                                for v in ("off", "coupled", "guard")]
 
@@ -168,12 +174,47 @@ def rows(res: dict[str, dict]) -> list[dict]:
                         "does not say)"))
     if "fig5.26" in res:
         _rows_5_26(out, res["fig5.26"])
+    if "pitch:naive" in res:
+        _rows_6_1(out, res["pitch:naive"], res.get("pitch:coupled"))
     if "incline:naive" in res:
         _rows_6_3(out, res["incline:naive"], res.get("incline:coupled"))
     if "sinusoid:raw" in res and "sinusoid:bessel" in res:
         _rows_6_10(out, res["sinusoid:raw"], res["sinusoid:bessel"])
     _rows_6_3_x(out, res)
     return out
+
+
+def _rows_6_1(out: list, nv: dict, cp: dict | None) -> None:
+    """Figs 6.1 and 6.6: the 10 deg pitch step with planes and VBS together (Section 6.1, 6.2)."""
+    for fig, m in (("fig6.1", nv), ("fig6.6", cp)):
+        if m is None:
+            continue
+        out.append(_row(fig, "reach_s", 20.0, m["reach_s"], "s", m["reach_s"] <= 20.0,
+                        "10 deg at 1.5 m/s 'in less than 20 seconds'; criterion 9.5 deg within 20 s"))
+    out.append(_row("fig6.1", "aft_peak_deg", 5.0, nv["aft_peak_deg"], "deg", 5.0 <= nv["aft_peak_deg"] <= 7.0,
+                    "the stern planes' pitch share 'reaches just over 5 deg'; criterion 5-7 deg"))
+    ratio = nv["aft_steady_deg"] / nv["aft_peak_deg"]
+    out.append(_row("fig6.1", "aft_steady_deg", None, nv["aft_steady_deg"], "deg", 0.6 <= ratio <= 1.0,
+                    "'and then reduces to a slightly lower steady-state value'; criterion 60-100 % of the peak "
+                    f"once the pitch is there (55-65 s): ours {100 * ratio:.0f} %"
+                    + ("" if ratio >= 0.6 else ": not reproduced, the cause not examined yet")))
+    if cp is None:
+        return
+    small = max(abs(nv["mass_fore_change_kg"]), abs(nv["mass_aft_change_kg"]))
+    big = max(abs(cp["mass_fore_change_kg"]), abs(cp["mass_aft_change_kg"]))
+    out.append(_row("fig6.1", "vbs_change_kg", None, small, "kg", small <= big / 3.0,
+                    "'little VBS reaction' (the pitch error is gone before the slow VBS acts), against Fig 6.6 "
+                    f"where 'the VBS can be seen to slowly respond'; criterion under a third of Fig 6.6's ({big:.1f} "
+                    f"kg); fore {nv['mass_fore_change_kg']:+.2f}, aft {nv['mass_aft_change_kg']:+.2f} kg"))
+    falls = cp["aft_min_deg"] <= 0.5 * cp["aft_steady_deg"]
+    out.append(_row("fig6.6", "aft_min_deg", 0.0, cp["aft_min_deg"], "deg", falls,
+                    "with the VBS on the planes' deflection 'the aft ... slowly reduces toward 0 deg' (a P law: "
+                    "some remains); criterion at most half its level once the pitch is there "
+                    f"({cp['aft_steady_deg']:.2f} deg); at the end {cp['aft_final_deg']:.2f} deg"))
+    shift = cp["mass_aft_change_kg"] > 0.0 > cp["mass_fore_change_kg"]
+    out.append(_row("fig6.6", "mass_shift_kg", None, cp["mass_aft_change_kg"] - cp["mass_fore_change_kg"], "kg",
+                    shift, "'increasing the aft VBS mass and reducing the fore'; criterion aft up, fore down "
+                    f"(fore {cp['mass_fore_change_kg']:+.2f}, aft {cp['mass_aft_change_kg']:+.2f} kg)"))
 
 
 def _rows_5_18(out: list, m: dict) -> None:

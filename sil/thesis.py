@@ -122,6 +122,37 @@ def measure_5_26(r: object, energy_j: dict) -> dict:
 
 
 # ----------------------------------------------------------------------------------- Chapter 6
+PITCH_STEP_SEABED = {"azimuth_deg": 0.0, "components": [{"type": "flat", "depth": 1000.0}]}
+
+
+def pitch_step(strategy: str, speed: float = 1.5, duration: float = 600.0) -> dict:
+    """Figs 6.1 (``naive``: the VBS on the pitch error) and 6.6 (``coupled``: on the stern planes'
+    pitch share): a 10 deg pitch step at 30 s at 1.5 m/s, planes and VBS together, no depth commanded
+    (the bow planes held at 0). The thesis' captions say 20 deg, its text and plots 10. From 400 m:
+    at 10 deg the vehicle climbs 0.26 m/s, 150 m in the run."""
+    loop = _loop(400.0, speed, strategy, seabed=PITCH_STEP_SEABED)
+    loop.at(DT, lambda lp: lp.ap.manual(speed, 0.0, 0.0))
+    loop.at(30.0, lambda lp: lp.ap.manual(speed, 10 * DEG, 0.0))
+    return measure_pitch_step(loop.run(duration), loop.plant.energy)
+
+
+def measure_pitch_step(r: object, energy_j: dict) -> dict:
+    """The stern planes' pitch share (magnitude): its peak in the step, its level once the pitch is
+    there (55-65 s, 30 s after the step), its least after that and its mean over the last 60 s; each
+    tank's mass change from the step to the end."""
+    t, th = r.col("t"), r.col("pitch") / DEG
+    aft = np.abs(0.5 * (r.col("fin2") + r.col("fin4")) / DEG)          # the stern planes' pitch share
+    after = t >= 30.0
+    i30 = int(np.argmax(after))
+    reach = float(t[after][np.argmax(th[after] >= 9.5)] - 30.0) if (th[after] >= 9.5).any() else math.inf
+    return {"reach_s": reach, "aft_peak_deg": float(aft[after].max()),
+            "aft_steady_deg": float(aft[(t >= 55.0) & (t <= 65.0)].mean()),
+            "aft_min_deg": float(aft[t >= 60.0].min()), "aft_final_deg": float(aft[t >= t[-1] - 60.0].mean()),
+            "mass_fore_change_kg": float(r.col("mass_fore")[-1] - r.col("mass_fore")[i30]),
+            "mass_aft_change_kg": float(r.col("mass_aft")[-1] - r.col("mass_aft")[i30]),
+            **energy_metrics(energy_j)}
+
+
 def incline(slope_deg: float = 15.0, start: float = 200.0, amplitude: float = 0.0, base: float = 430.0) -> dict:
     comps = [{"type": "flat", "depth": base},
              {"type": "incline", "slope_deg": slope_deg, "start": start, "end": 1.0e6}]

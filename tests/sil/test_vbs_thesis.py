@@ -32,6 +32,8 @@ HOLD = [("table5.2.static.V2", "pressure_pct"), ("table5.2.static.V3", "pressure
         ("fig5.10.regen.2.5", "energy_kJ"), ("fig5.10.regen.5", "energy_kJ"), ("fig5.10.regen.10", "energy_kJ"),
         ("fig5.10.regen.20", "energy_kJ"), ("fig5.10.regen.30", "energy_kJ"),
         ("fig5.10.regen.40", "energy_kJ"), ("fig5.10.static.40", "failure_s"),
+        ("fig6.1", "reach_s"), ("fig6.1", "aft_peak_deg"), ("fig6.1", "vbs_change_kg"),
+        ("fig6.6", "reach_s"), ("fig6.6", "aft_min_deg"), ("fig6.6", "mass_shift_kg"),
         ("fig5.18", "rise_s"), ("fig5.18", "fall_s"), ("fig5.24", "reach_s"),
         ("fig5.26", "depth_settle_s"), ("fig5.26", "pitch_settle_s"), ("fig6.3", "mean_fore_deg"),
         ("fig6.8", "mean_aft_deg"),
@@ -101,9 +103,18 @@ def test_reduced_speed_with_the_thesis_vbs_leaves_the_5_m_band_at_the_true_speed
     assert rms["ours"] < 5.0, rms          # measured 4.34 m (0.79 m at the 1.55 m/s it used to fly)
 
 
+def test_fig_6_1_steady_stern_planes_are_lower_than_the_thesis_says(rows):
+    """Fig 6.1: the stern planes' pitch share peaks 'just over 5 deg' (ours 5.3) and then falls to
+    'a slightly lower' steady value; ours falls to about 56 % of the peak: not reproduced."""
+    r = rows[0][("fig6.1", "aft_steady_deg")]
+    peak = rows[0][("fig6.1", "aft_peak_deg")]["ours"]
+    assert r["holds"] is False and 0.45 < r["ours"] / peak < 0.6 and "not reproduced" in r["note"]
+
+
 def test_every_issue_row_is_there(rows):
     ids = {k[0] for k in rows[0]}
-    for base in ("fig5.18", "fig5.21", "fig5.24", "fig5.26", "fig6.3", "fig6.8", "fig6.10", "fig6.12"):
+    for base in ("fig5.18", "fig5.21", "fig5.24", "fig5.26", "fig6.1", "fig6.6", "fig6.3", "fig6.8", "fig6.10",
+                 "fig6.12", "table5.2.static.V2"):
         assert base in ids
     for s in ("s6.3.1", "s6.3.2", "s6.3.3", "s6.3.4"):
         for suffix in (".vbs", ".novbs", ".guard"):
