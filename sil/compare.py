@@ -280,6 +280,11 @@ def _limit_row(out: list, id_: str, r: dict) -> None:
 
 
 def _rows_6_10(out: list, raw: dict, filt: dict) -> None:
+    a, b = raw["fore_filt_std_0.1_deg"], raw["fore_filt_std_0.01_deg"]
+    out.append(_row("fig6.11", "fore_filt_std_deg", None, b, "deg", b < a,
+                    "Fig 6.10's fore planes through the Bessel filter at 0.1 and 0.01 rad/s: 'the lower frequency "
+                    f"passband show[s] a less fluctuating feedback signal'; criterion std at 0.01 < at 0.1 rad/s "
+                    f"(after 300 s: {b:.2f} vs {a:.2f} deg)"))
     out.append(_row("fig6.10", "vbs_energy_kJ", None, raw["vbs_energy_kJ"], "kJ", None,
                     f"raw plane angles; total {raw['energy_kJ']:.0f} kJ (thesis 339 kJ, run length not stated)"))
     vbs_less = 1.0 - filt["vbs_energy_kJ"] / raw["vbs_energy_kJ"] if raw["vbs_energy_kJ"] > 0 else math.nan
@@ -304,6 +309,15 @@ def _rows_6_10(out: list, raw: dict, filt: dict) -> None:
 def _rows_6_3_x(out: list, res: dict) -> None:
     """Sections 6.3.1-6.3.4, each without VBS, coupled and guarded; a run with VBS is judged against
     the one without, so it has a verdict only where that run is there too."""
+    cp = res.get("s6.3.1:coupled")
+    if cp is not None and "fore_filt_end_deg" in cp:
+        f, a = cp["fore_filt_end_deg"], cp["aft_filt_end_deg"]
+        out.append(_row("fig6.16", "fore_filt_end_deg", 5.0, f, "deg", abs(f) <= 6.5,
+                        "6.3.1 with the VBS, the fore planes through the 0.01 rad/s filter 'reducing to approximately "
+                        "5 deg'; criterion <= 6.5 deg at the end (the figure read to +-1.5 deg)"))
+        out.append(_row("fig6.16", "aft_filt_end_deg", 6.0, a, "deg", 4.5 <= abs(a) <= 7.5,
+                        "the stern planes' pitch share filtered 'ending around a stable 6 deg'; criterion 4.5-7.5 "
+                        "deg in magnitude"))
     for sc, crit in (("s6.3.1", "saturation"), ("s6.3.2", "depth"), ("s6.3.3", "failure"), ("s6.3.4", "fore")):
         off = res.get(f"{sc}:off")
         for suffix, job in ((".novbs", "off"), (".vbs", "coupled"), (".guard", "guard")):

@@ -7,10 +7,7 @@ so the trajectory is the one two processes produce over the software bus.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable
-
-import numpy as np
 
 from autopilot.core import Autopilot
 from autopilot.core import load_config as load_ap_config
@@ -18,6 +15,7 @@ from configs.wire import CanPort, Contract, LocalLink, open_bus
 from plant_sim.node import PlantNode
 from plant_sim.plant import Plant, load_plant_config
 from plant_sim.record import COLUMNS, Recorder
+from sil.metrics import settle_time
 
 __all__ = ["COLUMNS", "InProcessLoop", "Recorder", "settle_time"]
 
@@ -85,18 +83,3 @@ class InProcessLoop:
     def close(self) -> None:
         for b in self._buses:
             b.shutdown()
-
-
-def settle_time(t: np.ndarray, y: np.ndarray, target: float, band: float, t0: float = 0.0) -> float:
-    """First time after t0 from which y stays within +-band of target (inf if never)."""
-    inside = np.abs(y - target) <= band
-    mask = t >= t0
-    idx = np.where(mask)[0]
-    if len(idx) == 0:
-        return math.inf
-    ins = inside[idx]
-    if not ins[-1]:
-        return math.inf
-    bad = np.where(~ins)[0]
-    first = idx[bad[-1] + 1] if len(bad) else idx[0]
-    return float(t[first])

@@ -457,3 +457,18 @@ def evaluate(checks: list[dict], mets: dict) -> list[dict]:
                                                                        else c["values"])
         out.append(row)
     return out
+
+
+def settle_time(t: np.ndarray, y: np.ndarray, target: float, band: float, t0: float = 0.0) -> float:
+    """First time after t0 from which y stays within +-band of target (inf if never)."""
+    inside = np.abs(y - target) <= band
+    mask = t >= t0
+    idx = np.where(mask)[0]
+    if len(idx) == 0:
+        return math.inf
+    ins = inside[idx]
+    if not ins[-1]:
+        return math.inf
+    bad = np.where(~ins)[0]
+    first = idx[bad[-1] + 1] if len(bad) else idx[0]
+    return float(t[first])

@@ -151,7 +151,7 @@ def chapter3_rows(results: list[dict]) -> list[dict]:
                             "'the derivative term ... remove[s] the overshoot'; criterion peak within 5 % "
                             "(ours: the planes' 1 deg/s of Section 3.2; at 1 rad/s, 57.3 deg/s, fig3.15 peaks at "
                             "10.0 deg and settles in 8.3 s: docs/model.md)"))
-            from sil.lockstep import settle_time
+            from sil.metrics import settle_time
 
             settle = settle_time(t, y, target, 0.05 * target, ev["t"]) - ev["t"]
             settle_v = settle if math.isfinite(settle) else None

@@ -11,7 +11,8 @@ import math
 import numpy as np
 
 import configs
-from sil.lockstep import InProcessLoop, settle_time
+from sil.lockstep import InProcessLoop
+from sil.metrics import settle_time
 from sil.vbsbench import cycle, mass_step
 
 DEG = math.pi / 180.0
@@ -183,6 +184,35 @@ def _run_measured(loop: InProcessLoop, events: tuple, duration: float, measure: 
     return out
 
 
+def filtered_planes(r: object, wc_rad_s: float) -> tuple[np.ndarray, np.ndarray]:
+    """The fore planes' angle and the stern planes' pitch share (deg) through the autopilot's own
+    2nd-order Bessel low-pass at ``wc_rad_s`` (Figs 6.11 and 6.16 plot them), primed at the first
+    sample as the VBS task primes its filters."""
+    from autopilot.control.filters import bessel2_lowpass
+
+    out = []
+    for x in (r.col("fin0") / DEG, 0.5 * (r.col("fin2") + r.col("fin4")) / DEG):
+        f = bessel2_lowpass(wc_rad_s, DT)
+        f.reset(float(x[0]))
+        step = f.step
+        out.append(np.fromiter((step(v) for v in x.tolist()), float, len(x)))
+    return out[0], out[1]
+
+
+def _filter_metrics(r: object) -> dict:
+    """The filtered fore angle's fluctuation (std after 300 s, when the slower filter has settled)
+    at 0.1 and 0.01 rad/s, and both filtered angles at the end of the run (0.01 rad/s)."""
+    t = r.col("t")
+    late = t >= 300.0
+    out: dict = {}
+    for wc, tag in ((0.1, "0.1"), (0.01, "0.01")):
+        fore, aft = filtered_planes(r, wc)
+        out[f"fore_filt_std_{tag}_deg"] = float(np.std(fore[late])) if late.any() else math.nan
+        if tag == "0.01":
+            out["fore_filt_end_deg"], out["aft_filt_end_deg"] = float(fore[-1]), float(aft[-1])
+    return out
+
+
 def measure_follow(r: object, energy_j: dict, altitude: float) -> dict:
     """Metrics of a bottom-following run from its record and per-consumer energy (J)."""
     t = r.col("t")
@@ -190,7 +220,7 @@ def measure_follow(r: object, energy_j: dict, altitude: float) -> dict:
     m = t >= 60.0
     err = alt[m] - altitude
     out = {"depth_rms_m": float(np.sqrt(np.mean(err ** 2))), "depth_max_err_m": float(np.abs(err).max()),
-           **_run_metrics(r, energy_j)}
+           **_run_metrics(r, energy_j), **_filter_metrics(r)}
     # failure: the first time the altitude error exceeds 5 m for good (depth no longer followed)
     bad = np.abs(alt - altitude) > 5.0
     out["failure_s"] = float(t[np.argmax(bad)]) if bad.any() else None
