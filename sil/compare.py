@@ -315,9 +315,10 @@ def _rows_6_3_x(out: list, res: dict) -> None:
         out.append(_row("fig6.16", "fore_filt_end_deg", 5.0, f, "deg", abs(f) <= 6.5,
                         "6.3.1 with the VBS, the fore planes through the 0.01 rad/s filter 'reducing to approximately "
                         "5 deg'; criterion <= 6.5 deg at the end (the figure read to +-1.5 deg)"))
+        edge = " (ours at the edge of that reading)" if abs(abs(a) - 6.0) > 1.2 else ""
         out.append(_row("fig6.16", "aft_filt_end_deg", 6.0, a, "deg", 4.5 <= abs(a) <= 7.5,
                         "the stern planes' pitch share filtered 'ending around a stable 6 deg'; criterion 4.5-7.5 "
-                        "deg in magnitude"))
+                        f"deg in magnitude (the figure read to +-1.5 deg){edge}"))
     for sc, crit in (("s6.3.1", "saturation"), ("s6.3.2", "depth"), ("s6.3.3", "failure"), ("s6.3.4", "fore")):
         off = res.get(f"{sc}:off")
         for suffix, job in ((".novbs", "off"), (".vbs", "coupled"), (".guard", "guard")):

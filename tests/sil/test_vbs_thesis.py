@@ -32,6 +32,7 @@ HOLD = [("table5.2.static.V2", "pressure_pct"), ("table5.2.static.V3", "pressure
         ("fig5.10.regen.2.5", "energy_kJ"), ("fig5.10.regen.5", "energy_kJ"), ("fig5.10.regen.10", "energy_kJ"),
         ("fig5.10.regen.20", "energy_kJ"), ("fig5.10.regen.30", "energy_kJ"),
         ("fig5.10.regen.40", "energy_kJ"), ("fig5.10.static.40", "failure_s"),
+        ("fig6.11", "fore_filt_std_deg"), ("fig6.16", "fore_filt_end_deg"),
         ("fig6.1", "reach_s"), ("fig6.1", "aft_peak_deg"), ("fig6.1", "vbs_change_kg"),
         ("fig6.6", "reach_s"), ("fig6.6", "aft_min_deg"), ("fig6.6", "mass_shift_kg"),
         ("fig5.18", "rise_s"), ("fig5.18", "fall_s"), ("fig5.24", "reach_s"),
@@ -109,6 +110,14 @@ def test_fig_6_1_steady_stern_planes_are_lower_than_the_thesis_says(rows):
     r = rows[0][("fig6.1", "aft_steady_deg")]
     peak = rows[0][("fig6.1", "aft_peak_deg")]["ours"]
     assert r["holds"] is False and 0.45 < r["ours"] / peak < 0.6 and "not reproduced" in r["note"]
+
+
+def test_fig_6_16_filtered_stern_planes_sit_at_the_edge_of_the_thesis_6_deg(rows):
+    """Fig 6.16: the stern planes' filtered pitch share 'ending around a stable 6 deg'; ours ends
+    near 7.5 deg, at the edge of the +-1.5 deg the figure is read to: the row says so, whichever
+    side of the edge a change puts it."""
+    r = rows[0][("fig6.16", "aft_filt_end_deg")]
+    assert 7.0 < abs(r["ours"]) < 8.0 and "at the edge" in r["note"]
 
 
 def test_every_issue_row_is_there(rows):
