@@ -60,6 +60,19 @@ def baseline_of(metrics: dict) -> dict:
             if k not in NOT_BASELINED and not k.startswith("task_") and isinstance(v, (int, float))}
 
 
+def _sim_length(f: Path) -> float:
+    """A scenario's simulated duration (0 where the file does not say: run_one reports the error; a
+    tank bench, which runs in the harness' own process in a few seconds, counts a hundredth)."""
+    import yaml
+
+    try:
+        sc = yaml.safe_load(f.read_text(encoding="utf-8")) or {}
+        n = float(sc.get("duration_s") or 0.0)
+        return n / 100.0 if sc.get("kind") == "tank_bench" else n
+    except (OSError, ValueError, TypeError, yaml.YAMLError, AttributeError):
+        return 0.0
+
+
 def main(argv: list[str] | None = None) -> int:
     sigterm_as_interrupt()
     ap = argparse.ArgumentParser(prog="python -m sil regress", description="the scenario library as a regression")
@@ -142,7 +155,9 @@ def main(argv: list[str] | None = None) -> int:
             print(f"sil regress: {len(files)} scenarios on {workers} worker{'s' if workers > 1 else ''}", flush=True)
             # each worker its own channel of the software bus: parallel runs never see each other's frames
             chans = [bus if workers == 1 else channel_of(bus, f"regress{k}") for k in range(workers)]
-            todo = list(files)
+            # the longest first (by simulated time, which the wall time follows): the workers then
+            # finish together instead of one flying the last long scenario alone
+            todo = sorted(files, key=_sim_length, reverse=True) if workers > 1 else list(files)
             free = list(chans)
             with ThreadPoolExecutor(max_workers=workers) as ex:
                 running: dict = {}
