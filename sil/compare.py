@@ -30,6 +30,10 @@ def _clean(r: dict) -> dict:
     return r
 
 
+# Fig 6.7's three gain sets on alpha_f (kg/deg, kg/(deg s)); P=6, I=0.01 is the shipped law (incline:coupled)
+FIG_6_7_GAINS = {"p4": (4.0, 0.0), "p6": (6.0, 0.0)}
+
+
 def _run(job: str) -> tuple[str, dict]:
     kind, _, arg = job.partition(":")
     if kind == "fig5.10":
@@ -50,6 +54,10 @@ def _run(job: str) -> tuple[str, dict]:
         return job, T.pitch_step(arg)
     if kind == "incline":
         return job, _clean(T.bottom_follow(arg, T.incline(15.0, 200.0, 0.0)))
+    if kind == "gains":           # Fig 6.7: the fore law's P (and I) on the incline of Fig 6.8
+        kp, ki = FIG_6_7_GAINS[arg]
+        return job, _clean(T.bottom_follow("coupled", T.incline(15.0, 200.0, 0.0),
+                                           vbs={"coupled": {"fore_kp_kg_per_deg": kp, "fore_ki_kg_per_deg_s": ki}}))
     if kind == "sinusoid":
         vbs = {"coupled": {"filter": "none"}} if arg == "raw" else None
         return job, _clean(T.bottom_follow("coupled", SIN, vbs=vbs))
@@ -105,7 +113,7 @@ def _from_run(job: str, folder: Path) -> tuple[str, dict]:
 
 
 JOBS = ["fig5.10", "fig5.18", "table5.2", "fig5.21", "fig5.24", "fig5.26", "pitch:naive", "pitch:coupled",
-        "incline:naive", "incline:coupled",
+        "incline:naive", "incline:coupled", "gains:p4", "gains:p6",
         "sinusoid:raw", "sinusoid:bessel"] + [f"{s}:{v}" for s in ("s6.3.1", "s6.3.2", "s6.3.3", "s6.3.4")
                                                for v in ("off", "coupled", "guard")]
 
@@ -178,6 +186,8 @@ def rows(res: dict[str, dict]) -> list[dict]:
         _rows_6_1(out, res["pitch:naive"], res.get("pitch:coupled"))
     if "incline:naive" in res:
         _rows_6_3(out, res["incline:naive"], res.get("incline:coupled"))
+    if "gains:p4" in res and "gains:p6" in res and "incline:coupled" in res:
+        _rows_6_7(out, res["gains:p4"], res["gains:p6"], res["incline:coupled"])
     if "sinusoid:raw" in res and "sinusoid:bessel" in res:
         _rows_6_10(out, res["sinusoid:raw"], res["sinusoid:bessel"])
     _rows_6_3_x(out, res)
@@ -215,6 +225,23 @@ def _rows_6_1(out: list, nv: dict, cp: dict | None) -> None:
     out.append(_row("fig6.6", "mass_shift_kg", None, cp["mass_aft_change_kg"] - cp["mass_fore_change_kg"], "kg",
                     shift, "'increasing the aft VBS mass and reducing the fore'; criterion aft up, fore down "
                     f"(fore {cp['mass_fore_change_kg']:+.2f}, aft {cp['mass_aft_change_kg']:+.2f} kg)"))
+
+
+def _rows_6_7(out: list, p4: dict, p6: dict, p6i: dict) -> None:
+    """Fig 6.7: P=4, P=6 and P=6 with I=0.01 on the fore planes' angle, on Fig 6.8's incline; the
+    steady-state error is the fore angle left over the last 200 s."""
+    a, b, c = (abs(m["mean_fore_deg"]) for m in (p4, p6, p6i))
+    lim = [m.get("vbs_at_limit_s") or 0.0 for m in (p4, p6, p6i)]
+    why = ""
+    if min(lim) > 100.0:
+        why = (f". Not reproduced: a tank sits at its mass limit in all three ({lim[0]:.0f}, {lim[1]:.0f}, "
+               f"{lim[2]:.0f} s of the run), so the fore angle left is the limit's, not the law's")
+    out.append(_row("fig6.7", "p6_vs_p4_fore_deg", None, b, "deg", b < a,
+                    "'an increase in the proportional gain showed some improvement on the steady state error'; "
+                    f"criterion fore angle at P=6 below P=4's ({b:.2f} vs {a:.2f} deg){why}"))
+    out.append(_row("fig6.7", "p6i_vs_p6_fore_deg", None, c, "deg", c <= 0.5 * b,
+                    "'the integral term was necessary to have a significant effect'; criterion with I=0.01 at most "
+                    f"half of P=6's ({c:.2f} vs {b:.2f} deg){why}"))
 
 
 def _rows_5_18(out: list, m: dict) -> None:

@@ -120,6 +120,16 @@ def test_fig_6_16_filtered_stern_planes_sit_at_the_edge_of_the_thesis_6_deg(rows
     assert 7.0 < abs(r["ours"]) < 8.0 and "at the edge" in r["note"]
 
 
+def test_fig_6_7_gains_make_no_difference_at_the_tank_limit(rows):
+    """Fig 6.7: P=4, P=6, P=6 with I=0.01 on the fore angle. With the thesis' 60 L tanks a tank sits
+    at its limit in all three runs, so the fore angle left is the same to a few hundredths of a
+    degree: the thesis' ranking is not reproduced, and the rows say why."""
+    a = rows[0][("fig6.7", "p6_vs_p4_fore_deg")]
+    b = rows[0][("fig6.7", "p6i_vs_p6_fore_deg")]
+    assert a["holds"] is False and b["holds"] is False and "mass limit in all three" in b["note"]
+    assert abs(a["ours"] - b["ours"]) < 0.2
+
+
 def test_every_issue_row_is_there(rows):
     ids = {k[0] for k in rows[0]}
     for base in ("fig5.18", "fig5.21", "fig5.24", "fig5.26", "fig6.1", "fig6.6", "fig6.3", "fig6.8", "fig6.10",
