@@ -122,7 +122,12 @@ def run_all(workers: int = 2, from_dir: str | None = None) -> dict[str, dict]:
     if from_dir is not None:
         folder = Path(from_dir)
         res = dict(_from_run(j, folder) for j in JOBS if j in SCENARIO_OF)
-        res.update(dict(_run(j) for j in JOBS if j not in SCENARIO_OF))   # the tank bench runs
+        rest = [j for j in JOBS if j not in SCENARIO_OF]       # the tank bench runs and the gain sweep
+        if workers <= 1:
+            res.update(dict(_run(j) for j in rest))
+        else:
+            with ProcessPoolExecutor(max_workers=workers) as ex:
+                res.update(dict(ex.map(_run, rest)))
         return res
     if workers <= 1:
         return dict(_run(j) for j in JOBS)
