@@ -43,9 +43,12 @@ def where():
     return "uml"
 
 
-def in_guest(args, share, timeout=900):
-    return subprocess.run([str(UML), "--share", str(share), "--", *args], capture_output=True, text=True,
-                          timeout=timeout, cwd=ROOT, env=dict(os.environ, VCAN_REQUIRED="1"))
+def in_guest(args, share, timeout=1800):
+    # the guest's own limit (uml-run.sh --timeout, 300 s by default) well above what the scenario takes
+    # in a guest on a loaded machine (UML 6.1: 100-250 s; 7.2 with seccomp: ~50 s)
+    return subprocess.run([str(UML), "--share", str(share), "--timeout", str(timeout - 60), "--", *args],
+                          capture_output=True, text=True, timeout=timeout, cwd=ROOT,
+                          env=dict(os.environ, VCAN_REQUIRED="1"))
 
 
 @pytest.mark.slow
