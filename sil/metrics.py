@@ -46,7 +46,7 @@ VEHICLE = (
     "tick_lateness_max_us", "nav_error_rms_m", "nav_error_max_m", "nav_error_final_m", "nav_sigma_final_m",
     "nav_distance_m", "nav_drift_pct", "cross_track_rms_m", "cross_track_max_m", "nav_drift_bound_pct",
     "nav_drift_margin_pct", "nav_water_track_s", "nav_error_water_track_growth_m", "nav_error_at_fix_m",
-    "nav_fix_settle_s", "line_rms_m", "line_max_m", "nav_error_rms_late_m", "nav_recoveries")
+    "nav_fix_settle_s", "line_rms_m", "line_max_m", "nav_error_rms_late_m", "nav_recoveries", "host_steal_pct")
 CONSUMERS = ("thrust", "planes_fore", "planes_aft", "hotel", "pump_fore", "valves_fore", "pump_aft", "valves_aft")
 FAMILIES = (
     (re.compile(r"energy_(" + "|".join(CONSUMERS) + r")_kj"), "energy_thrust_kj"),
@@ -442,17 +442,52 @@ def _compare(c: dict, v: object) -> tuple[bool, str]:
     return (v <= c["limit"] if k == "max" else v >= c["limit"]), name
 
 
+# The timing checks read the autopilot's thread CPU time. On a virtual machine the time the host
+# takes the virtual CPU away (steal) while a task runs counts as that task's: on this project's 2-core
+# VMs, with 35-50 % steal, a scenario counted 73-174 overruns where 0-26 are usual. Above this share of
+# steal over a run the timing checks are reported but not judged (the run's host_steal_pct says so).
+STEAL_JUDGE_PCT = 5.0
+_TIMING = re.compile(r"overruns$|task_[a-z_]+_p99_us$")
+
+
+def cpu_times() -> tuple[int, int] | None:
+    """(steal, total) clock ticks of all CPUs since boot (/proc/stat), None where there is none."""
+    try:
+        with open("/proc/stat", encoding="ascii") as f:
+            fields = f.readline().split()
+    except OSError:
+        return None
+    if not fields or fields[0] != "cpu" or len(fields) < 9:
+        return None
+    ticks = [int(x) for x in fields[1:]]
+    return ticks[7], sum(ticks[:8])          # steal; user .. steal (guest time is inside user)
+
+
+def steal_pct(before: tuple[int, int] | None, after: tuple[int, int] | None) -> float | None:
+    """The share (%) of the CPUs' time the host stole between two cpu_times() readings."""
+    if before is None or after is None or after[1] <= before[1]:
+        return None
+    return 100.0 * (after[0] - before[0]) / (after[1] - before[1])
+
+
 def evaluate(checks: list[dict], mets: dict) -> list[dict]:
     """Each check judged on the metrics: {name, value, limit (or value/values), passed}. A metric
-    the run does not have (a failsafe that never came, a mission item never reached) fails."""
+    the run does not have (a failsafe that never came, a mission item never reached) fails. With more
+    than STEAL_JUDGE_PCT of steal over the run (host_steal_pct), a timing check is not judged:
+    passed, with judged False and the reason in its name."""
     out = []
+    steal = mets.get("host_steal_pct")
     for c in checks:
         v = mets.get(c["metric"])
         ok, name = _compare(c, v)
         if c["metric"] not in mets:
             name += " (this run has no such metric)"
             ok = False
-        row = {"name": name, "value": v, "passed": bool(ok)}
+        judged = True
+        if isinstance(steal, (int, float)) and steal > STEAL_JUDGE_PCT and _TIMING.match(c["metric"]) and v is not None:
+            judged, ok = False, True
+            name += f" (not judged: the host stole {steal:.0f} % of the CPU time, which thread time counts)"
+        row = {"name": name, "value": v, "passed": bool(ok), "judged": judged}
         row["limit"] = c["limit"] if c["kind"] in ("max", "min") else (c["value"] if c["kind"] == "equals"
                                                                        else c["values"])
         out.append(row)

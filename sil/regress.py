@@ -31,7 +31,7 @@ QUICK = ("fig3.4_speed", "fig3.8_depth", "fig3.15_heading", "fig5.24_vbs_pitch",
 REL_TOL = 0.005
 ABS_TOL = {"_deg": 0.05, "_m": 0.02, "_s": 0.5, "_kj": 0.5, "_kg": 0.05}
 NOT_BASELINED = ("overruns", "slips", "skips", "late_ticks", "plant_stalls", "rt_factor", "rx_bad_frames",
-                 "mode_changes", "final_mode", "failsafe_first", "refused")
+                 "mode_changes", "final_mode", "failsafe_first", "refused", "host_steal_pct")
 
 
 def _abs_tol(name: str) -> float:
@@ -137,6 +137,8 @@ def main(argv: list[str] | None = None) -> int:
                 lines.append(f"    {d['metric']}: {d['reason']}")
         for c in r["checks"]:
             if not c["passed"]:
+                lines.append(f"    check {c['name']}: value {c.get('value')}")
+            elif not c.get("judged", True):
                 lines.append(f"    check {c['name']}: value {c.get('value')}")
         with lock:
             by_name[r["name"]] = {"name": r["name"], "passed": ok, "checks": r["checks"], "drift": dr}

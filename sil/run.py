@@ -21,7 +21,7 @@ from pathlib import Path
 import numpy as np
 
 import configs
-from sil.metrics import check_names, evaluate, metrics
+from sil.metrics import check_names, cpu_times, evaluate, metrics, steal_pct
 from sil.procs import Child, ChildFailed, ProcessGroup, bus_reachable, out_dir, sigterm_as_interrupt
 from sil.report import contact_warning, plots, report, thesis_rows
 
@@ -105,6 +105,7 @@ def run_one(scenario_path: str, out: Path, bus: str | None, group: ProcessGroup,
             time.sleep(0.05)
     # --end-with-plant: the harness agrees that the plant's "stopped" ends the run (on a vehicle it
     # is a lost plant)
+    cpu0 = cpu_times()            # the host's steal over the run (sil/metrics.STEAL_JUDGE_PCT)
     ap = group.start(f"{name}.autopilot", [sys.executable, "-m", "sil.apnode", "--bus", ap_bus,
                                             "--end-with-plant", "--scenario", scenario_path, "--status-json",
                                             str(status), "--log", str(out / f"{name}.autopilot.bin"), *rt, *ap_rt,
@@ -167,10 +168,13 @@ def run_one(scenario_path: str, out: Path, bus: str | None, group: ProcessGroup,
         ap.wait(15.0)
     except Exception:   # noqa: BLE001 - reaped by the group below either way
         pass
+    steal = steal_pct(cpu0, cpu_times())
     psum = plant.stdout_json() or {}
     st = json.loads(status.read_text()) if status.exists() else None
     data = np.loadtxt(csv, delimiter=",", skiprows=1)
     mets = metrics(data, sc, psum, st)
+    if steal is not None:
+        mets["host_steal_pct"] = round(steal, 2)
     if st and st.get("lateness", {}).get("ticks"):
         mets["tick_lateness_p99_us"] = st["lateness"]["p99_us"]
         mets["tick_lateness_max_us"] = st["lateness"]["max_us"]
