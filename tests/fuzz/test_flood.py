@@ -128,7 +128,11 @@ def test_flood_at_ten_times_the_frame_rate(tmp_path):
         # 64 frames a tick inside a task would add some 60-130 us to it (1-2 us a frame, estimated)
         assert t["median_us"] <= 2.0 * rc[name]["median_us"] + 5.0, (name, t, rc[name])
         assert t["runs"] >= 0.95 * rc[name]["runs"], (name, t["runs"], rc[name]["runs"])
-    assert sum(t["overruns"] for t in fc.values()) <= STALL_ALLOWANCE
+    # the stalls are the machine's, and the reference run beside it counts its own: on a host that
+    # steals CPU time (10-16 % during one CI run here) the reference had 9 overruns and the flood 7.
+    # So the flood may have the reference's count plus the allowance: more is the flood's doing
+    ref_overruns = sum(t["overruns"] for t in rc.values())
+    assert sum(t["overruns"] for t in fc.values()) <= ref_overruns + STALL_ALLOWANCE
     assert ref["failsafes"] == [] and ref["mode"] == "depth", ref["failsafes"]   # stops before the plant does
     assert [(f["name"], f["action"]) for f in st["failsafes"]] == [("bus", "warn")] and st["mode"] == "depth", \
         st["failsafes"]
