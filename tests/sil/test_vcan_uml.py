@@ -74,6 +74,7 @@ def warn_on_overruns(scenario: Path, folder: Path) -> Path:
     return out
 
 
+@pytest.mark.slow
 def test_lockstep_scenario_over_vcan_matches_the_software_bus(where, tmp_path, software_bus):
     host_out, guest_out = tmp_path / "host", tmp_path / "guest"
     scenario = warn_on_overruns(SCENARIO, tmp_path)
