@@ -136,9 +136,7 @@ def main(argv: list[str] | None = None) -> int:
             else:
                 lines.append(f"    {d['metric']}: {d['reason']}")
         for c in r["checks"]:
-            if not c["passed"]:
-                lines.append(f"    check {c['name']}: value {c.get('value')}")
-            elif not c.get("judged", True):
+            if not c["passed"] or not c.get("judged", True):      # failed, or not judged (host steal)
                 lines.append(f"    check {c['name']}: value {c.get('value')}")
         with lock:
             by_name[r["name"]] = {"name": r["name"], "passed": ok, "checks": r["checks"], "drift": dr}
