@@ -24,7 +24,8 @@ def wrap_pi(a: float) -> float:
 
 
 class HydroplaneControl:
-    __slots__ = ("thrust_pid", "depth_pid", "pitch_pid", "heading_pid", "fin_limit", "fore", "aft_1", "aft_2",
+    __slots__ = ("thrust_pid", "depth_pid", "pitch_pid", "heading_pid", "fin_limit", "pitch_first",
+                 "fore", "aft_1", "aft_2",
                  "alpha_f", "alpha_pitch", "alpha_heading",
                  "thrust_min", "brake_margin", "braking", "sched_on", "sched_ref", "sched_lo", "sched_hi",
                  "sched_tau", "speed_filt", "scale", "_base", "_have_speed")
@@ -49,6 +50,7 @@ class HydroplaneControl:
         """(Re)read gains and limits from ``cfg``, keeping the loops' state."""
         lim = cfg["fins"]["limit_deg"] * DEG
         self.fin_limit = lim
+        self.pitch_first = cfg["fins"]["mix"] == "pitch_first"
         t = cfg["thrust"]
         self.thrust_pid.set_gains(t["kp"], t["ki"], 0.0, t["min"], t["max"], i_limit=t["max"])
         self.thrust_min = t["min"]
@@ -140,10 +142,21 @@ class HydroplaneControl:
         return self.alpha_heading
 
     def mix(self, fins: list[float], alpha_f: float, alpha_pitch: float, alpha_heading: float) -> None:
-        """Write the six fin commands (Eqs. 3.3-3.4), each within the deflection limit."""
+        """Write the six fin commands (Eqs. 3.3-3.4), each within the deflection limit. ``pitch_first``:
+        where pitch and heading together ask more of a diagonal than the limit, the pitch share is
+        kept and the heading share cut to what is left (as PX4's and ArduPilot's mixers put roll and
+        pitch before yaw); otherwise each diagonal is clipped alone, as the thesis' model does, and a
+        saturated turn takes the pitch share with it (a1 at the limit, a2 at 0 in a diving turn)."""
         lim = self.fin_limit
-        a1 = alpha_pitch + alpha_heading
-        a2 = alpha_pitch - alpha_heading
+        if self.pitch_first:
+            p = min(max(alpha_pitch, -lim), lim)
+            room = lim - (p if p >= 0.0 else -p)
+            h = min(max(alpha_heading, -room), room)
+            a1 = p + h
+            a2 = p - h
+        else:
+            a1 = alpha_pitch + alpha_heading
+            a2 = alpha_pitch - alpha_heading
         for i in self.fore:
             fins[i] = min(max(alpha_f, -lim), lim)
         for i in self.aft_1:

@@ -18,6 +18,7 @@ fins:
   aft_1: [2, 3]                 # fin2 aft_1_45, fin3 aft_1_225
   aft_2: [4, 5]                 # fin4 aft_2_135, fin5 aft_2_315
   limit_deg: 20.0
+  mix: pitch_first              # at the limit the pitch share first, heading what is left (thesis: each clipped)
 thrust: {kp: 1000.0, ki: 200.0, min: -150.0, max: 400.0,   # min < 0: brakes (vehicle.yaml thruster) ...
          brake_margin_mps: 0.05}                          # ... once this much over the set speed
 depth: {kp_deg_per_m: 4.0, ki_deg_per_m_s: 0.05, kd_deg_s_per_m: 4.0}

@@ -36,7 +36,7 @@ def _loop(depth: float, speed: float, strategy: str, seabed: dict | None = None,
     # altimeter alone, and its coupled law without the trim limits)
     aov = {"vbs": dict({"strategy": strategy, "trim": {"enabled": False},
                           "speed_hold": {"enabled": False}}, **(vbs or {})),
-           "terrain": {"guidance": False}, "gain_schedule": {"enabled": False},
+           "terrain": {"guidance": False}, "gain_schedule": {"enabled": False}, "fins": {"mix": "thesis"},
            "speed_assist": {"enabled": False}}
     return InProcessLoop(plant_overrides=pov, ap_overrides=aov)
 

@@ -13,6 +13,7 @@ plant:
       thrust: 125.6
 autopilot:
   waypoints: {guidance: aim}      # the thesis' guidance: the line of sight to each waypoint (Eq. 3.15)
+  fins: {mix: thesis}             # each X diagonal clipped alone (Eqs. 3.3-3.4)
 command: {mode: mission, speed: 2.0}
 mission:
   - {north: 100.0, east: 0.0, kind: depth, value: 20.0}

@@ -20,6 +20,7 @@ autopilot:
   # the thesis' controller: its fixed gains and its altitude keeping (pitch set point 0, the
   # altimeter alone); the envelope scenarios fly today's autopilot
   gain_schedule: {enabled: false}
+  fins: {mix: thesis}             # each X diagonal clipped alone (Eqs. 3.3-3.4)
   speed_assist: {enabled: false}
   terrain: {guidance: false}
   vbs:

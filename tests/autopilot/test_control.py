@@ -102,3 +102,30 @@ def test_gain_schedule_goes_with_the_inverse_square_of_speed():
     off = HydroplaneControl(load_config(overrides={"gain_schedule": {"enabled": False}}))
     off.schedule(0.8, 0.02)
     assert off.scale == 1.0 and off.depth_pid.kp == pytest.approx(kp0)
+
+
+def test_x_mixing_keeps_the_pitch_share_first_at_the_limit():
+    """fins.mix pitch_first: a diagonal asked for more than the limit keeps the pitch share and the
+    heading gets what is left; thesis: each diagonal clipped alone (Eqs. 3.3-3.4), and a saturated
+    turn takes the pitch share with it. Below the limit both are the same."""
+    from autopilot.controllers import DEG, HydroplaneControl
+    from autopilot.core import load_config
+
+    first = HydroplaneControl(load_config())
+    thesis = HydroplaneControl(load_config(overrides={"fins": {"mix": "thesis"}}))
+    lim = 20 * DEG
+    for c in (first, thesis):
+        f = [0.0] * 6
+        c.mix(f, 0.0, 5 * DEG, 8 * DEG)                       # within the limit: Eqs. 3.3-3.4
+        assert f[2] == f[3] == pytest.approx(13 * DEG) and f[4] == f[5] == pytest.approx(-3 * DEG)
+    f = [0.0] * 6
+    first.mix(f, 0.0, -15 * DEG, 20 * DEG)                    # diving turn: 35 deg asked of a diagonal
+    assert 0.5 * (f[2] + f[4]) == pytest.approx(-15 * DEG)    # the pitch share kept ...
+    assert 0.5 * (f[2] - f[4]) == pytest.approx(5 * DEG)      # ... heading the 5 deg left
+    assert max(abs(x) for x in f) <= lim + 1e-12
+    thesis.mix(f, 0.0, -15 * DEG, 20 * DEG)
+    assert f[2] == pytest.approx(5 * DEG) and f[4] == pytest.approx(-lim)
+    assert 0.5 * (f[2] + f[4]) == pytest.approx(-7.5 * DEG)   # half the pitch share lost to the turn
+    f = [0.0] * 6
+    first.mix(f, 0.0, -30 * DEG, 10 * DEG)                    # pitch alone past the limit: no heading left
+    assert f[2:] == [pytest.approx(-lim)] * 4
