@@ -78,12 +78,15 @@ def main(argv: list[str] | None = None) -> int:
     rp = sub.add_parser("report", help="metrics, figures and report from an autopilot's flight log (.bin)",
                         add_help=False)
     rp.set_defaults(func=None)
-    co = sub.add_parser("compare", help="Chapters 5 and 6 rerun beside the thesis")
+    co = sub.add_parser("compare", help="the thesis' results rerun beside ours, each on the thesis' own words")
     co.add_argument("--json", action="store_true")
     co.add_argument("--workers", type=int, default=2)
     co.add_argument("--from", dest="from_dir", default=None,
                     help="read the vehicle runs from this sil regress output folder instead of running them")
-    co.set_defaults(func=lambda a: __import__("sil.compare", fromlist=["main"]).main(a.json, a.workers, a.from_dir))
+    co.add_argument("--against", default=None, metavar="OLD.json",
+                    help="also list the rows whose verdict differs from those of an earlier `sil compare --json`")
+    co.set_defaults(func=lambda a: __import__("sil.compare", fromlist=["main"]).main(a.json, a.workers, a.from_dir,
+                                                                                      a.against))
     argv = sys.argv[1:] if argv is None else argv
     if argv and argv[0] == "bus":
         from sil.bus.broker import main as bus_main

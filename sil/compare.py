@@ -18,6 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from sil import thesis as T
+from sil.quotes import row
 
 SIN = {"azimuth_deg": 0.0, "components": [{"type": "flat", "depth": 100.0},
                                            {"type": "sinusoid", "amplitude": 2.0, "wavelength": 75.0,
@@ -32,6 +33,9 @@ def _clean(r: dict) -> dict:
 
 # Fig 6.7's three gain sets on alpha_f (kg/deg, kg/(deg s)); P=6, I=0.01 is the shipped law (incline:coupled)
 FIG_6_7_GAINS = {"p4": (4.0, 0.0), "p6": (6.0, 0.0)}
+# Fig 6.5's proportional gains on the stern planes' pitch share (kg/deg): the thesis names only the one it
+# chose, P=2 (the shipped law, pitch:coupled); we try half and twice it beside it
+FIG_6_5_GAINS = {"p1": 1.0, "p4": 4.0}
 
 
 def _run(job: str) -> tuple[str, dict]:
@@ -52,6 +56,8 @@ def _run(job: str) -> tuple[str, dict]:
         return job, T.fig5_26()
     if kind == "pitch":
         return job, T.pitch_step(arg)
+    if kind == "aftgain":         # Fig 6.5: the pitch law's P on Fig 6.6's pitch step
+        return job, T.pitch_step("coupled", vbs={"coupled": {"aft_kp_kg_per_deg": FIG_6_5_GAINS[arg]}})
     if kind == "incline":
         return job, _clean(T.bottom_follow(arg, T.incline(15.0, 200.0, 0.0)))
     if kind == "gains":           # Fig 6.7: the fore law's P (and I) on the incline of Fig 6.8
@@ -113,15 +119,34 @@ def _from_run(job: str, folder: Path) -> tuple[str, dict]:
 
 
 JOBS = ["fig5.10", "fig5.18", "table5.2", "fig5.21", "fig5.24", "fig5.26", "pitch:naive", "pitch:coupled",
+        "aftgain:p1", "aftgain:p4",
         "incline:naive", "incline:coupled", "gains:p4", "gains:p6",
         "sinusoid:raw", "sinusoid:bessel"] + [f"{s}:{v}" for s in ("s6.3.1", "s6.3.2", "s6.3.3", "s6.3.4")
                                                for v in ("off", "coupled", "guard")]
+
+
+def chapter3_from(folder: Path) -> list[dict]:
+    """Chapter 3's rows (sil/report.chapter3_rows) from the fig3 scenarios' runs in a regression's
+    output folder: each run's record and metrics with the scenario file it flew."""
+    import configs
+    from sil.report import chapter3_rows
+
+    results = []
+    for path in sorted((Path(configs.__file__).parent / "scenarios").glob("fig3.*.yaml")):
+        sc = configs.load("scenario", str(path))
+        csv, met = folder / f"{sc['name']}.csv", folder / f"{sc['name']}.metrics.json"
+        if sc["kind"] == "tank_bench" or not csv.exists() or not met.exists():
+            continue
+        results.append({"name": sc["name"], "scenario_dict": sc, "metrics": json.loads(met.read_text()),
+                        "data": np.loadtxt(csv, delimiter=",", skiprows=1, ndmin=2)})
+    return chapter3_rows(results)
 
 
 def run_all(workers: int = 2, from_dir: str | None = None) -> dict[str, dict]:
     if from_dir is not None:
         folder = Path(from_dir)
         res = dict(_from_run(j, folder) for j in JOBS if j in SCENARIO_OF)
+        res["chapter3"] = {"rows": chapter3_from(folder)}
         rest = [j for j in JOBS if j not in SCENARIO_OF]       # the tank bench runs and the gain sweep
         if workers <= 1:
             res.update(dict(_run(j) for j in rest))
@@ -135,17 +160,13 @@ def run_all(workers: int = 2, from_dir: str | None = None) -> dict[str, dict]:
         return dict(ex.map(_run, JOBS))
 
 
-def _row(id_: str, metric: str, thesis: float | None, ours: float | None, unit: str, holds: bool | None,
-         note: str = "") -> dict:
-    if isinstance(ours, float) and not math.isfinite(ours):
-        ours = None
-    return {"id": id_, "metric": metric, "thesis": thesis, "ours": ours, "unit": unit, "holds": holds, "note": note}
+_row = row          # one row shape for sil compare and the report (sil/quotes.py)
 
 
 def rows(res: dict[str, dict]) -> list[dict]:
     """The comparison rows of the jobs in ``res`` (all of JOBS for ``sil compare``; a report has
     only those of the scenarios it ran, so each block needs only its own jobs)."""
-    out = []
+    out = list(res.get("chapter3", {}).get("rows", []))      # Chapter 3, where read from a regression
     cyc = res.get("fig5.10", {})
     for key, c in cyc.items():
         mode, p = key.split(".", 1)
@@ -189,6 +210,8 @@ def rows(res: dict[str, dict]) -> list[dict]:
         _rows_5_26(out, res["fig5.26"])
     if "pitch:naive" in res:
         _rows_6_1(out, res["pitch:naive"], res.get("pitch:coupled"))
+    if "aftgain:p1" in res and "aftgain:p4" in res and "pitch:coupled" in res:
+        _rows_6_5(out, res["aftgain:p1"], res["pitch:coupled"], res["aftgain:p4"])
     if "incline:naive" in res:
         _rows_6_3(out, res["incline:naive"], res.get("incline:coupled"))
     if "gains:p4" in res and "gains:p6" in res and "incline:coupled" in res:
@@ -212,7 +235,11 @@ def _rows_6_1(out: list, nv: dict, cp: dict | None) -> None:
     out.append(_row("fig6.1", "aft_steady_deg", None, nv["aft_steady_deg"], "deg", 0.6 <= ratio <= 1.0,
                     "'and then reduces to a slightly lower steady-state value'; criterion 60-100 % of the peak "
                     f"once the pitch is there (55-65 s): ours {100 * ratio:.0f} %"
-                    + ("" if ratio >= 0.6 else ": not reproduced, the cause not examined yet")))
+                    + ("" if ratio >= 0.6 else
+                       ". Not reproduced: the level is the stern planes' lift against the CoG's restoring moment "
+                       "(347 N m at 10 deg), and our NACA 0021 stand-in lifts 0.11 per degree; with 60 % of that "
+                       "slope the level is 77 % of the peak but the step takes 28.8 s: no one slope gives both "
+                       "(docs/model.md, 'Fig 6.1's steady stern planes')")))
     if cp is None:
         return
     small = max(abs(nv["mass_fore_change_kg"]), abs(nv["mass_aft_change_kg"]))
@@ -230,6 +257,25 @@ def _rows_6_1(out: list, nv: dict, cp: dict | None) -> None:
     out.append(_row("fig6.6", "mass_shift_kg", None, cp["mass_aft_change_kg"] - cp["mass_fore_change_kg"], "kg",
                     shift, "'increasing the aft VBS mass and reducing the fore'; criterion aft up, fore down "
                     f"(fore {cp['mass_fore_change_kg']:+.2f}, aft {cp['mass_aft_change_kg']:+.2f} kg)"))
+
+
+def _rows_6_5(out: list, p1: dict, p2: dict, p4: dict) -> None:
+    """Fig 6.5: the VBS pitch law's P on the stern planes' pitch share, on Fig 6.6's pitch step; the
+    steady-state error is that share over the last 60 s (the law drives it toward 0)."""
+    e = {"1": p1["aft_final_deg"], "2": p2["aft_final_deg"], "4": p4["aft_final_deg"]}
+    best = min(e, key=lambda k: e[k])
+    holds = best == "2"
+    note = (f"criterion: P=2 leaves the least pitch share of the three we try (the thesis names only P=2); "
+            f"over the last 60 s P=1 {e['1']:.2f}, P=2 {e['2']:.2f}, P=4 {e['4']:.2f} deg")
+    if not holds:
+        note += (f". Not reproduced on these three: a P law on the plane angle leaves less error the higher its "
+                 f"gain, and ours does (P={best} least, without oscillating); P=2 would be least only were it the "
+                 "highest the thesis tried, and it names neither of the others")
+    out.append(_row("fig6.5", "aft_final_deg", None, e["2"], "deg", holds, note))
+    for k, m in (("1", p1), ("4", p4)):
+        out.append(_row("fig6.5", f"aft_final_p{k}_deg", None, m["aft_final_deg"], "deg", None,
+                        f"P={k}: tanks fore {m['mass_fore_change_kg']:+.2f}, aft {m['mass_aft_change_kg']:+.2f} kg; "
+                        f"reach {m['reach_s']:.1f} s"))
 
 
 def _rows_6_7(out: list, p4: dict, p6: dict, p6i: dict) -> None:
@@ -412,24 +458,65 @@ def _consumers(r: dict) -> str:
     return ", ".join(f"{k} {v:.1f}" for k, v in r["by_consumer_kJ"].items() if v > 0.05)
 
 
-def main(as_json: bool = False, workers: int = 2, from_dir: str | None = None) -> int:
+def verdict_changes(old: list[dict], new: list[dict]) -> list[dict]:
+    """The rows whose verdict differs between two row lists (an earlier ``--json`` and now), with
+    rows that appeared or went away; each ``{"id", "metric", "was", "now", "ours_was", "ours", "note"}``."""
+    def key(r: dict) -> tuple[str, str]:
+        return r["id"], r["metric"]
+
+    def word(r: dict | None) -> str:
+        if r is None:
+            return "absent"
+        return r.get("verdict") or {True: "holds", False: "not reproduced", None: "information"}[r["holds"]]
+
+    before, after = {key(r): r for r in old}, {key(r): r for r in new}
+    out = []
+    for k in list(after) + [k for k in before if k not in after]:
+        a, b = before.get(k), after.get(k)
+        if word(a) != word(b):
+            out.append({"id": k[0], "metric": k[1], "was": word(a), "now": word(b),
+                        "ours_was": a["ours"] if a else None, "ours": b["ours"] if b else None,
+                        "note": (b or a or {}).get("note", "")})
+    return out
+
+
+def main(as_json: bool = False, workers: int = 2, from_dir: str | None = None, against: str | None = None) -> int:
+    old = None
+    if against is not None:
+        try:
+            old = json.loads(Path(against).read_text())["rows"]
+        except (OSError, ValueError, KeyError, TypeError) as exc:
+            print(f"sil compare: --against {against}: not the output of sil compare --json ({exc})", file=sys.stderr)
+            return 2
     try:
         res = run_all(workers, from_dir)
     except FileNotFoundError as exc:
         print(f"sil compare: {exc}", file=sys.stderr)
         return 2
     rs = rows(res)
+    changes = verdict_changes(old, rs) if old is not None else None
     if as_json:
-        print(json.dumps({"rows": rs}, indent=1, default=str))
+        print(json.dumps({"rows": rs, **({"changes": changes} if changes is not None else {})}, indent=1,
+                         default=str))
         return 0
-    print(f"{'id':24} {'metric':20} {'thesis':>8} {'ours':>10} {'unit':5} holds")
+    print(f"{'id':24} {'metric':20} {'thesis':>8} {'ours':>10} {'unit':5} verdict")
     for r in rs:
         th = "-" if r["thesis"] is None else f"{r['thesis']:g}"
         ours = "-" if r["ours"] is None else f"{r['ours']:.4g}"
-        h = {True: "yes", False: "NO", None: "-"}[r["holds"]]
-        print(f"{r['id']:24} {r['metric']:20} {th:>8} {ours:>10} {r['unit']:5} {h}")
-    notes = sorted({r["note"] for r in rs if r["note"] and r["holds"] is not None})
-    print("\ncriteria:")
-    for n in notes:
-        print(f"  - {n}")
+        print(f"{r['id']:24} {r['metric']:20} {th:>8} {ours:>10} {r['unit']:5} {r['verdict']}")
+    print("\nthe thesis' words, our criterion and what we found, row by row (a verdict only on the thesis' own "
+          "claim; 'information' where it makes none):")
+    for r in rs:
+        if r["holds"] is None and not r["note"]:
+            continue
+        print(f"\n{r['id']} {r['metric']}: {r['verdict'].upper()}")
+        print(f"  thesis {r['quote']}" if r["quote"] else "  thesis: no claim on this figure")
+        if r["note"]:
+            print(f"  {r['note']}")
+    if changes is not None:
+        print(f"\nverdicts changed against {against}: {len(changes)}")
+        for c in changes:
+            was = "-" if c["ours_was"] is None else f"{c['ours_was']:.4g}"
+            now = "-" if c["ours"] is None else f"{c['ours']:.4g}"
+            print(f"  {c['id']} {c['metric']}: {c['was']} ({was}) -> {c['now']} ({now})")
     return 0

@@ -17,6 +17,7 @@ import numpy as np
 
 from plant_sim.record import COLUMNS
 from sil.metrics import set_points
+from sil.quotes import row
 
 DEG = 180.0 / math.pi
 
@@ -111,9 +112,7 @@ def _first_at(t: np.ndarray, mask: np.ndarray, after: float) -> float | None:
     return float(t[idx[0]] - after) if len(idx) else None
 
 
-def _row(id_: str, metric: str, thesis: float | None, ours: float | None, unit: str, holds: bool | None,
-         note: str) -> dict:
-    return {"id": id_, "metric": metric, "thesis": thesis, "ours": ours, "unit": unit, "holds": holds, "note": note}
+_row = row          # one row shape for sil compare and the report (sil/quotes.py)
 
 
 def chapter3_rows(results: list[dict]) -> list[dict]:
@@ -164,12 +163,51 @@ def chapter3_rows(results: list[dict]) -> list[dict]:
             out.append(_row(name, "reach_s", 1100.0, reach, "s", None,
                             f"1000 m 'in < 1100 s' at 1.5 m/s; this scenario flies {ev['speed']:g} m/s: at 1.5 m/s "
                             "ours takes ~1800 s, not reproduced (docs/model.md)"))
+        elif name == "fig3.17":
+            _rows_3_17(out, r, d, sc, t)
         elif name == "fig3.21":
             m = r["metrics"]
             n, k = m.get("items_total"), m.get("items_acquired", 0)
             out.append(_row(name, "items_acquired", n, k, "", n is not None and k == n,
                             "lawnmower at 2 m/s, 'every hit zone entered'; criterion: every item acquired"))
     return out
+
+
+def _rows_3_17(out: list[dict], r: dict, d: np.ndarray, sc: dict, t: np.ndarray) -> None:
+    """Fig 3.17, the 1000 m dive as a 'circular spiral descent': the heading turned and the track's
+    distance from the centre of the mission's circle while the vehicle descends (to within 10 m of
+    the waypoints' depth, or the run's end)."""
+    wp = sc["mission"]
+    cn, ce = float(np.mean([w["north"] for w in wp])), float(np.mean([w["east"] for w in wp]))
+    radius = float(np.mean([math.hypot(w["north"] - cn, w["east"] - ce) for w in wp]))
+    z = d[:, COLUMNS.index("depth")]
+    goal = max(w["value"] for w in wp)
+    there = np.where(z >= goal - 10.0)[0]
+    end = int(there[0]) if len(there) else len(t) - 1
+    yaw = np.unwrap(d[: end + 1, COLUMNS.index("yaw")])
+    turn = abs(float(yaw[-1] - yaw[0])) * DEG
+    dist = np.hypot(d[: end + 1, COLUMNS.index("north")] - cn, d[: end + 1, COLUMNS.index("east")] - ce)
+    late = t[: end + 1] >= 60.0            # after the first turn onto the circle
+    lo, hi = (float(dist[late].min()), float(dist[late].max())) if late.any() else (math.nan, math.nan)
+    spread = 100.0 * (hi - lo) / radius
+    pitch = d[: end + 1, COLUMNS.index("pitch")] * DEG
+    rate = float(z[end] - z[0]) / max(float(t[end] - t[0]), 1e-9)
+    why = ""
+    if not (turn >= 360.0 and spread <= 25.0):
+        why = (f". Not reproduced: the X stern planes do both pitch and heading, and a diving turn asks more "
+               f"than 20 deg of a diagonal: clipped alone (the thesis' mixing), the turn takes pitch with it, "
+               f"the dive holds {float(np.median(pitch[late])) if late.any() else math.nan:.0f} deg (not -45), "
+               f"descends {rate:.2f} m/s and the track drifts from {lo:.0f} to {hi:.0f} m off the centre; with "
+               "the pitch kept first (fins.mix pitch_first) the -45 deg dive takes all 20 deg and nothing is "
+               "left to turn (docs/model.md 'Fig 3.17'). The thesis does not say what turned its vehicle")
+    out.append(_row("fig3.17", "turn_deg", None, turn, "deg", turn >= 360.0,
+                    f"a circular spiral descent to {goal:g} m around the waypoints of a {radius:.0f} m circle; "
+                    f"criterion at least one whole turn ({turn:.0f} deg) while descending" + why))
+    out.append(_row("fig3.17", "radius_spread_pct", None, spread, "%", spread <= 25.0,
+                    f"'circular': the track within 25 % of the circle's radius of its own distance from the "
+                    f"centre ({lo:.0f}-{hi:.0f} m against {radius:.0f} m)"))
+    out.append(_row("fig3.17", "depth_end_m", float(goal), float(z[end]), "m", None,
+                    f"depth reached by {t[end]:.0f} s (Fig 3.16's row judges the dive's time)"))
 
 
 def report(results: list[dict], out: Path, figs: list[str], thesis: list[dict] | None = None) -> None:
@@ -195,10 +233,10 @@ def report(results: list[dict], out: Path, figs: list[str], thesis: list[dict] |
                   "The thesis' value where it states one, ours, and the verdict on the criterion beside it "
                   "(`python -m sil compare` gives every row).", ""]
         verdict = {True: "holds", False: "**not reproduced**", None: "-"}
-        lines += _table(["result", "metric", "thesis", "ours", "verdict", "criterion"],
+        lines += _table(["result", "metric", "thesis", "ours", "verdict", "the thesis' words", "criterion"],
                         [[t["id"], t["metric"], _fmt(t["thesis"], "g"),
                           "-" if t["ours"] is None else f"{_fmt(t['ours'])} {t['unit']}",
-                          verdict[t["holds"]], t["note"] or "-"] for t in thesis]) + [""]
+                          verdict[t["holds"]], t.get("quote") or "-", t["note"] or "-"] for t in thesis]) + [""]
     if figs:
         lines += ["## Figures", ""] + [f"![{f}]({f})" for f in figs] + [""]
     for r in results:
@@ -326,7 +364,46 @@ def plots(results: list[dict], out: Path) -> list[str]:
     nav = [r for r in results if r["metrics"].get("nav_distance_m", 0.0) >= 100.0]
     if nav:
         files.append(navigation_plot(nav, out / "navigation.png", col))
+    deep = [r for r in results if np.ptp(col(r, "depth")) >= 100.0
+            and max(np.ptp(col(r, "north")), np.ptp(col(r, "east"))) >= 100.0]
+    if deep:
+        files.append(track_3d_plot(deep, out / "track3d.png", col))
     return files
+
+
+def track_3d_plot(results: list[dict], path: Path, col: Callable[[dict, str], np.ndarray]) -> str:
+    """The track in 3D as the thesis draws Fig 3.17: top, side and front views and an isometric one."""
+    import matplotlib.pyplot as plt
+
+    fig = plt.figure(figsize=(12, 10))
+    views = [fig.add_subplot(2, 2, k) for k in (1, 2, 3)] + [fig.add_subplot(2, 2, 4, projection="3d")]
+    for i, r in enumerate(results):
+        n, e, z = col(r, "north"), col(r, "east"), col(r, "depth")
+        c = f"C{i}"
+        views[0].plot(e, n, color=c, label=r["name"])
+        views[1].plot(e, z, color=c)
+        views[2].plot(n, z, color=c)
+        views[3].plot(e, n, -z, color=c)
+    for ax, (xl, yl, title) in zip(views[:3], (("east (m)", "north (m)", "a) top"),
+                                               ("east (m)", "depth (m)", "b) side"),
+                                               ("north (m)", "depth (m)", "c) front"))):
+        ax.set_xlabel(xl)
+        ax.set_ylabel(yl)
+        ax.set_title(title)
+        ax.grid(True, lw=0.3)
+    views[0].set_aspect("equal", adjustable="datalim")
+    views[1].invert_yaxis()
+    views[2].invert_yaxis()
+    views[3].set_xlabel("east (m)")
+    views[3].set_ylabel("north (m)")
+    views[3].set_zlabel("-depth (m)")
+    views[3].set_title("d) isometric")
+    views[0].legend(fontsize=8)
+    fig.suptitle(", ".join(r["name"] for r in results) + ": track in 3D")
+    fig.tight_layout()
+    fig.savefig(path, dpi=80)
+    plt.close(fig)
+    return path.name
 
 
 ELLIPSES = 12             # uncertainty ellipses drawn along each estimated track

@@ -126,12 +126,12 @@ def measure_5_26(r: object, energy_j: dict) -> dict:
 PITCH_STEP_SEABED = {"azimuth_deg": 0.0, "components": [{"type": "flat", "depth": 1000.0}]}
 
 
-def pitch_step(strategy: str, speed: float = 1.5, duration: float = 600.0) -> dict:
+def pitch_step(strategy: str, speed: float = 1.5, duration: float = 600.0, vbs: dict | None = None) -> dict:
     """Figs 6.1 (``naive``: the VBS on the pitch error) and 6.6 (``coupled``: on the stern planes'
     pitch share): a 10 deg pitch step at 30 s at 1.5 m/s, planes and VBS together, no depth commanded
     (the bow planes held at 0). The thesis' captions say 20 deg, its text and plots 10. From 400 m:
     at 10 deg the vehicle climbs 0.26 m/s, 150 m in the run."""
-    loop = _loop(400.0, speed, strategy, seabed=PITCH_STEP_SEABED)
+    loop = _loop(400.0, speed, strategy, seabed=PITCH_STEP_SEABED, vbs=vbs)
     loop.at(DT, lambda lp: lp.ap.manual(speed, 0.0, 0.0))
     loop.at(30.0, lambda lp: lp.ap.manual(speed, 10 * DEG, 0.0))
     return measure_pitch_step(loop.run(duration), loop.plant.energy)

@@ -33,6 +33,7 @@ def test_fig_3_15_overshoot_is_the_planes_rate_limit(tmp_path):
     planes at 1 rad/s it holds (docs/model.md: 'Overshoot of depth and heading')."""
     slow = _rows(tmp_path, None)
     assert slow["reach_s"]["holds"] is True
+    assert all(r["quote"].startswith("3.3, Fig 3.15: \"the derivative term removes") for r in slow.values()), slow
     assert slow["peak_deg"]["holds"] is False and 12.5 < slow["peak_deg"]["ours"] < 14.0
     assert slow["settle_s"]["holds"] is False and slow["settle_s"]["ours"] > 30.0
     fast = _rows(tmp_path, 57.3)

@@ -50,6 +50,16 @@ def test_thesis_outcome_holds(rows, key):
     assert r["holds"] is True, r
 
 
+def test_every_verdict_has_the_thesis_words(rows):
+    """A row judged holds or not reproduced carries the claim it judges, in the thesis' words
+    (sil/quotes.py; tests/sil/test_quotes.py checks them against the text)."""
+    judged = [r for r in rows[0].values() if r["holds"] is not None]
+    assert len(judged) > 40
+    missing = [(r["id"], r["metric"]) for r in judged if not r["quote"]]
+    assert not missing, missing
+    assert {r["verdict"] for r in judged} <= {"holds", "not reproduced"}
+
+
 def test_fig_6_12_is_judged_on_the_total_energy_and_not_reproduced(rows):
     """The thesis' claim for the 0.01 rad/s filter is the total energy, 339 -> 264 kJ (22 % less).
     The row used to re-base to the VBS's energy alone and say 'holds'. Ours saves over 20 % of the
@@ -109,7 +119,19 @@ def test_fig_6_1_steady_stern_planes_are_lower_than_the_thesis_says(rows):
     'a slightly lower' steady value; ours falls to about 56 % of the peak: not reproduced."""
     r = rows[0][("fig6.1", "aft_steady_deg")]
     peak = rows[0][("fig6.1", "aft_peak_deg")]["ours"]
-    assert r["holds"] is False and 0.45 < r["ours"] / peak < 0.6 and "not reproduced" in r["note"]
+    assert r["holds"] is False and 0.45 < r["ours"] / peak < 0.6 and "Not reproduced" in r["note"]
+    assert "restoring moment" in r["note"], r          # the cause, measured (docs/model.md)
+
+
+def test_fig_6_5_pitch_gain_error_falls_with_the_gain(rows):
+    """Fig 6.5: the thesis chose P=2 on the stern planes' pitch share 'as it resulted in the smallest
+    steady state error' and names neither of the other two gains. Ours, at P=1, 2 and 4: the share
+    left falls as P rises (1.98, 1.53, 1.03 deg measured), so P=2 is not the least of these three."""
+    r = rows[0][("fig6.5", "aft_final_deg")]
+    p1 = rows[0][("fig6.5", "aft_final_p1_deg")]["ours"]
+    p4 = rows[0][("fig6.5", "aft_final_p4_deg")]["ours"]
+    assert p1 > r["ours"] > p4 > 0.0, (p1, r, p4)
+    assert r["holds"] is False and "Not reproduced" in r["note"] and r["quote"].startswith("6.2, Fig 6.5")
 
 
 def test_fig_6_16_filtered_stern_planes_sit_at_the_edge_of_the_thesis_6_deg(rows):
