@@ -67,6 +67,8 @@ def _run(job: str) -> tuple[str, dict]:
     if kind == "sinusoid":
         vbs = {"coupled": {"filter": "none"}} if arg == "raw" else None
         return job, _clean(T.bottom_follow("coupled", SIN, vbs=vbs))
+    if kind == "s6.3.1" and arg == "pumped":   # the coupled run with every litre out pumped against the sea
+        return job, _clean(T.bottom_follow("coupled", T.incline(15.0, 200.0, 2.0), vbs={"air_mode": "static"}))
     if kind == "s6.3.1":
         return job, _clean(T.bottom_follow(arg, T.incline(15.0, 200.0, 2.0)))
     if kind == "s6.3.2":
@@ -121,8 +123,8 @@ def _from_run(job: str, folder: Path) -> tuple[str, dict]:
 JOBS = ["fig5.10", "fig5.18", "table5.2", "fig5.21", "fig5.24", "fig5.26", "pitch:naive", "pitch:coupled",
         "aftgain:p1", "aftgain:p4",
         "incline:naive", "incline:coupled", "gains:p4", "gains:p6",
-        "sinusoid:raw", "sinusoid:bessel"] + [f"{s}:{v}" for s in ("s6.3.1", "s6.3.2", "s6.3.3", "s6.3.4")
-                                               for v in ("off", "coupled", "guard")]
+        "sinusoid:raw", "sinusoid:bessel", "s6.3.1:pumped"] + [
+            f"{s}:{v}" for s in ("s6.3.1", "s6.3.2", "s6.3.3", "s6.3.4") for v in ("off", "coupled", "guard")]
 
 
 def chapter3_from(folder: Path) -> list[dict]:
@@ -397,6 +399,8 @@ def _rows_6_3_x(out: list, res: dict) -> None:
         out.append(_row("fig6.16", "aft_filt_end_deg", 6.0, a, "deg", 4.5 <= abs(a) <= 7.5,
                         "the stern planes' pitch share filtered 'ending around a stable 6 deg'; criterion 4.5-7.5 "
                         f"deg in magnitude (the figure read to +-1.5 deg){edge}"))
+    if res.get("s6.3.1:off") is not None and res.get("s6.3.1:coupled") is not None:
+        _rows_6_3_1_energy(out, res["s6.3.1:off"], res["s6.3.1:coupled"], res.get("s6.3.1:pumped"))
     for sc, crit in (("s6.3.1", "saturation"), ("s6.3.2", "depth"), ("s6.3.3", "failure"), ("s6.3.4", "fore")):
         off = res.get(f"{sc}:off")
         for suffix, job in ((".novbs", "off"), (".vbs", "coupled"), (".guard", "guard")):
@@ -433,12 +437,39 @@ def _rows_6_3_x(out: list, res: dict) -> None:
                             _NOTE[sc] if (h_fail is not None or crit == "depth") else ""))
 
 
+def _rows_6_3_1_energy(out: list, off: dict, cp: dict, pumped: dict | None) -> None:
+    """Section 6.3.1's energy: the thesis' VBS run costs 797 kJ against 273 without (2.9x). Ours, and
+    where the difference goes: the VBS itself, the thrust (braking the glide the lighter hull makes
+    up the incline), and the same run with every litre out pumped against the sea (air_mode static)."""
+    th = 797.0 / 273.0
+    ratio = cp["energy_kJ"] / off["energy_kJ"]
+    holds = 0.75 * th <= ratio <= 1.25 * th
+    d_thrust = cp["thrust_energy_kJ"] - off["thrust_energy_kJ"]
+    note = (f"criterion: ours with over without within 25 % of the thesis' {th:.2f}; ours {cp['energy_kJ']:.0f} "
+            f"over {off['energy_kJ']:.0f} kJ: the VBS {cp['vbs_energy_kJ']:.0f} kJ, thrust {d_thrust:+.0f} kJ "
+            f"(after 300 s the thrust at or below 0 N {cp['thrust_zero_late_pct']:.0f} % of the time: the tanks "
+            "lighten the hull and it glides up the incline, so the thruster brakes)")
+    if not holds:
+        note += (". Not reproduced: our VBS empties with its charge air and the sea fills it (regen, the "
+                 "thesis' own mode), so free flow moves most of the water and the pump works against little")
+        if pumped is not None:
+            p_ratio = pumped["energy_kJ"] / off["energy_kJ"]
+            note += (f"; the same run with every litre out pumped against the sea (air_mode static) costs "
+                     f"{pumped['vbs_energy_kJ']:.0f} kJ of VBS, {pumped['energy_kJ']:.0f} kJ in all, {p_ratio:.2f}x: "
+                     f"the thesis' figure is the size of a VBS that pumps, and it does not break its 797 kJ down")
+    out.append(_row("s6.3.1.vbs", "energy_ratio", round(th, 3), ratio, "", holds, note))
+    if pumped is not None:
+        out.append(_row("s6.3.1.pumped", "energy_kJ", None, pumped["energy_kJ"], "kJ", None,
+                        "the coupled run, air_mode static (no charge air: emptying pumps against the sea): "
+                        + _consumers(pumped)))
+        _limit_row(out, "s6.3.1.pumped", pumped)
+
+
 _THESIS_E = {"s6.3.1.novbs": 273.0, "s6.3.1.vbs": 797.0, "s6.3.3.novbs": 431.0, "s6.3.3.vbs": 409.0}
 _WHY = {
     "s6.3.1.novbs": "the thesis' run length is not stated (ours 900 s, thrust 85 % of it)",
-    "s6.3.1.vbs": "our VBS works near 200-430 m, where it mostly free-floods and free-empties (VBS "
-                  "~50 kJ), and lightening the hull unloads the planes, whose drag at 15 deg sets the thrust; "
-                  "the thesis' run length is not stated",
+    "s6.3.1.vbs": "the VBS mostly free-floods and empties on charge air (see energy_ratio); the thesis' run "
+                  "length is not stated",
     "s6.3.3.vbs": "the tanks take water in by free flood at 50 m (VBS ~54 kJ), and with the planes near "
                   "7 deg instead of 20 the thrust falls from 382 to 215 kJ",
 }

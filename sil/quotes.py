@@ -106,7 +106,7 @@ QUOTES: list[tuple[str, str, str, str]] = [
      "at steady state, oscillates about an average value of"),
     ("s6.3.1.*", "saturation_s", "6.3.1, Fig 6.15",
      "WITH HYDROPLANE AND VBS RESULTING IN REDUCTION OF MEAN DEFLECTIONS AND ELIMINATION OF SATURATIONS"),
-    ("s6.3.1.*", "energy_kJ", "6.3.1",
+    ("s6.3.1.*", "energy_*", "6.3.1",
      "the energy cost running with VBS was estimated to be 797 kJ which is significant in comparison to "
      "without the VBS which was estimated to be just 273 kJ"),
     ("s6.3.2.novbs", "*", "6.3.2, Fig 6.18",

@@ -123,6 +123,19 @@ def test_fig_6_1_steady_stern_planes_are_lower_than_the_thesis_says(rows):
     assert "restoring moment" in r["note"], r          # the cause, measured (docs/model.md)
 
 
+def test_6_3_1_energy_ratio_and_where_it_goes(rows):
+    """Section 6.3.1: the thesis' VBS run costs 2.9x the run without (797 / 273 kJ); ours ~1.4x, not
+    reproduced, because our VBS moves most of its water by free flow (regen). Pumping every litre out
+    against the sea (air_mode static) brings ours to the thesis' size: that explanation is measured,
+    not assumed (docs/model.md, 'Section 6.3.1's energy')."""
+    r = rows[0][("s6.3.1.vbs", "energy_ratio")]
+    assert r["holds"] is False and 1.2 < r["ours"] < 1.6 and "Not reproduced" in r["note"], r
+    res = rows[1]
+    pumped, off = res["s6.3.1:pumped"], res["s6.3.1:off"]
+    assert 0.75 * r["thesis"] <= pumped["energy_kJ"] / off["energy_kJ"] <= 1.25 * r["thesis"], pumped
+    assert pumped["vbs_energy_kJ"] > 5 * res["s6.3.1:coupled"]["vbs_energy_kJ"]
+
+
 def test_fig_6_5_pitch_gain_error_falls_with_the_gain(rows):
     """Fig 6.5: the thesis chose P=2 on the stern planes' pitch share 'as it resulted in the smallest
     steady state error' and names neither of the other two gains. Ours, at P=1, 2 and 4: the share
