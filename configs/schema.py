@@ -295,7 +295,12 @@ def validate(kind: str, data: Any, source: str, base_dir: str | os.PathLike | No
     """Validate ``data`` against the schema ``kind``; returns a cleaned copy."""
     schema = load_schema(kind)
     ctx = _Ctx(source, Path(base_dir) if base_dir is not None else Path.cwd())
-    return _node(ctx, "", data, schema)
+    out = _node(ctx, "", data, schema)
+    if kind == "scenario" and out.get("sensors") == "perfect":
+        # the thesis' sensors: every error zeroed, the scenario's own sensor overrides on top (here, not
+        # in load(), so that a scenario validated from a dict, as sil sweep's variants are, gets them too)
+        out["plant"] = deep_merge({"sensors": perfect_overrides("sensors")}, out["plant"])
+    return out
 
 
 def deep_merge(base: Mapping, override: Mapping) -> dict:
@@ -347,9 +352,6 @@ def load(kind: str, path: str | os.PathLike, overrides: Mapping | None = None,
         out = validate(kind, data, f"{p} (with overrides from {src})", p.parent)
     else:
         out = validate(kind, data, str(p), p.parent)
-    if kind == "scenario" and out.get("sensors") == "perfect":
-        # the thesis' sensors: every error zeroed, the scenario's own sensor overrides on top
-        out["plant"] = deep_merge({"sensors": perfect_overrides("sensors")}, out["plant"])
     return out
 
 

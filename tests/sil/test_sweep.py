@@ -82,3 +82,19 @@ def test_bad_map_and_list_index_exit_2(tmp_path):
     assert r.returncode == 2 and "list of 2" in r.stderr
     r = sweep([sc, "--grid", "command.speed=1,2", "--map", "speed,nothing", "--out", str(tmp_path / "y")], tmp_path)
     assert r.returncode == 2 and "nothing" in r.stderr
+
+
+def test_a_variant_keeps_the_scenarios_perfect_sensors():
+    """A sweep validates each variant from a dict (configs.validate, not configs.load); a scenario's
+    'sensors: perfect' must reach its plant there too. It did not: sweeps of the thesis scenarios flew
+    the vehicle's noisy sensors, and their metrics differed from sil run's of the same scenario."""
+    from sil.sweep import set_path
+
+    path = configs.path("scenarios/fig3.4_speed.yaml")
+    raw = set_path(configs.read_yaml(path), "duration_s", 80.0)
+    sc = configs.validate("scenario", raw, "s", path.parent)
+    assert sc["plant"] == configs.load("scenario", path)["plant"]
+    assert sc["plant"]["sensors"] == configs.deep_merge({"sensors": configs.perfect_overrides("sensors")},
+                                                         sc["plant"])["sensors"]
+    zero = configs.perfect_overrides("sensors")
+    assert zero and sc["plant"]["sensors"]["dvl"] == configs.deep_merge(sc["plant"]["sensors"]["dvl"], zero["dvl"])
