@@ -85,8 +85,11 @@ def main(argv: list[str] | None = None) -> int:
                     help="read the vehicle runs from this sil regress output folder instead of running them")
     co.add_argument("--against", default=None, metavar="OLD.json",
                     help="also list the rows whose verdict differs from those of an earlier `sil compare --json`")
+    co.add_argument("--cluster", default=None, metavar="ADDRESS",
+                    help="run the jobs on this Dask scheduler (default: $AUV_DASK_SCHEDULER, else a local cluster "
+                         "of --workers processes; --workers 1: one after another in this process)")
     co.set_defaults(func=lambda a: __import__("sil.compare", fromlist=["main"]).main(a.json, a.workers, a.from_dir,
-                                                                                      a.against))
+                                                                                      a.against, a.cluster))
     argv = sys.argv[1:] if argv is None else argv
     if argv and argv[0] == "bus":
         from sil.bus.broker import main as bus_main

@@ -12,7 +12,6 @@ from __future__ import annotations
 import json
 import math
 import sys
-from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 import numpy as np
@@ -144,22 +143,26 @@ def chapter3_from(folder: Path) -> list[dict]:
     return chapter3_rows(results)
 
 
-def run_all(workers: int = 2, from_dir: str | None = None) -> dict[str, dict]:
+def run_all(workers: int = 2, from_dir: str | None = None, cluster: str | None = None) -> dict[str, dict]:
+    """Every job's metrics: on a Dask campaign (sil/campaign.py: a local cluster of ``workers``
+    processes, or the scheduler at ``cluster``), or one after another in this process where
+    ``workers`` <= 1 and no cluster is named."""
+    from sil.campaign import Campaign
+
+    res: dict[str, dict] = {}
+    jobs = JOBS
     if from_dir is not None:
         folder = Path(from_dir)
         res = dict(_from_run(j, folder) for j in JOBS if j in SCENARIO_OF)
         res["chapter3"] = {"rows": chapter3_from(folder)}
-        rest = [j for j in JOBS if j not in SCENARIO_OF]       # the tank bench runs and the gain sweep
-        if workers <= 1:
-            res.update(dict(_run(j) for j in rest))
-        else:
-            with ProcessPoolExecutor(max_workers=workers) as ex:
-                res.update(dict(ex.map(_run, rest)))
-        return res
-    if workers <= 1:
-        return dict(_run(j) for j in JOBS)
-    with ProcessPoolExecutor(max_workers=workers) as ex:
-        return dict(ex.map(_run, JOBS))
+        jobs = [j for j in JOBS if j not in SCENARIO_OF]        # the tank benches, the gain sweeps, ...
+    with Campaign(cluster, workers if workers > 1 or cluster else 0, label="sil compare") as camp:
+        out = camp.map(_run, jobs, keys=[j.replace(":", "-") for j in jobs])
+    for j, r in zip(jobs, out):
+        if isinstance(r, BaseException):
+            raise RuntimeError(f"sil compare: job {j} failed: {type(r).__name__}: {r}") from r
+        res[r[0]] = r[1]
+    return res
 
 
 _row = row          # one row shape for sil compare and the report (sil/quotes.py)
@@ -511,7 +514,8 @@ def verdict_changes(old: list[dict], new: list[dict]) -> list[dict]:
     return out
 
 
-def main(as_json: bool = False, workers: int = 2, from_dir: str | None = None, against: str | None = None) -> int:
+def main(as_json: bool = False, workers: int = 2, from_dir: str | None = None, against: str | None = None,
+         cluster: str | None = None) -> int:
     old = None
     if against is not None:
         try:
@@ -520,8 +524,8 @@ def main(as_json: bool = False, workers: int = 2, from_dir: str | None = None, a
             print(f"sil compare: --against {against}: not the output of sil compare --json ({exc})", file=sys.stderr)
             return 2
     try:
-        res = run_all(workers, from_dir)
-    except FileNotFoundError as exc:
+        res = run_all(workers, from_dir, cluster)
+    except (OSError, TimeoutError) as exc:
         print(f"sil compare: {exc}", file=sys.stderr)
         return 2
     rs = rows(res)

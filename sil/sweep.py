@@ -15,12 +15,11 @@ scenario's checks passed.
 from __future__ import annotations
 
 import argparse
-import csv
 import itertools
 import json
 import math
+import os
 import sys
-from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 import numpy as np
@@ -139,6 +138,39 @@ def _draw(rng: np.random.Generator, sc: dict) -> tuple[dict, dict]:
     return drawn, out
 
 
+def write_outcome(out: Path, variants: list[tuple[dict, dict]], results: list[dict], rescheduled: dict[str, int],
+                  title: str) -> dict:
+    """The campaign's outcome in ``out``: sweep.csv and sweep.parquet (one row a run: its varied
+    values, whether it passed, every metric), sweep.json (each run whole), summary.json (failure
+    rates with their 95 % intervals, per-metric distributions, the runs a lost worker's death made
+    run again) and distributions.png (histograms of the checked metrics)."""
+    from sil.campaign import distribution_plot, distributions, failure_rates, write_table
+
+    keys = sorted({k for r in results for k, v in r["metrics"].items() if isinstance(v, (int, float))
+                   and not isinstance(v, bool)})
+    pkeys = list(variants[0][0])
+    rows = [[i, *[params.get(k) for k in pkeys], r["passed"], *[r["metrics"].get(k) for k in keys]]
+            for i, ((params, _), r) in enumerate(zip(variants, results))]
+    files = write_table(out / "sweep", ["run", *pkeys, "passed", *keys], rows)
+    (out / "sweep.json").write_text(json.dumps([{"params": p, **r} for (p, _), r in zip(variants, results)],
+                                               indent=1, default=str))
+    values = {k: [r["metrics"].get(k) for r in results] for k in keys}
+    checks = variants[0][1].get("checks") or []
+    limits = {c["metric"]: c["limit"] for c in checks if "limit" in c}
+    shown = [c["metric"] for c in checks if c["metric"] in values and not c["metric"].startswith("task_")
+             and c["metric"] != "overruns"]
+    shown += [k for k in ("altitude_rms_m", "depth_rms_m", "seabed_clearance_min_m", "energy_total_kj",
+                          "saturation_fore_s", "vbs_at_limit_s") if k in values and k not in shown]
+    summary = {"runs": len(results), "failure_rates": failure_rates(results),
+               "distributions": distributions(values), "rescheduled": rescheduled,
+               "errors": {str(i): r["error"] for i, r in enumerate(results) if "error" in r}, "files": files}
+    if shown and len(results) > 1:
+        summary["files"].append(distribution_plot({k: values[k] for k in shown}, out / "distributions.png",
+                                                  f"{title}: {len(results)} runs", limits))
+    (out / "summary.json").write_text(json.dumps(summary, indent=1, default=str))
+    return summary
+
+
 def main(argv: list[str] | None = None) -> int:
     sigterm_as_interrupt()
     ap = argparse.ArgumentParser(prog="python -m sil sweep", description="parameter grid or Monte Carlo of a scenario")
@@ -147,7 +179,11 @@ def main(argv: list[str] | None = None) -> int:
     g.add_argument("--grid", action="append", metavar="KEY=V1,V2", help="dotted scenario key and its values")
     g.add_argument("--monte-carlo", type=int, metavar="N", help="number of seeded draws")
     ap.add_argument("--seed", type=int, default=1)
-    ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--workers", type=int, default=2,
+                    help="worker processes of the local Dask cluster (0: the runs one after another in this process)")
+    ap.add_argument("--cluster", default=None, metavar="ADDRESS",
+                    help="a running Dask scheduler, e.g. tcp://10.0.0.5:8786 (default: $AUV_DASK_SCHEDULER, else a "
+                         "local cluster of --workers processes)")
     ap.add_argument("--out", default="out/sweep")
     ap.add_argument("--map", metavar="X,Y[,PANEL]",
                     help="draw envelope.png: grid keys (or their last part) as axes and panels, per cell the "
@@ -202,19 +238,41 @@ def main(argv: list[str] | None = None) -> int:
     out = out_dir(args.out, "sil sweep")
     if out is None:
         return 2
-    with ProcessPoolExecutor(max_workers=max(1, args.workers)) as ex:
-        results = list(ex.map(run_variant, [sc for _, sc in variants]))
-    keys = sorted({k for r in results for k, v in r["metrics"].items() if isinstance(v, (int, float))})
-    pkeys = list(variants[0][0])
-    with open(out / "sweep.csv", "w", newline="", encoding="utf-8") as fh:
-        w = csv.writer(fh)
-        w.writerow(["run", *pkeys, "passed", *keys])
-        for i, ((params, _), r) in enumerate(zip(variants, results)):
-            w.writerow([i, *[params[k] for k in pkeys], r["passed"], *[r["metrics"].get(k) for k in keys]])
-    (out / "sweep.json").write_text(json.dumps([{"params": p, **r} for (p, _), r in zip(variants, results)],
-                                               indent=1, default=str))
-    n_ok = sum(r["passed"] for r in results)
-    print(f"{len(results)} runs: {n_ok} passed their checks, {len(results) - n_ok} failed; table: {out / 'sweep.csv'}")
+    from sil.campaign import Campaign
+
+    label = f"sil sweep {Path(args.scenario).stem}"
+    try:
+        with Campaign(args.cluster, max(0, args.workers), label=label) as camp:
+            print(f"sil sweep: {len(variants)} runs on {camp.where}", flush=True)
+            raw_results = camp.map(run_variant, [sc for _, sc in variants],
+                                   keys=[f"run{i}" for i in range(len(variants))])
+            rescheduled = camp.rescheduled
+    except KeyboardInterrupt:
+        print("sil sweep: interrupted: the campaign's runs cancelled, its local workers stopped", file=sys.stderr)
+        return 1
+    except (OSError, TimeoutError) as exc:
+        print(f"sil sweep: --cluster {args.cluster or os.environ.get('AUV_DASK_SCHEDULER')}: no Dask scheduler "
+              f"answered ({exc}); start one with `dask scheduler` (README, 'Campaigns on several machines')",
+              file=sys.stderr)
+        return 2
+    results = [r if not isinstance(r, BaseException) else
+               {"metrics": {}, "passed": False, "checks": [], "error": f"{type(r).__name__}: {r}"} for r in raw_results]
+    summary = write_outcome(out, variants, results, rescheduled, label)
+    fr = summary["failure_rates"]["all checks"]
+    n_ok = len(results) - fr["failed"]
+    print(f"{len(results)} runs: {n_ok} passed their checks, {fr['failed']} failed (failure rate "
+          f"{100 * fr['rate']:.1f} %, 95 % interval {100 * fr['ci95_low']:.1f}-{100 * fr['ci95_high']:.1f} %); "
+          f"table: {out / 'sweep.csv'}")
+    for name, f in summary["failure_rates"].items():
+        if name != "all checks" and f["failed"]:
+            print(f"  check {name}: {f['failed']} of {f['runs']} failed ({100 * f['ci95_low']:.1f}-"
+                  f"{100 * f['ci95_high']:.1f} %)")
+    for i, r in enumerate(results):
+        if "error" in r:
+            print(f"  run {i}: {r['error']}", file=sys.stderr)
+    if rescheduled:
+        print(f"  a worker was lost: {', '.join(f'{k} (started again {n}x)' for k, n in rescheduled.items())} "
+              "run again on another worker")
     if map_keys:
         from sil.envelope import draw
 

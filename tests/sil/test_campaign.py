@@ -1,0 +1,173 @@
+"""Campaigns on Dask (sil/campaign.py through `sil sweep`): the same results to the bit in this
+process, on a local cluster and on a scheduler and workers started as separate processes on
+loopback; a worker killed mid-campaign has its runs run again elsewhere; Ctrl-C leaves no process.
+
+Every wait is on a condition (a file, the scheduler's state, a process's end), never on the clock.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+import configs
+
+pytestmark = pytest.mark.slow          # Dask clusters and closed-loop runs
+distributed = pytest.importorskip("distributed")
+
+SCENARIO = str(configs.path("scenarios/fig3.8_depth.yaml"))
+GRID = ["--grid", "autopilot.depth.kp_deg_per_m=3,4,5,6"]
+# figures of the host's timing (CPU time, wall time), not of the flight
+TIMING = ("overruns", "slips", "skips", "late_ticks", "plant_stalls", "rt_factor")
+
+
+def sweep(tmp_path: Path, name: str, *extra: str, timeout: float = 900) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "sil", "sweep", SCENARIO, *GRID, "--out", str(tmp_path / name),
+                           *extra], capture_output=True, text=True, timeout=timeout, cwd=tmp_path)
+
+
+def flight(tmp_path: Path, name: str) -> list[dict]:
+    runs = json.loads((tmp_path / name / "sweep.json").read_text())
+    return [{"params": r["params"], **{k: v for k, v in r["metrics"].items()
+                                       if not k.startswith("task_") and k not in TIMING}} for r in runs]
+
+
+@pytest.fixture(scope="module")
+def reference(tmp_path_factory):
+    """The campaign run one variant after another in this process (--workers 0, no Dask)."""
+    tmp = tmp_path_factory.mktemp("ref")
+    r = sweep(tmp, "ref", "--workers", "0")
+    assert r.returncode == 0, r.stderr
+    return flight(tmp, "ref")
+
+
+def test_local_cluster_gives_the_in_process_results_to_the_bit(tmp_path, reference):
+    r = sweep(tmp_path, "local", "--workers", "2")
+    assert r.returncode == 0, r.stderr
+    assert "local Dask cluster of 2 worker processes" in r.stdout
+    assert flight(tmp_path, "local") == reference
+    summary = json.loads((tmp_path / "local" / "summary.json").read_text())
+    assert summary["runs"] == 4 and summary["rescheduled"] == {}
+    assert summary["failure_rates"]["all checks"]["ci95_high"] > 0.0        # Wilson: not 0 at 0 of 4
+    assert "sweep.parquet" in summary["files"]
+    pq = pytest.importorskip("pyarrow.parquet")
+    t = pq.read_table(tmp_path / "local" / "sweep.parquet").to_pydict()
+    assert t["depth_rms_m"] == [x["depth_rms_m"] for x in reference]
+
+
+class Cluster:
+    """A scheduler and workers as separate processes on 127.0.0.1 (`dask scheduler`, `dask worker`)."""
+
+    def __init__(self, tmp: Path) -> None:
+        self.tmp = tmp
+        self.file = tmp / "scheduler.json"
+        self.procs: list[subprocess.Popen] = []
+        self.sched = self._start(["scheduler", "--host", "127.0.0.1", "--port", "0", "--no-dashboard",
+                                  "--scheduler-file", str(self.file)], "scheduler")
+        while not (self.file.exists() and self.file.stat().st_size):
+            assert self.sched.poll() is None, (tmp / "scheduler.log").read_text()
+            time.sleep(0.05)
+        self.address = json.loads(self.file.read_text())["address"]
+
+    def _start(self, args: list[str], log: str) -> subprocess.Popen:
+        p = subprocess.Popen([sys.executable, "-m", "dask", *args], stdout=open(self.tmp / f"{log}.log", "w"),
+                             stderr=subprocess.STDOUT, start_new_session=True)
+        self.procs.append(p)
+        return p
+
+    def worker(self, name: str) -> subprocess.Popen:
+        # no nanny: the worker is this one process, so killing it loses the worker for good
+        return self._start(["worker", self.address, "--nthreads", "1", "--no-nanny", "--no-dashboard",
+                            "--name", name], name)
+
+    def client(self):
+        return distributed.Client(self.address, timeout="30s")
+
+    def close(self) -> None:
+        for p in reversed(self.procs):
+            if p.poll() is None:
+                p.terminate()
+        for p in self.procs:
+            try:
+                p.wait(30)
+            except subprocess.TimeoutExpired:
+                p.kill()
+                p.wait()
+
+
+@pytest.fixture
+def cluster(tmp_path):
+    c = Cluster(tmp_path)
+    try:
+        yield c
+    finally:
+        c.close()
+
+
+def test_separate_scheduler_and_workers_give_the_local_results(tmp_path, reference, cluster):
+    cluster.worker("w1")
+    cluster.worker("w2")
+    with cluster.client() as c:
+        c.wait_for_workers(2)
+    r = sweep(tmp_path, "remote", "--cluster", cluster.address)
+    assert r.returncode == 0, r.stderr
+    assert f"the Dask scheduler at {cluster.address} (2 workers)" in r.stdout
+    assert flight(tmp_path, "remote") == reference
+
+
+def test_a_killed_worker_has_its_runs_run_again_elsewhere(tmp_path, reference, cluster):
+    victim = cluster.worker("victim")
+    with cluster.client() as c:
+        c.wait_for_workers(1)
+    env = dict(os.environ, AUV_DASK_SCHEDULER=cluster.address)          # the scheduler by the environment
+    p = subprocess.Popen([sys.executable, "-m", "sil", "sweep", SCENARIO, *GRID, "--out", str(tmp_path / "kill")],
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=tmp_path, env=env)
+    try:
+        with cluster.client() as c:
+            # the victim is flying a run: then it dies, and a second worker joins to take its runs
+            while not any(c.processing().values()):
+                assert p.poll() is None, p.communicate()
+                time.sleep(0.05)
+            victim.kill()
+            victim.wait()
+            cluster.worker("rescuer")
+        out, err = p.communicate(timeout=900)
+    finally:
+        if p.poll() is None:
+            p.kill()
+            p.communicate()
+    assert p.returncode == 0, err
+    summary = json.loads((tmp_path / "kill" / "summary.json").read_text())
+    assert summary["rescheduled"], (out, summary)            # at least the run under way was run again
+    assert "a worker was lost" in out
+    assert flight(tmp_path, "kill") == reference              # and nothing of it shows in the results
+
+
+def test_ctrl_c_cancels_the_campaign_and_leaves_no_process(tmp_path):
+    psutil = pytest.importorskip("psutil")
+    # runs long enough (1500 s simulated, about a minute each) that the interrupt finds them flying
+    p = subprocess.Popen([sys.executable, "-m", "sil", "sweep", SCENARIO, "--grid", "duration_s=1500,1501,1502",
+                          "--out", str(tmp_path / "int")],
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=tmp_path)
+    me = psutil.Process(p.pid)
+    # the local cluster's worker processes are up (two, with their nannies, and the spawn helper)
+    kids: list = []
+    while len(kids) < 2 and p.poll() is None:
+        kids = [k for k in me.children(recursive=True) if "distributed" in " ".join(k.cmdline())
+                or "multiprocessing" in " ".join(k.cmdline())]
+        time.sleep(0.05)
+    everyone = me.children(recursive=True)
+    assert everyone, "no worker processes seen"
+    p.send_signal(signal.SIGINT)
+    out, err = p.communicate(timeout=120)
+    assert p.returncode == 1, (out, err)
+    assert "interrupted" in err
+    _, alive = psutil.wait_procs(everyone, timeout=30)
+    assert not alive, [k.cmdline() for k in alive]
