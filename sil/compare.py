@@ -430,6 +430,11 @@ def _rows_6_3_x(out: list, res: dict) -> None:
             if suffix != ".novbs":
                 _limit_row(out, iid, r)
             note = _NOTE[sc]
+            if iid == "s6.3.2.novbs" and h_dep is False:
+                note += (f". Not reproduced: ours follows on the planes alone (fore {r['mean_fore_deg']:.1f} deg): "
+                         "most of their angle is the climb's inflow (15 deg at any speed), and our hull, 0.25 % "
+                         "buoyant there, needs little lift beyond it; trimmed 15 kg heavy ours diverges at 1.2 m/s "
+                         "but then holds ~20 deg at 1.5, not the thesis' 15 (docs/model.md, 6.3.2)")
             out.append(_row(iid, "saturation_s", None, r["saturation_s"], "s", h_sat,
                             note if h_sat is not None else ""))
             out.append(_row(iid, "depth_rms_m", None, r["depth_rms_m"], "m", h_dep, note if h_dep is not None else ""))
@@ -437,7 +442,7 @@ def _rows_6_3_x(out: list, res: dict) -> None:
                             _NOTE[sc] if h_fore is not None else ""))
             out.append(_row(iid, "failure_s", 900.0 if iid == "s6.3.3.novbs" else None, r["failure_s"], "s",
                             h_fail if h_fail is not None else (h_dep if crit == "depth" else None),
-                            _NOTE[sc] if (h_fail is not None or crit == "depth") else ""))
+                            note if (h_fail is not None or crit == "depth") else ""))
 
 
 def _rows_6_3_1_energy(out: list, off: dict, cp: dict, pumped: dict | None) -> None:

@@ -219,6 +219,19 @@ def test_reduced_speed_does_not_fail_without_vbs(rows):
     assert off["failure_s"] is None and off["saturation_s"] == 0.0 and 12.0 < off["mean_fore_deg"] < 16.0
 
 
+def test_reduced_speed_diverges_when_the_vehicle_is_heavy(rows):
+    """6.3.2's mechanism, measured (docs/model.md): most of the bow planes' angle on the climb is its
+    inflow angle, the same at any speed; what a weight needs beyond it goes with 1/u^2. Trimmed 150 N
+    heavy at 420 m ours diverges at 1.2 m/s on planes alone, as the thesis' does (at 1.5 m/s it then
+    follows with ~20 deg of bow plane, where the thesis shows 15: the row says 'differs')."""
+    from sil import thesis
+
+    heavy = {"trim": {"depth": 420.0, "tank_water_l": [30.0, 30.0], "net_buoyancy": -150.0}}
+    r = thesis.bottom_follow("off", thesis.incline(15.0, 200.0, 0.0), speed=1.2, vehicle=heavy)
+    assert r["failure_s"] is not None and r["saturation_s"] > 300.0, {k: v for k, v in r.items() if k != "_rec"}
+    assert "Not reproduced" in rows[0][("s6.3.2.novbs", "failure_s")]["note"]
+
+
 def test_compare_reads_the_regression_runs(tmp_path):
     """`sil compare --from DIR` reads the runs `sil regress --out DIR` made; for a scenario whose
     definition matches the in-process one exactly, the metrics are the same to the last bit."""
