@@ -6,6 +6,7 @@ parameters:
   ARM_AT_START: start_armed                 # read at start: a set takes effect at the next start
   VEH_LENGTH: vehicle_length
   FIN_LIMIT_DEG: fins.limit_deg
+  FIN_MIX: fins.mix
   THR_KP: thrust.kp
   THR_KI: thrust.ki
   THR_MIN: thrust.min
