@@ -15,7 +15,7 @@ import time
 from plant_sim.plant import Plant, load_plant_config
 
 
-def _busy_plant() -> Plant:
+def busy_plant() -> Plant:
     ov = {"plant": {"initial": {"position_ned": [0.0, 0.0, 200.0], "body_velocity": [2.0, 0.0, 0.0],
                                 "thrust": 200.0}},
           "environment": {"seabed": {"components": [{"type": "flat", "depth": 2000.0}]}}}   # open water
@@ -25,7 +25,7 @@ def _busy_plant() -> Plant:
     return plant
 
 
-def _drive(plant: Plant, k: int) -> None:
+def drive(plant: Plant, k: int) -> None:
     """Commands that keep every part of the model working: planes sweep, VBS cycles."""
     c = plant.commands
     a = math.radians(10.0) * math.sin(k * 0.002)
@@ -38,16 +38,16 @@ def _drive(plant: Plant, k: int) -> None:
 
 
 def run(steps: int = 20000, hour_s: float = 3600.0) -> dict:
-    plant = _busy_plant()
+    plant = busy_plant()
     for k in range(500):
-        _drive(plant, k)
+        drive(plant, k)
         plant.step()
     gc.collect()
     times = []
     perf = time.perf_counter_ns
     t_all = perf()
     for k in range(steps):
-        _drive(plant, k)
+        drive(plant, k)
         t0 = perf()
         plant.step()
         times.append(perf() - t0)
@@ -83,16 +83,16 @@ def _rss_kb() -> int:
 
 def memory_growth(sim_s: float) -> dict:
     """Growth of resident memory and of live Python blocks from minute one to ``sim_s``."""
-    plant = _busy_plant()
+    plant = busy_plant()
     n = int(round(sim_s / plant.dt))
     warm = min(n, int(60.0 / plant.dt))
     for k in range(warm):
-        _drive(plant, k)
+        drive(plant, k)
         plant.step()
     gc.collect()
     rss0, blocks0 = _rss_kb(), sys.getallocatedblocks()
     for k in range(warm, n):
-        _drive(plant, k)
+        drive(plant, k)
         plant.step()
     gc.collect()
     return {"rss_kb": _rss_kb() - rss0, "blocks": sys.getallocatedblocks() - blocks0}

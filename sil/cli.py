@@ -10,6 +10,26 @@ import sys
 def cmd_bench(args: argparse.Namespace) -> int:
     from sil import bench
 
+    if args.peer:
+        from sil import peer
+
+        try:
+            res = peer.run(args.peer, rounds=args.rounds, sim_s=args.sim_s)
+        except (FileNotFoundError, ImportError) as exc:
+            print(f"sil bench: --peer {args.peer}: {exc}", file=sys.stderr)
+            return 2
+        if args.json:
+            print(json.dumps(res))
+            return 0
+        p, lp, r = res["plant_step_us"], res["loop_rt_factor"], res["ratios"]
+        print(f"beside {res['peer']}, {res['rounds']} rounds alternated, medians:")
+        print(f"  plant step: ours {p['ours']:.1f} us, peer {p['peer']:.1f} us: ours costs "
+              f"{r['plant_cost_per_sim_s']:.2f}x the peer's per simulated second (target <= 0.35)")
+        print(f"  closed loop in one process: ours {lp['ours_inprocess']:.0f}x real time, peer {lp['peer']:.0f}x: "
+              f"{r['loop_inprocess_rt']:.2f}x the peer (target >= 1.5)")
+        print(f"  two processes over the software bus, lockstep: {lp['ours_two_process']:.0f}x real time, "
+              f"{r['loop_two_process_rt']:.2f}x the peer's in-process loop (target >= 0.5)")
+        return 0
     if args.bus:
         from configs.wire import BusSpecError, open_bus
 
@@ -74,6 +94,9 @@ def main(argv: list[str] | None = None) -> int:
     be.add_argument("--bus", default=None, help="only the figures that depend on the bus (round trip, "
                     "two-process lockstep), over this bus spec, e.g. socketcan:vcan0 (default: every figure, "
                     "a private software bus)")
+    be.add_argument("--peer", default=None, metavar="DIR",
+                    help="time ours beside PythonVehicleSimulator from its checkout's src folder (sil/peer.py)")
+    be.add_argument("--rounds", type=int, default=3, help="--peer: ours and the peer alternated this many times")
     be.set_defaults(func=cmd_bench)
     rp = sub.add_parser("report", help="metrics, figures and report from an autopilot's flight log (.bin)",
                         add_help=False)
