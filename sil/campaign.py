@@ -67,7 +67,8 @@ class Campaign:
                 dash = None
             # one thread per worker process: a run holds the interpreter for its whole length
             self.cluster = LocalCluster(n_workers=self.workers, threads_per_worker=1, processes=True,
-                                        host="127.0.0.1", dashboard_address=dash, silence_logs=logging.ERROR)
+                                        host="127.0.0.1", dashboard_address=dash,
+                                        silence_logs=logging.CRITICAL)   # its own shutdown chatter too
             self.client = Client(self.cluster)
             self.where = f"a local Dask cluster of {self.workers} worker process{'es' if self.workers != 1 else ''}"
             if dash is None:
@@ -93,26 +94,31 @@ class Campaign:
                 self.cluster = None
 
     # ------------------------------------------------------------------------------------ running
-    def map(self, fn: Callable[[Any], Any], items: Sequence[Any], keys: Iterable[str] | None = None) -> list[Any]:
-        """``fn(item)`` for every item, results in the items' order. A variant that raised has its
+    def map(self, fn: Callable[[Any], Any], items: Sequence[Any], keys: Iterable[str] | None = None,
+            on_result: Callable[[int, Any], None] | None = None) -> list[Any]:
+        """``fn(item)`` for every item, results in the items' order; ``on_result(i, result)`` as
+        each comes in (the first submitted are the first scheduled). A variant that raised has its
         exception as its result (``isinstance(r, BaseException)``); the caller reports it."""
         keys = list(keys) if keys is not None else [f"{self.label}-{i}" for i in range(len(items))]
         bar = self._bar(len(items))
+        done = on_result or (lambda i, r: None)
         try:
             if self.client is None:
                 out = []
-                for it in items:
+                for i, it in enumerate(items):
                     try:
                         out.append(fn(it))
                     except Exception as exc:  # noqa: BLE001 - the variant's error is its result
                         out.append(exc)
+                    done(i, out[-1])
                     bar.update(1)
                 return out
-            return self._map_dask(fn, items, keys, bar)
+            return self._map_dask(fn, items, keys, bar, done)
         finally:
             bar.close()
 
-    def _map_dask(self, fn: Callable[[Any], Any], items: Sequence[Any], keys: list[str], bar: Any) -> list[Any]:
+    def _map_dask(self, fn: Callable[[Any], Any], items: Sequence[Any], keys: list[str], bar: Any,
+                  done: Callable[[int, Any], None]) -> list[Any]:
         from distributed import as_completed
 
         # a campaign's own keys (a second campaign on the same scheduler must not share them)
@@ -128,6 +134,7 @@ class Campaign:
                     out[i] = fut.result()
                 except Exception as exc:  # noqa: BLE001 - the variant's error is its result
                     out[i] = exc
+                done(i, out[i])
                 bar.update(1)
         except BaseException:
             # Ctrl-C or a lost scheduler: what is not done is cancelled, nothing left running for us

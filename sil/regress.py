@@ -5,7 +5,10 @@ Runs every scenario of ``configs/scenarios/`` (``--quick``: the subset in QUICK)
 check and on any metric that drifted from its baseline (``configs/baselines/NAME.json``) by more
 than the tolerance. Lockstep runs are deterministic, so the tolerance is small: 0.5 % relative
 plus a small absolute floor, enough for another machine's libm, not for a change in behaviour.
-Timing metrics (overruns, p99, real-time factor) are budgets in the checks, not baselines.
+Timing metrics (overruns, p99, real-time factor) are budgets in the checks, not baselines. The
+scenarios are a campaign on Dask (sil/campaign.py): a local cluster of ``--workers`` processes, a
+scheduler with workers on several machines (``--cluster``), or one after another in this process
+(``--workers 0``); each run on its own channel of ``--bus`` or on a bus of its own.
 ``--update`` rewrites the baselines from this run (commit them with the reason).
 """
 
@@ -16,9 +19,7 @@ import json
 import math
 import os
 import sys
-import threading
 import time
-from concurrent.futures import FIRST_COMPLETED, ThreadPoolExecutor, wait
 from pathlib import Path
 
 import configs
@@ -73,6 +74,26 @@ def _sim_length(f: Path) -> float:
         return 0.0
 
 
+def fly(task: dict) -> dict:
+    """One scenario exactly as ``sil run`` flies it (plant and autopilot as processes over the
+    software bus, lockstep), on whichever worker of the campaign takes it: on the channel
+    ``task['bus']`` of a bus this machine reaches, or on a bus of its own started here. Its files
+    go to ``task['out']`` on the machine that flies it; the result is what the verdict needs (the
+    record stays in its CSV)."""
+    f, out = Path(task["path"]), Path(task["out"])
+    out.mkdir(parents=True, exist_ok=True)
+    try:
+        with ProcessGroup(out / "logs" / f.stem) as group:
+            bus = task["bus"]
+            if bus is None:
+                _, ports = group.start_bus()
+                bus = f"auvbus:{ports['unix']}"
+            r = run_one(str(f), out, bus, group, progress=None)
+    except (ChildFailed, configs.ConfigError) as exc:
+        return {"name": f.stem, "error": str(exc)}
+    return {k: r[k] for k in ("name", "passed", "metrics", "checks", "wall_s")}
+
+
 def main(argv: list[str] | None = None) -> int:
     sigterm_as_interrupt()
     ap = argparse.ArgumentParser(prog="python -m sil regress", description="the scenario library as a regression")
@@ -82,8 +103,12 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--out", default="out/regress", help="output folder")
     ap.add_argument("--bus", default=None, help="bus spec; default: start a software bus")
     ap.add_argument("--workers", type=int, default=min(2, os.cpu_count() or 1),
-                    help="scenarios run at once, each on its own channel of the software bus (default: "
-                         "min(2, cores): each run is a plant and an autopilot process taking turns on a core)")
+                    help="worker processes of the local Dask cluster, a scenario at a time each (default: "
+                         "min(2, cores): each run is a plant and an autopilot process taking turns on a core); "
+                         "0: one after another in this process")
+    ap.add_argument("--cluster", default=None, metavar="ADDRESS",
+                    help="fly the scenarios on this Dask scheduler's workers (default: $AUV_DASK_SCHEDULER, else "
+                         "a local cluster); each run's files stay under --out on the machine that flew it")
     ap.add_argument("--baselines", default=str(BASELINES),
                     help="folder of NAME.json baselines (default configs/baselines)")
     args = ap.parse_args(argv)
@@ -106,18 +131,29 @@ def main(argv: list[str] | None = None) -> int:
     out = out_dir(args.out, "sil regress")
     if out is None or (args.update and out_dir(args.baselines, "sil regress", "--baselines") is None):
         return 2
-    workers = max(1, args.workers)
     by_name: dict[str, dict] = {}
     t0 = time.monotonic()
-    lock = threading.Lock()
+    # the longest first (by simulated time, which the wall time follows): the workers then finish
+    # together instead of one flying the last long scenario alone
+    todo = sorted(files, key=_sim_length, reverse=True)
+    # each run its own channel of the user's bus (parallel runs never see each other's frames), or,
+    # without one, a bus of its own on the machine that flies it
+    if args.bus is not None and not args.bus.startswith(("auvbus:", "socketcand:")) and len(todo) > 1:
+        print(f"sil regress: --bus {args.bus} is one bus that parallel runs would share: running one at a time",
+              flush=True)
+        args.workers, args.cluster = 0, None
+    tasks = [{"path": str(f), "out": str(out.resolve()),
+              "bus": args.bus if args.bus is None or args.workers == 0 and args.cluster is None
+              or not args.bus.startswith(("auvbus:", "socketcand:")) else channel_of(args.bus, f"regress-{f.stem}")}
+             for f in todo]
 
-    def one(f: Path, group: ProcessGroup, bus: str) -> None:
-        try:
-            r = run_one(str(f), out, bus, group, progress="lines")
-        except (ChildFailed, configs.ConfigError) as exc:
-            with lock:
-                by_name[f.stem] = {"name": f.stem, "passed": False, "error": str(exc)}
-                print(f"{f.stem}: ERROR {exc}", flush=True)
+    def judge(i: int, r: object) -> None:
+        if isinstance(r, BaseException):
+            r = {"name": todo[i].stem, "error": f"{type(r).__name__}: {r}"}
+        assert isinstance(r, dict)
+        if "error" in r:
+            by_name[r["name"]] = {"name": r["name"], "passed": False, "error": r["error"]}
+            print(f"{r['name']}: ERROR {r['error']}", flush=True)
             return
         base_path = baselines / f"{r['name']}.json"
         if args.update:
@@ -138,45 +174,26 @@ def main(argv: list[str] | None = None) -> int:
         for c in r["checks"]:
             if not c["passed"] or not c.get("judged", True):      # failed, or not judged (host steal)
                 lines.append(f"    check {c['name']}: value {c.get('value')}")
-        with lock:
-            by_name[r["name"]] = {"name": r["name"], "passed": ok, "checks": r["checks"], "drift": dr}
-            print("\n".join(lines), flush=True)
+        by_name[r["name"]] = {"name": r["name"], "passed": ok, "checks": r["checks"], "drift": dr}
+        print("\n".join(lines), flush=True)
+
+    from sil.campaign import Campaign
 
     try:
-        with ProcessGroup(out / "logs") as group:
-            bus = args.bus
-            if bus is None:
-                _, ports = group.start_bus()
-                bus = f"auvbus:{ports['unix']}"
-            if workers > 1 and not bus.startswith(("auvbus:", "socketcand:")):
-                print(f"sil regress: --bus {bus} is one bus that parallel runs would share: running one at a time",
+        with Campaign(args.cluster, max(0, args.workers), label="sil regress") as camp:
+            print(f"sil regress: {len(files)} scenarios on {camp.where}", flush=True)
+            camp.map(fly, tasks, keys=[f"regress-{f.stem}" for f in todo], on_result=judge)
+            if camp.rescheduled:
+                print(f"sil regress: a worker was lost: {', '.join(camp.rescheduled)} flown again on another",
                       flush=True)
-                workers = 1
-            print(f"sil regress: {len(files)} scenarios on {workers} worker{'s' if workers > 1 else ''}", flush=True)
-            # each worker its own channel of the software bus: parallel runs never see each other's frames
-            chans = [bus if workers == 1 else channel_of(bus, f"regress{k}") for k in range(workers)]
-            # the longest first (by simulated time, which the wall time follows): the workers then
-            # finish together instead of one flying the last long scenario alone
-            todo = sorted(files, key=_sim_length, reverse=True) if workers > 1 else list(files)
-            free = list(chans)
-            with ThreadPoolExecutor(max_workers=workers) as ex:
-                running: dict = {}
-                try:
-                    while todo or running:
-                        while todo and free:
-                            ch = free.pop()
-                            running[ex.submit(one, todo.pop(0), group, ch)] = ch
-                        done, _ = wait(running, return_when=FIRST_COMPLETED)
-                        for fut in done:
-                            free.append(running.pop(fut))
-                            fut.result()
-                except BaseException:
-                    todo.clear()
-                    group.close()          # Ctrl-C, SIGTERM: the runs under way end with their children
-                    raise
     except KeyboardInterrupt:
-        print("sil regress: interrupted; children stopped", file=sys.stderr)
+        print("sil regress: interrupted; the campaign cancelled, its local workers and their children stopped",
+              file=sys.stderr)
         return 1
+    except (OSError, TimeoutError) as exc:
+        print(f"sil regress: --cluster {args.cluster or os.environ.get('AUV_DASK_SCHEDULER')}: no Dask scheduler "
+              f"answered ({exc})", file=sys.stderr)
+        return 2
     rows = [by_name[f.stem] for f in files if f.stem in by_name]
     failed = not all(r["passed"] for r in rows) or len(rows) < len(files)
     (out / "regress.json").write_text(json.dumps({"passed": not failed, "runs": rows}, indent=1, default=str))
