@@ -343,9 +343,9 @@ def _rows_6_3(out: list, nv: dict, cp: dict | None) -> None:
         lim = (f"a tank is at its 28 kg limit from {first:.0f} s ({cp['vbs_at_limit_s']:.0f} s of the run), so the "
                "VBS has no lift left to unload the planes further" if first is not None else "no tank at its limit")
         note += (f". Not reproduced: ours {cp['mean_fore_deg']:.1f} deg (naive {nv['mean_fore_deg']:.1f}); {lim}; "
-                 f"after 300 s the vehicle runs {cp['speed_mean_late_mps']:.2f} m/s against 1.5 with the thrust at or "
-                 f"below 0 N (coasting or braking) {cp['thrust_zero_late_pct']:.0f} % of the time: the buoyancy the "
-                 "VBS adds pushes it up the incline (the thesis' runs have our speed hold off)")
+                 f"after 300 s the vehicle holds {cp['speed_mean_late_mps']:.2f} m/s against 1.5 only by coasting or "
+                 f"braking (thrust at or below 0 N {cp['thrust_zero_late_pct']:.0f} % of the time): the buoyancy the "
+                 "VBS adds drives it up the incline")
     out.append(_row("fig6.8", "mean_fore_deg", 5.0, cp["mean_fore_deg"], "deg", holds, note))
     out.append(_row("fig6.8", "mean_fore_vs_naive", None, cp["mean_fore_deg"] / nv["mean_fore_deg"], "", None,
                     "ours over the naive run's (the earlier, re-based criterion was < 0.75)"))
