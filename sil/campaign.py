@@ -1,4 +1,4 @@
-"""Campaigns of independent runs on Dask's distributed scheduler (``sil sweep``, ``sil compare``).
+"""Campaigns of independent runs on Dask's distributed scheduler (``sil sweep``, ``compare``, ``regress``).
 
 One code path for every machine count: the variants go to a Dask scheduler, a ``LocalCluster`` of
 ``workers`` processes on this machine by default, or the scheduler at ``--cluster ADDRESS`` (or
@@ -49,6 +49,13 @@ class Campaign:
     def __enter__(self) -> Campaign:
         if self.address is None and self.workers <= 0:
             return self
+        try:
+            return self._connect()
+        except BaseException:          # Ctrl-C or a failure while the cluster starts: none of it left
+            self.close()
+            raise
+
+    def _connect(self) -> Campaign:
         from distributed import Client, LocalCluster
 
         if self.address is not None:
