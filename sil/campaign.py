@@ -49,11 +49,28 @@ class Campaign:
     def __enter__(self) -> Campaign:
         if self.address is None and self.workers <= 0:
             return self
+        import signal
+        import threading
+
+        # Ctrl-C while the cluster starts: Dask's start-up can wait it out (CI saw an interrupt sent as
+        # the workers spawned end up ignored), so it is noted here and raised once the start returns
+        hits: list[int] = []
+        main = threading.current_thread() is threading.main_thread()
+        sigs = (signal.SIGINT, signal.SIGTERM)
+        old = {sg: signal.getsignal(sg) for sg in sigs} if main else {}
+        for sg in old:
+            signal.signal(sg, lambda signum, frame: hits.append(signum))
         try:
-            return self._connect()
+            self._connect()
+            if hits:
+                raise KeyboardInterrupt
+            return self
         except BaseException:          # Ctrl-C or a failure while the cluster starts: none of it left
             self.close()
             raise
+        finally:
+            for sg, h in old.items():
+                signal.signal(sg, h)
 
     def _connect(self) -> Campaign:
         from distributed import Client, LocalCluster

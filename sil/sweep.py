@@ -151,7 +151,9 @@ def write_outcome(out: Path, variants: list[tuple[dict, dict]], results: list[di
     pkeys = list(variants[0][0])
     rows = [[i, *[params.get(k) for k in pkeys], r["passed"], *[r["metrics"].get(k) for k in keys]]
             for i, ((params, _), r) in enumerate(zip(variants, results))]
-    files = write_table(out / "sweep", ["run", *pkeys, "passed", *keys], rows)
+    # a metric named as a varied key (duration_s) gets its own column name: a table's columns are unique
+    mcols = [f"{k} (measured)" if k in pkeys else k for k in keys]
+    files = write_table(out / "sweep", ["run", *pkeys, "passed", *mcols], rows)
     (out / "sweep.json").write_text(json.dumps([{"params": p, **r} for (p, _), r in zip(variants, results)],
                                                indent=1, default=str))
     values = {k: [r["metrics"].get(k) for r in results] for k in keys}

@@ -157,14 +157,11 @@ def test_ctrl_c_cancels_the_campaign_and_leaves_no_process(tmp_path):
                           "--out", str(tmp_path / "int")],
                          stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=tmp_path)
     me = psutil.Process(p.pid)
-    # the local cluster's worker processes are up (two, with their nannies, and the spawn helper)
-    kids: list = []
-    while len(kids) < 2 and p.poll() is None:
-        kids = [k for k in me.children(recursive=True) if "distributed" in " ".join(k.cmdline())
-                or "multiprocessing" in " ".join(k.cmdline())]
-        time.sleep(0.05)
+    # the campaign under way: its cluster is up (the sweep says where its runs go once it is)
+    line = p.stdout.readline()
+    assert "runs on a local Dask cluster" in line, (line, p.communicate())
     everyone = me.children(recursive=True)
-    assert everyone, "no worker processes seen"
+    assert len(everyone) >= 2, "no worker processes seen"
     p.send_signal(signal.SIGINT)
     out, err = p.communicate(timeout=120)
     assert p.returncode == 1, (out, err)

@@ -26,9 +26,13 @@ def test_grid(tmp_path):
                "--out", str(tmp_path / "g")], tmp_path)
     assert r.returncode == 0, r.stderr
     t = rows(tmp_path / "g" / "sweep.csv")
-    assert [(x["autopilot.thrust.kp"], x["duration_s"]) for x in t] == [("300", "60.0"), ("300", "80.0"),
-                                                                       ("1000", "60.0"), ("1000", "80.0")]
-    assert [float(x["duration_s"]) for x in t] == [60.0, 80.0, 60.0, 80.0]
+    assert [(x["autopilot.thrust.kp"], x["duration_s"]) for x in t] == [("300", "60"), ("300", "80"),
+                                                                       ("1000", "60"), ("1000", "80")]
+    # the metric of the same name beside the varied key, under its own column (Parquet needs unique names)
+    assert [float(x["duration_s (measured)"]) for x in t] == [60.0, 80.0, 60.0, 80.0]
+    pq = pytest.importorskip("pyarrow.parquet")
+    assert pq.read_table(tmp_path / "g" / "sweep.parquet").column("duration_s (measured)").to_pylist() == \
+        [60.0, 80.0, 60.0, 80.0]
     # the run with the stiffer speed loop differs from the softer one (the thrust leaves its limit later)
     assert t[0]["energy_thrust_kj"] != t[2]["energy_thrust_kj"]
 
