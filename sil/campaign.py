@@ -49,28 +49,17 @@ class Campaign:
     def __enter__(self) -> Campaign:
         if self.address is None and self.workers <= 0:
             return self
-        import signal
-        import threading
-
         # Ctrl-C while the cluster starts: Dask's start-up can wait it out (CI saw an interrupt sent as
         # the workers spawned end up ignored), so it is noted here and raised once the start returns
-        hits: list[int] = []
-        main = threading.current_thread() is threading.main_thread()
-        sigs = (signal.SIGINT, signal.SIGTERM)
-        old = {sg: signal.getsignal(sg) for sg in sigs} if main else {}
-        for sg in old:
-            signal.signal(sg, lambda signum, frame: hits.append(signum))
         try:
-            self._connect()
+            with _Interrupts() as hits:
+                self._connect()
             if hits:
                 raise KeyboardInterrupt
             return self
         except BaseException:          # Ctrl-C or a failure while the cluster starts: none of it left
             self.close()
             raise
-        finally:
-            for sg, h in old.items():
-                signal.signal(sg, h)
 
     def _connect(self) -> Campaign:
         from distributed import Client, LocalCluster
@@ -143,7 +132,7 @@ class Campaign:
 
     def _map_dask(self, fn: Callable[[Any], Any], items: Sequence[Any], keys: list[str], bar: Any,
                   done: Callable[[int, Any], None]) -> list[Any]:
-        from distributed import as_completed
+        from distributed import wait
 
         # a campaign's own keys (a second campaign on the same scheduler must not share them)
         tag = f"{os.getpid()}-{id(self):x}"
@@ -151,15 +140,29 @@ class Campaign:
         futures = self.client.map(fn, items, key=dkeys, pure=False, retries=0)
         by_key = dict(zip(dkeys, range(len(items))))
         out: list[Any] = [None] * len(items)
+        pending = set(futures)
         try:
-            for fut in as_completed(futures):
-                i = by_key[fut.key]
-                try:
-                    out[i] = fut.result()
-                except Exception as exc:  # noqa: BLE001 - the variant's error is its result
-                    out[i] = exc
-                done(i, out[i])
-                bar.update(1)
+            with _Interrupts() as hits:
+                # Ctrl-C and SIGTERM are noted, not raised where they land: inside Dask's waits an
+                # interrupt became a cancelled result (CI: every run 'failed', exit 0); checked here
+                while pending:
+                    if hits:
+                        raise KeyboardInterrupt
+                    try:
+                        finished = wait(list(pending), timeout=0.5, return_when="FIRST_COMPLETED").done
+                    except TimeoutError:
+                        continue
+                    for fut in finished:
+                        pending.discard(fut)
+                        i = by_key[fut.key]
+                        try:
+                            out[i] = fut.result()
+                        except Exception as exc:  # noqa: BLE001 - the variant's error is its result
+                            out[i] = exc
+                        if hits:
+                            raise KeyboardInterrupt
+                        done(i, out[i])
+                        bar.update(1)
         except BaseException:
             # Ctrl-C or a lost scheduler: what is not done is cancelled, nothing left running for us
             try:
@@ -200,6 +203,29 @@ class Campaign:
 
             return tqdm(total=n, desc=self.label, unit="run", file=sys.stderr)
         return _Lines(n, self.label)
+
+
+class _Interrupts(list):
+    """``with _Interrupts() as hits``: SIGINT and SIGTERM append their number to ``hits`` instead of
+    raising where they land; the caller raises at a point of its own. Only in the main thread
+    (where Python runs signal handlers); elsewhere it changes nothing."""
+
+    def __enter__(self) -> _Interrupts:
+        import signal
+        import threading
+
+        self._old: dict = {}
+        if threading.current_thread() is threading.main_thread():
+            for sg in (signal.SIGINT, signal.SIGTERM):
+                self._old[sg] = signal.getsignal(sg)
+                signal.signal(sg, lambda signum, frame: self.append(signum))
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        import signal
+
+        for sg, h in self._old.items():
+            signal.signal(sg, h)
 
 
 class _Lines:

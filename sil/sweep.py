@@ -281,4 +281,5 @@ def main(argv: list[str] | None = None) -> int:
         png = draw([{"params": p, **r} for (p, _), r in zip(variants, results)], map_keys[0], map_keys[1],
                    map_keys[2] if len(map_keys) > 2 else None, out / "envelope.png", Path(args.scenario).stem)
         print(f"envelope map: {png}")
-    return 0
+    # a run that raised is a child that died (exit 1); failed checks are the campaign's finding (0)
+    return 1 if summary["errors"] else 0
