@@ -17,7 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from sil import thesis as T
-from sil.quotes import row
+from sil.quotes import row, verdict
 
 SIN = {"azimuth_deg": 0.0, "components": [{"type": "flat", "depth": 100.0},
                                            {"type": "sinusoid", "amplitude": 2.0, "wavelength": 75.0,
@@ -504,9 +504,7 @@ def verdict_changes(old: list[dict], new: list[dict]) -> list[dict]:
         return r["id"], r["metric"]
 
     def word(r: dict | None) -> str:
-        if r is None:
-            return "absent"
-        return r.get("verdict") or {True: "holds", False: "not reproduced", None: "information"}[r["holds"]]
+        return "absent" if r is None else r.get("verdict") or verdict(r["holds"])
 
     before, after = {key(r): r for r in old}, {key(r): r for r in new}
     out = []
