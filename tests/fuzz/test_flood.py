@@ -55,7 +55,13 @@ bus.shutdown()
 """
 
 
-STALL_ALLOWANCE = 3      # isolated stalls of the virtual CPU, see the module docstring
+# isolated stalls of the virtual CPU, see the module docstring. It was 3 until a CI run (fresh clone
+# of 642d7e6, the other xdist worker busy beside it) had the reference at 1 and the flood at 7, with
+# every median where the reference had it and the largest stall 1.03 ms; the runs measured before (docstring) had
+# the flood at 0-2 and the reference at up to 9. A flood that reached the tasks adds 60-130 us to a
+# task on every tick (some 600 runs a task in the 12 s): the medians and the overrun failsafe (25 in
+# 5 s) show that, not this count. So 8, still a small fraction of the ~3600 control-task runs.
+STALL_ALLOWANCE = 8
 
 
 def _fly(tmp_path, name: str, flood_rate: float) -> tuple[dict, int]:
