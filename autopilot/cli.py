@@ -103,6 +103,7 @@ def cmd_run(args: argparse.Namespace, driver: RunDriver | None = None) -> int:
     """``autopilot run``; ``driver`` (a harness') sets the mode instead of the command line."""
     from autopilot.core import Autopilot, load_config
     from configs.wire import CanPort, Contract, open_bus
+    from configs.wire.ports import LOCKSTEP_SPIN_S
 
     over = dict(driver.overrides) if driver is not None else {}
     if args.vbs:
@@ -136,6 +137,8 @@ def cmd_run(args: argparse.Namespace, driver: RunDriver | None = None) -> int:
     contract = Contract()
     bus = open_bus(args.bus)
     port = CanPort(bus, list(contract.by_id))
+    if not args.realtime:
+        port.spin_s = LOCKSTEP_SPIN_S
     ap = Autopilot(cfg, port, contract, lockstep=not args.realtime)
     ap.end_with_plant = args.end_with_plant
     if endpoint != "none":

@@ -74,6 +74,7 @@ def cmd_node(args: argparse.Namespace) -> int:
 
     from configs import read_yaml
     from configs.wire import CanPort, Contract, LoggingPort, open_bus
+    from configs.wire.ports import LOCKSTEP_SPIN_S
     from plant_sim.node import AutopilotLost, PlantNode
     from plant_sim.plant import Plant, PlantDiverged, load_plant_config
 
@@ -103,6 +104,8 @@ def cmd_node(args: argparse.Namespace) -> int:
         raise ConfigError(args.scenario, "events", str(exc)) from None
     contract = Contract()
     port = CanPort(open_bus(args.bus), list(contract.by_id))
+    if not args.realtime:
+        port.spin_s = LOCKSTEP_SPIN_S
     if args.log:
         port = LoggingPort(port, args.log, lambda: plant.t_us * 1e-6)
     node = PlantNode(plant, port, contract, sync_timeout_s=args.timeout)

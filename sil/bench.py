@@ -6,7 +6,8 @@
   Unix socket, the harness' default), 2000 times;
 * every run has the VBS task working (the coupled controller of Section 6.2, regen air);
 * closed loop: 600 s of altitude keeping over the 2 m / 75 m sinusoid at 1.5 m/s, in one process
-  (in-memory link) and between two processes over the software bus;
+  (in-memory link) and between two processes: on a pair of their own (``auvpair:``, no broker,
+  what ``sil run`` uses) and through the software bus' broker;
 * allocations: after warm-up, 10 000 ticks with every task due; blocks still allocated that
   tracemalloc attributes to files in ``autopilot/``.
 """
@@ -262,6 +263,8 @@ def rt_inprocess(sim_s: float) -> float:
 
 
 def rt_bus(sim_s: float, spec: str | None = None) -> float:
+    """Two processes in lockstep: over ``spec``, by default a pair of their own (no broker);
+    ``"broker"``: through a fresh software bus."""
     from sil.procs import run_two_process
 
     summary = run_two_process(sim_s, bus=spec, plant_overrides=LOOP_OVERRIDES, autopilot_args=LOOP_AP_ARGS)
@@ -304,6 +307,7 @@ def run(sim_s: float = 600.0) -> dict:
                 "alloc_blocks_per_10k_ticks": alloc_windows(10 * 1024, log=True, windows=2)[1][0]}
     return {"tick_us": tick, "tasks_us": tasks, "with_flight_log": with_log, "bus_rtt_us": bus_rtt(),
             "rt_factor_inprocess": round(rt_inprocess(sim_s), 1), "rt_factor_bus": round(rt_bus(sim_s), 1),
+            "rt_factor_broker": round(rt_bus(sim_s, "broker"), 1),
             "alloc_blocks_per_10k_ticks": alloc_blocks(), "sim_s": sim_s, "with_ground_link": link_figures()}
 
 

@@ -65,7 +65,8 @@ def cmd_bench(args: argparse.Namespace) -> int:
     print(f"bus round trip (software bus, two processes): median {res['bus_rtt_us']['median']:.0f} us, "
           f"p99 {res['bus_rtt_us']['p99']:.0f} us")
     print(f"closed loop, {args.sim_s:.0f} s simulated: {res['rt_factor_inprocess']:.0f}x real time in one process, "
-          f"{res['rt_factor_bus']:.0f}x over the software bus between processes")
+          f"{res['rt_factor_bus']:.0f}x between two processes on a pair (no broker), "
+          f"{res['rt_factor_broker']:.0f}x through the software bus' broker")
     print(f"allocated blocks left by autopilot/ after 10 000 ticks: {res['alloc_blocks_per_10k_ticks']}")
     gl = res["with_ground_link"]
     print(f"with the ground link streaming (every stream due, 4 sends a tick): tick median "

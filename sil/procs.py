@@ -164,6 +164,14 @@ class ProcessGroup:
         self.children.append(c)
         return c
 
+    def pair_spec(self, name: str = "pair") -> str:
+        """A two-node bus with no broker (``auvpair:``, sil/bus/client.AuvPair) for a plant and an
+        autopilot of this group: a socket path in the group's short temporary folder, one per
+        ``name``. A third node (a HIL bridge, a sniffer) needs ``start_bus``."""
+        if self._sock_dir is None:
+            self._sock_dir = tempfile.TemporaryDirectory(prefix="auvbus-")
+        return f"auvpair:{Path(self._sock_dir.name) / (name + '.pair')}"
+
     def start_bus(self, host: str = "127.0.0.1", name: str = "bus") -> tuple[Child, dict]:
         """Start the software bus on free loopback ports and a Unix socket in a short temporary
         folder; returns it and {'socketcand': port, 'auvbus': port, 'unix': path}. ``name`` tells
@@ -208,12 +216,15 @@ class ProcessGroup:
 def run_two_process(duration_s: float, bus: str | None = None, plant_overrides: dict | None = None,
                     autopilot_args: list[str] | None = None, record: str | None = None, log: str | None = None,
                     log_dir: str | Path | None = None, timeout_s: float | None = None) -> dict:
-    """Plant and autopilot as separate processes in lockstep over ``bus`` (default: a fresh
-    software bus). Returns the plant's summary (steps, wall time, real-time factor) and statuses."""
+    """Plant and autopilot as separate processes in lockstep over ``bus``: by default a pair of
+    their own (``auvpair:``, no broker), ``"broker"`` a fresh software bus, or any bus spec.
+    Returns the plant's summary (steps, wall time, real-time factor) and statuses."""
     import yaml
 
     with ProcessGroup(log_dir) as group:
         if bus is None:
+            bus = group.pair_spec()
+        elif bus == "broker":
             _, ports = group.start_bus()
             bus = f"auvbus:{ports['unix']}"
         plant_argv = [sys.executable, "-m", "plant_sim", "node", "--bus", bus, "--duration", str(duration_s)]

@@ -77,17 +77,14 @@ def _sim_length(f: Path) -> float:
 def fly(task: dict) -> dict:
     """One scenario exactly as ``sil run`` flies it (plant and autopilot as processes over the
     software bus, lockstep), on whichever worker of the campaign takes it: on the channel
-    ``task['bus']`` of a bus this machine reaches, or on a bus of its own started here. Its files
+    ``task['bus']`` of a bus this machine reaches, or on a two-node bus of its own (``auvpair:``). Its files
     go to ``task['out']`` on the machine that flies it; the result is what the verdict needs (the
     record stays in its CSV)."""
     f, out = Path(task["path"]), Path(task["out"])
     out.mkdir(parents=True, exist_ok=True)
     try:
         with ProcessGroup(out / "logs" / f.stem) as group:
-            bus = task["bus"]
-            if bus is None:
-                _, ports = group.start_bus()
-                bus = f"auvbus:{ports['unix']}"
+            bus = task["bus"] or group.pair_spec(f.stem)      # none given: a pair of their own (no broker)
             r = run_one(str(f), out, bus, group, progress=None)
     except (ChildFailed, configs.ConfigError) as exc:
         return {"name": f.stem, "error": str(exc)}

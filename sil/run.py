@@ -249,7 +249,8 @@ def main(argv: list[str] | None = None) -> int:
     group = ProcessGroup(out / "logs")
     try:
         bus = args.bus
-        if bus is None:
+        if bus is None and args.hil is not None:
+            # the bridge is a third node on the simulation's bus: the software bus, not a pair
             _, ports = group.start_bus()
             bus = f"auvbus:{ports['unix']}"
         target = None
@@ -259,8 +260,9 @@ def main(argv: list[str] | None = None) -> int:
                 _, tports = group.start_bus(name="target_bus")
                 target = f"auvbus:{tports['unix']}"
         for s in args.scenarios:
-            results.append(run_one(s, out, bus, group, tty, args.realtime, args.gcs, args.pace, args.params,
-                                   target, ap_extra))
+            # no --bus: plant and autopilot on a pair of their own, no broker between them
+            results.append(run_one(s, out, bus or group.pair_spec(Path(s).stem), group, tty, args.realtime, args.gcs,
+                                   args.pace, args.params, target, ap_extra))
     except ChildFailed as exc:
         print(f"sil run: {exc}", file=sys.stderr)
         return 2 if exc.status == 2 else 1          # 2: a child refused its configuration

@@ -29,6 +29,12 @@ class BusPort(Protocol):
     def close(self) -> None: ...
 
 
+# how long a lockstep node's receive polls before it sleeps: a step's compute on the other side is
+# 0.1-0.3 ms, and waking from select costs ~0.1 ms each way on these virtual CPUs (two-process
+# lockstep 41x -> 65x real time here, and no loss with a second run beside it: sil bench)
+LOCKSTEP_SPIN_S = 0.001
+
+
 class CanPort:
     """Frame I/O over a python-can bus, with preallocated outgoing messages.
 
@@ -46,6 +52,10 @@ class CanPort:
         self._in_batch: set[int] = set()
         self._send_many = getattr(bus, "send_many", None)
         self._recv_raw = getattr(bus, "recv_raw", None)
+        self._spins = bool(getattr(bus, "SPINS", False))
+        # lockstep only: a receive that would sleep polls this long first (the software bus'
+        # recv_raw, sil/bus/client.py); a node in real time leaves it at 0
+        self.spin_s = 0.0
         self.sent = 0
         self.received = 0
         self.errors = 0
@@ -105,7 +115,7 @@ class CanPort:
             return None
         try:
             if self._recv_raw is not None:
-                got = self._recv_raw(timeout)
+                got = self._recv_raw(timeout, self.spin_s) if self._spins and self.spin_s else self._recv_raw(timeout)
                 if got is not None:
                     self.received += 1
                 return got

@@ -4,6 +4,7 @@
     socketcand:HOST:PORT[/CHANNEL]  the socketcand protocol (the project's software bus, or the real daemon)
     auvbus:HOST:PORT[/CHANNEL]      the software bus' fast binary protocol (python-can plugin of this project)
     auvbus:/PATH[#CHANNEL]          the same over a Unix socket (lowest latency on one machine)
+    auvpair:/PATH                   two nodes and no broker: the first listens on PATH, the second joins
     virtual:NAME                    python-can's in-process virtual bus
     slcan:/dev/ttyACM0@500000       any other python-can interface: IFACE:CHANNEL[@BITRATE]
 """
@@ -13,7 +14,7 @@ from __future__ import annotations
 import os
 
 FORMS = ("socketcan:IFACE", "socketcand:HOST:PORT[/CHANNEL]", "auvbus:HOST:PORT[/CHANNEL]", "auvbus:/PATH",
-         "virtual:NAME",
+         "auvpair:/PATH", "virtual:NAME",
          "IFACE:CHANNEL[@BITRATE]")
 ENV_VAR = "AUV_BUS"
 
@@ -49,6 +50,10 @@ def parse(spec: str) -> dict:
     if iface == "auvbus" and rest.startswith("/"):
         path, _, channel = rest.partition("#")
         return {"interface": "auvbus", "path": path, "channel": channel or "vcan0"}
+    if iface == "auvpair":
+        if not rest.startswith("/"):
+            raise BusSpecError(f"bus spec {spec!r}: auvpair takes an absolute socket path (auvpair:/PATH)")
+        return {"interface": "auvpair", "path": rest}
     if iface in ("socketcand", "auvbus"):
         host, port, channel = _host_port(spec, rest)
         net: dict = {"interface": iface, "host": host, "port": port, "channel": channel}

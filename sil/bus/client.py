@@ -8,6 +8,7 @@ batch of sensor frames costs one wake-up.
 from __future__ import annotations
 
 import collections
+import os
 import select
 import socket
 import time
@@ -19,6 +20,8 @@ from sil.bus.broker import FLAG_ERR, FLAG_EXT, FLAG_RTR, HELLO, REC_LEN, RECORD
 
 class AuvBus(can.BusABC):
     """Client of :class:`sil.bus.broker.Broker`'s binary listener."""
+
+    SPINS = True             # recv_raw takes spin_s (configs.wire.CanPort.spin_s)
 
     def __init__(self, channel: str = "vcan0", host: str = "127.0.0.1", port: int = 29537, path: str | None = None,
                  connect_timeout: float = 10.0, can_filters: object = None, **kwargs: object) -> None:
@@ -121,10 +124,15 @@ class AuvBus(can.BusABC):
                                      check=False))
             del buf[:whole]
 
-    def recv_raw(self, timeout: float | None) -> tuple[int, bytes] | None:
+    def recv_raw(self, timeout: float | None, spin_s: float = 0.0) -> tuple[int, bytes] | None:
         """Fast path for this project's ports: ``(id, data)`` of a standard data frame, or
         ``(-1, data)`` for anything else, without building a ``can.Message``. Do not mix with
-        ``recv`` on the same bus."""
+        ``recv`` on the same bus.
+
+        ``spin_s``: before sleeping in ``select``, poll for up to this long, yielding the CPU
+        between polls (lockstep: the answer usually comes within a step's compute, and a sleeping
+        process on a virtual machine takes ~100 us to wake; the yield hands the CPU to whatever
+        else is runnable, so on a loaded machine it costs no throughput). Never in real time."""
         q = self._raw
         if not q:
             sock = self._sock
@@ -133,15 +141,28 @@ class AuvBus(can.BusABC):
             except BlockingIOError:
                 if timeout is not None and timeout <= 0.0:
                     return None
-                r, _, _ = select.select([sock], [], [], timeout)
-                if not r:
-                    return None
-                try:
-                    n = sock.recv_into(self._rbuf)
-                except BlockingIOError:
-                    return None
-                except OSError as exc:
-                    raise can.CanOperationError(f"auvbus: receive failed: {exc}") from exc
+                n = -1
+                if spin_s > 0.0:
+                    clock, recv_into, buf, yld = time.perf_counter, sock.recv_into, self._rbuf, os.sched_yield
+                    end = clock() + (spin_s if timeout is None else min(spin_s, timeout))
+                    while clock() < end:
+                        try:
+                            n = recv_into(buf)
+                            break
+                        except BlockingIOError:
+                            yld()
+                        except OSError as exc:
+                            raise can.CanOperationError(f"auvbus: receive failed: {exc}") from exc
+                if n < 0:
+                    r, _, _ = select.select([sock], [], [], timeout)
+                    if not r:
+                        return None
+                    try:
+                        n = sock.recv_into(self._rbuf)
+                    except BlockingIOError:
+                        return None
+                    except OSError as exc:
+                        raise can.CanOperationError(f"auvbus: receive failed: {exc}") from exc
             except OSError as exc:
                 raise can.CanOperationError(f"auvbus: receive failed: {exc}") from exc
             if not n:
@@ -184,3 +205,305 @@ class AuvBus(can.BusABC):
             self._sock.close()
         except OSError:
             pass
+
+
+PAIR_CHANNEL = "pair"
+
+
+class PairRefused(can.CanOperationError):
+    """The listening node has its other node already: this one is a third."""
+
+ACCEPT_EVERY_S = 0.05     # a pair's listener, with the other node there, is looked at this often
+REPLY_WAIT_S = 0.5        # a joining node waits this long at open for the listener's answer
+
+
+class AuvPair(AuvBus):
+    """A bus of exactly two nodes over one Unix socket, with no broker between them
+    (``auvpair:/PATH``): the lockstep pair of the SIL (plant and autopilot), one hop less per
+    exchange than the software bus.
+
+    Whichever node comes first listens on ``PATH`` (binding is atomic, so two nodes starting together
+    agree who listens) and the other connects; the records and the handshake are the broker's
+    (``auvbus``), so everything else is the same code. It is a bus, not a queue: a frame sent while
+    the other node is not there is lost (counted in ``unheard``), as on a CAN bus nobody else is on;
+    when the other node goes, the one left hears silence and takes the next node that joins. A third
+    node is refused with a clear error: more nodes (a HIL bridge, a sniffer, a rogue in a test) need
+    the software bus.
+    """
+
+    def __init__(self, channel: str = PAIR_CHANNEL, path: str = "", connect_timeout: float = 10.0,
+                 can_filters: object = None, **kwargs: object) -> None:
+        if not path:
+            raise can.CanInitializationError("auvpair: a socket path is needed (auvpair:/PATH)")
+        self.path = path
+        self.channel_info = f"auvpair {path}"
+        self._sock: socket.socket | None = None       # type: ignore[assignment]  # the other node, once there
+        self._listener: socket.socket | None = None
+        self._retry_at = 0.0
+        self._accept_at = 0.0
+        self._reply = b""                 # the listener's answer to our hello, as it comes
+        self._pending = False             # ... not all of it yet
+        self._tx_dead = False             # the other node closed; its last frames are still to be read
+        self.unheard = 0                  # frames sent with nobody on the other end
+        self.joins = 0                    # nodes that joined this one (listening) or that it joined
+        self._buf = bytearray()
+        self._queue: collections.deque = collections.deque()
+        self._raw: collections.deque = collections.deque()
+        self._rbuf = bytearray(65536)
+        self._rview = memoryview(self._rbuf)
+        self._closed = False
+        self._join(connect_timeout)
+        can.BusABC.__init__(self, channel=channel, can_filters=can_filters, **kwargs)
+
+    # ------------------------------------------------------------------ joining
+    def _join(self, timeout: float) -> None:
+        """Connect to the node listening on the path, or listen there if none is."""
+        import errno
+        import os
+
+        sock = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
+        try:
+            sock.connect(self.path)
+        except (FileNotFoundError, ConnectionRefusedError):
+            sock.close()
+            ls = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
+            try:
+                try:
+                    ls.bind(self.path)
+                except OSError as exc:
+                    if exc.errno != errno.EADDRINUSE:
+                        raise
+                    # a socket file nobody listens on (a node that died) or the other node, binding
+                    # at this moment: the first connects now; the second is gone and is replaced
+                    try:
+                        self._connect(timeout)
+                        ls.close()
+                        return
+                    except ConnectionRefusedError:
+                        os.unlink(self.path)
+                        ls.bind(self.path)
+                ls.listen(4)
+                ls.setblocking(False)
+            except OSError as exc:
+                ls.close()
+                raise can.CanInitializationError(f"auvpair: cannot listen on {self.path}: {exc}") from exc
+            self._listener = ls
+            return
+        except OSError as exc:
+            sock.close()
+            raise can.CanInitializationError(f"auvpair: cannot reach {self.path}: {exc}") from exc
+        self._handshake(sock, timeout)
+
+    def _connect(self, timeout: float) -> None:
+        sock = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
+        try:
+            sock.connect(self.path)
+        except OSError:
+            sock.close()
+            raise
+        self._handshake(sock, timeout)
+
+    def _handshake(self, sock: socket.socket, timeout: float) -> None:
+        """Say hello to the listening node and wait up to REPLY_WAIT_S for its answer. A listener
+        that has not looked at the bus yet (busy starting, or this very thread) answers later: the
+        answer is then read before the first frame (``_reply_pending``), and a refusal is an error
+        of the first receive."""
+        sock.settimeout(timeout)
+        try:
+            sock.sendall(HELLO + b"\x01" + bytes([len(PAIR_CHANNEL)]) + PAIR_CHANNEL.encode())
+        except OSError as exc:
+            sock.close()
+            raise can.CanInitializationError(f"auvpair {self.path}: handshake failed: {exc}") from exc
+        sock.setblocking(False)
+        self._sock = sock
+        self._reply = b""
+        self._pending = True
+        try:
+            self._reply_pending(min(REPLY_WAIT_S, timeout))
+        except can.CanError as exc:
+            self._lost_peer()
+            raise can.CanInitializationError(str(exc)) from None
+
+    def _reply_pending(self, timeout: float | None) -> bool:
+        """Read the listener's answer to our hello, waiting up to ``timeout``: True while it has
+        not come; raises CanOperationError on a refusal (a third node) or a bad answer."""
+        sock = self._sock
+        assert sock is not None
+        deadline = None if timeout is None else time.monotonic() + timeout
+        while len(self._reply) < 5:
+            try:
+                chunk = sock.recv(5 - len(self._reply))
+            except BlockingIOError:
+                left = None if deadline is None else deadline - time.monotonic()
+                if left is not None and left <= 0.0:
+                    return True
+                select.select([sock], [], [], left)
+                continue
+            except OSError as exc:
+                raise can.CanOperationError(f"auvpair {self.path}: handshake failed: {exc}") from exc
+            if not chunk:
+                raise can.CanOperationError(f"auvpair {self.path}: the other node closed during the handshake")
+            self._reply += chunk
+        reply, self._pending = self._reply, False
+        if reply == HELLO + b"\x00":
+            raise PairRefused(f"auvpair {self.path}: two nodes are already on this bus; a third "
+                                        f"needs the software bus (auvbus:..., python -m sil bus)")
+        if reply != HELLO + b"\x01":
+            raise can.CanOperationError(f"auvpair {self.path}: bad handshake reply {reply!r}")
+        self.joins += 1
+        return False
+
+    def _accept(self) -> None:
+        """Take a node waiting on the listener: the first as the other end, any more refused."""
+        ls = self._listener
+        assert ls is not None
+        while True:
+            try:
+                sock, _ = ls.accept()
+            except (BlockingIOError, InterruptedError):
+                return
+            except OSError:
+                return                   # out of descriptors: the next call tries again
+            try:
+                sock.settimeout(2.0)
+                hello = b""
+                while len(hello) < 6:
+                    chunk = sock.recv(6 - len(hello))
+                    if not chunk:
+                        break
+                    hello += chunk
+                if len(hello) < 6 or hello[:5] != HELLO + b"\x01":
+                    sock.close()
+                    continue
+                name = b""
+                while len(name) < hello[5]:
+                    chunk = sock.recv(hello[5] - len(name))
+                    if not chunk:
+                        break
+                    name += chunk
+                if self._sock is not None:
+                    sock.sendall(HELLO + b"\x00")
+                    sock.close()
+                    continue
+                sock.sendall(HELLO + b"\x01")
+                sock.setblocking(False)
+            except OSError:
+                sock.close()
+                continue
+            self._sock = sock
+            self._buf.clear()
+            self.joins += 1
+
+    def _peer(self) -> socket.socket | None:
+        """The other node's socket, taking one that is waiting to join; None while alone. With
+        the other node there, the listener is looked at every ACCEPT_EVERY_S (a third node is
+        told no), not on every frame: an accept that finds nobody costs a system call."""
+        if self._listener is not None:
+            if self._sock is None:
+                self._accept()
+            else:
+                now = time.monotonic()
+                if now >= self._accept_at:
+                    self._accept_at = now + ACCEPT_EVERY_S
+                    self._accept()
+        elif self._sock is None and time.monotonic() >= self._retry_at:
+            # the node we joined went: join whoever is there now, or wait for the next one
+            self._retry_at = time.monotonic() + 0.2
+            try:
+                self._join(2.0)
+            except can.CanInitializationError:
+                pass
+        return self._sock
+
+    def _lost_peer(self) -> None:
+        if self._sock is not None:
+            try:
+                self._sock.close()
+            except OSError:
+                pass
+        self._sock = None
+        self._buf.clear()
+        self._reply, self._pending = b"", False
+        self._tx_dead = False
+
+    # ------------------------------------------------------------------ frames
+    def fileno(self) -> int:
+        sock = self._peer()
+        if sock is not None:
+            return sock.fileno()
+        return self._listener.fileno() if self._listener is not None else -1
+
+    def _sendall(self, data: bytes | bytearray) -> None:
+        sock = self._peer()
+        if sock is None or self._tx_dead:
+            self.unheard += len(data) // REC_LEN
+            return
+        try:
+            super()._sendall(data)
+        except (BrokenPipeError, ConnectionResetError):
+            # the other node has closed: what it sent before it went (a plant's last "stopped"
+            # heartbeat) is still to be read, so the socket stays until its end of file
+            self.unheard += len(data) // REC_LEN
+            self._tx_dead = True
+
+    def _wait_peer(self, timeout: float | None) -> bool:
+        """Alone: wait up to ``timeout`` for a node to join (listening) or to join one. True if
+        there is one now."""
+        deadline = None if timeout is None else time.monotonic() + timeout
+        while self._peer() is None:
+            left = None if deadline is None else deadline - time.monotonic()
+            if left is not None and left <= 0.0:
+                return False
+            if self._listener is not None:
+                select.select([self._listener], [], [], left)
+            else:
+                time.sleep(min(0.05, left) if left is not None else 0.05)
+        return True
+
+    def recv_raw(self, timeout: float | None, spin_s: float = 0.0) -> tuple[int, bytes] | None:
+        if self._raw:
+            return self._raw.popleft()
+        if self._peer() is None and not self._wait_peer(timeout):
+            return None
+        try:
+            if self._pending and self._reply_pending(timeout):
+                return None
+            return super().recv_raw(timeout, spin_s)
+        except PairRefused:
+            self._lost_peer()
+            raise
+        except can.CanOperationError:
+            self._lost_peer()             # the other node left: silence, until the next joins
+            return None
+
+    def _drain(self, timeout: float | None) -> None:
+        if self._peer() is None and not self._wait_peer(timeout):
+            return
+        try:
+            if self._pending and self._reply_pending(timeout):
+                return
+            super()._drain(timeout)
+        except PairRefused:
+            self._lost_peer()
+            raise
+        except can.CanOperationError:
+            self._lost_peer()
+
+    def shutdown(self) -> None:
+        if self._closed:
+            return
+        self._closed = True
+        can.BusABC.shutdown(self)
+        for sock in (self._sock, self._listener):
+            if sock is not None:
+                try:
+                    sock.close()
+                except OSError:
+                    pass
+        if self._listener is not None:
+            import os
+
+            try:
+                os.unlink(self.path)
+            except OSError:
+                pass

@@ -218,9 +218,11 @@ def test_virtual_bus_matches_in_memory_link():
     assert np.array_equal(runs[0], runs[1], equal_nan=True)     # nav columns: NaN before the first AP_NAV
 
 
-def test_two_processes_match_one_process(tmp_path, software_bus):
-    """Lockstep: plant and autopilot as separate processes over the software bus give the
-    identical trajectory (bit for bit) to the in-process run of the same manoeuvre."""
+@pytest.mark.parametrize("via", ["broker", "pair"])
+def test_two_processes_match_one_process(tmp_path, software_bus, via):
+    """Lockstep: plant and autopilot as separate processes over the software bus (its broker, or a
+    pair of their own with no broker: what sil run flies on) give the identical trajectory (bit
+    for bit) to the in-process run of the same manoeuvre."""
     from sil.procs import run_two_process
 
     ov = {"plant": {"initial": {"position_ned": [0.0, 0.0, 5.0], "body_velocity": [2.0, 0.0, 0.0],
@@ -228,7 +230,8 @@ def test_two_processes_match_one_process(tmp_path, software_bus):
           "sensors": configs.perfect_overrides("sensors")}      # as start() gives the one-process run
     csv = tmp_path / "two.csv"
     log = tmp_path / "bus.asc"
-    summary = run_two_process(60.0, bus=software_bus.get("unix", software_bus["auvbus"]), plant_overrides=ov,
+    bus = software_bus.get("unix", software_bus["auvbus"]) if via == "broker" else None
+    summary = run_two_process(60.0, bus=bus, plant_overrides=ov,
                               autopilot_args=["--mode", "depth", "--depth", "25", "--heading-deg", "10",
                                               "--speed", "2.0"], record=str(csv), log=str(log))
     assert summary["plant_status"] == 0 and summary["autopilot_status"] == 0 and summary["steps"] == 3000

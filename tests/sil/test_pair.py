@@ -1,0 +1,140 @@
+"""The two-node bus with no broker (``auvpair:/PATH``, sil/bus/client.AuvPair): what sil run and
+sil regress fly plant and autopilot on when no --bus is given."""
+
+import os
+import socket
+import threading
+
+import can
+import pytest
+
+from configs.wire import BusSpecError, open_bus, parse
+from sil.bus.client import PairRefused
+
+pytestmark = pytest.mark.slow        # REPLY_WAIT_S a joining node, ~1 s a test
+
+
+def _msg(i: int) -> can.Message:
+    return can.Message(arbitration_id=0x100 + (i % 0x400), data=i.to_bytes(4, "little"), is_extended_id=False)
+
+
+def _open_two(spec: str) -> tuple:
+    """Both ends, the second joining while the first listens (as two processes starting)."""
+    first = open_bus(spec)
+    second = open_bus(spec)       # waits REPLY_WAIT_S for an answer that this thread gives below
+    # the listener takes the node that joined on its first look at the bus; the joiner reads the
+    # answer before its first frame
+    assert first.recv(0.2) is None and first.joins == 1
+    assert second.recv(0.2) is None and second.joins == 1
+    return first, second
+
+
+def test_spec_names_an_absolute_socket_path(tmp_path):
+    assert parse(f"auvpair:{tmp_path}/x.pair") == {"interface": "auvpair", "path": f"{tmp_path}/x.pair"}
+    with pytest.raises(BusSpecError, match="absolute socket path"):
+        parse("auvpair:x.pair")
+
+
+def test_order_both_ways_no_echo_no_loss(tmp_path):
+    a, b = _open_two(f"auvpair:{tmp_path}/p")
+    try:
+        for i in range(50):
+            a.send(_msg(i))
+        for i in range(50):
+            m = b.recv(2.0)
+            assert m is not None and (m.arbitration_id, bytes(m.data)) == (0x100 + i, i.to_bytes(4, "little"))
+        assert a.recv(0.1) is None                    # never back to the sender
+        n = 10_000                                    # a burst in batches, read on the raw path
+        for k in range(0, n, 500):
+            b.send_many([_msg(i) for i in range(k, k + 500)])
+        got = [a.recv_raw(2.0) for _ in range(n)]
+        assert [int.from_bytes(d, "little") for _, d in got] == list(range(n))
+        assert a.recv_raw(0.1) is None and a.unheard == 0 and b.unheard == 0
+    finally:
+        a.shutdown()
+        b.shutdown()
+    assert not os.path.exists(f"{tmp_path}/p")        # the listener removes its socket file
+
+
+def test_a_third_node_is_refused_with_the_reason(tmp_path):
+    spec = f"auvpair:{tmp_path}/p"
+    a, b = _open_two(spec)
+    try:
+        # a third node's hello is answered by the listener when it next looks at the bus: a
+        # process that is running answers within REPLY_WAIT_S and open fails; this one thread
+        # answers later, and the third's first receive fails
+        third = open_bus(spec)
+        a.recv(0.1)
+        with pytest.raises(PairRefused, match="two nodes are already on this bus; a third needs the software bus"):
+            third.recv_raw(2.0)
+        third.shutdown()
+        box: dict = {}
+        t = threading.Thread(target=lambda: [a.recv_raw(0.05) for _ in range(40)])
+        t.start()
+        with pytest.raises(BusSpecError, match="two nodes are already on this bus; a third needs the software bus"):
+            box["bus"] = open_bus(spec)
+        t.join()
+        a.send(_msg(1))                               # the pair is undisturbed
+        assert b.recv(2.0).arbitration_id == 0x101
+    finally:
+        a.shutdown()
+        b.shutdown()
+
+
+@pytest.mark.parametrize("leaves", ["listener", "joiner"])
+def test_a_node_that_leaves_is_silence_and_the_next_one_joins(tmp_path, leaves):
+    spec = f"auvpair:{tmp_path}/p"
+    a, b = _open_two(spec)
+    gone, stays = (a, b) if leaves == "listener" else (b, a)
+    gone.shutdown()
+    try:
+        assert stays.recv(0.3) is None                # silence, not an error
+        stays.send(_msg(7))                           # nobody hears it: counted
+        assert stays.unheard == 1
+        new = open_bus(spec)
+        try:
+            # the one left listens again (if it was) or has taken the path (if it joined)
+            for _ in range(40):
+                stays.recv_raw(0.05)
+                if stays.joins == 2:
+                    break
+            assert stays.joins == 2
+            new.send(_msg(3))
+            assert stays.recv_raw(2.0) == (0x103, (3).to_bytes(4, "little"))
+            stays.send(_msg(4))
+            assert new.recv_raw(2.0) == (0x104, (4).to_bytes(4, "little"))
+        finally:
+            new.shutdown()
+    finally:
+        stays.shutdown()
+
+
+def test_a_dead_nodes_socket_file_is_taken_over(tmp_path):
+    path = str(tmp_path / "p")
+    dead = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
+    dead.bind(path)                                   # bound and never listening: a node that died
+    dead.close()
+    assert os.path.exists(path)
+    a, b = _open_two(f"auvpair:{path}")
+    try:
+        a.send(_msg(5))
+        assert b.recv_raw(2.0) == (0x105, (5).to_bytes(4, "little"))
+    finally:
+        a.shutdown()
+        b.shutdown()
+
+
+def test_spinning_receive_gets_the_frame_and_times_out_alone(tmp_path):
+    """recv_raw's lockstep poll (spin_s): a frame sent while it polls is taken; with nothing sent
+    it returns None after the timeout, the spin included."""
+    a, b = _open_two(f"auvpair:{tmp_path}/p")
+    try:
+        t = threading.Timer(0.0005, lambda: a.send(_msg(9)))
+        t.start()
+        assert b.recv_raw(2.0, spin_s=0.01) == (0x109, (9).to_bytes(4, "little"))
+        t.join()
+        assert b.recv_raw(0.02, spin_s=0.01) is None
+        assert b.recv_raw(0.0, spin_s=0.01) is None
+    finally:
+        a.shutdown()
+        b.shutdown()
