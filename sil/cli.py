@@ -27,8 +27,9 @@ def cmd_bench(args: argparse.Namespace) -> int:
               f"{r['plant_cost_per_sim_s']:.2f}x the peer's per simulated second (target <= 0.35)")
         print(f"  closed loop in one process: ours {lp['ours_inprocess']:.0f}x real time, peer {lp['peer']:.0f}x: "
               f"{r['loop_inprocess_rt']:.2f}x the peer (target >= 1.5)")
-        print(f"  two processes over the software bus, lockstep: {lp['ours_two_process']:.0f}x real time, "
-              f"{r['loop_two_process_rt']:.2f}x the peer's in-process loop (target >= 0.5)")
+        print(f"  two processes in lockstep on a pair (no broker): {lp['ours_two_process']:.0f}x real time, "
+              f"{r['loop_two_process_rt']:.2f}x the peer's in-process loop (target >= 0.5); through the "
+              f"software bus' broker {lp['ours_two_process_broker']:.0f}x")
         return 0
     if args.bus:
         from configs.wire import BusSpecError, open_bus

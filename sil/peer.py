@@ -98,14 +98,15 @@ def our_plant_us(n: int = 3000) -> float:
 def run(path: str, rounds: int = 3, sim_s: float = 120.0, with_bus: bool = True) -> dict:
     from sil.bench import rt_bus, rt_inprocess
 
-    ours_p, peer_p, ours_l, peer_l, ours_b = [], [], [], [], []
+    ours_p, peer_p, ours_l, peer_l, ours_b, ours_k = [], [], [], [], [], []
     for _ in range(rounds):
         ours_p.append(our_plant_us())
         peer_p.append(pvs_plant_us(path))
         ours_l.append(rt_inprocess(sim_s))
         peer_l.append(pvs_loop_rt(path, sim_s))
         if with_bus:
-            ours_b.append(rt_bus(sim_s))
+            ours_b.append(rt_bus(sim_s))              # a pair of their own (sil run's default)
+            ours_k.append(rt_bus(sim_s, "broker"))    # through the software bus' broker
     med = statistics.median
     out = {"peer": "PythonVehicleSimulator remus100, depthHeadingAutopilot, dt 20 ms", "rounds": rounds,
            "sim_s": sim_s,
@@ -119,6 +120,8 @@ def run(path: str, rounds: int = 3, sim_s: float = 120.0, with_bus: bool = True)
     if with_bus:
         out["loop_rt_factor"]["ours_two_process"] = round(med(ours_b), 1)
         out["loop_rt_factor"]["ours_two_process_runs"] = [round(x, 1) for x in ours_b]
+        out["loop_rt_factor"]["ours_two_process_broker"] = round(med(ours_k), 1)
+        out["loop_rt_factor"]["ours_two_process_broker_runs"] = [round(x, 1) for x in ours_k]
         out["ratios"]["loop_two_process_rt"] = round(med(ours_b) / med(peer_l), 3)            # target >= 0.5
     out["targets"] = {"plant_cost_per_sim_s": "<= 0.35", "loop_inprocess_rt": ">= 1.5", "loop_two_process_rt": ">= 0.5"}
     out["met"] = {"plant_cost_per_sim_s": out["ratios"]["plant_cost_per_sim_s"] <= 0.35,
