@@ -205,6 +205,14 @@ class Campaign:
         return _Lines(n, self.label)
 
 
+def unreachable(prog: str, cluster: str | None, exc: BaseException) -> str:
+    """What ``sil sweep``, ``sil regress`` and ``sil compare`` say when the scheduler named by
+    ``--cluster`` (or $AUV_DASK_SCHEDULER) does not answer (they exit 2)."""
+    where = cluster or os.environ.get("AUV_DASK_SCHEDULER")
+    return (f"{prog}: --cluster {where}: no Dask scheduler answered ({exc}); start one with `dask scheduler` "
+            f"(README, 'Campaigns on several machines')")
+
+
 class _Interrupts(list):
     """``with _Interrupts() as hits``: SIGINT and SIGTERM append their number to ``hits`` instead of
     raising where they land; the caller raises at a point of its own. Only in the main thread

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import sys
 from pathlib import Path
 
@@ -529,7 +530,10 @@ def main(as_json: bool = False, workers: int = 2, from_dir: str | None = None, a
     try:
         res = run_all(workers, from_dir, cluster)
     except (OSError, TimeoutError) as exc:
-        print(f"sil compare: {exc}", file=sys.stderr)
+        from sil.campaign import unreachable
+
+        named = cluster or os.environ.get("AUV_DASK_SCHEDULER")
+        print(unreachable("sil compare", cluster, exc) if named else f"sil compare: {exc}", file=sys.stderr)
         return 2
     rs = rows(res)
     changes = verdict_changes(old, rs) if old is not None else None

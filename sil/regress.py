@@ -174,7 +174,7 @@ def main(argv: list[str] | None = None) -> int:
         by_name[r["name"]] = {"name": r["name"], "passed": ok, "checks": r["checks"], "drift": dr}
         print("\n".join(lines), flush=True)
 
-    from sil.campaign import Campaign
+    from sil.campaign import Campaign, unreachable
 
     try:
         with Campaign(args.cluster, max(0, args.workers), label="sil regress") as camp:
@@ -188,8 +188,7 @@ def main(argv: list[str] | None = None) -> int:
               file=sys.stderr)
         return 1
     except (OSError, TimeoutError) as exc:
-        print(f"sil regress: --cluster {args.cluster or os.environ.get('AUV_DASK_SCHEDULER')}: no Dask scheduler "
-              f"answered ({exc})", file=sys.stderr)
+        print(unreachable("sil regress", args.cluster, exc), file=sys.stderr)
         return 2
     rows = [by_name[f.stem] for f in files if f.stem in by_name]
     failed = not all(r["passed"] for r in rows) or len(rows) < len(files)

@@ -18,7 +18,6 @@ import argparse
 import itertools
 import json
 import math
-import os
 import sys
 from pathlib import Path
 
@@ -240,7 +239,7 @@ def main(argv: list[str] | None = None) -> int:
     out = out_dir(args.out, "sil sweep")
     if out is None:
         return 2
-    from sil.campaign import Campaign
+    from sil.campaign import Campaign, unreachable
 
     label = f"sil sweep {Path(args.scenario).stem}"
     try:
@@ -253,9 +252,7 @@ def main(argv: list[str] | None = None) -> int:
         print("sil sweep: interrupted: the campaign's runs cancelled, its local workers stopped", file=sys.stderr)
         return 1
     except (OSError, TimeoutError) as exc:
-        print(f"sil sweep: --cluster {args.cluster or os.environ.get('AUV_DASK_SCHEDULER')}: no Dask scheduler "
-              f"answered ({exc}); start one with `dask scheduler` (README, 'Campaigns on several machines')",
-              file=sys.stderr)
+        print(unreachable("sil sweep", args.cluster, exc), file=sys.stderr)
         return 2
     results = [r if not isinstance(r, BaseException) else
                {"metrics": {}, "passed": False, "checks": [], "error": f"{type(r).__name__}: {r}"} for r in raw_results]

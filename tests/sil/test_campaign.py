@@ -168,3 +168,21 @@ def test_ctrl_c_cancels_the_campaign_and_leaves_no_process(tmp_path):
     assert "interrupted" in err
     _, alive = psutil.wait_procs(everyone, timeout=30)
     assert not alive, [k.cmdline() for k in alive]
+
+
+@pytest.mark.parametrize("cmd", ["sweep", "regress"])
+def test_a_scheduler_that_does_not_answer_is_a_clear_error(tmp_path, cmd):
+    """--cluster at a loopback port nobody serves: exit 2, the address and how to start one (after
+    Dask's connect timeout, 30 s), and no run flown."""
+    import socket
+
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]           # closed again: nobody listens there
+    args = [SCENARIO, *GRID] if cmd == "sweep" else ["--quick"]
+    r = subprocess.run([sys.executable, "-m", "sil", cmd, *args, "--cluster", f"tcp://127.0.0.1:{port}",
+                        "--out", str(tmp_path / "out")], capture_output=True, text=True, timeout=300, cwd=tmp_path)
+    assert r.returncode == 2, (r.stdout, r.stderr)
+    assert f"sil {cmd}: --cluster tcp://127.0.0.1:{port}: no Dask scheduler answered" in r.stderr
+    assert "start one with `dask scheduler`" in r.stderr
+    assert not list((tmp_path / "out").glob("*.metrics.json"))
