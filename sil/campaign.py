@@ -25,10 +25,14 @@ from __future__ import annotations
 import logging
 import os
 import sys
+import time
 from collections.abc import Callable, Iterable, Sequence
 from typing import Any
 
 ENV_SCHEDULER = "AUV_DASK_SCHEDULER"
+
+
+POLL_S = 0.1             # how often a campaign looks for finished runs and for Ctrl-C
 
 
 class Campaign:
@@ -132,7 +136,7 @@ class Campaign:
 
     def _map_dask(self, fn: Callable[[Any], Any], items: Sequence[Any], keys: list[str], bar: Any,
                   done: Callable[[int, Any], None]) -> list[Any]:
-        from distributed import wait
+        from distributed import as_completed
 
         # a campaign's own keys (a second campaign on the same scheduler must not share them)
         tag = f"{os.getpid()}-{id(self):x}"
@@ -140,20 +144,23 @@ class Campaign:
         futures = self.client.map(fn, items, key=dkeys, pure=False, retries=0)
         by_key = dict(zip(dkeys, range(len(items))))
         out: list[Any] = [None] * len(items)
-        pending = set(futures)
         try:
             with _Interrupts() as hits:
                 # Ctrl-C and SIGTERM are noted, not raised where they land: inside Dask's waits an
-                # interrupt became a cancelled result (CI: every run 'failed', exit 0); checked here
-                while pending:
+                # interrupt became a cancelled result (CI: every run 'failed', exit 0); checked here.
+                # One as_completed for the campaign, looked at every POLL_S: a distributed.wait
+                # with a timeout over the pending futures, called every 0.5 s, left a waiter per
+                # future behind each call (the 1000-run campaign grew 4.5 MB/s and stopped
+                # answering SIGTERM)
+                ready = as_completed(futures)
+                while not ready.is_empty():
                     if hits:
                         raise KeyboardInterrupt
-                    try:
-                        finished = wait(list(pending), timeout=0.5, return_when="FIRST_COMPLETED").done
-                    except TimeoutError:
+                    finished = ready.next_batch(block=False)
+                    if not finished:
+                        time.sleep(POLL_S)
                         continue
                     for fut in finished:
-                        pending.discard(fut)
                         i = by_key[fut.key]
                         try:
                             out[i] = fut.result()

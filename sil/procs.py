@@ -108,10 +108,15 @@ def out_dir(arg: str, prog: str, option: str = "--out") -> Path | None:
     return out
 
 
+# --bus broker (sil run, sil regress): a software bus of the run's own, which other clients may join
+BROKER = "broker"
+
+
 def bus_reachable(spec: str | None, prog: str, option: str = "--bus") -> bool:
     """Open and close the bus ``spec`` once, before any child starts; False (and why, on stderr)
-    when it cannot be opened (a broker nobody started, no such interface). None: ours to start."""
-    if spec is None:
+    when it cannot be opened (a broker nobody started, no such interface). None or BROKER: ours
+    to start."""
+    if spec is None or spec == BROKER:
         return True
     from configs.wire import BusSpecError, open_bus, parse
 

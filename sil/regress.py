@@ -24,7 +24,7 @@ from pathlib import Path
 
 import configs
 from autopilot.fileio import write_atomically
-from sil.procs import ChildFailed, ProcessGroup, bus_reachable, channel_of, out_dir, sigterm_as_interrupt
+from sil.procs import BROKER, ChildFailed, ProcessGroup, bus_reachable, channel_of, out_dir, sigterm_as_interrupt
 from sil.run import run_one
 
 BASELINES = configs.CONFIG_DIR / "baselines"
@@ -84,7 +84,12 @@ def fly(task: dict) -> dict:
     out.mkdir(parents=True, exist_ok=True)
     try:
         with ProcessGroup(out / "logs" / f.stem) as group:
-            bus = task["bus"] or group.pair_spec(f.stem)      # none given: a pair of their own (no broker)
+            bus = task["bus"]
+            if bus is None:                           # a pair of their own (no broker)
+                bus = group.pair_spec(f.stem)
+            elif bus == BROKER:                       # a software bus of their own
+                _, ports = group.start_bus()
+                bus = f"auvbus:{ports['unix']}"
             r = run_one(str(f), out, bus, group, progress=None)
     except (ChildFailed, configs.ConfigError) as exc:
         return {"name": f.stem, "error": str(exc)}
@@ -98,7 +103,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--update", action="store_true", help="rewrite the baselines from this run")
     ap.add_argument("--only", nargs="+", default=None, help="only these scenario names")
     ap.add_argument("--out", default="out/regress", help="output folder")
-    ap.add_argument("--bus", default=None, help="bus spec; default: start a software bus")
+    ap.add_argument("--bus", default=None, help="bus spec (a software bus: a channel a run), or 'broker': a software "
+                    "bus a run; default: each run's plant and autopilot on a pair of their own (auvpair:)")
     ap.add_argument("--workers", type=int, default=min(2, os.cpu_count() or 1),
                     help="worker processes of the local Dask cluster, a scenario at a time each (default: "
                          "min(2, cores): each run is a plant and an autopilot process taking turns on a core); "
@@ -135,14 +141,22 @@ def main(argv: list[str] | None = None) -> int:
     todo = sorted(files, key=_sim_length, reverse=True)
     # each run its own channel of the user's bus (parallel runs never see each other's frames), or,
     # without one, a bus of its own on the machine that flies it
-    if args.bus is not None and not args.bus.startswith(("auvbus:", "socketcand:")) and len(todo) > 1:
+    def bus_of(f: Path) -> str | None:
+        # none given or 'broker': each run a bus of its own where it is flown; the software bus:
+        # each run a channel of its own (parallel runs never see each other's frames); any other
+        # bus is one bus, which runs cannot share: one at a time
+        if args.bus is None or args.bus == BROKER:
+            return args.bus
+        if args.bus.startswith(("auvbus:", "socketcand:")):
+            return channel_of(args.bus, f"regress-{f.stem}")
+        return args.bus
+
+    shared = args.bus is not None and args.bus != BROKER and not args.bus.startswith(("auvbus:", "socketcand:"))
+    if shared and len(todo) > 1:
         print(f"sil regress: --bus {args.bus} is one bus that parallel runs would share: running one at a time",
               flush=True)
         args.workers, args.cluster = 0, None
-    tasks = [{"path": str(f), "out": str(out.resolve()),
-              "bus": args.bus if args.bus is None or args.workers == 0 and args.cluster is None
-              or not args.bus.startswith(("auvbus:", "socketcand:")) else channel_of(args.bus, f"regress-{f.stem}")}
-             for f in todo]
+    tasks = [{"path": str(f), "out": str(out.resolve()), "bus": bus_of(f)} for f in todo]
 
     def judge(i: int, r: object) -> None:
         if isinstance(r, BaseException):

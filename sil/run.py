@@ -22,7 +22,7 @@ import numpy as np
 
 import configs
 from sil.metrics import check_names, cpu_times, evaluate, metrics, steal_pct
-from sil.procs import Child, ChildFailed, ProcessGroup, bus_reachable, out_dir, sigterm_as_interrupt
+from sil.procs import BROKER, Child, ChildFailed, ProcessGroup, bus_reachable, out_dir, sigterm_as_interrupt
 from sil.report import contact_warning, plots, report, thesis_rows
 
 DEG = 180.0 / math.pi
@@ -210,7 +210,8 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="python -m sil run", description="run SIL scenarios over the bus")
     ap.add_argument("scenarios", nargs="+", help="scenario YAML files (configs/scenarios/)")
     ap.add_argument("--out", default="out/sil", help="output folder (default out/sil)")
-    ap.add_argument("--bus", default=None, help="bus spec; default: start a software bus on free ports")
+    ap.add_argument("--bus", default=None, help="bus spec, or 'broker': start a software bus that other clients "
+                    "can join; default: plant and autopilot on a pair of their own (auvpair:, no broker)")
     ap.add_argument("--realtime", action="store_true", help="pace plant and autopilot on the wall clock")
     ap.add_argument("--gcs", default=None, help="stream to a ground station: a MAVLink endpoint such as "
                                                 "udpout:127.0.0.1:14550 (default: no ground link)")
@@ -249,10 +250,13 @@ def main(argv: list[str] | None = None) -> int:
     group = ProcessGroup(out / "logs")
     try:
         bus = args.bus
-        if bus is None and args.hil is not None:
-            # the bridge is a third node on the simulation's bus: the software bus, not a pair
+        if bus == BROKER or (bus is None and args.hil is not None):
+            # the bridge is a third node on the simulation's bus: the software bus, not a pair; and
+            # --bus broker asks for one that other clients (a sniffer, a test's rogue) can join
             _, ports = group.start_bus()
             bus = f"auvbus:{ports['unix']}"
+            print(f"sil run: the software bus: {bus}, socketcand:127.0.0.1:{ports['socketcand']}, "
+                  f"auvbus:127.0.0.1:{ports['auvbus']}", flush=True)
         target = None
         if args.hil is not None:
             target = args.hil

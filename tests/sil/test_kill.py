@@ -101,8 +101,10 @@ def test_sil_run_reports_a_killed_process(tmp_path, victim):
     path = tmp_path / "long.yaml"
     path.write_text(yaml.safe_dump(sc))
     out = tmp_path / "o"
-    p = subprocess.Popen([sys.executable, "-m", "sil", "run", str(path), "--out", str(out)], stdout=subprocess.PIPE,
-                         stderr=subprocess.PIPE, text=True)
+    # the bus victim: sil run with a software bus of its own (--bus broker); else on its default pair
+    bus = ["--bus", "broker"] if victim == "bus" else []
+    p = subprocess.Popen([sys.executable, "-m", "sil", "run", str(path), "--out", str(out), *bus],
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     progressing(out / ".long.progress")
     if victim == "bus":      # the software bus: its ready file is under the run's output folder
         pid = next((q for q, args in commands().items()
@@ -124,10 +126,11 @@ def test_sil_run_reports_a_killed_process(tmp_path, victim):
 
 
 @pytest.mark.slow
-def test_sil_run_killed_with_9_leaves_nothing_running(tmp_path):
+@pytest.mark.parametrize("bus", ["pair", "broker"])
+def test_sil_run_killed_with_9_leaves_nothing_running(tmp_path, bus):
     """``kill -9`` of `sil run` runs no handler of its: its bus, plant and autopilot used to run on
     (the bus forever, with its socket). Each child asks the kernel for SIGTERM when its parent dies
-    (PR_SET_PDEATHSIG) and ends."""
+    (PR_SET_PDEATHSIG) and ends. On its default pair there is no broker; with --bus broker, one."""
     import subprocess
 
     import yaml
@@ -139,12 +142,13 @@ def test_sil_run_killed_with_9_leaves_nothing_running(tmp_path):
     p = tmp_path / "long_dive.yaml"
     p.write_text(yaml.safe_dump(sc))
     out = tmp_path / "o"
-    run = subprocess.Popen([sys.executable, "-m", "sil", "run", str(p), "--out", str(out)],
+    run = subprocess.Popen([sys.executable, "-m", "sil", "run", str(p), "--out", str(out),
+                            *(["--bus", "broker"] if bus == "broker" else [])],
                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     try:
         progressing(out / ".long_dive.progress", 5.0)
         kids = [pid for pid in mentioning(str(tmp_path)) if pid != run.pid]
-        assert len(kids) >= 3, commands()              # the bus, the plant and the autopilot
+        assert len(kids) >= (3 if bus == "broker" else 2), commands()   # the plant, the autopilot (the bus)
         os.kill(run.pid, signal.SIGKILL)
         run.wait(10)
         end = time.monotonic() + 30.0
