@@ -102,8 +102,9 @@ def run_variant(sc: dict) -> dict:
     return {"metrics": mets, "passed": all(c["passed"] for c in checks), "checks": checks}
 
 
-def _draw(rng: np.random.Generator, sc: dict) -> tuple[dict, dict]:
-    """One Monte Carlo variant: (overrides applied, scenario)."""
+def _draw(rng: np.random.Generator, sc: dict, base_ap: dict | None = None) -> tuple[dict, dict]:
+    """One Monte Carlo variant: (overrides applied, scenario). ``base_ap``: the scenario's
+    autopilot configuration, loaded once for a campaign (``_base_autopilot``)."""
     drawn = {
         "noise_depth_m": float(rng.uniform(0.0, 0.05)),
         "noise_attitude_rad": float(rng.uniform(0.0, math.radians(0.3))),
@@ -120,7 +121,8 @@ def _draw(rng: np.random.Generator, sc: dict) -> tuple[dict, dict]:
     chan = {k: {"noise_std": drawn[f"noise_{n}"], "bias": 0.0, "latency_ms": 0.0, "dropout": 0.0}
             for k, n in (("depth", "depth_m"), ("attitude", "attitude_rad"), ("rates", "rates_rad_s"),
                          ("velocity", "velocity_m_s"), ("altitude", "altitude_m"))}
-    base_ap = configs.load("autopilot", configs.path("autopilot.yaml"), sc["autopilot"] or None, "sweep")
+    if base_ap is None:
+        base_ap = _base_autopilot(sc)
     g = drawn["gain_scale"]
     gains = {"depth": {k: v * g for k, v in base_ap["depth"].items()},
              "pitch": {k: v * g for k, v in base_ap["pitch"].items()},
@@ -135,6 +137,11 @@ def _draw(rng: np.random.Generator, sc: dict) -> tuple[dict, dict]:
     })
     out = dict(sc, plant=plant_ov, autopilot=deep_merge(sc["autopilot"], gains))
     return drawn, out
+
+
+def _base_autopilot(sc: dict) -> dict:
+    """The autopilot configuration the scenario flies, whose gains a draw scales."""
+    return configs.load("autopilot", configs.path("autopilot.yaml"), sc["autopilot"] or None, "sweep")
 
 
 def write_outcome(out: Path, variants: list[tuple[dict, dict]], results: list[dict], rescheduled: dict[str, int],
@@ -214,7 +221,8 @@ def main(argv: list[str] | None = None) -> int:
                 raise configs.ConfigError("--monte-carlo", "", "needs N >= 1")
             base = configs.validate("scenario", base_raw, args.scenario, Path(args.scenario).parent)
             rng = np.random.default_rng(args.seed)
-            variants = [_draw(rng, base) for _ in range(args.monte_carlo)]
+            base_ap = _base_autopilot(base)
+            variants = [_draw(rng, base, base_ap) for _ in range(args.monte_carlo)]
         from autopilot.core import load_config as load_ap
         from plant_sim.plant import load_plant_config
         from sil.metrics import check_names

@@ -102,3 +102,17 @@ def test_a_variant_keeps_the_scenarios_perfect_sensors():
                                                          sc["plant"])["sensors"]
     zero = configs.perfect_overrides("sensors")
     assert zero and sc["plant"]["sensors"]["dvl"] == configs.deep_merge(sc["plant"]["sensors"]["dvl"], zero["dvl"])
+
+
+def test_a_draw_with_the_autopilot_loaded_once_is_the_same_draw():
+    """sil sweep loads the scenario's autopilot configuration once for a campaign (it was loaded
+    again for each of 1000 draws): the variants are the same, draw for draw."""
+    import numpy as np
+
+    from sil.sweep import _base_autopilot, _draw
+
+    base = configs.load("scenario", configs.path("scenarios/s6.3.1_vbs.yaml"))
+    once = _base_autopilot(base)
+    r1, r2 = np.random.default_rng(7), np.random.default_rng(7)
+    for _ in range(3):
+        assert _draw(r1, base) == _draw(r2, base, once)
