@@ -56,13 +56,17 @@ class AuvBus(can.BusABC):
             raise can.CanInitializationError(f"auvbus: bad handshake reply {reply!r}")
         sock.setblocking(False)
         self._sock = sock
+        self._init_buffers()
+        super().__init__(channel=channel, can_filters=can_filters, **kwargs)
+
+    def _init_buffers(self) -> None:
+        """The receive side's state: the partial record, the parsed frames, the read buffer."""
         self._buf = bytearray()
         self._queue: collections.deque = collections.deque()
         self._raw: collections.deque = collections.deque()
         self._rbuf = bytearray(65536)
         self._rview = memoryview(self._rbuf)
         self._closed = False
-        super().__init__(channel=channel, can_filters=can_filters, **kwargs)
 
     def fileno(self) -> int:
         return self._sock.fileno()
@@ -246,12 +250,7 @@ class AuvPair(AuvBus):
         self._tx_dead = False             # the other node closed; its last frames are still to be read
         self.unheard = 0                  # frames sent with nobody on the other end
         self.joins = 0                    # nodes that joined this one (listening) or that it joined
-        self._buf = bytearray()
-        self._queue: collections.deque = collections.deque()
-        self._raw: collections.deque = collections.deque()
-        self._rbuf = bytearray(65536)
-        self._rview = memoryview(self._rbuf)
-        self._closed = False
+        self._init_buffers()
         self._join(connect_timeout)
         can.BusABC.__init__(self, channel=channel, can_filters=can_filters, **kwargs)
 
