@@ -276,11 +276,15 @@ class AuvPair(AuvBus):
                     # at this moment: the first connects now; the second is gone and is replaced
                     try:
                         self._connect(timeout)
-                        ls.close()
-                        return
                     except ConnectionRefusedError:
                         os.unlink(self.path)
                         ls.bind(self.path)
+                    except BaseException:
+                        ls.close()
+                        raise
+                    else:
+                        ls.close()
+                        return
                 ls.listen(4)
                 ls.setblocking(False)
             except OSError as exc:
