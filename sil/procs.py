@@ -229,7 +229,7 @@ def run_two_process(duration_s: float, bus: str | None = None, plant_overrides: 
     with ProcessGroup(log_dir) as group:
         if bus is None:
             bus = group.pair_spec()
-        elif bus == "broker":
+        elif bus == BROKER:
             _, ports = group.start_bus()
             bus = f"auvbus:{ports['unix']}"
         plant_argv = [sys.executable, "-m", "plant_sim", "node", "--bus", bus, "--duration", str(duration_s)]

@@ -139,8 +139,6 @@ def main(argv: list[str] | None = None) -> int:
     # the longest first (by simulated time, which the wall time follows): the workers then finish
     # together instead of one flying the last long scenario alone
     todo = sorted(files, key=_sim_length, reverse=True)
-    # each run its own channel of the user's bus (parallel runs never see each other's frames), or,
-    # without one, a bus of its own on the machine that flies it
     def bus_of(f: Path) -> str | None:
         # none given or 'broker': each run a bus of its own where it is flown; the software bus:
         # each run a channel of its own (parallel runs never see each other's frames); any other
