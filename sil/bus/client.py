@@ -258,13 +258,10 @@ class AuvPair(AuvBus):
     def _join(self, timeout: float) -> None:
         """Connect to the node listening on the path, or listen there if none is."""
         import errno
-        import os
 
-        sock = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
         try:
-            sock.connect(self.path)
+            self._connect(timeout)
         except (FileNotFoundError, ConnectionRefusedError):
-            sock.close()
             ls = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
             try:
                 try:
@@ -291,11 +288,8 @@ class AuvPair(AuvBus):
                 ls.close()
                 raise can.CanInitializationError(f"auvpair: cannot listen on {self.path}: {exc}") from exc
             self._listener = ls
-            return
         except OSError as exc:
-            sock.close()
             raise can.CanInitializationError(f"auvpair: cannot reach {self.path}: {exc}") from exc
-        self._handshake(sock, timeout)
 
     def _connect(self, timeout: float) -> None:
         sock = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
@@ -504,8 +498,6 @@ class AuvPair(AuvBus):
                 except OSError:
                     pass
         if self._listener is not None:
-            import os
-
             try:
                 os.unlink(self.path)
             except OSError:
