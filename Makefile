@@ -9,7 +9,12 @@ PY := $(VENV)/bin/python
 # fixtures run once); many tests wait on processes and real time, so two halve the wall time on 2 cores
 TEST_WORKERS ?= 2
 
-.PHONY: run test validate bench clean
+.PHONY: run test validate bench native clean
+
+# the native build (configs/native.py): the loop's modules compiled by mypyc into $(VENV)/auv-native,
+# used by every process while their sources are unchanged since the build. Rebuilt when a source of
+# those packages changes; where it cannot be built (no C compiler) everything runs the Python sources
+NATIVE_SRC := $(wildcard plant_sim/*.py autopilot/*.py autopilot/control/*.py configs/*.py configs/wire/*.py)
 
 $(VENV)/.run-installed: pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -25,18 +30,26 @@ $(VENV)/.dev-installed: pyproject.toml
 	$(PY) -m pip install -q --no-deps MAVProxy==1.8.75
 	touch $@ $(VENV)/.run-installed
 
-run: $(VENV)/.run-installed
+$(VENV)/.native-built: $(VENV)/.run-installed scripts/build_native.py $(NATIVE_SRC)
+	$(PY) scripts/build_native.py || echo "make native: not built (above); the Python sources run instead"
+	touch $@
+
+native: $(VENV)/.native-built
+
+run: $(VENV)/.run-installed $(VENV)/.native-built
 	$(PY) -m sil run configs/scenarios/s6.3.1_novbs.yaml configs/scenarios/s6.3.1_vbs.yaml --out out/sil
 
 validate: $(VENV)/.run-installed
 	$(PY) -m plant_sim validate
 
-test: $(VENV)/.dev-installed
+# the tests run the Python sources (AUV_PURE_PYTHON: what a target without a compiler runs);
+# tests/sil/test_native.py flies the native build beside them and compares the two bit for bit
+test: $(VENV)/.dev-installed $(VENV)/.native-built
 	$(PY) -m ruff check .
 	$(PY) -m mypy
-	$(PY) -m pytest -q -n $(TEST_WORKERS) --dist loadfile
+	AUV_PURE_PYTHON=1 $(PY) -m pytest -q -n $(TEST_WORKERS) --dist loadfile
 
-bench: $(VENV)/.run-installed
+bench: $(VENV)/.run-installed $(VENV)/.native-built
 	$(PY) -m plant_sim bench
 	$(PY) -m sil bench
 

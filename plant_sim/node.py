@@ -11,10 +11,14 @@ Frames with unknown ids, wrong lengths or non-finite contents are counted and ig
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 
-from configs.wire import ARM_FRAMES, FAULT_BUS, Contract, e2e_errors
+from configs.wire import ARM_FRAMES, FAULT_BUS, BusPort, Contract, e2e_errors
 from configs.wire.geo import Origin
+from plant_sim.errors import AutopilotLost
 from plant_sim.plant import Plant
+
+__all__ = ["FAST", "SLOW", "AutopilotLost", "PlantNode"]
 
 # Rates as on a vehicle: pressure, attitude, rates and DVL velocity every step (50 Hz); the
 # altimeter with the validity flags, position, tanks, power and fin feedback every 5th (10 Hz).
@@ -28,14 +32,10 @@ TANK_CMD = ("VBS_FORE_CMD", "VBS_AFT_CMD")
 E2E_FAULT_AFTER = 3     # the autopilot's protected frames failing their checks this often: that fault
 
 
-class AutopilotLost(RuntimeError):
-    """No AP_SYNC for the current step within the lockstep timeout."""
-
-
 class PlantNode:
     """Wire adapter of one :class:`Plant`: sensors out, commands in."""
 
-    def __init__(self, plant: Plant, port: object, contract: Contract | None = None, slow_every: int = 5,
+    def __init__(self, plant: Plant, port: BusPort, contract: Contract | None = None, slow_every: int = 5,
                  sync_timeout_s: float = 5.0) -> None:
         self.plant = plant
         self.port = port
@@ -125,9 +125,9 @@ class PlantNode:
             x = v["NAV_POSITION"]
             x[0], x[1] = f.north, f.east
             x = v["NAV_BEAMS"]
-            b = f.beams
+            beams = f.beams
             for i in range(4):
-                x[i] = b[i] if b[i] < 327.0 else -1.0
+                x[i] = beams[i] if beams[i] < 327.0 else -1.0
             x = v["NAV_FORWARD"]
             cod, fid = self.codec["NAV_FORWARD"], self._ids["NAV_FORWARD"]
             for i, dep in enumerate(p.sensors.fwd_depressions):     # one frame per beam of the fan,
@@ -311,15 +311,15 @@ class PlantNode:
         self.wait_sync(self.plant.step_index)
         self.plant.step()
 
-    def run_lockstep(self, steps: int, on_step: object = None) -> None:
+    def run_lockstep(self, steps: int, on_step: Callable[[PlantNode], object] | None = None) -> None:
         for _ in range(steps):
             self.step_lockstep()
             if on_step is not None:
                 on_step(self)
         self.publish()
 
-    def run_realtime(self, steps: int, on_step: object = None, clock: object = time.monotonic_ns,
-                     stop: object = None) -> dict:
+    def run_realtime(self, steps: int, on_step: Callable[[PlantNode], object] | None = None,
+                     clock: Callable[[], int] = time.monotonic_ns, stop: Callable[[], bool] | None = None) -> dict:
         """Step on the wall clock (until ``stop()`` says so); returns lateness statistics of the
         step starts (us)."""
         dt_ns = self.plant.dt_us * 1000

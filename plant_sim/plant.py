@@ -34,6 +34,7 @@ from pathlib import Path
 import configs
 from plant_sim.actuators import Actuators, Commands
 from plant_sim.contact import CONTACT_MARGIN_M, SeabedContact
+from plant_sim.errors import PlantDiverged
 from plant_sim.hull import submerged_fraction
 from plant_sim.kinematics import euler_to_quat, quat_to_euler
 from plant_sim.mass import MassProperties
@@ -51,8 +52,6 @@ __all__ = ["CONTACT_MARGIN_M", "Commands", "Plant", "PlantDiverged", "euler_to_q
            "quat_to_euler"]
 
 
-class PlantDiverged(RuntimeError):
-    """The state became non-finite; the message holds the time and the state."""
 
 
 def load_plant_config(path: str | Path | None = None, overrides: dict | None = None,
@@ -84,7 +83,7 @@ class Plant:
         pc = cfg["plant"]
         self.dt_us = int(pc["dt_us"])
         self.ab2 = pc["integrator"] == "ab2"
-        self._k_prev = None
+        self._k_prev: tuple[float, ...] | None = None
         self.dt = self.dt_us * 1e-6
         self.step_index = 0
         self.t_us = 0
@@ -174,6 +173,7 @@ class Plant:
         # Seabed contact: the clearance of the hull's lowest points (nose, middle, tail) is checked at
         # every step and reported; with seabed.contact.enabled the bottom pushes back at those points,
         # evaluated only while the last step's check found the hull within CONTACT_MARGIN_M of it
+        assert ms.mobility is not None        # set by the first refresh, above
         self.contact = SeabedContact(env["seabed"]["contact"], self.seabed, L, r, self.dt_us, ms.mobility)
         if self.contact.enabled:
             start = self.seabed_clearance()
@@ -581,7 +581,11 @@ class Plant:
     def accelerations(self) -> tuple[float, float, float, float, float, float]:
         """Body accelerations (u_dot .. r_dot) at the present state and actuator positions."""
         self.mass.m_tot = self.total_mass()
-        d = self._forces_and_accel(*self.pos, *self.quat, *self.nu, self.act.thrust, self.act.plane_angle, False)
+        x, y, z = self.pos
+        q0, q1, q2, q3 = self.quat
+        u, v, w, p, q, r = self.nu
+        d = self._forces_and_accel(x, y, z, q0, q1, q2, q3, u, v, w, p, q, r, self.act.thrust, self.act.plane_angle,
+                                   False)
         return d[7], d[8], d[9], d[10], d[11], d[12]
 
     def euler(self) -> tuple[float, float, float]:

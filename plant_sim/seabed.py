@@ -98,7 +98,7 @@ class Seabed:
             else:  # the schema admits no other type
                 raise ValueError(f"unknown seabed component {t!r}")
         # a bound on |d depth / ds| everywhere: the step of the ray cast that cannot cross the seabed
-        g = sum(abs(r[0]) for r in self._ramps) + sum(abs(a * k) for a, k, _ in self._sines)
+        g = sum((abs(r[0]) for r in self._ramps), 0.0) + sum((abs(a * k) for a, k, _ in self._sines), 0.0)
         for tab in self._tables:
             g += max((abs((tab.d[i + 1] - tab.d[i]) / (tab.s[i + 1] - tab.s[i])) for i in range(len(tab.s) - 1)),
                      default=0.0)

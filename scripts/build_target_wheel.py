@@ -21,7 +21,7 @@ import tomllib
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-CONFIG_FILES = ["__init__.py", "schema.py", "autopilot.yaml", "params.yaml"]
+CONFIG_FILES = ["__init__.py", "schema.py", "native.py", "autopilot.yaml", "params.yaml"]
 CONFIG_DIRS = ["schema", "can", "wire"]
 
 

@@ -4,6 +4,7 @@ configuration data, the autopilot's parts through autopilot/interfaces.py, the p
 the SIL's metrics and orchestration)."""
 
 import ast
+import sys
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -97,7 +98,10 @@ def test_configuration_data_does_not_import_the_wire_code():
     """configs/ (the data and its schema validation) and configs/wire/ (the code that carries the
     contract's frames) are separate rooms: validation needs no codec, the codec no YAML loader."""
     assert (ROOT / "configs" / "wire" / "__init__.py").exists()
-    assert {f.name for f in (ROOT / "configs").glob("*.py")} == {"__init__.py", "schema.py"}
+    # native.py: which build of the code runs (configs/native.py), asked by every package before its
+    # modules load; the standard library alone, so that it adds nothing to any of them
+    assert {f.name for f in (ROOT / "configs").glob("*.py")} == {"__init__.py", "schema.py", "native.py"}
+    assert {m.split(".")[0] for m in module_imports(ROOT / "configs" / "native.py")} <= set(sys.stdlib_module_names)
     assert not _offenders(_files("configs/*.py"), ("configs.wire",), type_only=True)
     assert not _offenders(_files("configs/wire/*.py"), ("configs.schema", "yaml"), type_only=True)
 

@@ -15,9 +15,12 @@ import struct
 from pathlib import Path
 from typing import Any
 
+from configs import CONFIG_DIR
+from configs.native import active as native_active
 from configs.wire.e2e import MAX_DELTA, RESYNC_FRAMES, crc8
 
-DBC_PATH = Path(__file__).resolve().parents[1] / "can" / "auv.dbc"
+# from the configs package (never compiled), not this module: a native build of it lies elsewhere
+DBC_PATH = CONFIG_DIR / "can" / "auv.dbc"
 
 _CODES = {(8, False): "B", (8, True): "b", (16, False): "H", (16, True): "h", (32, False): "I", (32, True): "i"}
 
@@ -30,7 +33,7 @@ class FrameCodec:
     """One frame of the contract: name, id, length and its signals in wire order."""
 
     __slots__ = ("name", "frame_id", "length", "names", "index", "scales", "offsets", "raw_min", "raw_max",
-                 "units", "_struct", "_raw", "sender", "comment", "_fast_encode", "_fast_decode", "e2e",
+                 "units", "_struct", "_raw", "sender", "comment", "_fast_encode", "_fast_decode", "_native", "e2e",
                  "e2e_counter", "tx_counter", "rx_last", "rx_cand", "rx_cand_n", "e2e_stats", "choices",
                  "harness_only")
 
@@ -85,6 +88,9 @@ class FrameCodec:
         # the DBC's value tables (VAL_): signal -> {name: raw value}
         self.choices = {s.name: {str(n): int(v) for v, n in s.choices.items()} for s in sigs if s.choices}
         self._fast_encode, self._fast_decode = self._compile()
+        # compiled (configs/native.py), a loop over the signals is faster than calling the generated
+        # Python functions; the same operations in the same order (bit for bit: tests/sil/test_native.py)
+        self._native = native_active()
         # end-to-end protection (configs/wire/e2e.py): the last signal e2e_crc, after e2e_counter or alone
         self.e2e = bool(names) and names[-1] == "e2e_crc"
         self.e2e_counter = self.e2e and len(names) > 1 and names[-2] == "e2e_counter"
@@ -124,7 +130,10 @@ class FrameCodec:
         Returns False if a value was non-finite (sent as 0) so the caller can count it.
         """
         try:
-            self._fast_encode(values, buf)
+            if self._native:
+                self._encode_loop(values, buf)
+            else:
+                self._fast_encode(values, buf)
             ok = True
         except (ValueError, OverflowError, struct.error):
             ok = self._encode_checked(values, buf)
@@ -135,6 +144,21 @@ class FrameCodec:
                 self.tx_counter = (self.tx_counter + 1) & 0xFF
             buf[n] = crc8(self.frame_id, buf, n)
         return ok
+
+    def _encode_loop(self, values: list[float], buf: bytearray) -> None:
+        """What the generated ``enc`` does, as a loop (the native build's)."""
+        raw = self._raw
+        sc, off = self.scales, self.offsets
+        for i in range(len(raw)):
+            raw[i] = round((values[i] - off[i]) / sc[i])
+        self._struct.pack_into(buf, 0, *raw)
+
+    def _decode_loop(self, data: bytes | bytearray | memoryview, out: list[float]) -> None:
+        """What the generated ``dec`` does, as a loop (the native build's)."""
+        u = self._struct.unpack_from(data)
+        sc, off = self.scales, self.offsets
+        for i in range(len(u)):
+            out[i] = u[i] * sc[i] + off[i]
 
     def _encode_checked(self, values: list[float], buf: bytearray) -> bool:
         raw = self._raw
@@ -157,7 +181,10 @@ class FrameCodec:
             return False
         if self.e2e and not self._e2e_check(data):
             return False
-        self._fast_decode(data, out)
+        if self._native:
+            self._decode_loop(data, out)
+        else:
+            self._fast_decode(data, out)
         return True
 
     def decode_logged(self, data: int, length: int, out: list[float]) -> bool:

@@ -1,4 +1,4 @@
-"""The frame ports a node talks through: a python-can bus, an in-process lockstep link, a log.
+"""The frame ports a node talks through: a python-can bus and a log (the in-process lockstep link: link.py).
 
 Every port has the same five members (``BusPort``): ``send`` queues a frame of the current batch,
 ``flush`` puts the batch on the wire, ``recv`` returns ``(id, data)`` or None, ``close``, and
@@ -8,7 +8,6 @@ Every port has the same five members (``BusPort``): ``send`` queues a frame of t
 from __future__ import annotations
 
 import time
-from collections import deque
 from collections.abc import Callable
 from typing import TYPE_CHECKING, Any, Protocol
 
@@ -137,52 +136,6 @@ class CanPort:
             pass
 
 
-class LocalLink:
-    """Two ends of an in-process lockstep link: frames are handed over in bounded rings.
-
-    No python-can in between, so a whole closed loop runs in one process at the speed of the
-    plant and the autopilot themselves. Same frames and codec as on a real bus.
-    """
-
-    class End:
-        def __init__(self, inbox: deque[tuple[int, bytes]], outbox: deque[tuple[int, bytes]],
-                     capacity: int) -> None:
-            self._in = inbox
-            self._out = outbox
-            self._cap = capacity
-            self._pending: list[tuple[int, bytes]] = []
-            self.sent = self.received = self.errors = self.dropped = 0
-            self.lost: str | None = None     # as CanPort's: an in-process link is never lost
-
-        def send(self, frame_id: int, data: bytes | bytearray) -> None:
-            self._pending.append((frame_id, bytes(data)))
-
-        def flush(self) -> None:
-            room = self._cap - len(self._out)
-            n = len(self._pending)
-            if n > room:
-                self.dropped += n - room
-                del self._pending[room:]
-            self._out.extend(self._pending)
-            self.sent += len(self._pending)
-            self._pending.clear()
-
-        def recv(self, timeout: float | None) -> tuple[int, bytes] | None:
-            if self._in:
-                self.received += 1
-                return self._in.popleft()
-            return None
-
-        def close(self) -> None:
-            self._in.clear()
-
-    def __init__(self, capacity: int = 4096) -> None:
-        a_to_b: deque[tuple[int, bytes]] = deque()
-        b_to_a: deque[tuple[int, bytes]] = deque()
-        self.a = LocalLink.End(b_to_a, a_to_b, capacity)
-        self.b = LocalLink.End(a_to_b, b_to_a, capacity)
-
-
 class LoggingPort:
     """Wraps a port and writes every frame sent and received to a python-can log file
     (``.asc``, ``.blf`` or candump ``.log``, chosen by the extension), stamped with ``clock()``
@@ -259,6 +212,8 @@ class LoggingPort:
 
 
 if TYPE_CHECKING:
-    def _every_port_is_a_bus_port(a: CanPort, b: LocalLink.End, c: LoggingPort) -> tuple[BusPort, ...]:
+    from configs.wire.link import LinkEnd
+
+    def _every_port_is_a_bus_port(a: CanPort, b: LinkEnd, c: LoggingPort) -> tuple[BusPort, ...]:
         """Never called: mypy (make test) checks here that each port satisfies BusPort."""
         return a, b, c
