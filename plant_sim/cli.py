@@ -54,12 +54,15 @@ def cmd_validate(args: argparse.Namespace) -> int:
 
 
 def cmd_bench(args: argparse.Namespace) -> int:
+    import configs.native as nat
     from plant_sim import bench
 
     res = bench.run(steps=args.steps, hour_s=args.memory_sim_s)
+    res["build"] = {"native": nat.active(), "why_not": nat.why_not()}
     if args.json:
         print(json.dumps(res))
         return 0
+    print("build: " + ("native (mypyc, make native)" if nat.active() else f"Python sources ({nat.why_not()})"))
     s = res["plant_step_us"]
     print(f"plant step (dt {res['dt_us']} us): median {s['median']:.1f} us, p99 {s['p99']:.1f} us")
     print(f"cost of one simulated second: {res['ms_per_sim_s']:.3f} ms "

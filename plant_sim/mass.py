@@ -19,6 +19,51 @@ def _skew(a: np.ndarray) -> np.ndarray:
     return np.array([[0.0, -a[2], a[1]], [a[2], 0.0, -a[0]], [-a[1], a[0], 0.0]])
 
 
+def inverse6(a: list[list[float]]) -> list[list[float]]:
+    """The inverse of a 6 x 6 matrix by Gauss-Jordan elimination with partial pivoting, in Python
+    floats: the same bits on every machine. (``np.linalg.inv`` gives the last bits of the kernel
+    OpenBLAS picks for the CPU, and a run's trajectory follows them: env_following_current's
+    navigation drift margin moved 0.7 % between two kernels of one machine, out of its baseline.)"""
+    n = 6
+    m = [list(a[i]) + [1.0 if j == i else 0.0 for j in range(n)] for i in range(n)]
+    for c in range(n):
+        p = c
+        for r in range(c + 1, n):
+            if abs(m[r][c]) > abs(m[p][c]):
+                p = r
+        if m[p][c] == 0.0:
+            raise ValueError("the mass matrix is singular")
+        if p != c:
+            m[c], m[p] = m[p], m[c]
+        row = m[c]
+        d = row[c]
+        for j in range(2 * n):
+            row[j] /= d
+        for r in range(n):
+            if r != c:
+                other = m[r]
+                f = other[c]
+                if f != 0.0:
+                    for j in range(2 * n):
+                        other[j] -= f * row[j]
+    return [m[i][n:] for i in range(n)]
+
+
+def _matvec6(a: list[list[float]], x: list[float]) -> list[float]:
+    return [a[i][0] * x[0] + a[i][1] * x[1] + a[i][2] * x[2] + a[i][3] * x[3] + a[i][4] * x[4] + a[i][5] * x[5]
+            for i in range(6)]
+
+
+def _cross(a: list[float], b: list[float]) -> list[float]:
+    return [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+
+
+def _inertia_about_origin(m: float, r: tuple[float, float, float] | list[float]) -> list[list[float]]:
+    """m (r.r I - r r^T), in Python floats (no BLAS: the same bits on every machine)."""
+    rr = r[0] * r[0] + r[1] * r[1] + r[2] * r[2]
+    return [[m * ((rr if i == j else 0.0) - r[i] * r[j]) for j in range(3)] for i in range(3)]
+
+
 class MassProperties:
     """What the dynamics read: ``m_tot``, ``h_grav`` (exact, this step), ``h``, ``io``, ``ma``
     (the added-mass terms of the Coriolis matrix), ``ma_lin``, ``minv`` (at the last refresh).
@@ -63,13 +108,17 @@ class MassProperties:
         m_tot = self.total()
         self.m_tot = m_tot
         self.key = (m_tot, rho)
-        rg = np.array(self.r_g)
-        h = self.m_dry * rg
-        io = np.diag(self.i_dry) + self.m_dry * (rg @ rg * np.eye(3) - np.outer(rg, rg))
+        rg = self.r_g
+        hl = [self.m_dry * rg[0], self.m_dry * rg[1], self.m_dry * rg[2]]
+        iol = _inertia_about_origin(self.m_dry, rg)
+        for i in range(3):
+            iol[i][i] = self.i_dry[i] + iol[i][i]
         for m, pos in self.point_masses():
-            rp = np.array(pos)
-            h = h + m * rp
-            io = io + m * (rp @ rp * np.eye(3) - np.outer(rp, rp))
+            hl = [hl[i] + m * pos[i] for i in range(3)]
+            ip = _inertia_about_origin(m, pos)
+            iol = [[iol[i][j] + ip[i][j] for j in range(3)] for i in range(3)]
+        h = np.array(hl)
+        io = np.array(iol)
         m_rb = np.zeros((6, 6))
         m_rb[:3, :3] = m_tot * np.eye(3)
         sh = _skew(h)
@@ -88,8 +137,9 @@ class MassProperties:
             m_a = np.zeros((6, 6))
         self.m_rb = m_rb
         self.m_a = m_a
-        minv = np.linalg.inv(m_rb + m_a)
-        self.minv = tuple(tuple(float(v) for v in row) for row in minv)
+        mt = m_rb + m_a
+        minv = inverse6([[float(mt[i, j]) for j in range(6)] for i in range(6)])
+        self.minv = tuple(tuple(row) for row in minv)
         if self.mobility is None:
             # mobility (1 / effective mass) of the hull's ends and middle, on the axis and a radius
             # below it, to a force along each body axis: the largest bounds the seabed contact's
@@ -97,11 +147,12 @@ class MassProperties:
             # cent, well inside the contact cap's factor of 4 (and this runs whenever the mass moves)
             mob = 0.0
             for bx in (-0.5 * self.length, 0.0, 0.5 * self.length):
-                for rp in (np.array([bx, 0.0, 0.0]), np.array([bx, 0.0, self.radius]),
-                           np.array([bx, self.radius, 0.0])):
-                    for e in np.eye(3):
-                        a = minv @ np.concatenate([e, np.cross(rp, e)])
-                        mob = max(mob, float(e @ (a[:3] + np.cross(a[3:], rp))))
+                for rp in ([bx, 0.0, 0.0], [bx, 0.0, self.radius], [bx, self.radius, 0.0]):
+                    for k in range(3):
+                        e = [1.0 if i == k else 0.0 for i in range(3)]
+                        a = _matvec6(minv, e + _cross(rp, e))
+                        tip = _cross(a[3:], rp)
+                        mob = max(mob, a[k] + tip[k])          # e . (a_lin + a_ang x rp)
             self.mobility = mob
         self.h = tuple(float(v) for v in h)
         self.h_grav = self.h

@@ -7,8 +7,21 @@ import json
 import sys
 
 
+def build() -> dict:
+    """Which build of the loop's modules this process runs (configs/native.py): every bench says it."""
+    import configs.native as nat
+
+    return {"native": nat.active(), "why_not": nat.why_not()}
+
+
+def _say_build(b: dict) -> None:
+    print("build: " + ("native (mypyc, make native)" if b["native"] else f"Python sources ({b['why_not']})"))
+
+
 def cmd_bench(args: argparse.Namespace) -> int:
     from sil import bench
+
+    b = build()
 
     if args.peer:
         from sil import peer
@@ -18,9 +31,11 @@ def cmd_bench(args: argparse.Namespace) -> int:
         except (FileNotFoundError, ImportError) as exc:
             print(f"sil bench: --peer {args.peer}: {exc}", file=sys.stderr)
             return 2
+        res["build"] = b
         if args.json:
             print(json.dumps(res))
             return 0
+        _say_build(b)
         p, lp, r = res["plant_step_us"], res["loop_rt_factor"], res["ratios"]
         print(f"beside {res['peer']}, {res['rounds']} rounds alternated, medians:")
         print(f"  plant step: ours {p['ours']:.1f} us, peer {p['peer']:.1f} us: ours costs "
@@ -40,18 +55,22 @@ def cmd_bench(args: argparse.Namespace) -> int:
             print(f"sil bench: --bus {args.bus}: {exc}", file=sys.stderr)
             return 2
         res = bench.run_bus(args.bus, sim_s=args.sim_s)
+        res["build"] = b
         if args.json:
             print(json.dumps(res))
             return 0
+        _say_build(b)
         print(f"bus round trip over {args.bus} (two processes): median {res['bus_rtt_us']['median']:.0f} us, "
               f"p99 {res['bus_rtt_us']['p99']:.0f} us")
         print(f"closed loop, {args.sim_s:.0f} s simulated, plant and autopilot in lockstep over {args.bus}: "
               f"{res['rt_factor_bus']:.0f}x real time")
         return 0
     res = bench.run(sim_s=args.sim_s)
+    res["build"] = b
     if args.json:
         print(json.dumps(res))
         return 0
+    _say_build(b)
     tick = res["tick_us"]
     print(f"autopilot tick, every task due: median {tick['median']:.1f} us, p99 {tick['p99']:.1f} us")
     print("  its tasks, avg/p99 (us): " + ", ".join(f"{k} {v['avg']:.1f}/{v['p99']:.1f}"
