@@ -151,6 +151,9 @@ def sigterm_as_interrupt() -> None:
     signal.signal(signal.SIGTERM, _raise)
 
 
+PROFILE_ENV = "AUV_PROFILE_DIR"
+
+
 class ProcessGroup:
     """Starts children and guarantees they are all reaped."""
 
@@ -165,6 +168,13 @@ class ProcessGroup:
         self._sock_dir: tempfile.TemporaryDirectory | None = None
 
     def start(self, name: str, argv: list[str], env: dict | None = None) -> Child:
+        """Start ``argv`` as the child ``name``. With ``$AUV_PROFILE_DIR`` set, a Python child
+        (``python -m MODULE``) runs under cProfile and writes ``DIR/NAME.prof`` when it exits (how
+        docs/performance.md's two-process profiles are taken)."""
+        prof = os.environ.get(PROFILE_ENV)
+        if prof and len(argv) > 2 and argv[0] == sys.executable and argv[1] == "-m":
+            Path(prof).mkdir(parents=True, exist_ok=True)
+            argv = [argv[0], "-m", "cProfile", "-o", str(Path(prof) / f"{name}.prof"), *argv[1:]]
         c = Child(name, argv, self.log_dir, env)
         self.children.append(c)
         return c
