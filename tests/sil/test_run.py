@@ -263,3 +263,17 @@ def test_seabed_contact_is_called_out():
     w = contact_warning({"seabed_clearance_min_m": -0.083, "seabed_contact_s": 40.5, "seabed_first_contact_s": 72.3,
                          "seabed_force_max_kn": 14.04})
     assert "on the seabed for 40.50 s from 72.30 s" in w and "0.083 m" in w and "14.04 kN" in w
+
+
+def test_a_child_runs_under_cprofile_with_auv_profile_dir(tmp_path, monkeypatch):
+    """AUV_PROFILE_DIR (sil.procs.PROFILE_ENV): a `python -m` child writes DIR/NAME.prof at its exit."""
+    import pstats
+
+    from sil.procs import PROFILE_ENV, ProcessGroup
+
+    monkeypatch.setenv(PROFILE_ENV, str(tmp_path / "prof"))
+    with ProcessGroup(tmp_path / "logs") as g:
+        c = g.start("probe", [sys.executable, "-m", "platform"])
+        assert c.wait(timeout=60) == 0, c.tail()
+    st = pstats.Stats(str(tmp_path / "prof" / "probe.prof"))
+    assert any("platform" in f for f, _, _ in st.stats)
