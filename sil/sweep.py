@@ -145,23 +145,26 @@ def _base_autopilot(sc: dict) -> dict:
 
 
 def write_outcome(out: Path, variants: list[tuple[dict, dict]], results: list[dict], rescheduled: dict[str, int],
-                  title: str) -> dict:
+                  title: str, run_ids: list[int] | None = None, planned: int | None = None) -> dict:
     """The campaign's outcome in ``out``: sweep.csv and sweep.parquet (one row a run: its varied
     values, whether it passed, every metric), sweep.json (each run whole), summary.json (failure
     rates with their 95 % intervals, per-metric distributions, the runs a lost worker's death made
-    run again) and distributions.png (histograms of the checked metrics)."""
+    run again) and distributions.png (histograms of the checked metrics). ``run_ids`` and ``planned``:
+    a campaign stopped before its end, its finished runs (their numbers in the campaign) of
+    ``planned``; summary.json then says ``stopped``."""
     from sil.campaign import distribution_plot, distributions, failure_rates, write_table
 
     keys = sorted({k for r in results for k, v in r["metrics"].items() if isinstance(v, (int, float))
                    and not isinstance(v, bool)})
     pkeys = list(variants[0][0])
+    ids = run_ids if run_ids is not None else list(range(len(results)))
     rows = [[i, *[params.get(k) for k in pkeys], r["passed"], *[r["metrics"].get(k) for k in keys]]
-            for i, ((params, _), r) in enumerate(zip(variants, results))]
+            for i, (params, _), r in zip(ids, variants, results)]
     # a metric named as a varied key (duration_s) gets its own column name: a table's columns are unique
     mcols = [f"{k} (measured)" if k in pkeys else k for k in keys]
     files = write_table(out / "sweep", ["run", *pkeys, "passed", *mcols], rows)
-    (out / "sweep.json").write_text(json.dumps([{"params": p, **r} for (p, _), r in zip(variants, results)],
-                                               indent=1, default=str))
+    (out / "sweep.json").write_text(json.dumps([{"run": i, "params": p, **r} for i, (p, _), r in
+                                                zip(ids, variants, results)], indent=1, default=str))
     values = {k: [r["metrics"].get(k) for r in results] for k in keys}
     checks = variants[0][1].get("checks") or []
     limits = {c["metric"]: c["limit"] for c in checks if "limit" in c}
@@ -171,12 +174,22 @@ def write_outcome(out: Path, variants: list[tuple[dict, dict]], results: list[di
                           "saturation_fore_s", "vbs_at_limit_s") if k in values and k not in shown]
     summary = {"runs": len(results), "failure_rates": failure_rates(results),
                "distributions": distributions(values), "rescheduled": rescheduled,
-               "errors": {str(i): r["error"] for i, r in enumerate(results) if "error" in r}, "files": files}
+               "errors": {str(i): r["error"] for i, r in zip(ids, results) if "error" in r}, "files": files}
+    if planned is not None and planned != len(results):
+        summary["stopped"] = {"runs_done": len(results), "runs_planned": planned}
     if shown and len(results) > 1:
         summary["files"].append(distribution_plot({k: values[k] for k in shown}, out / "distributions.png",
                                                   f"{title}: {len(results)} runs", limits))
     (out / "summary.json").write_text(json.dumps(summary, indent=1, default=str))
     return summary
+
+
+def _as_result(r: object) -> dict:
+    """A run's result as the outcome tables it: a variant that raised is a failed run with its error."""
+    if isinstance(r, BaseException):
+        return {"metrics": {}, "passed": False, "checks": [], "error": f"{type(r).__name__}: {r}"}
+    assert isinstance(r, dict)
+    return r
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -250,20 +263,39 @@ def main(argv: list[str] | None = None) -> int:
     from sil.campaign import Campaign, unreachable
 
     label = f"sil sweep {Path(args.scenario).stem}"
+    # each run's result on disk as it comes in (runs.jsonl, a line a run, flushed): a campaign
+    # stopped, killed or lost keeps what it flew; Ctrl-C also writes the outcome of those runs
+    got: dict[int, dict] = {}
+    runs_log = open(out / "runs.jsonl", "w", encoding="utf-8")  # noqa: SIM115 - closed below, whatever happens
+
+    def keep(i: int, r: object) -> None:
+        got[i] = _as_result(r)
+        runs_log.write(json.dumps({"run": i, "params": variants[i][0], **got[i]}, default=str) + "\n")
+        runs_log.flush()
+
     try:
         with Campaign(args.cluster, max(0, args.workers), label=label) as camp:
-            print(f"sil sweep: {len(variants)} runs on {camp.where}", flush=True)
+            print(f"sil sweep: {len(variants)} runs on {camp.where}; each run's result in {out / 'runs.jsonl'} "
+                  "as it comes in", flush=True)
             raw_results = camp.map(run_variant, [sc for _, sc in variants],
-                                   keys=[f"run{i}" for i in range(len(variants))])
+                                   keys=[f"run{i}" for i in range(len(variants))], on_result=keep)
             rescheduled = camp.rescheduled
     except KeyboardInterrupt:
-        print("sil sweep: interrupted: the campaign's runs cancelled, its local workers stopped", file=sys.stderr)
+        runs_log.close()
+        msg = "sil sweep: interrupted: the campaign's runs cancelled, its local workers stopped"
+        if got:
+            ids = sorted(got)
+            write_outcome(out, [variants[i] for i in ids], [got[i] for i in ids], {},
+                          f"{label} (stopped: {len(ids)} of {len(variants)} runs)", run_ids=ids, planned=len(variants))
+            msg += f"; the {len(ids)} of {len(variants)} runs that finished are in {out} (summary.json: stopped)"
+        print(msg, file=sys.stderr)
         return 1
     except (OSError, TimeoutError) as exc:
+        runs_log.close()
         print(unreachable("sil sweep", args.cluster, exc), file=sys.stderr)
         return 2
-    results = [r if not isinstance(r, BaseException) else
-               {"metrics": {}, "passed": False, "checks": [], "error": f"{type(r).__name__}: {r}"} for r in raw_results]
+    runs_log.close()
+    results = [_as_result(r) for r in raw_results]
     summary = write_outcome(out, variants, results, rescheduled, label)
     fr = summary["failure_rates"]["all checks"]
     n_ok = len(results) - fr["failed"]

@@ -170,6 +170,38 @@ def test_ctrl_c_cancels_the_campaign_and_leaves_no_process(tmp_path):
     assert not alive, [k.cmdline() for k in alive]
 
 
+def test_a_stopped_campaign_keeps_the_runs_it_finished(tmp_path):
+    """Each run's result goes to runs.jsonl as it comes in; Ctrl-C then writes the outcome of the
+    finished runs, saying it stopped (a 1000-run Monte Carlo stopped at run 800 wrote nothing)."""
+    out = tmp_path / "part"
+    # one short run (20 s simulated) and two long ones (1500 s) that the interrupt finds flying
+    p = subprocess.Popen([sys.executable, "-m", "sil", "sweep", SCENARIO, "--grid", "duration_s=20,1500,1501",
+                          "--out", str(out)], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                         cwd=tmp_path)
+    try:
+        line = p.stdout.readline()
+        assert "runs.jsonl" in line, (line, p.communicate())
+        runs = out / "runs.jsonl"
+        while not runs.exists() or not runs.read_text().endswith("\n"):
+            assert p.poll() is None, p.communicate()
+            time.sleep(0.05)
+        p.send_signal(signal.SIGINT)
+        _, err = p.communicate(timeout=120)
+    finally:
+        if p.poll() is None:
+            p.kill()
+            p.communicate()
+    assert p.returncode == 1, err
+    assert "the 1 of 3 runs that finished are in" in err, err
+    first = json.loads(runs.read_text().splitlines()[0])
+    assert first["run"] == 0 and first["params"] == {"duration_s": 20} and first["metrics"], first
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["stopped"] == {"runs_done": 1, "runs_planned": 3}
+    assert summary["runs"] == 1
+    table = (out / "sweep.csv").read_text().splitlines()
+    assert len(table) == 2 and table[1].startswith("0,20,"), table
+
+
 @pytest.mark.parametrize("cmd", ["sweep", "regress"])
 def test_a_scheduler_that_does_not_answer_is_a_clear_error(tmp_path, cmd):
     """--cluster at a loopback port nobody serves: exit 2, the address and how to start one (after
