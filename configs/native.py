@@ -97,6 +97,11 @@ def why_not() -> str:
     return str(_state["why"])
 
 
+def describe() -> str:
+    """One line for a benchmark's output: which build ran and, for the sources, why."""
+    return "native (mypyc, make native)" if active() else f"Python sources ({why_not()})"
+
+
 def enable(package: str, path: list[str]) -> None:
     """Put ``package``'s compiled folder first on its ``__path__`` (the list passed) if the build is
     valid, and the build's root, where its shared library lies, last on ``sys.path``."""

@@ -62,7 +62,7 @@ def cmd_bench(args: argparse.Namespace) -> int:
     if args.json:
         print(json.dumps(res))
         return 0
-    print("build: " + ("native (mypyc, make native)" if nat.active() else f"Python sources ({nat.why_not()})"))
+    print(f"build: {nat.describe()}")
     s = res["plant_step_us"]
     print(f"plant step (dt {res['dt_us']} us): median {s['median']:.1f} us, p99 {s['p99']:.1f} us")
     print(f"cost of one simulated second: {res['ms_per_sim_s']:.3f} ms "

@@ -14,8 +14,10 @@ def build() -> dict:
     return {"native": nat.active(), "why_not": nat.why_not()}
 
 
-def _say_build(b: dict) -> None:
-    print("build: " + ("native (mypyc, make native)" if b["native"] else f"Python sources ({b['why_not']})"))
+def _say_build() -> None:
+    import configs.native as nat
+
+    print(f"build: {nat.describe()}")
 
 
 def cmd_bench(args: argparse.Namespace) -> int:
@@ -35,7 +37,7 @@ def cmd_bench(args: argparse.Namespace) -> int:
         if args.json:
             print(json.dumps(res))
             return 0
-        _say_build(b)
+        _say_build()
         p, lp, r = res["plant_step_us"], res["loop_rt_factor"], res["ratios"]
         print(f"beside {res['peer']}, {res['rounds']} rounds alternated, medians:")
         print(f"  plant step: ours {p['ours']:.1f} us, peer {p['peer']:.1f} us: ours costs "
@@ -59,7 +61,7 @@ def cmd_bench(args: argparse.Namespace) -> int:
         if args.json:
             print(json.dumps(res))
             return 0
-        _say_build(b)
+        _say_build()
         print(f"bus round trip over {args.bus} (two processes): median {res['bus_rtt_us']['median']:.0f} us, "
               f"p99 {res['bus_rtt_us']['p99']:.0f} us")
         print(f"closed loop, {args.sim_s:.0f} s simulated, plant and autopilot in lockstep over {args.bus}: "
@@ -70,7 +72,7 @@ def cmd_bench(args: argparse.Namespace) -> int:
     if args.json:
         print(json.dumps(res))
         return 0
-    _say_build(b)
+    _say_build()
     tick = res["tick_us"]
     print(f"autopilot tick, every task due: median {tick['median']:.1f} us, p99 {tick['p99']:.1f} us")
     print("  its tasks, avg/p99 (us): " + ", ".join(f"{k} {v['avg']:.1f}/{v['p99']:.1f}"
