@@ -266,35 +266,33 @@ def main(argv: list[str] | None = None) -> int:
     # each run's result on disk as it comes in (runs.jsonl, a line a run, flushed): a campaign
     # stopped, killed or lost keeps what it flew; Ctrl-C also writes the outcome of those runs
     got: dict[int, dict] = {}
-    runs_log = open(out / "runs.jsonl", "w", encoding="utf-8")  # noqa: SIM115 - closed below, whatever happens
+    with open(out / "runs.jsonl", "w", encoding="utf-8") as runs_log:
 
-    def keep(i: int, r: object) -> None:
-        got[i] = _as_result(r)
-        runs_log.write(json.dumps({"run": i, "params": variants[i][0], **got[i]}, default=str) + "\n")
-        runs_log.flush()
+        def keep(i: int, r: object) -> None:
+            got[i] = _as_result(r)
+            runs_log.write(json.dumps({"run": i, "params": variants[i][0], **got[i]}, default=str) + "\n")
+            runs_log.flush()
 
-    try:
-        with Campaign(args.cluster, max(0, args.workers), label=label) as camp:
-            print(f"sil sweep: {len(variants)} runs on {camp.where}; each run's result in {out / 'runs.jsonl'} "
-                  "as it comes in", flush=True)
-            raw_results = camp.map(run_variant, [sc for _, sc in variants],
-                                   keys=[f"run{i}" for i in range(len(variants))], on_result=keep)
-            rescheduled = camp.rescheduled
-    except KeyboardInterrupt:
-        runs_log.close()
-        msg = "sil sweep: interrupted: the campaign's runs cancelled, its local workers stopped"
-        if got:
-            ids = sorted(got)
-            write_outcome(out, [variants[i] for i in ids], [got[i] for i in ids], {},
-                          f"{label} (stopped: {len(ids)} of {len(variants)} runs)", run_ids=ids, planned=len(variants))
-            msg += f"; the {len(ids)} of {len(variants)} runs that finished are in {out} (summary.json: stopped)"
-        print(msg, file=sys.stderr)
-        return 1
-    except (OSError, TimeoutError) as exc:
-        runs_log.close()
-        print(unreachable("sil sweep", args.cluster, exc), file=sys.stderr)
-        return 2
-    runs_log.close()
+        try:
+            with Campaign(args.cluster, max(0, args.workers), label=label) as camp:
+                print(f"sil sweep: {len(variants)} runs on {camp.where}; each run's result in "
+                      f"{out / 'runs.jsonl'} as it comes in", flush=True)
+                raw_results = camp.map(run_variant, [sc for _, sc in variants],
+                                       keys=[f"run{i}" for i in range(len(variants))], on_result=keep)
+                rescheduled = camp.rescheduled
+        except KeyboardInterrupt:
+            msg = "sil sweep: interrupted: the campaign's runs cancelled, its local workers stopped"
+            if got:
+                ids = sorted(got)
+                write_outcome(out, [variants[i] for i in ids], [got[i] for i in ids], {},
+                              f"{label} (stopped: {len(ids)} of {len(variants)} runs)", run_ids=ids,
+                              planned=len(variants))
+                msg += f"; the {len(ids)} of {len(variants)} runs that finished are in {out} (summary.json: stopped)"
+            print(msg, file=sys.stderr)
+            return 1
+        except (OSError, TimeoutError) as exc:
+            print(unreachable("sil sweep", args.cluster, exc), file=sys.stderr)
+            return 2
     results = [_as_result(r) for r in raw_results]
     summary = write_outcome(out, variants, results, rescheduled, label)
     fr = summary["failure_rates"]["all checks"]
