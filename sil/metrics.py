@@ -28,6 +28,15 @@ THRUST_ZERO_N = 0.5       # thrust at or below this is "no thrust"
 VBS_LIMIT_BAND_KG = 0.5   # a tank within this of its mass limit is "at the limit"
 FAULT_EVENTS = ("leak", "sensor_fault", "pump_failure", "air_leak", "inject", "altimeter_range")
 SPEED_MODES = ("depth", "altitude", "manual", "mission")
+# the metrics a run's wall clock decides (its machine's load), not its flight; with the task_*
+# times, what two runs of one lockstep scenario may differ in (sil sweep --verify, sil regress)
+WALL_CLOCK = ("overruns", "slips", "skips", "late_ticks", "plant_stalls", "rt_factor", "host_steal_pct")
+
+
+def flight_metrics(metrics: dict) -> dict:
+    """``metrics`` without those the wall clock decides (WALL_CLOCK and the task_* times)."""
+    return {k: v for k, v in metrics.items() if k not in WALL_CLOCK and not k.startswith("task_")}
+
 
 # Every metric a vehicle run can have (families below); tank_bench runs have their own (TANK_BENCH).
 VEHICLE = (

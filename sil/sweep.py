@@ -10,14 +10,22 @@ scenario's checks passed.
 * ``--monte-carlo N --seed S``: N seeded draws of sensor noise (depth, attitude, rates, velocity,
   altitude), a water current, a mass error and a buoyancy error at trim, and +-10 % on the plane
   and VBS gains.
+* ``--resume``: a campaign stopped or killed part-way goes on where it stopped: the runs that
+  ``runs.jsonl`` in ``--out`` holds for this campaign's variants (the same drawn or listed values,
+  the same whole scenario) are kept, the rest are flown. ``--verify K`` flies K of the kept runs
+  again and stops unless every metric but the wall clock's comes out the same (lockstep is
+  deterministic, so the kept runs are what this code flies).
 """
 
 from __future__ import annotations
 
 import argparse
+import hashlib
 import itertools
 import json
 import math
+import os
+import subprocess
 import sys
 from pathlib import Path
 
@@ -184,6 +192,60 @@ def write_outcome(out: Path, variants: list[tuple[dict, dict]], results: list[di
     return summary
 
 
+def variant_digest(sc: dict) -> str:
+    """The whole scenario a run flies, hashed: a kept run is resumed only for the same one."""
+    return hashlib.sha256(json.dumps(sc, sort_keys=True, default=str).encode()).hexdigest()[:16]
+
+
+def code_version() -> str:
+    """The checkout's commit (``-dirty`` with uncommitted changes), recorded beside each run; "" outside git."""
+    root = Path(__file__).resolve().parent.parent
+    try:
+        head = subprocess.run(["git", "-C", str(root), "rev-parse", "--short=10", "HEAD"], capture_output=True,
+                              text=True, timeout=10, check=True).stdout.strip()
+        dirty = subprocess.run(["git", "-C", str(root), "status", "--porcelain", "--untracked-files=no"],
+                               capture_output=True, text=True, timeout=10, check=True).stdout.strip()
+    except (OSError, subprocess.SubprocessError):
+        return ""
+    return head + ("-dirty" if dirty else "")
+
+
+def resumable(path: Path, variants: list[tuple[dict, dict]],
+              digests: list[str]) -> tuple[dict[int, dict], dict[int, str], dict[str, int]]:
+    """The results ``path`` (a campaign's runs.jsonl) holds for these variants (``digests``: each
+    one's ``variant_digest``), by run number; the commit that flew each ("" where unrecorded); and
+    what was left out: lines cut short (the campaign killed while writing), runs of other variants
+    (other values, another scenario, another campaign), runs that raised (flown again)."""
+    kept: dict[int, dict] = {}
+    flown_by: dict[int, str] = {}
+    left = {"unreadable": 0, "other_variant": 0, "errors": 0, "no_scenario_digest": 0}
+    if not path.exists():
+        return kept, flown_by, left
+    with open(path, encoding="utf-8") as fh:
+        for line in fh:
+            try:
+                rec = json.loads(line)
+                i = int(rec["run"])
+                params = rec["params"]
+            except (ValueError, KeyError, TypeError):
+                left["unreadable"] += 1
+                continue
+            if not 0 <= i < len(variants) or params != json.loads(json.dumps(variants[i][0], default=str)):
+                left["other_variant"] += 1
+                continue
+            if "variant" in rec and rec["variant"] != digests[i]:
+                left["other_variant"] += 1
+                continue
+            if "error" in rec:
+                left["errors"] += 1
+                continue
+            if "variant" not in rec:
+                left["no_scenario_digest"] += 1   # kept on its values alone (written before the digest was)
+            kept[i] = {k: v for k, v in rec.items() if k not in ("run", "params", "variant", "code")}
+            flown_by[i] = rec.get("code", "")
+    return kept, flown_by, left
+
+
 def _as_result(r: object) -> dict:
     """A run's result as the outcome tables it: a variant that raised is a failed run with its error."""
     if isinstance(r, BaseException):
@@ -206,6 +268,12 @@ def main(argv: list[str] | None = None) -> int:
                     help="a running Dask scheduler, e.g. tcp://10.0.0.5:8786 (default: $AUV_DASK_SCHEDULER, else a "
                          "local cluster of --workers processes)")
     ap.add_argument("--out", default="out/sweep")
+    ap.add_argument("--resume", action="store_true",
+                    help="keep the runs OUT/runs.jsonl holds for these variants (a campaign stopped part-way) "
+                         "and fly only the rest")
+    ap.add_argument("--verify", type=int, default=0, metavar="K",
+                    help="with --resume: fly K of the kept runs again, spread over them, and stop (exit 1) "
+                         "unless every metric but the wall clock's is the same")
     ap.add_argument("--map", metavar="X,Y[,PANEL]",
                     help="draw envelope.png: grid keys (or their last part) as axes and panels, per cell the "
                          "minimum seabed clearance and the altitude RMS")
@@ -238,7 +306,7 @@ def main(argv: list[str] | None = None) -> int:
             variants = [_draw(rng, base, base_ap) for _ in range(args.monte_carlo)]
         from autopilot.core import load_config as load_ap
         from plant_sim.plant import load_plant_config
-        from sil.metrics import check_names
+        from sil.metrics import check_names, flight_metrics
 
         map_keys = None
         if args.map:
@@ -263,22 +331,56 @@ def main(argv: list[str] | None = None) -> int:
     from sil.campaign import Campaign, unreachable
 
     label = f"sil sweep {Path(args.scenario).stem}"
-    # each run's result on disk as it comes in (runs.jsonl, a line a run, flushed): a campaign
-    # stopped, killed or lost keeps what it flew; Ctrl-C also writes the outcome of those runs
+    code = code_version()
+    runs_path = out / "runs.jsonl"
+    digests = [variant_digest(sc) for _, sc in variants]
     got: dict[int, dict] = {}
-    with open(out / "runs.jsonl", "w", encoding="utf-8") as runs_log:
+    flown_by: dict[int, str] = {}                 # the commit that flew each run ("": unrecorded)
+    if args.resume:
+        got, flown_by, left = resumable(runs_path, variants, digests)
+        why = ", ".join(f"{n} {k.replace('_', ' ')}" for k, n in left.items() if n and k != "no_scenario_digest")
+        print(f"sil sweep: --resume: {len(got)} of {len(variants)} runs kept from {runs_path}"
+              + (f" ({left['no_scenario_digest']} on their values alone: their lines carry no scenario digest)"
+                 if left["no_scenario_digest"] else "") + (f"; left out: {why}" if why else ""), flush=True)
+    todo = [i for i in range(len(variants)) if i not in got]
+    # --verify: kept runs flown again, spread evenly over them
+    kept_ids = sorted(got)
+    k = min(max(0, args.verify), len(kept_ids))
+    check_ids = [kept_ids[(j * len(kept_ids)) // k] for j in range(k)] if k else []
+    # each run's result on disk as it comes in (runs.jsonl, a line a run, flushed): a campaign
+    # stopped, killed or lost keeps what it flew; Ctrl-C also writes the outcome of those runs. A
+    # resumed campaign's file is written anew (atomically) with the runs it keeps, then appended to
+    tmp = runs_path.with_name(runs_path.name + ".tmp")
 
-        def keep(i: int, r: object) -> None:
-            got[i] = _as_result(r)
-            runs_log.write(json.dumps({"run": i, "params": variants[i][0], **got[i]}, default=str) + "\n")
+    def line(i: int) -> str:
+        return json.dumps({"run": i, "params": variants[i][0], "variant": digests[i], "code": flown_by[i], **got[i]},
+                          default=str) + "\n"
+
+    with open(tmp, "w", encoding="utf-8") as fh:
+        fh.writelines(line(i) for i in kept_ids)
+    os.replace(tmp, runs_path)
+    again: dict[int, dict] = {}
+    # the kept runs flown again first: a campaign whose kept runs this code would not fly so stops early
+    jobs = [("verify", i) for i in check_ids] + [("run", i) for i in todo]
+    with open(runs_path, "a", encoding="utf-8") as runs_log:
+
+        def keep(j: int, r: object) -> None:
+            kind, i = jobs[j]
+            if kind == "verify":
+                again[i] = _as_result(r)
+                return
+            got[i], flown_by[i] = _as_result(r), code
+            runs_log.write(line(i))
             runs_log.flush()
 
+        rescheduled: dict[str, int] = {}
         try:
-            with Campaign(args.cluster, max(0, args.workers), label=label) as camp:
-                print(f"sil sweep: {len(variants)} runs on {camp.where}; each run's result in "
-                      f"{out / 'runs.jsonl'} as it comes in", flush=True)
-                raw_results = camp.map(run_variant, [sc for _, sc in variants],
-                                       keys=[f"run{i}" for i in range(len(variants))], on_result=keep)
+            with Campaign(args.cluster, max(0, args.workers) if jobs else 0, label=label) as camp:
+                print(f"sil sweep: {len(todo)} runs" + (f" (and {len(check_ids)} kept ones again, --verify)"
+                                                        if check_ids else "")
+                      + f" on {camp.where}; each run's result in {runs_path} as it comes in", flush=True)
+                camp.map(run_variant, [variants[i][1] for _, i in jobs],
+                         keys=[f"{kind}{i}" for kind, i in jobs], on_result=keep)
                 rescheduled = camp.rescheduled
         except KeyboardInterrupt:
             msg = "sil sweep: interrupted: the campaign's runs cancelled, its local workers stopped"
@@ -287,14 +389,38 @@ def main(argv: list[str] | None = None) -> int:
                 write_outcome(out, [variants[i] for i in ids], [got[i] for i in ids], {},
                               f"{label} (stopped: {len(ids)} of {len(variants)} runs)", run_ids=ids,
                               planned=len(variants))
-                msg += f"; the {len(ids)} of {len(variants)} runs that finished are in {out} (summary.json: stopped)"
+                msg += (f"; the {len(ids)} of {len(variants)} runs that finished are in {out} (summary.json: "
+                        f"stopped; --resume goes on from them)")
             print(msg, file=sys.stderr)
             return 1
         except (OSError, TimeoutError) as exc:
             print(unreachable("sil sweep", args.cluster, exc), file=sys.stderr)
             return 2
-    results = [_as_result(r) for r in raw_results]
+    if check_ids:
+        bad = {}
+        for i in check_ids:
+            a, b = flight_metrics(got[i]["metrics"]), flight_metrics(again[i].get("metrics", {}))
+            differ = sorted(m for m in set(a) | set(b) if a.get(m) != b.get(m))
+            if differ or "error" in again[i]:
+                bad[i] = differ or [again[i]["error"]]
+        if bad:
+            for i, d in bad.items():
+                print(f"sil sweep: --verify: run {i} (kept, flown by {flown_by[i] or 'unrecorded code'}) "
+                      f"came out otherwise now: {', '.join(map(str, d[:6]))}", file=sys.stderr)
+            print(f"sil sweep: --verify: {len(bad)} of {len(check_ids)} kept runs differ from this code's: the kept "
+                  f"runs are not what it flies; start the campaign afresh (without --resume)", file=sys.stderr)
+            return 1
+        print(f"sil sweep: --verify: {len(check_ids)} kept runs flown again, every metric but the wall clock's "
+              f"the same", flush=True)
+    results = [got[i] for i in range(len(variants))]
     summary = write_outcome(out, variants, results, rescheduled, label)
+    by_code: dict[str, int] = {}
+    for c in flown_by.values():
+        by_code[c or "unrecorded"] = by_code.get(c or "unrecorded", 0) + 1
+    summary["flown_by"] = by_code                 # the code each run was flown by (its commit): runs
+    if check_ids:
+        summary["verified"] = {"runs": check_ids, "same": True}
+    (out / "summary.json").write_text(json.dumps(summary, indent=1, default=str))
     fr = summary["failure_rates"]["all checks"]
     n_ok = len(results) - fr["failed"]
     print(f"{len(results)} runs: {n_ok} passed their checks, {fr['failed']} failed (failure rate "

@@ -7,25 +7,37 @@ Every wait is on a condition (a file, the scheduler's state, a process's end), n
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import signal
 import subprocess
 import sys
 import time
+from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
 
 import configs
+from sil.metrics import flight_metrics
 
 pytestmark = pytest.mark.slow          # Dask clusters and closed-loop runs
 distributed = pytest.importorskip("distributed")
 
 SCENARIO = str(configs.path("scenarios/fig3.8_depth.yaml"))
 GRID = ["--grid", "autopilot.depth.kp_deg_per_m=3,4,5,6"]
-# figures of the host's timing (CPU time, wall time), not of the flight
-TIMING = ("overruns", "slips", "skips", "late_ticks", "plant_stalls", "rt_factor")
+
+
+@contextlib.contextmanager
+def reaped(p: subprocess.Popen) -> Iterator[subprocess.Popen]:
+    """``p``, killed and reaped on the way out if it is still running (a failed assertion)."""
+    try:
+        yield p
+    finally:
+        if p.poll() is None:
+            p.kill()
+            p.communicate()
 
 
 def sweep(tmp_path: Path, name: str, *extra: str, timeout: float = 900) -> subprocess.CompletedProcess:
@@ -34,18 +46,23 @@ def sweep(tmp_path: Path, name: str, *extra: str, timeout: float = 900) -> subpr
 
 
 def flight(tmp_path: Path, name: str) -> list[dict]:
+    """Each run's values and its metrics but the host's timing (CPU time, wall time)."""
     runs = json.loads((tmp_path / name / "sweep.json").read_text())
-    return [{"params": r["params"], **{k: v for k, v in r["metrics"].items()
-                                       if not k.startswith("task_") and k not in TIMING}} for r in runs]
+    return [{"params": r["params"], **flight_metrics(r["metrics"])} for r in runs]
 
 
 @pytest.fixture(scope="module")
-def reference(tmp_path_factory):
+def reference_dir(tmp_path_factory):
     """The campaign run one variant after another in this process (--workers 0, no Dask)."""
     tmp = tmp_path_factory.mktemp("ref")
     r = sweep(tmp, "ref", "--workers", "0")
     assert r.returncode == 0, r.stderr
-    return flight(tmp, "ref")
+    return tmp
+
+
+@pytest.fixture(scope="module")
+def reference(reference_dir):
+    return flight(reference_dir, "ref")
 
 
 def test_local_cluster_gives_the_in_process_results_to_the_bit(tmp_path, reference):
@@ -127,9 +144,9 @@ def test_a_killed_worker_has_its_runs_run_again_elsewhere(tmp_path, reference, c
     with cluster.client() as c:
         c.wait_for_workers(1)
     env = dict(os.environ, AUV_DASK_SCHEDULER=cluster.address)          # the scheduler by the environment
-    p = subprocess.Popen([sys.executable, "-m", "sil", "sweep", SCENARIO, *GRID, "--out", str(tmp_path / "kill")],
-                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=tmp_path, env=env)
-    try:
+    with reaped(subprocess.Popen([sys.executable, "-m", "sil", "sweep", SCENARIO, *GRID, "--out",
+                                  str(tmp_path / "kill")], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                                 cwd=tmp_path, env=env)) as p:
         with cluster.client() as c:
             # the victim is flying a run: then it dies, and a second worker joins to take its runs
             while not any(c.processing().values()):
@@ -139,10 +156,6 @@ def test_a_killed_worker_has_its_runs_run_again_elsewhere(tmp_path, reference, c
             victim.wait()
             cluster.worker("rescuer")
         out, err = p.communicate(timeout=900)
-    finally:
-        if p.poll() is None:
-            p.kill()
-            p.communicate()
     assert p.returncode == 0, err
     summary = json.loads((tmp_path / "kill" / "summary.json").read_text())
     assert summary["rescheduled"], (out, summary)            # at least the run under way was run again
@@ -175,10 +188,9 @@ def test_a_stopped_campaign_keeps_the_runs_it_finished(tmp_path):
     finished runs, saying it stopped (a 1000-run Monte Carlo stopped at run 800 wrote nothing)."""
     out = tmp_path / "part"
     # one short run (20 s simulated) and two long ones (1500 s) that the interrupt finds flying
-    p = subprocess.Popen([sys.executable, "-m", "sil", "sweep", SCENARIO, "--grid", "duration_s=20,1500,1501",
-                          "--out", str(out)], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                         cwd=tmp_path)
-    try:
+    with reaped(subprocess.Popen([sys.executable, "-m", "sil", "sweep", SCENARIO, "--grid", "duration_s=20,1500,1501",
+                                  "--out", str(out)], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                                 cwd=tmp_path)) as p:
         line = p.stdout.readline()
         assert "runs.jsonl" in line, (line, p.communicate())
         runs = out / "runs.jsonl"
@@ -187,10 +199,6 @@ def test_a_stopped_campaign_keeps_the_runs_it_finished(tmp_path):
             time.sleep(0.05)
         p.send_signal(signal.SIGINT)
         _, err = p.communicate(timeout=120)
-    finally:
-        if p.poll() is None:
-            p.kill()
-            p.communicate()
     assert p.returncode == 1, err
     assert "the 1 of 3 runs that finished are in" in err, err
     first = json.loads(runs.read_text().splitlines()[0])
@@ -200,6 +208,39 @@ def test_a_stopped_campaign_keeps_the_runs_it_finished(tmp_path):
     assert summary["runs"] == 1
     table = (out / "sweep.csv").read_text().splitlines()
     assert len(table) == 2 and table[1].startswith("0,20,"), table
+
+
+def test_a_resumed_campaign_flies_only_the_rest_and_gives_the_whole_result(tmp_path, reference_dir, reference):
+    """--resume keeps the runs runs.jsonl holds for the campaign's variants (a line cut short by a
+    kill, a run of another variant are left out, and said), flies the rest; --verify flies kept
+    ones again and compares: the outcome is the campaign's as if it had never stopped."""
+    lines = (reference_dir / "ref" / "runs.jsonl").read_text().splitlines()
+    by_run = {json.loads(x)["run"]: x for x in lines}
+    other = json.loads(by_run[3])
+    other["params"] = {"autopilot.depth.kp_deg_per_m": 7}          # not a variant of this campaign
+    out = tmp_path / "res"
+    out.mkdir()
+    (out / "runs.jsonl").write_text(by_run[0] + "\n" + by_run[2] + "\n" + json.dumps(other) + "\n"
+                                    + by_run[1][: len(by_run[1]) // 2])   # killed while writing run 1
+    r = sweep(tmp_path, "res", "--workers", "0", "--resume", "--verify", "1")
+    assert r.returncode == 0, r.stderr
+    assert "2 of 4 runs kept" in r.stdout and "1 unreadable, 1 other variant" in r.stdout, r.stdout
+    assert "2 runs (and 1 kept ones again, --verify)" in r.stdout, r.stdout
+    assert "--verify: 1 kept runs flown again, every metric but the wall clock's the same" in r.stdout, r.stdout
+    assert flight(tmp_path, "res") == reference
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["runs"] == 4 and "stopped" not in summary and summary["verified"]["same"]
+    assert sum(summary["flown_by"].values()) == 4
+    assert sorted(json.loads(x)["run"] for x in (out / "runs.jsonl").read_text().splitlines()) == [0, 1, 2, 3]
+    # a kept run that this code would not fly so: --verify refuses the campaign
+    forged = json.loads(by_run[2])
+    forged["metrics"]["depth_final_m"] += 1.0
+    bad = tmp_path / "bad"
+    bad.mkdir()
+    (bad / "runs.jsonl").write_text(json.dumps(forged) + "\n")
+    r = sweep(tmp_path, "bad", "--workers", "0", "--resume", "--verify", "1")
+    assert r.returncode == 1, (r.stdout, r.stderr)
+    assert "run 2 (kept" in r.stderr and "depth_final_m" in r.stderr, r.stderr
 
 
 @pytest.mark.parametrize("cmd", ["sweep", "regress"])
