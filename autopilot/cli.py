@@ -8,10 +8,12 @@ import math
 import os
 import signal
 import sys
+import time
 from typing import TYPE_CHECKING, Protocol
 
 from configs import ConfigError
 from configs.wire import BusSpecError
+from configs.wire.spec import add_spin_argument, check_lockstep_arguments
 
 if TYPE_CHECKING:
     from autopilot.core import Autopilot
@@ -105,6 +107,7 @@ def cmd_run(args: argparse.Namespace, driver: RunDriver | None = None) -> int:
     from configs.wire import CanPort, Contract, open_bus
     from configs.wire.ports import LOCKSTEP_SPIN_S
 
+    check_lockstep_arguments(args)
     over = dict(driver.overrides) if driver is not None else {}
     if args.vbs:
         over = configs_merge(over, {"vbs": {"strategy": args.vbs}})
@@ -138,7 +141,7 @@ def cmd_run(args: argparse.Namespace, driver: RunDriver | None = None) -> int:
     bus = open_bus(args.bus)
     port = CanPort(bus, list(contract.by_id))
     if not args.realtime:
-        port.spin_s = LOCKSTEP_SPIN_S
+        port.spin_s = LOCKSTEP_SPIN_S if args.spin_us is None else args.spin_us * 1e-6
     ap = Autopilot(cfg, port, contract, lockstep=not args.realtime)
     ap.end_with_plant = args.end_with_plant
     if endpoint != "none":
@@ -170,9 +173,15 @@ def cmd_run(args: argparse.Namespace, driver: RunDriver | None = None) -> int:
     try:
         if not args.realtime:
             # first exchange: learn the state, then apply the command-line mode
-            if not ap.lockstep_once(args.timeout):
-                print(f"autopilot: no PLANT_TIME on {args.bus} within {args.timeout:.1f} s", file=sys.stderr)
-                return 3
+            # a second at a time, so that a stop during the plant's start-up is heard
+            t_end = time.monotonic() + args.start_timeout
+            while not ap.lockstep_once(min(1.0, max(0.0, t_end - time.monotonic()))):
+                if stop["flag"]:
+                    return 0
+                if time.monotonic() >= t_end:
+                    print(f"autopilot: no PLANT_TIME on {args.bus} within {args.start_timeout:.1f} s",
+                          file=sys.stderr)
+                    return 3
             if driver is not None:
                 driver.start(ap, lockstep=True)
             else:
@@ -194,10 +203,10 @@ def cmd_run(args: argparse.Namespace, driver: RunDriver | None = None) -> int:
         else:
             # as in lockstep, the mode is set once the vehicle's state is known: a set point taken
             # from sensors that have not spoken yet (depth 0) would be flown for real
-            if not ap.wait_for_plant(args.timeout, stop=lambda: stop["flag"]):
+            if not ap.wait_for_plant(args.start_timeout, stop=lambda: stop["flag"]):
                 if stop["flag"]:
                     return 0
-                print(f"autopilot: no plant data on {args.bus} within {args.timeout:.1f} s", file=sys.stderr)
+                print(f"autopilot: no plant data on {args.bus} within {args.start_timeout:.1f} s", file=sys.stderr)
                 return 3
             if driver is not None:
                 driver.start(ap, lockstep=False)
@@ -297,6 +306,10 @@ def add_run_arguments(r: argparse.ArgumentParser) -> None:
     r.add_argument("--steps", type=int, default=None, help="stop after this many lockstep exchanges")
     r.add_argument("--duration", type=float, default=None, help="real time: stop after this many seconds")
     r.add_argument("--timeout", type=float, default=5.0, help="lockstep: give up after this long without the plant")
+    add_spin_argument(r)
+    r.add_argument("--start-timeout", type=float, default=60.0,
+                   help="seconds to wait for the plant's first frames (its start-up; the plant failsafe "
+                        "is not armed before them)")
     r.add_argument("--end-with-plant", action="store_true",
                    help="SIL harness only: end the run (exit 0) when the plant says it stopped; without it, "
                         "as on a vehicle, that is a lost plant (the plant failsafe)")

@@ -5,12 +5,13 @@ record; FMT (type 128) describes every message, FMTU gives each field's unit and
 ids of the UNIT and MULT records, as ArduPilot's AP_Logger writes them. pymavlink's ``DFReader``,
 ``mavlogdump.py`` and MAVExplorer read the file with no code of ours.
 
-Embedded rules: ``write`` packs a record into a preallocated ring (``struct.Struct.pack_into`` on a
-per-message scratch buffer, then a copy into the ring); it never blocks and allocates nothing that
-outlives the call. A writer thread drains the ring to the file (``os.write`` releases the GIL). When
-the ring is full the record is dropped and counted (``dropped``): control is never delayed by the
-disk. A log cut off by a kill or a power loss reads back up to its last complete record: records
-are whole in the ring, and the file only ever receives whole records.
+Embedded rules: ``write`` packs a record into a preallocated ring (``struct.Struct.pack_into`` in
+place, or on a per-message scratch buffer copied in two pieces where the ring wraps); it never
+blocks and allocates nothing that outlives the call. A writer thread drains the ring to the file
+(``os.write`` releases the GIL). When the ring is full the record is dropped and counted
+(``dropped``): control is never delayed by the disk. A log cut off by a kill or a power loss reads
+back up to its last complete record: records are whole in the ring, and the file only ever
+receives whole records.
 """
 
 from __future__ import annotations
@@ -37,7 +38,7 @@ MULTS = {"-": 0.0, "?": 1.0, "0": 1.0, "F": 1e-6, "C": 1e-2, "B": 1e-2, "A": 1e-
 class Message:
     """One message type: its id, name, DataFlash format, columns, units and multipliers."""
 
-    __slots__ = ("type", "name", "fmt", "columns", "units", "mults", "struct", "length", "scratch")
+    __slots__ = ("type", "name", "fmt", "columns", "units", "mults", "struct", "pack_into", "length", "scratch")
 
     def __init__(self, mtype: int, name: str, fmt: str, columns: str, units: str, mults: str) -> None:
         if len(name) > 4 or len(fmt) > 16 or len(columns) > 64:
@@ -49,6 +50,7 @@ class Message:
         self.type, self.name, self.fmt, self.columns = mtype, name, fmt, columns
         self.units, self.mults = units, mults
         self.struct = struct.Struct("<BBB" + "".join(STRUCT[c] for c in fmt))
+        self.pack_into = self.struct.pack_into        # looked up once, not at each record
         self.length = self.struct.size
         self.scratch = bytearray(self.length)
 
@@ -81,6 +83,7 @@ class LogWriter:
         self.file_bytes = array("q", [0])          # bytes in the present file
         self.rotations = 0
         self._fmt = Message(FMT_TYPE, "FMT", "BBnNZ", "Type,Length,Name,Format,Columns", "-----", "-----")
+        self._fmtu: Message | None = None          # FMTU, once defined (the first three have theirs below)
         self._thread = threading.Thread(target=self._drain, name="dflog", daemon=True)
         f = self._fmt                                # FMT's own FMT first, as AP_Logger writes it
         self._put(f, (FMT_TYPE, f.length, b"FMT", f.fmt.encode(), f.columns.encode()))
@@ -112,7 +115,7 @@ class LogWriter:
         m = Message(self._next_type, name, fmt, columns, units, mults)
         self.messages[name] = m
         self._put(self._fmt, (m.type, m.length, name.encode(), fmt.encode(), columns.encode()))
-        if hasattr(self, "_fmtu"):
+        if self._fmtu is not None:
             self._write_fmtu(m)
         return m
 
@@ -132,6 +135,7 @@ class LogWriter:
         return True
 
     def _write_fmtu(self, m: Message) -> None:
+        assert self._fmtu is not None
         self.write(self._fmtu, 0, m.type, m.units.encode(), m.mults.encode())
 
     # ------------------------------------------------------------------ the loop's side
@@ -139,24 +143,41 @@ class LogWriter:
         """One record of ``m``; False (and counted) if the ring had no room for it."""
         return self._put(m, values)
 
+    def write_can(self, m: Message, t_us: int, frame_id: int, length: int, data: int) -> bool:
+        """A record of a CAN frame (``QIBQ``: CANR, CANT), as ``write`` would put it, without its
+        general argument list: most of a tick's records (a lockstep step's ~17 frames)."""
+        ix = self._ix
+        n = m.length
+        size = self._size
+        h = ix[0] % size
+        if ix[0] - ix[1] + n > size or size - h < n:
+            return self._put(m, (t_us, frame_id, length, data))     # full (counted), or across the end
+        try:
+            m.pack_into(self._ring, h, HEAD1, HEAD2, m.type, t_us, frame_id, length, data)
+        except struct.error as exc:
+            raise ValueError(f"log message {m.name}: {exc} (values {(t_us, frame_id, length, data)!r})") from None
+        ix[0] += n
+        self.counts[0] += 1
+        return True
+
     def _put(self, m: Message, values: Sequence[object]) -> bool:
         ix = self._ix
         n = m.length
         if ix[0] - ix[1] + n > self._size:
             self.counts[1] += 1
             return False
-        try:
-            m.struct.pack_into(m.scratch, 0, HEAD1, HEAD2, m.type, *values)
-        except struct.error as exc:
-            raise ValueError(f"log message {m.name}: {exc} (values {values!r})") from None
         h = ix[0] % self._size
         first = self._size - h
-        mv = self._mv
-        if first >= n:
-            mv[h:h + n] = m.scratch
-        else:
-            mv[h:] = m.scratch[:first]
-            mv[:n - first] = m.scratch[first:]
+        try:
+            if first >= n:                  # room up to the ring's end: packed in place
+                m.pack_into(self._ring, h, HEAD1, HEAD2, m.type, *values)
+            else:                           # across its end: packed aside, copied in two pieces
+                m.pack_into(m.scratch, 0, HEAD1, HEAD2, m.type, *values)
+                mv = self._mv
+                mv[h:] = m.scratch[:first]
+                mv[:n - first] = m.scratch[first:]
+        except struct.error as exc:
+            raise ValueError(f"log message {m.name}: {exc} (values {values!r})") from None
         ix[0] += n
         self.counts[0] += 1
         return True

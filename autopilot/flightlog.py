@@ -36,6 +36,7 @@ from __future__ import annotations
 
 import json
 import os
+import struct
 from array import array
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -48,6 +49,7 @@ if TYPE_CHECKING:
     from autopilot.core import Autopilot
 
 DEG = 180.0 / 3.141592653589793
+_U64 = struct.Struct("<Q")  # a CAN frame's 8 data bytes as CANR's and CANT's Data field
 TEXT = 64            # a Z field's bytes: CFG and CMD texts longer than this go in pieces
 
 
@@ -168,7 +170,9 @@ class FlightLog:
 
     # ------------------------------------------------------------------ the bus
     def rx(self, t_us: int, frame_id: int, data: bytes | bytearray) -> None:
-        self.w.write(self.canr, t_us, frame_id, len(data), int.from_bytes(data[:8], "little"))
+        n = len(data)
+        self.w.write_can(self.canr, t_us, frame_id, n, _U64.unpack_from(data)[0] if n == 8
+                         else int.from_bytes(data[:8], "little"))
 
     def watch(self, io: BusIO) -> None:
         """CANT from ``io``'s flushes on (``Autopilot.attach_log``)."""
@@ -181,7 +185,9 @@ class FlightLog:
             self._io.sent_since(self._tx_seen, self._cant)
 
     def _cant(self, frame_id: int, data: bytearray) -> None:
-        self.w.write(self.cant, self.t_us, frame_id, len(data), int.from_bytes(data, "little"))
+        n = len(data)
+        self.w.write_can(self.cant, self.t_us, frame_id, n, _U64.unpack_from(data)[0] if n == 8
+                         else int.from_bytes(data, "little"))
 
     def after_tick(self, ap: Autopilot) -> None:
         """After the tick's frames went out: the records of the tasks that ran, TICK."""

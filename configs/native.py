@@ -39,11 +39,13 @@ MODULES = (
     "plant_sim/actuators.py", "plant_sim/contact.py", "plant_sim/foil.py", "plant_sim/hull.py",
     "plant_sim/kinematics.py", "plant_sim/mass.py", "plant_sim/plant.py", "plant_sim/power.py",
     "plant_sim/seabed.py", "plant_sim/seawater.py", "plant_sim/sensors.py", "plant_sim/vbs.py", "plant_sim/node.py",
+    "plant_sim/record.py",
     "autopilot/busio.py", "autopilot/controllers.py", "autopilot/core.py", "autopilot/failsafe.py",
     "autopilot/guidance.py", "autopilot/modes.py", "autopilot/navigation.py", "autopilot/scheduler.py",
-    "autopilot/state.py", "autopilot/terrain.py", "autopilot/vbs.py",
+    "autopilot/state.py", "autopilot/terrain.py", "autopilot/vbs.py", "autopilot/dflog.py", "autopilot/flightlog.py",
     "autopilot/control/filters.py", "autopilot/control/pid.py", "autopilot/control/ratelimit.py",
-    "configs/wire/contract.py", "configs/wire/e2e.py", "configs/wire/link.py",
+    "configs/wire/contract.py", "configs/wire/e2e.py", "configs/wire/link.py", "configs/wire/logport.py",
+    "configs/wire/ports.py",
 )
 
 _state: dict[str, object] = {}
@@ -102,14 +104,35 @@ def describe() -> str:
     return "native (mypyc, make native)" if active() else f"Python sources ({why_not()})"
 
 
+def _load_group() -> None:
+    """Load the build's shared library (``auv_native__mypyc``, which every compiled module imports)
+    from its file into ``sys.modules``. Not by putting the build's root on ``sys.path``: its package
+    folders (``configs/``, ... without ``__init__.py``) would then be namespace packages to any
+    process that imports ``configs`` after it, ahead of the editable install's finder (a Dask worker
+    of sil regress, which inherits ``sys.path``, imported an empty ``configs``)."""
+    name = f"{GROUP}__mypyc"
+    if name in sys.modules:
+        return
+    import importlib.machinery
+    import importlib.util
+
+    for suffix in importlib.machinery.EXTENSION_SUFFIXES:
+        f = NATIVE_DIR / f"{name}{suffix}"
+        if f.is_file():
+            spec = importlib.util.spec_from_file_location(name, f)
+            assert spec is not None and spec.loader is not None
+            mod = importlib.util.module_from_spec(spec)
+            sys.modules[name] = mod
+            spec.loader.exec_module(mod)
+            return
+
+
 def enable(package: str, path: list[str]) -> None:
     """Put ``package``'s compiled folder first on its ``__path__`` (the list passed) if the build is
-    valid, and the build's root, where its shared library lies, last on ``sys.path``."""
+    valid, and load the build's shared library."""
     if not active():
         return
-    root = str(NATIVE_DIR)
-    if root not in sys.path:
-        sys.path.append(root)
+    _load_group()
     d = str(NATIVE_DIR.joinpath(*package.split(".")))
     if d not in path and os.path.isdir(d):
         path.insert(0, d)

@@ -34,14 +34,15 @@ class Actuators:
         pl = planes
         self.dt = dt
         self.section = SectionTable.from_csv(pl["section_table"])
-        self.plane_area = pl["span"] * pl["chord"]
-        self.plate_cd = pl["plate_cd"]
-        self.plane_max = pl["max_angle_deg"] * DEG
-        self.plane_rate = pl["rate_limit_deg_s"] * DEG
+        # typed as they are read (float()): the native build then keeps them unboxed
+        self.plane_area = float(pl["span"] * pl["chord"])
+        self.plate_cd = float(pl["plate_cd"])
+        self.plane_max = float(pl["max_angle_deg"] * DEG)
+        self.plane_rate = float(pl["rate_limit_deg_s"] * DEG)
         self.plane_lag = math.exp(-pl["lag_rad_s"] * dt)
-        self.hold_power = pl["hold_power"]
-        self.arm = pl["actuation_arm"]
-        fins = []
+        self.hold_power = float(pl["hold_power"])
+        self.arm = float(pl["actuation_arm"])
+        fins: list[tuple[float, float, float, float, float]] = []
         names = []
         groups = []
         for gi, grp in enumerate(pl["groups"]):
@@ -51,8 +52,8 @@ class Actuators:
                 ny, nz = -sz, cy          # a unit normal to the span axis in the y-z plane
                 if nz > 1e-9 or (abs(nz) <= 1e-9 and ny < 0.0):
                     ny, nz = -ny, -nz     # positive deflection pushes up (vertical fins: starboard)
-                rad = pl["force_radius"]
-                fins.append((grp["x"], rad * cy, rad * sz, ny, nz))
+                rad = float(pl["force_radius"])
+                fins.append((float(grp["x"]), rad * cy, rad * sz, ny, nz))
                 names.append(f"{grp['name']}_{int(round(phi_deg))}")
                 groups.append(gi)
         self.fins = tuple(fins)
@@ -67,10 +68,10 @@ class Actuators:
         self.plane_normal_force = [0.0] * n_fins  # each fin's F_Y (Eq. 2.53), kept by the dynamics
 
         th = thruster
-        self.thrust_min, self.thrust_max = th["min_thrust"], th["max_thrust"]
+        self.thrust_min, self.thrust_max = float(th["min_thrust"]), float(th["max_thrust"])
         self.thrust_lag = math.exp(-th["lag_rad_s"] * dt)
-        self.thrust_eff = th["efficiency"]
-        self.thrust_eff_rev = th["reverse_efficiency"]
+        self.thrust_eff = float(th["efficiency"])
+        self.thrust_eff_rev = float(th["reverse_efficiency"])
         self.thrust = float(thrust0)
 
     def update(self, cmd: Commands) -> None:

@@ -9,6 +9,7 @@ import sys
 
 from configs import ConfigError
 from configs.wire import BusSpecError
+from configs.wire.spec import add_spin_argument, check_lockstep_arguments
 
 
 def _fmt(v: float | None) -> str:
@@ -80,7 +81,12 @@ def cmd_node(args: argparse.Namespace) -> int:
     from configs.wire.ports import LOCKSTEP_SPIN_S
     from plant_sim.node import AutopilotLost, PlantNode
     from plant_sim.plant import Plant, PlantDiverged, load_plant_config
+    from plant_sim.record import RECORD_FORMATS
 
+    check_lockstep_arguments(args)
+    if args.record and not args.record.lower().endswith(RECORD_FORMATS):
+        raise ConfigError("command line", "--record", f"{args.record}: a record is "
+                          f"{' or '.join(RECORD_FORMATS)} (by its extension)")
     overrides = None
     source = args.overrides
     scenario = None
@@ -108,10 +114,11 @@ def cmd_node(args: argparse.Namespace) -> int:
     contract = Contract()
     port = CanPort(open_bus(args.bus), list(contract.by_id))
     if not args.realtime:
-        port.spin_s = LOCKSTEP_SPIN_S
+        port.spin_s = LOCKSTEP_SPIN_S if args.spin_us is None else args.spin_us * 1e-6
     if args.log:
         port = LoggingPort(port, args.log, lambda: plant.t_us * 1e-6)
-    node = PlantNode(plant, port, contract, sync_timeout_s=args.timeout)
+    node = PlantNode(plant, port, contract, sync_timeout_s=args.timeout,
+                     start_timeout_s=args.start_timeout)
     stop = {"flag": False}
 
     def _stop(*_: object) -> None:
@@ -194,12 +201,10 @@ def cmd_node(args: argparse.Namespace) -> int:
         if isinstance(port, LoggingPort) and port.error:
             write_errors.append(f"CAN log {port.error}, {port.unlogged} frames not logged")
         if rec is not None:
-            import numpy as np
-
-            from plant_sim.record import COLUMNS
+            from plant_sim.record import save
 
             try:
-                np.savetxt(args.record, rec.data[: rec.n], delimiter=",", header=",".join(COLUMNS), comments="")
+                save(args.record, rec.data[: rec.n])
             except OSError as exc:
                 write_errors.append(f"{args.record}: {exc.strerror or exc}")
         for w in write_errors[:1] + ([f"... and {len(write_errors) - 1} more"] if len(write_errors) > 1 else []):
@@ -244,8 +249,12 @@ def build_parser() -> argparse.ArgumentParser:
     n.add_argument("--progress", default=None, help="write 'sim_s duration_s' here every 500 steps (lockstep) "
                                                     "or every simulated second (real time)")
     n.add_argument("--timeout", type=float, default=5.0, help="lockstep: seconds to wait for the autopilot")
+    add_spin_argument(n)
+    n.add_argument("--start-timeout", type=float, default=60.0,
+                   help="lockstep: seconds to wait for the autopilot's first answer (its start-up)")
     n.add_argument("--log", default=None, help="CAN log file (.asc, .blf or .log)")
-    n.add_argument("--record", default=None, help="write the trajectory here (CSV)")
+    n.add_argument("--record", default=None, help="write the trajectory here: .csv, or .npz (numpy's: exact, "
+                                                  "far cheaper to write and read)")
     n.set_defaults(func=cmd_node)
     return ap
 

@@ -27,8 +27,8 @@ class SeabedContact:
         self.length, self.radius = length, radius
         self.dt_us = dt_us
         self.enabled = bool(contact["enabled"])
-        self.k, self.c, self.mu, self.slip = contact["stiffness"], contact["damping"], contact["friction"], \
-            contact["slip_speed"]
+        self.k, self.c = float(contact["stiffness"]), float(contact["damping"])
+        self.mu, self.slip = float(contact["friction"]), float(contact["slip_speed"])
         dt = dt_us * 1e-6
         self.c_max = 0.25 / (mobility * dt)   # damping an explicit step can take: a quarter of the effective mass
         if self.enabled:

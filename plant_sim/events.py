@@ -27,7 +27,7 @@ class PlantEvents:
             if kind == "payload_rate":
                 p.payload_rate[p.payload_names.index(e["name"])] = e["rate"]
             elif kind == "current":
-                p.current_ned = list(e["ned"])
+                p.current_ned = [float(c) for c in e["ned"]]
             elif kind == "altimeter_range":
                 p.sensors.max_range = e["range"]
             elif kind == "sonar_range":

@@ -3,6 +3,15 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
+
+# a fixed tuple of three floats, which the native build keeps unboxed
+Vec3 = tuple[float, float, float]
+
+
+def vec3(v: Sequence) -> Vec3:
+    """Three numbers (a config's list, a numpy vector) as a Vec3 of floats."""
+    return (float(v[0]), float(v[1]), float(v[2]))
 
 
 def euler_to_quat(phi: float, theta: float, psi: float) -> tuple[float, float, float, float]:

@@ -12,6 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from plant_sim.hull import added_mass_matrix, cylinder_inertia, strip_sections
+from plant_sim.kinematics import Vec3, vec3
 from plant_sim.vbs import VbsTank
 
 
@@ -64,6 +65,17 @@ def _inertia_about_origin(m: float, r: tuple[float, float, float] | list[float])
     return [[m * ((rr if i == j else 0.0) - r[i] * r[j]) for j in range(3)] for i in range(3)]
 
 
+# fixed tuples of floats, which the native build keeps unboxed
+Vec6 = tuple[float, float, float, float, float, float]
+Mat3 = tuple[Vec3, Vec3, Vec3]
+Mat6 = tuple[Vec6, Vec6, Vec6, Vec6, Vec6, Vec6]
+_Z6: Vec6 = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+
+
+def _vec6(row: list[float]) -> Vec6:
+    return (row[0], row[1], row[2], row[3], row[4], row[5])
+
+
 class MassProperties:
     """What the dynamics read: ``m_tot``, ``h_grav`` (exact, this step), ``h``, ``io``, ``ma``
     (the added-mass terms of the Coriolis matrix), ``ma_lin``, ``minv`` (at the last refresh).
@@ -71,20 +83,21 @@ class MassProperties:
 
     def __init__(self, vehicle: dict, tanks: list[VbsTank], use_added_mass: bool) -> None:
         hull = vehicle["hull"]
-        self.length, self.radius = hull["length"], hull["radius"]
-        self.m_dry = vehicle["mass"]
-        self.r_g = tuple(hull["cog"])
+        # typed as they are read (float()): the native build then keeps them unboxed
+        self.length, self.radius = float(hull["length"]), float(hull["radius"])
+        self.m_dry = float(vehicle["mass"])
+        self.r_g: Vec3 = vec3(hull["cog"])
         self.i_dry = cylinder_inertia(self.m_dry, self.radius, self.length)
         self.tanks = tanks
         self.use_added_mass = use_added_mass
         self._planes = vehicle["planes"]
-        self._surge_fraction = hull["surge_added_mass_fraction"]
+        self._surge_fraction = float(hull["surge_added_mass_fraction"])
         # payload point masses (a cable paid out, a drop weight)
         pay = vehicle["payload"]
         self.payload_names = [p["name"] for p in pay]
-        self.payload_mass = [p["mass"] for p in pay]
-        self.payload_volume = [p["volume_l"] * 1e-3 for p in pay]
-        self.payload_pos = [tuple(p["position"]) for p in pay]
+        self.payload_mass: list[float] = [float(p["mass"]) for p in pay]
+        self.payload_volume: list[float] = [float(p["volume_l"]) * 1e-3 for p in pay]
+        self.payload_pos: list[Vec3] = [vec3(p["position"]) for p in pay]
         self.payload_rate = [0.0] * len(self.payload_mass)
         self.payload_floor = [0.0] * len(self.payload_mass)
         self.any_payload_volume = any(self.payload_volume)
@@ -93,7 +106,15 @@ class MassProperties:
         self._ma_unit: np.ndarray | None = None
         self.mobility: float | None = None
         self.m_tot = self.total()
-        self.h_grav = tuple(self.m_dry * c for c in self.r_g)
+        rg = self.r_g
+        self.h_grav: Vec3 = (self.m_dry * rg[0], self.m_dry * rg[1], self.m_dry * rg[2])
+        # set by refresh(), below, from the plant's first step on
+        self.h: Vec3 = self.h_grav
+        self.io: Mat3 = ((0.0, 0.0, 0.0), (0.0, 0.0, 0.0), (0.0, 0.0, 0.0))
+        self.ma: tuple[float, float, float, float, float, float, float, float] = (0.0, 0.0, 0.0, 0.0, 0.0,
+                                                                                  0.0, 0.0, 0.0)
+        self.ma_lin: tuple[Vec6, Vec6, Vec6] = (_Z6, _Z6, _Z6)
+        self.minv: Mat6 = (_Z6, _Z6, _Z6, _Z6, _Z6, _Z6)
 
     def point_masses(self) -> list[tuple[float, tuple[float, float, float]]]:
         pts = [(t.mass, t.position) for t in self.tanks]
@@ -139,7 +160,8 @@ class MassProperties:
         self.m_a = m_a
         mt = m_rb + m_a
         minv = inverse6([[float(mt[i, j]) for j in range(6)] for i in range(6)])
-        self.minv = tuple(tuple(row) for row in minv)
+        self.minv = (_vec6(minv[0]), _vec6(minv[1]), _vec6(minv[2]), _vec6(minv[3]), _vec6(minv[4]),
+                     _vec6(minv[5]))
         if self.mobility is None:
             # mobility (1 / effective mass) of the hull's ends and middle, on the axis and a radius
             # below it, to a force along each body axis: the largest bounds the seabed contact's
@@ -154,12 +176,15 @@ class MassProperties:
                         tip = _cross(a[3:], rp)
                         mob = max(mob, a[k] + tip[k])          # e . (a_lin + a_ang x rp)
             self.mobility = mob
-        self.h = tuple(float(v) for v in h)
+        self.h = vec3(hl)                    # the values h holds
         self.h_grav = self.h
-        self.io = tuple(tuple(float(v) for v in row) for row in io)
-        self.ma = tuple(float(m_a[i, j]) for i, j in ((0, 0), (1, 1), (2, 2), (3, 3), (4, 4), (5, 5),
-                                                        (1, 5), (2, 4)))
-        self.ma_lin = tuple(tuple(float(v) for v in m_a[:, i]) for i in range(3))
+        self.io = ((float(io[0, 0]), float(io[0, 1]), float(io[0, 2])),
+                   (float(io[1, 0]), float(io[1, 1]), float(io[1, 2])),
+                   (float(io[2, 0]), float(io[2, 1]), float(io[2, 2])))
+        self.ma = (float(m_a[0, 0]), float(m_a[1, 1]), float(m_a[2, 2]), float(m_a[3, 3]), float(m_a[4, 4]),
+                   float(m_a[5, 5]), float(m_a[1, 5]), float(m_a[2, 4]))
+        self.ma_lin = (_vec6([float(v) for v in m_a[:, 0]]), _vec6([float(v) for v in m_a[:, 1]]),
+                       _vec6([float(v) for v in m_a[:, 2]]))
 
     def step_payload(self, dt: float) -> None:
         """Payload mass changes over one step (a cable paid out, down to its floor)."""

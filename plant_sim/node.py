@@ -36,12 +36,15 @@ class PlantNode:
     """Wire adapter of one :class:`Plant`: sensors out, commands in."""
 
     def __init__(self, plant: Plant, port: BusPort, contract: Contract | None = None, slow_every: int = 5,
-                 sync_timeout_s: float = 5.0) -> None:
+                 sync_timeout_s: float = 5.0, start_timeout_s: float = 60.0) -> None:
         self.plant = plant
         self.port = port
         self.c = contract or Contract()
         self.slow_every = max(1, slow_every)
         self.sync_timeout_s = sync_timeout_s
+        # the first AP_SYNC waits for the autopilot's start-up too (an interpreter, its configs,
+        # its native modules: over 5 s on a loaded 2-core machine), so it has its own allowance
+        self.start_timeout_s = start_timeout_s
         self.codec = {n: self.c[n] for n in self.c.frames}
         self.buf = {n: cod.new_buffer() for n, cod in self.codec.items()}
         self.val = {n: cod.new_values() for n, cod in self.codec.items()}
@@ -263,7 +266,8 @@ class PlantNode:
         for it before it re-sends anything.
         """
         now = time.monotonic()
-        deadline = now + self.sync_timeout_s
+        limit = self.start_timeout_s if self.last_sync_step < 0 else self.sync_timeout_s
+        deadline = now + limit
         resend = now + resend_s
         want = step & 0xFFFF                 # the wire's step is 16 bits (its sequence)
         recv = self.port.recv
@@ -276,7 +280,8 @@ class PlantNode:
                     lost = self.port.lost
                     if lost:
                         raise AutopilotLost(f"the bus was lost ({lost}): no AP_SYNC for step {step}")
-                    raise AutopilotLost(f"no AP_SYNC for step {step} within {self.sync_timeout_s:.1f} s")
+                    raise AutopilotLost(f"no AP_SYNC for step {step} within {limit:.1f} s"
+                                        + (" (the autopilot never answered)" if self.last_sync_step < 0 else ""))
                 if now >= resend:
                     self.resend()
                     resend = now + resend_s

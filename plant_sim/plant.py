@@ -29,14 +29,14 @@ path, twice a step); the subsystems each take their own slice of the config and 
 from __future__ import annotations
 
 import math
-from pathlib import Path
 
 import configs
 from plant_sim.actuators import Actuators, Commands
+from plant_sim.config import load_plant_config
 from plant_sim.contact import CONTACT_MARGIN_M, SeabedContact
 from plant_sim.errors import PlantDiverged
 from plant_sim.hull import submerged_fraction
-from plant_sim.kinematics import euler_to_quat, quat_to_euler
+from plant_sim.kinematics import euler_to_quat, quat_to_euler, vec3
 from plant_sim.mass import MassProperties
 from plant_sim.power import PowerModel
 from plant_sim.seabed import Seabed
@@ -54,24 +54,17 @@ __all__ = ["CONTACT_MARGIN_M", "Commands", "Plant", "PlantDiverged", "euler_to_q
 
 
 
-def load_plant_config(path: str | Path | None = None, overrides: dict | None = None,
-                      overrides_source: str | None = None) -> dict:
-    """Load configs/plant.yaml (or ``path``) and every file it names, validated.
+# the state's derivative (x, y, z, q0..q3, u, v, w, p, q, r): a fixed tuple of floats, which the
+# native build keeps unboxed
+Deriv = tuple[float, float, float, float, float, float, float, float, float, float, float, float, float]
 
-    ``overrides`` may hold keys ``plant``, ``vehicle``, ``vbs``, ``environment``, ``sensors``,
-    each merged into the matching file before validation.
-    """
-    p = Path(path) if path is not None else configs.path("plant.yaml")
-    ov = overrides or {}
-    unknown = set(ov) - {"plant", "vehicle", "vbs", "environment", "sensors"}
-    if unknown:
-        raise configs.ConfigError(overrides_source or "overrides", sorted(unknown)[0],
-                                  "unknown section; allowed: plant, vehicle, vbs, environment, sensors")
-    plant = configs.load("plant", p, ov.get("plant"), overrides_source)
-    out = {"plant": plant}
-    for kind in ("vehicle", "vbs", "environment", "sensors"):
-        out[kind] = configs.load(kind, plant[kind], ov.get(kind), overrides_source)
-    return out
+
+def _ab2(k1: Deriv, k0: Deriv) -> Deriv:
+    """2 k1 - k0, the Adams-Bashforth 2 extrapolation written for the trapezoid of Plant._step."""
+    return (2.0 * k1[0] - k0[0], 2.0 * k1[1] - k0[1], 2.0 * k1[2] - k0[2], 2.0 * k1[3] - k0[3],
+            2.0 * k1[4] - k0[4], 2.0 * k1[5] - k0[5], 2.0 * k1[6] - k0[6], 2.0 * k1[7] - k0[7],
+            2.0 * k1[8] - k0[8], 2.0 * k1[9] - k0[9], 2.0 * k1[10] - k0[10], 2.0 * k1[11] - k0[11],
+            2.0 * k1[12] - k0[12])
 
 
 class Plant:
@@ -83,40 +76,42 @@ class Plant:
         pc = cfg["plant"]
         self.dt_us = int(pc["dt_us"])
         self.ab2 = pc["integrator"] == "ab2"
-        self._k_prev: tuple[float, ...] | None = None
+        self._k_prev: Deriv | None = None
         self.dt = self.dt_us * 1e-6
         self.step_index = 0
         self.t_us = 0
         mdl = veh["model"]
-        self.use_added_mass = mdl["added_mass"]
-        self.use_coriolis = mdl["coriolis"]
-        self.use_added_mass_coriolis = mdl["added_mass_coriolis"]
-        self.use_planes = mdl["planes"]
-        self.use_hydrostatics = mdl["hydrostatics"]
+        # typed as they are read (float(), bool()): the native build then keeps them unboxed
+        self.use_added_mass = bool(mdl["added_mass"])
+        self.use_coriolis = bool(mdl["coriolis"])
+        self.use_added_mass_coriolis = bool(mdl["added_mass_coriolis"])
+        self.use_planes = bool(mdl["planes"])
+        self.use_hydrostatics = bool(mdl["hydrostatics"])
 
         # Environment
-        self.g = env["gravity"]
+        self.g = float(env["gravity"])
         self.sea = Seawater.from_config(env, vbs_cfg["gas"]["atmosphere"])
         self.seabed = Seabed(env["seabed"])
-        self.k_hull = env["hull_compressibility"]
-        self.current_ned = list(env["current_ned"])
+        self.k_hull = float(env["hull_compressibility"])
+        self.current_ned = [float(c) for c in env["current_ned"]]
 
         # Hull geometry and drag constants (Table 2.2, Eqs. 2.19-2.38)
         hull = veh["hull"]
-        L, r = hull["length"], hull["radius"]
+        L, r = float(hull["length"]), float(hull["radius"])
         self.length, self.radius = L, r
         s_x = 2.0 * math.pi * r * (r + L)
         s_y = s_z = 2.0 * r * L
-        self._dx = 0.5 * hull["cd_x"] * s_x
-        self._dy = 0.5 * hull["cd_y"] * s_y
-        self._dz = 0.5 * hull["cd_z"] * s_z
-        self._dk = 0.5 * hull["cd_x"] * 2.0 * math.pi * r ** 4 * L           # Eq. 2.24
-        self._dm = 0.5 * hull["cd_z"] * s_z * L ** 3 / 32.0                    # Eq. 2.38
-        self._dn = 0.5 * hull["cd_y"] * s_y * L ** 3 / 32.0                    # Eq. 2.36
-        self.r_b = tuple(hull["cob"])
+        cd_x, cd_y, cd_z = float(hull["cd_x"]), float(hull["cd_y"]), float(hull["cd_z"])
+        self._dx = 0.5 * cd_x * s_x
+        self._dy = 0.5 * cd_y * s_y
+        self._dz = 0.5 * cd_z * s_z
+        self._dk = 0.5 * cd_x * 2.0 * math.pi * r ** 4 * L           # Eq. 2.24
+        self._dm = 0.5 * cd_z * s_z * L ** 3 / 32.0                    # Eq. 2.38
+        self._dn = 0.5 * cd_y * s_y * L ** 3 / 32.0                    # Eq. 2.36
+        self.r_b = vec3(hull["cob"])
         self._drag = (self._dx, self._dy, self._dz, self._dk, self._dm, self._dn)
-        self._surf_b = hull["surface_damping"]
-        self._surf_bq = hull["surface_damping"] * L * L / 12.0
+        self._surf_b = float(hull["surface_damping"])
+        self._surf_bq = self._surf_b * L * L / 12.0
 
         # Planes and thruster
         self.act = Actuators(veh["planes"], veh["thruster"], self.dt, pc["initial"]["thrust"])
@@ -129,8 +124,9 @@ class Plant:
         self.vbs_par = VbsParams(vbs_cfg)
         z0 = pc["initial"]["position_ned"][2]
         rho0 = self.sea.density(z0)
-        self.tanks = [VbsTank(t["name"], self.vbs_par, tuple(t["position"]), t["water_l"],
-                              t["air_pressure_kpa"] * 1e3, t["charge_pressure_kpa"] * 1e3, rho0)
+        self.tanks = [VbsTank(t["name"], self.vbs_par, vec3(t["position"]), float(t["water_l"]),
+                              float(t["air_pressure_kpa"]) * 1e3,
+                              float(t["charge_pressure_kpa"]) * 1e3, rho0)
                       for t in vbs_cfg["tanks"]]
 
         # Dry mass, tanks and payload point masses
@@ -151,7 +147,7 @@ class Plant:
             m_trim += w * 1e-3 * rho_t + tank.m_a + tank.m_c
         b_trim = m_trim + trim["net_buoyancy"] / self.g
         vol_payload = sum(ms.payload_volume)
-        self.hull_volume0 = (b_trim / rho_t - vol_payload) / (1.0 - self.k_hull * zt)
+        self.hull_volume0 = float((b_trim / rho_t - vol_payload) / (1.0 - self.k_hull * zt))
 
         # Power and energy, per consumer (J)
         self.pwr = PowerModel(veh["power"], self.act, self.tanks, self.dt)
@@ -243,7 +239,7 @@ class Plant:
     # ------------------------------------------------------------------ dynamics
     def _forces_and_accel(self, x: float, y: float, z: float, q0: float, q1: float, q2: float, q3: float,
                           u: float, v: float, w: float, p: float, q: float, r: float,
-                          thrust: float, angles: list[float], record: bool) -> tuple:
+                          thrust: float, angles: list[float], record: bool) -> Deriv:
         """Body accelerations and NED velocity for one state; ``record`` keeps plane forces."""
         ms = self.mass
         # Rotation body -> NED
@@ -505,7 +501,7 @@ class Plant:
         prev = self._k_prev
         if self.ab2 and prev is not None:
             # Adams-Bashforth 2: x += dt (3/2 f_n - 1/2 f_{n-1}), written as the trapezoid below
-            k2 = tuple(2.0 * a - b for a, b in zip(k1, prev))
+            k2 = _ab2(k1, prev)
         else:
             k2 = self._forces_and_accel(x + dt * xd, y + dt * yd, z + dt * zd, q0 + dt * q0d, q1 + dt * q1d,
                                         q2 + dt * q2d, q3 + dt * q3d, u + dt * ud, v + dt * vd, w + dt * wd,
@@ -589,7 +585,8 @@ class Plant:
         return d[7], d[8], d[9], d[10], d[11], d[12]
 
     def euler(self) -> tuple[float, float, float]:
-        return quat_to_euler(*self.quat)
+        qt = self.quat
+        return quat_to_euler(qt[0], qt[1], qt[2], qt[3])
 
     def state_vector(self) -> list[float]:
         return [*self.pos, *self.euler(), *self.nu]

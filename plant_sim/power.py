@@ -17,9 +17,9 @@ class PowerModel:
     def __init__(self, power: dict, act: Actuators, tanks: list[VbsTank], dt: float) -> None:
         self.act = act
         self.dt = dt
-        self.battery_capacity = power["battery_capacity_kj"] * 1e3
-        self.hotel_power = power["hotel_load"]
-        self.energy = {"thrust": 0.0, "planes_fore": 0.0, "planes_aft": 0.0, "hotel": 0.0}
+        self.battery_capacity = float(power["battery_capacity_kj"]) * 1e3
+        self.hotel_power = float(power["hotel_load"])
+        self.energy: dict[str, float] = {"thrust": 0.0, "planes_fore": 0.0, "planes_aft": 0.0, "hotel": 0.0}
         for t in tanks:
             self.energy[f"pump_{t.name}"] = 0.0
             self.energy[f"valves_{t.name}"] = 0.0

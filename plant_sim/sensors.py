@@ -9,13 +9,45 @@ from __future__ import annotations
 
 import math
 import random
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Final
 
-from plant_sim.kinematics import body_to_ned, ned_to_body, quat_to_euler
+from plant_sim.kinematics import body_to_ned, ned_to_body, quat_to_euler, vec3
 
 if TYPE_CHECKING:
     from plant_sim.plant import Plant
     from plant_sim.seabed import Seabed
+
+
+TWO_PI: Final = 2.0 * math.pi
+
+
+class Normal:
+    """Draws of ``random.Random``: ``gauss`` is CPython's own (Box-Muller, the second of each pair
+    kept for the next call), the same values in the same order, written here so that the native
+    build calls it without the interpreter. Every gauss of one generator must come through here."""
+
+    __slots__ = ("rng", "_next", "_has_next")
+
+    def __init__(self, seed: int) -> None:
+        self.rng = random.Random(seed)
+        self._next = 0.0
+        self._has_next = False
+
+    def random(self) -> float:
+        return self.rng.random()
+
+    def gauss(self, mu: float, sigma: float) -> float:
+        if self._has_next:
+            z = self._next
+            self._has_next = False
+        else:
+            rnd = self.rng
+            x2pi = rnd.random() * TWO_PI
+            g2rad = math.sqrt(-2.0 * math.log(1.0 - rnd.random()))
+            z = math.cos(x2pi) * g2rad
+            self._next = math.sin(x2pi) * g2rad
+            self._has_next = True
+        return mu + z * sigma
 
 
 class Channel:
@@ -24,10 +56,11 @@ class Channel:
     __slots__ = ("ideal", "noise", "bias", "delay", "dropout", "_rng", "_buf", "_head", "_width",
                  "_filled", "valid")
 
-    def __init__(self, cfg: dict, width: int, dt_us: int, rng: random.Random) -> None:
-        self.noise = cfg["noise_std"]
-        self.bias = cfg["bias"]
-        self.dropout = cfg["dropout"]
+    def __init__(self, cfg: dict, width: int, dt_us: int, rng: Normal) -> None:
+        # typed as they are read (float()): the native build then keeps them unboxed
+        self.noise = float(cfg["noise_std"])
+        self.bias = float(cfg["bias"])
+        self.dropout = float(cfg["dropout"])
         self.delay = int(round(cfg["latency_ms"] * 1000.0 / dt_us))
         self.ideal = self.noise == 0.0 and self.bias == 0.0 and self.delay == 0 and self.dropout == 0.0
         self._rng = rng
@@ -118,7 +151,7 @@ class SensorSuite:
                  "gps_fixes", "dt_us")
 
     def __init__(self, cfg: dict, n_tanks: int, dt_us: int) -> None:
-        rng = random.Random(cfg["seed"])
+        rng = Normal(cfg["seed"])
         ch = cfg["channels"]
         self.depth = Channel(ch["depth"], 1, dt_us, rng)
         self.altitude = Channel(ch["altitude"], 1, dt_us, rng)
@@ -134,13 +167,13 @@ class SensorSuite:
         b = math.radians(cfg["dvl"]["beam_angle_deg"])
         sb, cb = math.sin(b), math.cos(b)
         self.dvl_dirs = ((sb, 0.0, cb), (-sb, 0.0, cb), (0.0, -sb, cb), (0.0, sb, cb))   # body frame
-        self.dvl_range = cfg["dvl"]["max_range"]
+        self.dvl_range = float(cfg["dvl"]["max_range"])
         self.fwd_depressions = tuple(math.radians(d) for d in cfg["forward_sonar"]["depressions_deg"])
         self.fwd_dirs = tuple((math.cos(d), 0.0, math.sin(d)) for d in self.fwd_depressions)
-        self.fwd_range = cfg["forward_sonar"]["max_range"]
+        self.fwd_range = float(cfg["forward_sonar"]["max_range"])
         self._t4, self._o4 = [0.0] * 4, [0.0] * 4
         self._t8, self._o8 = [0.0] * len(self.fwd_dirs), [0.0] * len(self.fwd_dirs)
-        self.max_range = cfg["altimeter_max_range"]
+        self.max_range = float(cfg["altimeter_max_range"])
         self.altimeter_every = max(1, int(round(1e6 / (cfg["altimeter_rate_hz"] * dt_us))))
         self.beam_vertical = cfg["altimeter_beam"] == "vertical"
         self.all_ideal = all(c.ideal for c in (self.depth, self.altitude, self.attitude, self.rates,
@@ -151,33 +184,33 @@ class SensorSuite:
         # navigation sensors (their errors default to none: the thesis' perfect sensors), drawn from a
         # generator of their own, so that the fixes leave the other channels' noise as it was
         self.dt_us = dt_us
-        self.nav_rng = random.Random(cfg["seed"] + 7919)
+        self.nav_rng = Normal(cfg["seed"] + 7919)
         ah = cfg["ahrs"]
         self.heading_offset = math.radians(ah["heading_bias_deg"] - ah["magnetic_variation_deg"])
         dv = cfg["dvl"]
         mis = math.radians(dv["misalignment_deg"])
-        self.dvl_k = 1.0 + dv["scale_factor"]
+        self.dvl_k = 1.0 + float(dv["scale_factor"])
         self.dvl_c, self.dvl_s = math.cos(mis), math.sin(mis)
         self.dvl_errors = dv["scale_factor"] != 0.0 or mis != 0.0
-        self.min_beams = dv["min_beams"]
+        self.min_beams = int(dv["min_beams"])
         self.water_velocity = Channel(ch["water_velocity"], 3, dt_us, rng)
         self._tw, self._ow = [0.0, 0.0, 0.0], [0.0, 0.0, 0.0]
         g = cfg["gps"]
         self.gps_every = max(1, int(round(1e6 / (g["rate_hz"] * dt_us))))
-        self.gps_depth = g["antenna_depth_m"]
+        self.gps_depth = float(g["antenna_depth_m"])
         self.gps_ttff_us = int(g["time_to_fix_s"] * 1e6)
-        self.gps_sigma = g["noise_m"]
+        self.gps_sigma = float(g["noise_m"])
         self.surfaced_us = 0
         self.gps_fixes = 0                       # GPS fixes sent so far (the records' gps_fixes)
         u = cfg["usbl"]
         self.usbl_on = bool(u["enabled"])
         self.usbl_every_us = int(u["interval_s"] * 1e6)
         self.usbl_next_us = self.usbl_every_us
-        self.usbl_ship = tuple(u["ship_ned"])
-        self.usbl_frac, self.usbl_min = u["noise_fraction"], u["noise_min_m"]
+        self.usbl_ship = vec3(u["ship_ned"])
+        self.usbl_frac, self.usbl_min = float(u["noise_fraction"]), float(u["noise_min_m"])
         self.usbl_latency_us = int(u["latency_s"] * 1e6)
-        self.usbl_drop = u["dropout"]
-        self.usbl_c = u["sound_speed"]
+        self.usbl_drop = float(u["dropout"])
+        self.usbl_c = float(u["sound_speed"])
         self.usbl_fix = [0.0, 0.0, 0.0, 0.0]     # north, east, sigma, the time it is of (us): one in flight
         self.usbl_due_us = -1
         self.fix_seq = 0
@@ -243,7 +276,8 @@ class SensorSuite:
             f.altitude_valid = self.altitude.sample(t1, o1) and alt >= 0.0
             f.altitude = o1[0] if alt >= 0.0 else -1.0
             self._sample_beams(p, f)
-        t3[0], t3[1], t3[2] = quat_to_euler(*p.quat)
+        qt = p.quat
+        t3[0], t3[1], t3[2] = quat_to_euler(qt[0], qt[1], qt[2], qt[3])
         f.attitude_valid = self.attitude.sample(t3, o3)
         f.roll, f.pitch, f.yaw = o3
         nu = p.nu
@@ -283,7 +317,8 @@ class SensorSuite:
             f.altitude = alt
             f.altitude_valid = alt >= 0.0
             self._sample_beams(p, f)
-        f.roll, f.pitch, f.yaw = quat_to_euler(*p.quat)
+        qt = p.quat
+        f.roll, f.pitch, f.yaw = quat_to_euler(qt[0], qt[1], qt[2], qt[3])
         f.attitude_valid = True
         nu = p.nu
         f.u, f.v, f.w, f.p, f.q, f.r = nu

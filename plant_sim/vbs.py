@@ -69,26 +69,27 @@ class VbsParams:
                  "atmosphere")
 
     def __init__(self, cfg: dict) -> None:
-        self.rt = cfg["gas"]["gas_constant"] * cfg["gas"]["temperature"]
-        self.atmosphere = cfg["gas"]["atmosphere"]
-        self.v_tank = cfg["tank_volume_l"] * 1e-3
-        self.v_air_min = cfg["min_air_volume_l"] * 1e-3
+        # typed as they are read (float()): the native build then keeps them unboxed
+        self.rt = float(cfg["gas"]["gas_constant"] * cfg["gas"]["temperature"])
+        self.atmosphere = float(cfg["gas"]["atmosphere"])
+        self.v_tank = float(cfg["tank_volume_l"]) * 1e-3
+        self.v_air_min = float(cfg["min_air_volume_l"]) * 1e-3
         if self.v_air_min >= self.v_tank:
             raise ValueError("min_air_volume_l must be below tank_volume_l")
-        self.v_charge = cfg["charge_volume_l"] * 1e-3
-        self.p_charge_max = cfg["charge_max_pressure_kpa"] * 1e3
+        self.v_charge = float(cfg["charge_volume_l"]) * 1e-3
+        self.p_charge_max = float(cfg["charge_max_pressure_kpa"]) * 1e3
         pump = cfg["pump"]
-        self.q100 = pump["max_flow_l_min"] * 1e-3 / 60.0
-        self.eta0 = pump["eta_v0"]
-        self.eta_drop = pump["eta_v_drop_per_mpa"] * 1e-6  # per Pa
-        self.pump_eff = pump["efficiency"]
-        self.pump_min_power = pump["min_power"]
-        self.valve_power = cfg["valve_power"]
+        self.q100 = float(pump["max_flow_l_min"]) * 1e-3 / 60.0
+        self.eta0 = float(pump["eta_v0"])
+        self.eta_drop = float(pump["eta_v_drop_per_mpa"]) * 1e-6  # per Pa
+        self.pump_eff = float(pump["efficiency"])
+        self.pump_min_power = float(pump["min_power"])
+        self.valve_power = float(cfg["valve_power"])
         o = cfg["orifice"]
-        self.cd = o["discharge_coefficient"]
-        self.a_water = o["water_area"]
-        self.a_air = o["air_area"]
-        self.y_air = o["air_expansion_factor"]
+        self.cd = float(o["discharge_coefficient"])
+        self.a_water = float(o["water_area"])
+        self.a_air = float(o["air_area"])
+        self.y_air = float(o["air_expansion_factor"])
 
 
 class VbsTank:

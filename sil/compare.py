@@ -15,8 +15,8 @@ import os
 import sys
 from pathlib import Path
 
-import numpy as np
-
+from plant_sim.record import find as find_record
+from plant_sim.record import load as load_record
 from sil import thesis as T
 from sil.quotes import row, verdict
 
@@ -97,11 +97,12 @@ def _from_run(job: str, folder: Path) -> tuple[str, dict]:
     from plant_sim.record import Recorder
 
     name = SCENARIO_OF[job]
-    csv, met = folder / f"{name}.csv", folder / f"{name}.metrics.json"
-    if not csv.exists() or not met.exists():
-        raise FileNotFoundError(f"{folder}: no {csv.name} / {met.name} (run: python -m sil regress --out {folder})")
+    csv, met = find_record(folder, name), folder / f"{name}.metrics.json"
+    if csv is None or not met.exists():
+        raise FileNotFoundError(f"{folder}: no {name}.npz or .csv / {met.name} (run: python -m sil regress "
+                                f"--out {folder})")
     rec = Recorder(0)
-    rec.data = np.loadtxt(csv, delimiter=",", skiprows=1)
+    rec.data = load_record(csv)
     rec.n = len(rec.data)
     m = json.loads(met.read_text())
     energy_j = {k[len("energy_"):-len("_kj")]: v * 1e3 for k, v in m.items()
@@ -136,11 +137,11 @@ def chapter3_from(folder: Path) -> list[dict]:
     results = []
     for path in sorted((Path(configs.__file__).parent / "scenarios").glob("fig3.*.yaml")):
         sc = configs.load("scenario", str(path))
-        csv, met = folder / f"{sc['name']}.csv", folder / f"{sc['name']}.metrics.json"
-        if sc["kind"] == "tank_bench" or not csv.exists() or not met.exists():
+        csv, met = find_record(folder, sc["name"]), folder / f"{sc['name']}.metrics.json"
+        if sc["kind"] == "tank_bench" or csv is None or not met.exists():
             continue
         results.append({"name": sc["name"], "scenario_dict": sc, "metrics": json.loads(met.read_text()),
-                        "data": np.loadtxt(csv, delimiter=",", skiprows=1, ndmin=2)})
+                        "data": load_record(csv)})
     return chapter3_rows(results)
 
 

@@ -94,7 +94,7 @@ def launch_point(scenario: dict) -> dict:
     """The scenario's autopilot overrides, with the launch point the operator enters before the dive
     (``navigation.start_north_m/east_m``) where the plant starts, unless the scenario sets it."""
     from configs import deep_merge
-    from plant_sim.plant import load_plant_config
+    from plant_sim.config import load_plant_config
 
     over = dict(scenario["autopilot"] or {})
     nav = over.get("navigation") or {}

@@ -9,7 +9,10 @@ Timing metrics (overruns, p99, real-time factor) are budgets in the checks, not 
 scenarios are a campaign on Dask (sil/campaign.py): a local cluster of ``--workers`` processes, a
 scheduler with workers on several machines (``--cluster``), or one after another in this process
 (``--workers 0``); each run on its own channel of ``--bus`` or on a bus of its own.
-``--update`` rewrites the baselines from this run (commit them with the reason).
+``--update`` rewrites the baselines from this run (commit them with the reason). Each run's
+trajectory is kept as ``NAME.npz`` (plant_sim/record.py: exact, cheap); a run that fails gets its
+``NAME.csv`` beside it. The bus' traffic is in each run's flight log (``NAME.autopilot.bin``: CANR,
+CANT); ``--can-log`` adds the plant's ``NAME.asc`` as ``sil run`` writes it.
 """
 
 from __future__ import annotations
@@ -24,6 +27,9 @@ from pathlib import Path
 
 import configs
 from autopilot.fileio import write_atomically
+from plant_sim.record import load as load_record
+from plant_sim.record import save as save_record
+from sil.metrics import WALL_CLOCK
 from sil.procs import BROKER, ChildFailed, ProcessGroup, bus_reachable, channel_of, out_dir, sigterm_as_interrupt
 from sil.run import run_one
 
@@ -31,8 +37,7 @@ BASELINES = configs.CONFIG_DIR / "baselines"
 QUICK = ("fig3.4_speed", "fig3.8_depth", "fig3.15_heading", "fig5.24_vbs_pitch", "s6.3.3_vbs")
 REL_TOL = 0.005
 ABS_TOL = {"_deg": 0.05, "_m": 0.02, "_s": 0.5, "_kj": 0.5, "_kg": 0.05}
-NOT_BASELINED = ("overruns", "slips", "skips", "late_ticks", "plant_stalls", "rt_factor", "rx_bad_frames",
-                 "mode_changes", "final_mode", "failsafe_first", "refused", "host_steal_pct")
+NOT_BASELINED = (*WALL_CLOCK, "rx_bad_frames", "mode_changes", "final_mode", "failsafe_first", "refused")
 
 
 def _abs_tol(name: str) -> float:
@@ -90,9 +95,14 @@ def fly(task: dict) -> dict:
             elif bus == BROKER:                       # a software bus of their own
                 _, ports = group.start_bus()
                 bus = f"auvbus:{ports['unix']}"
-            r = run_one(str(f), out, bus, group, progress=None)
+            # the record as .npz: exact, and ~3 s of a 900 s scenario's ~18 CPU-s cheaper than the
+            # CSV (written, then parsed for the metrics); a run that fails its checks gets its CSV too
+            r = run_one(str(f), out, bus, group, progress=None, record=".npz", can_log=task.get("can_log", False),
+                        spin_us=task.get("spin_us"))
     except (ChildFailed, configs.ConfigError) as exc:
         return {"name": f.stem, "error": str(exc)}
+    if not r["passed"] and r.get("data") is not None:
+        save_record(out / f"{r['name']}.csv", r["data"])
     return {k: r[k] for k in ("name", "passed", "metrics", "checks", "wall_s")}
 
 
@@ -112,6 +122,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--cluster", default=None, metavar="ADDRESS",
                     help="fly the scenarios on this Dask scheduler's workers (default: $AUV_DASK_SCHEDULER, else "
                          "a local cluster); each run's files stay under --out on the machine that flew it")
+    ap.add_argument("--can-log", action="store_true",
+                    help="the plant's CAN log of each run too (NAME.asc; ~13 %% of a run's CPU time): without it "
+                         "every frame is still in the flight log (NAME.autopilot.bin, its CANR and CANT records)")
     ap.add_argument("--baselines", default=str(BASELINES),
                     help="folder of NAME.json baselines (default configs/baselines)")
     args = ap.parse_args(argv)
@@ -154,7 +167,12 @@ def main(argv: list[str] | None = None) -> int:
         print(f"sil regress: --bus {args.bus} is one bus that parallel runs would share: running one at a time",
               flush=True)
         args.workers, args.cluster = 0, None
-    tasks = [{"path": str(f), "out": str(out.resolve()), "bus": bus_of(f)} for f in todo]
+    # runs side by side keep every core busy: a node polling for its peer's answer (--spin-us) would
+    # take the core another run needs (8 scenarios of 900 s on 2 workers: 50.5 s without the poll,
+    # 52.9 s with it); one run at a time has a core to spare for it
+    spin = 0 if args.cluster or os.environ.get("AUV_DASK_SCHEDULER") or args.workers > 1 else None
+    tasks = [{"path": str(f), "out": str(out.resolve()), "bus": bus_of(f), "can_log": args.can_log,
+              "spin_us": spin} for f in todo]
 
     def judge(i: int, r: object) -> None:
         if isinstance(r, BaseException):
@@ -170,6 +188,9 @@ def main(argv: list[str] | None = None) -> int:
         dr = drift(r["metrics"], json.loads(base_path.read_text())) if base_path.exists() else \
             [{"metric": "*", "reason": f"no baseline {base_path.name} (run with --update)"}]
         ok = r["passed"] and not dr
+        npz, csv = out / f"{r['name']}.npz", out / f"{r['name']}.csv"
+        if not ok and npz.exists() and not csv.exists():       # drifted: the CSV for whoever looks into it
+            save_record(csv, load_record(npz))
         bad_checks = [c["name"] for c in r["checks"] if not c["passed"]]
         lines = [f"{r['name']:28} {'ok' if ok else 'FAIL'}  {r['metrics']['duration_s']:6.0f} s sim in "
                  f"{r['wall_s']:5.1f} s" + (f"  checks failed: {bad_checks}" if bad_checks else "")

@@ -18,9 +18,8 @@ import time
 from collections.abc import Callable
 from pathlib import Path
 
-import numpy as np
-
 import configs
+from plant_sim.record import load as load_record
 from sil.metrics import check_names, cpu_times, evaluate, metrics, steal_pct
 from sil.procs import BROKER, Child, ChildFailed, ProcessGroup, bus_reachable, out_dir, sigterm_as_interrupt
 from sil.report import contact_warning, plots, report, thesis_rows
@@ -55,7 +54,13 @@ def check_scenario(path: str) -> dict:
 
 def run_one(scenario_path: str, out: Path, bus: str | None, group: ProcessGroup, progress: str | None,
             realtime: bool = False, gcs: str | None = None, pace_x: float | None = None,
-            params: str | None = None, hil_target: str | None = None, ap_extra: list[str] | None = None) -> dict:
+            params: str | None = None, hil_target: str | None = None, ap_extra: list[str] | None = None,
+            record: str = ".csv", can_log: bool = True, spin_us: int | None = None) -> dict:
+    """Fly one scenario; its files go to ``out``. ``record``: the trajectory's format, ``.csv`` (for
+    people and spreadsheets) or ``.npz`` (exact and far cheaper: sil regress). ``can_log``: the
+    plant's CAN log (``NAME.asc``); without it the bus' traffic is still in the flight log, whose
+    CANR and CANT records are every frame the autopilot received and sent. ``spin_us``: both nodes'
+    ``--spin-us`` (their default where None)."""
     sc = configs.load("scenario", scenario_path)
     check_names(sc, scenario_path)
     name = sc["name"]
@@ -71,7 +76,7 @@ def run_one(scenario_path: str, out: Path, bus: str | None, group: ProcessGroup,
         return {"name": name, "scenario": scenario_path, "description": sc["description"],
                 "wall_s": time.monotonic() - t0, "passed": all(c["passed"] for c in checks), "metrics": mets,
                 "checks": checks, "data": None, "command": sc["command"], "kind": "tank_bench"}
-    csv = out / f"{name}.csv"
+    csv = out / f"{name}{record}"
     log = out / f"{name}.asc"
     status = out / f"{name}.autopilot.json"
     prog = out / f".{name}.progress"
@@ -81,6 +86,7 @@ def run_one(scenario_path: str, out: Path, bus: str | None, group: ProcessGroup,
     if gcs and params:
         ap_gcs += ["--params", params]
     pace = ["--pace", str(pace_x)] if pace_x and not realtime else []
+    spin = ["--spin-us", str(spin_us)] if spin_us is not None and not realtime else []
     ap_bus = bus
     bridge = None
     if hil_target is not None:
@@ -109,10 +115,10 @@ def run_one(scenario_path: str, out: Path, bus: str | None, group: ProcessGroup,
     ap = group.start(f"{name}.autopilot", [sys.executable, "-m", "sil.apnode", "--bus", ap_bus,
                                             "--end-with-plant", "--scenario", scenario_path, "--status-json",
                                             str(status), "--log", str(out / f"{name}.autopilot.bin"), *rt, *ap_rt,
-                                            *ap_gcs, *(ap_extra or [])])
+                                            *ap_gcs, *spin, *(ap_extra or [])])
     plant = group.start(f"{name}.plant", [sys.executable, "-m", "plant_sim", "node", "--bus", bus, "--scenario",
-                                          scenario_path, "--record", str(csv), "--log", str(log), "--progress",
-                                          str(prog), *rt, *pace])
+                                          scenario_path, "--record", str(csv), "--progress", str(prog),
+                                          *(["--log", str(log)] if can_log else []), *rt, *pace, *spin])
     t0 = time.monotonic()
     last_line = -math.inf          # the first line as soon as the plant is under way
     buses = [c for c in group.children if c.name in ("bus", "target_bus")]
@@ -171,7 +177,7 @@ def run_one(scenario_path: str, out: Path, bus: str | None, group: ProcessGroup,
     steal = steal_pct(cpu0, cpu_times())
     psum = plant.stdout_json() or {}
     st = json.loads(status.read_text()) if status.exists() else None
-    data = np.loadtxt(csv, delimiter=",", skiprows=1)
+    data = load_record(csv)
     mets = metrics(data, sc, psum, st)
     if steal is not None:
         mets["host_steal_pct"] = round(steal, 2)

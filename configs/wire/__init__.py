@@ -7,7 +7,7 @@ bridge, none of which import one another.
     contract  Contract, FrameCodec: each frame compiled once to a struct (DBC_PATH)
     e2e       CRC-8 SAE J1850 and alive counters of the safety frames
     spec      one bus spec string chooses the bus everywhere (parse, open_bus)
-    ports     BusPort and the ports that satisfy it: CanPort, LoggingPort
+    ports     BusPort and the ports that satisfy it: CanPort (logport: LoggingPort)
     link      LocalLink, the in-process lockstep link (a pair of BusPorts)
 """
 
@@ -19,7 +19,8 @@ _native(__name__, __path__)      # the compiled modules, if built and current (c
 from configs.wire.contract import DBC_PATH, Contract, ContractError, FrameCodec, e2e_errors
 from configs.wire.e2e import ARM_FRAMES, FAULT_BUS, MAX_DELTA, RESYNC_FRAMES, crc8
 from configs.wire.link import LocalLink
-from configs.wire.ports import BusPort, CanPort, LoggingPort
+from configs.wire.logport import LoggingPort
+from configs.wire.ports import BusPort, CanPort
 from configs.wire.spec import ENV_VAR, FORMS, BusSpecError, default_spec, open_bus, parse
 
 __all__ = ["ARM_FRAMES", "DBC_PATH", "ENV_VAR", "FAULT_BUS", "FORMS", "MAX_DELTA", "RESYNC_FRAMES", "BusPort",

@@ -17,8 +17,8 @@ class AscFrameWriter(can.ASCWriter):
         super().__init__(file)
         n = channel2int(channel)
         self._channel_name = channel
-        self._ch = self.channel if n is None else n + 1
-        self._write = self.file.write
+        self.ch: int = self.channel if n is None else n + 1
+        self.write = self.file.write
 
     def frame(self, t: float, frame_id: int, data: bytes | bytearray, rx: bool) -> None:
         if not self.header_written:         # python-can's own path writes the block's start
@@ -27,5 +27,5 @@ class AscFrameWriter(can.ASCWriter):
             return
         if t >= self.started:
             t -= self.started
-        self._write(f"{t: 9.6f} {self._ch}  {frame_id:<15X} {'Rx  ' if rx else 'Tx  '} d {len(data):x} "
+        self.write(f"{t: 9.6f} {self.ch}  {frame_id:<15X} {'Rx  ' if rx else 'Tx  '} d {len(data):x} "
                     f"{data.hex(' ').upper()}\n")

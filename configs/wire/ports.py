@@ -8,7 +8,7 @@ Every port has the same five members (``BusPort``): ``send`` queues a frame of t
 from __future__ import annotations
 
 import time
-from collections.abc import Callable
+from collections import deque
 from typing import TYPE_CHECKING, Any, Protocol
 
 
@@ -39,6 +39,10 @@ class CanPort:
 
     ``send`` queues a frame of the current batch; ``flush`` puts the batch on the bus in order
     (one system call where the bus supports ``send_many``). ``recv`` returns ``(id, data)``.
+
+    On the project's software bus (``send_records``, ``raw_queue``: sil/bus/client.py) no
+    ``can.Message`` is made: ``send`` packs the frame's wire record at once and ``recv`` takes what
+    has arrived from the bus' queue without a call (a lockstep step is ~17 frames each way).
     """
 
     def __init__(self, bus: Any, frame_ids: list[int] | tuple[int, ...] = ()) -> None:     # a can.BusABC
@@ -51,6 +55,14 @@ class CanPort:
         self._in_batch: set[int] = set()
         self._send_many = getattr(bus, "send_many", None)
         self._recv_raw = getattr(bus, "recv_raw", None)
+        self._send_records = getattr(bus, "send_records", None)
+        record = getattr(bus, "RECORD", None) if self._send_records is not None else None
+        self._pack_record = record.pack_into if record is not None else None
+        self._rec_len = int(record.size) if record is not None else 0
+        self._records = bytearray(self._rec_len * 32)     # the batch's records, grown if ever needed
+        self._rec_off = 0
+        self._raw_queue: deque[tuple[int, bytes]] | None = \
+            getattr(bus, "raw_queue", None) if self._recv_raw is not None else None
         self._spins = bool(getattr(bus, "SPINS", False))
         # lockstep only: a receive that would sleep polls this long first (the software bus'
         # recv_raw, sil/bus/client.py); a node in real time leaves it at 0
@@ -67,6 +79,17 @@ class CanPort:
         """Queue a frame. The message object of an id is reused from batch to batch, and it refers
         to ``data``, which must not change before ``flush``. A second frame of the same id in one
         batch (the forward sonar's beams) gets a message of its own holding a copy."""
+        pack = self._pack_record
+        if pack is not None:
+            off = self._rec_off
+            if off + self._rec_len > len(self._records):
+                grown = bytearray(2 * len(self._records))
+                grown[:off] = self._records[:off]
+                self._records = grown
+            n = len(data)
+            pack(self._records, off, frame_id, 0, n if n < 8 else 8, data)
+            self._rec_off = off + self._rec_len
+            return
         if frame_id in self._in_batch:
             import can
 
@@ -85,6 +108,18 @@ class CanPort:
         self._batch.append(m)
 
     def flush(self) -> None:
+        off = self._rec_off
+        if off:
+            self._rec_off = 0
+            try:
+                if self.lost is None:
+                    send = self._send_records
+                    assert send is not None
+                    send(memoryview(self._records)[:off])
+                    self.sent += off // self._rec_len
+            except Exception as exc:  # noqa: BLE001 - python-can raises CanOperationError and OS errors
+                self._fail(exc)
+            return
         batch = self._batch
         if not batch:
             return
@@ -112,6 +147,10 @@ class CanPort:
             if timeout:
                 time.sleep(min(timeout, 0.05))
             return None
+        q = self._raw_queue
+        if q:                                 # arrived already: no call, no system call
+            self.received += 1
+            return q.popleft()
         try:
             if self._recv_raw is not None:
                 got = self._recv_raw(timeout, self.spin_s) if self._spins and self.spin_s else self._recv_raw(timeout)
@@ -136,83 +175,9 @@ class CanPort:
             pass
 
 
-class LoggingPort:
-    """Wraps a port and writes every frame sent and received to a python-can log file
-    (``.asc``, ``.blf`` or candump ``.log``, chosen by the extension), stamped with ``clock()``
-    seconds (simulation time in lockstep, so the log is the same on every machine)."""
-
-    def __init__(self, port: BusPort, path: str, clock: Callable[[], float], channel: str = "vcan0") -> None:
-        import can
-
-        self.port = port
-        self.path = path
-        self._can = can
-        if str(path).lower().endswith(".asc"):
-            from configs.wire.asclog import AscFrameWriter
-
-            self._writer: Any = AscFrameWriter(path, channel)
-            self._frame: Callable[[float, int, bytes | bytearray, bool], None] | None = self._writer.frame
-        else:
-            self._writer = can.Logger(path)
-            self._frame = None
-        self._clock = clock
-        self._channel = channel
-        self._batch: list = []
-        # a log that cannot be written (a full disk) never takes the node down: the first error is
-        # kept, the frames not logged are counted, and the node flies on
-        self.error: str | None = None
-        self.unlogged = 0
-
-    @property
-    def lost(self) -> str | None:
-        """The wrapped port's: the bus lost, whatever the log."""
-        return self.port.lost
-
-    def _log(self, frame_id: int, data: bytes | bytearray, rx: bool) -> None:
-        if frame_id < 0:
-            return
-        if self.error is not None:
-            self.unlogged += 1
-            return
-        try:
-            if self._frame is not None:
-                self._frame(self._clock(), frame_id, data, rx)
-            else:
-                self._writer.on_message_received(self._can.Message(
-                    timestamp=self._clock(), arbitration_id=frame_id, is_extended_id=False, data=bytes(data),
-                    is_rx=rx, channel=self._channel))
-        except OSError as exc:
-            self.error = f"{self.path}: {exc.strerror or exc}"
-            self.unlogged += 1
-
-    def send(self, frame_id: int, data: bytes | bytearray) -> None:
-        self._batch.append((frame_id, bytes(data)))
-        self.port.send(frame_id, data)
-
-    def flush(self) -> None:
-        for fid, data in self._batch:
-            self._log(fid, data, False)
-        self._batch.clear()
-        self.port.flush()
-
-    def recv(self, timeout: float | None) -> tuple[int, bytes | bytearray] | None:
-        got = self.port.recv(timeout)
-        if got is not None:
-            self._log(got[0], got[1], True)
-        return got
-
-    def close(self) -> None:
-        try:
-            self._writer.stop()
-        except OSError as exc:
-            if self.error is None:
-                self.error = f"{self.path}: {exc.strerror or exc}"
-        finally:
-            self.port.close()
-
-
 if TYPE_CHECKING:
     from configs.wire.link import LinkEnd
+    from configs.wire.logport import LoggingPort
 
     def _every_port_is_a_bus_port(a: CanPort, b: LinkEnd, c: LoggingPort) -> tuple[BusPort, ...]:
         """Never called: mypy (make test) checks here that each port satisfies BusPort."""

@@ -12,6 +12,10 @@
 from __future__ import annotations
 
 import os
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    import argparse
 
 FORMS = ("socketcan:IFACE", "socketcand:HOST:PORT[/CHANNEL]", "auvbus:HOST:PORT[/CHANNEL]", "auvbus:/PATH",
          "auvpair:/PATH", "virtual:NAME",
@@ -116,3 +120,25 @@ def open_bus(spec: str, **extra: object):  # noqa: ANN201 - returns can.BusABC
 def default_spec() -> str:
     """The bus from $AUV_BUS, else the software bus on its default loopback port."""
     return os.environ.get(ENV_VAR, "auvbus:127.0.0.1:29537")
+
+
+def add_spin_argument(parser: argparse.ArgumentParser) -> None:
+    """``--spin-us``, the same on the plant node and the autopilot."""
+    parser.add_argument("--spin-us", type=int, default=None, metavar="US",
+                        help="lockstep: poll this long for the other node's answer before sleeping (default: "
+                             "LOCKSTEP_SPIN_S of configs/wire/ports.py; 0 where every core is busy, as in sil "
+                             "regress: the poll then takes a core another run needs)")
+
+
+def check_lockstep_arguments(args: argparse.Namespace) -> None:
+    """``--timeout``, ``--start-timeout`` and ``--spin-us`` of a lockstep node, or ConfigError (exit 2)."""
+    import math
+
+    from configs import ConfigError
+
+    for flag, value in (("--timeout", args.timeout), ("--start-timeout", args.start_timeout)):
+        if not (value > 0 and math.isfinite(value)):
+            raise ConfigError("command line", flag, f"{value} s: allowed a finite number of seconds above 0")
+    spin = args.spin_us
+    if spin is not None and not 0 <= spin <= 100_000:
+        raise ConfigError("command line", "--spin-us", f"{spin} us: allowed 0 (sleep at once) to 100000 us")

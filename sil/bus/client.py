@@ -22,6 +22,9 @@ class AuvBus(can.BusABC):
     """Client of :class:`sil.bus.broker.Broker`'s binary listener."""
 
     SPINS = True             # recv_raw takes spin_s (configs.wire.CanPort.spin_s)
+    # the records as they go on the wire, for a port that packs them itself (configs.wire.CanPort:
+    # no can.Message a frame): RECORD.pack_into(buf, offset, id, 0, dlc, data), then send_records
+    RECORD = RECORD
 
     def __init__(self, channel: str = "vcan0", host: str = "127.0.0.1", port: int = 29537, path: str | None = None,
                  connect_timeout: float = 10.0, can_filters: object = None, **kwargs: object) -> None:
@@ -67,6 +70,8 @@ class AuvBus(can.BusABC):
         self._rbuf = bytearray(65536)
         self._rview = memoryview(self._rbuf)
         self._closed = False
+        self._poller: select.poll | None = None       # for looks without a wait, on _poll_sock
+        self._poll_sock: socket.socket | None = None
 
     def fileno(self) -> int:
         return self._sock.fileno()
@@ -89,6 +94,20 @@ class AuvBus(can.BusABC):
             self._sendall(RECORD.pack(msg.arbitration_id, flags, dlc, bytes(msg.data[:dlc])))
         except OSError as exc:
             raise can.CanOperationError(f"auvbus: send failed: {exc}") from exc
+
+    def send_records(self, records: bytes | bytearray | memoryview) -> None:
+        """Send whole records packed with :data:`RECORD` (standard data frames: flags 0), in order,
+        with one system call."""
+        try:
+            self._sendall(records)
+        except OSError as exc:
+            raise can.CanOperationError(f"auvbus: send failed: {exc}") from exc
+
+    @property
+    def raw_queue(self) -> collections.deque:
+        """The frames received and not yet read, ``(id, data)`` as ``recv_raw`` returns them (a port
+        takes them from here without a call while there are any)."""
+        return self._raw
 
     def send_many(self, msgs: list[can.Message]) -> None:
         """Send several frames with one system call (a lockstep batch); order is kept."""
@@ -140,23 +159,35 @@ class AuvBus(can.BusABC):
         q = self._raw
         if not q:
             sock = self._sock
+            n = -1
             try:
-                n = sock.recv_into(self._rbuf)           # non-blocking: data is often there already
-            except BlockingIOError:
                 if timeout is not None and timeout <= 0.0:
-                    return None
-                n = -1
-                if spin_s > 0.0:
+                    # a look without a wait: poll(0) says "nothing" without the exception a failed
+                    # read raises (in lockstep the look right after sending nearly always finds nothing)
+                    if self._poll_sock is not sock:
+                        self._poller = select.poll()
+                        self._poller.register(sock, select.POLLIN)
+                        self._poll_sock = sock
+                    if not self._poller.poll(0):
+                        return None
+                    try:
+                        n = sock.recv_into(self._rbuf)
+                    except BlockingIOError:
+                        return None
+                elif spin_s > 0.0:
                     clock, recv_into, buf, yld = time.perf_counter, sock.recv_into, self._rbuf, os.sched_yield
                     end = clock() + (spin_s if timeout is None else min(spin_s, timeout))
-                    while clock() < end:
+                    while True:                       # data is often there already, or soon
                         try:
                             n = recv_into(buf)
                             break
                         except BlockingIOError:
+                            if clock() >= end:
+                                break
                             yld()
-                        except OSError as exc:
-                            raise can.CanOperationError(f"auvbus: receive failed: {exc}") from exc
+                # a wait without the poll (spin_s 0: every core busy) sleeps in select at once: a
+                # non-blocking read first would fail nearly always in lockstep, the other node still
+                # computing its answer
                 if n < 0:
                     r, _, _ = select.select([sock], [], [], timeout)
                     if not r:
@@ -165,8 +196,6 @@ class AuvBus(can.BusABC):
                         n = sock.recv_into(self._rbuf)
                     except BlockingIOError:
                         return None
-                    except OSError as exc:
-                        raise can.CanOperationError(f"auvbus: receive failed: {exc}") from exc
             except OSError as exc:
                 raise can.CanOperationError(f"auvbus: receive failed: {exc}") from exc
             if not n:
@@ -256,32 +285,42 @@ class AuvPair(AuvBus):
 
     # ------------------------------------------------------------------ joining
     def _join(self, timeout: float) -> None:
-        """Connect to the node listening on the path, or listen there if none is."""
-        import errno
+        """Connect to the node listening on the path, or listen there if none is.
+
+        Two nodes joining at once take turns under a lock (``PATH.lock``, flock: released if its
+        holder dies): binding and listening are two calls, and a node that found the other's socket
+        bound but not yet listening took it for a dead node's, replaced it and listened on its own;
+        each then waited alone for the other (CI: "no AP_SYNC for step 0", twice in 130 runs)."""
+        import fcntl
 
         try:
-            self._connect(timeout)
-        except (FileNotFoundError, ConnectionRefusedError):
+            lock = os.open(self.path + ".lock", os.O_CREAT | os.O_RDWR, 0o600)
+        except OSError as exc:
+            raise can.CanInitializationError(f"auvpair: cannot reach {self.path}: {exc}") from exc
+        try:
+            deadline = time.monotonic() + timeout
+            while True:
+                try:
+                    fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
+                    break
+                except BlockingIOError:
+                    if time.monotonic() >= deadline:      # the other node stopped while joining
+                        raise can.CanInitializationError(
+                            f"auvpair: {self.path}: the other node began joining and did not finish "
+                            f"within {timeout:.1f} s") from None
+                    time.sleep(0.005)
+            try:
+                self._connect(timeout)
+                return
+            except (FileNotFoundError, ConnectionRefusedError):
+                pass              # nobody there, or the socket file of a node that died: replaced
             ls = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
             try:
                 try:
-                    ls.bind(self.path)
-                except OSError as exc:
-                    if exc.errno != errno.EADDRINUSE:
-                        raise
-                    # a socket file nobody listens on (a node that died) or the other node, binding
-                    # at this moment: the first connects now; the second is gone and is replaced
-                    try:
-                        self._connect(timeout)
-                    except ConnectionRefusedError:
-                        os.unlink(self.path)
-                        ls.bind(self.path)
-                    except BaseException:
-                        ls.close()
-                        raise
-                    else:
-                        ls.close()
-                        return
+                    os.unlink(self.path)
+                except FileNotFoundError:
+                    pass
+                ls.bind(self.path)
                 ls.listen(4)
                 ls.setblocking(False)
             except OSError as exc:
@@ -290,6 +329,8 @@ class AuvPair(AuvBus):
             self._listener = ls
         except OSError as exc:
             raise can.CanInitializationError(f"auvpair: cannot reach {self.path}: {exc}") from exc
+        finally:
+            os.close(lock)              # and with it the lock
 
     def _connect(self, timeout: float) -> None:
         sock = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)

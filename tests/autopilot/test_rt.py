@@ -76,7 +76,8 @@ def test_wakeup_latency_on_the_command_line(tmp_path):
         pytest.skip(f"{rt.DMA_LATENCY} is not writable here")
     status = tmp_path / "st.json"
     r = subprocess.run([sys.executable, "-m", "autopilot", "run", "--bus", "virtual:wl", "--realtime",
-                        "--wakeup-latency", "0", "--timeout", "1", "--gcs", "none", "--status-json", str(status)],
+                        "--wakeup-latency", "0", "--start-timeout", "1", "--gcs", "none", "--status-json",
+                        str(status)],
                        capture_output=True, text=True, timeout=60)
     assert r.returncode == 3, r.stderr
     assert json.loads(status.read_text())["realtime_options"]["wakeup_latency"] == "ok: 0 us, held"

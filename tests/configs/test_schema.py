@@ -150,3 +150,27 @@ def test_cli_exits_2_on_bad_argument():
     r = subprocess.run([sys.executable, "-m", "plant_sim", "validate", "--frobnicate"],
                        capture_output=True, text=True, timeout=60)
     assert r.returncode == 2 and "unrecognized arguments" in r.stderr
+
+
+def test_libyaml_and_the_pure_parser_read_every_config_alike():
+    """read_yaml parses with libyaml's parser where PyYAML has it (a node's start-up); every file
+    of configs/ must give the same objects as with the pure Python parser, our resolvers included."""
+    import yaml
+
+    import configs
+    from configs import schema
+
+    if not hasattr(yaml, "CSafeLoader"):
+        pytest.skip("PyYAML built without libyaml: read_yaml uses the pure parser anyway")
+    assert issubclass(schema._UniqueKeyLoader, yaml.CSafeLoader)
+
+    class Pure(yaml.SafeLoader):
+        pass
+
+    Pure.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, schema._construct_mapping)
+    Pure.yaml_implicit_resolvers = schema._UniqueKeyLoader.yaml_implicit_resolvers
+    files = sorted(configs.CONFIG_DIR.rglob("*.yaml"))
+    assert len(files) > 50
+    for f in files:
+        text = f.read_text(encoding="utf-8")
+        assert schema.read_yaml(f) == yaml.load(text, Loader=Pure), f  # noqa: S506 - SafeLoader subclass

@@ -10,7 +10,7 @@ import configs
 from plant_sim.foil import SectionError, SectionTable, read_section_csv
 from plant_sim.seabed import Seabed, SeabedError
 from plant_sim.seawater import Seawater
-from plant_sim.sensors import Channel
+from plant_sim.sensors import Channel, Normal
 
 ENV = configs.load("environment", configs.path("environment.yaml"))
 
@@ -102,7 +102,7 @@ CH = {"noise_std": 0.0, "bias": 0.0, "latency_ms": 0.0, "dropout": 0.0}
 
 
 def test_channel_ideal_passthrough():
-    c = Channel(CH, 2, 20000, random.Random(1))
+    c = Channel(CH, 2, 20000, Normal(1))
     out = [0.0, 0.0]
     assert c.sample([1.5, -2.0], out) and out == [1.5, -2.0]
 
@@ -111,7 +111,7 @@ def test_channel_noise_is_seeded_and_has_its_std():
     cfg = dict(CH, noise_std=0.5, bias=1.0)
 
     def draw(seed):
-        c = Channel(cfg, 1, 20000, random.Random(seed))
+        c = Channel(cfg, 1, 20000, Normal(seed))
         out = [0.0]
         vals = []
         for _ in range(4000):
@@ -126,14 +126,25 @@ def test_channel_noise_is_seeded_and_has_its_std():
     assert mean == pytest.approx(11.0, abs=0.05) and std == pytest.approx(0.5, rel=0.05)  # 4000 samples: ~2 % sd
 
 
+def test_normal_draws_what_random_gauss_draws():
+    # the channels' own gauss (compiled in the native build) is CPython's: the same values in the
+    # same order, interleaved with uniform draws as the channels interleave them (dropouts)
+    ours, ref = Normal(42), random.Random(42)
+    for k in range(5001):
+        if k % 7 == 3:
+            assert ours.random() == ref.random()
+        else:
+            assert ours.gauss(0.5, 2.0) == ref.gauss(0.5, 2.0)
+
+
 def test_channel_latency_and_dropout():
-    c = Channel(dict(CH, latency_ms=60.0), 1, 20000, random.Random(1))   # 3 steps
+    c = Channel(dict(CH, latency_ms=60.0), 1, 20000, Normal(1))   # 3 steps
     out = [0.0]
     seen = []
     for k in range(6):
         ok = c.sample([float(k)], out)
         seen.append(out[0] if ok else None)
     assert seen == [None, None, None, 0.0, 1.0, 2.0]
-    c = Channel(dict(CH, dropout=0.25), 1, 20000, random.Random(3))
+    c = Channel(dict(CH, dropout=0.25), 1, 20000, Normal(3))
     lost = sum(not c.sample([1.0], out) for _ in range(8000))
     assert lost / 8000 == pytest.approx(0.25, abs=0.02)   # binomial sd 0.005

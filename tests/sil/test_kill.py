@@ -159,3 +159,58 @@ def test_sil_run_killed_with_9_leaves_nothing_running(tmp_path, bus):
         if run.poll() is None:
             run.kill()
             run.wait(10)
+
+
+@pytest.mark.slow
+def test_a_plant_waits_out_a_slow_autopilot_start_but_not_a_silent_one(group):
+    """The first AP_SYNC has the start-up's allowance (--start-timeout), not the step's (--timeout):
+    on a loaded 2-core CI machine an autopilot took over 5 s to start and the plant gave up on it
+    (failsafe_min_altitude, CI of 2cd6054). Here the autopilot starts only once the plant has sent
+    its step 0 again and again for longer than its --timeout; then the run is flown. A plant nobody
+    answers still stops, at its --start-timeout, saying so."""
+    from configs.wire import Contract, open_bus
+
+    g, bus, tmp = group
+    listener = open_bus(bus)
+    try:
+        plant = g.start("plant", [sys.executable, "-m", "plant_sim", "node", "--bus", bus, "--duration", "20",
+                                  "--timeout", "0.5", "--start-timeout", "120"])
+        time_id = Contract()["PLANT_TIME"].frame_id
+        sent = 0
+        while sent < 5:                   # the first and four resends, 0.5 s apart: over 2 s unanswered
+            m = listener.recv(60.0)
+            assert m is not None, "the plant sent no PLANT_TIME"
+            sent += m.arbitration_id == time_id
+    finally:
+        listener.shutdown()
+    assert plant.poll() is None           # still waiting, well past its 0.5 s --timeout
+    ap = g.start("ap", [sys.executable, "-m", "autopilot", "run", "--bus", bus, "--mode", "depth", "--depth", "10",
+                        "--gcs", "none", "--end-with-plant"])
+    assert plant.wait(120) == 0
+    assert ap.wait(30) == 0
+    alone = g.start("alone", [sys.executable, "-m", "plant_sim", "node", "--bus", bus, "--duration", "20",
+                              "--start-timeout", "1"])
+    assert alone.wait(60) == 3
+    assert "no AP_SYNC for step 0 within 1.0 s (the autopilot never answered)" in alone.tail()
+
+
+@pytest.mark.parametrize("module", ["autopilot run", "plant_sim node"])
+@pytest.mark.parametrize("flag, value", [("--timeout", "0"), ("--start-timeout", "-1"), ("--start-timeout", "nan")])
+def test_a_timeout_that_is_not_a_positive_number_is_refused(module, flag, value):
+    import subprocess
+
+    r = subprocess.run([sys.executable, "-m", *module.split(), "--bus", "virtual:unused", flag, value],
+                       capture_output=True, text=True, timeout=120)
+    assert r.returncode == 2, r.stderr
+    assert flag in r.stderr and "allowed a finite number of seconds above 0" in r.stderr
+
+
+@pytest.mark.parametrize("module", ["autopilot run", "plant_sim node"])
+@pytest.mark.parametrize("value", ["-1", "100001"])
+def test_a_lockstep_poll_out_of_its_range_is_refused(module, value):
+    import subprocess
+
+    r = subprocess.run([sys.executable, "-m", *module.split(), "--bus", "virtual:unused", "--spin-us", value],
+                       capture_output=True, text=True, timeout=120)
+    assert r.returncode == 2, r.stderr
+    assert f"--spin-us: {value} us: allowed 0 (sleep at once) to 100000 us" in r.stderr

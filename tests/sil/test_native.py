@@ -63,24 +63,19 @@ def _compiler() -> bool:
 @pytest.mark.skipif(not _compiler(), reason="no C compiler: make native cannot build here, the sources run")
 @pytest.mark.parametrize("scenario,duration_s", [("s6.3.1_vbs.yaml", 300.0), ("nav_usbl_lawnmower.yaml", 300.0)])
 def test_the_native_build_flies_as_the_sources_to_the_last_bit(scenario, duration_s):
+    from sil.metrics import flight_metrics
+
     native = _fly(scenario, duration_s, pure=False)
     assert native["native"], f"the native build is not in use: {native['why']} (make native builds it)"
     assert all(not f.endswith(".py") for f in native["files"]), native["files"]
     pure = _fly(scenario, duration_s, pure=True)
     assert not pure["native"] and all(f.endswith(".py") for f in pure["files"]), pure["files"]
-    a, b = _flight(native["metrics"]), _flight(pure["metrics"])
+    # the wall clock's figures (the tasks' times, budgets overrun, real-time factor) differ by design:
+    # the native build is faster; everything the vehicle did must not
+    a, b = flight_metrics(native["metrics"]), flight_metrics(pure["metrics"])
     assert len(a) > 40 and a.keys() == b.keys()
     differ = {k: (a[k], b[k]) for k in a if a[k] != b[k]}
     assert not differ, differ
-
-
-# the wall clock's figures (the tasks' times, budgets overrun, real-time factor) differ by design: the
-# native build is faster; everything the vehicle did must not
-WALL = ("overruns", "slips", "skips", "late_ticks", "plant_stalls", "rt_factor", "host_steal_pct")
-
-
-def _flight(m: dict) -> dict:
-    return {k: v for k, v in m.items() if k not in WALL and not k.startswith("task_")}
 
 
 def _manifest(tmp_path: Path, change: str | None = None) -> None:
@@ -130,4 +125,37 @@ def test_enable_puts_the_compiled_folder_first_only_when_the_build_is_valid(tmp_
     monkeypatch.setattr(sys, "path", list(sys.path))
     nat.enable("plant_sim", path)
     assert path == [str(tmp_path / "plant_sim"), "/src/plant_sim"]
-    assert sys.path[-1] == str(tmp_path)
+    assert str(tmp_path) not in sys.path          # its package folders would shadow the real packages
+
+
+SPAWNED = r"""
+import multiprocessing as mp, sys
+
+def where():
+    import configs
+    return configs.__file__
+
+if __name__ == "__main__":
+    import configs.native as nat, plant_sim.plant
+    ctx = mp.get_context("spawn")              # as a Dask worker starts: the parent's sys.path, nothing imported
+    with ctx.Pool(1) as pool:
+        print(nat.active(), plant_sim.plant.__file__, pool.apply(where))
+"""
+
+
+@pytest.mark.slow
+def test_a_child_of_a_native_process_imports_the_real_packages(tmp_path):
+    """The build's root once went on sys.path: a Dask worker of sil regress run outside the
+    project's folder inherited it, and its first ``import configs`` found the build's ``configs/``
+    (no __init__.py: a namespace package) ahead of the editable install; every run failed."""
+    script = tmp_path / "spawned.py"
+    script.write_text(SPAWNED)
+    env = {k: v for k, v in os.environ.items() if k != nat.ENV_PURE}
+    r = subprocess.run([sys.executable, str(script)], env=env, cwd=tmp_path, capture_output=True, text=True,
+                       timeout=300)
+    assert r.returncode == 0, r.stderr[-3000:]
+    active, plant, configs_file = r.stdout.split()
+    if active != "True":
+        pytest.skip(f"no valid native build here ({nat.why_not() or 'see make native'})")
+    assert not plant.endswith(".py")
+    assert configs_file == str(ROOT / "configs" / "__init__.py")

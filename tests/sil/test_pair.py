@@ -138,3 +138,77 @@ def test_spinning_receive_gets_the_frame_and_times_out_alone(tmp_path):
     finally:
         a.shutdown()
         b.shutdown()
+
+
+@pytest.mark.parametrize("spec", ["pair", "broker"])
+def test_ports_pack_their_own_records_and_read_the_queue_as_the_message_path_does(tmp_path, spec):
+    """configs.wire.CanPort on the project's bus packs each frame's wire record itself and takes
+    what has arrived from the bus' queue: the frames (every length 0-8, an id twice in one batch,
+    as the forward sonar's beams) arrive as python-can's Message path sends them, in order, counted."""
+    from configs.wire import CanPort
+    from sil.procs import ProcessGroup
+
+    with ProcessGroup(tmp_path / "logs") as g:
+        if spec == "pair":
+            a, b = _open_two(f"auvpair:{tmp_path}/p")
+        else:
+            _, ports = g.start_bus()
+            a, b = open_bus(f"auvbus:{ports['unix']}"), open_bus(f"auvbus:{ports['unix']}")
+        try:
+            tx, rx = CanPort(a, [0x100, 0x200]), CanPort(b)
+            assert tx._pack_record is not None and rx._raw_queue is not None
+            sent = []
+            for k in range(200):
+                batch = [(0x100 + (k % 7), bytes(range(k % 9))), (0x200, bytearray([k % 256] * 8)),
+                         (0x200, bytes([255 - k % 256] * 3))]
+                for fid, data in batch:
+                    tx.send(fid, data)
+                    sent.append((fid, bytes(data)))
+                tx.flush()
+            got = []
+            while len(got) < len(sent):
+                m = rx.recv(5.0)
+                assert m is not None, f"{len(got)} of {len(sent)} frames came"
+                got.append((m[0], bytes(m[1])))
+            assert got == sent
+            assert rx.recv(0.1) is None
+            assert tx.sent == rx.received == len(sent) == 600
+            b.send(can.Message(arbitration_id=0x123, data=b"\x01\x02", is_extended_id=False))   # the Message path
+            assert tx.recv(5.0) == (0x123, b"\x01\x02")
+        finally:
+            a.shutdown()
+            b.shutdown()
+
+
+def test_a_node_joining_while_the_other_binds_waits_for_it_instead_of_replacing_it(tmp_path):
+    """Binding and listening are two calls: a node that met the other's socket bound but not yet
+    listening took it for a dead node's, replaced it and listened alone (CI: "no AP_SYNC for step 0").
+    Here the test is the other node, holding the join lock between its bind and its listen."""
+    import fcntl
+
+    path = f"{tmp_path}/p"
+    lock = os.open(path + ".lock", os.O_CREAT | os.O_RDWR, 0o600)
+    fcntl.flock(lock, fcntl.LOCK_EX)
+    other = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
+    other.bind(path)                                   # bound, not listening yet
+    joined: list = []
+    t = threading.Thread(target=lambda: joined.append(open_bus(f"auvpair:{path}")))
+    t.start()
+    try:
+        t.join(0.3)
+        assert t.is_alive() and not joined            # waiting for the lock, the socket left alone
+        other.listen(4)
+        fcntl.flock(lock, fcntl.LOCK_UN)
+        other.settimeout(10.0)
+        conn, _ = other.accept()                       # the joiner connected to this socket
+        conn.settimeout(10.0)
+        hello = conn.recv(64)
+        assert hello[:5] == b"AUVB\x01"                 # its hello
+        conn.sendall(hello[:5])                        # the listener's "yes" is its hello's first bytes back
+        t.join(10.0)
+        assert joined and joined[0]._listener is None  # a joiner, not a second listener
+        joined[0].shutdown()
+        conn.close()
+    finally:
+        os.close(lock)
+        other.close()

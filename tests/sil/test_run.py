@@ -6,6 +6,7 @@ import re
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 import yaml
 
@@ -247,6 +248,22 @@ def test_regress_says_how_far_a_metric_drifted(tmp_path):
     line = next(ln for ln in r.stdout.splitlines() if ln.strip().startswith("energy_total_kj:"))
     assert f"baseline {moved['energy_total_kj']:.6g}" in line and "allowed +-0.5" in line and "(-10" in line, line
     assert "drift: ['energy_total_kj']" in r.stdout     # nothing else moved: the run itself is the same
+    # what the regression keeps of a run: its record as .npz, the flight log with the bus' frames,
+    # no plant CAN log unless asked; a run that failed (here: drifted) gets its CSV as well
+    from autopilot.dflog import read
+    from plant_sim.record import load
+
+    o = tmp_path / "o"
+    assert not (o / "fig3.4_speed.asc").exists()
+    npz, csv = load(o / "fig3.4_speed.npz"), load(o / "fig3.4_speed.csv")
+    assert np.array_equal(npz, csv, equal_nan=True) and len(npz) == 4001
+    kinds = {n for n, _ in read(o / "fig3.4_speed.autopilot.bin", ["CANR", "CANT"])}
+    assert kinds == {"CANR", "CANT"}
+    r = subprocess.run([sys.executable, "-m", "sil", "regress", "--only", "fig3.4_speed", "--can-log", "--out",
+                        str(tmp_path / "o3")], capture_output=True, text=True, timeout=300, cwd=tmp_path)
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert (tmp_path / "o3" / "fig3.4_speed.asc").stat().st_size > 1_000_000
+    assert not (tmp_path / "o3" / "fig3.4_speed.csv").exists()      # passed: the .npz only
     r = subprocess.run([sys.executable, "-m", "sil", "regress", "--only", "fig3.4_speed", "--baselines",
                         str(tmp_path / "none"), "--out", str(tmp_path / "o2")], capture_output=True, text=True,
                        timeout=60, cwd=tmp_path)

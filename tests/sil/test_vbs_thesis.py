@@ -253,4 +253,4 @@ def test_compare_reads_the_regression_runs(tmp_path):
         assert from_run[k] == direct[k], k
     missing = subprocess.run([sys.executable, "-m", "sil", "compare", "--from", str(tmp_path)],
                              capture_output=True, text=True, timeout=300)
-    assert missing.returncode == 2 and "fig5.21_vbs_depth.csv" in missing.stderr
+    assert missing.returncode == 2 and "no fig5.21_vbs_depth.npz or .csv" in missing.stderr
