@@ -9,7 +9,7 @@ PY := $(VENV)/bin/python
 # fixtures run once); many tests wait on processes and real time, so two halve the wall time on 2 cores
 TEST_WORKERS ?= 2
 
-.PHONY: run test validate bench native clean
+.PHONY: run test validate bench native describe-dbc clean
 
 # the native build (configs/native.py): the loop's modules compiled by mypyc into $(VENV)/auv-native,
 # used by every process while their sources are unchanged since the build. Rebuilt when a source of
@@ -35,6 +35,10 @@ $(VENV)/.native-built: $(VENV)/.run-installed scripts/build_native.py $(NATIVE_S
 	touch $@
 
 native: $(VENV)/.native-built
+
+# after an edit of configs/can/auv.dbc: its description, which the nodes start from (scripts/describe_dbc.py)
+describe-dbc: $(VENV)/.run-installed
+	$(PY) scripts/describe_dbc.py
 
 run: $(VENV)/.run-installed $(VENV)/.native-built
 	$(PY) -m sil run configs/scenarios/s6.3.1_novbs.yaml configs/scenarios/s6.3.1_vbs.yaml --out out/sil

@@ -55,7 +55,7 @@ auv-autopilot = "autopilot.__main__:console"
 packages = {{ find = {{ include = ["autopilot*", "configs*"] }} }}
 
 [tool.setuptools.package-data]
-configs = ["*.yaml", "schema/*.yaml", "can/*.dbc"]
+configs = ["*.yaml", "schema/*.yaml", "can/*.dbc", "can/*.dbc.json"]
 ''')
     return meta["version"]
 

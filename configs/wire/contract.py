@@ -1,6 +1,7 @@
 """The wire contract (``configs/can/auv.dbc``) compiled for allocation-free encode and decode.
 
-cantools loads and checks the DBC once; each frame is then compiled to one precompiled
+cantools reads and checks the DBC (once: its description, ``auv.dbc.json`` beside it, is what a
+node starts from while the DBC is unchanged); each frame is then compiled to one precompiled
 ``struct.Struct`` over its byte-aligned little-endian signals, with the scale, offset and raw
 range of every signal. In the loop, ``encode_into`` writes a preallocated ``bytearray`` and
 ``decode_into`` fills a preallocated list: no dicts, no new containers per frame.
@@ -10,10 +11,11 @@ Both the autopilot and the plant import this module (they never import each othe
 
 from __future__ import annotations
 
+import hashlib
+import json
 import math
 import struct
 from pathlib import Path
-from typing import Any
 
 from configs import CONFIG_DIR
 from configs.native import active as native_active
@@ -37,41 +39,41 @@ class FrameCodec:
                  "e2e_counter", "tx_counter", "rx_last", "rx_cand", "rx_cand_n", "e2e_stats", "choices",
                  "harness_only")
 
-    def __init__(self, message: Any) -> None:     # a cantools Message
-        m = message
-        self.name = m.name
-        self.frame_id = m.frame_id
-        self.length = m.length
-        self.sender = m.senders[0] if m.senders else ""
-        self.comment = m.comment or ""
-        if m.is_extended_frame:
-            raise ContractError(f"{m.name}: extended ids are not used on this bus")
-        sigs = sorted(m.signals, key=lambda s: s.start)
+    def __init__(self, frame: dict) -> None:     # one frame of a description (describe_database)
+        self.name = frame["name"]
+        self.frame_id = frame["frame_id"]
+        self.length = frame["length"]
+        self.sender = frame["sender"]
+        self.comment = frame["comment"]
+        if frame["extended"]:
+            raise ContractError(f"{self.name}: extended ids are not used on this bus")
+        sigs = sorted(frame["signals"], key=lambda s: s["start"])
         fmt = "<"
         pos = 0
         names, scales, offsets, lo, hi, units = [], [], [], [], [], []
         for s in sigs:
-            if s.byte_order != "little_endian" or s.start % 8 or (s.length, s.is_signed) not in _CODES:
-                raise ContractError(f"{m.name}.{s.name}: signals must be byte-aligned little-endian 8/16/32 bit")
-            if s.is_multiplexer or s.multiplexer_ids:
-                raise ContractError(f"{m.name}.{s.name}: multiplexed signals are not supported")
-            if s.start < pos:
-                raise ContractError(f"{m.name}.{s.name}: overlaps the previous signal")
-            fmt += "x" * ((s.start - pos) // 8) + _CODES[(s.length, s.is_signed)]
-            pos = s.start + s.length
-            names.append(s.name)
-            scales.append(float(s.scale))
-            offsets.append(float(s.offset))
-            if s.is_signed:
-                lo.append(-(1 << (s.length - 1)))
-                hi.append((1 << (s.length - 1)) - 1)
+            start, length, signed = s["start"], s["length"], s["signed"]
+            if not s["little_endian"] or start % 8 or (length, signed) not in _CODES:
+                raise ContractError(f"{self.name}.{s['name']}: signals must be byte-aligned little-endian 8/16/32 bit")
+            if s["multiplexed"]:
+                raise ContractError(f"{self.name}.{s['name']}: multiplexed signals are not supported")
+            if start < pos:
+                raise ContractError(f"{self.name}.{s['name']}: overlaps the previous signal")
+            fmt += "x" * ((start - pos) // 8) + _CODES[(length, signed)]
+            pos = start + length
+            names.append(s["name"])
+            scales.append(float(s["scale"]))
+            offsets.append(float(s["offset"]))
+            if signed:
+                lo.append(-(1 << (length - 1)))
+                hi.append((1 << (length - 1)) - 1)
             else:
                 lo.append(0)
-                hi.append((1 << s.length) - 1)
-            units.append(s.unit or "")
-        if pos > 8 * m.length:
-            raise ContractError(f"{m.name}: signals run past its length {m.length}")
-        fmt += "x" * (m.length - pos // 8)
+                hi.append((1 << length) - 1)
+            units.append(s["unit"])
+        if pos > 8 * self.length:
+            raise ContractError(f"{self.name}: signals run past its length {self.length}")
+        fmt += "x" * (self.length - pos // 8)
         self._struct = struct.Struct(fmt)
         self.names = tuple(names)
         self.index = {n: i for i, n in enumerate(names)}
@@ -83,10 +85,9 @@ class FrameCodec:
         self._raw = [0] * len(names)
         # a frame of the simulation's truth, for the harness only (BA_ "HarnessOnly"): no node of a
         # vehicle may take it (the autopilot's allow-list refuses it)
-        attrs = m.dbc.attributes if m.dbc is not None else {}
-        self.harness_only = bool(attrs["HarnessOnly"].value) if "HarnessOnly" in attrs else False
+        self.harness_only = bool(frame["harness_only"])
         # the DBC's value tables (VAL_): signal -> {name: raw value}
-        self.choices = {s.name: {str(n): int(v) for v, n in s.choices.items()} for s in sigs if s.choices}
+        self.choices = {s["name"]: dict(s["choices"]) for s in sigs if s["choices"]}
         self._fast_encode, self._fast_decode = self._compile()
         # compiled (configs/native.py), a loop over the signals is faster than calling the generated
         # Python functions; the same operations in the same order (bit for bit: tests/sil/test_native.py)
@@ -96,11 +97,11 @@ class FrameCodec:
         self.e2e_counter = self.e2e and len(names) > 1 and names[-2] == "e2e_counter"
         for i, n in enumerate(names):
             if n in ("e2e_crc", "e2e_counter"):
-                want = m.length - (1 if n == "e2e_crc" else 2)
+                want = self.length - (1 if n == "e2e_crc" else 2)
                 sig = sigs[i]
-                if not self.e2e or sig.length != 8 or sig.is_signed or sig.start != 8 * want or \
+                if not self.e2e or sig["length"] != 8 or sig["signed"] or sig["start"] != 8 * want or \
                         (n == "e2e_counter" and not self.e2e_counter):
-                    raise ContractError(f"{m.name}.{n}: E2E signals are the frame's last bytes, unsigned 8 bit: "
+                    raise ContractError(f"{self.name}.{n}: E2E signals are the frame's last bytes, unsigned 8 bit: "
                                         f"e2e_counter (optional) then e2e_crc")
         self.tx_counter = 0
         self.rx_last = -1
@@ -258,21 +259,73 @@ def e2e_errors(codecs: tuple[FrameCodec, ...]) -> int:
     return n
 
 
+def describe(path: str | Path = DBC_PATH) -> dict:
+    """What the contract takes from a DBC, read and checked by cantools: each frame (name, id,
+    length, sender, comment, HarnessOnly) and its signals (start, length, byte order, sign, scale,
+    offset, unit, value table), in the file's order, with the SHA-256 of the file's bytes.
+
+    ``scripts/describe_dbc.py`` writes it beside the DBC (``auv.dbc.json``): a node then starts
+    from it without importing cantools (a tenth of a second of each process' start-up), for as long
+    as the DBC's bytes are the ones described; tests/wire/test_contract.py checks the committed
+    description is this function's."""
+    path = Path(path)
+    try:
+        raw = path.read_bytes()
+        import cantools  # only to read a DBC that has no description of its bytes
+
+        db = cantools.database.load_file(str(path), strict=True)
+    except Exception as exc:  # cantools raises several types for a bad file
+        raise ContractError(f"{path}: {exc}") from exc
+    if not isinstance(db, cantools.database.can.Database):
+        raise ContractError(f"{path}: not a CAN database (a DBC)")
+    frames = []
+    for m in db.messages:
+        mattrs = m.dbc.attributes if m.dbc is not None else {}
+        frames.append({
+            "name": m.name, "frame_id": m.frame_id, "length": m.length,
+            "sender": m.senders[0] if m.senders else "", "comment": m.comment or "",
+            "extended": bool(m.is_extended_frame),
+            # BA_ "HarnessOnly" set on the message (0, its BA_DEF_DEF_, otherwise)
+            "harness_only": bool(mattrs["HarnessOnly"].value) if "HarnessOnly" in mattrs else False,
+            "signals": [{"name": s.name, "start": s.start, "length": s.length,
+                         "little_endian": s.byte_order == "little_endian", "signed": bool(s.is_signed),
+                         "multiplexed": bool(s.is_multiplexer or s.multiplexer_ids),
+                         "scale": float(s.scale), "offset": float(s.offset), "unit": s.unit or "",
+                         "choices": {str(n): int(v) for v, n in (s.choices or {}).items()}}
+                        for s in m.signals]})
+    return {"dbc_sha256": hashlib.sha256(raw).hexdigest(), "frames": frames}
+
+
+def description_path(path: str | Path) -> Path:
+    """Where the description of the DBC ``path`` lies: beside it, ``NAME.dbc.json``."""
+    p = Path(path)
+    return p.with_name(p.name + ".json")
+
+
+def _described(path: Path) -> dict | None:
+    """The description beside ``path`` if it is of the DBC's bytes as they are now; else None."""
+    try:
+        raw = path.read_bytes()
+        with open(description_path(path), encoding="utf-8") as fh:
+            desc = json.load(fh)
+    except (OSError, ValueError):
+        return None
+    if not isinstance(desc, dict) or desc.get("dbc_sha256") != hashlib.sha256(raw).hexdigest():
+        return None
+    return desc
+
+
 class Contract:
     """Every frame of the DBC, by name and by id."""
 
     def __init__(self, path: str | Path = DBC_PATH) -> None:
-        import cantools  # loaded once at start-up; the loop uses the compiled codecs only
-
         self.path = Path(path)
-        try:
-            db = cantools.database.load_file(str(self.path), strict=True)
-        except Exception as exc:  # cantools raises several types for a bad file
-            raise ContractError(f"{self.path}: {exc}") from exc
-        if not isinstance(db, cantools.database.can.Database):
-            raise ContractError(f"{self.path}: not a CAN database (a DBC)")
-        self.db = db
-        self.frames = {m.name: FrameCodec(m) for m in db.messages}
+        desc = _described(self.path)
+        # "description": from NAME.dbc.json (the DBC unchanged since it was written); "cantools": read anew
+        self.source = "description" if desc is not None else "cantools"
+        if desc is None:
+            desc = describe(self.path)
+        self.frames = {f["name"]: FrameCodec(f) for f in desc["frames"]}
         self.by_id = {c.frame_id: c for c in self.frames.values()}
         if len(self.by_id) != len(self.frames):
             raise ContractError(f"{self.path}: two frames share an id")

@@ -118,3 +118,45 @@ def test_the_autopilot_decodes_the_validity_bits_by_name():
     assert (s.depth_ok, s.altitude_ok, s.attitude_ok, s.velocity_ok) == (False, False, True, True)
     s.derive()
     assert not s.altitude_valid
+
+
+def _codec_fields(c: Contract) -> dict:
+    keep = ("name", "frame_id", "length", "names", "scales", "offsets", "raw_min", "raw_max", "units", "sender",
+            "comment", "e2e", "e2e_counter", "choices", "harness_only")
+    return {n: {k: getattr(cod, k) for k in keep} | {"struct": cod._struct.format} for n, cod in c.frames.items()}
+
+
+def test_the_committed_description_is_the_dbcs_and_the_nodes_start_from_it(tmp_path):
+    """configs/can/auv.dbc.json is what cantools reads in the DBC today (make describe-dbc writes
+    it after an edit); a node builds the same codecs from it as from the DBC, without cantools."""
+    import json
+
+    from configs.wire.contract import describe, description_path
+
+    committed = json.loads(description_path(DBC_PATH).read_text())
+    assert committed == describe(DBC_PATH), "configs/can/auv.dbc.json is stale: run make describe-dbc"
+    assert C.source == "description"
+    # the same DBC without its description: read by cantools, the same codecs to the last field
+    dbc = tmp_path / "auv.dbc"
+    dbc.write_bytes(DBC_PATH.read_bytes())
+    fresh = Contract(dbc)
+    assert fresh.source == "cantools"
+    assert _codec_fields(fresh) == _codec_fields(C)
+    assert fresh.harness_only() == C.harness_only() and len(C.harness_only()) == 1
+
+
+def test_an_edited_dbc_is_read_anew_not_from_its_stale_description(tmp_path):
+    """A description of other bytes than the DBC's is not used: the edit takes effect (and a bad
+    edit is refused as before)."""
+    from configs.wire.contract import description_path
+
+    dbc = tmp_path / "auv.dbc"
+    description_path(dbc).write_bytes(description_path(DBC_PATH).read_bytes())
+    dbc.write_text(DBC_PATH.read_text().replace('SG_ depth : 32|32@1- (0.001,0) [-2147483.648|2147483.647] "m"',
+                                                'SG_ depth : 32|32@1- (0.01,0) [-21474836.48|21474836.47] "m"'))
+    c = Contract(dbc)
+    assert c.source == "cantools"
+    assert c["NAV_DEPTH"].scales[1] == 0.01 != C["NAV_DEPTH"].scales[1]
+    dbc.write_text(DBC_PATH.read_text().replace(" SG_ mode : 16|8@1+", " SG_ mode : 17|7@1+"))
+    with pytest.raises(ContractError, match="AP_SYNC.mode"):
+        Contract(dbc)
