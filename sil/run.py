@@ -13,6 +13,7 @@ from __future__ import annotations
 import json
 import math
 import os
+import subprocess
 import sys
 import time
 from collections.abc import Callable
@@ -149,7 +150,10 @@ def run_one(scenario_path: str, out: Path, bus: str | None, group: ProcessGroup,
                 last_line = wall
                 print(f"{name}: {now:.0f} of {total:.0f} s simulated, {now / max(wall - t0, 1e-9):.0f}x real time",
                       flush=True)
-        time.sleep(0.2)
+        try:
+            plant.wait(0.2)       # back as soon as the plant ends, not up to 0.2 s later (a regression's 64 runs)
+        except subprocess.TimeoutExpired:
+            pass
     if progress == "bar":
         print()
     if plant.poll() != 0:
