@@ -33,6 +33,11 @@ STRUCT = {"b": "b", "B": "B", "h": "h", "H": "H", "i": "i", "I": "I", "f": "f", 
 UNITS = {"-": "", "s": "s", "m": "m", "n": "m/s", "d": "deg", "k": "deg/s", "r": "rad", "E": "rad/s",
          "N": "N", "P": "Pa", "%": "%", "l": "l", "w": "W", "J": "J", "v": "m^3/s", "K": "kg", "#": "instance"}
 MULTS = {"-": 0.0, "?": 1.0, "0": 1.0, "F": 1e-6, "C": 1e-2, "B": 1e-2, "A": 1e-1}
+# a CAN frame's record (CANR, CANT): time, id, length, the data bytes as one little-endian Q
+CAN_FMT = "QIBQ"
+# what LogWriter.write_can packs: a CAN_FMT record with the data's bytes as they are, the same bytes
+# as their integer in Q would be
+_CAN_RECORD = struct.Struct("<BBBQIB8s")
 
 
 class Message:
@@ -143,19 +148,21 @@ class LogWriter:
         """One record of ``m``; False (and counted) if the ring had no room for it."""
         return self._put(m, values)
 
-    def write_can(self, m: Message, t_us: int, frame_id: int, length: int, data: int) -> bool:
-        """A record of a CAN frame (``QIBQ``: CANR, CANT), as ``write`` would put it, without its
-        general argument list: most of a tick's records (a lockstep step's ~17 frames)."""
+    def write_can(self, m: Message, t_us: int, frame_id: int, data: bytes | bytearray | memoryview) -> bool:
+        """A record of a CAN frame (``CAN_FMT``: CANR, CANT) with its data as they came: the bytes
+        ``write`` would put (the Data field's ``Q`` is the frame's 8 bytes little-endian, fewer bytes
+        zero-filled), without making the integer. Most of a tick's records (a lockstep step's ~17
+        frames)."""
         ix = self._ix
         n = m.length
         size = self._size
         h = ix[0] % size
-        if ix[0] - ix[1] + n > size or size - h < n:
-            return self._put(m, (t_us, frame_id, length, data))     # full (counted), or across the end
+        if ix[0] - ix[1] + n > size or size - h < n:     # full (counted), or across the end
+            return self._put(m, (t_us, frame_id, len(data), int.from_bytes(bytes(data[:8]), "little")))
         try:
-            m.pack_into(self._ring, h, HEAD1, HEAD2, m.type, t_us, frame_id, length, data)
+            _CAN_RECORD.pack_into(self._ring, h, HEAD1, HEAD2, m.type, t_us, frame_id, len(data), data)
         except struct.error as exc:
-            raise ValueError(f"log message {m.name}: {exc} (values {(t_us, frame_id, length, data)!r})") from None
+            raise ValueError(f"log message {m.name}: {exc} (values {(t_us, frame_id, bytes(data))!r})") from None
         ix[0] += n
         self.counts[0] += 1
         return True

@@ -36,12 +36,11 @@ from __future__ import annotations
 
 import json
 import os
-import struct
 from array import array
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from autopilot.dflog import LogWriter, Message
+from autopilot.dflog import CAN_FMT, LogWriter, Message
 from autopilot.modes import BY_NAME
 
 if TYPE_CHECKING:
@@ -49,7 +48,6 @@ if TYPE_CHECKING:
     from autopilot.core import Autopilot
 
 DEG = 180.0 / 3.141592653589793
-_U64 = struct.Struct("<Q")  # a CAN frame's 8 data bytes as CANR's and CANT's Data field
 TEXT = 64            # a Z field's bytes: CFG and CMD texts longer than this go in pieces
 
 
@@ -86,8 +84,8 @@ class FlightLog:
         w = self.w = LogWriter(path, ring_bytes, thread=thread)
         self.ver = w.define("VER", "QZZB", "TimeUS,Version,ConfigHash,Flags", "s---", "F---")
         self.parm = w.define("PARM", "QNf", "TimeUS,Name,Value", "s--", "F--")
-        self.canr = w.define("CANR", "QIBQ", "TimeUS,Id,Len,Data", "s---", "F---")
-        self.cant = w.define("CANT", "QIBQ", "TimeUS,Id,Len,Data", "s---", "F---")
+        self.canr = w.define("CANR", CAN_FMT, "TimeUS,Id,Len,Data", "s---", "F---")
+        self.cant = w.define("CANT", CAN_FMT, "TimeUS,Id,Len,Data", "s---", "F---")
         self.ctun = w.define("CTUN", "Qffffffffff", "TimeUS,DSet,D,ASet,Alt,PSet,P,HSet,H,SSet,S",
                              "smmmmddddnn", "F0000000000")
         self.act = w.define("ACT", "Qfffffff", "TimeUS,F0,F1,F2,F3,F4,F5,Thr", "sddddddN", "F0000000")
@@ -170,9 +168,7 @@ class FlightLog:
 
     # ------------------------------------------------------------------ the bus
     def rx(self, t_us: int, frame_id: int, data: bytes | bytearray) -> None:
-        n = len(data)
-        self.w.write_can(self.canr, t_us, frame_id, n, _U64.unpack_from(data)[0] if n == 8
-                         else int.from_bytes(data[:8], "little"))
+        self.w.write_can(self.canr, t_us, frame_id, data)
 
     def watch(self, io: BusIO) -> None:
         """CANT from ``io``'s flushes on (``Autopilot.attach_log``)."""
@@ -185,9 +181,7 @@ class FlightLog:
             self._io.sent_since(self._tx_seen, self._cant)
 
     def _cant(self, frame_id: int, data: bytearray) -> None:
-        n = len(data)
-        self.w.write_can(self.cant, self.t_us, frame_id, n, _U64.unpack_from(data)[0] if n == 8
-                         else int.from_bytes(data, "little"))
+        self.w.write_can(self.cant, self.t_us, frame_id, data)
 
     def after_tick(self, ap: Autopilot) -> None:
         """After the tick's frames went out: the records of the tasks that ran, TICK."""

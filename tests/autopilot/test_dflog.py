@@ -160,3 +160,32 @@ def _wait_rotated(log, n):
     while log.w.rotations < n:                 # the writer thread makes the switch
         assert time.monotonic() - t0 < 30.0, "the writer thread did not rotate"
         time.sleep(0.01)
+
+
+@pytest.mark.parametrize("ring", [1 << 20, 4096 + 24 * 3 + 7])
+def test_a_can_record_from_the_frames_bytes_is_the_record_of_its_integer(tmp_path, ring):
+    """write_can packs the data bytes as they are; the file holds what write() makes of the same
+    frame with its data as a little-endian integer (8 bytes, and fewer zero-filled), also where
+    a record crosses the ring's end (the small ring)."""
+    from autopilot.dflog import CAN_FMT
+
+    frames = [(0x101, bytes(range(1, 9))), (0x80, b"\xff" * 8), (0x7FF, b"\x01\x02\x03"), (0x10, b"")]
+    paths = []
+    for how in ("bytes", "int"):
+        p = tmp_path / f"{how}.bin"
+        log = LogWriter(p, ring_bytes=ring, thread=False)
+        m = log.define("CANR", CAN_FMT, "TimeUS,Id,Len,Data", "s---", "F---")
+        for k in range(400):
+            fid, data = frames[k % len(frames)]
+            t = 20_000 * k + (1 << 40)
+            if how == "bytes":
+                assert log.write_can(m, t, fid, bytearray(data) if k % 2 else data)
+            else:
+                assert log.write(m, t, fid, len(data), int.from_bytes(data, "little"))
+            log.drain()
+        log.close()
+        paths.append(p)
+    assert paths[0].read_bytes() == paths[1].read_bytes()
+    _, msgs = _read(paths[0])
+    got = [(x.Id, x.Len, x.Data) for x in msgs if x.get_type() == "CANR"][:4]
+    assert got == [(fid, len(d), int.from_bytes(d, "little")) for fid, d in frames]
