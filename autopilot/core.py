@@ -480,8 +480,13 @@ class Autopilot:
         start = time.monotonic()
         deadline = start + timeout_s
         silent = False
+        # the first read waits at once (what has arrived already is returned at once all the same):
+        # a look without a wait right after answering would find nothing (a system call a step).
+        # Without a wait allowed (a replay's port), the look is the read
+        look = timeout_s <= 0.0
         while True:
-            got = recv(0.0)
+            got = recv(0.0) if look else None
+            look = True
             if got is None:
                 now = time.monotonic()
                 left = deadline - now

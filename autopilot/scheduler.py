@@ -139,7 +139,9 @@ class Scheduler:
             task._hist[task._hist_i] = dt
             task._hist_i = (task._hist_i + 1) & 1023
             ran += 1
-        busy = timer() - t_start if replay is None else busy_log
+        # the tick's busy time ends with its last task (the tasks not due after it cost nothing to
+        # pass over): one reading of the timer less a tick, a system call on the thread's CPU clock
+        busy = t_prev - t_start if replay is None else busy_log
         self.tick_ovr = ovr
         self.tick_skip = skip
         self.last_tick_ns = busy

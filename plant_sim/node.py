@@ -271,8 +271,13 @@ class PlantNode:
         resend = now + resend_s
         want = step & 0xFFFF                 # the wire's step is 16 bits (its sequence)
         recv = self.port.recv
+        # the first read waits at once (what has arrived already is returned at once all the same):
+        # a look without a wait right after publishing would find nothing (a system call a step).
+        # Without a wait allowed, the look is the read
+        look = limit <= 0.0
         while True:
-            got = recv(0.0)
+            got = recv(0.0) if look else None
+            look = True
             if got is None:
                 now = time.monotonic()
                 left = deadline - now
