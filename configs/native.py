@@ -45,7 +45,7 @@ MODULES = (
     "autopilot/state.py", "autopilot/terrain.py", "autopilot/vbs.py", "autopilot/dflog.py", "autopilot/flightlog.py",
     "autopilot/control/filters.py", "autopilot/control/pid.py", "autopilot/control/ratelimit.py",
     "configs/wire/contract.py", "configs/wire/e2e.py", "configs/wire/link.py", "configs/wire/logport.py",
-    "configs/wire/ports.py",
+    "configs/wire/ports.py", "autopilot/clock.py", "autopilot/timeutil.py",
 )
 
 _state: dict[str, object] = {}

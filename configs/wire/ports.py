@@ -28,6 +28,14 @@ class BusPort(Protocol):
     def close(self) -> None: ...
 
 
+def unpack_records(record: Any, data: bytes | bytearray | memoryview, into: deque[tuple[int, bytes]]) -> None:
+    """``(id, data)`` of each ``record`` (a ``struct.Struct``: id, flags, dlc, 8 data bytes) in
+    ``data`` appended to ``into``; ``(-1, data)`` for a frame with flags (not a standard data
+    frame). The software bus' receive (sil/bus/client.py) calls it: compiled with the ports."""
+    for fid, flags, dlc, payload in record.iter_unpack(data):
+        into.append((fid if not flags else -1, payload[:dlc]))
+
+
 # how long a lockstep node's receive polls before it sleeps: a step's compute on the other side is
 # 0.1-0.3 ms, and waking from select costs ~0.1 ms each way on these virtual CPUs (two-process
 # lockstep 41x -> 65x real time here, and no loss with a second run beside it: sil bench)

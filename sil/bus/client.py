@@ -15,6 +15,7 @@ import time
 
 import can
 
+from configs.wire.ports import unpack_records
 from sil.bus.broker import FLAG_ERR, FLAG_EXT, FLAG_RTR, HELLO, REC_LEN, RECORD
 
 
@@ -202,14 +203,12 @@ class AuvBus(can.BusABC):
                 raise can.CanOperationError("auvbus: the broker closed the connection")
             buf = self._buf
             if not buf and n % REC_LEN == 0:
-                for fid, flags, dlc, payload in RECORD.iter_unpack(self._rview[:n]):
-                    q.append((fid if not flags else -1, payload[:dlc]))
+                unpack_records(RECORD, self._rview[:n], q)
             else:
                 buf += self._rview[:n]
                 whole = (len(buf) // REC_LEN) * REC_LEN
                 if whole:
-                    for fid, flags, dlc, payload in RECORD.iter_unpack(bytes(buf[:whole])):
-                        q.append((fid if not flags else -1, payload[:dlc]))
+                    unpack_records(RECORD, bytes(buf[:whole]), q)
                     del buf[:whole]
             if not q:
                 return None
