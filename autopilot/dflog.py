@@ -155,6 +155,8 @@ class LogWriter:
         frames)."""
         ix = self._ix
         n = m.length
+        if n != _CAN_RECORD.size:
+            raise ValueError(f"log message {m.name}: write_can takes a {CAN_FMT} message, not {m.fmt}")
         size = self._size
         h = ix[0] % size
         if ix[0] - ix[1] + n > size or size - h < n:     # full (counted), or across the end

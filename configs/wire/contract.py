@@ -39,7 +39,7 @@ class FrameCodec:
                  "e2e_counter", "tx_counter", "rx_last", "rx_cand", "rx_cand_n", "e2e_stats", "choices",
                  "harness_only")
 
-    def __init__(self, frame: dict) -> None:     # one frame of a description (describe_database)
+    def __init__(self, frame: dict) -> None:     # one frame of a description (describe())
         self.name = frame["name"]
         self.frame_id = frame["frame_id"]
         self.length = frame["length"]

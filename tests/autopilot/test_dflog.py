@@ -189,3 +189,9 @@ def test_a_can_record_from_the_frames_bytes_is_the_record_of_its_integer(tmp_pat
     _, msgs = _read(paths[0])
     got = [(x.Id, x.Len, x.Data) for x in msgs if x.get_type() == "CANR"][:4]
     assert got == [(fid, len(d), int.from_bytes(d, "little")) for fid, d in frames]
+    # another message's layout is refused, not written as a CAN record of the wrong length
+    log = LogWriter(tmp_path / "other.bin", thread=False)
+    other = log.define("DPTH", "Qff", "TimeUS,DSet,Depth", "smm", "F00")
+    with pytest.raises(ValueError, match="write_can takes a QIBQ message, not Qff"):
+        log.write_can(other, 0, 0x101, b"\x01")
+    log.close()
