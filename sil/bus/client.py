@@ -11,12 +11,23 @@ import collections
 import os
 import select
 import socket
+import struct
 import time
 
 import can
 
 from configs.wire.ports import unpack_records
 from sil.bus.broker import FLAG_ERR, FLAG_EXT, FLAG_RTR, HELLO, REC_LEN, RECORD
+
+# A wait for frames sleeps in the kernel's recv itself, the socket blocking with a receive timeout
+# (SO_RCVTIMEO), instead of select and then a read: one system call a wait, not two (in lockstep a
+# wait a step on each node). The timeout is set only when it changes, so a wait of ``timeout`` sleeps
+# in steps of the largest rung below it and goes on until its end (a timeout that differs call by
+# call, as the plant's, costs no setsockopt a call); under the last rung, select as before. Every
+# other read and write of the socket says MSG_DONTWAIT, so that none of them ever blocks.
+DONTWAIT = getattr(socket, "MSG_DONTWAIT", 0)
+WAIT_RUNGS = (0.5, 0.05, 0.005)
+TIMEVAL = struct.Struct("@ll")
 
 
 class AuvBus(can.BusABC):
@@ -73,6 +84,8 @@ class AuvBus(can.BusABC):
         self._closed = False
         self._poller: select.poll | None = None       # for looks without a wait, on _poll_sock
         self._poll_sock: socket.socket | None = None
+        self._armed_sock: socket.socket | None = None   # blocking, its receive timeout _armed s
+        self._armed = -1.0
 
     def fileno(self) -> int:
         return self._sock.fileno()
@@ -82,7 +95,7 @@ class AuvBus(can.BusABC):
         sock = self._sock
         while view:
             try:
-                n = sock.send(view)
+                n = sock.send(view, DONTWAIT)
                 view = view[n:]
             except BlockingIOError:
                 select.select([], [sock], [], 1.0)
@@ -128,7 +141,7 @@ class AuvBus(can.BusABC):
         if not r:
             return
         try:
-            data = self._sock.recv(262144)
+            data = self._sock.recv(262144, DONTWAIT)
         except BlockingIOError:
             return
         except OSError as exc:
@@ -172,7 +185,7 @@ class AuvBus(can.BusABC):
                     if not self._poller.poll(0):
                         return None
                     try:
-                        n = sock.recv_into(self._rbuf)
+                        n = sock.recv_into(self._rbuf, 0, DONTWAIT)
                     except BlockingIOError:
                         return None
                 elif spin_s > 0.0:
@@ -180,22 +193,18 @@ class AuvBus(can.BusABC):
                     end = clock() + (spin_s if timeout is None else min(spin_s, timeout))
                     while True:                       # data is often there already, or soon
                         try:
-                            n = recv_into(buf)
+                            n = recv_into(buf, 0, DONTWAIT)
                             break
                         except BlockingIOError:
                             if clock() >= end:
                                 break
                             yld()
-                # a wait without the poll (spin_s 0: every core busy) sleeps in select at once: a
-                # non-blocking read first would fail nearly always in lockstep, the other node still
-                # computing its answer
+                # a wait without the poll (spin_s 0: every core busy) sleeps at once: a non-blocking
+                # read first would fail nearly always in lockstep, the other node still computing
+                # its answer
                 if n < 0:
-                    r, _, _ = select.select([sock], [], [], timeout)
-                    if not r:
-                        return None
-                    try:
-                        n = sock.recv_into(self._rbuf)
-                    except BlockingIOError:
+                    n = self._wait_recv(sock, timeout)
+                    if n < 0:
                         return None
             except OSError as exc:
                 raise can.CanOperationError(f"auvbus: receive failed: {exc}") from exc
@@ -213,6 +222,47 @@ class AuvBus(can.BusABC):
             if not q:
                 return None
         return q.popleft()
+
+    def _wait_recv(self, sock: socket.socket, timeout: float | None) -> int:
+        """Read what arrives within ``timeout`` (None: however long it takes) into the read buffer:
+        its length, 0 at the end of the stream, -1 if nothing came in time (module comment above)."""
+        rung = 0.0 if timeout is None else -1.0       # 0: SO_RCVTIMEO's "for ever"
+        if timeout is not None:
+            for r in WAIT_RUNGS:
+                if r <= timeout:
+                    rung = r
+                    break
+        if rung < 0.0 or not DONTWAIT:
+            r, _, _ = select.select([sock], [], [], timeout)
+            if not r:
+                return -1
+            try:
+                return sock.recv_into(self._rbuf, 0, DONTWAIT)
+            except BlockingIOError:
+                return -1
+        if self._armed_sock is not sock or self._armed != rung:
+            if self._armed_sock is not sock:
+                sock.setblocking(True)
+            sock.setsockopt(socket.SOL_SOCKET, socket.SO_RCVTIMEO, TIMEVAL.pack(int(rung), round(rung % 1.0 * 1e6)))
+            self._armed_sock, self._armed = sock, rung
+        t0 = time.monotonic()
+        while True:
+            try:
+                return sock.recv_into(self._rbuf)
+            except BlockingIOError:           # a rung's time passed with nothing
+                if timeout is None:
+                    continue
+            left = timeout - (time.monotonic() - t0)
+            if left < rung:                   # the rest under a rung: select, the timeout as it is
+                if left <= 0.0:
+                    return -1
+                r, _, _ = select.select([sock], [], [], left)
+                if not r:
+                    return -1
+                try:
+                    return sock.recv_into(self._rbuf, 0, DONTWAIT)
+                except BlockingIOError:
+                    return -1
 
     def _recv_internal(self, timeout: float | None) -> tuple[can.Message | None, bool]:
         if not self._queue:
@@ -369,7 +419,7 @@ class AuvPair(AuvBus):
         deadline = None if timeout is None else time.monotonic() + timeout
         while len(self._reply) < 5:
             try:
-                chunk = sock.recv(5 - len(self._reply))
+                chunk = sock.recv(5 - len(self._reply), DONTWAIT)
             except BlockingIOError:
                 left = None if deadline is None else deadline - time.monotonic()
                 if left is not None and left <= 0.0:
@@ -459,6 +509,7 @@ class AuvPair(AuvBus):
             except OSError:
                 pass
         self._sock = None
+        self._armed_sock = self._poll_sock = None
         self._buf.clear()
         self._reply, self._pending = b"", False
         self._tx_dead = False

@@ -140,6 +140,34 @@ def test_spinning_receive_gets_the_frame_and_times_out_alone(tmp_path):
         b.shutdown()
 
 
+def test_a_wait_sleeps_in_recv_for_all_of_its_timeout_and_takes_what_comes(tmp_path):
+    """A wait without the poll sleeps in the kernel's recv under a receive timeout (SO_RCVTIMEO,
+    set only when the rung changes: sil/bus/client.py): it lasts the whole timeout asked for, not
+    a rung of it, and a frame sent meanwhile ends it."""
+    import time
+
+    a, b = _open_two(f"auvpair:{tmp_path}/p")
+    try:
+        t0 = time.monotonic()
+        assert b.recv_raw(0.12) is None                   # rungs of 0.05 s, then select for the rest
+        assert time.monotonic() - t0 >= 0.12
+        assert b._armed == 0.05 and b._armed_sock is b._sock
+        assert b.recv_raw(0.09) is None and b._armed == 0.05    # another timeout, the same rung: no setsockopt
+        assert b.recv_raw(0.003) is None and b._armed == 0.05   # under the last rung: select
+        t = threading.Timer(0.01, lambda: a.send(_msg(7)))
+        t.start()
+        assert b.recv_raw(None) == (0x107, (7).to_bytes(4, "little"))     # for ever: rung 0
+        t.join()
+        assert b._armed == 0.0
+        for i in range(20):                       # a blocking socket: sends and looks never block
+            a.send(_msg(i))
+            assert b.recv_raw(2.0) == (0x100 + i, i.to_bytes(4, "little"))
+            assert b.recv_raw(0.0) is None
+    finally:
+        a.shutdown()
+        b.shutdown()
+
+
 @pytest.mark.parametrize("spec", ["pair", "broker"])
 def test_ports_pack_their_own_records_and_read_the_queue_as_the_message_path_does(tmp_path, spec):
     """configs.wire.CanPort on the project's bus packs each frame's wire record itself and takes
