@@ -164,8 +164,8 @@ class Autopilot:
         # p99 times and the overrun failsafe then count the autopilot's own work, not what else the
         # machine ran meanwhile, and a lockstep run is the same on a loaded machine as on an idle one
         self.timing_clock = "thread_cpu" if lockstep else "wall"
-        timer = time.thread_time_ns if lockstep else time.perf_counter_ns
-        self.scheduler = Scheduler(tasks, tick_us, timer=timer, skip_late=not lockstep)
+        self.scheduler = Scheduler(tasks, tick_us, timer=time.perf_counter_ns, skip_late=not lockstep,
+                                   cpu_timer=time.thread_time_ns if lockstep else None)
         self._dt = {t.name: t.period_us * 1e-6 for t in self.scheduler.tasks}
         ml = cfg["mavlink"]
         self._nav_noted = 1                    # the filter's mode last reported (bottom lock at the start)

@@ -157,6 +157,10 @@ def alloc_windows(n: int = 10_000, link: bool = False, windows: int = 2,
     # past CPython's cached small ints (256), each crossing counted as a block (CI saw 1; 2-4 with
     # three CPU hogs). Timing is measured by tick_times, on the real clock.
     ap.scheduler.timer = itertools.count(0, 1000).__next__
+    if ap.scheduler.cpu_timer is not None:
+        # lockstep: a CPU clock slower than the wall clock, so that every tick takes the path of one
+        # the thread lost the CPU in (its times scaled), the one with more arithmetic
+        ap.scheduler.cpu_timer = itertools.count(0, 700).__next__
     now = 0
     for k in range(500):
         now += 1_000_000

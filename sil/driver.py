@@ -74,7 +74,7 @@ def inject_busy(ap: object, task: str, busy_us: int, originals: dict[str, Callab
         if busy_us <= 0:
             t.fn = orig
             return
-        perf = sched.timer
+        perf = sched.cpu_timer or sched.timer       # the clock the budgets are measured on
         extra = busy_us * 1000
 
         def slow(now_us: int, fn: Callable[[int], None] = orig, perf: Callable[[], int] = perf,
