@@ -68,13 +68,14 @@ def baseline_of(metrics: dict) -> dict:
 
 def _sim_length(f: Path) -> float:
     """A scenario's simulated duration (0 where the file does not say: run_one reports the error; a
-    tank bench, which runs in the harness' own process in a few seconds, counts a hundredth)."""
+    tank bench, which runs in the harness' own process, counts a sixtieth: fig5.10's 30 000 s take
+    about the wall time of a 500 s scenario)."""
     import yaml
 
     try:
         sc = yaml.safe_load(f.read_text(encoding="utf-8")) or {}
         n = float(sc.get("duration_s") or 0.0)
-        return n / 100.0 if sc.get("kind") == "tank_bench" else n
+        return n / 60.0 if sc.get("kind") == "tank_bench" else n
     except (OSError, ValueError, TypeError, yaml.YAMLError, AttributeError):
         return 0.0
 

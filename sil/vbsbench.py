@@ -18,14 +18,18 @@ from plant_sim.vbs import VbsParams, VbsTank
 
 RHO = 1025.0
 _C = Contract()
+_Q: dict[str, tuple] = {}      # a frame's codec, its buffer, its values in and out: made once a frame
 
 
 def _quantise(name: str, values: list[float]) -> list[float]:
-    cod = _C[name]
-    buf = cod.new_buffer()
+    q = _Q.get(name)
+    if q is None:
+        cod = _C[name]
+        q = _Q[name] = (cod, cod.new_buffer(), cod.new_values(), cod.new_values())
+    cod, buf, inp, out = q
     n = len(values)
-    cod.encode_into(list(values) + [0.0] * (len(cod.names) - n), buf)   # the E2E bytes are the codec's
-    out = cod.new_values()
+    inp[:n] = values                              # the fields after them stay 0
+    cod.encode_into(inp, buf)                     # the E2E bytes are the codec's
     cod.decode_into(buf, out)
     return out[:n]
 
