@@ -37,7 +37,8 @@ _DIE_WITH_PARENT = (
 def _with_parent_watch(argv: list[str]) -> list[str]:
     if sys.platform != "linux" or not argv or argv[0] != sys.executable:
         return argv
-    return [sys.executable, "-c", _DIE_WITH_PARENT.replace("PARENT", str(os.getpid())), *argv[1:]]
+    # -S: the watch itself needs only the standard library, not site-packages (~15 ms of a start)
+    return [sys.executable, "-S", "-c", _DIE_WITH_PARENT.replace("PARENT", str(os.getpid())), *argv[1:]]
 
 
 class Child:
