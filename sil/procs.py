@@ -13,6 +13,10 @@ import sys
 import tempfile
 import time
 from pathlib import Path
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from sil.forkserver import ForkedProcess, ForkServer
 
 
 class ChildFailed(RuntimeError):
@@ -41,18 +45,60 @@ def _with_parent_watch(argv: list[str]) -> list[str]:
     return [sys.executable, "-S", "-c", _DIE_WITH_PARENT.replace("PARENT", str(os.getpid())), *argv[1:]]
 
 
+_fork_server: object = None          # sil.forkserver.ForkServer once started; False if it could not start
+
+
+def fork_server() -> ForkServer | None:
+    """This process' fork server (sil/forkserver.py), started at the first call; None where it
+    cannot run (not Linux, or it failed to start: said once on stderr, and children are started
+    by ``Popen`` as without it)."""
+    global _fork_server
+    if _fork_server is None:
+        if sys.platform != "linux":
+            _fork_server = False
+        else:
+            import atexit
+
+            from sil.forkserver import ForkServer
+
+            try:
+                _fork_server = ForkServer()
+                atexit.register(_fork_server.close)
+            except OSError as exc:
+                print(f"sil: no fork server ({exc}): each node starts its own interpreter", file=sys.stderr)
+                _fork_server = False
+    return _fork_server or None
+
+
+def close_fork_server() -> None:
+    """Stop this process' fork server if it runs (its children get SIGTERM); the next
+    ``fork_server()`` starts another."""
+    global _fork_server
+    fs, _fork_server = _fork_server, None
+    if fs:
+        import atexit
+
+        atexit.unregister(fs.close)
+        fs.close()
+
+
 class Child:
-    def __init__(self, name: str, argv: list[str], log_dir: Path, env: dict | None = None) -> None:
+    def __init__(self, name: str, argv: list[str], log_dir: Path, env: dict | None = None,
+                 fork: ForkServer | None = None) -> None:
         self.name = name
         self.argv = argv
-        argv = _with_parent_watch(argv)
         self.out_path = log_dir / f"{name}.out"
         self.err_path = log_dir / f"{name}.err"
         self._out = open(self.out_path, "w", encoding="utf-8")  # noqa: SIM115 - closed in close()
         self._err = open(self.err_path, "w", encoding="utf-8")  # noqa: SIM115
         e = dict(os.environ)
         e.update(env or {})
-        self.proc = subprocess.Popen(argv, stdout=self._out, stderr=self._err, stdin=subprocess.DEVNULL, env=e)
+        self.proc: subprocess.Popen | ForkedProcess
+        if fork is not None and fork.serves(argv, e):
+            self.proc = fork.start(argv, os.getcwd(), self._out.fileno(), self._err.fileno(), e)
+        else:
+            self.proc = subprocess.Popen(_with_parent_watch(argv), stdout=self._out, stderr=self._err,
+                                         stdin=subprocess.DEVNULL, env=e)
 
     def poll(self) -> int | None:
         return self.proc.poll()
@@ -158,7 +204,11 @@ PROFILE_ENV = "AUV_PROFILE_DIR"
 class ProcessGroup:
     """Starts children and guarantees they are all reaped."""
 
-    def __init__(self, log_dir: str | Path | None = None) -> None:
+    def __init__(self, log_dir: str | Path | None = None, fork: bool = False) -> None:
+        """``fork``: start the nodes (``python -m`` of sil.apnode, plant_sim, autopilot) from this
+        process' fork server (sil/forkserver.py) instead of a fresh interpreter each: ~0.3-0.45 s
+        of CPU less a node (sil regress)."""
+        self._fork = fork
         self._tmp = None
         if log_dir is None:
             self._tmp = tempfile.TemporaryDirectory(prefix="auv-sil-")
@@ -176,7 +226,7 @@ class ProcessGroup:
         if prof and len(argv) > 2 and argv[0] == sys.executable and argv[1] == "-m":
             Path(prof).mkdir(parents=True, exist_ok=True)
             argv = [argv[0], "-m", "cProfile", "-o", str(Path(prof) / f"{name}.prof"), *argv[1:]]
-        c = Child(name, argv, self.log_dir, env)
+        c = Child(name, argv, self.log_dir, env, fork_server() if self._fork else None)
         self.children.append(c)
         return c
 

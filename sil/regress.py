@@ -30,7 +30,16 @@ from autopilot.fileio import write_atomically
 from plant_sim.record import load as load_record
 from plant_sim.record import save as save_record
 from sil.metrics import WALL_CLOCK
-from sil.procs import BROKER, ChildFailed, ProcessGroup, bus_reachable, channel_of, out_dir, sigterm_as_interrupt
+from sil.procs import (
+    BROKER,
+    ChildFailed,
+    ProcessGroup,
+    bus_reachable,
+    channel_of,
+    close_fork_server,
+    out_dir,
+    sigterm_as_interrupt,
+)
 from sil.run import run_one
 
 BASELINES = configs.CONFIG_DIR / "baselines"
@@ -89,7 +98,7 @@ def fly(task: dict) -> dict:
     f, out = Path(task["path"]), Path(task["out"])
     out.mkdir(parents=True, exist_ok=True)
     try:
-        with ProcessGroup(out / "logs" / f.stem) as group:
+        with ProcessGroup(out / "logs" / f.stem, fork=True) as group:
             bus = task["bus"]
             if bus is None:                           # a pair of their own (no broker)
                 bus = group.pair_spec(f.stem)
@@ -224,6 +233,8 @@ def main(argv: list[str] | None = None) -> int:
     except (OSError, TimeoutError) as exc:
         print(unreachable("sil regress", args.cluster, exc), file=sys.stderr)
         return 2
+    finally:
+        close_fork_server()           # the one this process started flying runs itself (--workers 0)
     rows = [by_name[f.stem] for f in files if f.stem in by_name]
     failed = not all(r["passed"] for r in rows) or len(rows) < len(files)
     (out / "regress.json").write_text(json.dumps({"passed": not failed, "runs": rows}, indent=1, default=str))
