@@ -6,9 +6,9 @@ each spent ~0.3-0.45 s of CPU importing python-can, numpy, gsw, PyYAML and our p
 first step: ~45 s of a regression's ~11 CPU-minutes. The server is one process that has imported
 them once (``PRELOAD``); each node is then a ``fork`` of it that runs its module as ``python -m``
 would (``runpy``, ``__main__``, ``sys.argv``), with its own working folder and standard streams, and
-ends as a Python process ends (its ``SystemExit``, its exception's traceback, ``atexit``, open
-files flushed), because it leaves the server's code by the same exception a fresh interpreter would
-see. It is the multiprocessing ``forkserver`` idea, for command lines.
+ends as a Python process ends for what it can see (its ``SystemExit``, its exception's traceback,
+its threads joined, ``atexit``, its streams flushed: ``_exit``), without the ~70 ms of tearing down
+what it inherited. It is the multiprocessing ``forkserver`` idea, for command lines.
 
 What it keeps the same as ``subprocess.Popen``: exit status (``-N`` for a signal), ``poll``,
 ``wait(timeout)`` (``subprocess.TimeoutExpired``), ``send_signal``/``terminate``/``kill`` by pid, and
@@ -299,6 +299,12 @@ def main() -> None:
         importlib.import_module(name)
     os.environ.clear()
     os.environ.update(env)                # the harness' environment again, for the children
+    # what the server imported is never garbage: the children's collector leaves it alone instead
+    # of walking it (and copying each of its pages on write, for the collector's marks)
+    import gc
+
+    gc.collect()
+    gc.freeze()
     sys.stdout.flush()
     sys.stderr.flush()
     run = None
@@ -321,7 +327,48 @@ def main() -> None:
     sys.argv = ["-m", *argv[1:]]
     sys.path[0] = cwd
     sys.modules["__main__"] = types.ModuleType("__main__")
-    runpy._run_module_as_main(argv[0])    # what ``python -m`` calls: sys.argv[0], __main__
+    code = 0
+    try:
+        runpy._run_module_as_main(argv[0])    # what ``python -m`` calls: sys.argv[0], __main__
+    except SystemExit as exc:             # as the interpreter takes sys.exit(code)
+        if exc.code is None or isinstance(exc.code, int):
+            code = exc.code or 0
+        else:
+            print(exc.code, file=sys.stderr)
+            code = 1
+    except KeyboardInterrupt:             # as the interpreter: the traceback, then death by SIGINT
+        sys.excepthook(*sys.exc_info())
+        code = -signal.SIGINT
+    except BaseException:                 # noqa: BLE001 - as the interpreter: the traceback, status 1
+        sys.excepthook(*sys.exc_info())
+        code = 1
+    _exit(code)
+
+
+def _exit(code: int) -> None:
+    """End a forked child as a Python process ends, for what a node can see of it: its non-daemon
+    threads joined, its atexit functions run, its standard streams flushed; but without tearing
+    down the modules and objects it inherited from the server (``os._exit``): that finalisation
+    cost ~70 ms of CPU a node (every object of numpy, python-can, ... freed, each page copied on
+    write for it). A file a node left open would lose what it had not flushed: none does, each is
+    closed where it is written (tests/sil/test_forkserver.py compares a forked run's files)."""
+    import atexit
+    import threading
+
+    try:
+        threading._shutdown()             # type: ignore[attr-defined]
+    except BaseException:                 # noqa: BLE001, S110 - as at the interpreter's exit
+        pass
+    atexit._run_exitfuncs()
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            stream.flush()
+        except (OSError, ValueError, AttributeError):
+            pass
+    if code < 0:
+        signal.signal(-code, signal.SIG_DFL)
+        os.kill(os.getpid(), -code)
+    os._exit(code & 0xFF)
 
 
 if __name__ == "__main__":

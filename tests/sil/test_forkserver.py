@@ -96,6 +96,7 @@ def test_a_scenario_flies_the_same_forked(tmp_path):
     """sil regress' nodes come from the fork server: the metrics of a forked run are those of a
     run of fresh interpreters, but for the wall clock's."""
     import configs
+    from plant_sim.record import load as load_record
     from sil.metrics import flight_metrics
     from sil.procs import ProcessGroup, close_fork_server
     from sil.run import run_one
@@ -110,7 +111,10 @@ def test_a_scenario_flies_the_same_forked(tmp_path):
                 r = run_one(sc, out, g.pair_spec("p"), g, progress=None, record=".npz", can_log=False, spin_us=0)
                 assert r["passed"], r["checks"]
                 assert all(type(c.proc).__name__ == ("ForkedProcess" if fork else "Popen") for c in g.children)
-            got.append(flight_metrics(r["metrics"]))      # all but the wall clock's figures
+            # all but the wall clock's figures; the record to the bit, the flight log's records
+            # all there (the same bytes but for the tasks' times: the same length)
+            got.append((flight_metrics(r["metrics"]), load_record(out / "fig3.4_speed.npz").tobytes(),
+                        (out / "fig3.4_speed.autopilot.bin").stat().st_size))
     finally:
         close_fork_server()                               # this process' (conftest: no child left)
-    assert len(got[0]) > 40 and got[0] == got[1]
+    assert len(got[0][0]) > 40 and got[0][2] > 100_000 and got[0] == got[1]
