@@ -229,7 +229,7 @@ def _serve(ctl: socket.socket) -> None:
                 continue
             if pid == 0:
                 ctl.close()
-                _child(out, err, [wake_r, wake_w, st, *status.values()])
+                _child(out, err, [wake_r, wake_w, st, *status.values()], req["argv"][0].rpartition(".")[2])
                 raise _Run(req["argv"], req["cwd"], req["env"])
             os.close(out)
             os.close(err)
@@ -261,7 +261,7 @@ def _reap(status: dict[int, int]) -> None:
                 os.close(st)
 
 
-def _child(out: int, err: int, close: list[int]) -> None:
+def _child(out: int, err: int, close: list[int], name: str) -> None:
     """In the forked child: the signals, descriptors and parent watch of a fresh process."""
     signal.set_wakeup_fd(-1)
     signal.signal(signal.SIGCHLD, signal.SIG_DFL)
@@ -270,9 +270,12 @@ def _child(out: int, err: int, close: list[int]) -> None:
     if sys.platform == "linux":
         import ctypes
 
-        ctypes.CDLL(None, use_errno=True).prctl(1, signal.SIGTERM)       # PR_SET_PDEATHSIG
+        libc = ctypes.CDLL(None, use_errno=True)
+        libc.prctl(1, signal.SIGTERM)                                     # PR_SET_PDEATHSIG
         if os.getppid() != _SERVER_PID:
             os._exit(1)
+        # its name in top and ps -o comm (its command line stays the server's: /proc/PID/cmdline)
+        libc.prctl(15, ctypes.c_char_p(name.encode()[:15]))              # PR_SET_NAME
     null = os.open(os.devnull, os.O_RDONLY)
     os.dup2(null, 0)
     os.dup2(out, 1)
