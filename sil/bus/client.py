@@ -233,13 +233,7 @@ class AuvBus(can.BusABC):
                     rung = r
                     break
         if rung < 0.0 or not DONTWAIT:
-            r, _, _ = select.select([sock], [], [], timeout)
-            if not r:
-                return -1
-            try:
-                return sock.recv_into(self._rbuf, 0, DONTWAIT)
-            except BlockingIOError:
-                return -1
+            return self._select_recv(sock, timeout)
         if self._armed_sock is not sock or self._armed != rung:
             if self._armed_sock is not sock:
                 sock.setblocking(True)
@@ -254,15 +248,17 @@ class AuvBus(can.BusABC):
                     continue
             left = timeout - (time.monotonic() - t0)
             if left < rung:                   # the rest under a rung: select, the timeout as it is
-                if left <= 0.0:
-                    return -1
-                r, _, _ = select.select([sock], [], [], left)
-                if not r:
-                    return -1
-                try:
-                    return sock.recv_into(self._rbuf, 0, DONTWAIT)
-                except BlockingIOError:
-                    return -1
+                return self._select_recv(sock, left) if left > 0.0 else -1
+
+    def _select_recv(self, sock: socket.socket, timeout: float | None) -> int:
+        """A wait in ``select``, then a read that does not wait: its length, or -1."""
+        r, _, _ = select.select([sock], [], [], timeout)
+        if not r:
+            return -1
+        try:
+            return sock.recv_into(self._rbuf, 0, DONTWAIT)
+        except BlockingIOError:
+            return -1
 
     def _recv_internal(self, timeout: float | None) -> tuple[can.Message | None, bool]:
         if not self._queue:
