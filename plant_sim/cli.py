@@ -123,6 +123,7 @@ def cmd_node(args: argparse.Namespace) -> int:
 
     def _stop(*_: object) -> None:
         stop["flag"] = True
+        node.stopping = True          # a wait for the autopilot gives up too (at the start: 60 s)
 
     signal.signal(signal.SIGTERM, _stop)
     signal.signal(signal.SIGINT, _stop)
@@ -175,7 +176,8 @@ def cmd_node(args: argparse.Namespace) -> int:
                     if ahead > 0:
                         time.sleep(ahead / 1e9)
                 events.apply_due()
-                node.step_lockstep()
+                if not node.step_lockstep():      # stopped while waiting for the autopilot
+                    break
                 if rec is not None:
                     rec.record(plant, None, node.nav_estimate())
                 report(k)

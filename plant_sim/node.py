@@ -45,6 +45,9 @@ class PlantNode:
         # the first AP_SYNC waits for the autopilot's start-up too (an interpreter, its configs,
         # its native modules: over 5 s on a loaded 2-core machine), so it has its own allowance
         self.start_timeout_s = start_timeout_s
+        # set by a signal handler (plant_sim node's SIGTERM and SIGINT): a wait for AP_SYNC gives up
+        # within half a second instead of at its timeout (60 s at the start)
+        self.stopping = False
         self.codec = {n: self.c[n] for n in self.c.frames}
         self.buf = {n: cod.new_buffer() for n, cod in self.codec.items()}
         self.val = {n: cod.new_values() for n, cod in self.codec.items()}
@@ -257,8 +260,9 @@ class PlantNode:
                 self.drop_refused += 1
         self._dw_armed = 0
 
-    def wait_sync(self, step: int, resend_s: float = 0.5) -> None:
-        """Apply frames until AP_SYNC(step) arrives; raise AutopilotLost after the timeout.
+    def wait_sync(self, step: int, resend_s: float = 0.5) -> bool:
+        """Apply frames until AP_SYNC(step) arrives (True); raise AutopilotLost after the timeout;
+        False once ``stopping`` is set while it waits.
 
         If nothing has arrived for ``resend_s`` the batch is sent again (an autopilot that joined
         late, or a lost frame); the autopilot answers a step it has flown again without flying it
@@ -279,6 +283,8 @@ class PlantNode:
             got = recv(0.0) if look else None
             look = True
             if got is None:
+                if self.stopping:
+                    return False
                 now = time.monotonic()
                 left = deadline - now
                 if left <= 0.0:
@@ -297,7 +303,7 @@ class PlantNode:
             s = self.handle(*got)
             if s is not None and s == want:
                 self.last_sync_step = want
-                return
+                return True
 
     def resend(self) -> None:
         """Publish the present step again (lockstep, after silence): its AP_SYNC may then come twice,
@@ -315,15 +321,19 @@ class PlantNode:
             self.handle(*got)
 
     # ------------------------------------------------------------------ loops
-    def step_lockstep(self) -> None:
-        """One lockstep exchange: publish step k, wait for AP_SYNC(k), step to k+1."""
+    def step_lockstep(self) -> bool:
+        """One lockstep exchange: publish step k, wait for AP_SYNC(k), step to k+1. False (and no
+        step) when ``stopping`` was set while it waited."""
         self.publish()
-        self.wait_sync(self.plant.step_index)
+        if not self.wait_sync(self.plant.step_index):
+            return False
         self.plant.step()
+        return True
 
     def run_lockstep(self, steps: int, on_step: Callable[[PlantNode], object] | None = None) -> None:
         for _ in range(steps):
-            self.step_lockstep()
+            if not self.step_lockstep():
+                break
             if on_step is not None:
                 on_step(self)
         self.publish()

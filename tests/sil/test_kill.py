@@ -214,3 +214,23 @@ def test_a_lockstep_poll_out_of_its_range_is_refused(module, value):
                        capture_output=True, text=True, timeout=120)
     assert r.returncode == 2, r.stderr
     assert f"--spin-us: {value} us: allowed 0 (sleep at once) to 100000 us" in r.stderr
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGINT])
+def test_a_plant_waiting_for_its_autopilot_stops_when_asked(group, sig):
+    """SIGTERM or Ctrl-C to a plant whose autopilot never came: it stops within its wait's half
+    second, not at its start timeout (60 s), and still writes its record and summary."""
+    g, bus, tmp = group
+    rec, prog = tmp / "plant.npz", tmp / "prog"
+    plant = g.start("plant", [sys.executable, "-m", "plant_sim", "node", "--bus", bus, "--duration", "100",
+                              "--record", str(rec), "--progress", str(prog)])
+    end = time.monotonic() + 60.0
+    while not prog.exists():          # made after its signal handlers, just before the first wait
+        assert plant.poll() is None and time.monotonic() < end, plant.tail()
+        time.sleep(0.05)
+    t0 = time.monotonic()
+    plant.proc.send_signal(sig)
+    assert plant.wait(30.0) == 0, plant.tail()
+    assert time.monotonic() - t0 < 30.0      # the start timeout is 60 s
+    assert plant.stdout_json()["steps"] == 0 and rec.exists()
