@@ -15,10 +15,11 @@ What it keeps the same as ``subprocess.Popen``: exit status (``-N`` for a signal
 dying with the harness: the server exits when its control socket closes (the harness ended, even by
 ``kill -9``), and each of its children is asked by the kernel for SIGTERM when the server goes
 (``PR_SET_PDEATHSIG``). What it cannot keep the same is whatever a module did at import: so a
-child is forked only with the server's environment exactly (``ForkServer.serves``), else the caller
-starts it with ``Popen``. The random module reseeds itself in a forked child (CPython registers it
-``at_fork``); the server starts no thread (OpenBLAS: ``OPENBLAS_NUM_THREADS=1`` for its import
-only, the tiny matrices of the plant's set-up run on one thread anyway).
+child is forked only with the server's environment (but for ``UNREAD``: ``ForkServer.serves``),
+else the caller starts it with ``Popen``. Linux only (``sil.procs.fork_server`` says None
+elsewhere). The random module reseeds itself in a forked child (CPython registers it ``at_fork``);
+the server starts no thread (OpenBLAS: ``OPENBLAS_NUM_THREADS=1`` for its import only, the tiny
+matrices of the plant's set-up run on one thread anyway).
 """
 
 from __future__ import annotations
@@ -53,10 +54,11 @@ def _comparable(env: dict[str, str]) -> dict[str, str]:
 _PID = struct.Struct("<i")
 _STATUS = struct.Struct("<i")
 MAX_REQUEST = 1 << 20
+READY_TIMEOUT_S = 60.0
 
 
 class ForkServer:
-    """The harness' side: ``start(argv, cwd, env, stdout, stderr)`` -> a :class:`ForkedProcess`."""
+    """The harness' side: ``start(argv, cwd, stdout, stderr, env)`` -> a :class:`ForkedProcess`."""
 
     def __init__(self) -> None:
         self.env = dict(os.environ)
@@ -72,10 +74,15 @@ class ForkServer:
                                           stdout=subprocess.DEVNULL, env=env)
         finally:
             child.close()
-        ready = _read_exact(self._ctl, 1)
+        self._ctl.settimeout(READY_TIMEOUT_S)         # its imports, on a loaded machine
+        try:
+            ready = _read_exact(self._ctl, 1)
+        except OSError:                                # socket.timeout included
+            ready = b""
         if ready != b"R":
             self.close()
-            raise OSError("the fork server did not start")
+            raise OSError(f"the fork server did not start within {READY_TIMEOUT_S:.0f} s")
+        self._ctl.settimeout(None)
 
     def serves(self, argv: Sequence[str], env: dict[str, str]) -> bool:
         """Whether ``argv`` with ``env`` may be forked: a node's ``python -m``, in the environment the
