@@ -120,8 +120,7 @@ class Scheduler:
         i = -1
         for task in self.tasks:
             i += 1
-            last = task.last_us
-            if last is not None and now_us - last < task.period_us:
+            if not self._is_due(task, now_us):
                 continue
             budget_ns = task.budget_us * 1000
             if replay is not None:
@@ -166,8 +165,7 @@ class Scheduler:
         i = -1
         for task in self.tasks:
             i += 1
-            last = task.last_us
-            if last is not None and now_us - last < task.period_us:
+            if not self._is_due(task, now_us):
                 continue
             if replay is not None and skip_log >> i & 1:
                 task.skips += 1
@@ -217,6 +215,11 @@ class Scheduler:
                 ovr |= 1 << i
         self._ticked(busy if replay is None else busy_log, ovr, skip, late)
         return ran
+
+    @staticmethod
+    def _is_due(task: Task, now_us: int) -> bool:
+        last = task.last_us
+        return last is None or now_us - last >= task.period_us
 
     @staticmethod
     def _due(task: Task, now_us: int) -> None:
