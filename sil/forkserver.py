@@ -62,6 +62,7 @@ class ForkServer:
 
     def __init__(self) -> None:
         self.env = dict(os.environ)
+        self._env_key = _comparable(self.env)       # what serves() compares a child's environment with
         self._lock = threading.Lock()
         parent, child = socket.socketpair(socket.AF_UNIX, socket.SOCK_STREAM)
         self._ctl = parent
@@ -88,7 +89,7 @@ class ForkServer:
         """Whether ``argv`` with ``env`` may be forked: a node's ``python -m``, in the environment the
         server imported its modules in (but for variables no module reads at import, ``UNREAD``)."""
         return (len(argv) > 2 and argv[0] == sys.executable and argv[1] == "-m" and argv[2] in MODULES
-                and _comparable(env) == _comparable(self.env) and self._proc.poll() is None)
+                and _comparable(env) == self._env_key and self._proc.poll() is None)
 
     def start(self, argv: Sequence[str], cwd: str, stdout: int, stderr: int,
               env: dict[str, str] | None = None) -> ForkedProcess:
