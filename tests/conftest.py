@@ -2,9 +2,18 @@
 and a check that no test leaves a child process behind."""
 
 import os
-import socket
 
-import pytest
+# The tests run the Python sources (configs/native.py), however pytest is started: `make test` sets
+# this too, and a bare `pytest -m "not slow"` after `make run` would otherwise import the native
+# build, whose compiled classes refuse what some tests do (replace a method, as
+# tests/sil/test_lockstep_stall.py does). Set before anything imports configs; the children the tests
+# start inherit it. tests/sil/test_native.py takes it out of its own children's environment to fly
+# the native build beside the sources.
+os.environ.setdefault("AUV_PURE_PYTHON", "1")
+
+import socket  # noqa: E402
+
+import pytest  # noqa: E402
 
 from tests.procs import children
 
