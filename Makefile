@@ -22,13 +22,13 @@ $(VENV)/.run-installed: pyproject.toml
 	$(PY) -m pip install -q -e '.[sim]'
 	touch $@
 
-$(VENV)/.dev-installed: pyproject.toml
-	$(PYTHON) -m venv $(VENV)
-	$(PY) -m pip install -q --upgrade pip
+# the dev install extends the run install (make test after make run adds the test tools, and neither
+# reinstalls the environment nor rebuilds the native modules, which follow .run-installed)
+$(VENV)/.dev-installed: $(VENV)/.run-installed pyproject.toml
 	$(PY) -m pip install -q -e '.[dev]'
 	# the ground station of the tests; --no-deps: its GUI dependencies (wx, opencv, vtk) are not needed headless
 	$(PY) -m pip install -q --no-deps MAVProxy==1.8.75
-	touch $@ $(VENV)/.run-installed
+	touch $@
 
 $(VENV)/.native-built: $(VENV)/.run-installed scripts/build_native.py $(NATIVE_SRC)
 	$(PY) scripts/build_native.py || echo "make native: not built (above); the Python sources run instead"
