@@ -13,7 +13,7 @@ from typing import TYPE_CHECKING, Protocol
 
 from configs import ConfigError
 from configs.wire import BusSpecError
-from configs.wire.spec import add_spin_argument, check_lockstep_arguments
+from configs.wire.spec import add_spin_argument, catch_stop_signals, check_lockstep_arguments
 
 if TYPE_CHECKING:
     from autopilot.core import Autopilot
@@ -149,13 +149,16 @@ def cmd_run(args: argparse.Namespace, driver: RunDriver | None = None) -> int:
 
         ap.link = GroundLink(ap, endpoint, table, args.params, key, signing_state=state or None)
     flog = _open_log(args, ap, cfg, table)
-    stop = {"flag": False}
+    stop: dict[str, object] = {"flag": False, "signal": None}
 
-    def _stop(*_: object) -> None:
+    def _stop(signum: int, _frame: object) -> None:
         stop["flag"] = True
+        stop["signal"] = signal.Signals(signum).name
 
-    signal.signal(signal.SIGTERM, _stop)
-    signal.signal(signal.SIGINT, _stop)
+    catch_stop_signals(_stop)
+    # what ended the run, for the status file: "plant stopped" (the harness' end of a run), "steps"
+    # or "duration" (what was asked), "stopped by SIGTERM", "plant quiet", "bus lost", "no plant"
+    ended = "error"
     rt_outcome = None
     if args.sched_fifo is not None or args.cpus is not None or args.gc_freeze or args.wakeup_latency is not None:
         from autopilot import rt
@@ -177,47 +180,61 @@ def cmd_run(args: argparse.Namespace, driver: RunDriver | None = None) -> int:
             t_end = time.monotonic() + args.start_timeout
             while not ap.lockstep_once(min(1.0, max(0.0, t_end - time.monotonic()))):
                 if stop["flag"]:
+                    ended = f"stopped by {stop['signal']}"
                     return 0
                 if time.monotonic() >= t_end:
                     print(f"autopilot: no PLANT_TIME on {args.bus} within {args.start_timeout:.1f} s",
                           file=sys.stderr)
+                    ended = "no plant"
                     return 3
             if driver is not None:
                 driver.start(ap, lockstep=True)
             else:
                 apply_command(ap, args)
             n = 1
+            ended = "steps"
             while not stop["flag"] and (args.steps is None or n < args.steps):
                 if not ap.lockstep_once(args.timeout):
                     if ap.sensors.plant_state == 3 and ap.end_with_plant:
+                        ended = "plant stopped"
                         break          # the plant said it stopped, and the harness agreed that ends the run
                     if port.lost:
                         print(f"autopilot: the bus was lost ({port.lost}) at t = {ap.now_us} us; plant failsafe",
                               file=sys.stderr)
+                        ended = "bus lost"
                     else:
                         print(f"autopilot: plant quiet for {args.timeout:.1f} s at t = {ap.now_us} us",
                               file=sys.stderr)
+                        ended = "plant quiet"
                     status = 3
                     break
                 n += 1
+            if stop["flag"]:
+                ended = f"stopped by {stop['signal']}"
         else:
             # as in lockstep, the mode is set once the vehicle's state is known: a set point taken
             # from sensors that have not spoken yet (depth 0) would be flown for real
-            if not ap.wait_for_plant(args.start_timeout, stop=lambda: stop["flag"]):
+            if not ap.wait_for_plant(args.start_timeout, stop=lambda: bool(stop["flag"])):
                 if stop["flag"]:
+                    ended = f"stopped by {stop['signal']}"
                     return 0
                 print(f"autopilot: no plant data on {args.bus} within {args.start_timeout:.1f} s", file=sys.stderr)
+                ended = "no plant"
                 return 3
             if driver is not None:
                 driver.start(ap, lockstep=False)
             else:
                 apply_command(ap, args)
-            ap.run_realtime(args.duration, stop=lambda: stop["flag"])
+            ap.run_realtime(args.duration, stop=lambda: bool(stop["flag"]))
+            ended = (f"stopped by {stop['signal']}" if stop["flag"] else
+                     "plant stopped" if ap.sensors.plant_state == 3 and ap.end_with_plant else "duration")
     finally:
         if flog is not None:
             flog.close()                     # drained: the log holds every record the ring took
         if args.status_json:
             st = ap.status()
+            st["ended"] = ended
+            st["ended_t_s"] = ap.now_us * 1e-6 if not args.realtime else None     # the plant's time (lockstep)
             if flog is not None:
                 st["log"] = {"path": str(flog.path), "records": flog.records, "dropped": flog.dropped,
                              "write_error": str(flog.w.write_error) if flog.w.write_error else None}

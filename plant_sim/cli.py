@@ -9,7 +9,7 @@ import sys
 
 from configs import ConfigError
 from configs.wire import BusSpecError
-from configs.wire.spec import add_spin_argument, check_lockstep_arguments
+from configs.wire.spec import add_spin_argument, catch_stop_signals, check_lockstep_arguments
 
 
 def _fmt(v: float | None) -> str:
@@ -119,14 +119,14 @@ def cmd_node(args: argparse.Namespace) -> int:
         port = LoggingPort(port, args.log, lambda: plant.t_us * 1e-6)
     node = PlantNode(plant, port, contract, sync_timeout_s=args.timeout,
                      start_timeout_s=args.start_timeout)
-    stop = {"flag": False}
+    stop: dict[str, object] = {"flag": False, "signal": None}
 
-    def _stop(*_: object) -> None:
+    def _stop(signum: int, _frame: object) -> None:
         stop["flag"] = True
+        stop["signal"] = signal.Signals(signum).name
         node.stopping = True          # a wait for the autopilot gives up too (at the start: 60 s)
 
-    signal.signal(signal.SIGTERM, _stop)
-    signal.signal(signal.SIGINT, _stop)
+    catch_stop_signals(_stop)
     steps = int(round(args.duration * 1e6 / plant.dt_us))
     rec = None
     if args.record:
@@ -139,6 +139,7 @@ def cmd_node(args: argparse.Namespace) -> int:
 
     t0 = time.perf_counter()
     info = {}
+    ended = "error"                   # what ended the run (the summary's 'ended')
     write_errors: list[str] = []      # files that could not be written (a full disk): reported, never fatal
     try:
         progress = open(args.progress, "w", encoding="ascii") if args.progress else None  # noqa: SIM115
@@ -189,10 +190,22 @@ def cmd_node(args: argparse.Namespace) -> int:
                 write_errors.append(f"{args.progress}: {exc.strerror or exc}")
     except AutopilotLost as exc:
         print(f"plant: {exc} (t = {plant.t_us} us)", file=sys.stderr)
-        status = 3
+        status, ended = 3, "autopilot lost"
     except PlantDiverged as exc:
         print(f"plant: {exc}", file=sys.stderr)
-        status = 4
+        status, ended = 4, "diverged"
+    else:
+        # a run stopped before its duration is not a run that ended: a signal's conventional status
+        # (128 + its number, as a shell reports it), so no caller takes it for a whole run
+        if plant.step_index >= steps:
+            ended = "completed"
+        elif stop["signal"]:
+            ended = f"stopped by {stop['signal']}"
+            status = 128 + int(signal.Signals[str(stop["signal"])])
+            print(f"plant: {ended} at {plant.t_us * 1e-6:.2f} of {args.duration:g} s simulated", file=sys.stderr)
+        else:
+            ended = "stopped early"
+            status = 5
     finally:
         wall = time.perf_counter() - t0
         try:
@@ -211,7 +224,8 @@ def cmd_node(args: argparse.Namespace) -> int:
                 write_errors.append(f"{args.record}: {exc.strerror or exc}")
         for w in write_errors[:1] + ([f"... and {len(write_errors) - 1} more"] if len(write_errors) > 1 else []):
             print(f"plant: not written: {w}", file=sys.stderr)
-        summary = {"steps": plant.step_index, "sim_s": plant.t_us * 1e-6, "wall_s": wall,
+        summary = {"steps": plant.step_index, "sim_s": plant.t_us * 1e-6, "duration_s": args.duration,
+                   "ended": ended, "wall_s": wall,
                    "energy_kJ": {k: v / 1e3 for k, v in plant.energy.items()}, "events": events.applied,
                    "rt_factor": (plant.t_us * 1e-6 / wall) if wall > 0 else None, "rx_frames": node.rx_frames,
                    "rx_bad": node.rx_bad, "rx_unknown": node.rx_unknown, "status": status,

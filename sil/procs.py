@@ -21,11 +21,13 @@ if TYPE_CHECKING:
 
 class ChildFailed(RuntimeError):
     """A child process failed; ``status`` is its exit status where it exited (2: it refused its
-    configuration, which the harness passes on as its own exit status 2)."""
+    configuration, which the harness passes on as its own exit status 2); ``sim_s``: how far the
+    scenario had been simulated, where known."""
 
-    def __init__(self, message: str, status: int | None = None) -> None:
+    def __init__(self, message: str, status: int | None = None, sim_s: float | None = None) -> None:
         super().__init__(message)
         self.status = status
+        self.sim_s = sim_s
 
 
 # Run first in each Python child: ask the kernel for SIGTERM when the harness dies (even by kill -9,

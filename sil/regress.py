@@ -40,6 +40,7 @@ from sil.procs import (
     out_dir,
     sigterm_as_interrupt,
 )
+from sil.report import cut_short_text
 from sil.run import run_one
 
 BASELINES = configs.CONFIG_DIR / "baselines"
@@ -113,7 +114,7 @@ def fly(task: dict) -> dict:
         return {"name": f.stem, "error": str(exc)}
     if not r["passed"] and r.get("data") is not None:
         save_record(out / f"{r['name']}.csv", r["data"])
-    return {k: r[k] for k in ("name", "passed", "metrics", "checks", "wall_s")}
+    return {k: r[k] for k in ("name", "passed", "metrics", "checks", "wall_s", "cut_short") if k in r}
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -202,8 +203,10 @@ def main(argv: list[str] | None = None) -> int:
         if not ok and npz.exists() and not csv.exists():       # drifted: the CSV for whoever looks into it
             save_record(csv, load_record(npz))
         bad_checks = [c["name"] for c in r["checks"] if not c["passed"]]
-        lines = [f"{r['name']:28} {'ok' if ok else 'FAIL'}  {r['metrics']['duration_s']:6.0f} s sim in "
-                 f"{r['wall_s']:5.1f} s" + (f"  checks failed: {bad_checks}" if bad_checks else "")
+        flown = r["metrics"].get("duration_s", (r.get("cut_short") or {}).get("sim_s")) or 0.0
+        lines = [f"{r['name']:28} {'ok' if ok else 'FAIL'}  {flown:6.0f} s sim in "
+                 f"{r['wall_s']:5.1f} s" + (f"  {cut_short_text(r)}" if r.get("cut_short") else "")
+                 + (f"  checks failed: {bad_checks}" if bad_checks else "")
                  + (f"  drift: {[d['metric'] for d in dr]}" if dr else "")]
         for d in dr:              # the figures, so that a CI log says how far and what is allowed
             if "tolerance" in d:
@@ -214,11 +217,22 @@ def main(argv: list[str] | None = None) -> int:
         for c in r["checks"]:
             if not c["passed"] or not c.get("judged", True):      # failed, or not judged (host steal)
                 lines.append(f"    check {c['name']}: value {c.get('value')}")
-        by_name[r["name"]] = {"name": r["name"], "passed": ok, "checks": r["checks"], "drift": dr}
+        by_name[r["name"]] = {"name": r["name"], "passed": ok, "checks": r["checks"], "drift": dr,
+                              **({"cut_short": r["cut_short"]} if r.get("cut_short") else {})}
         print("\n".join(lines), flush=True)
 
     from sil.campaign import Campaign, unreachable
 
+    def verdict(stopped: str | None = None) -> bool:
+        rows = [by_name[f.stem] for f in files if f.stem in by_name]
+        failed = stopped is not None or not all(r["passed"] for r in rows) or len(rows) < len(files)
+        doc = {"passed": not failed, "runs": rows, **({"stopped": stopped} if stopped else {}),
+               "not_flown": [f.stem for f in files if f.stem not in by_name]}
+        (out / "regress.json").write_text(json.dumps(doc, indent=1, default=str))
+        return failed
+
+    # an earlier regression's verdict must not stand for this one while it flies or if it is stopped
+    verdict("under way")
     try:
         with Campaign(args.cluster, max(0, args.workers), label="sil regress") as camp:
             print(f"sil regress: {len(files)} scenarios on {camp.where}", flush=True)
@@ -229,15 +243,15 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("sil regress: interrupted; the campaign cancelled, its local workers and their children stopped",
               file=sys.stderr)
+        verdict("interrupted (SIGINT or SIGTERM) before every scenario was flown")
         return 1
     except (OSError, TimeoutError) as exc:
         print(unreachable("sil regress", args.cluster, exc), file=sys.stderr)
         return 2
     finally:
         close_fork_server()           # the one this process started flying runs itself (--workers 0)
+    failed = verdict()
     rows = [by_name[f.stem] for f in files if f.stem in by_name]
-    failed = not all(r["passed"] for r in rows) or len(rows) < len(files)
-    (out / "regress.json").write_text(json.dumps({"passed": not failed, "runs": rows}, indent=1, default=str))
     n_ok = sum(r["passed"] for r in rows)
     print(f"{n_ok} passed, {len(rows) - n_ok} failed ({time.monotonic() - t0:.0f} s)")
     return 1 if failed else 0

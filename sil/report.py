@@ -93,7 +93,8 @@ def thesis_rows(results: list[dict], out: Path) -> list[dict]:
     ``out``), or [] where none reproduces a thesis figure."""
     from sil import compare
 
-    names = {r["name"] for r in results if r.get("data") is not None}
+    # a run cut short is no result to set beside the thesis' (its report says what was flown)
+    names = {r["name"] for r in results if r.get("data") is not None and not r.get("cut_short")}
     jobs = [j for j, n in compare.SCENARIO_OF.items() if n in names]
     if not jobs:
         return chapter3_rows(results)
@@ -120,7 +121,7 @@ def chapter3_rows(results: list[dict]) -> list[dict]:
     the thesis' own words; ``sil compare`` covers Chapters 5 and 6."""
     out: list[dict] = []
     for r in results:
-        if r.get("data") is None or not r["name"].startswith("fig3."):
+        if r.get("data") is None or r.get("cut_short") or not r["name"].startswith("fig3."):
             continue
         d, sc, name = r["data"], r["scenario_dict"], r["name"].split("_")[0]
         t = d[:, COLUMNS.index("t")]
@@ -210,10 +211,23 @@ def _rows_3_17(out: list[dict], r: dict, d: np.ndarray, sc: dict, t: np.ndarray)
                     f"depth reached by {t[end]:.0f} s (Fig 3.16's row judges the dive's time)"))
 
 
+def cut_short_text(r: dict) -> str:
+    """How a run was cut short ("cut short at 188.0 of 900 s simulated: the plant exited ..."), or ""
+    for a run flown to its scenario's end."""
+    c = r.get("cut_short")
+    if not c:
+        return ""
+    at = f"at {c['sim_s']:.1f} of {c['duration_s']:g} s simulated" if c.get("sim_s") is not None else \
+        f"(of {c['duration_s']:g} s, how much was simulated is unknown)"
+    return f"cut short {at}: {c['reason']}"
+
+
 def report(results: list[dict], out: Path, figs: list[str], thesis: list[dict] | None = None) -> None:
     names = [r["name"] for r in results]
     n_ok = sum(r["passed"] for r in results)
-    lines = [f"# SIL report: {', '.join(names)}", ""]
+    # a run cut short says so in the first line: what a glance (or `head -1`) takes from the report
+    cut = [f"{r['name']} FAILED, {cut_short_text(r)}" for r in results if r.get("cut_short")]
+    lines = [f"# SIL report: {', '.join(names)}" + (f": {'; '.join(cut)}" if cut else ""), ""]
     if any(r["checks"] for r in results):
         lines += [f"**{n_ok} of {len(results)} run{'s' if len(results) != 1 else ''} passed every check.**", ""]
     for r in results:
@@ -249,9 +263,13 @@ def report(results: list[dict], out: Path, figs: list[str], thesis: list[dict] |
                       "what the autopilot measured and decided (no simulation's truth: no navigation error, the "
                       "seabed is the depth plus the altimeter's range).", ""]
         else:
+            flown = r["metrics"].get("duration_s", (r.get("cut_short") or {}).get("sim_s"))
             lines += [f"## {r['name']}: {'PASSED' if r['passed'] else 'FAILED'}", "", r["description"], "",
-                      f"Scenario `{r['scenario']}`; {r['metrics']['duration_s']:.0f} s simulated in {r['wall_s']:.1f} "
+                      f"Scenario `{r['scenario']}`; {_fmt(flown, '.0f')} s simulated in {r['wall_s']:.1f} "
                       f"s wall, {how}.", ""]
+            if r.get("cut_short"):
+                lines += [f"**Cut short:** {cut_short_text(r)}. The checks below judge only the part flown; "
+                          "the run fails whatever they say.", ""]
         touched = contact_warning(r["metrics"])
         if touched:
             lines += [f"**Seabed contact:** {touched}.", ""]

@@ -13,6 +13,7 @@ from __future__ import annotations
 import json
 import math
 import os
+import signal
 import subprocess
 import sys
 import time
@@ -23,7 +24,7 @@ import configs
 from plant_sim.record import load as load_record
 from sil.metrics import check_names, cpu_times, evaluate, metrics, steal_pct
 from sil.procs import BROKER, Child, ChildFailed, ProcessGroup, bus_reachable, out_dir, sigterm_as_interrupt
-from sil.report import contact_warning, plots, report, thesis_rows
+from sil.report import contact_warning, cut_short_text, plots, report, thesis_rows
 
 DEG = 180.0 / math.pi
 PROGRESS_EVERY_S = 5.0    # not on a terminal: a progress line this often (the bar on a terminal)
@@ -124,18 +125,34 @@ def run_one(scenario_path: str, out: Path, bus: str | None, group: ProcessGroup,
     last_line = -math.inf          # the first line as soon as the plant is under way
     buses = [c for c in group.children if c.name in ("bus", "target_bus")]
 
+    def progressed() -> float | None:
+        # how far the plant's progress file says it got (it writes it about once a wall second)
+        try:
+            return float(prog.read_text().split()[0])
+        except (OSError, ValueError, IndexError):
+            return None
+
     def bus_died(then: Callable[[Child], str]) -> None:
         # both nodes lose their bus at once; say so rather than blame whichever exits first
         for b in buses:
             if b.poll() is not None:
                 raise ChildFailed(f"{name}: the software bus ({b.name}) exited with status {b.poll()}: both nodes "
-                                  f"lost their bus; {then(b)}")
+                                  f"lost their bus; {then(b)}", sim_s=progressed())
 
+    ap_first = False               # the autopilot failed first: the harness stopped the plant
     while plant.poll() is None:
         bus_died(lambda b: f"its last output:\n{b.tail()}")
         if ap.poll() not in (None, 0):
-            raise ChildFailed(f"{name}: the autopilot exited with status {ap.poll()}; its last output:\n{ap.tail()}",
-                              ap.poll())
+            # the autopilot failed: the plant, which would wait out its timeout for it, is stopped
+            # now, and the run ends as one cut short (its summary says how far it was flown)
+            ap_first = True
+            plant.proc.send_signal(signal.SIGTERM)
+            try:
+                plant.wait(30.0)
+            except subprocess.TimeoutExpired:
+                plant.proc.kill()
+                plant.wait(10.0)
+            break
         if progress and prog.exists():
             try:
                 now, total = (float(x) for x in prog.read_text().split())
@@ -145,7 +162,8 @@ def run_one(scenario_path: str, out: Path, bus: str | None, group: ProcessGroup,
             if now is not None and progress == "bar":
                 bar = int(40 * now / total)
                 print(f"\r{name}: [{'#' * bar}{'.' * (40 - bar)}] {now:7.1f}/{total:.0f} s", end="", flush=True)
-            elif now is not None and wall - last_line >= PROGRESS_EVERY_S:
+            elif now is not None and now > 0 and wall - last_line >= PROGRESS_EVERY_S:
+                # (from the first step on: at step 0 the rate is not yet known, not "0x real time")
                 # a log (CI, a pipe): a whole line now and then, never a carriage return
                 last_line = wall
                 print(f"{name}: {now:.0f} of {total:.0f} s simulated, {now / max(wall - t0, 1e-9):.0f}x real time",
@@ -158,39 +176,39 @@ def run_one(scenario_path: str, out: Path, bus: str | None, group: ProcessGroup,
         print()
     if plant.poll() != 0:
         bus_died(lambda _b: f"the plant exited with status {plant.poll()}:\n{plant.tail()}")
-    if plant.poll() != 0:
-        # what did the autopilot make of it? it notices within its plant timeout and exits after
-        # its lockstep timeout, writing its status
-        said = ""
-        try:
-            ap.wait(15.0)
-            st = json.loads(status.read_text()) if status.exists() else {}
-            fs = st.get("failsafes") or []
-            if fs:
-                said = (f"; the autopilot took failsafe {fs[0]['name']} ({fs[0]['reason']})"
-                        + (f" {st['plant_lost_wall_s']:.2f} s after the last frame" if st.get("plant_lost_wall_s")
-                           else "") + f" and exited with status {ap.poll()}")
-        except Exception:   # noqa: BLE001 - the report must not hide the plant's failure
-            pass
-        raise ChildFailed(f"{name}: the plant exited with status {plant.poll()}{said}; its last output:\n"
-                          f"{plant.tail()}", plant.poll())
+        if plant.poll() == 2:                    # it refused its configuration: the harness' exit 2
+            raise ChildFailed(f"{name}: the plant refused its configuration; its last output:\n{plant.tail()}", 2)
+    # the autopilot ends within its lockstep timeout of the plant's end (a lost plant: after its
+    # failsafe), writing its status
     try:
         ap.wait(15.0)
     except Exception:   # noqa: BLE001 - reaped by the group below either way
         pass
-    steal = steal_pct(cpu0, cpu_times())
     psum = plant.stdout_json() or {}
+    if "sim_s" not in psum and progressed() is not None:     # no summary (killed): its progress file's account
+        psum["sim_s_progress"] = progressed()
     st = json.loads(status.read_text()) if status.exists() else None
-    data = load_record(csv)
-    mets = metrics(data, sc, psum, st)
+    why = cut_short(sc["duration_s"], plant.poll(), psum, st, ap.poll(), ap_first)
+    if why is not None:
+        print(f"{name}: cut short: {why}; the plant's last output:\n{plant.tail()}"
+              + (f"\nthe autopilot's last output:\n{ap.tail()}" if ap.poll() not in (None, 0) else ""),
+              file=sys.stderr)
+    steal = steal_pct(cpu0, cpu_times())
+    try:
+        data = load_record(csv)
+        mets = metrics(data, sc, psum, st) if len(data) > 1 else {}
+    except (OSError, ValueError):
+        if why is None:
+            raise
+        data, mets = None, {}         # killed before it wrote its record: the reason says what was flown
+    if "duration_s" not in mets and "sim_s" in psum:
+        mets["duration_s"] = float(psum["sim_s"])
     if steal is not None:
         mets["host_steal_pct"] = round(steal, 2)
     if st and st.get("lateness", {}).get("ticks"):
         mets["tick_lateness_p99_us"] = st["lateness"]["p99_us"]
         mets["tick_lateness_max_us"] = st["lateness"]["max_us"]
     if bridge is not None:
-        import signal
-
         bridge.proc.send_signal(signal.SIGTERM)
         try:
             bridge.wait(20.0)
@@ -207,10 +225,75 @@ def run_one(scenario_path: str, out: Path, bus: str | None, group: ProcessGroup,
     checks = evaluate(sc["checks"], mets)
     if prog.exists():
         prog.unlink()
-    return {"name": name, "scenario": scenario_path, "description": sc["description"], "wall_s": time.monotonic() - t0,
-            "passed": all(c["passed"] for c in checks), "metrics": mets, "checks": checks, "data": data,
-            "command": sc["command"], "scenario_dict": sc,
-            "reached": [(t_us * 1e-6, i) for t_us, i in (st or {}).get("items_reached", [])]}
+    res = {"name": name, "scenario": scenario_path, "description": sc["description"], "wall_s": time.monotonic() - t0,
+           "passed": why is None and all(c["passed"] for c in checks), "metrics": mets, "checks": checks,
+           "data": data, "command": sc["command"], "scenario_dict": sc,
+           "reached": [(t_us * 1e-6, i) for t_us, i in (st or {}).get("items_reached", [])]}
+    if why is not None:
+        sim = psum.get("sim_s", psum.get("sim_s_progress"))
+        res["cut_short"] = {"reason": why, "sim_s": None if sim is None else float(sim), "duration_s": sc["duration_s"],
+                            # the plant's summary, or its last progress report (written once a wall second)
+                            "sim_s_from": "summary" if "sim_s" in psum else "progress" if sim is not None else None}
+    return res
+
+
+# the plant's and the autopilot's accounts of a run that was flown to its end ("plant stopped": the
+# harness' --end-with-plant; "duration": real time's --duration, which the harness sets past the plant's)
+PLANT_COMPLETE = "completed"
+AUTOPILOT_COMPLETE = ("plant stopped", "duration")
+
+
+def cut_short(duration_s: float, plant_status: int | None, psum: dict, ap_status: dict | None,
+              ap_exit: int | None, ap_first: bool = False) -> str | None:
+    """Why a run did not fly its scenario's whole ``duration_s``, or None when it did. A run whose
+    plant or autopilot ended before the end, for whatever reason (a signal, a crash, a lost peer),
+    is a failed run whatever its checks say of the part that was flown: the checks judge metrics
+    over the samples there are. ``psum``: the plant's summary; ``ap_status``: the autopilot's status
+    file (None where it wrote none); ``ap_exit``: its exit status (None: still running);
+    ``ap_first``: the autopilot failed first and the harness stopped the plant (said first, and the
+    plant's end as the harness' doing)."""
+    why = []
+    sim = psum.get("sim_s", psum.get("sim_s_progress"))
+    ended = psum.get("ended")
+    ap_failed = f"the autopilot exited with status {ap_exit}" if ap_exit not in (None, 0) else None
+    if ap_first and ap_failed:
+        why += [ap_failed, f"the harness stopped the plant (status {plant_status})"]
+    elif plant_status != 0:
+        why.append(f"the plant exited with status {plant_status}" + (f" ({ended})" if ended else ""))
+    elif ended != PLANT_COMPLETE:
+        why.append(f"the plant ended: {ended or 'no summary written'}")
+    # the plant flies round(duration / dt) steps: its end is within half a step of the duration
+    # (how far it got is the result's sim_s, not repeated here)
+    if sim is None:
+        why.append(f"how much of its {duration_s:g} s was simulated is unknown")
+    elif float(sim) < duration_s - 0.05 and not why:
+        why.append("the plant ended before the scenario's end")
+    if ap_failed and not ap_first:
+        why.append(ap_failed)
+    if ap_status is None:
+        why.append("the autopilot wrote no status")
+    elif ap_status.get("ended") not in AUTOPILOT_COMPLETE:
+        at = ap_status.get("ended_t_s")
+        fs = ap_status.get("failsafes") or []
+        why.append(f"the autopilot ended: {ap_status.get('ended', 'unknown')}" + (f" at t = {at:.1f} s" if at else "")
+                   + (f", having taken failsafe {fs[0]['name']} ({fs[0]['reason']})" if fs else ""))
+    return "; ".join(why) if why else None
+
+
+def _write_stopped(out: Path, results: list[dict], why: str) -> None:
+    """summary.json and report.md of a ``sil run`` that did not fly every scenario: ``passed``
+    false, the reason, and the runs that did finish."""
+    runs = [{k: v for k, v in r.items() if k not in ("data", "scenario_dict", "reached")} for r in results]
+    summary = {"passed": False, "stopped": why, "runs": runs}
+    try:
+        (out / "summary.json").write_text(json.dumps(summary, indent=1, default=str), encoding="utf-8")
+        (out / "report.md").write_text(
+            f"# SIL report: FAILED: {why}\n\n"
+            + "".join(f"- **{r['name']}**: {'PASSED' if r['passed'] else 'FAILED'}"
+                      + (f" ({cut_short_text(r)})" if "cut_short" in r else "") + "\n" for r in results),
+            encoding="utf-8")
+    except OSError as exc:
+        print(f"sil run: summary not written: {exc}", file=sys.stderr)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -255,8 +338,10 @@ def main(argv: list[str] | None = None) -> int:
     out = out_dir(args.out, "sil run")
     if out is None:
         return 2
-    results = []
+    results: list[dict] = []
     tty = "bar" if sys.stdout.isatty() else "lines"
+    # an earlier run's summary must not stand for this one while it flies or if it is stopped
+    _write_stopped(out, results, "under way: no run has finished")
     group = ProcessGroup(out / "logs")
     try:
         bus = args.bus
@@ -279,13 +364,16 @@ def main(argv: list[str] | None = None) -> int:
                                    args.pace, args.params, target, ap_extra))
     except ChildFailed as exc:
         print(f"sil run: {exc}", file=sys.stderr)
+        _write_stopped(out, results, str(exc).splitlines()[0]
+                       + (f" (at {exc.sim_s:.1f} s simulated)" if exc.sim_s is not None else ""))
         return 2 if exc.status == 2 else 1          # 2: a child refused its configuration
     except KeyboardInterrupt:
         print("sil run: interrupted; children stopped", file=sys.stderr)
+        _write_stopped(out, results, "interrupted (SIGINT or SIGTERM) before every scenario was flown")
         return 1
     finally:
         group.close()
-    vehicle = [r for r in results if r.get("data") is not None]
+    vehicle = [r for r in results if r.get("data") is not None and len(r["data"]) > 1]
     figs = plots(vehicle, out) if vehicle else []
     try:
         thesis = thesis_rows(results, out)
@@ -294,6 +382,7 @@ def main(argv: list[str] | None = None) -> int:
         thesis = []
     report(results, out, figs, thesis)
     summary = {"passed": all(r["passed"] for r in results),
+               "cut_short": {r["name"]: r["cut_short"] for r in results if "cut_short" in r},
                "runs": [{k: v for k, v in r.items() if k not in ("data", "scenario_dict", "reached")}
                         for r in results]}
     if len(results) == 1:
@@ -306,7 +395,8 @@ def main(argv: list[str] | None = None) -> int:
     for r in results:
         flag = "passed" if r["passed"] else "FAILED"
         touched = contact_warning(r["metrics"])
+        cut = cut_short_text(r)
         print(f"{r['name']}: {flag} ({sum(c['passed'] for c in r['checks'])}/{len(r['checks'])} checks)"
-              + (f"; seabed contact: {touched}" if touched else ""))
+              + (f"; {cut}" if cut else "") + (f"; seabed contact: {touched}" if touched else ""))
     print(f"report: {os.path.abspath(out / 'report.md')}")
     return 0 if summary["passed"] else 1

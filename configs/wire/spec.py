@@ -16,6 +16,7 @@ from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:
     import argparse
+    from collections.abc import Callable
 
 FORMS = ("socketcan:IFACE", "socketcand:HOST:PORT[/CHANNEL]", "auvbus:HOST:PORT[/CHANNEL]", "auvbus:/PATH",
          "auvpair:/PATH", "virtual:NAME",
@@ -142,3 +143,15 @@ def check_lockstep_arguments(args: argparse.Namespace) -> None:
     spin = args.spin_us
     if spin is not None and not 0 <= spin <= 100_000:
         raise ConfigError("command line", "--spin-us", f"{spin} us: allowed 0 (sleep at once) to 100000 us")
+
+
+def catch_stop_signals(handler: Callable[[int, object], None]) -> None:
+    """SIGTERM and SIGINT to ``handler`` (a node's clean stop: its files written, its bus told). A
+    SIGINT this process was started ignoring stays ignored, as Python's own Ctrl-C handler leaves
+    it: a background job of a shell script and ``nohup`` ignore SIGINT, and a node of such a job
+    must not stop alone on a Ctrl-C meant for the foreground while its harness flies on."""
+    import signal
+
+    signal.signal(signal.SIGTERM, handler)
+    if signal.getsignal(signal.SIGINT) is not signal.SIG_IGN:
+        signal.signal(signal.SIGINT, handler)

@@ -105,7 +105,7 @@ def test_sil_run_reports_a_killed_process(tmp_path, victim):
     bus = ["--bus", "broker"] if victim == "bus" else []
     p = subprocess.Popen([sys.executable, "-m", "sil", "run", str(path), "--out", str(out), *bus],
                          stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    progressing(out / ".long.progress")
+    progressing(out / ".long.progress", 10.0)
     if victim == "bus":      # the software bus: its ready file is under the run's output folder
         pid = next((q for q, args in commands().items()
                     if args[1:4] == ["-m", "sil", "bus"] and any(str(out) in a for a in args)), None)
@@ -115,12 +115,17 @@ def test_sil_run_reports_a_killed_process(tmp_path, victim):
     os.kill(pid, signal.SIGKILL)
     _, err = p.communicate(timeout=60)
     assert p.returncode == 1
-    if victim == "plant_sim":
-        assert "the plant exited with status -9" in err and "failsafe plant" in err
+    if victim == "plant_sim":      # and the autopilot's account: its failsafe (a run cut short, issue 35)
+        assert "the plant exited with status -9" in err and "failsafe plant" in err, err
     elif victim == "bus":    # named as what died, not whichever node exits first (issue 16)
         assert "the software bus (bus) exited with status -9: both nodes lost their bus" in err, err
     else:
-        assert "the autopilot exited with status -9" in err
+        assert "the autopilot exited with status -9" in err, err
+    if victim != "bus":            # what was flown, in the summary (the bus: no account of the nodes')
+        summary = json.loads((out / "summary.json").read_text())
+        assert summary["passed"] is False and 0 < summary["cut_short"]["long"]["sim_s"] < 3000.0, summary
+    else:
+        assert json.loads((out / "summary.json").read_text())["passed"] is False
 
     assert not mentioning(str(path)), "processes of the run left behind"
 
@@ -220,7 +225,9 @@ def test_a_lockstep_poll_out_of_its_range_is_refused(module, value):
 @pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGINT])
 def test_a_plant_waiting_for_its_autopilot_stops_when_asked(group, sig):
     """SIGTERM or Ctrl-C to a plant whose autopilot never came: it stops within its wait's half
-    second, not at its start timeout (60 s), and still writes its record and summary."""
+    second, not at its start timeout (60 s), and still writes its record and summary. Stopped
+    before its duration, it exits with the signal's conventional status (128 + its number), so that
+    no caller takes the run for a whole one (issue 35)."""
     g, bus, tmp = group
     rec, prog = tmp / "plant.npz", tmp / "prog"
     plant = g.start("plant", [sys.executable, "-m", "plant_sim", "node", "--bus", bus, "--duration", "100",
@@ -231,6 +238,8 @@ def test_a_plant_waiting_for_its_autopilot_stops_when_asked(group, sig):
         time.sleep(0.05)
     t0 = time.monotonic()
     plant.proc.send_signal(sig)
-    assert plant.wait(30.0) == 0, plant.tail()
+    assert plant.wait(30.0) == 128 + sig, plant.tail()
     assert time.monotonic() - t0 < 30.0      # the start timeout is 60 s
-    assert plant.stdout_json()["steps"] == 0 and rec.exists()
+    summary = plant.stdout_json()
+    assert summary["steps"] == 0 and rec.exists()
+    assert summary["ended"] == f"stopped by {sig.name}" and summary["duration_s"] == 100.0
