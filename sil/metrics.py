@@ -30,7 +30,8 @@ FAULT_EVENTS = ("leak", "sensor_fault", "pump_failure", "air_leak", "inject", "a
 SPEED_MODES = ("depth", "altitude", "manual", "mission")
 # the metrics a run's wall clock decides (its machine's load), not its flight; with the task_*
 # times, what two runs of one lockstep scenario may differ in (sil sweep --verify, sil regress)
-WALL_CLOCK = ("overruns", "slips", "skips", "late_ticks", "plant_stalls", "rt_factor", "host_steal_pct")
+WALL_CLOCK = ("overruns", "slips", "skips", "late_ticks", "plant_stalls", "rt_factor", "host_steal_pct",
+              "host_cpu_clock_step_us")
 
 
 def flight_metrics(metrics: dict) -> dict:
@@ -55,7 +56,8 @@ VEHICLE = (
     "tick_lateness_max_us", "nav_error_rms_m", "nav_error_max_m", "nav_error_final_m", "nav_sigma_final_m",
     "nav_distance_m", "nav_drift_pct", "cross_track_rms_m", "cross_track_max_m", "nav_drift_bound_pct",
     "nav_drift_margin_pct", "nav_water_track_s", "nav_error_water_track_growth_m", "nav_error_at_fix_m",
-    "nav_fix_settle_s", "line_rms_m", "line_max_m", "nav_error_rms_late_m", "nav_recoveries", "host_steal_pct")
+    "nav_fix_settle_s", "line_rms_m", "line_max_m", "nav_error_rms_late_m", "nav_recoveries", "host_steal_pct",
+    "host_cpu_clock_step_us")
 CONSUMERS = ("thrust", "planes_fore", "planes_aft", "hotel", "pump_fore", "valves_fore", "pump_aft", "valves_aft")
 FAMILIES = (
     (re.compile(r"energy_(" + "|".join(CONSUMERS) + r")_kj"), "energy_thrust_kj"),
@@ -459,6 +461,30 @@ STEAL_JUDGE_PCT = 5.0
 _TIMING = re.compile(r"overruns$|task_[a-z_]+_p99_us$")
 
 
+# The same checks on a machine whose thread CPU-time clock advances in steps coarser than this: a
+# task of 50 us reads 0 or a whole step (a user-mode Linux guest's 10 ms jiffy: scripts/uml-run.sh),
+# so its overruns and p99 times are the clock's, not the autopilot's.
+CLOCK_JUDGE_US = 100.0
+
+
+def cpu_clock_step_us(samples: int = 3, within_s: float = 0.5) -> float | None:
+    """The smallest step (us) of this thread's CPU-time clock (what the autopilot times its tasks
+    with in lockstep) over ``samples`` steps, spinning at most ``within_s`` of wall time; None where
+    it did not advance. A usual Linux host: about 1 us (the loop's own time); a user-mode Linux
+    guest: 10000 us."""
+    import time
+
+    steps: list[int] = []
+    t = time.thread_time_ns()
+    end = time.perf_counter() + within_s
+    while len(steps) < samples and time.perf_counter() < end:
+        u = time.thread_time_ns()
+        if u != t:
+            steps.append(u - t)
+            t = u
+    return min(steps) / 1e3 if steps else None
+
+
 def cpu_times() -> tuple[int, int] | None:
     """(steal, total) clock ticks of all CPUs since boot (/proc/stat), None where there is none."""
     try:
@@ -482,10 +508,12 @@ def steal_pct(before: tuple[int, int] | None, after: tuple[int, int] | None) -> 
 def evaluate(checks: list[dict], mets: dict) -> list[dict]:
     """Each check judged on the metrics: {name, value, limit (or value/values), passed}. A metric
     the run does not have (a failsafe that never came, a mission item never reached) fails. With more
-    than STEAL_JUDGE_PCT of steal over the run (host_steal_pct), a timing check is not judged:
-    passed, with judged False and the reason in its name."""
+    than STEAL_JUDGE_PCT of steal over the run (host_steal_pct), or a CPU-time clock that steps by
+    more than CLOCK_JUDGE_US (host_cpu_clock_step_us), a timing check is not judged: passed, with
+    judged False and the reason in its name."""
     out = []
     steal = mets.get("host_steal_pct")
+    step = mets.get("host_cpu_clock_step_us")
     for c in checks:
         v = mets.get(c["metric"])
         ok, name = _compare(c, v)
@@ -496,6 +524,9 @@ def evaluate(checks: list[dict], mets: dict) -> list[dict]:
         if isinstance(steal, (int, float)) and steal > STEAL_JUDGE_PCT and _TIMING.match(c["metric"]) and v is not None:
             judged, ok = False, True
             name += f" (not judged: the host stole {steal:.0f} % of the CPU time, which thread time counts)"
+        elif isinstance(step, (int, float)) and step > CLOCK_JUDGE_US and _TIMING.match(c["metric"]) and v is not None:
+            judged, ok = False, True
+            name += f" (not judged: this machine's CPU-time clock advances in {step:.0f} us steps)"
         row = {"name": name, "value": v, "passed": bool(ok), "judged": judged}
         row["limit"] = c["limit"] if c["kind"] in ("max", "min") else (c["value"] if c["kind"] == "equals"
                                                                        else c["values"])

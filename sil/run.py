@@ -22,7 +22,7 @@ from pathlib import Path
 
 import configs
 from plant_sim.record import load as load_record
-from sil.metrics import check_names, cpu_times, evaluate, metrics, steal_pct
+from sil.metrics import check_names, cpu_clock_step_us, cpu_times, evaluate, metrics, steal_pct
 from sil.procs import BROKER, Child, ChildFailed, ProcessGroup, bus_reachable, out_dir, sigterm_as_interrupt
 from sil.report import contact_warning, cut_short_text, plots, report, thesis_rows
 
@@ -205,6 +205,9 @@ def run_one(scenario_path: str, out: Path, bus: str | None, group: ProcessGroup,
         mets["duration_s"] = float(psum["sim_s"])
     if steal is not None:
         mets["host_steal_pct"] = round(steal, 2)
+    clock_step = cpu_clock_step_us()
+    if clock_step is not None:
+        mets["host_cpu_clock_step_us"] = round(clock_step, 1)
     if st and st.get("lateness", {}).get("ticks"):
         mets["tick_lateness_p99_us"] = st["lateness"]["p99_us"]
         mets["tick_lateness_max_us"] = st["lateness"]["max_us"]

@@ -87,17 +87,17 @@ def test_lockstep_scenario_over_vcan_matches_the_software_bus(where, tmp_path, s
         g = subprocess.run(cmd, capture_output=True, text=True, timeout=600, cwd=ROOT)
     else:
         g = in_guest(cmd, tmp_path)
-    if where == "native":
-        assert g.returncode == 0, g.stdout + g.stderr
-    else:
-        # in a user-mode Linux guest the autopilot's thread CPU time advances in 10 ms steps and every
-        # system call is a ptrace trap on the host: its timing checks (overruns, task p99) are the
-        # guest's clock's, not a vehicle's (105-273 overruns here against the check's 50). Any other
-        # check failing is a failure; the flight itself is compared bit for bit below.
-        assert g.returncode in (0, 1), g.stdout + g.stderr
+    assert g.returncode == 0, g.stdout + g.stderr
+    if where == "uml":
+        # in a user-mode Linux guest the autopilot's thread CPU time advances in 10 ms steps: its
+        # timing checks (overruns, task p99) are the guest's clock's, not a vehicle's (6-273 overruns
+        # there against the check's 50), and sil run reports them without judging them
+        # (sil/metrics.CLOCK_JUDGE_US); every other check is judged and passed. The flight itself is
+        # compared bit for bit below.
         summary = json.loads((guest_out / "summary.json").read_text())
-        failed = [c["name"] for c in summary["checks"] if not c["passed"]]
-        assert all(n.startswith("overruns") or "_p99_us" in n for n in failed), (failed, g.stdout)
+        assert summary["metrics"]["host_cpu_clock_step_us"] >= 1000.0, summary["metrics"]
+        unjudged = [c["name"] for c in summary["checks"] if not c["judged"]]
+        assert unjudged and all(n.startswith("overruns") or "_p99_us" in n for n in unjudged), unjudged
     a = np.loadtxt(host_out / "fig3.4_speed.csv", delimiter=",", skiprows=1)
     b = np.loadtxt(guest_out / "fig3.4_speed.csv", delimiter=",", skiprows=1)
     same = a.shape == b.shape and np.array_equal(a, b, equal_nan=True)      # nav: NaN before the first AP_NAV
