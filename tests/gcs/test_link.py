@@ -611,7 +611,20 @@ def test_a_flight_log_is_listed_and_downloaded_while_the_vehicle_flies(session, 
     (tmp_path / "logs").mkdir()
     (tmp_path / "logs" / "00000007.BIN").write_bytes(b"\xa3\x95" + bytes(300))     # an older log
     s, log = _logging_session(session, tmp_path)                                     # this one: 8
+    # what the download may take of the flight, counted (not timed: wall-clock overruns belong in the
+    # benchmarks, and a loaded machine made them flaky here): the link never sends more than its
+    # per-tick cap, and every task runs at its rate throughout
+    tr, most = s.link.transport, [0]
+    spent = tr.spent
+
+    def counting(n: int) -> None:
+        most[0] = max(most[0], n)
+        spent(n)
+
+    tr.spent = counting
     s.run(2.0)
+    runs0 = {t.name: t.runs for t in s.ap.scheduler.tasks}
+    now0 = s.ap.now_us
     s.inbox.clear()
     s.gcs.mav.log_request_list_send(1, 1, 0, 0xFFFF)
     s.run(0.5)
@@ -633,7 +646,11 @@ def test_a_flight_log_is_listed_and_downloaded_while_the_vehicle_flies(session, 
     assert len(data) >= size
     with open(log.path, "rb") as f:
         assert data == f.read(len(data))                    # byte for byte the file's
-    assert s.ap.scheduler.tasks and all(t.overruns == 0 for t in s.ap.scheduler.tasks if t.name != "telemetry")
+    assert 0 < most[0] <= tr.max_send, (most[0], tr.max_send)
+    flown_us = s.ap.now_us - now0
+    for task in s.ap.scheduler.tasks:          # lockstep: none skipped for the download, each at its rate
+        assert abs((task.runs - runs0[task.name]) - flown_us / task.period_us) <= 1, task.name
+        assert task.skips == 0, task.name
     # erased: every log but the one being written
     s.gcs.mav.log_erase_send(1, 1)
     s.run(0.5)
