@@ -1,12 +1,16 @@
 """The thesis' words beside each verdict (sil/quotes.py) are the thesis' words.
 
-Each quote, cut at " ... ", must occur in the thesis' text in that order (whitespace folded, case
-ignored: the captions are in capitals). The thesis is ../shared/reference/thesis.md beside the
-project; where it is not there the check is skipped, the lookups below still run.
+Each quote, cut at " ... ", must occur in that order (whitespace folded, case ignored: the captions
+are in capitals) in the thesis' paragraph it is taken from. The paragraphs are kept in the project,
+verbatim with their line numbers (tests/data/thesis_passages.json, written from the thesis by
+scripts/thesis_passages.py), so every clone runs these checks; where the thesis itself
+(../shared/reference/thesis.md) is beside the project, each paragraph is checked against it too.
 """
 
 from __future__ import annotations
 
+import hashlib
+import json
 import re
 from pathlib import Path
 
@@ -15,21 +19,42 @@ import pytest
 from sil.quotes import QUOTES, quote, row
 
 THESIS = Path(__file__).resolve().parents[3] / "shared" / "reference" / "thesis.md"
+PASSAGES = Path(__file__).resolve().parents[1] / "data" / "thesis_passages.json"
+DOC = json.loads(PASSAGES.read_text(encoding="utf-8"))
 
 
 def _fold(s: str) -> str:
     return re.sub(r"\s+", " ", s).strip().lower()
 
 
-@pytest.mark.skipif(not THESIS.exists(), reason=f"{THESIS} not present")
+def _passage(entry) -> dict:
+    found = [p for p in DOC["passages"] if (p["id"], p["metric"], p["section"]) == entry[:3]]
+    assert found, f"{entry[0]} {entry[1]}: no passage in {PASSAGES.name} (python scripts/thesis_passages.py)"
+    return found[0]
+
+
 @pytest.mark.parametrize("entry", QUOTES, ids=[f"{e[0]}:{e[1]}" for e in QUOTES])
 def test_quote_is_the_thesis_text(entry):
-    text = _fold(THESIS.read_text(encoding="utf-8"))
+    text = _fold(_passage(entry)["passage"])
     pos = 0
     for part in entry[3].split(" ... "):
         found = text.find(_fold(part), pos)
-        assert found >= 0, f"{entry[0]} {entry[1]} ({entry[2]}): {part!r} is not in the thesis after offset {pos}"
+        assert found >= 0, f"{entry[0]} {entry[1]} ({entry[2]}): {part!r} is not in its passage after offset {pos}"
         pos = found + len(part)
+
+
+def test_the_passages_are_the_thesis_paragraphs():
+    """Each kept paragraph is unchanged since it was taken (its SHA-256), one per quote; with the
+    thesis beside the project, each is the thesis' text at its lines."""
+    assert len(DOC["passages"]) == len(QUOTES)
+    for p in DOC["passages"]:
+        assert hashlib.sha256(p["passage"].encode("utf-8")).hexdigest() == p["sha256"], p["lines"]
+        assert p["lines"][0] <= p["lines"][1] and p["passage"].count("\n") == p["lines"][1] - p["lines"][0]
+    if THESIS.exists():
+        lines = THESIS.read_text(encoding="utf-8").splitlines()
+        for p in DOC["passages"]:
+            first, last = p["lines"]
+            assert "\n".join(lines[first - 1:last]) == p["passage"], f"{p['id']}: lines {first}-{last} differ"
 
 
 def test_lookup_and_row():
