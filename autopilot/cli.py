@@ -11,7 +11,7 @@ import sys
 import time
 from typing import TYPE_CHECKING, Protocol
 
-from configs import ConfigError
+from configs import ConfigError, command_name
 from configs.wire import BusSpecError
 from configs.wire.spec import add_spin_argument, catch_stop_signals, check_lockstep_arguments
 
@@ -311,10 +311,15 @@ def add_run_arguments(r: argparse.ArgumentParser) -> None:
                                                 "virtual:NAME, slcan:DEV@BITRATE")
     r.add_argument("--config", default=None, help="autopilot config (default configs/autopilot.yaml)")
     r.add_argument("--realtime", action="store_true", help="tick on the wall clock instead of in lockstep")
-    r.add_argument("--mode", choices=MODES, default="idle")
+    r.add_argument("--mode", choices=MODES, default="idle",
+                   help="the mode flown from the start: idle (the default: no thrust, the planes holding "
+                        "level pitch, until a ground station commands), depth or altitude hold their set "
+                        "point, manual a speed and pitch, mission flies --mission FILE, surface comes up")
     r.add_argument("--depth", type=float, default=10.0, help="depth set point (m), mode depth")
     r.add_argument("--altitude", type=float, default=10.0, help="altitude set point (m), mode altitude")
-    r.add_argument("--heading-deg", type=float, default=None)
+    r.add_argument("--heading-deg", type=float, default=None,
+                   help="heading set point (deg from north, clockwise), modes depth, altitude and manual "
+                        "(default 0: north)")
     r.add_argument("--pitch-deg", type=float, default=0.0, help="pitch set point, mode manual")
     r.add_argument("--speed", type=float, default=None, help="speed set point (m/s)")
     r.add_argument("--mission", default=None, help="mission YAML, mode mission")
@@ -352,14 +357,14 @@ def add_run_arguments(r: argparse.ArgumentParser) -> None:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    ap = argparse.ArgumentParser(prog="python -m autopilot", description="AUV autopilot")
+    ap = argparse.ArgumentParser(prog=command_name("python -m autopilot"), description="AUV autopilot")
     sub = ap.add_subparsers(dest="cmd", required=True)
     r = sub.add_parser("run", help="run the autopilot on a bus")
     add_run_arguments(r)
     r.set_defaults(func=cmd_run)
     pm = sub.add_parser("params", help="list the MAVLink parameters")
     pm.add_argument("--markdown", action="store_true", help="the documented table (docs/parameters.md)")
-    pm.add_argument("--config", default=None)
+    pm.add_argument("--config", default=None, help="autopilot config (default configs/autopilot.yaml)")
     pm.set_defaults(func=cmd_params)
     rp = sub.add_parser("replay", help="replay a flight log into the autopilot and compare its outputs to the bit")
     from autopilot import replay
@@ -367,7 +372,7 @@ def build_parser() -> argparse.ArgumentParser:
     replay.add_arguments(rp)
     rp.set_defaults(func=replay.cmd_replay)
     c = sub.add_parser("check-config", help="validate the autopilot config and build the task table")
-    c.add_argument("--config", default=None)
+    c.add_argument("--config", default=None, help="autopilot config (default configs/autopilot.yaml)")
     c.set_defaults(func=cmd_check_config)
     return ap
 

@@ -6,6 +6,8 @@ protection, bus spec and ports) is the subpackage ``configs.wire``: shared by th
 the plant, which never import each other, and kept out of the data's folder.
 """
 
+import os
+import sys
 from pathlib import Path
 
 from configs.schema import ConfigError, deep_merge, load, perfect_overrides, read_yaml, validate
@@ -19,3 +21,19 @@ def path(name: str) -> Path:
 
 
 __all__ = ["CONFIG_DIR", "ConfigError", "deep_merge", "load", "path", "perfect_overrides", "read_yaml", "validate"]
+
+
+# pyproject.toml's console scripts and the package each runs as ``python -m``
+CONSOLE_SCRIPTS = {"auv-autopilot": "autopilot", "auv-plant": "plant_sim", "auv-sil": "sil",
+                   "auv-hil-bridge": "hil_bridge"}
+
+
+def command_name(form: str) -> str:
+    """A command's name in its usage and errors, as it was started: ``form`` ("python -m sil run")
+    unchanged under ``python -m``, "auv-sil run" from the console script auv-sil."""
+    script = os.path.basename(sys.argv[0]) if sys.argv and sys.argv[0] else ""
+    pkg = CONSOLE_SCRIPTS.get(script)
+    head = f"python -m {pkg}"
+    if pkg and (form == head or form.startswith(head + " ")):
+        return script + form[len(head):]
+    return form

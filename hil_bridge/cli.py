@@ -8,13 +8,14 @@ import signal
 import sys
 import time
 
-from configs import ConfigError
+from configs import ConfigError, command_name
 from configs.wire import BusSpecError
 
 
 def build_parser() -> argparse.ArgumentParser:
-    ap = argparse.ArgumentParser(prog="python -m hil_bridge", description="join the simulation's CAN bus to a "
-                                 "target computer's and route MAVLink between its autopilot and ground stations")
+    ap = argparse.ArgumentParser(prog=command_name("python -m hil_bridge"),
+                                 description="join the simulation's CAN bus to a target computer's and route "
+                                             "MAVLink between its autopilot and ground stations")
     ap.add_argument("--sim", required=True, help="the simulation host's bus (auvbus:..., socketcan:vcan0, ...)")
     ap.add_argument("--target", required=True, help="the target's bus (socketcan:can0, slcan:/dev/ttyACM0@500000, "
                                                     "auvbus:..., any python-can interface)")

@@ -7,7 +7,7 @@ import json
 import math
 import sys
 
-from configs import ConfigError
+from configs import ConfigError, command_name
 from configs.wire import BusSpecError
 from configs.wire.spec import add_spin_argument, catch_stop_signals, check_lockstep_arguments
 
@@ -242,7 +242,7 @@ def cmd_node(args: argparse.Namespace) -> int:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    ap = argparse.ArgumentParser(prog="python -m plant_sim", description="AUV plant simulator")
+    ap = argparse.ArgumentParser(prog=command_name("python -m plant_sim"), description="AUV plant simulator")
     sub = ap.add_subparsers(dest="cmd", required=True)
     v = sub.add_parser("validate", help="rerun the thesis' validation experiments")
     v.add_argument("--json", action="store_true", help="machine-readable report")

@@ -6,6 +6,8 @@ import argparse
 import json
 import sys
 
+from configs import command_name
+
 
 def build() -> dict:
     """Which build of the loop's modules this process runs (configs/native.py): every bench says it."""
@@ -101,7 +103,7 @@ def cmd_bench(args: argparse.Namespace) -> int:
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m sil", description="SIL harness")
+    ap = argparse.ArgumentParser(prog=command_name("python -m sil"), description="SIL harness")
     sub = ap.add_subparsers(dest="cmd", required=True)
     b = sub.add_parser("bus", help="run the software CAN bus (loopback broker)", add_help=False)
     b.set_defaults(func=None)

@@ -22,6 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
+from configs import command_name
 from plant_sim.record import COLUMNS
 
 DEG = np.pi / 180.0
@@ -172,7 +173,7 @@ def report_from_log(path: str | Path, out: str | Path) -> dict:
 
 
 def main(argv: list[str] | None = None) -> int:
-    p = argparse.ArgumentParser(prog="python -m sil report",
+    p = argparse.ArgumentParser(prog=command_name("python -m sil report"),
                                 description="the SIL's metrics, figures and report from an autopilot's flight log")
     p.add_argument("log", help="a flight log (.bin) written by autopilot run --log / --log-dir")
     p.add_argument("--out", default=None, help="output folder (default: beside the log, LOGNAME.report/)")

@@ -27,6 +27,7 @@ from pathlib import Path
 
 import configs
 from autopilot.fileio import write_atomically
+from configs import command_name
 from plant_sim.record import load as load_record
 from plant_sim.record import save as save_record
 from sil.metrics import WALL_CLOCK
@@ -119,7 +120,8 @@ def fly(task: dict) -> dict:
 
 def main(argv: list[str] | None = None) -> int:
     sigterm_as_interrupt()
-    ap = argparse.ArgumentParser(prog="python -m sil regress", description="the scenario library as a regression")
+    ap = argparse.ArgumentParser(prog=command_name("python -m sil regress"),
+                                 description="the scenario library as a regression")
     ap.add_argument("--quick", action="store_true", help=f"only {', '.join(QUICK)}")
     ap.add_argument("--update", action="store_true", help="rewrite the baselines from this run")
     ap.add_argument("--only", nargs="+", default=None, help="only these scenario names")

@@ -21,6 +21,7 @@ from collections.abc import Callable
 from pathlib import Path
 
 import configs
+from configs import command_name
 from plant_sim.record import load as load_record
 from sil.metrics import check_names, cpu_clock_step_us, cpu_times, evaluate, metrics, steal_pct
 from sil.procs import BROKER, Child, ChildFailed, ProcessGroup, bus_reachable, out_dir, sigterm_as_interrupt
@@ -302,8 +303,7 @@ def _write_stopped(out: Path, results: list[dict], why: str) -> None:
 def main(argv: list[str] | None = None) -> int:
     sigterm_as_interrupt()
     import argparse
-
-    ap = argparse.ArgumentParser(prog="python -m sil run", description="run SIL scenarios over the bus")
+    ap = argparse.ArgumentParser(prog=command_name("python -m sil run"), description="run SIL scenarios over the bus")
     ap.add_argument("scenarios", nargs="+", help="scenario YAML files (configs/scenarios/)")
     ap.add_argument("--out", default="out/sil", help="output folder (default out/sil)")
     ap.add_argument("--bus", default=None, help="bus spec, or 'broker': start a software bus that other clients "

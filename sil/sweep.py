@@ -33,6 +33,7 @@ import numpy as np
 import yaml
 
 import configs
+from configs import command_name
 from configs.schema import deep_merge
 from sil.procs import out_dir, sigterm_as_interrupt
 
@@ -256,7 +257,8 @@ def _as_result(r: object) -> dict:
 
 def main(argv: list[str] | None = None) -> int:
     sigterm_as_interrupt()
-    ap = argparse.ArgumentParser(prog="python -m sil sweep", description="parameter grid or Monte Carlo of a scenario")
+    ap = argparse.ArgumentParser(prog=command_name("python -m sil sweep"),
+                                 description="parameter grid or Monte Carlo of a scenario")
     ap.add_argument("scenario")
     g = ap.add_mutually_exclusive_group(required=True)
     g.add_argument("--grid", action="append", metavar="KEY=V1,V2", help="dotted scenario key and its values")

@@ -348,7 +348,10 @@ class Broker:
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m sil bus", description="software CAN bus (loopback broker)")
+    from configs import command_name
+
+    ap = argparse.ArgumentParser(prog=command_name("python -m sil bus"),
+                                 description="software CAN bus (loopback broker)")
     ap.add_argument("--host", default="127.0.0.1", help="address to bind (loopback by default)")
     ap.add_argument("--socketcand-port", type=int, default=29536, help="socketcand protocol port (-1: off)")
     ap.add_argument("--auvbus-port", type=int, default=29537, help="binary protocol port (-1: off)")
