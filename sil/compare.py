@@ -349,7 +349,7 @@ def _rows_6_3(out: list, nv: dict, cp: dict | None) -> None:
                  f"braking (thrust at or below 0 N {cp['thrust_zero_late_pct']:.0f} % of the time): the buoyancy the "
                  "VBS adds drives it up the incline")
     out.append(_row("fig6.8", "mean_fore_deg", 5.0, cp["mean_fore_deg"], "deg", holds, note))
-    out.append(_row("fig6.8", "mean_fore_vs_naive", None, cp["mean_fore_deg"] / nv["mean_fore_deg"], "", None,
+    out.append(_row("fig6.8", "mean_fore_vs_naive", None, cp["mean_fore_deg"] / nv["mean_fore_deg"], "times", None,
                     "ours over the naive run's (the earlier, re-based criterion was < 0.75)"))
     _limit_row(out, "fig6.8", cp)
     out.append(_row("fig6.8", "mean_aft_deg", None, cp["mean_aft_deg"], "deg", cp["mean_aft_deg"] < nv["mean_aft_deg"],
@@ -467,7 +467,7 @@ def _rows_6_3_1_energy(out: list, off: dict, cp: dict, pumped: dict | None) -> N
             note += (f"; the same run with every litre out pumped against the sea (air_mode static) costs "
                      f"{pumped['vbs_energy_kJ']:.0f} kJ of VBS, {pumped['energy_kJ']:.0f} kJ in all, {p_ratio:.2f}x: "
                      f"the thesis' figure is the size of a VBS that pumps, and it does not break its 797 kJ down")
-    out.append(_row("s6.3.1.vbs", "energy_ratio", round(th, 3), ratio, "", holds, note))
+    out.append(_row("s6.3.1.vbs", "energy_ratio", round(th, 3), ratio, "times", holds, note))
     if pumped is not None:
         out.append(_row("s6.3.1.pumped", "energy_kJ", None, pumped["energy_kJ"], "kJ", None,
                         "the coupled run, air_mode static (no charge air: emptying pumps against the sea): "

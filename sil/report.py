@@ -169,7 +169,7 @@ def chapter3_rows(results: list[dict]) -> list[dict]:
         elif name == "fig3.21":
             m = r["metrics"]
             n, k = m.get("items_total"), m.get("items_acquired", 0)
-            out.append(_row(name, "items_acquired", n, k, "", n is not None and k == n,
+            out.append(_row(name, "items_acquired", n, k, "items", n is not None and k == n,
                             "lawnmower at 2 m/s, 'every hit zone entered'; criterion: every item acquired"))
     return out
 
@@ -246,10 +246,14 @@ def report(results: list[dict], out: Path, figs: list[str], thesis: list[dict] |
         lines += ["## Beside the thesis", "",
                   "The thesis' value where it states one, ours, and the verdict on the criterion beside it "
                   "(`python -m sil compare` gives every row).", ""]
-        verdict = {True: "holds", False: "**not reproduced**", None: "-"}
+        # 'information': a figure the thesis states no criterion for, or one without a figure of the thesis'
+        verdict = {True: "holds", False: "**not reproduced**", None: "information"}
+
+        def with_unit(v: object, unit: str, spec: str = ".4g") -> str:
+            return "-" if v is None else f"{_fmt(v, spec)} {unit}".rstrip()
+
         lines += _table(["result", "metric", "thesis", "ours", "verdict", "the thesis' words", "criterion"],
-                        [[t["id"], t["metric"], _fmt(t["thesis"], "g"),
-                          "-" if t["ours"] is None else f"{_fmt(t['ours'])} {t['unit']}",
+                        [[t["id"], t["metric"], with_unit(t["thesis"], t["unit"], "g"), with_unit(t["ours"], t["unit"]),
                           verdict[t["holds"]], t.get("quote") or "-", t["note"] or "-"] for t in thesis]) + [""]
     if figs:
         lines += ["## Figures", ""] + [f"![{f}]({f})" for f in figs] + [""]
@@ -389,6 +393,27 @@ def plots(results: list[dict], out: Path) -> list[str]:
     return files
 
 
+TRACK_MIN_SPAN_M = 10.0     # the least span of a track plot's axis (m)
+
+
+def _min_span(ax: Any, span: float) -> None:
+    """Each of ``ax``'s axes (x, y and, in 3D, z) widened about its middle to at least ``span``,
+    its ticks in plain numbers (no offset, no scientific scale)."""
+    for name in ("x", "y", "z"):
+        get = getattr(ax, f"get_{name}lim", None)
+        if get is None:
+            continue
+        lo, hi = get()
+        if abs(hi - lo) < span:
+            mid = 0.5 * (lo + hi)
+            lo, hi = (mid - span / 2, mid + span / 2) if hi >= lo else (mid + span / 2, mid - span / 2)
+            getattr(ax, f"set_{name}lim")(lo, hi)
+    try:
+        ax.ticklabel_format(useOffset=False, style="plain")
+    except (AttributeError, TypeError):
+        pass
+
+
 def track_3d_plot(results: list[dict], path: Path, col: Callable[[dict, str], np.ndarray]) -> str:
     """The track in 3D as the thesis draws Fig 3.17: top, side and front views and an isometric one."""
     import matplotlib.pyplot as plt
@@ -409,6 +434,10 @@ def track_3d_plot(results: list[dict], path: Path, col: Callable[[dict, str], np
         ax.set_ylabel(yl)
         ax.set_title(title)
         ax.grid(True, lw=0.3)
+    # a straight track's sideways span is float noise (1e-12 m): drawn on its own scale it looked
+    # like two tracks diverging; every axis spans at least TRACK_MIN_SPAN_M, in plain metres
+    for ax in views:
+        _min_span(ax, TRACK_MIN_SPAN_M)
     views[0].set_aspect("equal", adjustable="datalim")
     views[1].invert_yaxis()
     views[2].invert_yaxis()

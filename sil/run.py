@@ -3,7 +3,9 @@
 Starts the software bus (unless ``--bus`` names one), the autopilot and the plant as separate
 processes, runs each scenario in lockstep, and always tears them down (also on Ctrl-C or when a
 child dies, which is reported with its exit status and last output). In DIR: ``summary.json``,
-the time series (``NAME.csv``), the CAN log (``NAME.asc``), PNG plots and ``report.md``; several
+the time series (``NAME.csv``), the flight log (``NAME.autopilot.bin``, every CAN frame the
+autopilot sent and received in it), the plant's CAN log with ``--can-log`` (``NAME.asc``), PNG
+plots and ``report.md``; several
 scenarios are overlaid on the same axes (a with/without-VBS pair). Exit code 0 when every check
 passes, 1 when one fails (or a child dies), 2 on bad input.
 """
@@ -58,7 +60,7 @@ def check_scenario(path: str) -> dict:
 def run_one(scenario_path: str, out: Path, bus: str | None, group: ProcessGroup, progress: str | None,
             realtime: bool = False, gcs: str | None = None, pace_x: float | None = None,
             params: str | None = None, hil_target: str | None = None, ap_extra: list[str] | None = None,
-            record: str = ".csv", can_log: bool = True, spin_us: int | None = None) -> dict:
+            record: str = ".csv", can_log: bool = False, spin_us: int | None = None) -> dict:
     """Fly one scenario; its files go to ``out``. ``record``: the trajectory's format, ``.csv`` (for
     people and spreadsheets) or ``.npz`` (exact and far cheaper: sil regress). ``can_log``: the
     plant's CAN log (``NAME.asc``); without it the bus' traffic is still in the flight log, whose
@@ -313,6 +315,10 @@ def main(argv: list[str] | None = None) -> int:
                                                 "udpout:127.0.0.1:14550 (default: no ground link)")
     ap.add_argument("--pace", type=float, default=None, help="lockstep at most this many times real time")
     ap.add_argument("--params", default=None, help="with --gcs: the autopilot's parameter file")
+    ap.add_argument("--can-log", action="store_true",
+                    help="the plant's CAN log of each run too (NAME.asc, ~44 MB and ~3 s of a 900 s scenario): "
+                         "without it every frame is still in the flight log (NAME.autopilot.bin, its CANR and "
+                         "CANT records)")
     ap.add_argument("--hil", nargs="?", const="", default=None, metavar="TARGET_BUS",
                     help="hardware in the loop, in real time: the autopilot on TARGET_BUS (default: a second "
                          "software bus) joined to the plant's bus by python -m hil_bridge")
@@ -364,7 +370,7 @@ def main(argv: list[str] | None = None) -> int:
         for s in args.scenarios:
             # no --bus: plant and autopilot on a pair of their own, no broker between them
             results.append(run_one(s, out, bus or group.pair_spec(Path(s).stem), group, tty, args.realtime, args.gcs,
-                                   args.pace, args.params, target, ap_extra))
+                                   args.pace, args.params, target, ap_extra, can_log=args.can_log))
     except ChildFailed as exc:
         print(f"sil run: {exc}", file=sys.stderr)
         _write_stopped(out, results, str(exc).splitlines()[0]

@@ -35,6 +35,16 @@ def test_documented_table_is_the_current_one():
     assert doc.rstrip().endswith(table.rstrip()) and doc.count(table.splitlines()[0]) == 1
 
 
+def test_the_docs_count_the_parameters_there_are():
+    import re
+
+    n = len(ParamTable().values(load_config()))
+    for page in ("README.md", "docs/ground-link.md"):
+        text = (ROOT / page).read_text()
+        said = {int(x) for x in re.findall(r"(\d+) (?:MAVLink parameters|names of at most 16)", text)}
+        assert said == {n}, f"{page} says {sorted(said)} parameters; there are {n}"
+
+
 def test_bounds_come_from_the_schema():
     t = ParamTable()
     p = t.lookup("DEPTH_KP")

@@ -91,6 +91,8 @@ def test_a_background_run_flies_on_through_its_process_groups_ctrl_c(tmp_path):
     summary = json.loads((out / "summary.json").read_text())
     assert summary["passed"] is True and summary["cut_short"] == {}
     assert summary["metrics"]["duration_s"] == pytest.approx(300.0, abs=0.05)
+    # what a run keeps by default: no plant CAN log (--can-log), its frames are in the flight log
+    assert not (out / "long.asc").exists() and (out / "long.autopilot.bin").exists()
 
 
 def _descendants(pid: int) -> list[int]:

@@ -45,7 +45,8 @@ def run(args, tmp_path):
 def test_run_writes_everything_and_passes(tmp_path, software_bus):
     p = write(tmp_path, SCENARIO)
     out = tmp_path / "out"
-    r = run([str(p), "--out", str(out), "--bus", software_bus.get("unix", software_bus["auvbus"])], tmp_path)
+    r = run([str(p), "--out", str(out), "--bus", software_bus.get("unix", software_bus["auvbus"]), "--can-log"],
+            tmp_path)
     assert r.returncode == 0, r.stderr + r.stdout
     summary = json.loads((out / "summary.json").read_text())
     assert summary["passed"] is True
