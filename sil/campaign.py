@@ -83,9 +83,13 @@ class Campaign:
             except ImportError:
                 dash = None
             # one thread per worker process: a run holds the interpreter for its whole length
+            # sil.dask_worker: its worker processes ignore SIGINT, so that a Ctrl-C reaches this
+            # harness alone, which cancels the campaign and closes the cluster (before, each worker
+            # printed the nanny's KeyboardInterrupt traceback first)
             self.cluster = LocalCluster(n_workers=self.workers, threads_per_worker=1, processes=True,
                                         host="127.0.0.1", dashboard_address=dash,
-                                        silence_logs=logging.CRITICAL)   # its own shutdown chatter too
+                                        silence_logs=logging.CRITICAL,   # its own shutdown chatter too
+                                        preload=["sil.dask_worker"])
             self.client = Client(self.cluster)
             self.where = f"a local Dask cluster of {self.workers} worker process{'es' if self.workers != 1 else ''}"
             if dash is None:

@@ -196,13 +196,20 @@ class _Run(BaseException):
         self.argv, self.cwd, self.env = argv, cwd, env
 
 
+_SIGINT_INHERITED: object = None     # the server's SIGINT disposition as it started (_serve)
+
+
 def _serve(ctl: socket.socket) -> None:
     wake_r, wake_w = os.pipe()
     os.set_blocking(wake_w, False)
     signal.signal(signal.SIGCHLD, lambda *_: None)
     signal.set_wakeup_fd(wake_w)
     # Ctrl-C reaches the harness and the children (one process group) as before; the harness
-    # decides, and the server ends when the harness does
+    # decides, and the server ends when the harness does. A SIGINT the server was started ignoring
+    # (a Dask worker's, a background job's) its children are started ignoring too, as a Popen of
+    # the harness' would be
+    global _SIGINT_INHERITED
+    _SIGINT_INHERITED = signal.getsignal(signal.SIGINT)
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     status: dict[int, int] = {}           # child pid -> its status pipe's write end
     ctl.sendall(b"R")
@@ -274,7 +281,7 @@ def _child(out: int, err: int, close: list[int], name: str) -> None:
     signal.set_wakeup_fd(-1)
     signal.signal(signal.SIGCHLD, signal.SIG_DFL)
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
-    signal.signal(signal.SIGINT, signal.default_int_handler)
+    signal.signal(signal.SIGINT, signal.SIG_IGN if _SIGINT_INHERITED == signal.SIG_IGN else signal.default_int_handler)
     if sys.platform == "linux":
         import ctypes
 

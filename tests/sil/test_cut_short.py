@@ -14,12 +14,13 @@ import os
 import signal
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import pytest
 import yaml
 
-from tests.procs import children, commands, mentioning
+from tests.procs import children, commands, mentioning, state
 from tests.sil.test_kill import progressing
 
 
@@ -160,3 +161,37 @@ def test_an_interrupted_run_leaves_no_earlier_pass_behind(tmp_path):
     assert summary["passed"] is False and "interrupted" in summary["stopped"], summary
     assert (out / "report.md").read_text().startswith("# SIL report: FAILED: interrupted")
     assert not mentioning(str(path)), "processes of the run left behind"
+
+
+@pytest.mark.slow
+def test_ctrl_c_of_a_regression_at_the_terminal_stops_it_cleanly(tmp_path):
+    """Ctrl-C at a terminal reaches the whole process group: the harness, the Dask cluster's
+    worker processes and the runs' nodes. The workers ignore it (sil/dask_worker.py) and so do the
+    nodes they start (the fork server keeps what its worker gave it): the harness alone cancels the
+    campaign, says so, marks regress.json not passed, and nothing prints a traceback (each worker
+    printed the nanny's KeyboardInterrupt before) or is left running."""
+    out = tmp_path / "r"
+    p = subprocess.Popen([sys.executable, "-m", "sil", "regress", "--quick", "--workers", "2", "--out", str(out)],
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True)
+    try:
+        end = time.monotonic() + 120
+        while not any(f.name.endswith(".progress") and f.read_text().strip() for f in out.glob(".*.progress")):
+            assert p.poll() is None and time.monotonic() < end, p.communicate()
+            time.sleep(0.05)
+        everyone = _descendants(p.pid)         # the workers, their fork servers, the runs' nodes
+        assert any(_comm(q) == "plant_sim" for q in everyone), {q: _comm(q) for q in everyone}
+        os.killpg(p.pid, signal.SIGINT)
+        stdout, err = p.communicate(timeout=120)
+    finally:
+        if p.poll() is None:
+            os.killpg(p.pid, signal.SIGKILL)
+            p.wait(10)
+    assert p.returncode == 1, (stdout, err)
+    end = time.monotonic() + 30
+    while any(state(q) not in ("", "Z") for q in everyone) and time.monotonic() < end:
+        time.sleep(0.05)
+    assert all(state(q) in ("", "Z") for q in everyone), {q: _comm(q) for q in everyone if state(q) not in ("", "Z")}
+    assert "sil regress: interrupted" in err and "Traceback" not in err, err
+    assert "cut short" not in err, err          # no node stopped on its own: the harness stopped them
+    doc = json.loads((out / "regress.json").read_text())
+    assert doc["passed"] is False and doc["stopped"].startswith("interrupted"), doc
