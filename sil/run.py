@@ -286,15 +286,16 @@ def cut_short(duration_s: float, plant_status: int | None, psum: dict, ap_status
     return "; ".join(why) if why else None
 
 
-def _write_stopped(out: Path, results: list[dict], why: str) -> None:
+def _write_stopped(out: Path, results: list[dict], why: str, under_way: bool = False) -> None:
     """summary.json and report.md of a ``sil run`` that did not fly every scenario: ``passed``
-    false, the reason, and the runs that did finish."""
+    false, the reason, and the runs that did finish. ``under_way``: written as the run starts
+    (not yet passed, and not failed either, which the report's first line says)."""
     runs = [{k: v for k, v in r.items() if k not in ("data", "scenario_dict", "reached")} for r in results]
     summary = {"passed": False, "stopped": why, "runs": runs}
     try:
         (out / "summary.json").write_text(json.dumps(summary, indent=1, default=str), encoding="utf-8")
         (out / "report.md").write_text(
-            f"# SIL report: FAILED: {why}\n\n"
+            (f"# SIL report: {why}\n\n" if under_way else f"# SIL report: FAILED: {why}\n\n")
             + "".join(f"- **{r['name']}**: {'PASSED' if r['passed'] else 'FAILED'}"
                       + (f" ({cut_short_text(r)})" if "cut_short" in r else "") + "\n" for r in results),
             encoding="utf-8")
@@ -350,7 +351,7 @@ def main(argv: list[str] | None = None) -> int:
     results: list[dict] = []
     tty = "bar" if sys.stdout.isatty() else "lines"
     # an earlier run's summary must not stand for this one while it flies or if it is stopped
-    _write_stopped(out, results, "under way: no run has finished")
+    _write_stopped(out, results, "under way: no verdict yet", under_way=True)
     group = ProcessGroup(out / "logs")
     try:
         bus = args.bus

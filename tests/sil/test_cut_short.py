@@ -150,6 +150,9 @@ def test_an_interrupted_run_leaves_no_earlier_pass_behind(tmp_path):
                          stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
         progressing(out / ".long.progress", 10.0)
+        flying = json.loads((out / "summary.json").read_text())      # the earlier pass is gone already
+        assert flying["passed"] is False and flying["stopped"].startswith("under way"), flying
+        assert (out / "report.md").read_text().startswith("# SIL report: under way")
         p.send_signal(signal.SIGTERM)
         _, err = p.communicate(timeout=120)
     finally:
