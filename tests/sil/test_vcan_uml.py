@@ -62,13 +62,19 @@ def test_bus_conformance_over_vcan(where, tmp_path):
 
 
 def warn_on_overruns(scenario: Path, folder: Path) -> Path:
-    """The scenario with its overrun failsafe set to warn: in a user-mode Linux guest the autopilot's
-    CPU-time clock advances in 10 ms steps and the guest runs several times slower than the host, so
-    the overrun failsafe latched there (273 'overruns' in 5 s, surfacing at 5.2 s: another flight).
-    Both runs fly this same configuration, so the comparison below stays bit for bit; warn changes
-    nothing in the control."""
+    """The scenario with its overrun failsafe out of reach: in a user-mode Linux guest the
+    autopilot's CPU-time clock advances in 10 ms steps, so the lockstep scheduler cannot take the
+    time the guest lost the CPU out of its tasks' wall times, and the guest runs several times slower
+    than the host: the overrun failsafe latched there (273 'overruns' in 5 s, surfacing at 5.2 s:
+    another flight). Set to warn it still latched beside a full test suite (386 overruns; as a
+    failsafe it ends the window the flight metrics are taken over: speed_rms_err_mps and
+    thrust_zero_s missing), so its count is set beyond what a window can hold (the failsafe keeps
+    the last 1024 overrun times) as well. Both runs fly this same configuration, so the comparison
+    below stays bit for bit; neither changes anything in the control."""
     s = yaml.safe_load(scenario.read_text())
-    s.setdefault("autopilot", {}).setdefault("failsafe", {})["overrun_action"] = "warn"
+    fs = s.setdefault("autopilot", {}).setdefault("failsafe", {})
+    fs["overrun_action"] = "warn"
+    fs["overruns"] = 100000
     out = folder / scenario.name
     out.write_text(yaml.safe_dump(s, sort_keys=False))
     return out
