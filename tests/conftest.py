@@ -11,6 +11,18 @@ import os
 # the native build beside the sources.
 os.environ.setdefault("AUV_PURE_PYTHON", "1")
 
+# The tests send SIGINT to the nodes they start as a terminal's Ctrl-C would reach a foreground
+# job. A test runner started in the background (`make test &` in a script, some CI shells) has
+# SIGINT ignored, which its children would inherit and the nodes keep (a node started ignoring
+# SIGINT stays so: configs/wire/spec.py catch_stop_signals), and those tests then waited out their
+# timeouts (3 of them in one such run). The runner's processes take Python's default instead, as a
+# foreground shell gives them; a test of the ignored case sets it in its own child
+# (tests/sil/test_cut_short.py).
+import signal  # noqa: E402
+
+if signal.getsignal(signal.SIGINT) is signal.SIG_IGN:
+    signal.signal(signal.SIGINT, signal.default_int_handler)
+
 import socket  # noqa: E402
 
 import pytest  # noqa: E402
