@@ -1,6 +1,9 @@
-"""Processes seen through /proc (no procps needed)."""
+"""Processes seen through /proc (no procps needed), and one the tests start reaped."""
 
+import contextlib
 import os
+import subprocess
+from collections.abc import Iterator
 
 
 def _ppid_and_state(pid: str) -> tuple[int, str]:
@@ -42,3 +45,14 @@ def children(parent: int) -> dict[int, list[str]]:
 def mentioning(text: str) -> list[int]:
     """Live processes with ``text`` in one of their arguments (a run's files, say)."""
     return [pid for pid, args in commands().items() if any(text in a for a in args)]
+
+
+@contextlib.contextmanager
+def reaped(p: subprocess.Popen) -> Iterator[subprocess.Popen]:
+    """``p``, killed and reaped on the way out if it is still running (a failed assertion)."""
+    try:
+        yield p
+    finally:
+        if p.poll() is None:
+            p.kill()
+            p.communicate()

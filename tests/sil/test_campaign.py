@@ -7,37 +7,25 @@ Every wait is on a condition (a file, the scheduler's state, a process's end), n
 
 from __future__ import annotations
 
-import contextlib
 import json
 import os
 import signal
 import subprocess
 import sys
 import time
-from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
 
 import configs
 from sil.metrics import flight_metrics
+from tests.procs import reaped
 
 pytestmark = pytest.mark.slow          # Dask clusters and closed-loop runs
 distributed = pytest.importorskip("distributed")
 
 SCENARIO = str(configs.path("scenarios/fig3.8_depth.yaml"))
 GRID = ["--grid", "autopilot.depth.kp_deg_per_m=3,4,5,6"]
-
-
-@contextlib.contextmanager
-def reaped(p: subprocess.Popen) -> Iterator[subprocess.Popen]:
-    """``p``, killed and reaped on the way out if it is still running (a failed assertion)."""
-    try:
-        yield p
-    finally:
-        if p.poll() is None:
-            p.kill()
-            p.communicate()
 
 
 def sweep(tmp_path: Path, name: str, *extra: str, timeout: float = 900) -> subprocess.CompletedProcess:

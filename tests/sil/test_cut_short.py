@@ -20,7 +20,7 @@ from pathlib import Path
 import pytest
 import yaml
 
-from tests.procs import children, commands, mentioning, state
+from tests.procs import children, commands, mentioning, reaped, state
 from tests.sil.test_kill import progressing
 
 
@@ -41,18 +41,13 @@ def _scenario(tmp_path: Path, duration_s: float) -> Path:
 def test_a_run_whose_node_is_stopped_early_fails_and_says_how_far_it_flew(tmp_path, victim, sig):
     path = _scenario(tmp_path, 3000.0)
     out = tmp_path / "o"
-    p = subprocess.Popen([sys.executable, "-m", "sil", "run", str(path), "--out", str(out)],
-                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    try:
+    with reaped(subprocess.Popen([sys.executable, "-m", "sil", "run", str(path), "--out", str(out)],
+                                 stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)) as p:
         progressing(out / ".long.progress", 30.0)
         pid = next((q for q, args in commands().items() if victim in args and str(path) in args), None)
         assert pid is not None, commands()
         os.kill(pid, sig)
         stdout, err = p.communicate(timeout=120)
-    finally:
-        if p.poll() is None:
-            p.kill()
-            p.wait(10)
     assert p.returncode == 1, (stdout, err)
     summary = json.loads((out / "summary.json").read_text())
     assert summary["passed"] is False
@@ -117,18 +112,13 @@ def _comm(pid: int) -> str:
 @pytest.mark.slow
 def test_a_regression_scenario_cut_short_fails_the_regression(tmp_path):
     out = tmp_path / "r"
-    p = subprocess.Popen([sys.executable, "-m", "sil", "regress", "--only", "s6.3.1_vbs", "--workers", "0",
-                          "--out", str(out)], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    try:
+    with reaped(subprocess.Popen([sys.executable, "-m", "sil", "regress", "--only", "s6.3.1_vbs", "--workers", "0",
+                                  "--out", str(out)], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)) as p:
         progressing(out / ".s6.3.1_vbs.progress", 50.0)
         pid = next((q for q in _descendants(p.pid) if _comm(q) == "plant_sim"), None)
         assert pid is not None, {q: _comm(q) for q in _descendants(p.pid)}
         os.kill(pid, signal.SIGTERM)
         stdout, err = p.communicate(timeout=120)
-    finally:
-        if p.poll() is None:
-            p.kill()
-            p.wait(10)
     assert p.returncode == 1, (stdout, err)
     doc = json.loads((out / "regress.json").read_text())
     assert doc["passed"] is False
@@ -146,19 +136,14 @@ def test_an_interrupted_run_leaves_no_earlier_pass_behind(tmp_path):
     out = tmp_path / "o"
     out.mkdir()
     (out / "summary.json").write_text(json.dumps({"passed": True}))
-    p = subprocess.Popen([sys.executable, "-m", "sil", "run", str(path), "--out", str(out)],
-                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    try:
+    with reaped(subprocess.Popen([sys.executable, "-m", "sil", "run", str(path), "--out", str(out)],
+                                 stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)) as p:
         progressing(out / ".long.progress", 10.0)
         flying = json.loads((out / "summary.json").read_text())      # the earlier pass is gone already
         assert flying["passed"] is False and flying["stopped"].startswith("under way"), flying
         assert (out / "report.md").read_text().startswith("# SIL report: under way")
         p.send_signal(signal.SIGTERM)
         _, err = p.communicate(timeout=120)
-    finally:
-        if p.poll() is None:
-            p.kill()
-            p.wait(10)
     assert p.returncode == 1, err
     summary = json.loads((out / "summary.json").read_text())
     assert summary["passed"] is False and "interrupted" in summary["stopped"], summary
