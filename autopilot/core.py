@@ -25,6 +25,7 @@ from autopilot.scheduler import Scheduler, Task
 from autopilot.state import Actuators, Sensors, Targets
 from autopilot.terrain import Terrain
 from autopilot.timeutil import u16_diff
+from autopilot.authority import Authority
 from autopilot.vbs import VbsControl
 from configs.wire import ARM_FRAMES, BusPort, Contract
 from configs.wire.geo import Origin
@@ -104,6 +105,7 @@ class Autopilot:
         self.targets = Targets()
         self.ctl = HydroplaneControl(cfg)
         self.terrain = Terrain(cfg)
+        self.authority = Authority(cfg)        # what planes and VBS can do at this speed (issue 36)
         L = cfg["vehicle_length"]
         wp = cfg["waypoints"]
         self.waypoints = WaypointFollower(wp["hit_radius_lengths"] * L, wp["close_radius_lengths"] * L,
@@ -173,6 +175,7 @@ class Autopilot:
         self.nav = Navigator(cfg, Origin(ml["origin_lat_deg"], ml["origin_lon_deg"]), self._dt.get("nav", 0.02))
         vdt = self._dt.get("vbs", 0.1)
         self.vbs = VbsControl(cfg["vbs"], vdt, tuple(cfg["vbs"]["reference_water_l"]))
+        self.vbs.auth = self.authority
         self.failsafes = Failsafes(self, cfg)
         self.plant_lost_wall_s: float | None = None        # lockstep: how long the plant had been silent when noticed
         fins = cfg["fins"]
@@ -243,6 +246,7 @@ class Autopilot:
         self.waypoints.lookahead, self.waypoints.sigma = wp["lookahead_lengths"] * L, wp["ilos_gain"]
         self.ctl.configure(cfg)
         self.terrain.configure(cfg)
+        self.authority.configure(cfg)
         self.nav.configure(cfg)
         for m in self.modes.values():
             m.configure(cfg)
@@ -398,7 +402,7 @@ class Autopilot:
             # the vehicle is still over its set speed (vbs.speed_hold)
             coasting = self.act.thrust <= COAST_THRUST_N and s.u > t.speed and not t.thrust_off
             v.step(s, t.depth, t.pitch, t.use_depth, af, a_pitch, self._dt["vbs"], t.manoeuvre, t.no_heavier,
-                   t.lift, t.pitch_manoeuvre, coasting)
+                   t.lift, t.pitch_manoeuvre, coasting, t.w_need, t.carry_cap)
         a = self.act
         for i, tank in enumerate(v.tanks):
             a.pump_level[i] = tank.pump_level

@@ -27,6 +27,7 @@ if TYPE_CHECKING:
     from autopilot.navigation import Navigator
     from autopilot.scheduler import Scheduler
     from autopilot.state import Actuators, Sensors, Targets
+    from autopilot.authority import Authority
     from autopilot.terrain import Terrain
     from autopilot.vbs import VbsControl
     from configs.wire import BusPort
@@ -69,6 +70,7 @@ class ModeHost(Protocol):
     targets: Targets
     ctl: HydroplaneControl
     terrain: Terrain
+    authority: Authority
     vbs: VbsControl
     waypoints: WaypointFollower
     nav: Navigator

@@ -117,6 +117,11 @@ class DepthHoldMode(Mode):
         self.climb_planes = da["climb_planes"]
         self.climb_after = da["climb_after_s"]
         self.release_planes = da["release_planes"]
+        ca = cfg["vbs"]["carry"]
+        self.carry_tau = ca["tau_s"]
+        self.carry_rate = ca["max_rate_mps"]
+        self.carry_lead = ca["lead_s"]
+        self.seen_min = ca["preview_min_m"]
         c = cfg["large_depth_change"]
         self.threshold = c["threshold_m"]
         self.hysteresis = c["hysteresis_m"]
@@ -167,6 +172,17 @@ class DepthHoldMode(Mode):
         # made heavier while its planes push down arrives heavy at its depth, over the seabed
         # (the envelope sweep at 0.8 m/s: 6 m past the set point, onto the seabed)
         t.lift = err < 0.0 and closing <= self.gate_rate and ap.ctl.alpha_f >= 0.95 * ap.ctl.fin_limit
+        # the vertical speed the path needs (down +): the set point's own rate and the error closed
+        # over carry.tau_s; what the planes cannot give of it at this speed, the VBS carries
+        # (at most what the tanks can still stop from within the error: sqrt(2 a |err|), the
+        # authority model's deceleration; a vehicle carried down fast overshoots onto the seabed)
+        r = err / self.carry_tau
+        u = ap.sensors.u
+        cap = math.sqrt(2.0 * ap.authority.carry_decel(u) * (err if err > 0.0 else -err))
+        if cap > self.carry_rate:
+            cap = self.carry_rate
+        t.w_need = self.need_rate() + (cap if r > cap else (-cap if r < -cap else r))
+        t.carry_cap = self.carry_limit()
         self._speed_assist(err, closing, dt)
         if t.lift:
             t.manoeuvre = False
@@ -227,7 +243,8 @@ class DepthHoldMode(Mode):
             else:
                 self._stuck_s = 0.0
             return
-        if err > self.assist_err and closing <= self.gate_rate and self.speed < self.descend_speed:
+        if err > self.assist_err and closing <= self.gate_rate and self.speed < self.descend_speed \
+                and not ap.vbs.can_carry(ap.sensors, 1):
             self._stuck_s += dt
             if self._stuck_s >= self.assist_after:
                 self.speeding_up = 1
@@ -245,6 +262,14 @@ class DepthHoldMode(Mode):
                         f" {self.climb_speed:.1f} m/s")
         else:
             self._stuck_s = 0.0
+
+    def need_rate(self) -> float:
+        """The set point's rate the VBS's carry plans on (m/s, down +): the depth set point's own."""
+        return self.depth_rate()
+
+    def carry_limit(self) -> float:
+        """The carry share's bound from what lies ahead (kg a tank): none at a fixed depth."""
+        return 1e9
 
     def holds_at(self, u: float) -> bool:
         """Whether the path being flown can be held at speed u (subclasses: terrain guidance)."""
@@ -303,6 +328,8 @@ class AltitudeHoldMode(DepthHoldMode):
         self.floor_events = 0
         self.in_dropout = False
         self.seabed_rate = 0.0
+        self.lead_rate = 0.0           # the seabed's rate over the carry's lead (terrain_guidance)
+        self.carry_cap = 1e9           # the carry share the tanks can take back within the seabed seen ahead
         self._last_seabed = 0.0
         self.guide_pitch = 0.0         # the guidance's pitch set point (rad)
         self.terrain_state = 0         # 0 follow, 1 slowed (terrain steeper than it can follow), 2 avoid
@@ -343,10 +370,17 @@ class AltitudeHoldMode(DepthHoldMode):
     def depth_rate(self) -> float:
         return self.seabed_rate if self.have_set and not self.in_dropout else 0.0
 
+    def need_rate(self) -> float:
+        return self.lead_rate if self.guiding() else self.depth_rate()
+
+    def carry_limit(self) -> float:
+        return self.carry_cap if self.guiding() else 1e9
+
     def enter(self, now_us: int) -> None:
         super().enter(now_us)
         self.have_set = False
         self.seabed_rate = 0.0
+        self.lead_rate = 0.0
         self.last_valid_us = now_us
         self.in_dropout = False
         self.terrain_state = 0
@@ -446,9 +480,14 @@ class AltitudeHoldMode(DepthHoldMode):
         return u * u / (2.0 * self.brake_decel) + self.stop_range
 
     def dive_rate(self) -> float:
-        """The fastest the vehicle descends at its steepest dive (m/s)."""
-        u = self.ap.ctl.speed_filt if self.ap.ctl.speed_filt > 0.1 else 0.1
-        return u * math.sin(self.max_dive_at(self.max_climb(u)))
+        """The fastest the vehicle descends at its steepest dive (m/s), and with the VBS able to
+        carry it heavier, what the carry share gives at this speed on top."""
+        ap = self.ap
+        u = ap.ctl.speed_filt if ap.ctl.speed_filt > 0.1 else 0.1
+        r = u * math.sin(self.max_dive_at(self.max_climb(u)))
+        if ap.vbs.can_carry(ap.sensors, 1):
+            r += ap.authority.carry_rate(u)
+        return r
 
     def max_dive_at(self, gmax: float) -> float:
         """The steepest dive (rad) at a speed whose steepest pitch is ``gmax``: dive_fraction of it,
@@ -500,6 +539,33 @@ class AltitudeHoldMode(DepthHoldMode):
             gs = s.u * math.cos(s.pitch) + s.w * math.sin(s.pitch)
             r = slope * gs
             self.seabed_rate = dr if r > dr else r
+        # the seabed's rate over the carry's lead (the time its share takes to change, and
+        # carry.lead_s): the slower descent (the faster climb) of the rate under the vehicle and
+        # the mean rate to the farthest point seen within the lead, so that the water goes back
+        # before the foot of a slope arrives, and comes off before a rise
+        self.lead_rate = self.seabed_rate
+        # the carry share is at most what the tanks can take back while flying to the farthest point
+        # seen ahead: heavy down a slope, the water must be out by the foot the sonar will show
+        seen = 0.0
+        for i in range(ter.n_ahead):
+            if ter.ahead_s[i] > seen:
+                seen = ter.ahead_s[i]
+        au = ap.authority
+        self.carry_cap = 0.5 * au.tank_rate * (seen if seen > self.seen_min else self.seen_min) / \
+            (s.u if s.u > 0.1 else 0.1)
+        if ter.seabed_valid:
+            gs = s.u if s.u > 0.1 else 0.1
+            lead = gs * (ap.authority.arrive_s(ap.vbs.m_carry) + self.carry_lead)
+            far = 0.0
+            far_d = 0.0
+            for i in range(ter.n_ahead):
+                x = ter.ahead_s[i]
+                if far < x <= lead:
+                    far, far_d = x, ter.ahead_d[i]
+            if far > 5.0:
+                r = (far_d - ter.seabed_depth) / far * gs
+                if r < self.lead_rate:
+                    self.lead_rate = r
         # decisions, each once on its transition (a note, and a STATUSTEXT on the ground link)
         st = self.terrain_state
         # a wall whose top is not seen: slow down once it is within the stopping distance at this

@@ -28,6 +28,7 @@ from __future__ import annotations
 import math
 
 from autopilot.control.filters import Biquad, bessel2_lowpass
+from autopilot.authority import G, Authority
 from autopilot.control.pid import Pid
 from autopilot.state import Sensors
 
@@ -202,6 +203,10 @@ class VbsControl:
         self.coast = 0                 # speed_hold: +1 the depth share may not go lighter, -1 not heavier
         self._coast_s = 0.0            # how long the present coasting has lasted (s)
         self.force_scale = 1.0         # (u/u_ref)^2: a degree of plane now is this much of one at u_ref
+        self.auth: Authority | None = None   # the authority model (core sets it): the carry share needs it
+        self.m_carry = 0.0             # the carry share (kg, heavy +) on top of the trim's depth share
+        self.carry_i = 0.0             # ... its integral on the vertical speed not made (kg)
+        self.w_short = 0.0             # the vertical speed the path needs beyond the planes' (m/s, down +)
 
     def configure(self, cfg: dict, ref_water_l: tuple[float, float] | None = None) -> None:
         """(Re)read gains, limits, modes and filter cut-offs, keeping every loop's state.
@@ -237,6 +242,11 @@ class VbsControl:
         self.speed_hold = sh["enabled"]
         self.speed_hold_sin = math.sin(math.radians(sh["path_deg"]))
         self.speed_hold_after = sh["after_s"]
+        ca = v["carry"]
+        self.carry_on = ca["enabled"]
+        self.carry_max = ca["max_kg"]
+        self.carry_ki = ca["ki_kg_per_m"]
+        self.carry_kp = ca["kp"]
         g = v["guard"]
         self.band = g["band_deg"]
         self.guard_fore.set_gains(g["fore_kp_kg_per_deg"], g["fore_ki_kg_per_deg_s"], 0.0, -lim, lim)
@@ -259,6 +269,17 @@ class VbsControl:
         lim = self.mass_limit - 0.5
         return any(t.mass_of(s.tank_water[i]) > -lim for i, t in enumerate(self.tanks))
 
+    def can_carry(self, s: Sensors, direction: int) -> bool:
+        """Whether the carry share can move the vehicle ``direction`` (+1 down: heavier, -1 up:
+        lighter) now: coupled or guard with the carry on, not held by a fault, and room that way
+        in a tank."""
+        if self.strategy not in ("coupled", "guard") or self.hold or not self.carry_on or self.auth is None:
+            return False
+        lim = self.mass_limit - 0.5
+        if direction > 0:
+            return any(t.mass_of(s.tank_water[i]) < lim for i, t in enumerate(self.tanks))
+        return any(t.mass_of(s.tank_water[i]) > -lim for i, t in enumerate(self.tanks))
+
     def set_masses(self, fore: float, aft: float) -> None:
         """Mass set points for strategy ``mass`` (kg relative to the reference fill)."""
         self.mass_set[0], self.mass_set[1] = fore, aft
@@ -270,7 +291,7 @@ class VbsControl:
     def step(self, s: Sensors, depth_set: float, pitch_set: float, use_depth: bool,
              alpha_f: float, alpha_psi: float, dt: float, manoeuvre: bool = False,
              no_heavier: bool = False, lift: bool = False, pitch_manoeuvre: bool = False,
-             coasting: bool = False) -> None:
+             coasting: bool = False, w_need: float = 0.0, carry_cap: float = 1e9) -> None:
         """One VBS step from the sensors ``s``, the planes' targets and their measured angles (rad).
 
         ``manoeuvre``: the planes are deflected by a commanded manoeuvre (a depth change, a large
@@ -284,7 +305,9 @@ class VbsControl:
         ``coasting``: the speed loop's thrust is at its floor and the vehicle over its set speed.
         With ``speed_hold`` on and the flight path more than ``speed_hold.path_deg`` off level,
         the depth share may not move the way that adds to the push along the path: no lighter
-        climbing, no heavier descending (a lift is never held)."""
+        climbing, no heavier descending (a lift is never held).
+        ``w_need``: the vertical speed (m/s, down +) the path needs; with ``carry`` on, what the
+        planes cannot give of it at this speed the carry share gives (``_carry``)."""
         st = self.strategy
         self.alpha_f, self.alpha_psi = alpha_f, alpha_psi
         if self.blow:
@@ -300,6 +323,7 @@ class VbsControl:
                 t.air.mode = mode
             return
         if st == "off" or self.hold:        # hold: planes_only (a VBS fault), the tanks keep their water
+            self.m_carry = self.carry_i = self.w_short = 0.0
             for t in self.tanks:
                 t.idle()
             return
@@ -319,10 +343,14 @@ class VbsControl:
                 self._settle_left -= dt
                 gated = True
         self.gated = gated
+        carry = self._carry(s, w_need, carry_cap, dt) if st in ("coupled", "guard") else 0.0
         if gated:
             self.gated_s += dt
             self._held_y = self._held_psi = True
-            self._drive(s, dt)             # the ballast held where it was
+            # the trim held where it was; the carry share moves on (it is for the manoeuvre)
+            self.mass_set[0] = self._clamp(self.m_y + carry - self.m_psi)
+            self.mass_set[1] = self._clamp(self.m_y + carry + self.m_psi)
+            self._drive(s, dt)
             return
         if not self._primed:
             for f, a in ((self.f_fore, alpha_f), (self.f_aft, alpha_psi), (self.g_fore, alpha_f),
@@ -361,6 +389,11 @@ class VbsControl:
             ma = self.tanks[1].mass_of(s.tank_water[1])
             m_tanks = 0.5 * (mf + ma)                        # ... as a depth share
             hold_y = no_heavier and af < 0.0       # it would add mass (docs/guidance.md)
+            # the planes' deflection while the VBS carries the vehicle is the carry's manoeuvre, not a
+            # trim error: the trim share holds, and resumes on the angle after (without this, the
+            # 100 s filter's memory of a carried descent made the vehicle heavy at the slope's foot)
+            if self.m_carry > 0.2 or self.m_carry < -0.2 or self.w_short != 0.0:
+                hold_y = True
             coast = 0
             if coasting and self.speed_hold and not lift:
                 # the net buoyancy's share along the flight path, (B - W) sin(gamma), pushes the
@@ -426,9 +459,57 @@ class VbsControl:
                         self._assist_from = None
         if st != "mass":
             self.m_y, self.m_psi = m_y, m_psi
-            self.mass_set[0] = self._clamp(m_y - m_psi)       # Eq. 5.32
-            self.mass_set[1] = self._clamp(m_y + m_psi)       # Eq. 5.33
+            self.mass_set[0] = self._clamp(m_y + carry - m_psi)       # Eq. 5.32 (+ the carry share)
+            self.mass_set[1] = self._clamp(m_y + carry + m_psi)       # Eq. 5.33
         self._drive(s, dt)
+
+    def _carry(self, s: Sensors, w_need: float, cap: float, dt: float) -> float:
+        """The carry share (kg, heavy +): what the planes cannot give of the vertical speed the path
+        needs at this speed, as net weight from the heave model (``authority``), plus the integral
+        of the vertical speed not made while short; back to nothing at the trim's set rate when the
+        planes suffice. Never beyond ``carry.max_kg``, nor ``cap`` (what the tanks can take back
+        within the seabed the mode has seen ahead), nor further than ``trim.lead_kg`` from what
+        the tanks hold (a share the tanks cannot follow is not integrated)."""
+        au = self.auth
+        if not self.carry_on or au is None:
+            self.w_short = 0.0
+            self.m_carry = self.carry_i = 0.0
+            return 0.0
+        u = s.u if s.u > 0.0 else 0.0
+        wp = au.plane_rate(u, au.max_pitch(u))
+        short = w_need - (wp if w_need > wp else (-wp if w_need < -wp else w_need))
+        self.w_short = short
+        lim = self.carry_max if self.carry_max < cap else cap
+        step = 0.5 * au.tank_rate * dt          # the share moves no faster than the tanks (each half)
+        # the tanks' mass now, and how far it is from the set point (a share the tanks are still
+        # moving toward is not the model's error: no integration then)
+        mf = self.tanks[0].mass_of(s.tank_water[0])
+        ma = self.tanks[1].mass_of(s.tank_water[1])
+        behind = 0.5 * (self.mass_set[0] + self.mass_set[1] - mf - ma)
+        if short != 0.0:
+            ff = 0.5 * au.heave_weight(short, u) / G        # a share is each tank's: half the weight
+            if -1.0 < behind < 1.0:
+                i = self.carry_i + self.carry_ki * (w_need - s.z_rate) * dt
+                self.carry_i = lim if i > lim else (-lim if i < -lim else i)
+            # and the weight that would correct the vertical speed's error now (the heave model's
+            # slope, x carry.kp): the model does not know the pitch the planes fly
+            err = w_need - s.z_rate
+            target = ff + self.carry_i + 0.5 * self.carry_kp * au.heave_weight(err, u) / G
+        else:
+            i = self.carry_i
+            self.carry_i = i - step if i > step else (i + step if i < -step else 0.0)
+            target = 0.0
+        target = lim if target > lim else (-lim if target < -lim else target)
+        m = self.m_carry
+        m += step if target > m + step else (-step if target < m - step else target - m)
+        # within the lead of the tanks: the share's part of the set point the tanks hold now
+        actual = 0.5 * (mf + ma) - self.m_y
+        if m > actual + self.lead and m > self.m_carry:
+            m = self.m_carry if self.m_carry > actual + self.lead else actual + self.lead
+        elif m < actual - self.lead and m < self.m_carry:
+            m = self.m_carry if self.m_carry < actual - self.lead else actual - self.lead
+        self.m_carry = m
+        return m
 
     def _toward(self, prev: float, direction: int, actual: float, dt: float) -> float:
         """The share moved from ``prev`` as far as the trim allows in ``direction`` (+1 heavier,

@@ -115,6 +115,14 @@ terrain:
                                 #   (u^2 / 2 brake_decel + this) at this speed, stop within the slow speed's
   brake_decel_mps2: 0.05        # braking: -150 N on ~2500 kg (with added mass) and the drag, conservative
   resume_after_s: 20.0          # the terrain followable again this long: back to the set speed
+authority:
+  # what the planes and the VBS can do at this speed (autopilot/authority.py): shared by the terrain
+  # guidance (how steep a path can be flown) and the VBS (how much of it to carry)
+  plane_share: 0.8              # the planes are planned to give at most this of their vertical speed
+  tank_rate_kg_s: 0.15          # both tanks together, pumping (5 L/min each at 300 m, eta_v 0.74)
+  heave:                        # net weight dW = k_lift u w + k_cross w |w| at speed u, vertical speed w:
+    k_lift_n_s2_m2: 900.0       #   measured on the plant (docs/guidance.md "The authority model"):
+    k_cross_n_s2_m2: 120.0      #   100 N heavy sinks 0.37 m/s at 0.3 m/s, 0.13 at 0.8, 0.09 at 1.2
 limits: {max_depth_m: 6000.0, min_depth_m: 1.0}
 cruise_speed: 1.5               # m/s
 surface: {pitch_deg: 20.0, speed: 1.0, done_depth_m: 0.5}
@@ -163,6 +171,21 @@ vbs:
     enabled: true
     path_deg: 2.0                 # on a flight path this far from level (the ballast's weight pushes along it)
     after_s: 5.0                  # coasting this long: the ballast goes the other way until the thrust is back
+  carry:
+    # where the path needs a vertical speed the planes cannot give at this speed (plane force goes
+    # with u^2), the VBS carries the vehicle: a share of ballast on top of the trim, heavy to descend,
+    # light to climb, from the authority model (autopilot/authority.py, docs/guidance.md "The VBS
+    # carries the vehicle"), corrected by the vertical speed actually made; back to trim after.
+    # coupled and guard; at cruise speed the planes give ~1 m/s and the carry never acts
+    enabled: true
+    max_kg: 15.0                  # the carry share at most this in each tank (each holds +-28 kg about its reference)
+    tau_s: 20.0                   # a depth error asks for error / tau_s of vertical speed ...
+    max_rate_mps: 0.5             # ... up to this
+    ki_kg_per_m: 0.5              # the vertical speed not made, integrated (kg per m of it)
+    kp: 1.0                       # and the weight the heave model says corrects its error now, x this
+    preview_min_m: 40.0           # over terrain, the carry share at most what the tanks take back flying the farthest
+                                  #   point seen ahead, or this far if nearer (the sonar sees ~40-60 m down a slope)
+    lead_s: 20.0                  # over terrain: the seabed ahead planned this long beyond the tanks' time
   guard:
     band_deg: 8.0
     filter_rad_s: 0.05

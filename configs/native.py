@@ -42,7 +42,7 @@ MODULES = (
     "plant_sim/record.py",
     "autopilot/busio.py", "autopilot/controllers.py", "autopilot/core.py", "autopilot/failsafe.py",
     "autopilot/guidance.py", "autopilot/modes.py", "autopilot/navigation.py", "autopilot/scheduler.py",
-    "autopilot/state.py", "autopilot/terrain.py", "autopilot/vbs.py", "autopilot/dflog.py", "autopilot/flightlog.py",
+    "autopilot/state.py", "autopilot/terrain.py", "autopilot/vbs.py", "autopilot/authority.py", "autopilot/dflog.py", "autopilot/flightlog.py",
     "autopilot/control/filters.py", "autopilot/control/pid.py", "autopilot/control/ratelimit.py",
     "configs/wire/contract.py", "configs/wire/e2e.py", "configs/wire/link.py", "configs/wire/logport.py",
     "configs/wire/ports.py", "autopilot/clock.py", "autopilot/timeutil.py",

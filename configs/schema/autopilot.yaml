@@ -103,6 +103,12 @@ terrain:
   stop_range_m: {type: float, unit: m, min: 0.0, max: 600.0, doc: "Avoiding terrain: stopped (braking, climbing on the VBS) while the forward sonar sees it this close"}
   brake_decel_mps2: {type: float, unit: m/s^2, min: 0.001, max: 5.0, doc: "Deceleration the vehicle can brake at: stopping distances before a wall"}
   resume_after_s: {type: float, unit: s, min: 0.0, max: 600.0, doc: "The terrain followable again this long: back to the set speed"}
+authority:
+  plane_share: {type: float, unit: "-", min: 0.1, max: 1.0, default: 0.8, doc: "The planes are planned to give at most this of the vertical speed their steepest pitch gives at this speed (the rest is margin); beyond it the VBS carries"}
+  tank_rate_kg_s: {type: float, unit: kg/s, min: 0.001, max: 10.0, default: 0.15, doc: "Both tanks' water rate together, for planning how long ballast takes to arrive"}
+  heave:
+    k_lift_n_s2_m2: {type: float, unit: N s^2/m^2, min: 0.0, max: 100000.0, default: 900.0, doc: "Net weight dW = k_lift u w + k_cross w|w| gives vertical speed w at speed u: the hull's and fins' lift with angle of attack (measured on the plant)"}
+    k_cross_n_s2_m2: {type: float, unit: N s^2/m^2, min: 0.0, max: 100000.0, default: 120.0, doc: "... and their cross-flow drag"}
 limits:
   max_depth_m: {type: float, unit: m, min: 1.0, max: 11000.0, doc: "Depth set points are clamped to this"}
   min_depth_m: {type: float, unit: m, min: 0.0, max: 100.0, doc: "Shallowest submerged set point"}
@@ -154,6 +160,15 @@ vbs:
     enabled: {type: bool, doc: "coupled/guard: while the thrust is at its floor and the vehicle over its set speed, the depth share may not add to the net buoyancy's push along the flight path (no lighter climbing, no heavier descending); a lift is never held. The thesis scenarios turn it off"}
     path_deg: {type: float, unit: deg, min: 0.0, max: 45.0, doc: "... on a flight path (from the depth rate and the speed) at least this far from level"}
     after_s: {type: float, unit: s, min: 0.0, max: 600.0, doc: "Coasting so this long, the depth share moves the other way (heavier climbing, lighter descending) at trim.set_rate_kg_s, within trim.lead_kg of the tanks, until the thrust comes back"}
+  carry:
+    enabled: {type: bool, default: true, doc: "coupled/guard: where the path needs a vertical speed the planes cannot give at this speed, the VBS carries that share (heavy to descend, light to climb), on top of the trim; back to trim after"}
+    max_kg: {type: float, unit: kg, min: 0.0, max: 100.0, default: 20.0, doc: "The carry share at most this (each tank holds mass_limit_kg about its reference)"}
+    tau_s: {type: float, unit: s, min: 1.0, max: 1000.0, default: 20.0, doc: "A depth error asks for error / tau_s of vertical speed ..."}
+    max_rate_mps: {type: float, unit: m/s, min: 0.0, max: 3.0, default: 0.5, doc: "... up to this"}
+    preview_min_m: {type: float, unit: m, min: 0.0, max: 1000.0, default: 40.0, doc: "Over terrain the carry share is at most what the tanks take back (authority.tank_rate_kg_s) while flying to the farthest point seen ahead, or this far if that is nearer"}
+    lead_s: {type: float, unit: s, min: 0.0, max: 600.0, default: 20.0, doc: "Over terrain, the carry plans on the seabed's mean rate this long ahead beyond the time the tanks take to move its share: the water goes back before the foot of a slope"}
+    kp: {type: float, unit: "-", min: 0.0, max: 10.0, default: 1.0, doc: "The carry share adds the weight the heave model says would correct the vertical speed's error now, times this"}
+    ki_kg_per_m: {type: float, unit: kg/m, min: 0.0, max: 100.0, default: 0.5, doc: "The vertical speed not made, integrated into the carry share (kg per m of it)"}
   guard:
     band_deg: {type: float, unit: deg, min: 0.0, max: 60.0, doc: "Saturation guard: filtered plane angles inside +-band are left to the planes"}
     filter_rad_s: {type: float, unit: rad/s, min: 0.0001, max: 10.0, doc: "Cut-off of the guard's own Bessel low-pass on the plane angles"}
