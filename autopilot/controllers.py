@@ -28,7 +28,7 @@ class HydroplaneControl:
                  "fore", "aft_1", "aft_2",
                  "alpha_f", "alpha_pitch", "alpha_heading",
                  "thrust_min", "brake_margin", "braking", "sched_on", "sched_ref", "sched_lo", "sched_hi",
-                 "sched_tau", "speed_filt", "scale", "_base", "_have_speed")
+                 "sched_tau", "speed_filt", "scale", "_base", "_have_speed", "yaw_reserve")
 
     def __init__(self, cfg: dict) -> None:
         lim = cfg["fins"]["limit_deg"] * DEG
@@ -51,6 +51,7 @@ class HydroplaneControl:
         lim = cfg["fins"]["limit_deg"] * DEG
         self.fin_limit = lim
         self.pitch_first = cfg["fins"]["mix"] == "pitch_first"
+        self.yaw_reserve = cfg["fins"]["yaw_reserve_deg"] * DEG
         t = cfg["thrust"]
         self.thrust_pid.set_gains(t["kp"], t["ki"], 0.0, t["min"], t["max"], i_limit=t["max"])
         self.thrust_min = t["min"]
@@ -145,11 +146,18 @@ class HydroplaneControl:
         """Write the six fin commands (Eqs. 3.3-3.4), each within the deflection limit. ``pitch_first``:
         where pitch and heading together ask more of a diagonal than the limit, the pitch share is
         kept and the heading share cut to what is left (as PX4's and ArduPilot's mixers put roll and
-        pitch before yaw); otherwise each diagonal is clipped alone, as the thesis' model does, and a
-        saturated turn takes the pitch share with it (a1 at the limit, a2 at 0 in a diving turn)."""
+        pitch before yaw), except ``fins.yaw_reserve_deg`` that the heading always keeps; otherwise
+        each diagonal is clipped alone, as the thesis' model does, and a saturated turn takes the
+        pitch share with it (a1 at the limit, a2 at 0 in a diving turn)."""
         lim = self.fin_limit
         if self.pitch_first:
-            p = min(max(alpha_pitch, -lim), lim)
+            # the heading keeps up to yaw_reserve of each diagonal, whatever pitch asks: a vehicle
+            # at low speed with its stern planes pinned in pitch otherwise cannot steer (180 -> 120 m
+            # at 0.8 m/s: all four stern fins at -20 deg for 880 s and the heading frozen)
+            ha = alpha_heading if alpha_heading >= 0.0 else -alpha_heading
+            keep = ha if ha < self.yaw_reserve else self.yaw_reserve
+            pl = lim - keep
+            p = min(max(alpha_pitch, -pl), pl)
             room = lim - (p if p >= 0.0 else -p)
             h = min(max(alpha_heading, -room), room)
             a1 = p + h

@@ -15,6 +15,7 @@ from typing import TYPE_CHECKING, Any, TypeVar, cast
 
 import configs
 from autopilot import modes as M
+from autopilot.authority import Authority
 from autopilot.busio import BusIO
 from autopilot.clock import LockstepClock, MonotonicClock
 from autopilot.controllers import HydroplaneControl
@@ -25,7 +26,6 @@ from autopilot.scheduler import Scheduler, Task
 from autopilot.state import Actuators, Sensors, Targets
 from autopilot.terrain import Terrain
 from autopilot.timeutil import u16_diff
-from autopilot.authority import Authority
 from autopilot.vbs import VbsControl
 from configs.wire import ARM_FRAMES, BusPort, Contract
 from configs.wire.geo import Origin

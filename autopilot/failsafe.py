@@ -337,26 +337,43 @@ class Failsafes:
             self.trigger(VBS_CHARGE, f"charge air exhausted: below {self.charge_min / 1e3:g} kPa", now)
 
     def _depth_loss(self, now: int) -> None:
-        """Depth lost: a depth error beyond ``depth_loss.error_m`` with the bow planes saturated
-        toward it and the vehicle not moving toward it (a mass gain the planes cannot carry, a
-        stuck plane), for ``depth_loss.time_s``. A vehicle climbing after a set point that climbs
-        faster (a cliff) is moving toward it: the altitude floor and failsafe watch that. Only a
-        vehicle going *down*, too deep, is lost: one rising too light is going the safe way, and the
-        emergency surface (the VBS blowing) would only make it lighter; the VBS's own loops and
-        the maximum-depth and minimum-altitude checks cover the rest."""
+        """Depth lost (issue 36): beyond ``depth_loss.error_m`` from the mode's depth set point with
+        an actuator at its limit toward it, for ``depth_loss.time_s``, whatever the planes' sign:
+
+        - too deep and not rising with the bow planes full up (a mass gain the planes cannot carry,
+          a stuck plane), or too deep and *sinking* with the stern planes or the pitch at their
+          limit nose up (a slow heavy vehicle: at 0.8 m/s all four stern fins at -20 deg, +12 deg
+          of pitch, the bow planes at 0 and the vehicle sinking from 180 to 218 m);
+        - too shallow and *rising* with the bow planes full down, or the stern planes or the pitch
+          at their limit nose down (a light vehicle whose tanks are empty).
+
+        A large depth change counts too (its set point is the mode's): its planes fly a pitch, not a
+        depth. A vehicle moving toward its set point, however slowly, is not lost (a cliff's climb:
+        the altitude floor and failsafe watch that)."""
         ap = self.ap
         t = ap.targets
-        if not (t.use_depth and t.planes_enabled and ap.armed) or ap.mode.number in (M.SURFACE, M.IDLE):
+        if not (t.planes_enabled and ap.armed) or ap.mode.number not in (M.DEPTH_HOLD, M.ALTITUDE_HOLD, M.MISSION):
             self._held(DEPTH_LOSS, False, now, 0)
             return
         s = ap.sensors
         err = t.depth - s.depth                     # > 0: too shallow, the planes push down (negative)
-        af = ap.ctl.alpha_f
+        ctl = ap.ctl
         lim = self.fin_limit * 0.98
-        cond = err < -self.loss_err and af >= lim and s.z_rate > -0.02     # too deep, planes full up, not rising
-        if self._held(DEPTH_LOSS, cond, now, self.loss_us):
-            self.trigger(DEPTH_LOSS, f"{-err:.1f} m too deep, the bow planes full up and the vehicle not rising"
-                                     f" ({s.z_rate:+.2f} m/s down) for {self.loss_us / 1e6:g} s", now)
+        af, ap_ = ctl.alpha_f, ctl.alpha_pitch      # the pitch share: negative pitches up (stern down)
+        u = s.u if s.u > 0.1 else 0.1
+        pmax = 0.95 * ap.authority.max_pitch(u)
+        why = ""
+        if err < -self.loss_err:
+            if af >= lim and s.z_rate > -0.02:
+                why = "the bow planes full up and the vehicle not rising"
+            elif s.z_rate > 0.02 and (ap_ <= -lim or s.pitch >= pmax):
+                why = "the stern planes or the pitch at their limit nose up and the vehicle sinking"
+        elif err > self.loss_err and s.z_rate < -0.02 and (af <= -lim or ap_ >= lim or s.pitch <= -pmax):
+            why = "the planes or the pitch at their limit nose down and the vehicle rising"
+        if self._held(DEPTH_LOSS, bool(why), now, self.loss_us):
+            side = "deep" if err < 0.0 else "shallow"
+            self.trigger(DEPTH_LOSS, f"{abs(err):.1f} m too {side}, {why} ({s.z_rate:+.2f} m/s down) for"
+                                     f" {self.loss_us / 1e6:g} s", now)
 
     def _nav(self, now: int) -> None:
         """The navigation's horizontal uncertainty beyond ``nav.sigma_max_m`` in a mission (the modes

@@ -17,6 +17,7 @@ from collections import deque
 from typing import TYPE_CHECKING, Protocol
 
 if TYPE_CHECKING:
+    from autopilot.authority import Authority
     from autopilot.busio import BusIO
     from autopilot.controllers import HydroplaneControl
     from autopilot.failsafe import Failsafes
@@ -27,7 +28,6 @@ if TYPE_CHECKING:
     from autopilot.navigation import Navigator
     from autopilot.scheduler import Scheduler
     from autopilot.state import Actuators, Sensors, Targets
-    from autopilot.authority import Authority
     from autopilot.terrain import Terrain
     from autopilot.vbs import VbsControl
     from configs.wire import BusPort

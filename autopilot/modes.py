@@ -186,6 +186,7 @@ class DepthHoldMode(Mode):
         self._speed_assist(err, closing, dt)
         if t.lift:
             t.manoeuvre = False
+        t.depth = depth_set            # the mode's set point, also during a large change (depth_loss)
         if self.large_change:
             t.use_depth = False
             t.use_fore_fixed = True

@@ -27,8 +27,8 @@ from __future__ import annotations
 
 import math
 
+from autopilot.authority import Authority, G
 from autopilot.control.filters import Biquad, bessel2_lowpass
-from autopilot.authority import G, Authority
 from autopilot.control.pid import Pid
 from autopilot.state import Sensors
 

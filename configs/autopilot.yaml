@@ -19,6 +19,7 @@ fins:
   aft_2: [4, 5]                 # fin4 aft_2_135, fin5 aft_2_315
   limit_deg: 20.0
   mix: pitch_first              # at the limit the pitch share first, heading what is left (thesis: each clipped)
+  yaw_reserve_deg: 3.0          # ... but the heading keeps up to this of each diagonal (it must not freeze at low speed)
 thrust: {kp: 1000.0, ki: 200.0, min: -150.0, max: 400.0,   # min < 0: brakes (vehicle.yaml thruster) ...
          brake_margin_mps: 0.05}                          # ... once this much over the set speed
 depth: {kp_deg_per_m: 4.0, ki_deg_per_m_s: 0.05, kd_deg_s_per_m: 4.0}

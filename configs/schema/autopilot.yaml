@@ -17,6 +17,7 @@ fins:
   aft_1: {type: ints, unit: "-", min: 0, max: 5, min_length: 1, doc: "Fins of the first X diagonal (alpha_a1 = pitch + heading, Eq. 3.3)"}
   aft_2: {type: ints, unit: "-", min: 0, max: 5, min_length: 1, doc: "Fins of the second X diagonal (alpha_a2 = pitch - heading, Eq. 3.4)"}
   limit_deg: {type: float, unit: deg, min: 1.0, max: 60.0, doc: "Commanded deflection limit (Section 3.2: 20 deg)"}
+  yaw_reserve_deg: {type: float, unit: deg, min: 0.0, max: 30.0, default: 3.0, doc: "pitch_first: the heading share keeps up to this of each X diagonal whatever pitch asks (a vehicle with its stern planes pinned in pitch at low speed still steers)"}
   mix: {type: str, choices: [pitch_first, thesis], default: pitch_first, doc: "X stern mixing at the limit: thesis clips each diagonal alone (Eqs. 3.3-3.4: a saturated turn takes the pitch share with it); pitch_first keeps the pitch share and gives heading what is left (docs/guidance.md)"}
 thrust:
   kp: {type: float, unit: N/(m/s), min: 0.0, max: 100000.0, doc: "Surge PI proportional gain (Section 3.1: 1000)"}

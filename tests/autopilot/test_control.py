@@ -127,5 +127,13 @@ def test_x_mixing_keeps_the_pitch_share_first_at_the_limit():
     assert f[2] == pytest.approx(5 * DEG) and f[4] == pytest.approx(-lim)
     assert 0.5 * (f[2] + f[4]) == pytest.approx(-7.5 * DEG)   # half the pitch share lost to the turn
     f = [0.0] * 6
-    first.mix(f, 0.0, -30 * DEG, 10 * DEG)                    # pitch alone past the limit: no heading left
+    # pitch alone past the limit: the heading keeps fins.yaw_reserve_deg (3 deg) of each diagonal
+    # (issue 36: at 0.8 m/s pitch took all four stern fins for 880 s and the heading froze) ...
+    first.mix(f, 0.0, -30 * DEG, 10 * DEG)
+    assert 0.5 * (f[2] - f[4]) == pytest.approx(3 * DEG) and 0.5 * (f[2] + f[4]) == pytest.approx(-17 * DEG)
+    assert max(abs(x) for x in f) <= lim + 1e-12
+    first.mix(f, 0.0, -30 * DEG, 1 * DEG)                     # ... no more than it asks for
+    assert 0.5 * (f[2] - f[4]) == pytest.approx(1 * DEG) and 0.5 * (f[2] + f[4]) == pytest.approx(-19 * DEG)
+    none = HydroplaneControl(load_config(overrides={"fins": {"yaw_reserve_deg": 0.0}}))
+    none.mix(f, 0.0, -30 * DEG, 10 * DEG)                     # without the reserve: no heading left
     assert f[2:] == [pytest.approx(-lim)] * 4

@@ -1,5 +1,7 @@
 """The minimum-altitude failsafe looks ahead at the rate the seabed is closing."""
 
+import math
+
 from autopilot.core import Autopilot, load_config
 from sil.bench import _NullPort
 
@@ -134,6 +136,42 @@ def test_depth_loss_not_while_recovering():
         depth -= 0.01
         now += 100_000
     assert not fs.latched & DEPTH_LOSS
+
+
+def _depth_loss_run(depth0: float, rate: float, af: float, a_pitch: float, pitch: float, seconds: float):
+    from autopilot.failsafe import DEPTH_LOSS
+    ap = _ap()
+    fs, s, t = ap.failsafes, ap.sensors, ap.targets
+    ap.hold_depth(150.0)
+    t.use_depth, t.planes_enabled, t.depth = True, True, 150.0
+    s.u = 0.8
+    depth, now = depth0, 0
+    while now < int(seconds * 1e6):
+        s.depth, s.z_rate, s.pitch = depth, rate, pitch
+        ap.ctl.alpha_f, ap.ctl.alpha_pitch = af, a_pitch
+        s.t_rx = s.t_depth = s.t_attitude = s.t_altitude = s.t_tanks = now
+        fs.check(now)
+        depth += rate * 0.1
+        now += 100_000
+    return bool(fs.latched & DEPTH_LOSS), ap
+
+
+def test_depth_loss_whatever_the_planes_sign():
+    """Issue 36: at 0.8 m/s, sinking 0.04 m/s too deep with the stern fins pinned nose up and the bow
+    planes at 0 (the old check looked at the bow planes only); and rising too shallow with the bow
+    planes full down. Each latches after time_s (15 s), not before."""
+    lim = 20.0 * math.pi / 180.0
+    up = 12.0 * math.pi / 180.0
+    assert not _depth_loss_run(180.0, 0.04, 0.0, -lim, up, 14.0)[0]
+    hit, ap = _depth_loss_run(180.0, 0.04, 0.0, -lim, up, 16.0)
+    assert hit and "too deep" in ap.failsafes.events[-1][2]
+    assert not _depth_loss_run(120.0, -0.05, -lim, 0.0, 0.0, 14.0)[0]
+    hit, ap = _depth_loss_run(120.0, -0.05, -lim, 0.0, 0.0, 16.0)
+    assert hit and "too shallow" in ap.failsafes.events[-1][2]
+    # going toward the set point, however slowly, or with nothing at its limit: not lost
+    assert not _depth_loss_run(180.0, -0.01, 0.0, -lim, up, 30.0)[0]
+    assert not _depth_loss_run(180.0, 0.04, 0.0, -0.5 * lim, 0.0, 30.0)[0]
+    assert not _depth_loss_run(120.0, 0.01, -lim, 0.0, 0.0, 30.0)[0]
 
 
 def _surface_fix_ap(**nav):
