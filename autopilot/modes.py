@@ -182,7 +182,7 @@ class DepthHoldMode(Mode):
         if cap > self.carry_rate:
             cap = self.carry_rate
         t.w_need = self.need_rate() + (cap if r > cap else (-cap if r < -cap else r))
-        t.carry_cap = self.carry_limit()
+        t.carry_cap = self.carry_limit(err)
         self._speed_assist(err, closing, dt)
         if t.lift:
             t.manoeuvre = False
@@ -268,9 +268,15 @@ class DepthHoldMode(Mode):
         """The set point's rate the VBS's carry plans on (m/s, down +): the depth set point's own."""
         return self.depth_rate()
 
-    def carry_limit(self) -> float:
-        """The carry share's bound from what lies ahead (kg a tank): none at a fixed depth."""
-        return 1e9
+    def carry_limit(self, err: float) -> float:
+        """The carry share's bound (kg a tank): what the tanks can take back in the time the vehicle
+        takes, at its vertical speed, to close the depth error ``err`` (a vehicle carried up at 0.6
+        m/s with 10 kg off each tank overshot 180 -> 120 m by 12 m); none while it moves away."""
+        w = self.ap.sensors.z_rate
+        if err * w <= 0.0:
+            return 1e9
+        w = w if w > 0.05 else (-w if w < -0.05 else 0.05)
+        return 0.5 * self.ap.authority.tank_rate * (err if err > 0.0 else -err) / w
 
     def holds_at(self, u: float) -> bool:
         """Whether the path being flown can be held at speed u (subclasses: terrain guidance)."""
@@ -374,8 +380,8 @@ class AltitudeHoldMode(DepthHoldMode):
     def need_rate(self) -> float:
         return self.lead_rate if self.guiding() else self.depth_rate()
 
-    def carry_limit(self) -> float:
-        return self.carry_cap if self.guiding() else 1e9
+    def carry_limit(self, err: float) -> float:
+        return self.carry_cap if self.guiding() else super().carry_limit(err)
 
     def enter(self, now_us: int) -> None:
         super().enter(now_us)
