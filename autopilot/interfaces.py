@@ -92,6 +92,7 @@ class FailsafeHost(Commands, Protocol):
     sensors: Sensors
     targets: Targets
     ctl: HydroplaneControl
+    authority: Authority
     vbs: VbsControl
     waypoints: WaypointFollower
     nav: Navigator
