@@ -98,6 +98,7 @@ class Failsafes:
         dl = f["depth_loss"]
         self.loss_err = dl["error_m"]
         self.loss_us = int(dl["time_s"] * us)
+        self.loss_rising = dl["rising"]
         self.fin_limit = cfg["fins"]["limit_deg"] * 3.141592653589793 / 180.0
         self.overrun_n = f["overruns"]
         self.overrun_window_us = int(f["overrun_window_s"] * us)
@@ -344,8 +345,11 @@ class Failsafes:
           a stuck plane), or too deep and *sinking* with the stern planes or the pitch at their
           limit nose up (a slow heavy vehicle: at 0.8 m/s all four stern fins at -20 deg, +12 deg
           of pitch, the bow planes at 0 and the vehicle sinking from 180 to 218 m);
-        - too shallow and *rising* with the bow planes full down, or the stern planes or the pitch
-          at their limit nose down (a light vehicle whose tanks are empty).
+        - with ``depth_loss.rising`` (off by default): too shallow and *rising* with the bow planes
+          full down, or the stern planes or the pitch at their limit nose down (a light vehicle
+          whose tanks are empty). Off because the thesis' own coupled run over the 15 deg incline
+          (s6.3.2_vbs) rises 7-12 m over its crests with the planes full down for 15 s: on, it
+          surfaced that run (docs/failsafes.md).
 
         A large depth change counts too (its set point is the mode's): its planes fly a pitch, not a
         depth. A vehicle moving toward its set point, however slowly, is not lost (a cliff's climb:
@@ -368,7 +372,8 @@ class Failsafes:
                 why = "the bow planes full up and the vehicle not rising"
             elif s.z_rate > 0.02 and (ap_ <= -lim or s.pitch >= pmax):
                 why = "the stern planes or the pitch at their limit nose up and the vehicle sinking"
-        elif err > self.loss_err and s.z_rate < -0.02 and (af <= -lim or ap_ >= lim or s.pitch <= -pmax):
+        elif self.loss_rising and err > self.loss_err and s.z_rate < -0.02 and (af <= -lim or ap_ >= lim
+                                                                                or s.pitch <= -pmax):
             why = "the planes or the pitch at their limit nose down and the vehicle rising"
         if self._held(DEPTH_LOSS, bool(why), now, self.loss_us):
             side = "deep" if err < 0.0 else "shallow"

@@ -231,6 +231,7 @@ failsafe:
   depth_loss:                   # too deep by more than error_m, the bow planes full up and the vehicle
     error_m: 5.0                #   not rising, for time_s: it is sinking out of control
     time_s: 15.0
+    rising: false               # also too shallow and rising with the planes or pitch at their limit nose down
     action: surface
   overruns: 25                  # this many control-task overruns ...
   overrun_window_s: 5.0         # ... within this window

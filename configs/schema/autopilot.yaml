@@ -208,6 +208,7 @@ failsafe:
   depth_loss:
     error_m: {type: float, unit: m, min: 0.5, max: 1000.0, doc: "Too deep by more than this, the bow planes full up and the vehicle not rising: depth is being lost"}
     time_s: {type: float, unit: s, min: 1.0, max: 600.0, doc: "How long that must hold"}
+    rising: {type: bool, default: false, doc: "Also a vehicle too shallow by error_m and rising with the bow planes, stern planes or pitch at their limit nose down (off: the thesis' coupled 15 deg incline rises 7-12 m over its crests with the planes full down)"}
     action: {type: str, choices: [warn, hold_depth, surface], doc: "What depth loss does"}
   overruns: {type: int, min: 1, max: 100000, doc: "Control-task overruns within the window that count as sustained"}
   overrun_window_s: {type: float, unit: s, min: 0.1, max: 3600.0, doc: "The window for sustained overruns"}

@@ -138,9 +138,10 @@ def test_depth_loss_not_while_recovering():
     assert not fs.latched & DEPTH_LOSS
 
 
-def _depth_loss_run(depth0: float, rate: float, af: float, a_pitch: float, pitch: float, seconds: float):
+def _depth_loss_run(depth0: float, rate: float, af: float, a_pitch: float, pitch: float, seconds: float,
+                    rising: bool = True):
     from autopilot.failsafe import DEPTH_LOSS
-    ap = _ap()
+    ap = _ap(failsafe={"depth_loss": {"rising": rising}})
     fs, s, t = ap.failsafes, ap.sensors, ap.targets
     ap.hold_depth(150.0)
     t.use_depth, t.planes_enabled, t.depth = True, True, 150.0
@@ -168,6 +169,7 @@ def test_depth_loss_whatever_the_planes_sign():
     assert not _depth_loss_run(120.0, -0.05, -lim, 0.0, 0.0, 14.0)[0]
     hit, ap = _depth_loss_run(120.0, -0.05, -lim, 0.0, 0.0, 16.0)
     assert hit and "too shallow" in ap.failsafes.events[-1][2]
+    assert not _depth_loss_run(120.0, -0.05, -lim, 0.0, 0.0, 16.0, rising=False)[0]   # the default
     # going toward the set point, however slowly, or with nothing at its limit: not lost
     assert not _depth_loss_run(180.0, -0.01, 0.0, -lim, up, 30.0)[0]
     assert not _depth_loss_run(180.0, 0.04, 0.0, -0.5 * lim, 0.0, 30.0)[0]
