@@ -28,7 +28,7 @@ class HydroplaneControl:
                  "fore", "aft_1", "aft_2",
                  "alpha_f", "alpha_pitch", "alpha_heading",
                  "thrust_min", "brake_margin", "braking", "sched_on", "sched_ref", "sched_lo", "sched_hi",
-                 "sched_tau", "speed_filt", "scale", "_base", "_have_speed", "yaw_reserve")
+                 "sched_tau", "speed_filt", "scale", "_base", "_have_speed", "yaw_reserve", "hp_exp", "hd_exp", "hd_max")
 
     def __init__(self, cfg: dict) -> None:
         lim = cfg["fins"]["limit_deg"] * DEG
@@ -66,6 +66,9 @@ class HydroplaneControl:
         self.sched_ref = g["reference_speed_mps"]
         self.sched_lo, self.sched_hi = g["min_scale"], g["max_scale"]
         self.sched_tau = g["speed_tau_s"]
+        self.hp_exp = g["heading_kp_exponent"]
+        self.hd_exp = g["heading_kd_exponent"]
+        self.hd_max = g["heading_kd_max_scale"]
         self._apply_scale(self.scale if self.sched_on else 1.0)
 
     def _apply_scale(self, k: float) -> None:
@@ -73,6 +76,18 @@ class HydroplaneControl:
         self.scale = k
         for pid, (kp, ki, kd) in zip((self.depth_pid, self.pitch_pid, self.heading_pid), self._base):
             pid.set_gains(kp * k, ki * k, kd * k, -lim, lim)
+        if self.sched_on and k > 1.0:
+            # the heading below the reference speed: its fins move at 1 deg/s whatever the speed, and
+            # a proportional gain raised with (u_ref/u)^2 asks them to swing faster than they can (a
+            # 30 deg heading step at 0.8 m/s: a +-12 deg limit cycle, the fins banging +-20 deg, with
+            # the thesis' gains x3.5; unscheduled too, +-5 deg). The derivative alone goes up: the
+            # gains go with (u_ref/u)^heading_kp_exponent and ^heading_kd_exponent (docs/guidance.md
+            # "Heading at low speed")
+            r = k ** 0.5                          # u_ref / u
+            kp, ki, kd = self._base[2]
+            sp = min(r ** self.hp_exp, self.sched_hi)
+            sd = min(r ** self.hd_exp, self.hd_max)
+            self.heading_pid.set_gains(kp * sp, ki * sp, kd * sd, -lim, lim)
 
     def schedule(self, u: float, dt: float) -> float:
         """Scale the plane loops' gains with speed: a plane's force goes with u^2, so the same

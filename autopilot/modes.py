@@ -122,6 +122,9 @@ class DepthHoldMode(Mode):
         self.carry_rate = ca["max_rate_mps"]
         self.carry_lead = ca["lead_s"]
         self.seen_min = ca["preview_min_m"]
+        self.carrot_lead = cfg["terrain"]["descent_lead"]
+        self.brake_share = ca["brake_share"]
+        self.lift_err = cfg["vbs"]["trim"]["lift_error_m"]
         c = cfg["large_depth_change"]
         self.threshold = c["threshold_m"]
         self.hysteresis = c["hysteresis_m"]
@@ -166,12 +169,13 @@ class DepthHoldMode(Mode):
         t.no_heavier = self.descending()
         t.pitch_manoeuvre = self.pitching()
         t.carrot = False               # AltitudeHoldMode's guidance may shorten the set point
-        # too deep with the bow planes full up and not coming up at the closing rate: the planes
+        # too deep (by more than trim.lift_error_m) with the bow planes full up and not coming up at
+        # the closing rate: the planes
         # alone are not enough, whatever the manoeuvre; the VBS must lift, never held from that,
         # nor by its settling. Too shallow with them full down is left to the gate: a vehicle
         # made heavier while its planes push down arrives heavy at its depth, over the seabed
         # (the envelope sweep at 0.8 m/s: 6 m past the set point, onto the seabed)
-        t.lift = err < 0.0 and closing <= self.gate_rate and ap.ctl.alpha_f >= 0.95 * ap.ctl.fin_limit
+        t.lift = err < -self.lift_err and closing <= self.gate_rate and ap.ctl.alpha_f >= 0.95 * ap.ctl.fin_limit
         # the vertical speed the path needs (down +): the set point's own rate and the error closed
         # over carry.tau_s; what the planes cannot give of it at this speed, the VBS carries
         # (at most what the tanks can still stop from within the error: sqrt(2 a |err|), the
@@ -198,6 +202,22 @@ class DepthHoldMode(Mode):
             t.depth = depth_set
             t.depth_rate = self.depth_rate()
             t.pitch = self.pitch_target()
+            kp = ap.ctl.depth_pid.kp
+            if ap.vbs.carrying() and kp > 0.0:
+                # the VBS carries the vehicle toward a depth the planes alone cannot reach at this
+                # speed: the bow planes see the set point at most half a plane away (terrain's
+                # descent_lead), in both directions, and do not integrate. Pinned full up by a 40 m
+                # error they climbed the vehicle at 0.5 m/s with 10 kg off each tank, faster than the
+                # tanks could stop it (180 -> 120 m at 0.8 m/s: 12 m past the set point)
+                # Their D term damps the vertical speed against the one the carry plans (w_need, the
+                # tanks' braking law), not against none: it brakes a vehicle arriving too fast
+                c = self.carrot_lead * ap.ctl.fin_limit / kp
+                d = ap.sensors.depth
+                if depth_set > d + c:
+                    t.depth, t.carrot = d + c, True
+                elif depth_set < d - c:
+                    t.depth, t.carrot = d - c, True
+                t.depth_rate = t.w_need
 
     def _speed_assist(self, err: float, closing: float, dt: float) -> None:
         """The planes' force goes with u^2: where they cannot move the vehicle at its set speed,
@@ -276,7 +296,7 @@ class DepthHoldMode(Mode):
         if err * w <= 0.0:
             return 1e9
         w = w if w > 0.05 else (-w if w < -0.05 else 0.05)
-        return 0.5 * self.ap.authority.tank_rate * (err if err > 0.0 else -err) / w
+        return 0.5 * self.brake_share * self.ap.authority.tank_rate * (err if err > 0.0 else -err) / w
 
     def holds_at(self, u: float) -> bool:
         """Whether the path being flown can be held at speed u (subclasses: terrain guidance)."""

@@ -207,6 +207,8 @@ class VbsControl:
         self.m_carry = 0.0             # the carry share (kg, heavy +) on top of the trim's depth share
         self.carry_i = 0.0             # ... its integral on the vertical speed not made (kg)
         self.w_short = 0.0             # the vertical speed the path needs beyond the planes' (m/s, down +)
+        self._carry_settle = 0.0       # the trim share still held after a carry (s left)
+        self._after_carry = False      # a carry held the trim: its filters resume from nothing
 
     def configure(self, cfg: dict, ref_water_l: tuple[float, float] | None = None) -> None:
         """(Re)read gains, limits, modes and filter cut-offs, keeping every loop's state.
@@ -280,6 +282,10 @@ class VbsControl:
             return any(t.mass_of(s.tank_water[i]) < lim for i, t in enumerate(self.tanks))
         return any(t.mass_of(s.tank_water[i]) > -lim for i, t in enumerate(self.tanks))
 
+    def carrying(self) -> bool:
+        """Whether the carry share acts now (or is still going back to nothing)."""
+        return self.m_carry > 0.2 or self.m_carry < -0.2 or self.w_short != 0.0
+
     def set_masses(self, fore: float, aft: float) -> None:
         """Mass set points for strategy ``mass`` (kg relative to the reference fill)."""
         self.mass_set[0], self.mass_set[1] = fore, aft
@@ -344,6 +350,9 @@ class VbsControl:
                 gated = True
         self.gated = gated
         carry = self._carry(s, w_need, carry_cap, dt) if st in ("coupled", "guard") else 0.0
+        if self.carrying():
+            self._carry_settle = self.gate_settle_s     # the trim holds for settle_s after a carry
+            self._after_carry = True
         if gated:
             self.gated_s += dt
             self._held_y = self._held_psi = True
@@ -392,8 +401,15 @@ class VbsControl:
             # the planes' deflection while the VBS carries the vehicle is the carry's manoeuvre, not a
             # trim error: the trim share holds, and resumes on the angle after (without this, the
             # 100 s filter's memory of a carried descent made the vehicle heavy at the slope's foot)
-            if self.m_carry > 0.2 or self.m_carry < -0.2 or self.w_short != 0.0:
+            carried = False
+            if self.carrying():
+                carried = True
+            elif self._carry_settle > 0.0:
+                self._carry_settle -= dt          # ... and for the gate's settle_s after it ends
+                carried = True
+            if carried:
                 hold_y = True
+                self._after_carry = True
             coast = 0
             if coasting and self.speed_hold and not lift:
                 # the net buoyancy's share along the flight path, (B - W) sin(gamma), pushes the
@@ -406,11 +422,20 @@ class VbsControl:
                     coast = -1
             self.coast = coast
             self._coast_s = self._coast_s + dt if coast else 0.0
-            hold_psi = trim and pitch_manoeuvre    # the stern planes hold a commanded pitch
+            hold_psi = trim and pitch_manoeuvre or carried    # the stern planes hold a commanded pitch
+            # after a carry the filters start from nothing: the planes' angle as it ends is the
+            # carry's transient, and a share primed on it steps by that transient as the angle
+            # settles (180 -> 120 m at 0.8 m/s: the pitch share jumped to -5.8 kg and the depth
+            # hunted +-3 m for 300 s)
+            fresh = self._after_carry and not carried
             if trim and self._held_y and not hold_y:
-                af = self._resume(self.f_fore, self.g_fore, fore, alpha_f, self.m_y, st == "guard", k)
+                af = self._resume(self.f_fore, self.g_fore, fore, 0.0 if fresh else alpha_f, self.m_y,
+                                  st == "guard", k)
             if trim and self._held_psi and not hold_psi:
-                ap = self._resume(self.f_aft, self.g_aft, aft, alpha_psi, self.m_psi, st == "guard", k)
+                ap = self._resume(self.f_aft, self.g_aft, aft, 0.0 if fresh else alpha_psi, self.m_psi,
+                                  st == "guard", k)
+            if fresh:
+                self._after_carry = False
             self._held_y, self._held_psi = hold_y, hold_psi
             if hold_y:
                 m_y = self.m_y

@@ -35,6 +35,9 @@ gain_schedule:
   min_scale: 0.5
   max_scale: 4.0
   speed_tau_s: 5.0
+  heading_kp_exponent: 0.0      # below the reference speed the heading's P and I go with (u_ref/u)^this and its
+  heading_kd_exponent: 2.0      #   D with (u_ref/u)^this, at most heading_kd_max_scale: its fins move 1 deg/s at
+  heading_kd_max_scale: 8.0     #   any speed (docs/guidance.md "Heading at low speed")
 large_depth_change: {threshold_m: 50.0, hysteresis_m: 2.0, pitch_deg: 45.0}
 speed_assist:
   # the planes' force goes with u^2: where they cannot move the vehicle at its set speed, it speeds
@@ -164,6 +167,8 @@ vbs:
     set_rate_kg_s: 0.2            # about twice the tanks' flow at 300 m: a bound on jumps, not on the tanks
     lead_kg: 3.0                  # the set point at most this far from the tanks' mass
     lift_assist: true             # too deep, bow planes full up, not rising: empty at the tanks' full rate ...
+    lift_error_m: 2.0             # ... too deep by more than this (at 0.8 m/s the bow planes reach their limit
+                                  #   for a 1.5 m error: a lift on that set the depth hunting +-3 m with the tanks)
     lift_after_s: 10.0            # ... once that has lasted this long (a climb's transient saturation is not)
   speed_hold:
     # the VBS keeps the net buoyancy along the path within what speed control can hold
@@ -186,6 +191,7 @@ vbs:
     kp: 1.0                       # and the weight the heave model says corrects its error now, x this
     preview_min_m: 40.0           # over terrain, the carry share at most what the tanks take back flying the farthest
                                   #   point seen ahead, or this far if nearer (the sonar sees ~40-60 m down a slope)
+    brake_share: 0.5              # depth hold: the share at most this of what the tanks take back while closing the error
     lead_s: 20.0                  # over terrain: the seabed ahead planned this long beyond the tanks' time
   guard:
     band_deg: 8.0

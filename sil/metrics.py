@@ -44,7 +44,8 @@ VEHICLE = (
     "duration_s", "altitude_rms_m", "altitude_max_err_m", "altitude_rms_whole_m", "altitude_max_err_whole_m",
     "depth_rms_m", "depth_max_err_m", "depth_rms_whole_m", "depth_max_err_whole_m", "altitude_min_m",
     "saturation_fore_s", "saturation_aft_s", "mean_fore_deg", "mean_aft_pitch_deg", "pitch_max_deg",
-    "depth_final_m", "vbs_mass_change_fore_kg", "vbs_mass_change_aft_kg", "vbs_at_limit_s",
+    "depth_final_m", "depth_arrive_s", "depth_after_arrive_max_err_m", "heading_late_max_err_deg",
+    "vbs_mass_change_fore_kg", "vbs_mass_change_aft_kg", "vbs_at_limit_s",
     "vbs_at_limit_fore_s", "vbs_at_limit_aft_s", "speed_rms_err_mps", "speed_max_err_mps",
     "speed_mean_err_mps", "speed_rms_err_whole_mps", "thrust_zero_s", "energy_total_kj", "energy_vbs_kj",
     "rt_factor", "rx_bad_frames", "overruns", "slips", "skips", "late_ticks", "plant_stalls", "stale_syncs",
@@ -185,6 +186,30 @@ def metrics(data: np.ndarray, scenario: dict, plant_summary: dict, ap_status: di
     if held.any():
         out["speed_rms_err_whole_mps"] = float(np.sqrt(np.mean(sp_err[held] ** 2)))
 
+    # a depth change's arrival (issue 36): the first time within 2 m of the last depth set point,
+    # and the largest error after it (its overshoot and hunting), up to the first failsafe
+    dsel = (kind == "depth") & before
+    if dsel.any():
+        last = float(target[dsel][-1])
+        same = dsel & (target == last)
+        near = same & (np.abs(col["depth"] - last) <= 2.0)
+        if near.any():
+            i0 = int(np.argmax(near))
+            out["depth_arrive_s"] = float(t[i0])
+            out["depth_after_arrive_max_err_m"] = float(np.abs(col["depth"][i0:][same[i0:]] - last).max())
+        else:
+            out["depth_arrive_s"] = math.inf
+    # the heading's error against the last commanded heading over the run's last quarter (depth,
+    # altitude and manual modes: a mission steers by its lines)
+    cmd = scenario["command"]
+    hdg = [(0.0, cmd.get("heading_deg", 0.0), cmd["mode"])]
+    for e in sorted((e for e in scenario["events"] if e["type"] == "command"), key=lambda e: e["t"]):
+        hdg.append((e["t"], e["heading_deg"], e["mode"]))
+    t_h, h_set, h_mode = hdg[-1]
+    late = (t >= max(t_h, 0.75 * t[-1])) & before
+    if h_mode in ("depth", "altitude", "manual") and late.any():
+        e = (np.degrees(col["yaw"][late]) - h_set + 180.0) % 360.0 - 180.0
+        out["heading_late_max_err_deg"] = float(np.abs(e).max())
     out["altitude_min_m"] = float(alt.min())
     fore = np.degrees(col["fin0"])
     aft_pitch = 0.5 * np.degrees(col["fin2"] + col["fin4"])

@@ -42,6 +42,9 @@ gain_schedule:
   reference_speed_mps: {type: float, unit: m/s, min: 0.1, max: 5.0, doc: "Speed at which the configured gains hold unscaled"}
   min_scale: {type: float, unit: "-", min: 0.05, max: 1.0, doc: "Lowest scale of the plane gains (fast)"}
   max_scale: {type: float, unit: "-", min: 1.0, max: 20.0, doc: "Highest scale of the plane gains (slow)"}
+  heading_kp_exponent: {type: float, unit: "-", min: 0.0, max: 6.0, default: 0.0, doc: "Below the reference speed the heading's proportional and integral gains go with (u_ref/u)^this, at most max_scale (2: as the depth and pitch gains); the fins' rate limit does not scale"}
+  heading_kd_exponent: {type: float, unit: "-", min: 0.0, max: 6.0, default: 2.0, doc: "... and its derivative gain with (u_ref/u)^this, at most heading_kd_max_scale"}
+  heading_kd_max_scale: {type: float, unit: "-", min: 1.0, max: 100.0, default: 8.0, doc: "... at most this times the base derivative gain"}
   speed_tau_s: {type: float, unit: s, min: 0.1, max: 100.0, doc: "Time constant of the low-pass on the measured speed"}
 large_depth_change:
   threshold_m: {type: float, unit: m, min: 1.0, max: 10000.0, doc: "Depth error beyond which the vehicle points at the depth (Section 3.4: 50 m)"}
@@ -156,6 +159,7 @@ vbs:
     set_rate_kg_s: {type: float, unit: kg/s, min: 0.001, max: 100.0, doc: "The depth and pitch shares of the mass set point move at most this fast"}
     lead_kg: {type: float, unit: kg, min: 0.1, max: 100.0, doc: "... and at most this far from the tanks' own mass (the PI's integrator holds meanwhile): a slow tank does not let the set point run ahead into an overshoot"}
     lift_assist: {type: bool, doc: "Too deep with the bow planes full up and not rising: the depth share empties the tanks at their full rate, whatever the gate"}
+    lift_error_m: {type: float, unit: m, min: 0.0, max: 100.0, default: 2.0, doc: "A lift (too deep, bow planes full up, not rising) only beyond this depth error"}
     lift_after_s: {type: float, unit: s, min: 0.0, max: 600.0, doc: "... once that has lasted this long without a break (a climb's transient saturation is not a lack of authority)"}
   speed_hold:
     enabled: {type: bool, doc: "coupled/guard: while the thrust is at its floor and the vehicle over its set speed, the depth share may not add to the net buoyancy's push along the flight path (no lighter climbing, no heavier descending); a lift is never held. The thesis scenarios turn it off"}
@@ -167,6 +171,7 @@ vbs:
     tau_s: {type: float, unit: s, min: 1.0, max: 1000.0, default: 20.0, doc: "A depth error asks for error / tau_s of vertical speed ..."}
     max_rate_mps: {type: float, unit: m/s, min: 0.0, max: 3.0, default: 0.5, doc: "... up to this"}
     preview_min_m: {type: float, unit: m, min: 0.0, max: 1000.0, default: 40.0, doc: "Over terrain the carry share is at most what the tanks take back (authority.tank_rate_kg_s) while flying to the farthest point seen ahead, or this far if that is nearer"}
+    brake_share: {type: float, unit: "-", min: 0.05, max: 1.0, default: 0.5, doc: "Depth hold: the carry share at most this fraction of what the tanks can take back while the vehicle closes its depth error at its vertical speed (the tanks lag their set point)"}
     lead_s: {type: float, unit: s, min: 0.0, max: 600.0, default: 20.0, doc: "Over terrain, the carry plans on the seabed's mean rate this long ahead beyond the time the tanks take to move its share: the water goes back before the foot of a slope"}
     kp: {type: float, unit: "-", min: 0.0, max: 10.0, default: 1.0, doc: "The carry share adds the weight the heave model says would correct the vertical speed's error now, times this"}
     ki_kg_per_m: {type: float, unit: kg/m, min: 0.0, max: 100.0, default: 0.5, doc: "The vertical speed not made, integrated into the carry share (kg per m of it)"}
