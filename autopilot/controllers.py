@@ -28,7 +28,8 @@ class HydroplaneControl:
                  "fore", "aft_1", "aft_2",
                  "alpha_f", "alpha_pitch", "alpha_heading",
                  "thrust_min", "brake_margin", "braking", "sched_on", "sched_ref", "sched_lo", "sched_hi",
-                 "sched_tau", "speed_filt", "scale", "_base", "_have_speed", "yaw_reserve", "hp_exp", "hd_exp", "hd_max")
+                 "sched_tau", "speed_filt", "scale", "_base", "_have_speed", "yaw_reserve", "hp_exp", "hd_exp",
+                 "hd_max")
 
     def __init__(self, cfg: dict) -> None:
         lim = cfg["fins"]["limit_deg"] * DEG
