@@ -27,7 +27,7 @@ G = 9.81
 
 class Authority:
     __slots__ = ("ref_speed", "sin_max_pitch", "dive_pitch_cap", "k_lift", "k_cross", "tank_rate", "plane_share",
-                 "mass_limit", "carry_max")
+                 "mass_limit", "carry_max", "bow_k")
 
     def __init__(self, cfg: dict) -> None:
         self.configure(cfg)
@@ -41,6 +41,7 @@ class Authority:
         self.k_cross = a["heave"]["k_cross_n_s2_m2"]
         self.tank_rate = a["tank_rate_kg_s"]
         self.plane_share = a["plane_share"]
+        self.bow_k = a["bow_lift_n_per_deg_m2_s2"]
         self.mass_limit = cfg["vbs"]["mass_limit_kg"]
         self.carry_max = cfg["vbs"]["carry"]["max_kg"]
 
@@ -56,6 +57,10 @@ class Authority:
         """The vertical speed (m/s) flying at ``pitch`` (rad) gives at speed u, the planes holding it,
         ``plane_share`` of it: the rest is the planes' margin for disturbances."""
         return self.plane_share * u * math.sin(pitch if pitch > 0.0 else -pitch)
+
+    def bow_lift(self, alpha: float, u: float) -> float:
+        """The bow planes' lift (N, up +) at deflection ``alpha`` (rad, up +) and speed u."""
+        return self.bow_k * u * u * math.degrees(alpha)
 
     # ------------------------------------------------------------------ VBS
     def heave_weight(self, w: float, u: float) -> float:

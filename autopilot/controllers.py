@@ -29,7 +29,7 @@ class HydroplaneControl:
                  "alpha_f", "alpha_pitch", "alpha_heading",
                  "thrust_min", "brake_margin", "braking", "sched_on", "sched_ref", "sched_lo", "sched_hi",
                  "sched_tau", "speed_filt", "scale", "_base", "_have_speed", "yaw_reserve", "hp_exp", "hd_exp",
-                 "hd_max")
+                 "hd_max", "depth_hi")
 
     def __init__(self, cfg: dict) -> None:
         lim = cfg["fins"]["limit_deg"] * DEG
@@ -68,6 +68,7 @@ class HydroplaneControl:
         self.sched_lo, self.sched_hi = g["min_scale"], g["max_scale"]
         self.sched_tau = g["speed_tau_s"]
         self.hp_exp = g["heading_kp_exponent"]
+        self.depth_hi = g["depth_max_scale"]
         self.hd_exp = g["heading_kd_exponent"]
         self.hd_max = g["heading_kd_max_scale"]
         self._apply_scale(self.scale if self.sched_on else 1.0)
@@ -77,6 +78,13 @@ class HydroplaneControl:
         self.scale = k
         for pid, (kp, ki, kd) in zip((self.depth_pid, self.pitch_pid, self.heading_pid), self._base):
             pid.set_gains(kp * k, ki * k, kd * k, -lim, lim)
+        if k > self.depth_hi:
+            # the bow planes, like the stern, turn at 1 deg/s whatever the speed: raised beyond
+            # depth_max_scale their loop bangs them +-20 deg (180 -> 120 m at 0.8 m/s arrived 3.5 m
+            # past and hunted +-2 m with x3.5; with x2, within 2 m)
+            kp, ki, kd = self._base[0]
+            d = self.depth_hi
+            self.depth_pid.set_gains(kp * d, ki * d, kd * d, -lim, lim)
         if self.sched_on and k > 1.0:
             # the heading below the reference speed: its fins move at 1 deg/s whatever the speed, and
             # a proportional gain raised with (u_ref/u)^2 asks them to swing faster than they can (a

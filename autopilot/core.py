@@ -7,6 +7,7 @@ events (mode changes, notes) go to bounded rings.
 from __future__ import annotations
 
 import functools
+import math
 import time
 from array import array
 from collections import deque
@@ -176,6 +177,7 @@ class Autopilot:
         vdt = self._dt.get("vbs", 0.1)
         self.vbs = VbsControl(cfg["vbs"], vdt, tuple(cfg["vbs"]["reference_water_l"]))
         self.vbs.auth = self.authority
+        self.vbs.fin_lim = cfg["fins"]["limit_deg"] * math.pi / 180.0
         self.failsafes = Failsafes(self, cfg)
         self.plant_lost_wall_s: float | None = None        # lockstep: how long the plant had been silent when noticed
         fins = cfg["fins"]

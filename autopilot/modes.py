@@ -574,12 +574,20 @@ class AltitudeHoldMode(DepthHoldMode):
         # the carry share is at most what the tanks can take back while flying to the farthest point
         # seen ahead: heavy down a slope, the water must be out by the foot the sonar will show
         seen = 0.0
+        seen_d = ter.seabed_depth
         for i in range(ter.n_ahead):
             if ter.ahead_s[i] > seen:
-                seen = ter.ahead_s[i]
+                seen, seen_d = ter.ahead_s[i], ter.ahead_d[i]
         au = ap.authority
         self.carry_cap = 0.5 * au.tank_rate * (seen if seen > self.seen_min else self.seen_min) / \
             (s.u if s.u > 0.1 else 0.1)
+        # ... and what they take back before the vehicle reaches the wanted depth over that point
+        # at its vertical speed (a -30 deg slope at 0.8 m/s: 27 m high at its foot and still
+        # carried down 0.4 m/s, the vehicle hit the flat beyond)
+        if seen > 0.0:
+            c = super().carry_limit(seen_d - self.altitude - depth)
+            if c < self.carry_cap:
+                self.carry_cap = c
         if ter.seabed_valid:
             gs = s.u if s.u > 0.1 else 0.1
             lead = gs * (ap.authority.arrive_s(ap.vbs.m_carry) + self.carry_lead)

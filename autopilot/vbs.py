@@ -209,6 +209,8 @@ class VbsControl:
         self.w_short = 0.0             # the vertical speed the path needs beyond the planes' (m/s, down +)
         self._carry_settle = 0.0       # the trim share still held after a carry (s left)
         self._after_carry = False      # a carry held the trim: its filters resume from nothing
+        self.trim_est = 0.0            # the ballast (kg a tank) that makes the vehicle neutral, from the bow planes
+        self.fin_lim = 20.0 * DEG      # the planes' deflection limit (core sets it from fins.limit_deg)
 
     def configure(self, cfg: dict, ref_water_l: tuple[float, float] | None = None) -> None:
         """(Re)read gains, limits, modes and filter cut-offs, keeping every loop's state.
@@ -236,6 +238,7 @@ class VbsControl:
         self.gate_settle_s = gate["settle_s"]
         tr = v["trim"]
         self.trim_on = tr["enabled"]
+        self.trim_band = tr["band_deg"]
         self.set_rate = tr["set_rate_kg_s"]
         self.lead = tr["lead_kg"]
         self.lift_assist = tr["lift_assist"]
@@ -249,6 +252,7 @@ class VbsControl:
         self.carry_max = ca["max_kg"]
         self.carry_ki = ca["ki_kg_per_m"]
         self.carry_kp = ca["kp"]
+        self.carry_neutral = ca["from_neutral"]
         g = v["guard"]
         self.band = g["band_deg"]
         self.guard_fore.set_gains(g["fore_kp_kg_per_deg"], g["fore_ki_kg_per_deg_s"], 0.0, -lim, lim)
@@ -371,6 +375,13 @@ class VbsControl:
         gf = self.g_fore.step(alpha_f)
         ga = self.g_aft.step(alpha_psi)
         self.alpha_f_filt, self.alpha_psi_filt = ff, fa
+        au = self.auth
+        if au is not None and st in ("coupled", "guard") and not self.carrying() and not lift \
+                and -0.05 < s.z_rate < 0.05 and -0.9 * self.fin_lim < alpha_f < 0.9 * self.fin_lim:
+            # the neutral ballast (kg a tank): the tanks' mass now less what the bow planes' steady
+            # lift (the guard's filter) carries, level and unsaturated
+            mt = 0.5 * (self.tanks[0].mass_of(s.tank_water[0]) + self.tanks[1].mass_of(s.tank_water[1]))
+            self.trim_est = mt - 0.5 * au.bow_lift(gf, s.u) / G
         m_y = m_psi = 0.0
         if st in ("depth", "depth_pitch", "naive"):
             if use_depth:
@@ -391,6 +402,12 @@ class VbsControl:
                 af = _outside(gf / DEG, self.band) * k
                 ap = _outside(ga / DEG, self.band) * k
                 fore, aft = self.guard_fore, self.guard_aft
+            elif self.trim_on and self.trim_band > 0.0:
+                # energy: water moves only for the part of the planes' mean angle beyond trim.band_deg;
+                # within it the planes hold the trim for nothing (on the envelope the coupled trim of a
+                # 57 N light vehicle cost 30 kJ more than planes alone in 600 s, and saved nothing)
+                af = _outside((ff if self.use_filter else alpha_f) / DEG, self.trim_band) * k
+                ap = _outside((fa if self.use_filter else alpha_psi) / DEG, self.trim_band) * k
             # planes lifting (alpha_f > 0) mean the vehicle is heavy: take mass off (m_y < 0);
             # stern planes pushing the nose down (alpha_psi > 0) mean it is tail heavy: m_psi < 0
             trim = self.trim_on
@@ -512,7 +529,11 @@ class VbsControl:
         ma = self.tanks[1].mass_of(s.tank_water[1])
         behind = 0.5 * (self.mass_set[0] + self.mass_set[1] - mf - ma)
         if short != 0.0:
-            ff = 0.5 * au.heave_weight(short, u) / G        # a share is each tank's: half the weight
+            # from neutral: the trim share may leave the vehicle light or heavy (the guard leaves
+            # what its planes hold within their band: 57 N light at 300 m), and the carry's weight is
+            # counted from the neutral ballast the bow planes' angle says (``trim_est``)
+            off = self.trim_est - self.m_y if self.carry_neutral else 0.0
+            ff = off + 0.5 * au.heave_weight(short, u) / G        # a share is each tank's: half the weight
             if -1.0 < behind < 1.0:
                 i = self.carry_i + self.carry_ki * (w_need - s.z_rate) * dt
                 self.carry_i = lim if i > lim else (-lim if i < -lim else i)
@@ -520,11 +541,16 @@ class VbsControl:
             # slope, x carry.kp): the model does not know the pitch the planes fly
             err = w_need - s.z_rate
             target = ff + self.carry_i + 0.5 * self.carry_kp * au.heave_weight(err, u) / G
+            hi, lo = off + lim, off - lim           # the cap counts from neutral (what goes back at the foot)
         else:
             i = self.carry_i
             self.carry_i = i - step if i > step else (i + step if i < -step else 0.0)
             target = 0.0
-        target = lim if target > lim else (-lim if target < -lim else target)
+            hi, lo = lim, -lim
+        mx = self.carry_max
+        hi = mx if hi > mx else hi
+        lo = -mx if lo < -mx else lo
+        target = hi if target > hi else (lo if target < lo else target)
         m = self.m_carry
         m += step if target > m + step else (-step if target < m - step else target - m)
         # within the lead of the tanks: the share's part of the set point the tanks hold now
@@ -553,7 +579,8 @@ class VbsControl:
         Returns the (scaled) angle the law reads this step."""
         filt.reset(alpha)
         gfilt.reset(alpha)
-        a = _outside(alpha / DEG, self.band) * k if guard else alpha / DEG * k
+        band = self.band if guard else (self.trim_band if self.trim_on else 0.0)
+        a = _outside(alpha / DEG, band) * k
         if pid.ki > 0.0:
             pid.i = -held - pid.kp * a
         return a

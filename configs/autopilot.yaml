@@ -35,6 +35,7 @@ gain_schedule:
   min_scale: 0.5
   max_scale: 4.0
   speed_tau_s: 5.0
+  depth_max_scale: 2.0          # the depth loop's gains at most this scale (its bow planes' 1 deg/s, as the heading's)
   heading_kp_exponent: 0.0      # below the reference speed the heading's P and I go with (u_ref/u)^this and its
   heading_kd_exponent: 2.0      #   D with (u_ref/u)^this, at most heading_kd_max_scale: its fins move 1 deg/s at
   heading_kd_max_scale: 8.0     #   any speed (docs/guidance.md "Heading at low speed")
@@ -124,6 +125,7 @@ authority:
   # guidance (how steep a path can be flown) and the VBS (how much of it to carry)
   plane_share: 0.8              # the planes are planned to give at most this of their vertical speed
   tank_rate_kg_s: 0.15          # both tanks together, pumping (5 L/min each at 300 m, eta_v 0.74)
+  bow_lift_n_per_deg_m2_s2: 16.0  # the bow planes' lift per degree and (m/s)^2: +20 deg lifted 205 N at 0.8 m/s
   heave:                        # net weight dW = k_lift u w + k_cross w |w| at speed u, vertical speed w:
     k_lift_n_s2_m2: 900.0       #   measured on the plant (docs/guidance.md "The authority model"):
     k_cross_n_s2_m2: 120.0      #   100 N heavy sinks 0.37 m/s at 0.3 m/s, 0.13 at 0.8, 0.09 at 1.2
@@ -164,6 +166,8 @@ vbs:
     # the thesis' PI on a 100 s-filtered plane angle, with the tanks' ~0.1 kg/s, overshoots the
     # trim after a slope at low speed; these bound it. The thesis scenarios turn it off
     enabled: true
+    band_deg: 0.0                 # coupled: water only for the part of the planes' mean angle beyond this (energy;
+                                  #   4 deg at 0.8 m/s left the 57 N light vehicle untrimmed and lost the -20 deg slope)
     set_rate_kg_s: 0.2            # about twice the tanks' flow at 300 m: a bound on jumps, not on the tanks
     lead_kg: 3.0                  # the set point at most this far from the tanks' mass
     lift_assist: true             # too deep, bow planes full up, not rising: empty at the tanks' full rate ...
@@ -188,6 +192,7 @@ vbs:
     tau_s: 20.0                   # a depth error asks for error / tau_s of vertical speed ...
     max_rate_mps: 0.5             # ... up to this
     ki_kg_per_m: 0.5              # the vertical speed not made, integrated (kg per m of it)
+    from_neutral: true            # the carry's weight counted from the neutral ballast the bow planes' angle says
     kp: 1.0                       # and the weight the heave model says corrects its error now, x this
     preview_min_m: 40.0           # over terrain, the carry share at most what the tanks take back flying the farthest
                                   #   point seen ahead, or this far if nearer (the sonar sees ~40-60 m down a slope)

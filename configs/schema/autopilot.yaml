@@ -42,6 +42,7 @@ gain_schedule:
   reference_speed_mps: {type: float, unit: m/s, min: 0.1, max: 5.0, doc: "Speed at which the configured gains hold unscaled"}
   min_scale: {type: float, unit: "-", min: 0.05, max: 1.0, doc: "Lowest scale of the plane gains (fast)"}
   max_scale: {type: float, unit: "-", min: 1.0, max: 20.0, doc: "Highest scale of the plane gains (slow)"}
+  depth_max_scale: {type: float, unit: "-", min: 0.1, max: 100.0, default: 2.0, doc: "The bow planes' depth loop is scaled at most this much (max_scale for pitch): raised further, its planes' 1 deg/s rate limit sets it hunting"}
   heading_kp_exponent: {type: float, unit: "-", min: 0.0, max: 6.0, default: 0.0, doc: "Below the reference speed the heading's proportional and integral gains go with (u_ref/u)^this, at most max_scale (2: as the depth and pitch gains); the fins' rate limit does not scale"}
   heading_kd_exponent: {type: float, unit: "-", min: 0.0, max: 6.0, default: 2.0, doc: "... and its derivative gain with (u_ref/u)^this, at most heading_kd_max_scale"}
   heading_kd_max_scale: {type: float, unit: "-", min: 1.0, max: 100.0, default: 8.0, doc: "... at most this times the base derivative gain"}
@@ -110,6 +111,7 @@ terrain:
 authority:
   plane_share: {type: float, unit: "-", min: 0.1, max: 1.0, default: 0.8, doc: "The planes are planned to give at most this of the vertical speed their steepest pitch gives at this speed (the rest is margin); beyond it the VBS carries"}
   tank_rate_kg_s: {type: float, unit: kg/s, min: 0.001, max: 10.0, default: 0.15, doc: "Both tanks' water rate together, for planning how long ballast takes to arrive"}
+  bow_lift_n_per_deg_m2_s2: {type: float, unit: N/(deg m^2/s^2), min: 0.0, max: 10000.0, default: 16.0, doc: "The bow planes' lift per degree of deflection and (m/s)^2 of speed (measured on the plant: 205 N at +20 deg and 0.8 m/s; 925 N at 1.5): the VBS reads the neutral ballast from their steady angle"}
   heave:
     k_lift_n_s2_m2: {type: float, unit: N s^2/m^2, min: 0.0, max: 100000.0, default: 900.0, doc: "Net weight dW = k_lift u w + k_cross w|w| gives vertical speed w at speed u: the hull's and fins' lift with angle of attack (measured on the plant)"}
     k_cross_n_s2_m2: {type: float, unit: N s^2/m^2, min: 0.0, max: 100000.0, default: 120.0, doc: "... and their cross-flow drag"}
@@ -156,6 +158,7 @@ vbs:
     settle_s: {type: float, unit: s, min: 0.0, max: 600.0, doc: "The ballast keeps holding this long after a manoeuvre ends"}
   trim:
     enabled: {type: bool, doc: "coupled/guard beyond the thesis: the mass set points slew-limited and kept near the tanks' mass, the pitch share held through commanded pitch, a lift assist (docs/guidance.md); the thesis scenarios turn it off"}
+    band_deg: {type: float, unit: deg, min: 0.0, max: 30.0, default: 0.0, doc: "Coupled with trim on: the law reads only the part of each filtered plane angle beyond this (the thesis' 7.2: move water only as much as keeps the planes' authority; within it the planes hold the trim at no cost)"}
     set_rate_kg_s: {type: float, unit: kg/s, min: 0.001, max: 100.0, doc: "The depth and pitch shares of the mass set point move at most this fast"}
     lead_kg: {type: float, unit: kg, min: 0.1, max: 100.0, doc: "... and at most this far from the tanks' own mass (the PI's integrator holds meanwhile): a slow tank does not let the set point run ahead into an overshoot"}
     lift_assist: {type: bool, doc: "Too deep with the bow planes full up and not rising: the depth share empties the tanks at their full rate, whatever the gate"}
@@ -173,6 +176,7 @@ vbs:
     preview_min_m: {type: float, unit: m, min: 0.0, max: 1000.0, default: 40.0, doc: "Over terrain the carry share is at most what the tanks take back (authority.tank_rate_kg_s) while flying to the farthest point seen ahead, or this far if that is nearer"}
     brake_share: {type: float, unit: "-", min: 0.05, max: 1.0, default: 0.5, doc: "Depth hold: the carry share at most this fraction of what the tanks can take back while the vehicle closes its depth error at its vertical speed (the tanks lag their set point)"}
     lead_s: {type: float, unit: s, min: 0.0, max: 600.0, default: 20.0, doc: "Over terrain, the carry plans on the seabed's mean rate this long ahead beyond the time the tanks take to move its share: the water goes back before the foot of a slope"}
+    from_neutral: {type: bool, default: true, doc: "The carry's weight is counted from the neutral ballast the bow planes' steady angle says (the trim share may leave the vehicle light or heavy within its band), and its cap too"}
     kp: {type: float, unit: "-", min: 0.0, max: 10.0, default: 1.0, doc: "The carry share adds the weight the heave model says would correct the vertical speed's error now, times this"}
     ki_kg_per_m: {type: float, unit: kg/m, min: 0.0, max: 100.0, default: 0.5, doc: "The vertical speed not made, integrated into the carry share (kg per m of it)"}
   guard:
