@@ -279,7 +279,8 @@ class VbsControl:
         """Whether the carry share can move the vehicle ``direction`` (+1 down: heavier, -1 up:
         lighter) now: coupled or guard with the carry on, not held by a fault, and room that way
         in a tank."""
-        if self.strategy not in ("coupled", "guard") or self.hold or not self.carry_on or self.auth is None:
+        if self.strategy not in ("coupled", "guard") or self.hold or not self.carry_on or not self.trim_on \
+                or self.auth is None:
             return False
         lim = self.mass_limit - 0.5
         if direction > 0:
@@ -353,7 +354,7 @@ class VbsControl:
                 self._settle_left -= dt
                 gated = True
         self.gated = gated
-        carry = self._carry(s, w_need, carry_cap, dt) if st in ("coupled", "guard") else 0.0
+        carry = self._carry(s, w_need, carry_cap, alpha_f, dt) if st in ("coupled", "guard") else 0.0
         if self.carrying():
             self._carry_settle = self.gate_settle_s     # the trim holds for settle_s after a carry
             self._after_carry = True
@@ -505,7 +506,7 @@ class VbsControl:
             self.mass_set[1] = self._clamp(m_y + carry + m_psi)       # Eq. 5.33
         self._drive(s, dt)
 
-    def _carry(self, s: Sensors, w_need: float, cap: float, dt: float) -> float:
+    def _carry(self, s: Sensors, w_need: float, cap: float, alpha_f: float, dt: float) -> float:
         """The carry share (kg, heavy +): what the planes cannot give of the vertical speed the path
         needs at this speed, as net weight from the heave model (``authority``), plus the integral
         of the vertical speed not made while short; back to nothing at the trim's set rate when the
@@ -513,7 +514,8 @@ class VbsControl:
         within the seabed the mode has seen ahead), nor further than ``trim.lead_kg`` from what
         the tanks hold (a share the tanks cannot follow is not integrated)."""
         au = self.auth
-        if not self.carry_on or au is None:
+        if not self.carry_on or not self.trim_on or au is None:
+            # the carry is today's VBS: the thesis' controller (trim off) has none
             self.w_short = 0.0
             self.m_carry = self.carry_i = 0.0
             return 0.0

@@ -191,7 +191,7 @@ def metrics(data: np.ndarray, scenario: dict, plant_summary: dict, ap_status: di
     dsel = (kind == "depth") & before
     if dsel.any():
         last = float(target[dsel][-1])
-        same = dsel & (target == last)
+        same = dsel & (np.abs(target - last) < 0.5)     # a completed mission holds where it ended
         near = same & (np.abs(col["depth"] - last) <= 2.0)
         if near.any():
             i0 = int(np.argmax(near))

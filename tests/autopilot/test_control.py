@@ -94,7 +94,13 @@ def test_gain_schedule_goes_with_the_inverse_square_of_speed():
     kp0 = cfg["depth"]["kp_deg_per_m"] * math.pi / 180.0
     c.schedule(1.0, 0.02)                            # first sample primes the filter
     assert c.scale == pytest.approx((1.5 / 1.0) ** 2, rel=0.01)
-    assert c.depth_pid.kp == pytest.approx(kp0 * c.scale)
+    # the depth loop's gains at most gain_schedule.depth_max_scale (2: its bow planes' 1 deg/s rate
+    # limit set it hunting at x3.5, issue 36); pitch scales with the schedule itself
+    assert c.depth_pid.kp == pytest.approx(kp0 * min(c.scale, cfg["gain_schedule"]["depth_max_scale"]))
+    assert c.pitch_pid.kp == pytest.approx(cfg["pitch"]["kp"] * c.scale)
+    # the heading: P not raised (heading_kp_exponent 0), D with (u_ref/u)^2
+    assert c.heading_pid.kp == pytest.approx(cfg["heading"]["kp"])
+    assert c.heading_pid.kd == pytest.approx(cfg["heading"]["kd"] * c.scale, rel=0.01)
     for _ in range(5000):
         c.schedule(3.0, 0.02)
     # (1.5/3)^2 = 0.25, bounded at 0.5; gains are re-set only on a change over 0.5 %
