@@ -215,7 +215,7 @@ class DepthHoldMode(Mode):
                 d = ap.sensors.depth
                 if depth_set > d + c:
                     t.depth, t.carrot = d + c, True
-                elif depth_set < d - c:
+                elif depth_set < d - c and (not self.terrain_guided() or self.planes_short(t.w_need)):
                     t.depth, t.carrot = d - c, True
                 t.depth_rate = t.w_need
 
@@ -287,6 +287,21 @@ class DepthHoldMode(Mode):
     def need_rate(self) -> float:
         """The set point's rate the VBS's carry plans on (m/s, down +): the depth set point's own."""
         return self.depth_rate()
+
+    def terrain_guided(self) -> bool:
+        """The terrain guidance flies the depth set point (subclasses): over terrain the carry's
+        carrot on the bow planes holds a climb only where the planes are short of it
+        (``planes_short``); where they are not, a climb keeps all their authority (a cliff's climb
+        at 1.5 m/s with them at half a plane lost 1.9 m of clearance, env_cliff)."""
+        return False
+
+    def planes_short(self, w_need: float) -> bool:
+        """The planes give less than half the vertical speed ``w_need`` asks at this speed (the
+        authority model): at 0.4 m/s 0.02 m/s, at 0.8 0.13, at 1.5 0.85."""
+        au = self.ap.authority
+        u = self.ap.sensors.u
+        w = w_need if w_need > 0.0 else -w_need
+        return au.plane_rate(u, au.max_pitch(u)) < 0.5 * w
 
     def carry_limit(self, err: float) -> float:
         """The carry share's bound (kg a tank): what the tanks can take back in the time the vehicle
@@ -402,6 +417,9 @@ class AltitudeHoldMode(DepthHoldMode):
 
     def carry_limit(self, err: float) -> float:
         return self.carry_cap if self.guiding() else super().carry_limit(err)
+
+    def terrain_guided(self) -> bool:
+        return self.guiding()
 
     def enter(self, now_us: int) -> None:
         super().enter(now_us)

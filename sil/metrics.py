@@ -187,7 +187,8 @@ def metrics(data: np.ndarray, scenario: dict, plant_summary: dict, ap_status: di
         out["speed_rms_err_whole_mps"] = float(np.sqrt(np.mean(sp_err[held] ** 2)))
 
     # a depth change's arrival (issue 36): the first time within 2 m of the last depth set point,
-    # and the largest error after it (its overshoot and hunting), up to the first failsafe
+    # and the largest error after it (its overshoot and hunting), up to the first failsafe; none if
+    # it never arrives (a check on it then fails: sil.metrics.evaluate)
     dsel = (kind == "depth") & before
     if dsel.any():
         last = float(target[dsel][-1])
@@ -197,8 +198,6 @@ def metrics(data: np.ndarray, scenario: dict, plant_summary: dict, ap_status: di
             i0 = int(np.argmax(near))
             out["depth_arrive_s"] = float(t[i0])
             out["depth_after_arrive_max_err_m"] = float(np.abs(col["depth"][i0:][same[i0:]] - last).max())
-        else:
-            out["depth_arrive_s"] = math.inf
     # the heading's error against the last commanded heading over the run's last quarter (depth,
     # altitude and manual modes: a mission steers by its lines)
     cmd = scenario["command"]
