@@ -105,10 +105,13 @@ class TankControl:
     """Mass PD, water-side selection and air-side state machine of one VBS."""
 
     __slots__ = ("pd", "air", "min_sig", "ff_dp", "sig", "water", "mass", "mass_set", "pump_level", "pump_dir",
+                 "deadband", "bursting",
                  "ff_open", "valves", "ref_water_m3", "rho")
 
     def __init__(self, cfg: dict, ref_water_l: float) -> None:
         self.pd = Pid(0.0, 0.0, 0.0, -1.0, 1.0)
+        self.deadband = 0.0
+        self.bursting = False
         self.air = AirSide(cfg["air_mode"], cfg["sustain_kpa"] * 1e3, cfg["vent_above_kpa"] * 1e3,
                            cfg["regen_policy"])
         self.configure(cfg, ref_water_l)
@@ -137,7 +140,24 @@ class TankControl:
         self.mass = self.mass_of(water_m3)
         self.mass_set = mass_set
         # PD on the mass error; the derivative acts on the measured mass rate (the flow)
-        sig = self.pd.step(mass_set - self.mass, self.mass, dt, meas_rate=flow_m3s * self.rho)
+        e = mass_set - self.mass
+        sig = self.pd.step(e, self.mass, dt, meas_rate=flow_m3s * self.rho)
+        db = self.deadband
+        if db > 0.0:
+            # water in bursts, not a trickle: a valve costs its 25 W whatever its opening, and a set
+            # point creeping at the trim's pace held one open for most of a run (the coupled trim
+            # of a 57 N light vehicle at 1.2 m/s: 23.5 kJ of valves for 2.5 kg a tank in 600 s).
+            # Flow starts once the error is beyond the deadband and runs, at the full rate, until it is
+            # within a tenth
+            ae = e if e >= 0.0 else -e
+            if self.bursting:
+                self.bursting = ae > 0.1 * db
+            else:
+                self.bursting = ae > db
+            if not self.bursting:
+                sig = 0.0
+            else:
+                sig = 1.0 if e > 0.0 else -1.0      # at the full rate: the valves open for the least time
         self.sig = sig
         dp = p_sw - p_a
         w = select_water(sig, dp, self.min_sig, self.ff_dp)
@@ -238,6 +258,7 @@ class VbsControl:
         self.gate_settle_s = gate["settle_s"]
         tr = v["trim"]
         self.trim_on = tr["enabled"]
+        self.mass_deadband = tr["mass_deadband_kg"]
         self.trim_band = tr["band_deg"]
         self.set_rate = tr["set_rate_kg_s"]
         self.lead = tr["lead_kg"]
@@ -611,8 +632,13 @@ class VbsControl:
         return lim
 
     def _drive(self, s: Sensors, dt: float) -> None:
-        """Each tank's mass loop toward its set point in ``mass_set``."""
+        """Each tank's mass loop toward its set point in ``mass_set``: for the trim of coupled and
+        guard (trim on), in bursts beyond ``trim.mass_deadband_kg``; while the carry moves the
+        vehicle (the VBS its depth actuator at low speed) and in the thesis' loops, continuously."""
+        db = self.mass_deadband if (self.trim_on and self.strategy in ("coupled", "guard")
+                                    and not self.carrying()) else 0.0
         for i, t in enumerate(self.tanks):
+            t.deadband = db
             t.step(self.mass_set[i], s.tank_water[i], s.tank_flow[i], s.tank_p_air[i], s.tank_p_charge[i],
                    s.pressure, dt)
 

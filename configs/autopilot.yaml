@@ -166,6 +166,7 @@ vbs:
     # the thesis' PI on a 100 s-filtered plane angle, with the tanks' ~0.1 kg/s, overshoots the
     # trim after a slope at low speed; these bound it. The thesis scenarios turn it off
     enabled: true
+    mass_deadband_kg: 0.5         # each tank moves water once its set point is this far, until within a tenth (bursts)
     band_deg: 0.0                 # coupled: water only for the part of the planes' mean angle beyond this (energy;
                                   #   4 deg at 0.8 m/s left the 57 N light vehicle untrimmed and lost the -20 deg slope)
     set_rate_kg_s: 0.2            # about twice the tanks' flow at 300 m: a bound on jumps, not on the tanks

@@ -158,6 +158,7 @@ vbs:
     settle_s: {type: float, unit: s, min: 0.0, max: 600.0, doc: "The ballast keeps holding this long after a manoeuvre ends"}
   trim:
     enabled: {type: bool, doc: "coupled/guard beyond the thesis: the mass set points slew-limited and kept near the tanks' mass, the pitch share held through commanded pitch, a lift assist (docs/guidance.md); the thesis scenarios turn it off"}
+    mass_deadband_kg: {type: float, unit: kg, min: 0.0, max: 10.0, default: 0.5, doc: "Trim on: a tank's water moves once its mass is this far from its set point, until within a tenth of it (flow in bursts at the PD's rate, not a trickle: a valve's power does not depend on its opening)"}
     band_deg: {type: float, unit: deg, min: 0.0, max: 30.0, default: 0.0, doc: "Coupled with trim on: the law reads only the part of each filtered plane angle beyond this (the thesis' 7.2: move water only as much as keeps the planes' authority; within it the planes hold the trim at no cost)"}
     set_rate_kg_s: {type: float, unit: kg/s, min: 0.001, max: 100.0, doc: "The depth and pitch shares of the mass set point move at most this fast"}
     lead_kg: {type: float, unit: kg, min: 0.1, max: 100.0, doc: "... and at most this far from the tanks' own mass (the PI's integrator holds meanwhile): a slow tank does not let the set point run ahead into an overshoot"}
