@@ -7,6 +7,7 @@ parameters:
   VEH_LENGTH: vehicle_length
   FIN_LIMIT_DEG: fins.limit_deg
   FIN_MIX: fins.mix
+  FIN_YAW_RSV: fins.yaw_reserve_deg
   THR_KP: thrust.kp
   THR_KI: thrust.ki
   THR_MIN: thrust.min
@@ -79,6 +80,15 @@ parameters:
   GSCH_MIN: gain_schedule.min_scale
   GSCH_MAX: gain_schedule.max_scale
   GSCH_SPD_TAU: gain_schedule.speed_tau_s
+  GSCH_DEPTH_MAX: gain_schedule.depth_max_scale
+  GSCH_HDG_KP_EXP: gain_schedule.heading_kp_exponent
+  GSCH_HDG_KD_EXP: gain_schedule.heading_kd_exponent
+  GSCH_HDG_KD_MAX: gain_schedule.heading_kd_max_scale
+  AUTH_PLANE_SHR: authority.plane_share
+  AUTH_TANK_RATE: authority.tank_rate_kg_s
+  AUTH_BOW_LIFT: authority.bow_lift_n_per_deg_m2_s2
+  AUTH_HEAVE_LIFT: authority.heave.k_lift_n_s2_m2
+  AUTH_HEAVE_XFLW: authority.heave.k_cross_n_s2_m2
   LIM_DEPTH_MAX: limits.max_depth_m
   LIM_DEPTH_MIN: limits.min_depth_m
   CRUISE_SPEED: cruise_speed
@@ -118,9 +128,22 @@ parameters:
   VBS_TRIM_LEAD: vbs.trim.lead_kg
   VBS_TRIM_LIFT: vbs.trim.lift_assist
   VBS_TRIM_LIFT_S: vbs.trim.lift_after_s
+  VBS_TRIM_LIFT_E: vbs.trim.lift_error_m
+  VBS_TRIM_BAND: vbs.trim.band_deg
+  VBS_TRIM_DBAND: vbs.trim.mass_deadband_kg
   VBS_SPD_HOLD: vbs.speed_hold.enabled
   VBS_SPD_PATH: vbs.speed_hold.path_deg
   VBS_SPD_AFTER: vbs.speed_hold.after_s
+  VBS_CRY_ENABLE: vbs.carry.enabled
+  VBS_CRY_MAX: vbs.carry.max_kg
+  VBS_CRY_TAU: vbs.carry.tau_s
+  VBS_CRY_RATE: vbs.carry.max_rate_mps
+  VBS_CRY_KP: vbs.carry.kp
+  VBS_CRY_KI: vbs.carry.ki_kg_per_m
+  VBS_CRY_NEUTRAL: vbs.carry.from_neutral
+  VBS_CRY_PREVIEW: vbs.carry.preview_min_m
+  VBS_CRY_BRAKE: vbs.carry.brake_share
+  VBS_CRY_LEAD: vbs.carry.lead_s
   VBS_GRD_BAND: vbs.guard.band_deg
   VBS_GRD_FC: vbs.guard.filter_rad_s
   VBS_GRD_FKP: vbs.guard.fore_kp_kg_per_deg
@@ -156,6 +179,7 @@ parameters:
   FS_VBS_ACT: failsafe.vbs_action
   FS_DLOSS_ERR: failsafe.depth_loss.error_m
   FS_DLOSS_S: failsafe.depth_loss.time_s
+  FS_DLOSS_RISE: failsafe.depth_loss.rising
   FS_DLOSS_ACT: failsafe.depth_loss.action
   FS_NAV_SIGMA: failsafe.nav.sigma_max_m
   FS_NAV_ACT: failsafe.nav.action
