@@ -201,9 +201,9 @@ def metrics(data: np.ndarray, scenario: dict, plant_summary: dict, ap_status: di
     # the heading's error against the last commanded heading over the run's last quarter (depth,
     # altitude and manual modes: a mission steers by its lines)
     cmd = scenario["command"]
-    hdg = [(0.0, cmd.get("heading_deg", 0.0), cmd["mode"])]
+    hdg = [(0.0, cmd.get("heading_deg", 0.0), cmd.get("mode", ""))]
     for e in sorted((e for e in scenario["events"] if e["type"] == "command"), key=lambda e: e["t"]):
-        hdg.append((e["t"], e["heading_deg"], e["mode"]))
+        hdg.append((e["t"], e.get("heading_deg", 0.0), e.get("mode", "")))
     t_h, h_set, h_mode = hdg[-1]
     late = (t >= max(t_h, 0.75 * t[-1])) & before
     if h_mode in ("depth", "altitude", "manual") and late.any():
