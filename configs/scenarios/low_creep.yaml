@@ -1,6 +1,6 @@
 # Issue 36 target: 0.4 m/s over a 10 deg rise and fall at 10 m altitude, coupled VBS
-# Before (f718ded): the bow planes saturated 212 s, the coupled law emptied both tanks and the vehicle
-# rose to the surface (altitude RMS 267 m). The issue's target of 2 m RMS is not met yet.
+# Before (this file flown on f718ded): the tanks at their limit 974 s, stop and climb, surfaced
+# (altitude RMS 253 m). The issue's target of 2 m RMS is not met yet.
 # Schema: configs/schema/scenario.yaml.
 name: low_creep
 description: "0.4 m/s over a 10 deg rise and fall at 10 m altitude, coupled VBS"
@@ -21,5 +21,5 @@ events: []
 checks:
   - {metric: seabed_contact_s, kind: max, limit: 0.0}
   - {metric: failsafe_first, kind: equals, value: none}
-  - {metric: vbs_at_limit_s, kind: max, limit: 0.0}          # no runaway: neither tank at its limit (before: both emptied, -28 kg)
-  - {metric: altitude_rms_m, kind: max, limit: 8.0}          # NOT the issue's 2 m: measured 6.69 m (before: 267 m, surfaced)
+  - {metric: vbs_at_limit_s, kind: max, limit: 0.0}          # no runaway: neither tank at its limit (before: 974 s at their limit)
+  - {metric: altitude_rms_m, kind: max, limit: 8.0}          # NOT the issue's 2 m: measured 6.69 m (before: 253 m, surfaced)

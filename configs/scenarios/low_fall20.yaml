@@ -1,5 +1,5 @@
 # Issue 36 target: a -20 deg falling seabed at 0.8 m/s, 8 m altitude, coupled VBS
-# Before the carry share (f718ded): altitude RMS 13.7 m, the tanks moved 1.3 kg, the vehicle sped up.
+# Before the carry share (the envelope cell on f718ded): altitude RMS 13.7 m, speed RMS error 0.19 m/s.
 # Schema: configs/schema/scenario.yaml.
 name: low_fall20
 description: "a -20 deg falling seabed at 0.8 m/s, 8 m altitude, coupled VBS"
