@@ -27,7 +27,7 @@ G = 9.81
 
 class Authority:
     __slots__ = ("ref_speed", "sin_max_pitch", "dive_pitch_cap", "k_lift", "k_cross", "tank_rate", "plane_share",
-                 "mass_limit", "carry_max", "bow_k")
+                 "carry_max", "bow_k")
 
     def __init__(self, cfg: dict) -> None:
         self.configure(cfg)
@@ -42,7 +42,6 @@ class Authority:
         self.tank_rate = a["tank_rate_kg_s"]
         self.plane_share = a["plane_share"]
         self.bow_k = a["bow_lift_n_per_deg_m2_s2"]
-        self.mass_limit = cfg["vbs"]["mass_limit_kg"]
         self.carry_max = cfg["vbs"]["carry"]["max_kg"]
 
     # ------------------------------------------------------------------ planes
