@@ -76,15 +76,11 @@ class HydroplaneControl:
     def _apply_scale(self, k: float) -> None:
         lim = self.fin_limit
         self.scale = k
-        for pid, (kp, ki, kd) in zip((self.depth_pid, self.pitch_pid, self.heading_pid), self._base):
-            pid.set_gains(kp * k, ki * k, kd * k, -lim, lim)
-        if k > self.depth_hi:
-            # the bow planes, like the stern, turn at 1 deg/s whatever the speed: raised beyond
-            # depth_max_scale their loop bangs them +-20 deg (180 -> 120 m at 0.8 m/s arrived 3.5 m
-            # past and hunted +-2 m with x3.5; with x2, within 2 m)
-            kp, ki, kd = self._base[0]
-            d = self.depth_hi
-            self.depth_pid.set_gains(kp * d, ki * d, kd * d, -lim, lim)
+        # the bow planes, like the stern, turn at 1 deg/s whatever the speed: raised beyond
+        # depth_max_scale their loop bangs them +-20 deg (180 -> 120 m at 0.8 m/s arrived 3.5 m
+        # past and hunted +-2 m with x3.5; with x2, within 2 m)
+        d = k if k <= self.depth_hi else self.depth_hi
+        sp = sd = k
         if self.sched_on and k > 1.0:
             # the heading below the reference speed: its fins move at 1 deg/s whatever the speed, and
             # a proportional gain raised with (u_ref/u)^2 asks them to swing faster than they can (a
@@ -93,10 +89,11 @@ class HydroplaneControl:
             # gains go with (u_ref/u)^heading_kp_exponent and ^heading_kd_exponent (docs/guidance.md
             # "Heading at low speed")
             r = k ** 0.5                          # u_ref / u
-            kp, ki, kd = self._base[2]
             sp = min(r ** self.hp_exp, self.sched_hi)
             sd = min(r ** self.hd_exp, self.hd_max)
-            self.heading_pid.set_gains(kp * sp, ki * sp, kd * sd, -lim, lim)
+        for pid, (kp, ki, kd), s_pi, s_d in zip((self.depth_pid, self.pitch_pid, self.heading_pid), self._base,
+                                               (d, k, sp), (d, k, sd)):
+            pid.set_gains(kp * s_pi, ki * s_pi, kd * s_d, -lim, lim)
 
     def schedule(self, u: float, dt: float) -> float:
         """Scale the plane loops' gains with speed: a plane's force goes with u^2, so the same

@@ -170,11 +170,10 @@ class DepthHoldMode(Mode):
         t.pitch_manoeuvre = self.pitching()
         t.carrot = False               # AltitudeHoldMode's guidance may shorten the set point
         # too deep (by more than trim.lift_error_m) with the bow planes full up and not coming up at
-        # the closing rate: the planes
-        # alone are not enough, whatever the manoeuvre; the VBS must lift, never held from that,
-        # nor by its settling. Too shallow with them full down is left to the gate: a vehicle
-        # made heavier while its planes push down arrives heavy at its depth, over the seabed
-        # (the envelope sweep at 0.8 m/s: 6 m past the set point, onto the seabed)
+        # the closing rate: the planes alone are not enough, whatever the manoeuvre; the VBS must
+        # lift, never held from that, nor by its settling. Too shallow with them full down is left
+        # to the gate: a vehicle made heavier while its planes push down arrives heavy at its depth,
+        # over the seabed (the envelope sweep at 0.8 m/s: 6 m past the set point, onto the seabed)
         t.lift = err < -self.lift_err and closing <= self.gate_rate and ap.ctl.alpha_f >= 0.95 * ap.ctl.fin_limit
         # the vertical speed the path needs (down +): the set point's own rate and the error closed
         # over carry.tau_s; what the planes cannot give of it at this speed, the VBS carries
@@ -199,7 +198,6 @@ class DepthHoldMode(Mode):
         else:
             t.use_depth = True
             t.use_fore_fixed = False
-            t.depth = depth_set
             t.depth_rate = self.depth_rate()
             t.pitch = self.pitch_target()
             kp = ap.ctl.depth_pid.kp
@@ -591,14 +589,19 @@ class AltitudeHoldMode(DepthHoldMode):
         self.lead_rate = self.seabed_rate
         # the carry share is at most what the tanks can take back while flying to the farthest point
         # seen ahead: heavy down a slope, the water must be out by the foot the sonar will show
-        seen = 0.0
-        seen_d = ter.seabed_depth
-        for i in range(ter.n_ahead):
-            if ter.ahead_s[i] > seen:
-                seen, seen_d = ter.ahead_s[i], ter.ahead_d[i]
         au = ap.authority
-        self.carry_cap = 0.5 * au.tank_rate * (seen if seen > self.seen_min else self.seen_min) / \
-            (s.u if s.u > 0.1 else 0.1)
+        gs = s.u if s.u > 0.1 else 0.1
+        lead = gs * (au.arrive_s(ap.vbs.m_carry) + self.carry_lead)
+        seen = far = 0.0                # the farthest point seen, and the farthest within the lead
+        seen_d = ter.seabed_depth
+        far_d = 0.0
+        for i in range(ter.n_ahead):
+            x = ter.ahead_s[i]
+            if x > seen:
+                seen, seen_d = x, ter.ahead_d[i]
+            if far < x <= lead:
+                far, far_d = x, ter.ahead_d[i]
+        self.carry_cap = 0.5 * au.tank_rate * (seen if seen > self.seen_min else self.seen_min) / gs
         # ... and what they take back before the vehicle reaches the wanted depth over that point
         # at its vertical speed (a -30 deg slope at 0.8 m/s: 27 m high at its foot and still
         # carried down 0.4 m/s, the vehicle hit the flat beyond)
@@ -606,19 +609,10 @@ class AltitudeHoldMode(DepthHoldMode):
             c = super().carry_limit(seen_d - self.altitude - depth)
             if c < self.carry_cap:
                 self.carry_cap = c
-        if ter.seabed_valid:
-            gs = s.u if s.u > 0.1 else 0.1
-            lead = gs * (ap.authority.arrive_s(ap.vbs.m_carry) + self.carry_lead)
-            far = 0.0
-            far_d = 0.0
-            for i in range(ter.n_ahead):
-                x = ter.ahead_s[i]
-                if far < x <= lead:
-                    far, far_d = x, ter.ahead_d[i]
-            if far > 5.0:
-                r = (far_d - ter.seabed_depth) / far * gs
-                if r < self.lead_rate:
-                    self.lead_rate = r
+        if ter.seabed_valid and far > 5.0:
+            r = (far_d - ter.seabed_depth) / far * gs
+            if r < self.lead_rate:
+                self.lead_rate = r
         # decisions, each once on its transition (a note, and a STATUSTEXT on the ground link)
         st = self.terrain_state
         # a wall whose top is not seen: slow down once it is within the stopping distance at this

@@ -293,8 +293,7 @@ class VbsControl:
         held by a fault (planes_only), and a tank not yet at its lightest."""
         if self.strategy in ("off", "mass") or self.hold:
             return False
-        lim = self.mass_limit - 0.5
-        return any(t.mass_of(s.tank_water[i]) > -lim for i, t in enumerate(self.tanks))
+        return self._room(s, -1)
 
     def can_carry(self, s: Sensors, direction: int) -> bool:
         """Whether the carry share can move the vehicle ``direction`` (+1 down: heavier, -1 up:
@@ -303,6 +302,10 @@ class VbsControl:
         if self.strategy not in ("coupled", "guard") or self.hold or not self.carry_on or not self.trim_on \
                 or self.auth is None:
             return False
+        return self._room(s, direction)
+
+    def _room(self, s: Sensors, direction: int) -> bool:
+        """A tank not yet within 0.5 kg of its limit ``direction`` (+1 heaviest, -1 lightest)."""
         lim = self.mass_limit - 0.5
         if direction > 0:
             return any(t.mass_of(s.tank_water[i]) < lim for i, t in enumerate(self.tanks))
@@ -375,8 +378,9 @@ class VbsControl:
                 self._settle_left -= dt
                 gated = True
         self.gated = gated
-        carry = self._carry(s, w_need, carry_cap, alpha_f, dt) if st in ("coupled", "guard") else 0.0
-        if self.carrying():
+        carry = self._carry(s, w_need, carry_cap, dt) if st in ("coupled", "guard") else 0.0
+        carrying = self.carrying()
+        if carrying:
             self._carry_settle = self.gate_settle_s     # the trim holds for settle_s after a carry
             self._after_carry = True
         if gated:
@@ -398,7 +402,7 @@ class VbsControl:
         ga = self.g_aft.step(alpha_psi)
         self.alpha_f_filt, self.alpha_psi_filt = ff, fa
         au = self.auth
-        if au is not None and st in ("coupled", "guard") and not self.carrying() and not lift \
+        if au is not None and st in ("coupled", "guard") and not carrying and not lift \
                 and -0.05 < s.z_rate < 0.05 and -0.9 * self.fin_lim < alpha_f < 0.9 * self.fin_lim:
             # the neutral ballast (kg a tank): the tanks' mass now less what the bow planes' steady
             # lift (the guard's filter) carries, level and unsaturated
@@ -440,15 +444,12 @@ class VbsControl:
             # the planes' deflection while the VBS carries the vehicle is the carry's manoeuvre, not a
             # trim error: the trim share holds, and resumes on the angle after (without this, the
             # 100 s filter's memory of a carried descent made the vehicle heavy at the slope's foot)
-            carried = False
-            if self.carrying():
-                carried = True
-            elif self._carry_settle > 0.0:
+            carried = carrying
+            if not carried and self._carry_settle > 0.0:
                 self._carry_settle -= dt          # ... and for the gate's settle_s after it ends
                 carried = True
             if carried:
                 hold_y = True
-                self._after_carry = True
             coast = 0
             if coasting and self.speed_hold and not lift:
                 # the net buoyancy's share along the flight path, (B - W) sin(gamma), pushes the
@@ -527,7 +528,7 @@ class VbsControl:
             self.mass_set[1] = self._clamp(m_y + carry + m_psi)       # Eq. 5.33
         self._drive(s, dt)
 
-    def _carry(self, s: Sensors, w_need: float, cap: float, alpha_f: float, dt: float) -> float:
+    def _carry(self, s: Sensors, w_need: float, cap: float, dt: float) -> float:
         """The carry share (kg, heavy +): what the planes cannot give of the vertical speed the path
         needs at this speed, as net weight from the heave model (``authority``), plus the integral
         of the vertical speed not made while short; back to nothing at the trim's set rate when the
@@ -557,12 +558,12 @@ class VbsControl:
             # counted from the neutral ballast the bow planes' angle says (``trim_est``)
             off = self.trim_est - self.m_y if self.carry_neutral else 0.0
             ff = off + 0.5 * au.heave_weight(short, u) / G        # a share is each tank's: half the weight
+            err = w_need - s.z_rate                 # the vertical speed not made
             if -1.0 < behind < 1.0:
-                i = self.carry_i + self.carry_ki * (w_need - s.z_rate) * dt
+                i = self.carry_i + self.carry_ki * err * dt
                 self.carry_i = lim if i > lim else (-lim if i < -lim else i)
             # and the weight that would correct the vertical speed's error now (the heave model's
             # slope, x carry.kp): the model does not know the pitch the planes fly
-            err = w_need - s.z_rate
             target = ff + self.carry_i + 0.5 * self.carry_kp * au.heave_weight(err, u) / G
             hi, lo = off + lim, off - lim           # the cap counts from neutral (what goes back at the foot)
         else:
