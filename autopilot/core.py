@@ -400,6 +400,7 @@ class Autopilot:
                 tank.idle()
         else:
             v.force_scale = self.ctl.force_scale()
+            v.u_set = t.cruise if t.cruise > 0.0 else t.speed
             # coasting: the speed loop has nothing left to take away (thrust at or below zero) and
             # the vehicle is still over its set speed (vbs.speed_hold)
             coasting = self.act.thrust <= COAST_THRUST_N and s.u > t.speed and not t.thrust_off

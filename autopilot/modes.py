@@ -253,7 +253,8 @@ class DepthHoldMode(Mode):
         if self.speeding_up < 0:
             u = ap.ctl.speed_filt
             k = (u / self.speed) ** 2 if u > self.speed else 1.0
-            if err > -0.5 * self.assist_err and af * k <= self.release_planes * lim and self.holds_at(self.speed):
+            if err > -0.5 * self.assist_err and af * k <= self.release_planes * lim and self.holds_at(self.speed) \
+                    and ap.vbs.unloading <= 0:
                 self._stuck_s += dt
                 if self._stuck_s >= self.assist_after:
                     self.speeding_up = 0
@@ -271,13 +272,14 @@ class DepthHoldMode(Mode):
                 ap.note(f"cannot descend at {self.speed:.1f} m/s ({err:.1f} m too shallow, not closing):"
                         f" speeding up to {self.descend_speed:.1f} m/s")
         elif err < 0.0 and af >= self.climb_planes * lim and self.speed < self.climb_speed \
-                and closing <= self.gate_rate and not ap.vbs.can_lift(ap.sensors):
+                and closing <= self.gate_rate and (not ap.vbs.can_lift(ap.sensors) or ap.vbs.unloading > 0):
             self._stuck_s += dt
             if self._stuck_s >= self.climb_after:
                 self.speeding_up = -1
                 self._stuck_s = 0.0
+                why = "taking water off at its full rate" if ap.vbs.unloading > 0 else "cannot lift"
                 ap.note(f"the planes alone will not hold the vehicle at {self.speed:.1f} m/s (bow planes at"
-                        f" {af / lim * 100.0:.0f} %, too deep, the VBS cannot lift): speeding up to"
+                        f" {af / lim * 100.0:.0f} %, too deep, the VBS {why}): speeding up to"
                         f" {self.climb_speed:.1f} m/s")
         else:
             self._stuck_s = 0.0
@@ -343,6 +345,7 @@ class DepthHoldMode(Mode):
         t.brake = True
         t.thrust_off = False
         t.speed = self.speed_target()
+        t.cruise = self.speed
         t.use_heading = True
         t.heading = self.heading
         t.planes_enabled = self.use_planes

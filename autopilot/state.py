@@ -117,7 +117,7 @@ class Targets:
     __slots__ = ("speed", "depth", "depth_rate", "use_depth", "pitch", "heading", "use_heading", "fore_fixed",
                  "use_fore_fixed",
                  "thrust_off", "climb", "planes_enabled", "manoeuvre", "brake", "no_heavier", "lift",
-                 "pitch_manoeuvre", "carrot", "w_need", "carry_cap")
+                 "pitch_manoeuvre", "carrot", "w_need", "carry_cap", "cruise")
 
     def __init__(self) -> None:
         self.speed = 0.0
@@ -137,6 +137,7 @@ class Targets:
         self.no_heavier = False        # descending over terrain: the VBS may not make the vehicle heavier
         self.w_need = 0.0              # the vertical speed the path needs now (m/s, down +): the VBS's carry
         self.carry_cap = 1e9           # ... whose share (kg a tank) the tanks can take back within the preview
+        self.cruise = 0.0              # the mode's set speed before a speed assist (m/s): the VBS's unload reads it
         self.carrot = False            # the depth set point is a carrot short of the mode's: no integration
         self.lift = False              # too deep with the bow planes full up, not rising: the VBS lifts,
                                        #   whatever the gate
@@ -146,5 +147,5 @@ class Targets:
     def clear_hints(self) -> None:
         """No manoeuvre, VBS hint or carrot: what a mode that does not fly a depth says."""
         self.manoeuvre = self.no_heavier = self.lift = self.pitch_manoeuvre = self.carrot = False
-        self.w_need = 0.0
+        self.w_need = self.cruise = 0.0
         self.carry_cap = 1e9

@@ -33,6 +33,7 @@ from autopilot.control.pid import Pid
 from autopilot.state import Sensors
 
 DEG = math.pi / 180.0
+LOAD_TAU_S = 5.0                   # the load estimate's time constant (s): the DVL's heave speed is noisy
 NF, FF, PIN, POUT = 0, 1, 2, 3
 WATER_NAMES = ("NF", "FF", "P+", "P-")
 NA, VA, CA, RA = 0, 1, 2, 3
@@ -220,6 +221,12 @@ class VbsControl:
         self._lift_s = 0.0             # how long ``lift`` has held without a break (s)
         self._unlift_s = 0.0           # how long since ``lift`` last held (s)
         self._assist_from: float | None = None   # the depth share before a lift assist took water off
+        self.unloading = 0             # +1 the depth share takes the bow planes' lift off (heavy), -1 their push
+        self._unload_s = 0.0           # how long the bow planes have been beyond trim.unload_frac (s)
+        self.unload_total_s = 0.0      # time spent unloading (s), for the run's record
+        self._z_rate = 0.0             # the vertical speed this step (m/s, down +): the unload's test
+        self.load = 0.0                # the weight the vehicle's lift carries (kg a tank, heavy +): bow planes and hull
+        self.u_set = 0.0               # the set speed (m/s; core sets it): the unload is judged at it
         self.coast = 0                 # speed_hold: +1 the depth share may not go lighter, -1 not heavier
         self._coast_s = 0.0            # how long the present coasting has lasted (s)
         self.force_scale = 1.0         # (u/u_ref)^2: a degree of plane now is this much of one at u_ref
@@ -264,6 +271,10 @@ class VbsControl:
         self.lead = tr["lead_kg"]
         self.lift_assist = tr["lift_assist"]
         self.lift_after_s = tr["lift_after_s"]
+        self.unload_frac = tr["unload_frac"]
+        self.unload_release = tr["unload_release_frac"]
+        self.unload_after = tr["unload_after_s"]
+        self.unload_rate = tr["unload_rate_mps"]
         sh = v["speed_hold"]
         self.speed_hold = sh["enabled"]
         self.speed_hold_sin = math.sin(math.radians(sh["path_deg"]))
@@ -345,6 +356,16 @@ class VbsControl:
         planes cannot give of it at this speed the carry share gives (``_carry``)."""
         st = self.strategy
         self.alpha_f, self.alpha_psi = alpha_f, alpha_psi
+        au = self.auth
+        self._z_rate = s.z_rate
+        if au is not None:
+            # the weight (kg a tank) the vehicle's lift carries now: the bow planes' and the hull's
+            # and fins' at the angle of attack the body's heave speed says (the heave model); steady
+            # over load_tau_s. Where the bow planes' angle alone reads nothing (at 2 m/s a heavy
+            # vehicle flies nose up, its hull carrying the weight) this still sees it
+            u = s.u if s.u > 0.0 else 0.0
+            x = 0.5 * (au.bow_lift(alpha_f, u) + au.heave_weight(s.w, u)) / G
+            self.load += (x - self.load) * (dt / LOAD_TAU_S if dt < LOAD_TAU_S else 1.0)
         if self.blow:
             # emptying: the water side picks free flow where the tank's air is far enough above
             # the sea, else the pump (Table 5.1); the air side assists (charges) whatever the mode
@@ -386,6 +407,12 @@ class VbsControl:
         if gated:
             self.gated_s += dt
             self._held_y = self._held_psi = True
+            if self.unloading:
+                # an unload goes on through a manoeuvre (the speed-up it asked for is one): the
+                # tanks keep taking the weight off at their full rate until it is taken
+                mt = 0.5 * (self.tanks[0].mass_of(s.tank_water[0]) + self.tanks[1].mass_of(s.tank_water[1]))
+                pid = self.guard_fore if st == "guard" else self.fore_pi
+                self.m_y = self._unload(alpha_f, self.m_y, mt, no_heavier, pid, dt, steady=False)
             # the trim held where it was; the carry share moves on (it is for the manoeuvre)
             self.mass_set[0] = self._clamp(self.m_y + carry - self.m_psi)
             self.mass_set[1] = self._clamp(self.m_y + carry + self.m_psi)
@@ -401,7 +428,6 @@ class VbsControl:
         gf = self.g_fore.step(alpha_f)
         ga = self.g_aft.step(alpha_psi)
         self.alpha_f_filt, self.alpha_psi_filt = ff, fa
-        au = self.auth
         if au is not None and st in ("coupled", "guard") and not carrying and not lift \
                 and -0.05 < s.z_rate < 0.05 and -0.9 * self.fin_lim < alpha_f < 0.9 * self.fin_lim:
             # the neutral ballast (kg a tank): the tanks' mass now less what the bow planes' steady
@@ -494,6 +520,11 @@ class VbsControl:
                 elif (coast > 0 and m_y < self.m_y) or (coast < 0 and m_y > self.m_y):
                     m_y = self.m_y             # speed_hold: held, the PI not integrating meanwhile
                     fore.i = i0
+            if trim and self.unload_frac > 0.0 and not carried and self.auth is not None:
+                m_y = self._unload(alpha_f, m_y, m_tanks, no_heavier, fore, dt)
+            else:
+                self.unloading = 0
+                self._unload_s = 0.0
             if hold_psi:
                 m_psi = self.m_psi
             else:
@@ -527,6 +558,56 @@ class VbsControl:
             self.mass_set[0] = self._clamp(m_y + carry - m_psi)       # Eq. 5.32 (+ the carry share)
             self.mass_set[1] = self._clamp(m_y + carry + m_psi)       # Eq. 5.33
         self._drive(s, dt)
+
+    def _unload(self, alpha_f: float, m_y: float, m_tanks: float, no_heavier: bool, pid: Pid, dt: float,
+                steady: bool = True) -> float:
+        """The depth share while the bow planes hold a weight near their limit: beyond
+        trim.unload_frac of it (up: the vehicle heavy) for trim.unload_after_s, the share goes a
+        lead past the tanks (their full rate) the way that takes the load off (the vehicle not
+        moving the way they push faster than trim.unload_rate_mps), until the weight the
+        lift carries (``load``, bow planes and hull) is within trim.unload_release_frac of what the
+        bow planes lift at the set speed; then it stops at the tanks' mass and the PI resumes from
+        there on fresh filters. Through a manoeuvre (not ``steady``: the load read in a pitch
+        transient is not the weight) it goes on and is not released. The thesis' law reads a 100 s mean of the angle: a
+        payload taken on at 0.3 kg/s saturated the planes in 40 s while it moved 4 kg."""
+        lim = self.fin_lim
+        on = self.unload_frac * lim
+        # a weight the planes hold, not a transient they are winning: the vehicle does not move the
+        # way they push faster than unload_rate_mps (arriving at 120 m at 0.8 m/s the bow planes
+        # pushed -14 deg for 10 s while the vehicle came down toward its set point)
+        w = self._z_rate
+        d = 1 if alpha_f > on and w > -self.unload_rate else \
+            (-1 if alpha_f < -on and w < self.unload_rate and not no_heavier else 0)
+        if self.unloading and steady:
+            # done once the weight the lift carries (bow planes and hull: ``load``) is within
+            # unload_release_frac of what the bow planes lift at their limit at the set speed (a
+            # vehicle sped up flies nose up, its hull carrying the weight with the planes near 0),
+            # or the planes push the other way beyond that fraction (the tanks overshot)
+            au = self.auth
+            u = self.u_set if self.u_set > 0.1 else 0.1
+            room = self.unload_release * (0.5 * au.bow_lift(lim, u) / G if au is not None else 0.0)
+            off = self.unload_release * lim
+            if self.unloading * self.load <= room or self.unloading * alpha_f < -off \
+                    or (self.unloading < 0 and no_heavier):
+                self.unloading = 0
+                self._unload_s = 0.0
+                self._held_y = True            # the PI resumes on the angle now, from the tanks' mass
+                self._assist_from = None       # the weight was real: a lift assist's water does not go back
+                pid.i = -m_tanks - pid.p
+                return m_tanks
+        elif d and not self.unloading:
+            self._unload_s += dt
+            if self._unload_s >= self.unload_after:
+                self.unloading = d
+        else:
+            self._unload_s = 0.0
+        if not self.unloading:
+            return m_y
+        self.unload_total_s += dt
+        self._held_y = True
+        m = m_tanks - self.unloading * self.lead
+        pid.i = -m - pid.p
+        return m
 
     def _carry(self, s: Sensors, w_need: float, cap: float, dt: float) -> float:
         """The carry share (kg, heavy +): what the planes cannot give of the vertical speed the path

@@ -175,6 +175,10 @@ vbs:
     lift_error_m: 2.0             # ... too deep by more than this (at 0.8 m/s the bow planes reach their limit
                                   #   for a 1.5 m error: a lift on that set the depth hunting +-3 m with the tanks)
     lift_after_s: 10.0            # ... once that has lasted this long (a climb's transient saturation is not)
+    unload_frac: 0.5              # the bow planes beyond half their limit holding a weight (not a manoeuvre, not a carry)
+    unload_after_s: 5.0           #   this long: the depth share takes the load at the tanks' full rate (a payload taken
+    unload_release_frac: 0.1      #   on at 0.3 kg/s saturated them in 40 s while the 100 s filter moved 4 kg) until within this
+    unload_rate_mps: 0.02         # ... and only while the vehicle does not move the way the planes push faster than this
   speed_hold:
     # the VBS keeps the net buoyancy along the path within what speed control can hold
     # (docs/guidance.md "Speed held whatever the ballast"): the thruster brakes, but a light

@@ -129,6 +129,10 @@ parameters:
   VBS_TRIM_LIFT: vbs.trim.lift_assist
   VBS_TRIM_LIFT_S: vbs.trim.lift_after_s
   VBS_TRIM_LIFT_E: vbs.trim.lift_error_m
+  VBS_TRIM_ULD: vbs.trim.unload_frac
+  VBS_TRIM_ULD_R: vbs.trim.unload_release_frac
+  VBS_TRIM_ULD_S: vbs.trim.unload_after_s
+  VBS_TRIM_ULD_W: vbs.trim.unload_rate_mps
   VBS_TRIM_BAND: vbs.trim.band_deg
   VBS_TRIM_DBAND: vbs.trim.mass_deadband_kg
   VBS_SPD_HOLD: vbs.speed_hold.enabled

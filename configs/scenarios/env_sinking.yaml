@@ -34,7 +34,10 @@ checks:
   - {metric: overruns, kind: max, limit: 50}
   - {metric: task_mode_p99_us, kind: max, limit: 1000.0}
   - {metric: seabed_contact_s, kind: max, limit: 0.0}
-  - {metric: speed_rms_err_mps, kind: max, limit: 0.1}   # measured 0.016 m/s (to the first failsafe)
+  # measured 0.016 m/s before issue 36's unload; now the speed assist takes the vehicle to 2 m/s
+  # while the VBS empties at its full rate (0.176 m/s RMS to the first failsafe): the bound is that
+  # speed-up, not a loss of speed control
+  - {metric: speed_rms_err_mps, kind: max, limit: 0.25}
   - {metric: energy_total_kj, kind: max, limit: 115.9}   # measured 99.9 kJ, +15 % +1
   # the chain: depth loss 74 s after the gain began (12.5 m too deep by then), the VBS blows, the
   # ascent stalls for 60 s, the drop weight goes, the vehicle surfaces

@@ -22,6 +22,9 @@ plant:
       position: [0.0, 0.0, 0.1]
 autopilot:
   vbs: {strategy: coupled}
+  # the failsafe chain is what this tests: with the speed assist, the VBS emptying at its full rate
+  # (vbs.trim.unload_frac) and the planes at 2 m/s hold the 60 kg (issue 36), and nothing fails
+  speed_assist: {enabled: false}
   failsafe:
     max_depth_m: 45.0
     drop_weight: {enabled: true, no_ascent_s: 60.0, min_ascent_m: 2.0}

@@ -165,6 +165,10 @@ vbs:
     lift_assist: {type: bool, doc: "Too deep with the bow planes full up and not rising: the depth share empties the tanks at their full rate, whatever the gate"}
     lift_error_m: {type: float, unit: m, min: 0.0, max: 100.0, default: 2.0, doc: "A lift (too deep, bow planes full up, not rising) only beyond this depth error"}
     lift_after_s: {type: float, unit: s, min: 0.0, max: 600.0, doc: "... once that has lasted this long without a break (a climb's transient saturation is not a lack of authority)"}
+    unload_frac: {type: float, unit: "-", min: 0.0, max: 1.0, default: 0.5, doc: "coupled/guard with trim on: the bow planes beyond this fraction of their limit (a weight they hold, not a manoeuvre or a carry) for unload_after_s: the depth share takes their load at the tanks' full rate (0: never)"}
+    unload_release_frac: {type: float, unit: "-", min: 0.0, max: 1.0, default: 0.1, doc: "... until the weight the lift carries (bow planes and hull, the heave model) is within this fraction of what the bow planes lift at their limit at the set speed (0.25 released a vehicle sped up to 2 m/s while 2 kg a tank heavy: it sped up again); the trim PI resumes from there"}
+    unload_rate_mps: {type: float, unit: m/s, min: 0.0, max: 1.0, default: 0.02, doc: "... with the vehicle not moving the way the planes push faster than this (a weight they hold, not a transient they are winning)"}
+    unload_after_s: {type: float, unit: s, min: 0.0, max: 600.0, default: 5.0, doc: "... once beyond unload_frac this long without a break"}
   speed_hold:
     enabled: {type: bool, doc: "coupled/guard: while the thrust is at its floor and the vehicle over its set speed, the depth share may not add to the net buoyancy's push along the flight path (no lighter climbing, no heavier descending); a lift is never held. The thesis scenarios turn it off"}
     path_deg: {type: float, unit: deg, min: 0.0, max: 45.0, doc: "... on a flight path (from the depth rate and the speed) at least this far from level"}

@@ -4,6 +4,7 @@ import math
 
 import pytest
 
+from autopilot.authority import Authority
 from autopilot.core import load_config
 from autopilot.state import Sensors
 from autopilot.vbs import (
@@ -311,3 +312,70 @@ def test_speed_hold_keeps_the_ballast_from_pushing_a_coasting_vehicle_along_its_
     s.z_rate = -0.3
     v.step(s, 50.0, 0.0, True, math.radians(5.0), 0.0, 0.1, coasting=True)
     assert v.coast == 0 and v.m_y < 0.0
+
+
+def _unloader(strategy="coupled", trim=True):
+    """A coupled VBS with the authority model, at 0.8 m/s set and flown, the tanks at 2 kg."""
+    full = load_config(overrides={"vbs": {"strategy": strategy, "trim": {"enabled": trim}}})
+    v = VbsControl(full["vbs"], 0.1, (30.0, 30.0))
+    v.auth = Authority(full)
+    v.u_set = 0.8
+    s = _tank_mass(_sensors(), 2.0, 2.0)
+    s.u = 0.8
+    return v, s
+
+
+def test_unload_takes_a_weight_off_the_bow_planes_at_the_tanks_full_rate():
+    """A payload taken on at 0.3 kg/s saturated the bow planes in 40 s while the thesis' 100 s
+    filter moved 4 kg: beyond unload_frac (0.5) of their limit for unload_after_s (5 s), the
+    depth share goes a lead past the tanks (their full rate) until the weight the lift carries is
+    within unload_release_frac of the planes' lift at the set speed; then the PI resumes from the
+    tanks' mass, bumpless."""
+    v, s = _unloader()
+    for _ in range(45):                                # 4.5 s at 15 deg: not yet
+        v.step(s, 50.0, 0.0, True, math.radians(15.0), 0.0, 0.1)
+    assert v.unloading == 0 and v.m_y > -1.0
+    for _ in range(10):
+        v.step(s, 50.0, 0.0, True, math.radians(15.0), 0.0, 0.1)
+    assert v.unloading == 1 and v.m_y == pytest.approx(2.0 - 3.0)
+    assert v.mass_set[0] == pytest.approx(-1.0, abs=0.01) and v.tanks[0].pump_dir == -1
+    # the planes unload as the water comes off; the lift's weight (tau 5 s) falls below 10 % of
+    # the bow planes' 205 N at 0.8 m/s (1.0 kg a tank): released at the tanks' mass
+    _tank_mass(s, -1.0, -1.0)
+    n = 0
+    while v.unloading and n < 400:
+        v.step(s, 50.0, 0.0, True, math.radians(1.0), 0.0, 0.1)
+        n += 1
+    assert v.unloading == 0 and 50 < n < 400
+    assert v.load <= 0.1 * 0.5 * v.auth.bow_lift(math.radians(20.0), 0.8) / 9.81
+    assert v.m_y == pytest.approx(-1.0, abs=0.05)
+    m = v.m_y
+    v.step(s, 50.0, 0.0, True, math.radians(1.0), 0.0, 0.1)
+    assert abs(v.m_y - m) <= 0.2 * 0.1 + 1e-9         # bumpless: at most the set point's slew
+    assert v.unload_total_s > 5.0
+
+
+def test_unload_sees_the_hull_carry_the_weight_at_speed():
+    """Sped up to 2 m/s a heavy vehicle flies nose up, its hull carrying the weight with the bow
+    planes near 0: the unload goes on (the heave model's lift at the body's heave speed), where
+    the planes' angle alone would have released it."""
+    v, s = _unloader()
+    for _ in range(60):
+        v.step(s, 50.0, 0.0, True, math.radians(18.0), 0.0, 0.1)
+    assert v.unloading == 1
+    s.u, s.w = 2.0, 2.0 * math.sin(math.radians(5.0))   # 5 deg angle of attack
+    for _ in range(300):
+        v.step(s, 50.0, 0.0, True, math.radians(0.5), 0.0, 0.1)
+    assert v.unloading == 1 and v.load > 10.0
+
+
+def test_unload_is_not_the_thesis_law_nor_a_carry():
+    """The thesis' coupled law (trim off) has no unload; nor does a carry's deflection count."""
+    v, s = _unloader(trim=False)
+    for _ in range(100):
+        v.step(s, 50.0, 0.0, True, math.radians(18.0), 0.0, 0.1)
+    assert v.unloading == 0 and v.unload_total_s == 0.0
+    v, s = _unloader()
+    for _ in range(100):                               # the path needs 0.5 m/s down at 0.8 m/s: a carry
+        v.step(s, 50.0, 0.0, True, math.radians(-18.0), 0.0, 0.1, w_need=0.5)
+    assert v.carrying() and v.unloading == 0
