@@ -375,7 +375,8 @@ class AltitudeHoldMode(DepthHoldMode):
         self.carry_cap = 1e9           # the carry share the tanks can take back within the seabed seen ahead
         self._last_seabed = 0.0
         self.guide_pitch = 0.0         # the guidance's pitch set point (rad)
-        self.terrain_state = 0         # 0 follow, 1 slowed (terrain steeper than it can follow), 2 avoid
+        self.terrain_state = 0         # 0 follow, 1 slowed (terrain steeper than it can follow), 2 avoid,
+                                       #   3 sped up (a climb the planes hold only faster)
         self.slow_helps = False
         self.on_dvl = False            # the altitude comes from the DVL beams' fit (altimeter lost)
         self._dive_rate = 0.0
@@ -399,6 +400,7 @@ class AltitudeHoldMode(DepthHoldMode):
         self.descent_lead = g["descent_lead"]
         self.lookahead = g["depth_to_pitch_m"]
         self.slow_speed = g["slow_speed_mps"]
+        self.fast_speed = g["fast_speed_mps"]
         self.avoid_margin = g["avoid_clearance_m"]
         self.resume_us = int(g["resume_after_s"] * 1e6)
         self.ref_speed = cfg["gain_schedule"]["reference_speed_mps"]
@@ -441,6 +443,8 @@ class AltitudeHoldMode(DepthHoldMode):
     def speed_target(self) -> float:
         if self.guidance and self.terrain_state == 1 and self.speed > self.slow_speed:
             return self.slow_speed
+        if self.guidance and self.terrain_state == 3 and self.speed < self.fast_speed:
+            return self.fast_speed
         if self.terrain_state == 0:
             return super().speed_target()
         return self.speed
@@ -631,20 +635,41 @@ class AltitudeHoldMode(DepthHoldMode):
             if worst >= self.floor:
                 worst = self.floor - 1e-6
                 why = f"a wall {wall:.0f} m ahead, its top not seen"
-        if worst < self.avoid_margin:
-            if st < 2:
+        # would a faster speed clear what the set speed cannot? A climb needs vertical speed in
+        # proportion to u, the planes give it with u^2 (at 0.8 m/s they climb 0.16 m/s against a
+        # +20 deg slope's 0.29, at 1.5 m/s 1.0 against 0.55): speed up rather than stop and climb.
+        # Judged at the set speed (the one it goes back to), never toward a wall whose top is not
+        # seen (the stopping distance grows with u^2), and not where slowing down helps
+        trouble = self.floor + 0.5 * (self.altitude - self.floor if self.altitude > self.floor else 0.0)
+        fast = False
+        if self.fast_speed > self.speed and (worst < trouble or st == 3) and st != 1 and not self.slow_helps \
+                and wall >= self.stop_distance(self.fast_speed):
+            ws = self._envelope(want, depth, self.speed, self.max_climb(self.speed))[1] if st == 3 else worst
+            wf = self._envelope(want, depth, self.fast_speed, self.max_climb(self.fast_speed))[1]
+            fast = ws < trouble and wf > self.floor and wf > ws + 0.5
+        if worst < self.avoid_margin and not fast:
+            if st != 2:
                 self.terrain_state = 2
                 ap.note(f"terrain ahead cannot be cleared ({why}): stop and climb")
                 ap.surface_mode.stop_for_obstacle = True
                 ap.failsafes.emergency_surface("terrain ahead")
-        elif worst < self.floor + 0.5 * (self.altitude - self.floor if self.altitude > self.floor else 0.0) \
-                and (self.slow_helps or st == 1):
+        elif fast:
+            if st != 3:
+                self.terrain_state = 3
+                ap.note(f"terrain ahead steeper than the vehicle can follow at {self.speed:.1f} m/s ({why}):"
+                        f" speeding up to {self.fast_speed:.1f} m/s to climb it")
+            self._clear_since_us = now_us
+        elif worst < trouble and (self.slow_helps or st == 1):
             if st == 0:
                 self.terrain_state = 1
                 ap.note(f"terrain ahead steeper than the vehicle can follow ({why}):"
                         f" slowing to {self.slow_speed:.1f} m/s and climbing early")
             self._clear_since_us = now_us
-        elif st == 1 and now_us - self._clear_since_us >= self.resume_us:
+        elif st == 3 and (ap.vbs.unloading or ap.vbs.load > ap.vbs.holds_kg(self.speed)):
+            # not back to the set speed while heavier than its planes hold (a payload taken on
+            # through a sped-up climb: 11 kg a tank at the crest; slowed there, it sank onto it)
+            self._clear_since_us = now_us
+        elif st in (1, 3) and now_us - self._clear_since_us >= self.resume_us:
             self.terrain_state = 0
             ap.note("terrain ahead can be followed again: cruise speed")
         return best

@@ -33,6 +33,7 @@ from autopilot.control.pid import Pid
 from autopilot.state import Sensors
 
 DEG = math.pi / 180.0
+LEVEL_RAD = 5.0 * math.pi / 180.0  # level enough for the load estimate to judge a weight (a climb's reads high)
 LOAD_TAU_S = 5.0                   # the load estimate's time constant (s): the DVL's heave speed is noisy
 NF, FF, PIN, POUT = 0, 1, 2, 3
 WATER_NAMES = ("NF", "FF", "P+", "P-")
@@ -225,6 +226,9 @@ class VbsControl:
         self._unload_s = 0.0           # how long the bow planes have been beyond trim.unload_frac (s)
         self.unload_total_s = 0.0      # time spent unloading (s), for the run's record
         self._z_rate = 0.0             # the vertical speed this step (m/s, down +): the unload's test
+        self._faster = False           # over the set speed, level and holding depth: the load is judged
+        self._faster_s = 0.0           # ... how long so (s)
+        self._u = 0.0                  # the speed this step (m/s)
         self.load = 0.0                # the weight the vehicle's lift carries (kg a tank, heavy +): bow planes and hull
         self.u_set = 0.0               # the set speed (m/s; core sets it): the unload is judged at it
         self.coast = 0                 # speed_hold: +1 the depth share may not go lighter, -1 not heavier
@@ -322,6 +326,16 @@ class VbsControl:
             return any(t.mass_of(s.tank_water[i]) < lim for i, t in enumerate(self.tanks))
         return any(t.mass_of(s.tank_water[i]) > -lim for i, t in enumerate(self.tanks))
 
+    def holds_kg(self, u: float | None = None) -> float:
+        """The weight (kg a tank) the bow planes hold at unload_frac of their limit at speed ``u``
+        (the set speed if None): beyond it the unload takes it."""
+        au = self.auth
+        if au is None:
+            return 0.0
+        v = self.u_set if u is None else u
+        v = v if v > 0.1 else 0.1
+        return self.unload_frac * 0.5 * au.bow_lift(self.fin_lim, v) / G
+
     def carrying(self) -> bool:
         """Whether the carry share acts now (or is still going back to nothing)."""
         return self.m_carry > 0.2 or self.m_carry < -0.2 or self.w_short != 0.0
@@ -358,6 +372,14 @@ class VbsControl:
         self.alpha_f, self.alpha_psi = alpha_f, alpha_psi
         au = self.auth
         self._z_rate = s.z_rate
+        self._u = s.u
+        # level and holding depth for twice the load's time constant: its reading settled (a
+        # sped-up vehicle's pull-out read 3 kg light for an instant and released an unload 8 kg short)
+        if s.u > self.u_set + 0.2 and -0.05 < s.z_rate < 0.05 and -LEVEL_RAD < s.pitch < LEVEL_RAD:
+            self._faster_s += dt
+        else:
+            self._faster_s = 0.0
+        self._faster = self._faster_s >= 2.0 * LOAD_TAU_S
         if au is not None:
             # the weight (kg a tank) the vehicle's lift carries now: the bow planes' and the hull's
             # and fins' at the angle of attack the body's heave speed says (the heave model); steady
@@ -407,9 +429,12 @@ class VbsControl:
         if gated:
             self.gated_s += dt
             self._held_y = self._held_psi = True
-            if self.unloading:
-                # an unload goes on through a manoeuvre (the speed-up it asked for is one): the
-                # tanks keep taking the weight off at their full rate until it is taken
+            if self.trim_on and self.unload_frac > 0.0 and au is not None and not carrying:
+                # a weight is not a manoeuvre: the planes held beyond unload_frac while the vehicle
+                # moves against them (a manoeuvre's planes move it their way). It starts and goes on
+                # through one (the speed-up it asks for is one; a payload taken on during a climb
+                # sped up to 1.5 m/s came to 11 kg a tank, and sank the vehicle onto the crest once
+                # it slowed), released only once steady
                 mt = 0.5 * (self.tanks[0].mass_of(s.tank_water[0]) + self.tanks[1].mass_of(s.tank_water[1]))
                 pid = self.guard_fore if st == "guard" else self.fore_pi
                 self.m_y = self._unload(alpha_f, self.m_y, mt, no_heavier, pid, dt, steady=False)
@@ -578,7 +603,19 @@ class VbsControl:
         w = self._z_rate
         d = 1 if alpha_f > on and w > -self.unload_rate else \
             (-1 if alpha_f < -on and w < self.unload_rate and not no_heavier else 0)
-        if self.unloading and steady:
+        if d == 0 and self._faster:
+            # sped up beyond the set speed (the speed assist, the terrain's climb), level and holding
+            # depth, the planes' angle understates the weight (their force goes with u^2): the lift's
+            # weight beyond what they hold at unload_frac at the set speed is one too
+            hold = self.holds_kg()
+            d = 1 if self.load > hold else (-1 if self.load < -hold and not no_heavier else 0)
+        if self.unloading and not steady and not self._faster:
+            # through a manoeuvre nothing ends it: its load and the planes' angle are the
+            # manoeuvre's (sped up to 2 m/s the pull-out pushed the planes to -8 deg and released
+            # an unload 8 kg short: 72 s on the seabed once slowed). Level and holding depth (a
+            # sped-up vehicle's gate) the weight is read again
+            pass
+        elif self.unloading:
             # done once the weight the lift carries (bow planes and hull: ``load``) is within
             # unload_release_frac of what the bow planes lift at their limit at the set speed (a
             # vehicle sped up flies nose up, its hull carrying the weight with the planes near 0),
@@ -587,7 +624,8 @@ class VbsControl:
             u = self.u_set if self.u_set > 0.1 else 0.1
             room = self.unload_release * (0.5 * au.bow_lift(lim, u) / G if au is not None else 0.0)
             off = self.unload_release * lim
-            if self.unloading * self.load <= room or self.unloading * alpha_f < -off \
+            k = self._u / u if self._u > u else 1.0     # the planes' angle as force at the set speed
+            if self.unloading * self.load <= room or self.unloading * alpha_f * k * k < -off \
                     or (self.unloading < 0 and no_heavier):
                 self.unloading = 0
                 self._unload_s = 0.0

@@ -114,6 +114,7 @@ terrain:
                                 #   full plane from its P term (2.5 m at 1.5 m/s, 0.7 m at 0.8); climbs are not limited
   depth_to_pitch_m: 40.0        # a depth error adds atan(error / this) of pitch
   slow_speed_mps: 0.8           # speed while the terrain ahead is steeper than the vehicle can follow
+  fast_speed_mps: 1.5           # below it, a climb the planes hold only faster: up to this, not stop and climb (0: never)
   avoid_clearance_m: 1.5        # predicted clearance below this at the steepest climb: stop and climb ...
   stop_range_m: 15.0            # ... stopped (braking) while the forward sonar sees terrain this close;
                                 #   a wall whose top is not seen: slow down within the stopping distance

@@ -71,6 +71,7 @@ parameters:
   TERR_DESC_LEAD: terrain.descent_lead
   TERR_D2P_M: terrain.depth_to_pitch_m
   TERR_SLOW_SPD: terrain.slow_speed_mps
+  TERR_FAST_SPD: terrain.fast_speed_mps
   TERR_AVOID_M: terrain.avoid_clearance_m
   TERR_STOP_M: terrain.stop_range_m
   TERR_BRAKE_DEC: terrain.brake_decel_mps2

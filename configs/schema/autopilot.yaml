@@ -104,6 +104,7 @@ terrain:
   descent_lead: {type: float, min: 0.1, max: 10.0, doc: "Under guidance the depth loop sees a set point at most as far below the vehicle as makes its P term this fraction of the plane limit (a carrot; the loop then does not integrate): a vehicle far above its set point descends at the guidance's dive, not with its bow planes pinned down and its integrator winding"}
   depth_to_pitch_m: {type: float, unit: m, min: 1.0, max: 1000.0, doc: "A depth error e adds atan(e / this) to the pitch set point"}
   slow_speed_mps: {type: float, unit: m/s, min: 0.1, max: 5.0, doc: "Speed while the terrain ahead is steeper than the vehicle can follow"}
+  fast_speed_mps: {type: float, unit: m/s, min: 0.0, max: 5.0, default: 1.5, doc: "Below this set speed, terrain ahead the vehicle cannot climb at its set speed but can at this one: it speeds up to climb it instead of stopping to climb, back after resume_after_s clear at the set speed (the planes' climb goes with u^2, a slope's need with u); 0: never"}
   avoid_clearance_m: {type: float, unit: m, min: 0.0, max: 100.0, doc: "Predicted clearance below this even at the steepest climb: stop and climb (emergency surface)"}
   stop_range_m: {type: float, unit: m, min: 0.0, max: 600.0, doc: "Avoiding terrain: stopped (braking, climbing on the VBS) while the forward sonar sees it this close"}
   brake_decel_mps2: {type: float, unit: m/s^2, min: 0.001, max: 5.0, doc: "Deceleration the vehicle can brake at: stopping distances before a wall"}

@@ -379,3 +379,23 @@ def test_unload_is_not_the_thesis_law_nor_a_carry():
     for _ in range(100):                               # the path needs 0.5 m/s down at 0.8 m/s: a carry
         v.step(s, 50.0, 0.0, True, math.radians(-18.0), 0.0, 0.1, w_need=0.5)
     assert v.carrying() and v.unloading == 0
+
+
+def test_unload_reads_the_weight_from_the_lift_when_sped_up():
+    """Sped up (1.5 m/s against 0.8 set), level and holding depth, a heavy vehicle's bow planes sit
+    near 0: after 10 s so (the load's reading settled) the weight beyond what the planes hold at
+    unload_frac at the set speed starts an unload, through the gate of the speed-up too."""
+    v, s = _unloader()
+    s.u, s.w = 1.5, 1.5 * math.sin(math.radians(4.0))  # 4 deg angle of attack: ~7 kg a tank
+    for _ in range(140):                               # 14 s: settled at 10 s, not yet 5 s beyond
+        v.step(s, 50.0, 0.0, True, math.radians(1.0), 0.0, 0.1, manoeuvre=True)
+    assert v.unloading == 0 and v.load > v.holds_kg()
+    for _ in range(20):
+        v.step(s, 50.0, 0.0, True, math.radians(1.0), 0.0, 0.1, manoeuvre=True)
+    assert v.unloading == 1 and v.m_y == pytest.approx(2.0 - 3.0)
+    # climbing at 20 deg the load reads high: not level, no unload from it
+    v, s = _unloader()
+    s.u, s.w, s.pitch = 1.5, 1.5 * math.sin(math.radians(4.0)), math.radians(20.0)
+    for _ in range(300):
+        v.step(s, 50.0, 0.0, True, math.radians(1.0), 0.0, 0.1, manoeuvre=True)
+    assert v.unloading == 0
