@@ -329,12 +329,17 @@ class VbsControl:
     def holds_kg(self, u: float | None = None) -> float:
         """The weight (kg a tank) the bow planes hold at unload_frac of their limit at speed ``u``
         (the set speed if None): beyond it the unload takes it."""
+        return self.unload_frac * self._planes_kg(u)
+
+    def _planes_kg(self, u: float | None = None) -> float:
+        """The weight (kg a tank) the bow planes lift at their limit at speed ``u`` (the set speed
+        if None); 0 without the authority model."""
         au = self.auth
         if au is None:
             return 0.0
         v = self.u_set if u is None else u
         v = v if v > 0.1 else 0.1
-        return self.unload_frac * 0.5 * au.bow_lift(self.fin_lim, v) / G
+        return 0.5 * au.bow_lift(self.fin_lim, v) / G
 
     def carrying(self) -> bool:
         """Whether the carry share acts now (or is still going back to nothing)."""
@@ -593,7 +598,8 @@ class VbsControl:
         lift carries (``load``, bow planes and hull) is within trim.unload_release_frac of what the
         bow planes lift at the set speed; then it stops at the tanks' mass and the PI resumes from
         there on fresh filters. Through a manoeuvre (not ``steady``: the load read in a pitch
-        transient is not the weight) it goes on and is not released. The thesis' law reads a 100 s mean of the angle: a
+        transient is not the weight) it goes on, released only where a sped-up vehicle flies level
+        and holds its depth (``_faster``). The thesis' law reads a 100 s mean of the angle: a
         payload taken on at 0.3 kg/s saturated the planes in 40 s while it moved 4 kg."""
         lim = self.fin_lim
         on = self.unload_frac * lim
@@ -609,31 +615,28 @@ class VbsControl:
             # weight beyond what they hold at unload_frac at the set speed is one too
             hold = self.holds_kg()
             d = 1 if self.load > hold else (-1 if self.load < -hold and not no_heavier else 0)
-        if self.unloading and not steady and not self._faster:
-            # through a manoeuvre nothing ends it: its load and the planes' angle are the
-            # manoeuvre's (sped up to 2 m/s the pull-out pushed the planes to -8 deg and released
-            # an unload 8 kg short: 72 s on the seabed once slowed). Level and holding depth (a
-            # sped-up vehicle's gate) the weight is read again
-            pass
-        elif self.unloading:
+        if self.unloading:
             # done once the weight the lift carries (bow planes and hull: ``load``) is within
             # unload_release_frac of what the bow planes lift at their limit at the set speed (a
             # vehicle sped up flies nose up, its hull carrying the weight with the planes near 0),
-            # or the planes push the other way beyond that fraction (the tanks overshot)
-            au = self.auth
-            u = self.u_set if self.u_set > 0.1 else 0.1
-            room = self.unload_release * (0.5 * au.bow_lift(lim, u) / G if au is not None else 0.0)
-            off = self.unload_release * lim
-            k = self._u / u if self._u > u else 1.0     # the planes' angle as force at the set speed
-            if self.unloading * self.load <= room or self.unloading * alpha_f * k * k < -off \
-                    or (self.unloading < 0 and no_heavier):
-                self.unloading = 0
-                self._unload_s = 0.0
-                self._held_y = True            # the PI resumes on the angle now, from the tanks' mass
-                self._assist_from = None       # the weight was real: a lift assist's water does not go back
-                pid.i = -m_tanks - pid.p
-                return m_tanks
-        elif d and not self.unloading:
+            # or the planes push the other way beyond that fraction (the tanks overshot). Through a
+            # manoeuvre nothing ends it: its load and the planes' angle are the manoeuvre's (sped up
+            # to 2 m/s the pull-out pushed the planes to -8 deg and released an unload 8 kg short:
+            # 72 s on the seabed once slowed); level and holding depth sped up, the weight is read
+            if steady or self._faster:
+                u = self.u_set if self.u_set > 0.1 else 0.1
+                room = self.unload_release * self._planes_kg()
+                off = self.unload_release * lim
+                k = self._u / u if self._u > u else 1.0     # the planes' angle as force at the set speed
+                if self.unloading * self.load <= room or self.unloading * alpha_f * k * k < -off \
+                        or (self.unloading < 0 and no_heavier):
+                    self.unloading = 0
+                    self._unload_s = 0.0
+                    self._held_y = True            # the PI resumes on the angle now, from the tanks' mass
+                    self._assist_from = None       # the weight was real: a lift assist's water does not go back
+                    pid.i = -m_tanks - pid.p
+                    return m_tanks
+        elif d:
             self._unload_s += dt
             if self._unload_s >= self.unload_after:
                 self.unloading = d
