@@ -410,6 +410,9 @@ class VbsControl:
             for t in self.tanks:
                 t.idle()
             return
+        mf = self.tanks[0].mass_of(s.tank_water[0])          # the tanks' mass now (kg)
+        ma = self.tanks[1].mass_of(s.tank_water[1])
+        m_tanks = 0.5 * (mf + ma)                            # ... as a depth share
         gated = False
         if lift:
             self._settle_left = 0.0        # a lift is never held by the settling of a manoeuvre
@@ -440,9 +443,8 @@ class VbsControl:
                 # through one (the speed-up it asks for is one; a payload taken on during a climb
                 # sped up to 1.5 m/s came to 11 kg a tank, and sank the vehicle onto the crest once
                 # it slowed), released only once steady
-                mt = 0.5 * (self.tanks[0].mass_of(s.tank_water[0]) + self.tanks[1].mass_of(s.tank_water[1]))
                 pid = self.guard_fore if st == "guard" else self.fore_pi
-                self.m_y = self._unload(alpha_f, self.m_y, mt, no_heavier, pid, dt, steady=False)
+                self.m_y = self._unload(alpha_f, self.m_y, m_tanks, no_heavier, pid, dt, steady=False)
             # the trim held where it was; the carry share moves on (it is for the manoeuvre)
             self.mass_set[0] = self._clamp(self.m_y + carry - self.m_psi)
             self.mass_set[1] = self._clamp(self.m_y + carry + self.m_psi)
@@ -462,8 +464,7 @@ class VbsControl:
                 and -0.05 < s.z_rate < 0.05 and -0.9 * self.fin_lim < alpha_f < 0.9 * self.fin_lim:
             # the neutral ballast (kg a tank): the tanks' mass now less what the bow planes' steady
             # lift (the guard's filter) carries, level and unsaturated
-            mt = 0.5 * (self.tanks[0].mass_of(s.tank_water[0]) + self.tanks[1].mass_of(s.tank_water[1]))
-            self.trim_est = mt - 0.5 * au.bow_lift(gf, s.u) / G
+            self.trim_est = m_tanks - 0.5 * au.bow_lift(gf, s.u) / G
         m_y = m_psi = 0.0
         if st in ("depth", "depth_pitch", "naive"):
             if use_depth:
@@ -493,9 +494,6 @@ class VbsControl:
             # planes lifting (alpha_f > 0) mean the vehicle is heavy: take mass off (m_y < 0);
             # stern planes pushing the nose down (alpha_psi > 0) mean it is tail heavy: m_psi < 0
             trim = self.trim_on
-            mf = self.tanks[0].mass_of(s.tank_water[0])      # the tanks' mass now (kg)
-            ma = self.tanks[1].mass_of(s.tank_water[1])
-            m_tanks = 0.5 * (mf + ma)                        # ... as a depth share
             hold_y = no_heavier and af < 0.0       # it would add mass (docs/guidance.md)
             # the planes' deflection while the VBS carries the vehicle is the carry's manoeuvre, not a
             # trim error: the trim share holds, and resumes on the angle after (without this, the
