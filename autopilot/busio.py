@@ -288,7 +288,7 @@ class BusIO:
 
     def send_emergency(self, drop_weight: int, failsafe: int) -> None:
         v = self._tx["AP_EMERGENCY"][2]
-        v[0], v[1] = drop_weight, failsafe & 0xFFFF
+        v[0], v[1] = drop_weight, failsafe & 0xFFFFFFFF
         self._put("AP_EMERGENCY")
 
     def send_sync(self, step: int, mode: int, flags: int, load_pct: float) -> None:

@@ -20,7 +20,7 @@ from autopilot.authority import Authority
 from autopilot.busio import BusIO
 from autopilot.clock import LockstepClock, MonotonicClock
 from autopilot.controllers import HydroplaneControl
-from autopilot.failsafe import PLANT, Failsafes
+from autopilot.failsafe import PLANT, Failsafes, first_failsafe
 from autopilot.guidance import MissionItem, WaypointFollower
 from autopilot.navigation import Navigator
 from autopilot.scheduler import Scheduler, Task
@@ -447,8 +447,8 @@ class Autopilot:
         self._send_heartbeat(self.faults, 100.0 * self.scheduler.load)
 
     def _send_heartbeat(self, faults: int, load_pct: float) -> None:
-        self.io.send_heartbeat(self.mode.number, 1 if self.armed else 0, self.failsafe, faults, load_pct,
-                               self.hb_counter)
+        self.io.send_heartbeat(self.mode.number, 1 if self.armed else 0, first_failsafe(self.failsafe), faults,
+                               load_pct, self.hb_counter)
 
     # ------------------------------------------------------------------ loops
     def attach_log(self, log: FlightLog) -> None:

@@ -14,6 +14,10 @@ MAV_STATE_CRITICAL and a STATUSTEXT), the event is recorded with its reason, and
 * ``planes_only`` (VBS faults): the VBS holds the water it has (valves shut, pumps off) and the
   planes fly on; the fault is reported. A vehicle holding its depth on the planes is not surfaced
   for a VBS it does not need; the depth-loss failsafe surfaces it if the planes cannot hold;
+* ``vbs_neutral`` (the VBS runaway): the VBS's law stops and both tanks go to the neutral ballast
+  (the last estimate from level, unsaturated flight; the reference if there was none), then hold
+  there; the planes fly on. Holding the water a runaway left (planes_only) keeps the vehicle going
+  the way the runaway drove it;
 * ``surface_fix`` (the navigation's uncertainty): surface (not an emergency: the VBS keeps its
   water), wait at the surface for fixes (GPS) to bring the uncertainty below ``fix_sigma_m``,
   then resume the mission at the item it left (``resume``) or end it there; no good fix within
@@ -38,13 +42,19 @@ from configs.wire import FAULT_BUS, e2e_errors
 if TYPE_CHECKING:
     from autopilot.interfaces import FailsafeHost
 
+# bit numbers: AP_EMERGENCY.failsafe carries the latched set (32 bits), AP_HEARTBEAT.failsafe the first
 PLANT, SENSOR, ALTIMETER, GCS, MAX_DEPTH, MIN_ALTITUDE, LEAK, LOW_ENERGY, VBS_NO_FLOW, VBS_PRESSURE, \
-    VBS_CHARGE, OVERRUN, DEPTH_LOSS, VBS_PUMP, BUS, NAV = (1 << i for i in range(16))
+    VBS_CHARGE, OVERRUN, DEPTH_LOSS, VBS_PUMP, BUS, NAV, VBS_RUNAWAY = (1 << i for i in range(17))
 NAMES = {PLANT: "plant", SENSOR: "sensor", ALTIMETER: "altimeter", GCS: "gcs", MAX_DEPTH: "max_depth",
          MIN_ALTITUDE: "min_altitude", LEAK: "leak", LOW_ENERGY: "low_energy", VBS_NO_FLOW: "vbs_no_flow",
          VBS_PRESSURE: "vbs_pressure", VBS_CHARGE: "vbs_charge", OVERRUN: "overrun", DEPTH_LOSS: "depth_loss",
-         VBS_PUMP: "vbs_pump", BUS: "bus", NAV: "nav"}
-ACTIONS = ("warn", "hold_depth", "surface", "planes_only", "surface_fix")
+         VBS_PUMP: "vbs_pump", BUS: "bus", NAV: "nav", VBS_RUNAWAY: "vbs_runaway"}
+ACTIONS = ("warn", "hold_depth", "surface", "planes_only", "surface_fix", "vbs_neutral")
+
+
+def first_failsafe(latched: int) -> int:
+    """AP_HEARTBEAT's failsafe field: the lowest latched bit's number + 1 (0 none)."""
+    return (latched & -latched).bit_length()
 # the tasks that fly the vehicle: their overruns count towards the overrun failsafe (the failsafe
 # task itself is not among them: it is what would act on them)
 CONTROL_TASKS = ("nav", "mode", "attitude", "thrust", "vbs", "output")
@@ -99,6 +109,10 @@ class Failsafes:
         self.loss_err = dl["error_m"]
         self.loss_us = int(dl["time_s"] * us)
         self.loss_rising = dl["rising"]
+        ru = f["vbs_runaway"]
+        self.run_kg = ru["kg"]
+        self.run_err = ru["error_m"]
+        self.run_us = int(ru["time_s"] * us)
         self.fin_limit = cfg["fins"]["limit_deg"] * 3.141592653589793 / 180.0
         self.overrun_n = f["overruns"]
         self.overrun_window_us = int(f["overrun_window_s"] * us)
@@ -108,7 +122,7 @@ class Failsafes:
                         LEAK: f["leak_action"], LOW_ENERGY: f["low_energy_action"], VBS_NO_FLOW: f["vbs_action"],
                         VBS_PRESSURE: f["vbs_action"], VBS_CHARGE: f["vbs_action"], OVERRUN: f["overrun_action"],
                         DEPTH_LOSS: dl["action"], VBS_PUMP: f["vbs_action"], BUS: f["bus_action"],
-                        NAV: f["nav"]["action"]}
+                        NAV: f["nav"]["action"], VBS_RUNAWAY: ru["action"]}
         nv = f["nav"]
         self.nav_sigma = nv["sigma_max_m"]
         self.nav_resume = nv["resume"]
@@ -177,6 +191,11 @@ class Failsafes:
             self._fix_t0 = -1
             if ap.mode is not ap.surface_mode:
                 ap.set_mode(M.SURFACE, f"failsafe {NAMES[bit]}: surfacing for a fix")
+        elif action == "vbs_neutral":
+            if not ap.vbs.neutral:
+                ap.vbs.neutral = True
+                ap.note(f"VBS to its neutral ballast, {ap.vbs.trim_est:+.1f} kg a tank (failsafe {NAMES[bit]}):"
+                        " the planes fly on")
         elif action == "planes_only":
             if not ap.vbs.hold:
                 ap.vbs.hold = True
@@ -209,6 +228,7 @@ class Failsafes:
         self._since.clear()
         self.ap.vbs.blow = False
         self.ap.vbs.hold = False
+        self.ap.vbs.neutral = False
         self.ap.surface_mode.emergency = False
         self.pump_bad_us[0] = self.pump_bad_us[1] = 0
         self.fixing = False
@@ -266,6 +286,7 @@ class Failsafes:
             if self._held(LOW_ENERGY, 0.0 <= s.battery < self.low_energy, now, self.debounce_us):
                 self.trigger(LOW_ENERGY, f"battery {s.battery:.1f} % below {self.low_energy:g} %", now)
             self._vbs(now)
+            self._runaway(now)
             self._depth_loss(now)
         self._nav(now)
         link = ap.link
@@ -336,6 +357,32 @@ class Failsafes:
                                        f"{self.p_max / 1e3:g}] kPa", now)
         if self._held(VBS_CHARGE, charge_out, now, self.charge_us):
             self.trigger(VBS_CHARGE, f"charge air exhausted: below {self.charge_min / 1e3:g} kPa", now)
+
+    def _runaway(self, now: int) -> None:
+        """The VBS runaway (issue 36): the tanks beyond ``vbs_runaway.kg`` a tank from the neutral
+        ballast (``vbs.trim_est``, 0 where none was estimated), the way that drives the vehicle from
+        its depth set point, with the vehicle beyond ``vbs_runaway.error_m`` from it and moving
+        away, for ``vbs_runaway.time_s``: light and rising too shallow (at 0.4 m/s the thesis'
+        coupled law emptied both tanks and took the vehicle to the surface), heavy and sinking too
+        deep (a free-flow valve stuck open floods its tank). Whatever the cause, the law's or the
+        hardware's: the tanks are where no command should have left them."""
+        ap = self.ap
+        v = ap.vbs
+        t = ap.targets
+        if v.strategy == "off" or v.blow or v.neutral or not ap.armed \
+                or ap.mode.number not in (M.DEPTH_HOLD, M.ALTITUDE_HOLD, M.MISSION) or ap.sensors.t_tanks < 0:
+            self._held(VBS_RUNAWAY, False, now, 0)
+            return
+        s = ap.sensors
+        m = 0.5 * (v.tanks[0].mass_of(s.tank_water[0]) + v.tanks[1].mass_of(s.tank_water[1])) - v.trim_est
+        err = t.depth - s.depth                     # > 0: too shallow
+        why = ""
+        if m < -self.run_kg and err > self.run_err and s.z_rate < -0.02:
+            why = f"{-m:.1f} kg a tank light and the vehicle {err:.1f} m too shallow, rising"
+        elif m > self.run_kg and err < -self.run_err and s.z_rate > 0.02:
+            why = f"{m:.1f} kg a tank heavy and the vehicle {-err:.1f} m too deep, sinking"
+        if self._held(VBS_RUNAWAY, bool(why), now, self.run_us):
+            self.trigger(VBS_RUNAWAY, f"{why} ({s.z_rate:+.2f} m/s down) for {self.run_us / 1e6:g} s", now)
 
     def _depth_loss(self, now: int) -> None:
         """Depth lost (issue 36): beyond ``depth_loss.error_m`` from the mode's depth set point with

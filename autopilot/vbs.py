@@ -215,6 +215,7 @@ class VbsControl:
         self._primed = False
         self.blow = False              # emergency: both tanks to their lightest, by the best path
         self.hold = False              # planes_only (a VBS fault): the tanks hold what they have
+        self.neutral = False           # vbs_neutral (the runaway): the tanks go to trim_est and hold there
         self.gated = False             # coupled/guard: a manoeuvre (or its settling) holds the ballast
         self.gated_s = 0.0             # time spent gated (s), for the run's record
         self._settle_left = 0.0
@@ -306,7 +307,7 @@ class VbsControl:
     def can_lift(self, s: Sensors) -> bool:
         """Whether the VBS can make the vehicle lighter now: a strategy that moves ballast, not
         held by a fault (planes_only), and a tank not yet at its lightest."""
-        if self.strategy in ("off", "mass") or self.hold:
+        if self.strategy in ("off", "mass") or self.hold or self.neutral:
             return False
         return self._room(s, -1)
 
@@ -314,7 +315,7 @@ class VbsControl:
         """Whether the carry share can move the vehicle ``direction`` (+1 down: heavier, -1 up:
         lighter) now: coupled or guard with the carry on, not held by a fault, and room that way
         in a tank."""
-        if self.strategy not in ("coupled", "guard") or self.hold or not self.carry_on or not self.trim_on \
+        if self.strategy not in ("coupled", "guard") or self.hold or self.neutral or not self.carry_on or not self.trim_on \
                 or self.auth is None:
             return False
         return self._room(s, direction)
@@ -409,6 +410,15 @@ class VbsControl:
             self.m_carry = self.carry_i = self.w_short = 0.0
             for t in self.tanks:
                 t.idle()
+            return
+        if self.neutral:                    # vbs_neutral (the runaway failsafe): no law, the neutral ballast
+            self.m_carry = self.carry_i = self.w_short = 0.0
+            self.unloading = 0
+            self.mass_set[0] = self.mass_set[1] = self._clamp(self.trim_est)
+            for i, t in enumerate(self.tanks):
+                t.deadband = 0.0
+                t.step(self.mass_set[i], s.tank_water[i], s.tank_flow[i], s.tank_p_air[i], s.tank_p_charge[i],
+                       s.pressure, dt)
             return
         mf = self.tanks[0].mass_of(s.tank_water[0])          # the tanks' mass now (kg)
         ma = self.tanks[1].mass_of(s.tank_water[1])

@@ -250,6 +250,11 @@ failsafe:
     time_s: 15.0
     rising: false               # also too shallow and rising with the planes or pitch at their limit nose down
     action: surface
+  vbs_runaway:                  # the tanks beyond kg a tank from the neutral ballast the way that drives the vehicle
+    kg: 10.0                    #   off its depth set point, beyond error_m from it and moving away, for time_s
+    error_m: 10.0               #   (light and rising too shallow, heavy and sinking too deep): the law's or the
+    time_s: 30.0                #   hardware's runaway (autopilot/failsafe.py); vbs_neutral: the law stops, the
+    action: vbs_neutral         #   tanks go to the neutral ballast and hold, the planes fly on
   overruns: 25                  # this many control-task overruns ...
   overrun_window_s: 5.0         # ... within this window
   overrun_action: surface

@@ -186,6 +186,10 @@ parameters:
   FS_DLOSS_S: failsafe.depth_loss.time_s
   FS_DLOSS_RISE: failsafe.depth_loss.rising
   FS_DLOSS_ACT: failsafe.depth_loss.action
+  FS_VBS_RUN_KG: failsafe.vbs_runaway.kg
+  FS_VBS_RUN_ERR: failsafe.vbs_runaway.error_m
+  FS_VBS_RUN_S: failsafe.vbs_runaway.time_s
+  FS_VBS_RUN_ACT: failsafe.vbs_runaway.action
   FS_NAV_SIGMA: failsafe.nav.sigma_max_m
   FS_NAV_ACT: failsafe.nav.action
   FS_NAV_RESUME: failsafe.nav.resume

@@ -225,6 +225,11 @@ failsafe:
     time_s: {type: float, unit: s, min: 1.0, max: 600.0, doc: "How long that must hold"}
     rising: {type: bool, default: false, doc: "Also a vehicle too shallow by error_m and rising with the bow planes, stern planes or pitch at their limit nose down (off: the thesis' coupled 15 deg incline rises 7-12 m over its crests with the planes full down)"}
     action: {type: str, choices: [warn, hold_depth, surface], doc: "What depth loss does"}
+  vbs_runaway:
+    kg: {type: float, unit: kg, min: 0.5, max: 100.0, default: 10.0, doc: "The tanks beyond this (kg a tank) from the neutral ballast the way that drives the vehicle off its depth set point"}
+    error_m: {type: float, unit: m, min: 0.5, max: 1000.0, default: 10.0, doc: "... with the vehicle beyond this from the set point and moving away"}
+    time_s: {type: float, unit: s, min: 1.0, max: 3600.0, default: 30.0, doc: "How long that must hold before the VBS runaway failsafe latches"}
+    action: {type: str, choices: [warn, hold_depth, surface, planes_only, vbs_neutral], default: vbs_neutral, doc: "What a VBS runaway does; vbs_neutral: the VBS law stops, both tanks go to the neutral ballast and hold there, the planes fly on"}
   overruns: {type: int, min: 1, max: 100000, doc: "Control-task overruns within the window that count as sustained"}
   overrun_window_s: {type: float, unit: s, min: 0.1, max: 3600.0, doc: "The window for sustained overruns"}
   overrun_action: {type: str, choices: [warn, hold_depth, surface], doc: "What sustained overruns do"}

@@ -23,7 +23,12 @@ def _steady(link: bool, log: bool = False) -> None:
     (first, where1), (second, where2) = alloc_windows(10 * 1024, link=link, log=log)
     if first:
         print(f"one-off blocks in the first window: {first} at {where1}")
-    assert second == 0, f"blocks left per 10 000 ticks: {second} at {where2} (first window {first} at {where1})"
+    # +-1 block at one line is not an allocation: a float kept between ticks (a fin angle in the
+    # actuator list) is the object of whichever line made it last, so a window that ends with it made
+    # on another line than where it began counts -1 there and +1 here (`tests/wire` run first:
+    # controllers.py:184 +1, on main before issue 36's runaway too). A per-tick allocation leaves
+    # >= 10 000 blocks, a per-second one >= 200
+    assert -1 <= second <= 1, f"blocks left per 10 000 ticks: {second} at {where2} (first window {first} at {where1})"
     assert first <= 1 or first == second, (first, where1)   # a per-tick allocation is in both windows
 
 

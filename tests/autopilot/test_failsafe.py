@@ -242,3 +242,68 @@ def test_the_navigation_failsafe_only_watches_missions():
     for k in range(50):
         _check(ap, k * 100_000)
     assert not ap.failsafes.latched & NAV     # depth hold does not steer by the position
+
+
+def _runaway_run(water_m3: float, depth0: float, rate: float, seconds: float, trim_est: float = 0.0, **over):
+    """Hold 150 m with both tanks at ``water_m3`` and the vehicle moving ``rate`` (m/s down) from
+    ``depth0``; the failsafe task every 0.1 s for ``seconds``."""
+    ap = _ap(vbs={"strategy": "coupled"}, **over)
+    fs, s, t = ap.failsafes, ap.sensors, ap.targets
+    ap.hold_depth(150.0)
+    t.use_depth, t.planes_enabled, t.depth = True, True, 150.0
+    ap.vbs.trim_est = trim_est
+    s.u = 0.4
+    depth, now = depth0, 0
+    for i in range(2):
+        s.tank_water[i] = water_m3
+    while now < int(seconds * 1e6):
+        s.depth, s.z_rate = depth, rate
+        s.t_rx = s.t_depth = s.t_attitude = s.t_altitude = s.t_tanks = now
+        ap.now_us = now
+        fs.check(now)
+        depth += rate * 0.1
+        now += 100_000
+    return ap
+
+
+def test_the_vbs_runaway_light_and_rising():
+    from autopilot.failsafe import VBS_RUNAWAY
+    ref = _ap().vbs.tanks[0].ref_water_m3
+    light = ref - 0.020                              # 20 L out of each tank: ~20 kg a tank light
+    ap = _runaway_run(light, 135.0, -0.1, 29.0)      # 15 m too shallow and rising: 29 s, not yet
+    assert not ap.failsafes.latched & VBS_RUNAWAY
+    ap = _runaway_run(light, 135.0, -0.1, 31.0)
+    assert ap.failsafes.latched & VBS_RUNAWAY and ap.vbs.neutral and not ap.vbs.blow
+    assert ap.mode is not ap.surface_mode            # vbs_neutral: the planes fly on
+    ev = ap.failsafes.status()[-1]
+    assert ev["name"] == "vbs_runaway" and ev["action"] == "vbs_neutral" and "light" in ev["reason"]
+
+
+def test_no_vbs_runaway_when_the_ballast_is_right_or_the_vehicle_closing():
+    from autopilot.failsafe import VBS_RUNAWAY
+    ref = _ap().vbs.tanks[0].ref_water_m3
+    # light and too shallow, but coming down toward the set point
+    assert not _runaway_run(ref - 0.020, 135.0, +0.05, 60.0).failsafes.latched & VBS_RUNAWAY
+    # light and rising, too deep: the tanks lift a heavy vehicle toward its set point
+    assert not _runaway_run(ref - 0.020, 170.0, -0.1, 60.0).failsafes.latched & VBS_RUNAWAY
+    # 20 kg a tank out, but the neutral ballast is -15 kg a tank (a payload taken on): 5 kg from it
+    assert not _runaway_run(ref - 0.020, 135.0, -0.1, 60.0, trim_est=-15.0).failsafes.latched & VBS_RUNAWAY
+    # heavy and sinking too deep: a runaway too
+    ap = _runaway_run(ref + 0.020, 165.0, +0.1, 31.0)
+    assert ap.failsafes.latched & VBS_RUNAWAY and "heavy" in ap.failsafes.status()[-1]["reason"]
+
+
+def test_vbs_neutral_drives_both_tanks_to_the_neutral_ballast():
+    ap = _runaway_run(_ap().vbs.tanks[0].ref_water_m3 - 0.020, 135.0, -0.1, 31.0, trim_est=2.5)
+    v, s = ap.vbs, ap.sensors
+    v.carry_i = v.m_carry = 5.0
+    v.step(s, 150.0, 0.0, True, -0.3, 0.0, 0.1)      # the bow planes full down: the law would go light
+    assert v.mass_set[0] == v.mass_set[1] == 2.5 and v.m_carry == 0.0
+    assert v.tanks[0].pump_dir > 0 or v.tanks[0].ff_open > 0.0    # filling toward +2.5 kg from -20
+
+
+def test_the_heartbeat_names_the_first_failsafe():
+    from autopilot.failsafe import NAMES, PLANT, VBS_RUNAWAY, first_failsafe
+    assert first_failsafe(0) == 0 and first_failsafe(PLANT) == 1
+    assert first_failsafe(VBS_RUNAWAY) == 17 and first_failsafe(VBS_RUNAWAY | 1 << 12) == 13
+    assert len(NAMES) == 17 and max(NAMES) < 1 << 32     # AP_EMERGENCY.failsafe is 32 bits
