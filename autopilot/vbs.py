@@ -315,8 +315,8 @@ class VbsControl:
         """Whether the carry share can move the vehicle ``direction`` (+1 down: heavier, -1 up:
         lighter) now: coupled or guard with the carry on, not held by a fault, and room that way
         in a tank."""
-        if self.strategy not in ("coupled", "guard") or self.hold or self.neutral or not self.carry_on or not self.trim_on \
-                or self.auth is None:
+        if self.strategy not in ("coupled", "guard") or self.hold or self.neutral or not self.carry_on \
+                or not self.trim_on or self.auth is None:
             return False
         return self._room(s, direction)
 
