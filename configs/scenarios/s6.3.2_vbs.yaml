@@ -24,6 +24,10 @@ autopilot:
   speed_assist: {enabled: false}
   terrain: {guidance: false}
   vbs: {strategy: coupled, trim: {enabled: false}, speed_hold: {enabled: false}}
+  # the thesis' law runs away here in this model (22.9 kg a tank light, 11.8 m too shallow and rising
+  # at 860-890 s: issue 41's reversal); the failsafe says so, and the thesis' system, which had none,
+  # flies on as it did
+  failsafe: {vbs_runaway: {action: warn}}
 command: {mode: altitude, altitude: 10.0, speed: 1.2}
 events: []
 checks:
