@@ -216,7 +216,7 @@ class VbsControl:
         self._primed = False
         self.blow = False              # emergency: both tanks to their lightest, by the best path
         self.hold = False              # planes_only (a VBS fault): the tanks hold what they have
-        self.neutral = False           # vbs_neutral (the runaway): the tanks go to trim_est and hold there
+        self.neutral = False           # vbs_neutral (the runaway): the tanks go to trim_planes and hold there
         self.gated = False             # coupled/guard: a manoeuvre (or its settling) holds the ballast
         self.gated_s = 0.0             # time spent gated (s), for the run's record
         self._settle_left = 0.0
@@ -243,6 +243,8 @@ class VbsControl:
         self._carry_settle = 0.0       # the trim share still held after a carry (s left)
         self._after_carry = False      # a carry held the trim: its filters resume from nothing
         self.trim_est = 0.0            # the ballast (kg a tank) that makes the vehicle neutral, from the bow planes
+        self.trim_planes = 0.0         # ... from the bow planes only (level, unsaturated): what the runaway
+                                       #   failsafe trusts (the force balance can follow a runaway's tanks)
         self.neutral_obs = 0.0         # ... from the vertical force balance (kg a tank; carry.neutral_tau_s)
         self._n_f = 0.0                # its filtered tanks-less-lift (kg a tank) and the filtered
         self._w_f = 0.0                #   vertical speed whose lag gives the filtered acceleration
@@ -435,7 +437,7 @@ class VbsControl:
         if self.neutral:                    # vbs_neutral (the runaway failsafe): no law, the neutral ballast
             self.m_carry = self.carry_i = self.w_short = 0.0
             self.unloading = 0
-            self.mass_set[0] = self.mass_set[1] = self._clamp(self.trim_est)
+            self.mass_set[0] = self.mass_set[1] = self._clamp(self.trim_planes)
             for i, t in enumerate(self.tanks):
                 t.deadband = 0.0
                 t.step(self.mass_set[i], s.tank_water[i], s.tank_flow[i], s.tank_p_air[i], s.tank_p_charge[i],
@@ -492,7 +494,7 @@ class VbsControl:
                 and -0.05 < s.z_rate < 0.05 and -0.9 * self.fin_lim < alpha_f < 0.9 * self.fin_lim:
             # the neutral ballast (kg a tank): the tanks' mass now less what the bow planes' steady
             # lift (the guard's filter) carries, level and unsaturated
-            self.trim_est = m_tanks - 0.5 * au.bow_lift(gf, s.u) / G
+            self.trim_est = self.trim_planes = m_tanks - 0.5 * au.bow_lift(gf, s.u) / G
         elif au is not None and st in ("coupled", "guard") and self.neutral_tau > 0.0 \
                 and self._n_s >= self.neutral_tau and -NEUTRAL_PITCH_RAD < s.pitch < NEUTRAL_PITCH_RAD:
             # the bow planes cannot say it (saturated, carrying): the force balance does, near level
