@@ -27,7 +27,7 @@ G = 9.81
 
 class Authority:
     __slots__ = ("ref_speed", "sin_max_pitch", "dive_pitch_cap", "k_lift", "k_cross", "tank_rate", "plane_share",
-                 "carry_max", "bow_k", "heave_mass", "stern_ratio")
+                 "carry_max", "bow_k")
 
     def __init__(self, cfg: dict) -> None:
         self.configure(cfg)
@@ -39,8 +39,6 @@ class Authority:
         self.dive_pitch_cap = math.radians(cfg["large_depth_change"]["pitch_deg"])
         self.k_lift = a["heave"]["k_lift_n_s2_m2"]
         self.k_cross = a["heave"]["k_cross_n_s2_m2"]
-        self.heave_mass = a["heave"]["mass_kg"]
-        self.stern_ratio = a["stern_lift_ratio"]
         self.tank_rate = a["tank_rate_kg_s"]
         self.plane_share = a["plane_share"]
         self.bow_k = a["bow_lift_n_per_deg_m2_s2"]
@@ -62,11 +60,6 @@ class Authority:
     def bow_lift(self, alpha: float, u: float) -> float:
         """The bow planes' lift (N, up +) at deflection ``alpha`` (rad, up +) and speed u."""
         return self.bow_k * u * u * math.degrees(alpha)
-
-    def stern_lift(self, alpha_pitch: float, u: float) -> float:
-        """The stern planes' vertical force (N, up +) at the pitch share ``alpha_pitch`` (rad, nose
-        down +: the stern pushed up) and speed u: ``stern_lift_ratio`` x the bow planes' at that angle."""
-        return self.stern_ratio * self.bow_k * u * u * math.degrees(alpha_pitch)
 
     # ------------------------------------------------------------------ VBS
     def heave_weight(self, w: float, u: float) -> float:

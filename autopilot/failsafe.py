@@ -15,7 +15,7 @@ MAV_STATE_CRITICAL and a STATUSTEXT), the event is recorded with its reason, and
   planes fly on; the fault is reported. A vehicle holding its depth on the planes is not surfaced
   for a VBS it does not need; the depth-loss failsafe surfaces it if the planes cannot hold;
 * ``vbs_neutral`` (the VBS runaway): the VBS's law stops and both tanks go to the neutral ballast
-  (the bow planes' last estimate from level, unsaturated flight; the reference if none), then hold
+  (the last estimate from level, unsaturated flight; the reference if there was none), then hold
   there; the planes fly on. Holding the water a runaway left (planes_only) keeps the vehicle going
   the way the runaway drove it;
 * ``surface_fix`` (the navigation's uncertainty): surface (not an emergency: the VBS keeps its
@@ -194,7 +194,7 @@ class Failsafes:
         elif action == "vbs_neutral":
             if not ap.vbs.neutral:
                 ap.vbs.neutral = True
-                ap.note(f"VBS to its neutral ballast, {ap.vbs.trim_planes:+.1f} kg a tank (failsafe {NAMES[bit]}):"
+                ap.note(f"VBS to its neutral ballast, {ap.vbs.trim_est:+.1f} kg a tank (failsafe {NAMES[bit]}):"
                         " the planes fly on")
         elif action == "planes_only":
             if not ap.vbs.hold:
@@ -360,9 +360,8 @@ class Failsafes:
 
     def _runaway(self, now: int) -> None:
         """The VBS runaway (issue 36): the tanks beyond ``vbs_runaway.kg`` a tank from the neutral
-        ballast the bow planes last said (``vbs.trim_planes``, level and unsaturated; 0 where they
-        never could: the force balance's estimate can follow a runaway's tanks), the way that drives
-        the vehicle from its depth set point, with the vehicle beyond ``vbs_runaway.error_m`` from it and moving
+        ballast (``vbs.trim_est``, 0 where none was estimated), the way that drives the vehicle from
+        its depth set point, with the vehicle beyond ``vbs_runaway.error_m`` from it and moving
         away, for ``vbs_runaway.time_s``: light and rising too shallow (at 0.4 m/s the thesis'
         coupled law emptied both tanks and took the vehicle to the surface), heavy and sinking too
         deep (a free-flow valve stuck open floods its tank). Whatever the cause, the law's or the
@@ -375,7 +374,7 @@ class Failsafes:
             self._held(VBS_RUNAWAY, False, now, 0)
             return
         s = ap.sensors
-        m = 0.5 * (v.tanks[0].mass_of(s.tank_water[0]) + v.tanks[1].mass_of(s.tank_water[1])) - v.trim_planes
+        m = 0.5 * (v.tanks[0].mass_of(s.tank_water[0]) + v.tanks[1].mass_of(s.tank_water[1])) - v.trim_est
         err = t.depth - s.depth                     # > 0: too shallow
         why = ""
         if m < -self.run_kg and err > self.run_err and s.z_rate < -0.02:

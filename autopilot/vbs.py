@@ -34,7 +34,6 @@ from autopilot.state import Sensors
 
 DEG = math.pi / 180.0
 LEVEL_RAD = 5.0 * math.pi / 180.0  # level enough for the load estimate to judge a weight (a climb's reads high)
-NEUTRAL_PITCH_RAD = 8.0 * math.pi / 180.0   # the force balance's neutral ballast is taken within this pitch
 LOAD_TAU_S = 5.0                   # the load estimate's time constant (s): the DVL's heave speed is noisy
 NF, FF, PIN, POUT = 0, 1, 2, 3
 WATER_NAMES = ("NF", "FF", "P+", "P-")
@@ -216,7 +215,7 @@ class VbsControl:
         self._primed = False
         self.blow = False              # emergency: both tanks to their lightest, by the best path
         self.hold = False              # planes_only (a VBS fault): the tanks hold what they have
-        self.neutral = False           # vbs_neutral (the runaway): the tanks go to trim_planes and hold there
+        self.neutral = False           # vbs_neutral (the runaway): the tanks go to trim_est and hold there
         self.gated = False             # coupled/guard: a manoeuvre (or its settling) holds the ballast
         self.gated_s = 0.0             # time spent gated (s), for the run's record
         self._settle_left = 0.0
@@ -243,12 +242,6 @@ class VbsControl:
         self._carry_settle = 0.0       # the trim share still held after a carry (s left)
         self._after_carry = False      # a carry held the trim: its filters resume from nothing
         self.trim_est = 0.0            # the ballast (kg a tank) that makes the vehicle neutral, from the bow planes
-        self.trim_planes = 0.0         # ... from the bow planes only (level, unsaturated): what the runaway
-                                       #   failsafe trusts (the force balance can follow a runaway's tanks)
-        self.neutral_obs = 0.0         # ... from the vertical force balance (kg a tank; carry.neutral_tau_s)
-        self._n_f = 0.0                # its filtered tanks-less-lift (kg a tank) and the filtered
-        self._w_f = 0.0                #   vertical speed whose lag gives the filtered acceleration
-        self._n_s = 0.0                # how long the balance has been filtered (s)
         self.fin_lim = 20.0 * DEG      # the planes' deflection limit (core sets it from fins.limit_deg)
 
     def configure(self, cfg: dict, ref_water_l: tuple[float, float] | None = None) -> None:
@@ -297,7 +290,6 @@ class VbsControl:
         self.carry_ki = ca["ki_kg_per_m"]
         self.carry_kp = ca["kp"]
         self.carry_neutral = ca["from_neutral"]
-        self.neutral_tau = ca["neutral_tau_s"]
         g = v["guard"]
         self.band = g["band_deg"]
         self.guard_fore.set_gains(g["fore_kp_kg_per_deg"], g["fore_ki_kg_per_deg_s"], 0.0, -lim, lim)
@@ -394,9 +386,6 @@ class VbsControl:
         else:
             self._faster_s = 0.0
         self._faster = self._faster_s >= 2.0 * LOAD_TAU_S
-        mf = self.tanks[0].mass_of(s.tank_water[0])          # the tanks' mass now (kg)
-        ma = self.tanks[1].mass_of(s.tank_water[1])
-        m_tanks = 0.5 * (mf + ma)                            # ... as a depth share
         if au is not None:
             # the weight (kg a tank) the vehicle's lift carries now: the bow planes' and the hull's
             # and fins' at the angle of attack the body's heave speed says (the heave model); steady
@@ -405,18 +394,6 @@ class VbsControl:
             u = s.u if s.u > 0.0 else 0.0
             x = 0.5 * (au.bow_lift(alpha_f, u) + au.heave_weight(s.w, u)) / G
             self.load += (x - self.load) * (dt / LOAD_TAU_S if dt < LOAD_TAU_S else 1.0)
-            if self.neutral_tau > 0.0:
-                # the vertical force balance, a tank's share: heave mass x acceleration = the tanks'
-                # weight beyond neutral less what the lift carries; over neutral_tau_s (a first-order
-                # filter of each term: the filtered acceleration is the filtered speed's lag / tau)
-                k = dt / self.neutral_tau if dt < self.neutral_tau else 1.0
-                xs = x + 0.5 * au.stern_lift(alpha_psi, u) / G       # and the stern planes'
-                if self._n_s == 0.0:
-                    self._n_f, self._w_f = m_tanks - xs, s.z_rate
-                self._n_f += (m_tanks - xs - self._n_f) * k
-                self._w_f += (s.z_rate - self._w_f) * k
-                self._n_s += dt
-                self.neutral_obs = self._n_f - 0.5 * au.heave_mass * (s.z_rate - self._w_f) / (self.neutral_tau * G)
         if self.blow:
             # emptying: the water side picks free flow where the tank's air is far enough above
             # the sea, else the pump (Table 5.1); the air side assists (charges) whatever the mode
@@ -437,12 +414,15 @@ class VbsControl:
         if self.neutral:                    # vbs_neutral (the runaway failsafe): no law, the neutral ballast
             self.m_carry = self.carry_i = self.w_short = 0.0
             self.unloading = 0
-            self.mass_set[0] = self.mass_set[1] = self._clamp(self.trim_planes)
+            self.mass_set[0] = self.mass_set[1] = self._clamp(self.trim_est)
             for i, t in enumerate(self.tanks):
                 t.deadband = 0.0
                 t.step(self.mass_set[i], s.tank_water[i], s.tank_flow[i], s.tank_p_air[i], s.tank_p_charge[i],
                        s.pressure, dt)
             return
+        mf = self.tanks[0].mass_of(s.tank_water[0])          # the tanks' mass now (kg)
+        ma = self.tanks[1].mass_of(s.tank_water[1])
+        m_tanks = 0.5 * (mf + ma)                            # ... as a depth share
         gated = False
         if lift:
             self._settle_left = 0.0        # a lift is never held by the settling of a manoeuvre
@@ -494,12 +474,7 @@ class VbsControl:
                 and -0.05 < s.z_rate < 0.05 and -0.9 * self.fin_lim < alpha_f < 0.9 * self.fin_lim:
             # the neutral ballast (kg a tank): the tanks' mass now less what the bow planes' steady
             # lift (the guard's filter) carries, level and unsaturated
-            self.trim_est = self.trim_planes = m_tanks - 0.5 * au.bow_lift(gf, s.u) / G
-        elif au is not None and st in ("coupled", "guard") and self.neutral_tau > 0.0 \
-                and self._n_s >= self.neutral_tau and -NEUTRAL_PITCH_RAD < s.pitch < NEUTRAL_PITCH_RAD:
-            # the bow planes cannot say it (saturated, carrying): the force balance does, near level
-            # (the heave model reads 2-2.5x high in a 20 deg climb)
-            self.trim_est = self.neutral_obs
+            self.trim_est = m_tanks - 0.5 * au.bow_lift(gf, s.u) / G
         m_y = m_psi = 0.0
         if st in ("depth", "depth_pitch", "naive"):
             if use_depth:
@@ -724,14 +699,7 @@ class VbsControl:
         else:
             i = self.carry_i
             self.carry_i = i - step if i > step else (i + step if i < -step else 0.0)
-            # back to the neutral ballast where the planes cannot hold the trim's: at 0.4 m/s the
-            # 57 N light vehicle rose, with its planes full down, each time a carry ended at the
-            # trim's share (a limit cycle of +-4 m); at cruise the planes hold it and the carry ends
             target = 0.0
-            if self.carry_neutral:
-                off = self.trim_est - self.m_y
-                h = self.holds_kg(u)
-                target = off - h if off > h else (off + h if off < -h else 0.0)
             hi, lo = lim, -lim
         mx = self.carry_max
         hi = mx if hi > mx else hi

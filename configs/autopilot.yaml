@@ -130,9 +130,6 @@ authority:
   heave:                        # net weight dW = k_lift u w + k_cross w |w| at speed u, vertical speed w:
     k_lift_n_s2_m2: 900.0       #   measured on the plant (docs/guidance.md "The authority model"):
     k_cross_n_s2_m2: 120.0      #   100 N heavy sinks 0.37 m/s at 0.3 m/s, 0.13 at 0.8, 0.09 at 1.2
-    mass_kg: 6700.0             #   and the mass it accelerates: the vehicle's 2200 kg and its heave added mass (4518)
-  stern_lift_ratio: 1.414       # the stern planes' vertical force at a pitch share over the bow planes' at that angle:
-                                #   four X fins at 45 deg against two level ones, the same fin (configs/vehicle.yaml)
 limits: {max_depth_m: 6000.0, min_depth_m: 1.0}
 cruise_speed: 1.5               # m/s
 surface: {pitch_deg: 20.0, speed: 1.0, done_depth_m: 0.5}
@@ -202,9 +199,6 @@ vbs:
     max_rate_mps: 0.5             # ... up to this
     ki_kg_per_m: 0.5              # the vertical speed not made, integrated (kg per m of it)
     from_neutral: true            # the carry's weight counted from the neutral ballast the bow planes' angle says
-    neutral_tau_s: 60.0           # where the bow planes cannot say it (saturated, or carrying), the neutral ballast
-                                  #   from the vertical force balance over this time: the tanks less what the lift
-                                  #   carries (the heave model) less the heave mass's inertia; 0: the planes' only
     kp: 1.0                       # and the weight the heave model says corrects its error now, x this
     preview_min_m: 40.0           # over terrain, the carry share at most what the tanks take back flying the farthest
                                   #   point seen ahead, or this far if nearer (the sonar sees ~40-60 m down a slope)

@@ -90,8 +90,6 @@ parameters:
   AUTH_BOW_LIFT: authority.bow_lift_n_per_deg_m2_s2
   AUTH_HEAVE_LIFT: authority.heave.k_lift_n_s2_m2
   AUTH_HEAVE_XFLW: authority.heave.k_cross_n_s2_m2
-  AUTH_HEAVE_MASS: authority.heave.mass_kg
-  AUTH_STERN_LIFT: authority.stern_lift_ratio
   LIM_DEPTH_MAX: limits.max_depth_m
   LIM_DEPTH_MIN: limits.min_depth_m
   CRUISE_SPEED: cruise_speed
@@ -148,7 +146,6 @@ parameters:
   VBS_CRY_KP: vbs.carry.kp
   VBS_CRY_KI: vbs.carry.ki_kg_per_m
   VBS_CRY_NEUTRAL: vbs.carry.from_neutral
-  VBS_CRY_NTR_TAU: vbs.carry.neutral_tau_s
   VBS_CRY_PREVIEW: vbs.carry.preview_min_m
   VBS_CRY_BRAKE: vbs.carry.brake_share
   VBS_CRY_LEAD: vbs.carry.lead_s

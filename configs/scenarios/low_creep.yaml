@@ -22,4 +22,4 @@ checks:
   - {metric: seabed_contact_s, kind: max, limit: 0.0}
   - {metric: failsafe_first, kind: equals, value: none}
   - {metric: vbs_at_limit_s, kind: max, limit: 0.0}          # no runaway: neither tank at its limit (before: 974 s at their limit)
-  - {metric: altitude_rms_m, kind: max, limit: 8.0}          # NOT the issue's 2 m: measured 3.51 m, sped up to 1.5 m/s over the rise (5.57 m held at 0.4 m/s; 4.56 / 6.70 m before the force balance's neutral; f718ded: 253 m, surfaced)
+  - {metric: altitude_rms_m, kind: max, limit: 8.0}          # NOT the issue's 2 m: measured 4.56 m, sped up to 1.5 m/s over the rise (6.69 m at 0.4 m/s before the terrain speed-up; f718ded: 253 m, surfaced)

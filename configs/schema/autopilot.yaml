@@ -116,8 +116,6 @@ authority:
   heave:
     k_lift_n_s2_m2: {type: float, unit: N s^2/m^2, min: 0.0, max: 100000.0, default: 900.0, doc: "Net weight dW = k_lift u w + k_cross w|w| gives vertical speed w at speed u: the hull's and fins' lift with angle of attack (measured on the plant)"}
     k_cross_n_s2_m2: {type: float, unit: N s^2/m^2, min: 0.0, max: 100000.0, default: 120.0, doc: "... and their cross-flow drag"}
-    mass_kg: {type: float, unit: kg, min: 1.0, max: 1000000.0, default: 6700.0, doc: "The mass a net weight accelerates in heave: the vehicle's and its heave added mass (the plant's: 2200 + 4518 kg)"}
-  stern_lift_ratio: {type: float, unit: "-", min: 0.0, max: 10.0, default: 1.414, doc: "The stern planes' vertical force at a pitch share over the bow planes' at the same angle (four X fins at 45 deg against two level ones: sqrt 2)"}
 limits:
   max_depth_m: {type: float, unit: m, min: 1.0, max: 11000.0, doc: "Depth set points are clamped to this"}
   min_depth_m: {type: float, unit: m, min: 0.0, max: 100.0, doc: "Shallowest submerged set point"}
@@ -185,7 +183,6 @@ vbs:
     brake_share: {type: float, unit: "-", min: 0.05, max: 1.0, default: 0.5, doc: "Depth hold: the carry share at most this fraction of what the tanks can take back while the vehicle closes its depth error at its vertical speed (the tanks lag their set point)"}
     lead_s: {type: float, unit: s, min: 0.0, max: 600.0, default: 20.0, doc: "Over terrain, the carry plans on the seabed's mean rate this long ahead beyond the time the tanks take to move its share: the water goes back before the foot of a slope"}
     from_neutral: {type: bool, default: true, doc: "The carry's weight is counted from the neutral ballast the bow planes' steady angle says (the trim share may leave the vehicle light or heavy within its band), and its cap too"}
-    neutral_tau_s: {type: float, unit: s, min: 0.0, max: 3600.0, default: 60.0, doc: "Where the bow planes cannot say the neutral ballast (saturated, or while carrying), it comes from the vertical force balance over this time: the tanks less the lift the heave model says, less the heave mass's inertia; 0: from the planes only"}
     kp: {type: float, unit: "-", min: 0.0, max: 10.0, default: 1.0, doc: "The carry share adds the weight the heave model says would correct the vertical speed's error now, times this"}
     ki_kg_per_m: {type: float, unit: kg/m, min: 0.0, max: 100.0, default: 0.5, doc: "The vertical speed not made, integrated into the carry share (kg per m of it)"}
   guard:

@@ -251,7 +251,7 @@ def _runaway_run(water_m3: float, depth0: float, rate: float, seconds: float, tr
     fs, s, t = ap.failsafes, ap.sensors, ap.targets
     ap.hold_depth(150.0)
     t.use_depth, t.planes_enabled, t.depth = True, True, 150.0
-    ap.vbs.trim_planes = trim_est
+    ap.vbs.trim_est = trim_est
     s.u = 0.4
     depth, now = depth0, 0
     for i in range(2):
