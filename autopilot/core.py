@@ -110,7 +110,8 @@ class Autopilot:
         L = cfg["vehicle_length"]
         wp = cfg["waypoints"]
         self.waypoints = WaypointFollower(wp["hit_radius_lengths"] * L, wp["close_radius_lengths"] * L,
-                                          wp["guidance"] == "ilos", wp["lookahead_lengths"] * L, wp["ilos_gain"])
+                                          wp["guidance"] == "ilos", wp["lookahead_lengths"] * L, wp["ilos_gain"],
+                                          wp["sequencing"] == "along_track")
         self.io = BusIO(self.contract, port, self.sensors, wire_clock)
         self.io.configure(cfg)
         self.port = port
@@ -126,6 +127,7 @@ class Autopilot:
         self.mode_log: deque = deque(maxlen=256)     # (time_us, from, to, reason)
         self.notes: deque = deque(maxlen=256)        # (time_us, text)
         self.items_reached: deque = deque(maxlen=1024)
+        self.items_missed: deque = deque(maxlen=1024)
         self.mode_changes = self.notes_total = self.items_reached_total = 0    # totals (the rings forget)
         self.mission_items: list[MissionItem] = []     # the last mission loaded (ground link, command line)
         self.link: GroundLink | None = None     # the ground link (autopilot/gcs), if any
@@ -213,6 +215,12 @@ class Autopilot:
     def on_item_reached(self, index: int) -> None:
         self.items_reached.append((self.now_us, index))
         self.items_reached_total += 1
+
+    def on_item_missed(self, index: int, distance: float) -> None:
+        """Item ``index``'s leg ended with its end passed outside the close-enough radius: a note (and
+        a STATUSTEXT), and the next leg is taken (``waypoints.sequencing: along_track``)."""
+        self.items_missed.append((self.now_us, index, distance))
+        self.note(f"mission item {index} missed: its leg's end passed {distance:.0f} m from it, the next leg taken")
 
     @journaled
     def arm(self, armed: bool, reason: str) -> None:
@@ -616,7 +624,9 @@ class Autopilot:
                 "tick_overruns": sch.tick_overruns, "late_ticks": sch.late_ticks,
                 "timing_clock": self.timing_clock,
                 "tasks": sch.stats(), "mode_log": list(self.mode_log), "notes": list(self.notes),
-                "items_reached": list(self.items_reached), "failsafes": self.failsafes.status(),
+                "items_reached": list(self.items_reached),
+                "items_missed": [[t, i, round(d, 1)] for t, i, d in self.items_missed],
+                "failsafes": self.failsafes.status(),
                 "failsafe_bits": self.failsafe, "plant_lost_wall_s": self.plant_lost_wall_s,
                 "plant_stalls": self.failsafes.stalls, "stale_syncs": self.stale_syncs,
                 "time_backward": getattr(self.clock, "backward", 0),

@@ -2,6 +2,12 @@
 
 A waypoint is acquired when the vehicle is within the hit radius r0 (Eq. 3.18), or when it is
 within the close-enough radius r1 and moving away, having come as close as it will (Eqs. 3.20-3.21).
+With ``pass_end`` (``waypoints.sequencing: along_track``, the default; the thesis' figures fly
+``radius``) a leg also ends when its end is passed, whatever the cross-track: the vehicle's progress
+along the leg (from the previous waypoint, or where the mission began, to the active one) reaches
+its length. That waypoint is **missed** (counted in ``missed``, its distance in the events), and the
+next leg is taken: a lawnmower in a 0.35 m/s cross current passed waypoint 2 86 m off, outside the
+close-enough radius, and followed the leg's extension for 5 km.
 
 Heading, two ways (``waypoints.guidance``):
 
@@ -41,10 +47,11 @@ class MissionItem:
 
 class WaypointFollower:
     __slots__ = ("r0", "r1", "items", "index", "d_min", "reached", "last_reason", "distance", "_events",
-                 "_n_events", "ilos", "lookahead", "sigma", "y_int", "leg_n", "leg_e", "leg_set", "cross_track")
+                 "_n_events", "ilos", "lookahead", "sigma", "y_int", "leg_n", "leg_e", "leg_set", "cross_track",
+                 "pass_end", "missed")
 
     def __init__(self, hit_radius: float, close_radius: float, ilos: bool = False, lookahead: float = 30.0,
-                 sigma: float = 0.2) -> None:
+                 sigma: float = 0.2, pass_end: bool = False) -> None:
         if hit_radius <= 0 or close_radius < hit_radius:
             raise ValueError("need 0 < hit radius <= close-enough radius")
         self.r0 = hit_radius
@@ -64,6 +71,8 @@ class WaypointFollower:
         self.leg_n = self.leg_e = 0.0     # where the active leg starts
         self.leg_set = False              # the first leg starts where the vehicle is when it begins
         self.cross_track = 0.0            # e of the active leg (m, + starboard)
+        self.pass_end = pass_end          # a leg also ends where its end is passed (along-track)
+        self.missed = 0                   # waypoints passed outside the close-enough radius
 
     def load(self, items: list[MissionItem]) -> None:
         if len(items) > MAX_ITEMS:
@@ -72,6 +81,7 @@ class WaypointFollower:
         self.index = 0
         self.d_min = math.inf
         self.reached = 0
+        self.missed = 0
         self.distance = math.inf
         self.leg_set = False
         self.y_int = 0.0
@@ -115,10 +125,12 @@ class WaypointFollower:
                 continue
             if d < self.d_min:
                 self.d_min = d
-            if not self.ilos:
-                return math.atan2(de, dn)
             ln, le = wp.north - self.leg_n, wp.east - self.leg_e
-            if ln * ln + le * le < 1e-6:
+            ll = ln * ln + le * le
+            if self.pass_end and ll >= 1e-6 and (north - self.leg_n) * ln + (east - self.leg_e) * le >= ll:
+                self._advance(2, d)                  # its end passed outside r1: missed, the next leg
+                continue
+            if not self.ilos or ll < 1e-6:
                 return math.atan2(de, dn)
             alpha = math.atan2(le, ln)
             e = -(north - self.leg_n) * math.sin(alpha) + (east - self.leg_e) * math.cos(alpha)
@@ -132,16 +144,20 @@ class WaypointFollower:
     def _advance(self, how: int, d: float) -> None:
         self._events[self._n_events & 63] = (self.index, how, d)
         self._n_events += 1
-        self.last_reason = "hit" if how == 0 else "close enough"
+        self.last_reason = ("hit", "close enough", "missed: its leg's end passed")[how]
+        if how == 2:
+            self.missed += 1
         wp = self.items[self.index]
         self.leg_n, self.leg_e, self.leg_set = wp.north, wp.east, True    # the next leg starts here
         self.y_int = 0.0
         self.index += 1
-        self.reached += 1
+        if how != 2:
+            self.reached += 1
         self.d_min = math.inf
 
     def events(self) -> list[tuple[int, int, float]]:
-        """Acquisitions so far (oldest first, the last 64): (index, 0 hit / 1 close enough, distance)."""
+        """Acquisitions so far (oldest first, the last 64): (index, 0 hit / 1 close enough / 2 missed,
+        distance)."""
         n = self._n_events
         if n <= 64:
             return self._events[:n]

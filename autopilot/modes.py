@@ -760,7 +760,7 @@ class MissionMode(AltitudeHoldMode):
 
     def enter(self, now_us: int) -> None:
         super().enter(now_us)
-        self._reported = self.ap.waypoints.reached
+        self._seen = self.ap.waypoints.index
 
     def depth_target(self, now_us: int, dt: float) -> float:
         wp = self.ap.waypoints.active
@@ -777,9 +777,18 @@ class MissionMode(AltitudeHoldMode):
         s = ap.sensors
         wpf = ap.waypoints
         hdg = wpf.update(ap.nav.north, ap.nav.east, dt)      # on the autopilot's own estimate
-        while self._reported < wpf.reached:
-            ap.on_item_reached(self._reported)
-            self._reported += 1
+        if wpf.index < self._seen:                   # set back (MAVLink set current)
+            self._seen = wpf.index
+        if self._seen < wpf.index:                   # items ended this tick: reached or missed
+            ev = wpf.events()
+            while self._seen < wpf.index:
+                i = self._seen
+                how, dist = next(((h, d) for j, h, d in reversed(ev) if j == i), (-1, 0.0))
+                if how == 2:
+                    ap.on_item_missed(i, dist)
+                elif how >= 0:                       # (-1: skipped by set current, neither)
+                    ap.on_item_reached(i)
+                self._seen += 1
         if wpf.done:
             ap.depth_mode.depth = s.depth
             ap.depth_mode.heading = s.yaw

@@ -60,6 +60,8 @@ waypoints:
                                     #   aim: steer at the waypoint from wherever the vehicle is (Eq. 3.15)
   lookahead_lengths: 4.0            # ilos: Delta, in vehicle lengths (30 m)
   ilos_gain: 0.2                    # ilos: sigma, the integral's weight (takes up a cross current's crab)
+  sequencing: along_track           # a leg also ends when its end is passed, whatever the cross-track: the
+                                    #   waypoint is missed (a note), the next leg taken; radius: the thesis' r0/r1 only
 navigation:                         # the position estimate (autopilot/navigation.py): DVL dead reckoning,
                                     #   the water current, GPS and USBL fixes
   start_north_m: 0.0                # the launch point, as the operator enters it before the dive (the

@@ -38,6 +38,7 @@ parameters:
   WP_GUIDE: waypoints.guidance
   WP_LOOKAHEAD_L: waypoints.lookahead_lengths
   WP_ILOS_GAIN: waypoints.ilos_gain
+  WP_SEQ: waypoints.sequencing
   NAV_MAG_VAR: navigation.magnetic_variation_deg
   NAV_DVL_SIG: navigation.dvl_sigma_mps
   NAV_WTR_SIG: navigation.water_sigma_mps

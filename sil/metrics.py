@@ -50,7 +50,7 @@ VEHICLE = (
     "speed_mean_err_mps", "speed_rms_err_whole_mps", "thrust_zero_s", "energy_total_kj", "energy_vbs_kj",
     "rt_factor", "rx_bad_frames", "overruns", "slips", "skips", "late_ticks", "plant_stalls", "stale_syncs",
     "time_backward",
-    "mode_changes", "final_mode", "final_mode_depth", "items_reached", "items_acquired", "items_total",
+    "mode_changes", "final_mode", "final_mode_depth", "items_reached", "items_acquired", "items_missed", "items_total",
     "failsafes", "failsafe_bits", "failsafe_first", "failsafe_first_s", "failsafe_delay_s", "surfaced_t_s",
     "surface_after_failsafe_s", "refused", "refused_frames", "seabed_clearance_min_m", "seabed_contact_s",
     "seabed_first_contact_s", "seabed_force_max_kn", "drop_weight_released_s", "tick_lateness_p99_us",
@@ -64,7 +64,7 @@ FAMILIES = (
     (re.compile(r"energy_(" + "|".join(CONSUMERS) + r")_kj"), "energy_thrust_kj"),
     (re.compile(r"task_[a-z_]+_p99_us"), "task_attitude_p99_us"),
     (re.compile(r"failsafe_[a-z_]+_t_s"), "failsafe_min_altitude_t_s"),
-    (re.compile(r"item_\d+_(reached|acquired_s|err_m|leg_rms_m)"), "item_0_reached"),
+    (re.compile(r"item_\d+_(reached|acquired_s|missed_s|err_m|leg_rms_m)"), "item_0_reached"),
     (re.compile(r"bridge_[a-z_]+_(frames|dropped|latency_p99_us)"), "bridge_sim_to_target_frames"),
 )
 TANK_BENCH = (
@@ -252,7 +252,8 @@ def metrics(data: np.ndarray, scenario: dict, plant_summary: dict, ap_status: di
         out["mode_changes"] = len(ap_status.get("mode_log", []))
         out["final_mode"] = ap_status.get("mode")
         out["final_mode_depth"] = 1.0 if ap_status.get("mode") == "depth" else 0.0
-        _mission(out, scenario, reached, t, kind, target, col["depth"], alt)
+        missed = [(e[0] * 1e-6, e[1]) for e in ap_status.get("items_missed", [])]
+        _mission(out, scenario, reached, t, kind, target, col["depth"], alt, missed)
         out["failsafes"] = len(fs)
         out["failsafe_bits"] = int(ap_status.get("failsafe_bits") or 0)
         for ev in fs:
@@ -430,11 +431,16 @@ def _lines(out: dict, col: dict, items: list[dict], reached: list[tuple[float, i
 
 
 def _mission(out: dict, scenario: dict, reached: list[tuple[float, int]], t: np.ndarray, kind: np.ndarray,
-             target: np.ndarray, depth: np.ndarray, alt: np.ndarray) -> None:
+             target: np.ndarray, depth: np.ndarray, alt: np.ndarray,
+             missed: list[tuple[float, int]] | None = None) -> None:
     """Per mission item: acquired (the autopilot's horizontal test) and when, the depth or altitude
     error then, the RMS error over its leg, and reached = acquired with that error within the
-    scenario's ``mission_tolerance_m``. ``items_reached`` counts the reached ones."""
+    scenario's ``mission_tolerance_m``. ``items_reached`` counts the reached ones; a missed item (its
+    leg's end passed outside the close-enough radius: ``item_N_missed_s``) is not reached, and the
+    items after it are judged on."""
+    missed = missed or []
     out["items_acquired"] = len(reached)
+    out["items_missed"] = len(missed)
     items = scenario.get("mission") or []
     if scenario["command"]["mode"] != "mission" or not items:
         out["items_reached"] = len(reached)     # a mission from the ground: no item values to judge by
@@ -453,6 +459,10 @@ def _mission(out: dict, scenario: dict, reached: list[tuple[float, int]], t: np.
             out[f"item_{i}_acquired_s"] = float(when)
             out[f"item_{i}_err_m"] = abs(err)
             ok = abs(err) <= tol
+        else:
+            when = next((ts for ts, j in missed if j == i), None)
+            if when is not None:
+                out[f"item_{i}_missed_s"] = float(when)
         leg = (t >= start) & (t <= (when if when is not None else t[-1]))
         if leg.any():
             out[f"item_{i}_leg_rms_m"] = float(np.sqrt(np.mean((value[leg] - it["value"]) ** 2)))

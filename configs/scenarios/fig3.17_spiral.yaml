@@ -25,7 +25,8 @@ autopilot:
   fins: {mix: thesis}             # each X diagonal clipped alone (Eqs. 3.3-3.4)
   speed_assist: {enabled: false}
   terrain: {guidance: false}
-  waypoints: {guidance: aim}      # the thesis' guidance: the line of sight to each waypoint (Eq. 3.15)
+  waypoints: {guidance: aim, sequencing: radius}   # the thesis' guidance: the line of sight to each waypoint
+                                  # (Eq. 3.15), taken by its radii only (Eqs. 3.18-3.21)
 command: {mode: mission, speed: 2.0}
 mission:
   - {north: 153.1, east: 30.4, kind: depth, value: 1001.0}

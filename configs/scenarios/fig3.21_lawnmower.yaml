@@ -12,7 +12,8 @@ plant:
       body_velocity: [2.0, 0.0, 0.0]
       thrust: 125.6
 autopilot:
-  waypoints: {guidance: aim}      # the thesis' guidance: the line of sight to each waypoint (Eq. 3.15)
+  waypoints: {guidance: aim, sequencing: radius}   # the thesis' guidance: the line of sight to each waypoint
+                                  # (Eq. 3.15), taken by its radii only (Eqs. 3.18-3.21)
   fins: {mix: thesis}             # each X diagonal clipped alone (Eqs. 3.3-3.4)
 command: {mode: mission, speed: 2.0}
 mission:

@@ -32,6 +32,42 @@ def test_no_close_enough_outside_r1():
     assert f.index == 0
 
 
+def test_a_leg_ends_where_its_end_is_passed_outside_r1():
+    """issue 37: 86 m off a waypoint, outside r1, the radius test never took it and the vehicle
+    followed the leg's extension for 5 km; along-track, the leg ends where its end is passed."""
+    f = WaypointFollower(5.0, 10.0, pass_end=True)
+    f.load([MissionItem(100, 0, DEPTH, 20), MissionItem(100, 300, DEPTH, 20)])
+    f.update(0.0, 0.0)                   # the first leg starts where the mission begins
+    n = 5
+    while n < 100:                       # 30 m abeam of the leg (0,0) -> (100,0)
+        f.update(n, 30.0)
+        assert f.index == 0
+        n += 5
+    f.update(100.0, 30.0)                # its end passed: missed, the next leg taken
+    assert f.index == 1 and f.missed == 1 and f.reached == 0
+    assert f.events()[-1][:2] == (0, 2) and f.events()[-1][2] == pytest.approx(30.0)
+    assert f.last_reason.startswith("missed")
+    # the next leg starts at the missed waypoint: steered toward (100, 300) from (100, 30)
+    assert f.update(100.0, 30.0) == pytest.approx(math.pi / 2, abs=0.3)
+
+
+def test_a_passed_end_inside_r1_is_close_enough_not_missed():
+    f = WaypointFollower(5.0, 20.0, pass_end=True)
+    f.load([MissionItem(100, 0, DEPTH, 20)])
+    for n in range(0, 101, 5):
+        f.update(n, 12.0)
+    f.update(105, 12.0)                  # moving away inside r1 at the same time as past the end
+    assert f.done and f.reached == 1 and f.missed == 0
+
+
+def test_the_radius_sequencing_follows_the_leg_on():
+    f = WaypointFollower(5.0, 10.0)      # pass_end off: the thesis' r0 / r1 only
+    f.load([MissionItem(100, 0, DEPTH, 20), MissionItem(100, 300, DEPTH, 20)])
+    for n in range(0, 400, 5):
+        f.update(n, 30.0)
+    assert f.index == 0 and f.missed == 0
+
+
 def test_lawnmower_geometry():
     items = lawnmower(0, 0, 90.0, 300.0, 50.0, 3, ALTITUDE, 8.0)
     pts = [(round(i.north, 6), round(i.east, 6)) for i in items]
