@@ -128,7 +128,9 @@ class WaypointFollower:
             ln, le = wp.north - self.leg_n, wp.east - self.leg_e
             ll = ln * ln + le * le
             if self.pass_end and ll >= 1e-6 and (north - self.leg_n) * ln + (east - self.leg_e) * le >= ll:
-                self._advance(2, d)                  # its end passed outside r1: missed, the next leg
+                # its end passed: within r1 as close as it comes (the closest point is abeam), else
+                # missed; the next leg either way
+                self._advance(1 if d <= self.r1 else 2, d)
                 continue
             if not self.ilos or ll < 1e-6:
                 return math.atan2(de, dn)

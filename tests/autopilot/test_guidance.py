@@ -60,6 +60,15 @@ def test_a_passed_end_inside_r1_is_close_enough_not_missed():
     assert f.done and f.reached == 1 and f.missed == 0
 
 
+def test_a_passed_end_abeam_within_r1_is_reached():
+    f = WaypointFollower(5.0, 20.0, pass_end=True)
+    f.load([MissionItem(100, 0, DEPTH, 20)])
+    f.update(0.0, 0.0)
+    for n in range(5, 101, 5):          # 16 m abeam, still closing when the end is passed
+        f.update(n, 16.0)
+    assert f.done and f.reached == 1 and f.missed == 0 and f.events()[-1][1] == 1
+
+
 def test_the_radius_sequencing_follows_the_leg_on():
     f = WaypointFollower(5.0, 10.0)      # pass_end off: the thesis' r0 / r1 only
     f.load([MissionItem(100, 0, DEPTH, 20), MissionItem(100, 300, DEPTH, 20)])
