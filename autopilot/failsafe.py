@@ -51,10 +51,6 @@ NAMES = {PLANT: "plant", SENSOR: "sensor", ALTIMETER: "altimeter", GCS: "gcs", M
          VBS_PUMP: "vbs_pump", BUS: "bus", NAV: "nav", VBS_RUNAWAY: "vbs_runaway"}
 ACTIONS = ("warn", "hold_depth", "surface", "planes_only", "surface_fix", "vbs_neutral")
 
-
-def first_failsafe(latched: int) -> int:
-    """AP_HEARTBEAT's failsafe field: the lowest latched bit's number + 1 (0 none)."""
-    return (latched & -latched).bit_length()
 # the tasks that fly the vehicle: their overruns count towards the overrun failsafe (the failsafe
 # task itself is not among them: it is what would act on them)
 CONTROL_TASKS = ("nav", "mode", "attitude", "thrust", "vbs", "output")
@@ -62,6 +58,11 @@ CONTROL_TASKS = ("nav", "mode", "attitude", "thrust", "vbs", "output")
 
 
 OVERRUN_MARKS = 1024           # overrun times kept (the window's count is of these)
+
+
+def first_failsafe(latched: int) -> int:
+    """AP_HEARTBEAT's failsafe field: the lowest latched bit's number + 1 (0 none)."""
+    return (latched & -latched).bit_length()
 
 
 class Failsafes:
@@ -364,8 +365,8 @@ class Failsafes:
         its depth set point, with the vehicle beyond ``vbs_runaway.error_m`` from it and moving
         away, for ``vbs_runaway.time_s``: light and rising too shallow (at 0.4 m/s the thesis'
         coupled law emptied both tanks and took the vehicle to the surface), heavy and sinking too
-        deep (a free-flow valve stuck open floods its tank). Whatever the cause, the law's or the
-        hardware's: the tanks are where no command should have left them."""
+        deep. Whatever the cause, the law's or the hardware's (a pump or valve moving water against
+        its command): the tanks are where no command should have left them."""
         ap = self.ap
         v = ap.vbs
         t = ap.targets
