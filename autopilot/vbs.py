@@ -415,10 +415,7 @@ class VbsControl:
             self.m_carry = self.carry_i = self.w_short = 0.0
             self.unloading = 0
             self.mass_set[0] = self.mass_set[1] = self._clamp(self.trim_est)
-            for i, t in enumerate(self.tanks):
-                t.deadband = 0.0
-                t.step(self.mass_set[i], s.tank_water[i], s.tank_flow[i], s.tank_p_air[i], s.tank_p_charge[i],
-                       s.pressure, dt)
+            self._drive(s, dt)
             return
         mf = self.tanks[0].mass_of(s.tank_water[0])          # the tanks' mass now (kg)
         ma = self.tanks[1].mass_of(s.tank_water[1])
@@ -765,9 +762,10 @@ class VbsControl:
     def _drive(self, s: Sensors, dt: float) -> None:
         """Each tank's mass loop toward its set point in ``mass_set``: for the trim of coupled and
         guard (trim on), in bursts beyond ``trim.mass_deadband_kg``; while the carry moves the
-        vehicle (the VBS its depth actuator at low speed) and in the thesis' loops, continuously."""
+        vehicle (the VBS its depth actuator at low speed), to the neutral ballast (vbs_neutral) and in
+        the thesis' loops, continuously."""
         db = self.mass_deadband if (self.trim_on and self.strategy in ("coupled", "guard")
-                                    and not self.carrying()) else 0.0
+                                    and not self.carrying() and not self.neutral) else 0.0
         for i, t in enumerate(self.tanks):
             t.deadband = db
             t.step(self.mass_set[i], s.tank_water[i], s.tank_flow[i], s.tank_p_air[i], s.tank_p_charge[i],
