@@ -103,10 +103,11 @@ def check_names(sc: dict, source: str) -> None:
             raise configs.ConfigError(source, f"checks[{i}].values", "an 'in' check needs a list of values")
 
 
-def set_points(t: np.ndarray, scenario: dict, reached: list[tuple[float, int]], cruise: float,
+def set_points(t: np.ndarray, scenario: dict, ended: list[tuple[float, int]], cruise: float,
                 depth: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The commanded mode, depth-or-altitude set point and speed set point at each sample: the
-    command, then each command event from its time on; in a mission, each leg's item."""
+    command, then each command event from its time on; in a mission, each leg's item until its leg
+    ended (``ended``: (time, index), acquired or missed)."""
     cmd = scenario["command"]
     kind = np.full(len(t), cmd["mode"], dtype=object)
     target = np.full(len(t), cmd["altitude"] if cmd["mode"] == "altitude" else cmd["depth"], dtype=float)
@@ -115,7 +116,7 @@ def set_points(t: np.ndarray, scenario: dict, reached: list[tuple[float, int]], 
     if cmd["mode"] == "mission" and items:
         start = 0.0
         for i, it in enumerate(items):
-            end = next((ts for ts, j in reached if j == i), math.inf)
+            end = next((ts for ts, j in ended if j == i), math.inf)
             sel = (t >= start) & (t < end)
             kind[sel] = it["kind"]
             target[sel] = it["value"]
@@ -165,7 +166,10 @@ def metrics(data: np.ndarray, scenario: dict, plant_summary: dict, ap_status: di
     t_fs = fs[0]["t_s"] if fs else math.inf
     before = t < t_fs
     reached = [(t_us * 1e-6, i) for t_us, i in st.get("items_reached", [])]
-    kind, target, speed_set = sp if sp is not None else set_points(t, scenario, reached, ap_cfg["cruise_speed"],
+    missed = [(e[0] * 1e-6, e[1]) for e in st.get("items_missed", [])]
+    # where each item's leg ended, acquired or missed (its end passed): the set points and the lines
+    ended = sorted(reached + missed)
+    kind, target, speed_set = sp if sp is not None else set_points(t, scenario, ended, ap_cfg["cruise_speed"],
                                                                     col["depth"])
     alt = col["seabed"] - col["depth"]
 
@@ -252,7 +256,6 @@ def metrics(data: np.ndarray, scenario: dict, plant_summary: dict, ap_status: di
         out["mode_changes"] = len(ap_status.get("mode_log", []))
         out["final_mode"] = ap_status.get("mode")
         out["final_mode_depth"] = 1.0 if ap_status.get("mode") == "depth" else 0.0
-        missed = [(e[0] * 1e-6, e[1]) for e in ap_status.get("items_missed", [])]
         _mission(out, scenario, reached, t, kind, target, col["depth"], alt, missed)
         out["failsafes"] = len(fs)
         out["failsafe_bits"] = int(ap_status.get("failsafe_bits") or 0)
@@ -289,7 +292,7 @@ def metrics(data: np.ndarray, scenario: dict, plant_summary: dict, ap_status: di
     if plant_summary.get("drop_weight_released_s") is not None:
         out["drop_weight_released_s"] = plant_summary["drop_weight_released_s"]
     if truth:
-        _navigation(out, col, scenario, reached, ap_cfg)
+        _navigation(out, col, scenario, ended, ap_cfg)
     if "nav_recoveries" in st:
         out["nav_recoveries"] = float(st["nav_recoveries"])
     return out
@@ -311,7 +314,7 @@ def drift_bound(sens: dict, ap_cfg: dict, distance: float, duration: float) -> f
     return (sf + theta * (1.0 + sf)) * distance + noise
 
 
-def _navigation(out: dict, col: dict, scenario: dict, reached: list[tuple[float, int]], ap_cfg: dict) -> None:
+def _navigation(out: dict, col: dict, scenario: dict, ended: list[tuple[float, int]], ap_cfg: dict) -> None:
     """The autopilot's navigation error against the plant's truth (its AP_NAV estimate, recorded by
     the plant), the drift over the distance travelled and the bound the sensor errors set on it,
     the error's growth without bottom lock, the correction by the first GPS fix, and, in a mission,
@@ -349,7 +352,7 @@ def _navigation(out: dict, col: dict, scenario: dict, reached: list[tuple[float,
     items = scenario.get("mission") or []
     if scenario["command"]["mode"] != "mission" or not items:
         return
-    last = max((ts for ts, i in reached if i == len(items) - 1), default=None)
+    last = max((ts for ts, i in ended if i == len(items) - 1), default=None)
     if last is not None:
         keep = col["t"] <= last
         n, e = n[keep], e[keep]
@@ -365,7 +368,7 @@ def _navigation(out: dict, col: dict, scenario: dict, reached: list[tuple[float,
         best = np.minimum(best, d)
     out["cross_track_rms_m"] = float(np.sqrt(np.mean(best ** 2)))
     out["cross_track_max_m"] = float(np.max(best))
-    _lines(out, col, items, reached, float(scenario.get("line_run_in_m", 200.0)),
+    _lines(out, col, items, ended, float(scenario.get("line_run_in_m", 200.0)),
            float(scenario.get("line_min_length_m", 500.0)))
 
 
@@ -402,14 +405,14 @@ def _first_fix(out: dict, t: np.ndarray, fixes: np.ndarray, err: np.ndarray, gps
         out["nav_fix_settle_s"] = float(t[i + int(within[0])] - t[i])
 
 
-def _lines(out: dict, col: dict, items: list[dict], reached: list[tuple[float, int]], run_in: float,
+def _lines(out: dict, col: dict, items: list[dict], ended: list[tuple[float, int]], run_in: float,
            min_length: float) -> None:
     """Line keeping on the survey lines: the true track's cross-track distance from each leg
     between two waypoints (k-1 to k) of at least ``min_length`` m (a shorter one joins two lines:
     the vehicle turns on it) while it is the active one, beyond ``run_in`` m along it (the turn onto
     the line is not the line)."""
     t, n, e = col["t"], col["north"], col["east"]
-    acq = {i: ts for ts, i in reached}
+    acq = {i: ts for ts, i in ended}
     parts = []
     for k in range(1, len(items)):
         if k - 1 not in acq:

@@ -37,3 +37,4 @@ checks:
   # turning circle; no turn anticipation yet): missed, each a note, the next leg taken
   - {metric: items_missed, kind: max, limit: 3.0}
   - {metric: cross_track_max_m, kind: max, limit: 150.0}       # measured 130 m (radius alone: 3360 m)
+  - {metric: line_max_m, kind: max, limit: 15.0}               # on the four survey lines: measured 9.7 m
