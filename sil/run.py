@@ -234,7 +234,9 @@ def run_one(scenario_path: str, out: Path, bus: str | None, group: ProcessGroup,
     res = {"name": name, "scenario": scenario_path, "description": sc["description"], "wall_s": time.monotonic() - t0,
            "passed": why is None and all(c["passed"] for c in checks), "metrics": mets, "checks": checks,
            "data": data, "command": sc["command"], "scenario_dict": sc,
-           "reached": [(t_us * 1e-6, i) for t_us, i in (st or {}).get("items_reached", [])]}
+           # where each item's leg ended, acquired or missed (the report's set points, as the metrics')
+           "reached": sorted([(e[0] * 1e-6, e[1]) for e in (st or {}).get("items_reached", [])]
+                             + [(e[0] * 1e-6, e[1]) for e in (st or {}).get("items_missed", [])])}
     if why is not None:
         sim = psum.get("sim_s", psum.get("sim_s_progress"))
         res["cut_short"] = {"reason": why, "sim_s": None if sim is None else float(sim), "duration_s": sc["duration_s"],
