@@ -111,7 +111,7 @@ class Autopilot:
         wp = cfg["waypoints"]
         self.waypoints = WaypointFollower(wp["hit_radius_lengths"] * L, wp["close_radius_lengths"] * L,
                                           wp["guidance"] == "ilos", wp["lookahead_lengths"] * L, wp["ilos_gain"],
-                                          wp["sequencing"] == "along_track")
+                                          wp["sequencing"] == "along_track", wp["turn_radius_lengths"] * L)
         self.io = BusIO(self.contract, port, self.sensors, wire_clock)
         self.io.configure(cfg)
         self.port = port
@@ -254,6 +254,10 @@ class Autopilot:
         self.waypoints.r0, self.waypoints.r1 = r0, r1
         self.waypoints.ilos = wp["guidance"] == "ilos"
         self.waypoints.lookahead, self.waypoints.sigma = wp["lookahead_lengths"] * L, wp["ilos_gain"]
+        self.waypoints.pass_end = wp["sequencing"] == "along_track"
+        if self.waypoints.turn_radius != wp["turn_radius_lengths"] * L:
+            self.waypoints.turn_radius = wp["turn_radius_lengths"] * L
+            self.waypoints.plan_turn()
         self.ctl.configure(cfg)
         self.terrain.configure(cfg)
         self.authority.configure(cfg)

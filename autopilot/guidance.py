@@ -9,6 +9,15 @@ its length. That waypoint is **missed** (counted in ``missed``, its distance in 
 next leg is taken: a lawnmower in a 0.35 m/s cross current passed waypoint 2 86 m off, outside the
 close-enough radius, and followed the leg's extension for 5 km.
 
+Turn anticipation (``turn_radius``, ``waypoints.turn_radius_lengths``; along-track sequencing only):
+a fly-by waypoint. The turn onto the next leg starts where it can join it, ``R tan(dchi/2)`` before
+the corner along the leg (``dchi`` the course change, the distance at most 2 R): a vehicle that
+turns only there overshoots the next leg by its turning circle (this plant's, at 0.8-2.0 m/s: 78-91
+m of advance for 90 deg, a 290 m transfer for 180 deg). The waypoint is then reached (``turned``)
+if the vehicle is within R of the leg there (sqrt(d^2 + R^2) of the waypoint: a leg shorter than
+the turning circle's transfer, a lawnmower's 300 m cross leg, is turned through, never flown on),
+else missed. The last item is flown to.
+
 Heading, two ways (``waypoints.guidance``):
 
 * ``aim``: the line of sight to the active waypoint (the thesis' Eq. 3.15, NED: atan2(dE, dN)), from
@@ -48,10 +57,10 @@ class MissionItem:
 class WaypointFollower:
     __slots__ = ("r0", "r1", "items", "index", "d_min", "reached", "last_reason", "distance", "_events",
                  "_n_events", "ilos", "lookahead", "sigma", "y_int", "leg_n", "leg_e", "leg_set", "cross_track",
-                 "pass_end", "missed")
+                 "pass_end", "missed", "turn_radius", "turn_d", "turned")
 
     def __init__(self, hit_radius: float, close_radius: float, ilos: bool = False, lookahead: float = 30.0,
-                 sigma: float = 0.2, pass_end: bool = False) -> None:
+                 sigma: float = 0.2, pass_end: bool = False, turn_radius: float = 0.0) -> None:
         if hit_radius <= 0 or close_radius < hit_radius:
             raise ValueError("need 0 < hit radius <= close-enough radius")
         self.r0 = hit_radius
@@ -73,6 +82,9 @@ class WaypointFollower:
         self.cross_track = 0.0            # e of the active leg (m, + starboard)
         self.pass_end = pass_end          # a leg also ends where its end is passed (along-track)
         self.missed = 0                   # waypoints passed outside the close-enough radius
+        self.turn_radius = turn_radius    # R: turn anticipation (0: none, fly to each waypoint)
+        self.turn_d = 0.0                 # the active leg's: its turn starts this far before its end
+        self.turned = 0                   # waypoints reached by their turn (fly-by)
 
     def load(self, items: list[MissionItem]) -> None:
         if len(items) > MAX_ITEMS:
@@ -82,9 +94,11 @@ class WaypointFollower:
         self.d_min = math.inf
         self.reached = 0
         self.missed = 0
+        self.turned = 0
         self.distance = math.inf
         self.leg_set = False
         self.y_int = 0.0
+        self.turn_d = 0.0
 
     def set_index(self, index: int) -> None:
         """Make item ``index`` the active one (MAVLink: set current)."""
@@ -97,6 +111,25 @@ class WaypointFollower:
         else:
             self.leg_set = False
         self.y_int = 0.0
+        self.plan_turn()
+
+    def plan_turn(self) -> None:
+        """The active leg's anticipation distance: R tan(dchi / 2) for the course change dchi onto
+        the next leg, at most 2 R (a reversal cannot be joined on a circle); none for the last item,
+        a leg not yet begun, or without along-track sequencing."""
+        self.turn_d = 0.0
+        i = self.index
+        if not self.pass_end or self.turn_radius <= 0.0 or not self.leg_set or i + 1 >= len(self.items):
+            return
+        wp, nx = self.items[i], self.items[i + 1]
+        a_n, a_e = wp.north - self.leg_n, wp.east - self.leg_e
+        b_n, b_e = nx.north - wp.north, nx.east - wp.east
+        if a_n * a_n + a_e * a_e < 1e-6 or b_n * b_n + b_e * b_e < 1e-6:
+            return
+        dchi = abs(math.atan2(a_n * b_e - a_e * b_n, a_n * b_n + a_e * b_e))     # 0 .. pi
+        r = self.turn_radius
+        d = r * math.tan(0.5 * dchi) if dchi < 2.214 else 2.0 * r               # tan(63.4 deg) = 2
+        self.turn_d = d if d < 2.0 * r else 2.0 * r
 
     @property
     def active(self) -> MissionItem | None:
@@ -111,6 +144,7 @@ class WaypointFollower:
         active waypoint, or along its leg (ilos, whose integral advances by ``dt``)."""
         if not self.leg_set:
             self.leg_n, self.leg_e, self.leg_set = north, east, True
+            self.plan_turn()
         while self.index < len(self.items):
             wp = self.items[self.index]
             dn = wp.north - north
@@ -127,11 +161,21 @@ class WaypointFollower:
                 self.d_min = d
             ln, le = wp.north - self.leg_n, wp.east - self.leg_e
             ll = ln * ln + le * le
-            if self.pass_end and ll >= 1e-6 and (north - self.leg_n) * ln + (east - self.leg_e) * le >= ll:
-                # its end passed: within r1 as close as it comes (the closest point is abeam), else
-                # missed; the next leg either way
-                self._advance(1 if d <= self.r1 else 2, d)
-                continue
+            if self.pass_end and ll >= 1e-6:
+                s_ll = (north - self.leg_n) * ln + (east - self.leg_e) * le     # along-track x length
+                if s_ll >= ll:
+                    # its end passed: within r1 as close as it comes (the closest point is abeam),
+                    # else missed; the next leg either way
+                    self._advance(1 if d <= self.r1 else 2, d)
+                    continue
+                td = self.turn_d
+                if td > 0.0 and s_ll >= ll - td * math.sqrt(ll):
+                    # where the turn onto the next leg starts: reached by it if the vehicle is
+                    # within a turning radius of the leg (a leg shorter than the turning circle's
+                    # transfer is never flown on), else missed
+                    r = self.turn_radius
+                    self._advance(3 if d * d <= td * td + r * r else 2, d)
+                    continue
             if not self.ilos or ll < 1e-6:
                 return math.atan2(de, dn)
             alpha = math.atan2(le, ln)
@@ -146,9 +190,11 @@ class WaypointFollower:
     def _advance(self, how: int, d: float) -> None:
         self._events[self._n_events & 63] = (self.index, how, d)
         self._n_events += 1
-        self.last_reason = ("hit", "close enough", "missed: its leg's end passed")[how]
+        self.last_reason = ("hit", "close enough", "missed: its leg's end passed", "turned: its turn begun")[how]
         if how == 2:
             self.missed += 1
+        elif how == 3:
+            self.turned += 1
         wp = self.items[self.index]
         self.leg_n, self.leg_e, self.leg_set = wp.north, wp.east, True    # the next leg starts here
         self.y_int = 0.0
@@ -156,10 +202,11 @@ class WaypointFollower:
         if how != 2:
             self.reached += 1
         self.d_min = math.inf
+        self.plan_turn()
 
     def events(self) -> list[tuple[int, int, float]]:
-        """Acquisitions so far (oldest first, the last 64): (index, 0 hit / 1 close enough / 2 missed,
-        distance)."""
+        """Acquisitions so far (oldest first, the last 64): (index, 0 hit / 1 close enough / 2 missed /
+        3 turned, distance)."""
         n = self._n_events
         if n <= 64:
             return self._events[:n]

@@ -62,6 +62,10 @@ waypoints:
   ilos_gain: 0.2                    # ilos: sigma, the integral's weight (takes up a cross current's crab)
   sequencing: along_track           # a leg also ends when its end is passed, whatever the cross-track: the
                                     #   waypoint is missed (a note), the next leg taken; radius: the thesis' r0/r1 only
+  turn_radius_lengths: 12.0         # turn anticipation (along_track): the turn onto the next leg starts
+                                    #   R tan(dchi/2) before the corner (at most 2 R), R = 12 lengths (89 m): this
+                                    #   plant's 90 deg advance at full rudder, 78-91 m at 0.8-2.0 m/s (it skids:
+                                    #   26 deg of sideslip at 1.5 m/s, docs/guidance.md); 0: fly to each waypoint
 navigation:                         # the position estimate (autopilot/navigation.py): DVL dead reckoning,
                                     #   the water current, GPS and USBL fixes
   start_north_m: 0.0                # the launch point, as the operator enters it before the dive (the

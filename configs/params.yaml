@@ -39,6 +39,7 @@ parameters:
   WP_LOOKAHEAD_L: waypoints.lookahead_lengths
   WP_ILOS_GAIN: waypoints.ilos_gain
   WP_SEQ: waypoints.sequencing
+  WP_TURN_R_L: waypoints.turn_radius_lengths
   NAV_MAG_VAR: navigation.magnetic_variation_deg
   NAV_DVL_SIG: navigation.dvl_sigma_mps
   NAV_WTR_SIG: navigation.water_sigma_mps

@@ -57,14 +57,14 @@ VEHICLE = (
     "tick_lateness_max_us", "nav_error_rms_m", "nav_error_max_m", "nav_error_final_m", "nav_sigma_final_m",
     "nav_distance_m", "nav_drift_pct", "cross_track_rms_m", "cross_track_max_m", "nav_drift_bound_pct",
     "nav_drift_margin_pct", "nav_water_track_s", "nav_error_water_track_growth_m", "nav_error_at_fix_m",
-    "nav_fix_settle_s", "line_rms_m", "line_max_m", "nav_error_rms_late_m", "nav_recoveries", "host_steal_pct",
-    "host_cpu_clock_step_us")
+    "nav_fix_settle_s", "line_rms_m", "line_max_m", "leg_overrun_max_m", "nav_error_rms_late_m", "nav_recoveries",
+    "host_steal_pct", "host_cpu_clock_step_us")
 CONSUMERS = ("thrust", "planes_fore", "planes_aft", "hotel", "pump_fore", "valves_fore", "pump_aft", "valves_aft")
 FAMILIES = (
     (re.compile(r"energy_(" + "|".join(CONSUMERS) + r")_kj"), "energy_thrust_kj"),
     (re.compile(r"task_[a-z_]+_p99_us"), "task_attitude_p99_us"),
     (re.compile(r"failsafe_[a-z_]+_t_s"), "failsafe_min_altitude_t_s"),
-    (re.compile(r"item_\d+_(reached|acquired_s|missed_s|err_m|leg_rms_m)"), "item_0_reached"),
+    (re.compile(r"item_\d+_(reached|acquired_s|missed_s|err_m|leg_rms_m|closest_m)"), "item_0_reached"),
     (re.compile(r"bridge_[a-z_]+_(frames|dropped|latency_p99_us)"), "bridge_sim_to_target_frames"),
 )
 TANK_BENCH = (
@@ -368,6 +368,7 @@ def _navigation(out: dict, col: dict, scenario: dict, ended: list[tuple[float, i
         best = np.minimum(best, d)
     out["cross_track_rms_m"] = float(np.sqrt(np.mean(best ** 2)))
     out["cross_track_max_m"] = float(np.max(best))
+    _legs(out, col, items, ended)
     _lines(out, col, items, ended, float(scenario.get("line_run_in_m", 200.0)),
            float(scenario.get("line_min_length_m", 500.0)))
 
@@ -403,6 +404,37 @@ def _first_fix(out: dict, t: np.ndarray, fixes: np.ndarray, err: np.ndarray, gps
     within = np.flatnonzero(err[i:] <= max(1.0, FIX_SETTLED_DRMS * math.sqrt(2.0) * gps_sigma))
     if len(within):
         out["nav_fix_settle_s"] = float(t[i + int(within[0])] - t[i])
+
+
+def _legs(out: dict, col: dict, items: list[dict], ended: list[tuple[float, int]]) -> None:
+    """Per leg (the start or item k-1 to item k) while it was the active one: how far along it the
+    true track went beyond its end (``leg_overrun_max_m``, the largest over the legs: a leg followed
+    past its end; at most a tick's travel with along-track sequencing), and each item's closest
+    approach while its leg or the next was active (``item_N_closest_m``: a fly-by turn cuts the
+    corner by about R (1/cos(dchi/2) - 1))."""
+    t, n, e = col["t"], col["north"], col["east"]
+    acq = {i: ts for ts, i in sorted(ended, reverse=True)}     # the first end of each item
+    t0 = float(t[0])
+    pn, pe = float(n[0]), float(e[0])
+    over = -math.inf
+    for k, it in enumerate(items):
+        t1 = acq.get(k, math.inf)
+        sel = (t >= t0) & (t <= t1)
+        bx, by = it["north"], it["east"]
+        L = math.hypot(bx - pn, by - pe)
+        if sel.any() and L > 1e-6:
+            ux, uy = (bx - pn) / L, (by - pe) / L
+            along = (n[sel] - pn) * ux + (e[sel] - pe) * uy
+            over = max(over, float(np.max(along)) - L)
+        t2 = acq.get(k + 1, t1) if t1 < math.inf else math.inf
+        win = (t >= t0) & (t <= t2)
+        if win.any():
+            out[f"item_{k}_closest_m"] = float(np.min(np.hypot(n[win] - bx, e[win] - by)))
+        if t1 == math.inf:
+            break
+        t0, pn, pe = t1, bx, by
+    if over > -math.inf:
+        out["leg_overrun_max_m"] = over
 
 
 def _lines(out: dict, col: dict, items: list[dict], ended: list[tuple[float, int]], run_in: float,

@@ -69,6 +69,46 @@ def test_a_passed_end_abeam_within_r1_is_reached():
     assert f.done and f.reached == 1 and f.missed == 0 and f.events()[-1][1] == 1
 
 
+def test_turn_anticipation_starts_the_turn_r_tan_half_the_course_change_before_the_corner():
+    """issue 37: a turn begun at the corner overshoots the next leg by the turning circle; with R
+    the turn onto a leg 90 deg off starts R before the corner, the waypoint reached by it."""
+    f = WaypointFollower(5.0, 10.0, pass_end=True, turn_radius=50.0)
+    f.load([MissionItem(1000, 0, DEPTH, 20), MissionItem(1000, 1000, DEPTH, 20),
+            MissionItem(1000 + 1000 * math.cos(math.radians(30)), 1000 + 1000 * math.sin(math.radians(30)),
+                        DEPTH, 20)])
+    f.update(0.0, 0.0)
+    assert f.turn_d == pytest.approx(50.0)
+    f.update(949.0, 0.0)
+    assert f.index == 0
+    f.update(951.0, 0.0)
+    assert f.index == 1 and f.events()[-1][:2] == (0, 3) and f.turned == 1 and f.reached == 1
+    # the next: 60 deg of course change, R tan(30 deg) = 28.9 m before the corner
+    assert f.turn_d == pytest.approx(50.0 * math.tan(math.radians(30.0)))
+    f.update(1000.0, 1000.0 - 30.0)
+    assert f.index == 1
+    f.update(1000.0, 1000.0 - 28.0)
+    assert f.index == 2 and f.turned == 2
+    assert f.turn_d == 0.0                 # the last item is flown to, not turned
+
+
+def test_turn_anticipation_far_off_the_leg_is_missed_and_a_reversal_is_capped():
+    f = WaypointFollower(5.0, 10.0, pass_end=True, turn_radius=50.0)
+    f.load([MissionItem(1000, 0, DEPTH, 20), MissionItem(0, 0, DEPTH, 20), MissionItem(0, 500, DEPTH, 20)])
+    f.update(0.0, 0.0)
+    assert f.turn_d == pytest.approx(100.0)   # a reversal: at most 2 R
+    f.update(901.0, 120.0)                 # 120 m off the leg, beyond R: its turn begun, but missed
+    assert f.index == 1 and f.missed == 1 and f.turned == 0
+
+
+def test_no_turn_anticipation_without_a_radius_or_along_track():
+    for kw in ({"pass_end": True, "turn_radius": 0.0}, {"pass_end": False, "turn_radius": 50.0}):
+        f = WaypointFollower(5.0, 10.0, **kw)
+        f.load([MissionItem(1000, 0, DEPTH, 20), MissionItem(1000, 1000, DEPTH, 20)])
+        f.update(0.0, 0.0)
+        f.update(960.0, 0.0)
+        assert f.index == 0 and f.turn_d == 0.0
+
+
 def test_the_radius_sequencing_follows_the_leg_on():
     f = WaypointFollower(5.0, 10.0)      # pass_end off: the thesis' r0 / r1 only
     f.load([MissionItem(100, 0, DEPTH, 20), MissionItem(100, 300, DEPTH, 20)])
