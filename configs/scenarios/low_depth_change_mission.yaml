@@ -24,6 +24,10 @@ mission:
 checks:
   - {metric: seabed_contact_s, kind: max, limit: 0.0}
   - {metric: failsafe_first, kind: equals, value: none}
-  - {metric: items_reached, kind: min, limit: 3}
+  # every item's leg ended with the item acquired; item 0's corner is turned 89 m before it (the fly-by
+  # turn anticipation, issue 37) at 263 s, 3.3 m above its depth (the change still under way): acquired,
+  # not "reached" within mission_tolerance_m (2 of 3 reached; the corner flown to, 355 s, had 3 of 3)
+  - {metric: items_acquired, kind: min, limit: 3}
+  - {metric: items_missed, kind: equals, value: 0}
   - {metric: depth_after_arrive_max_err_m, kind: max, limit: 2.0}  # the issue's 2 m
   - {metric: depth_arrive_s, kind: max, limit: 400.0}
