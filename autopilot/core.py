@@ -130,6 +130,7 @@ class Autopilot:
         self.items_missed: deque = deque(maxlen=1024)
         self.mode_changes = self.notes_total = self.items_reached_total = 0    # totals (the rings forget)
         self.mission_items: list[MissionItem] = []     # the last mission loaded (ground link, command line)
+        self.mission_end = ""                           # ... and its own end action ("": the config's)
         self.link: GroundLink | None = None     # the ground link (autopilot/gcs), if any
         self.flight_log: FlightLog | None = None   # the onboard log (autopilot/flightlog.py), if any
         self.answered_step = -1      # lockstep: the last step ticked and answered with AP_SYNC
@@ -301,9 +302,11 @@ class Autopilot:
         return self.mode is m or self.set_mode(M.MANUAL, reason)
 
     @journaled
-    def start_mission(self, items: list[MissionItem], reason: str = "command") -> bool:
+    def start_mission(self, items: list[MissionItem], reason: str = "command", end: str = "") -> bool:
+        """Fly ``items``; ``end``: the mission's own end action ("": ``mission_end.action``)."""
         self.mission_items = list(items)
-        self.waypoints.load(items)
+        self.mission_end = end
+        self.waypoints.load(items, end)
         return self.set_mode(M.MISSION, reason)
 
     @journaled

@@ -35,6 +35,7 @@ import math
 
 DEPTH, ALTITUDE = 0, 1
 MAX_ITEMS = 256
+END_ACTIONS = ("", "surface", "loiter", "depth_hold")     # after the last item ("": the config's)
 
 
 class MissionItem:
@@ -57,7 +58,7 @@ class MissionItem:
 class WaypointFollower:
     __slots__ = ("r0", "r1", "items", "index", "d_min", "reached", "last_reason", "distance", "_events",
                  "_n_events", "ilos", "lookahead", "sigma", "y_int", "leg_n", "leg_e", "leg_set", "cross_track",
-                 "pass_end", "missed", "turn_radius", "turn_d", "turned")
+                 "pass_end", "missed", "turn_radius", "turn_d", "turned", "end_action")
 
     def __init__(self, hit_radius: float, close_radius: float, ilos: bool = False, lookahead: float = 30.0,
                  sigma: float = 0.2, pass_end: bool = False, turn_radius: float = 0.0) -> None:
@@ -85,10 +86,15 @@ class WaypointFollower:
         self.turn_radius = turn_radius    # R: turn anticipation (0: none, fly to each waypoint)
         self.turn_d = 0.0                 # the active leg's: its turn starts this far before its end
         self.turned = 0                   # waypoints reached by their turn (fly-by)
+        self.end_action = ""              # the mission's own end action ("": mission_end.action's)
 
-    def load(self, items: list[MissionItem]) -> None:
+    def load(self, items: list[MissionItem], end: str = "") -> None:
+        """A new mission; ``end``: its own end action (surface, loiter, depth_hold; "": the config's)."""
         if len(items) > MAX_ITEMS:
             raise ValueError(f"at most {MAX_ITEMS} mission items")
+        if end not in END_ACTIONS:
+            raise ValueError(f"end action {end!r}: one of {', '.join(a for a in END_ACTIONS if a)} (or none)")
+        self.end_action = end
         self.items = list(items)
         self.index = 0
         self.d_min = math.inf
@@ -101,22 +107,21 @@ class WaypointFollower:
         self.turn_d = 0.0
 
     def set_index(self, index: int) -> None:
-        """Make item ``index`` the active one (MAVLink: set current)."""
+        """Make item ``index`` the active one (MAVLink: set current): its leg starts where the vehicle
+        is at the next update, as ArduPilot's does (from the item before, a vehicle already past
+        that leg's end would end it at once, and every leg after it it had passed: a restart from
+        item 2 at the surface ended the mission in one tick)."""
         self.index = min(max(int(index), 0), len(self.items))
         self.d_min = math.inf
         self.distance = math.inf
-        if 0 < self.index <= len(self.items):
-            prev = self.items[self.index - 1]
-            self.leg_n, self.leg_e, self.leg_set = prev.north, prev.east, True
-        else:
-            self.leg_set = False
+        self.leg_set = False
         self.y_int = 0.0
-        self.plan_turn()
+        self.turn_d = 0.0
 
     def plan_turn(self) -> None:
         """The active leg's anticipation distance: R tan(dchi / 2) for the course change dchi onto
-        the next leg, at most 2 R (a reversal cannot be joined on a circle); none for the last item,
-        a leg not yet begun, or without along-track sequencing."""
+        the next leg, at most 2 R (a reversal cannot be joined on a circle) and half the leg; none
+        for the last item, a leg not yet begun, or without along-track sequencing."""
         self.turn_d = 0.0
         i = self.index
         if not self.pass_end or self.turn_radius <= 0.0 or not self.leg_set or i + 1 >= len(self.items):
@@ -129,7 +134,12 @@ class WaypointFollower:
         dchi = abs(math.atan2(a_n * b_e - a_e * b_n, a_n * b_n + a_e * b_e))     # 0 .. pi
         r = self.turn_radius
         d = r * math.tan(0.5 * dchi) if dchi < 2.214 else 2.0 * r               # tan(63.4 deg) = 2
-        self.turn_d = d if d < 2.0 * r else 2.0 * r
+        if d > 2.0 * r:
+            d = 2.0 * r
+        # at most half the leg: a leg shorter than its turn would end where it begins (a restart
+        # from an item behind the vehicle ended the mission in one tick)
+        half = 0.5 * math.sqrt(a_n * a_n + a_e * a_e)
+        self.turn_d = d if d < half else half
 
     @property
     def active(self) -> MissionItem | None:

@@ -45,7 +45,7 @@ class Commands(Protocol):
     def manual(self, speed: float, pitch: float = 0.0, heading: float | None = None, fore: float = 0.0,
                reason: str = "command") -> bool: ...
 
-    def start_mission(self, items: list[MissionItem], reason: str = "command") -> bool: ...
+    def start_mission(self, items: list[MissionItem], reason: str = "command", end: str = "") -> bool: ...
 
     def set_mode(self, number: int, reason: str) -> bool: ...
 
@@ -126,6 +126,7 @@ class GroundHost(Commands, Protocol):
     mode: Mode
     mission_mode: MissionMode
     mission_items: list[MissionItem]
+    mission_end: str
     armed: bool
     failsafe: int
     faults: int

@@ -8,7 +8,7 @@ from __future__ import annotations
 import math
 from typing import TYPE_CHECKING
 
-from autopilot.guidance import ALTITUDE
+from autopilot.guidance import ALTITUDE, MissionItem
 
 if TYPE_CHECKING:
     from autopilot.interfaces import ModeHost
@@ -751,9 +751,26 @@ class AltitudeHoldMode(DepthHoldMode):
 
 
 class MissionMode(AltitudeHoldMode):
-    """Waypoints in order, each with a depth or an altitude; heading by line of sight."""
+    """Waypoints in order, each with a depth or an altitude; heading by line of sight. After the last
+    item, the mission's end action (``mission_end.action``, or the mission's own: a MAVLink mission
+    ending in NAV_LOITER_UNLIM): ``surface`` (the default: a surfacing, not an emergency),
+    ``loiter`` (circles the last item at its depth or altitude, the terrain guidance on, until
+    commanded otherwise) or ``depth_hold`` (holds the depth and heading it ends at and drives on:
+    the thesis' figures; a vehicle left so flew 5 km on)."""
 
     number = MISSION
+
+    def __init__(self, ap: ModeHost) -> None:
+        super().__init__(ap)
+        self.loitering = False
+        self._seen = 0
+
+    def configure(self, cfg: dict) -> None:
+        super().configure(cfg)
+        me = cfg["mission_end"]
+        self.end_action = me["action"]
+        self.loiter_radius = me["loiter_radius_lengths"] * cfg["vehicle_length"]
+        self.loiter_lookahead = cfg["waypoints"]["turn_radius_lengths"] * cfg["vehicle_length"]
 
     def can_enter(self) -> str | None:
         return None if self.ap.waypoints.items and not self.ap.waypoints.done else "no mission loaded"
@@ -761,9 +778,14 @@ class MissionMode(AltitudeHoldMode):
     def enter(self, now_us: int) -> None:
         super().enter(now_us)
         self._seen = self.ap.waypoints.index
+        self.loitering = False
+
+    def _end_item(self) -> MissionItem | None:
+        wpf = self.ap.waypoints
+        return wpf.items[-1] if wpf.items else None
 
     def depth_target(self, now_us: int, dt: float) -> float:
-        wp = self.ap.waypoints.active
+        wp = self._end_item() if self.loitering else self.ap.waypoints.active
         if wp is None:
             return self.clamp_depth(self.ap.sensors.depth)
         if wp.kind == ALTITUDE:
@@ -772,6 +794,25 @@ class MissionMode(AltitudeHoldMode):
         self.have_set = False
         return self.clamp_depth(wp.value)
 
+    def loiter_heading(self, north: float, east: float) -> float:
+        """Clockwise round the last item at loiter_radius: the course along the tangent, turned
+        toward the circle by atan((rho - r) / R) (R the turn radius: a join the vehicle can turn),
+        and the heading that makes that course good in the estimated current (its crab angle; a
+        circle flown on heading alone in a 0.3 m/s current reached 580 m downstream of a 222 m one)."""
+        c = self._end_item()
+        ap = self.ap
+        if c is None:
+            return ap.sensors.yaw
+        dn, de = north - c.north, east - c.east
+        rho = math.hypot(dn, de)
+        la = self.loiter_lookahead if self.loiter_lookahead > 1.0 else 1.0
+        chi = math.atan2(de, dn) + 0.5 * math.pi + math.atan((rho - self.loiter_radius) / la)
+        cn, ce = ap.nav.current
+        u = ap.sensors.u if ap.sensors.u > 0.3 else 0.3
+        x = (-cn * math.sin(chi) + ce * math.cos(chi)) / u       # the current across the course
+        x = 0.9 if x > 0.9 else (-0.9 if x < -0.9 else x)
+        return chi - math.asin(x)
+
     def run(self, now_us: int, dt: float) -> None:
         ap = self.ap
         s = ap.sensors
@@ -779,6 +820,7 @@ class MissionMode(AltitudeHoldMode):
         hdg = wpf.update(ap.nav.north, ap.nav.east, dt)      # on the autopilot's own estimate
         if wpf.index < self._seen:                   # set back (MAVLink set current)
             self._seen = wpf.index
+            self.loitering = False
         if self._seen < wpf.index:                   # items ended this tick: reached or missed
             ev = wpf.events()
             while self._seen < wpf.index:
@@ -790,6 +832,20 @@ class MissionMode(AltitudeHoldMode):
                     ap.on_item_reached(i)
                 self._seen += 1
         if wpf.done:
+            end = wpf.end_action or self.end_action
+            if end == "loiter":
+                if not self.loitering:
+                    self.loitering = True
+                    c = self._end_item()
+                    ap.note(f"mission complete: loitering {self.loiter_radius:.0f} m round item {len(wpf.items) - 1}"
+                            + (f" ({'altitude' if c.kind == ALTITUDE else 'depth'} {c.value:.1f} m)" if c else ""))
+                self.heading = self.loiter_heading(ap.nav.north, ap.nav.east)
+                self.speed = ap.cfg["cruise_speed"]
+                super().run(now_us, dt)
+                return
+            if end == "surface":
+                ap.request_mode(SURFACE, "mission complete: surfacing")
+                return
             ap.depth_mode.depth = s.depth
             ap.depth_mode.heading = s.yaw
             ap.request_mode(DEPTH_HOLD, "mission complete")

@@ -66,6 +66,12 @@ waypoints:
                                     #   R tan(dchi/2) before the corner (at most 2 R), R = 12 lengths (89 m): this
                                     #   plant's 90 deg advance at full rudder, 78-91 m at 0.8-2.0 m/s (it skids:
                                     #   26 deg of sideslip at 1.5 m/s, docs/guidance.md); 0: fly to each waypoint
+mission_end:                        # after the last item (a MAVLink mission ending in NAV_LOITER_UNLIM loiters)
+  action: surface                   # surface: a surfacing (not an emergency); loiter: circle the last item at its
+                                    #   depth or altitude (terrain guidance on); depth_hold: hold the depth and
+                                    #   heading it ends at and drive on (the thesis' figures; 5 km in one case)
+  loiter_radius_lengths: 50.0       # loiter: the circle's radius (370 m: flown 392-425 m in a 0.3 m/s current;
+                                    #   a 222 m one 250-550 m: the full-rudder circle is ~150 m, its skid large)
 navigation:                         # the position estimate (autopilot/navigation.py): DVL dead reckoning,
                                     #   the water current, GPS and USBL fixes
   start_north_m: 0.0                # the launch point, as the operator enters it before the dive (the

@@ -40,6 +40,8 @@ parameters:
   WP_ILOS_GAIN: waypoints.ilos_gain
   WP_SEQ: waypoints.sequencing
   WP_TURN_R_L: waypoints.turn_radius_lengths
+  MIS_END_ACT: mission_end.action
+  MIS_LOIT_R_L: mission_end.loiter_radius_lengths
   NAV_MAG_VAR: navigation.magnetic_variation_deg
   NAV_DVL_SIG: navigation.dvl_sigma_mps
   NAV_WTR_SIG: navigation.water_sigma_mps

@@ -104,10 +104,11 @@ def check_names(sc: dict, source: str) -> None:
 
 
 def set_points(t: np.ndarray, scenario: dict, ended: list[tuple[float, int]], cruise: float,
-                depth: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+               depth: np.ndarray, end_action: str = "depth_hold") -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The commanded mode, depth-or-altitude set point and speed set point at each sample: the
     command, then each command event from its time on; in a mission, each leg's item until its leg
-    ended (``ended``: (time, index), acquired or missed)."""
+    ended (``ended``: (time, index), acquired or missed), then the end action's (``mission_end.action``):
+    the surface, the last item's depth or altitude (loiter), or the depth it ended at (depth_hold)."""
     cmd = scenario["command"]
     kind = np.full(len(t), cmd["mode"], dtype=object)
     target = np.full(len(t), cmd["altitude"] if cmd["mode"] == "altitude" else cmd["depth"], dtype=float)
@@ -125,11 +126,17 @@ def set_points(t: np.ndarray, scenario: dict, ended: list[tuple[float, int]], cr
                 break
             start = end
         else:
-            # mission complete: the autopilot holds the depth it is at then, at cruise speed
             sel = t >= start
-            kind[sel] = "depth"
-            target[sel] = depth[min(int(np.searchsorted(t, start)), len(t) - 1)]
             speed[sel] = cruise
+            if end_action == "surface":
+                kind[sel] = "surface"
+                target[sel] = 0.0
+            elif end_action == "loiter":
+                kind[sel] = items[-1]["kind"]
+                target[sel] = items[-1]["value"]
+            else:       # depth_hold: the depth it is at then, at cruise speed
+                kind[sel] = "depth"
+                target[sel] = depth[min(int(np.searchsorted(t, start)), len(t) - 1)]
     for e in sorted((e for e in scenario["events"] if e["type"] == "command"), key=lambda e: e["t"]):
         sel = t >= e["t"]
         kind[sel] = e["mode"]
@@ -170,7 +177,7 @@ def metrics(data: np.ndarray, scenario: dict, plant_summary: dict, ap_status: di
     # where each item's leg ended, acquired or missed (its end passed): the set points and the lines
     ended = sorted(reached + missed)
     kind, target, speed_set = sp if sp is not None else set_points(t, scenario, ended, ap_cfg["cruise_speed"],
-                                                                    col["depth"])
+                                                                    col["depth"], ap_cfg["mission_end"]["action"])
     alt = col["seabed"] - col["depth"]
 
     # tracking: up to the first failsafe, and over the whole run

@@ -315,7 +315,8 @@ def plots(results: list[dict], out: Path) -> list[str]:
         cfg = load_config(None, r["scenario_dict"]["autopilot"] or None, "report")
         sp = r.get("set_points")          # a flight log's own (sil.fromlog), else the scenario's
         kind, target, speed = sp if sp is not None else set_points(t, r["scenario_dict"], r.get("reached", []),
-                                                                   cfg["cruise_speed"], col(r, "depth"))
+                                                                   cfg["cruise_speed"], col(r, "depth"),
+                                                                   cfg["mission_end"]["action"])
         ax[0].plot(t, col(r, "depth"), color=c, label=f"{n} depth")
         # each run has its own seabed under it: the runs need not cover the same distance
         ax[0].plot(t, col(r, "seabed"), color=c, lw=0.8, alpha=0.5, label=f"{n} seabed")

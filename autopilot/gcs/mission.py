@@ -7,7 +7,10 @@ A mission is a list of MAV_CMD_NAV_WAYPOINT items, each a position with a depth 
 * frames ``MAV_FRAME_GLOBAL_TERRAIN_ALT[_INT]``: ``z`` is the altitude over the seabed, held from
   the altimeter (the thesis' altitude keeping).
 
-``MAV_CMD_DO_CHANGE_SPEED`` items set the speed of the waypoints after them (param2, m/s).
+``MAV_CMD_DO_CHANGE_SPEED`` items set the speed of the waypoints after them (param2, m/s). A last
+item ``MAV_CMD_NAV_LOITER_UNLIM`` is a waypoint the mission ends circling (its end action
+``loiter``, whatever ``mission_end.action`` says; ``MIS_LOIT_R_L`` the radius); anywhere else it
+is refused.
 Every item of the MAVLink list is a mission item: the ArduPilot habit of item 0 as home is not
 followed (the MAVLink mission protocol does not have it). Positions are turned into north/east
 metres from the configured origin on a local tangent plane (equirectangular about the origin's
@@ -26,6 +29,7 @@ from configs.wire.geo import Origin
 
 MAV_CMD_NAV_WAYPOINT = mav.MAV_CMD_NAV_WAYPOINT
 MAV_CMD_DO_CHANGE_SPEED = mav.MAV_CMD_DO_CHANGE_SPEED
+MAV_CMD_NAV_LOITER_UNLIM = mav.MAV_CMD_NAV_LOITER_UNLIM
 FRAME_GLOBAL, FRAME_GLOBAL_INT = mav.MAV_FRAME_GLOBAL, mav.MAV_FRAME_GLOBAL_INT
 FRAME_REL, FRAME_REL_INT = mav.MAV_FRAME_GLOBAL_RELATIVE_ALT, mav.MAV_FRAME_GLOBAL_RELATIVE_ALT_INT
 FRAME_TERRAIN, FRAME_TERRAIN_INT = mav.MAV_FRAME_GLOBAL_TERRAIN_ALT, mav.MAV_FRAME_GLOBAL_TERRAIN_ALT_INT
@@ -71,24 +75,31 @@ class MissionError(ValueError):
 
 
 def convert(raw: list[RawItem], origin: Origin, max_depth: float, min_depth: float,
-            altitude_floor: float) -> tuple[list[MissionItem], list[int]]:
-    """The waypoints of ``raw`` and, for each, its MAVLink sequence number; MissionError says which
-    item is wrong, how, and with which MAV_MISSION_RESULT."""
+            altitude_floor: float) -> tuple[list[MissionItem], list[int], str]:
+    """The waypoints of ``raw``, for each its MAVLink sequence number, and the mission's own end
+    action ("loiter" for a last NAV_LOITER_UNLIM, else ""); MissionError says which item is wrong,
+    how, and with which MAV_MISSION_RESULT."""
     if len(raw) > MAX_ITEMS:
         raise MissionError(NO_SPACE, len(raw) - 1, f"{len(raw)} items: at most {MAX_ITEMS}")
     items: list[MissionItem] = []
     seqs: list[int] = []
     speed = 0.0
-    for it in raw:
+    end = ""
+    for k, it in enumerate(raw):
         vals = (it.param1, it.param2, it.param3, it.z)
         if it.command == MAV_CMD_DO_CHANGE_SPEED:
             if not math.isfinite(it.param2) or not 0.0 <= it.param2 <= 5.0:
                 raise MissionError(INVALID_PARAM2, it.seq, f"speed {it.param2} m/s outside [0, 5]")
             speed = it.param2
             continue
-        if it.command != MAV_CMD_NAV_WAYPOINT:
-            raise MissionError(UNSUPPORTED, it.seq, f"command {it.command} unsupported: only NAV_WAYPOINT (16) "
-                                                    "and DO_CHANGE_SPEED (178)")
+        if it.command == MAV_CMD_NAV_LOITER_UNLIM and k == len(raw) - 1:
+            end = "loiter"
+        elif it.command == MAV_CMD_NAV_LOITER_UNLIM:
+            raise MissionError(UNSUPPORTED, it.seq, "NAV_LOITER_UNLIM (17) only as the last item: the mission "
+                                                    "ends circling it")
+        elif it.command != MAV_CMD_NAV_WAYPOINT:
+            raise MissionError(UNSUPPORTED, it.seq, f"command {it.command} unsupported: only NAV_WAYPOINT (16), "
+                                                    "DO_CHANGE_SPEED (178) and a last NAV_LOITER_UNLIM (17)")
         if not all(math.isfinite(v) for v in vals):
             raise MissionError(INVALID, it.seq, "a parameter is not a finite number")
         lat, lon = it.x * 1e-7, it.y * 1e-7
@@ -121,4 +132,4 @@ def convert(raw: list[RawItem], origin: Origin, max_depth: float, min_depth: flo
         seqs.append(it.seq)
     if not items:
         raise MissionError(INVALID, len(raw) - 1 if raw else 0, "no NAV_WAYPOINT item")
-    return items, seqs
+    return items, seqs, end

@@ -111,8 +111,8 @@ class MissionService:
         ap = self.ap
         lim = ap.cfg["limits"]
         try:
-            items, seqs = MI.convert(raw, self.origin, lim["max_depth_m"], lim["min_depth_m"],
-                                     ap.cfg["altitude"]["floor_m"])
+            items, seqs, end = MI.convert(raw, self.origin, lim["max_depth_m"], lim["min_depth_m"],
+                                          ap.cfg["altitude"]["floor_m"])
         except MI.MissionError as exc:
             self.stats["missions_refused"] += 1
             self.tr.text(SEVERITY_WARNING, f"mission refused: {exc}")
@@ -122,8 +122,9 @@ class MissionService:
         self.current_seq = seqs[0]
         running = ap.mode is ap.mission_mode
         ap.mission_items = items
+        ap.mission_end = end
         if running:
-            ap.start_mission(items, reason="new mission uploaded")
+            ap.start_mission(items, reason="new mission uploaded", end=end)
         self.stats["missions_accepted"] += 1
         self.tr.text(SEVERITY_INFO, f"mission of {len(raw)} items accepted")
         self._ack(m, mav.MAV_MISSION_ACCEPTED)
@@ -161,6 +162,7 @@ class MissionService:
         self.raw, self.nav_seq = [], []
         self.current_seq = 0
         ap.mission_items = []
+        ap.mission_end = ""
         if ap.mode is ap.mission_mode:
             ap.hold_depth(ap.sensors.depth, reason=reason)
 
@@ -186,7 +188,7 @@ class MissionService:
             return mav.MAV_RESULT_DENIED
         if seq not in self.nav_seq:
             seq = self.nav_seq[0]
-        ok = ap.start_mission(ap.mission_items, reason="ground station")
+        ok = ap.start_mission(ap.mission_items, reason="ground station", end=ap.mission_end)
         if ok:
             self.current_seq = seq
             ap.set_mission_index(self.nav_seq.index(seq))

@@ -27,6 +27,7 @@ autopilot:
   terrain: {guidance: false}
   waypoints: {guidance: aim, sequencing: radius}   # the thesis' guidance: the line of sight to each waypoint
                                   # (Eq. 3.15), taken by its radii only (Eqs. 3.18-3.21)
+  mission_end: {action: depth_hold}  # the thesis' figures end holding depth (no end action)
 command: {mode: mission, speed: 2.0}
 mission:
   - {north: 153.1, east: 30.4, kind: depth, value: 1001.0}

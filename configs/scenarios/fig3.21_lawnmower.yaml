@@ -14,6 +14,7 @@ plant:
 autopilot:
   waypoints: {guidance: aim, sequencing: radius}   # the thesis' guidance: the line of sight to each waypoint
                                   # (Eq. 3.15), taken by its radii only (Eqs. 3.18-3.21)
+  mission_end: {action: depth_hold}  # the thesis' figures end holding depth (no end action)
   fins: {mix: thesis}             # each X diagonal clipped alone (Eqs. 3.3-3.4)
 command: {mode: mission, speed: 2.0}
 mission:

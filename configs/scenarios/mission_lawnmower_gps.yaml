@@ -43,7 +43,7 @@ events:
 checks:
   - {metric: failsafe_first, kind: equals, value: nav}          # the surfacing for a fix ...
   - {metric: nav_recoveries, kind: min, limit: 1}             # ... un-latched by it, the survey resumed
-  - {metric: final_mode, kind: equals, value: depth}           # the mission ended (every leg ended)
+  - {metric: final_mode, kind: equals, value: surface}         # the mission ended (every leg), its end action
   - {metric: items_acquired, kind: equals, value: 8}           # every item reached (radius alone: 2)
   - {metric: items_missed, kind: equals, value: 0}
   - {metric: leg_overrun_max_m, kind: max, limit: 0.0}         # no leg followed past its end

@@ -68,6 +68,9 @@ waypoints:
   ilos_gain: {type: float, unit: "-", min: 0.0, max: 10.0, doc: "ILOS integral weight sigma (0: proportional LOS only)"}
   sequencing: {type: str, choices: [along_track, radius], default: along_track, doc: "along_track: a leg also ends when its end is passed, whatever the cross-track (the waypoint missed: a note, the next leg taken); radius: only the hit and close-enough radii (the thesis' Section 3.5)"}
   turn_radius_lengths: {type: float, unit: L, min: 0.0, max: 1000.0, default: 12.0, doc: "Turn anticipation (along_track only): the turn onto the next leg starts R tan(dchi/2) before the corner (at most 2 R), R this many vehicle lengths; the waypoint is reached by the turn (fly-by). 0: none, each waypoint flown to"}
+mission_end:
+  action: {type: str, choices: [surface, loiter, depth_hold], default: surface, doc: "After a mission's last item: surface (a surfacing, not an emergency); loiter (circle the last item at its depth or altitude, the terrain guidance on); depth_hold (hold the depth and heading it ends at and drive on: the thesis' figures). A MAVLink mission ending in NAV_LOITER_UNLIM loiters whatever this says"}
+  loiter_radius_lengths: {type: float, unit: L, min: 1.0, max: 1000.0, default: 50.0, doc: "loiter: the circle's radius in vehicle lengths"}
 navigation:
   start_north_m: {type: float, unit: m, min: -1.0e7, max: 1.0e7, doc: "Launch point north of the origin: where the estimate starts"}
   start_east_m: {type: float, unit: m, min: -1.0e7, max: 1.0e7, doc: "Launch point east of the origin"}

@@ -224,7 +224,7 @@ def test_mission_upload_download_set_current_and_reached(session):
     assert s.ap.mode.number == MISSION
     s.run(120.0)
     assert [m.seq for m in s.take("MISSION_ITEM_REACHED")] == [1, 2, 3]
-    assert s.ap.mode.number == DEPTH_HOLD            # mission done: holds depth
+    assert s.ap.mode.number == SURFACE               # mission done: its end action (mission_end.action)
     # set current: back to item 2 and start again from there
     s.inbox.clear()
     s.gcs.mav.mission_set_current_send(1, 1, 2)
@@ -233,6 +233,8 @@ def test_mission_upload_download_set_current_and_reached(session):
                                 CUSTOM_MODE[MISSION], 0, 0, 0, 0, 0)
     s.wait_for("COMMAND_ACK", command=mav.MAV_CMD_DO_SET_MODE)
     assert s.ap.waypoints.index == 1
+    s.run(1.0)
+    assert s.ap.mode.number == MISSION and s.ap.waypoints.index == 1    # flying to it, from where it is
     # clear
     s.gcs.mav.mission_clear_all_send(1, 1, 0)
     assert s.wait_for("MISSION_ACK").type == mav.MAV_MISSION_ACCEPTED

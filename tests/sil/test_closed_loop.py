@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 import configs
-from autopilot.guidance import DEPTH, lawnmower
+from autopilot.guidance import DEPTH, MissionItem, lawnmower
 from sil.lockstep import COLUMNS, InProcessLoop, settle_time
 
 pytestmark = pytest.mark.slow      # closed-loop simulations: pytest -m "not slow" leaves them out
@@ -150,9 +150,10 @@ def test_fig_3_16_at_1_5_m_s_is_limited_by_plane_authority():
 def test_fig_3_21_lawnmower_enters_every_hit_zone():
     """Lawnmower at 2 m/s; r0 = 2 L = 14.8 m. Legs 600 m, 400 m apart: the turning circle of this
     vehicle with 20 deg of stern plane at 2 m/s is ~360 m across (no Munk moment, see docs/model.md)."""
-    loop = start(20.0, 2.0)
+    # the thesis' waypoint acceptance (its radii only, no fly-by turns: each waypoint flown to)
+    loop = start(20.0, 2.0, ap={**THESIS, "waypoints": {"sequencing": "radius"}})
     items = lawnmower(100.0, 0.0, 0.0, 600.0, 400.0, 4, DEPTH, 20.0)
-    loop.at(DT, lambda lp: lp.ap.start_mission(items))
+    loop.at(DT, lambda lp: lp.ap.start_mission(items, end="depth_hold"))     # the thesis' end: hold depth
     r = loop.run(3000.0)
     n, e = r.col("north"), r.col("east")
     for i, w in enumerate(items):
@@ -453,3 +454,30 @@ def test_a_vehicle_too_heavy_for_its_planes_speeds_up_before_it_sinks():
     assert not loop.ap.failsafes.latched
     assert abs(r.col("u")[-1] - 2.0) < 0.05            # 56 kg still aboard: it keeps the speed
     assert not any(n.startswith("the planes hold the vehicle again") for n in notes)
+
+
+@pytest.mark.parametrize("end", ["surface", "loiter", "depth_hold"])
+def test_a_mission_ends_with_its_end_action(end):
+    """issue 37: after the last item the vehicle drove on in depth hold (5 km in one case). The end
+    action: surface (the default), loiter round the last item at its depth, or the old depth hold."""
+    loop = start(20.0, 1.5, ap={"mission_end": {"action": end}})
+    items = [MissionItem(200.0, 0.0, DEPTH, 25.0)]
+    loop.at(DT, lambda lp: lp.ap.start_mission(items))
+    r = loop.run(900.0)
+    ap = loop.ap
+    assert ap.waypoints.done and [i for _, i in ap.items_reached] == [0]
+    n, e, d = r.col("north"), r.col("east"), r.col("depth")
+    late = r.col("t") > 600.0
+    if end == "surface":
+        assert ap.mode.name == "surface" and ap.mode_log[-1][3] == "mission complete: surfacing"
+        assert d[-1] < 2.0
+    elif end == "loiter":
+        assert ap.mode.name == "mission" and ap.mission_mode.loitering
+        rho = np.hypot(n[late] - 200.0, e[late])
+        r_l = 50.0 * 7.4
+        # the circle flown within a quarter of its radius (no current; the plant skids in its turns)
+        assert np.abs(rho - r_l).max() < 0.25 * r_l
+        assert np.abs(d[late] - 25.0).max() < 1.0
+    else:
+        assert ap.mode.name == "depth" and ap.mode_log[-1][3] == "mission complete"
+        assert np.hypot(n[-1] - 200.0, e[-1]) > 500.0        # ... and drives on
