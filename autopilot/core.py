@@ -131,6 +131,8 @@ class Autopilot:
         self.mode_changes = self.notes_total = self.items_reached_total = 0    # totals (the rings forget)
         self.mission_items: list[MissionItem] = []     # the last mission loaded (ground link, command line)
         self.mission_end = ""                           # ... and its own end action ("": the config's)
+        self.decisions: dict[str, int] = {}             # decide(): counts by kind
+        self.decision_first: tuple[int, str] | None = None
         self.link: GroundLink | None = None     # the ground link (autopilot/gcs), if any
         self.flight_log: FlightLog | None = None   # the onboard log (autopilot/flightlog.py), if any
         self.answered_step = -1      # lockstep: the last step ticked and answered with AP_SYNC
@@ -213,6 +215,14 @@ class Autopilot:
         self.notes.append((self.now_us, text))
         self.notes_total += 1
 
+    def decide(self, kind: str, text: str) -> None:
+        """A decision the autopilot took on its own (a stop and climb, a raised depth or altitude, a
+        slow-down, a missed waypoint): a note (a STATUSTEXT), and counted by kind in the status."""
+        self.note(text)
+        self.decisions[kind] = self.decisions.get(kind, 0) + 1
+        if self.decision_first is None:
+            self.decision_first = (self.now_us, kind)
+
     def on_item_reached(self, index: int) -> None:
         self.items_reached.append((self.now_us, index))
         self.items_reached_total += 1
@@ -221,7 +231,8 @@ class Autopilot:
         """Item ``index``'s leg ended with its end passed outside the close-enough radius: a note (and
         a STATUSTEXT), and the next leg is taken (``waypoints.sequencing: along_track``)."""
         self.items_missed.append((self.now_us, index, distance))
-        self.note(f"mission item {index} missed: its leg's end passed {distance:.0f} m from it, the next leg taken")
+        self.decide("item_missed", f"mission item {index} missed: its leg's end passed {distance:.0f} m from it,"
+                                   " the next leg taken")
 
     @journaled
     def arm(self, armed: bool, reason: str) -> None:
@@ -633,6 +644,8 @@ class Autopilot:
                 "tasks": sch.stats(), "mode_log": list(self.mode_log), "notes": list(self.notes),
                 "items_reached": list(self.items_reached),
                 "items_missed": [[t, i, round(d, 1)] for t, i, d in self.items_missed],
+                "decisions": dict(self.decisions),
+                "decision_first": list(self.decision_first) if self.decision_first is not None else None,
                 "failsafes": self.failsafes.status(),
                 "failsafe_bits": self.failsafe, "plant_lost_wall_s": self.plant_lost_wall_s,
                 "plant_stalls": self.failsafes.stalls, "stale_syncs": self.stale_syncs,

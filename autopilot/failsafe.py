@@ -31,6 +31,7 @@ but for the navigation failsafe's recovery above.
 
 from __future__ import annotations
 
+import math
 import time
 from collections import deque
 from typing import TYPE_CHECKING
@@ -97,6 +98,8 @@ class Failsafes:
         self.max_depth = f["max_depth_m"]
         self.min_alt = f["min_altitude_m"]
         self.min_alt_lead_us = int(f["min_altitude_lead_s"] * us)
+        self.pitch_lag_s = cfg["terrain"]["pitch_lag_s"]
+        self.pitch_rate = cfg["terrain"]["pitch_rate_deg_s"] * math.pi / 180.0
         self.alt_rate_tau_us = int(f["altitude_rate_tau_s"] * us)
         self.low_energy = f["low_energy_pct"]
         self.no_flow_us = int(f["vbs_no_flow_s"] * us)
@@ -266,16 +269,21 @@ class Failsafes:
             bad = not (s.depth_ok and s.attitude_ok and s.velocity_ok) if s.t_altitude >= 0 else False
             if self._held(SENSOR, stale or bad, now, self.sensor_us if bad and not stale else 0):
                 self.trigger(SENSOR, "depth, attitude or velocity sensor silent or invalid", now)
+            wp = ap.waypoints.active
+            if wp is None and ap.mode.number == M.MISSION and ap.waypoints.items:
+                wp = ap.waypoints.items[-1]                 # loitering round the last item
             uses_alt = ap.mode.number == M.ALTITUDE_HOLD or (
-                ap.mode.number == M.MISSION and ap.waypoints.active is not None
-                and ap.waypoints.active.kind == ALTITUDE)
+                ap.mode.number == M.MISSION and wp is not None and wp.kind == ALTITUDE)
             # the DVL's beams stand in for a lost altimeter where terrain guidance uses them
             alt_ok = s.altitude_valid or (uses_alt and ap.mode.on_dvl)
             if self._held(ALTIMETER, uses_alt and not alt_ok, now, self.alt_us):
                 self.trigger(ALTIMETER, f"altimeter invalid for {self.alt_us / 1e6:g} s while keeping altitude", now)
             if self._held(MAX_DEPTH, s.depth > self.max_depth, now, self.debounce_us):
                 self.trigger(MAX_DEPTH, f"depth {s.depth:.1f} m beyond {self.max_depth:g} m", now)
-            if self._held(MIN_ALTITUDE, self._too_close(look_ahead=not uses_alt), now, self.debounce_us):
+            # keeping altitude, or a depth the terrain guard holds off the seabed: the mode climbs
+            # first, the failsafe is the last line at the bare threshold
+            keeping = uses_alt or ap.mode.guarding
+            if self._held(MIN_ALTITUDE, self._too_close(look_ahead=not keeping), now, self.debounce_us):
                 if s.altitude < self.min_alt:
                     why = f"altitude {s.altitude:.1f} m below {self.min_alt:g} m"
                 else:
@@ -321,7 +329,17 @@ class Failsafes:
             self._alt_prev = s.altitude
             self._alt_prev_us = t
         closing = self.alt_rate if look_ahead and self.alt_rate < 0.0 else 0.0
-        return s.altitude + closing * (self.min_alt_lead_us * 1e-6) < self.min_alt
+        lead = self.min_alt_lead_us * 1e-6
+        if closing < 0.0 and s.u > 0.3:
+            # at least the time the vehicle takes to pitch to the climb that stops the closing (the
+            # pitch loop's lag and rate, terrain.pitch_lag_s and pitch_rate_deg_s: 15 deg of rise at
+            # 1.5 m/s needs 18.5 s; a mission ending there tripped with 12 s and still touched).
+            # Below 0.3 m/s the planes have no climb to give: the configured lead
+            x = -closing / s.u
+            t = self.pitch_lag_s + math.asin(x if x < 1.0 else 1.0) / self.pitch_rate
+            if t > lead:
+                lead = t
+        return s.altitude + closing * lead < self.min_alt
 
     def _vbs(self, now: int) -> None:
         ap = self.ap

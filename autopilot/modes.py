@@ -24,6 +24,7 @@ BY_NAME = {v: k for k, v in NAMES.items()}
 class Mode:
     number = IDLE
     on_dvl = False     # the altitude modes: flying on the DVL beams' fit (the altimeter lost)
+    guarding = False   # the depth modes: the terrain guard holds the set point off the seabed (guard)
 
     def __init__(self, ap: ModeHost) -> None:
         self.ap = ap
@@ -106,6 +107,8 @@ class DepthHoldMode(Mode):
         self.large_change = False
         self.speeding_up = 0           # speed_assist: +1 too shallow, -1 too deep, the planes short at this speed
         self._stuck_s = 0.0
+        self.guarding = False          # the terrain guard holds the depth set point shallower (guard)
+        self.guard_pitch = 0.0         # ... and pitches the vehicle up for it (rad)
 
     def configure(self, cfg: dict) -> None:
         da = cfg["speed_assist"]
@@ -134,18 +137,28 @@ class DepthHoldMode(Mode):
         lim = cfg["limits"]
         self.max_depth = lim["max_depth_m"]
         self.min_depth = lim["min_depth_m"]
+        g = cfg["terrain"]
+        self.plan_frac = g["climb_fraction"]
+        self.max_pitch_ref = g["max_pitch_deg"] * DEG
+        self.pitch_lag_s = g["pitch_lag_s"]
+        self.pitch_rate = g["pitch_rate_deg_s"] * DEG
+        self.depth_guard = g["depth_guard_m"] if g["guidance"] else 0.0
+        self.lookahead = g["depth_to_pitch_m"]
+        self.ref_speed = cfg["gain_schedule"]["reference_speed_mps"]
+        self.floor = cfg["altitude"]["floor_m"]
 
     def enter(self, now_us: int) -> None:
         self.large_change = False
         self.speeding_up = 0
         self._stuck_s = 0.0
+        self.guarding = False
 
     def clamp_depth(self, d: float) -> float:
         return min(max(d, self.min_depth), self.max_depth)
 
     def depth_target(self, now_us: int, dt: float) -> float:
-        """The depth set point; subclasses derive it (altitude keeping)."""
-        return self.clamp_depth(self.depth)
+        """The depth set point, terrain-guarded; subclasses derive it (altitude keeping)."""
+        return self.clamp_depth(self.guard(self.depth))
 
     def depth_rate(self) -> float:
         """Rate of the depth set point (m/s); a fixed depth has none."""
@@ -216,6 +229,103 @@ class DepthHoldMode(Mode):
                 elif depth_set < d - c and (not self.terrain_guided() or self.planes_short(t.w_need)):
                     t.depth, t.carrot = d - c, True
                 t.depth_rate = t.w_need
+
+    def _turn(self, u: float, pitch: float, target: float) -> tuple[float, float, float]:
+        """A flight path turning from ``pitch`` to ``target`` (rad): (distance the turn takes, rise
+        over it, and the quadratic coefficient of the rise within it). The pitch loop answers after
+        pitch_lag_s and turns at pitch_rate_deg_s (the thesis' Fig. 3.14: 10 deg in about 15 s)."""
+        lead = u * (self.pitch_lag_s + abs(target - pitch) / self.pitch_rate)
+        t0, t1 = math.tan(pitch), math.tan(target)
+        if lead <= 0.0:
+            return 0.0, 0.0, 0.0
+        return lead, 0.5 * lead * (t0 + t1), (t1 - t0) / (2.0 * lead)
+
+    def _envelope(self, want: float, depth: float, u: float, gmax: float, keep: float) -> tuple[float, float]:
+        """(depth set point, predicted worst clearance) over the remembered points ahead at speed u:
+        the set point (at most ``want``) from which a climb at climb_fraction of gmax arrives
+        ``keep`` over each point, and the clearance left over the worst point if the vehicle climbs as
+        steeply as it can. Each path turns from the present pitch at the pitch loop's rate, then
+        holds its climb."""
+        ter = self.ap.terrain
+        pitch = self.ap.sensors.pitch
+        t0 = math.tan(pitch)
+        gp = self.plan_frac * gmax
+        if gp < pitch:
+            gp = pitch
+        tp, t1 = math.tan(gp), math.tan(gmax)
+        lp, rp, kp = self._turn(u, pitch, gp)
+        lm, rm, km = self._turn(u, pitch, gmax)
+        best = want
+        worst = math.inf
+        for i in range(ter.n_ahead):
+            x = ter.ahead_s[i]
+            d = ter.ahead_d[i]
+            need = d - keep + (x * t0 + kp * x * x if x < lp else rp + (x - lp) * tp)
+            if need < best:
+                best = need
+            rise = x * t0 + km * x * x if x < lm else rm + (x - lm) * t1
+            clear = ter.ahead_raw[i] - (depth - rise)      # what was seen, not a wall's margin
+            if clear < worst:
+                worst = clear
+        return best, worst
+
+    def max_climb(self, u: float) -> float:
+        """The steepest pitch (rad) the vehicle can hold at speed u: the stern planes' moment goes
+        with u^2 against the righting moment, which goes with sin(pitch)."""
+        k = u / self.ref_speed if self.ref_speed > 0.0 else 1.0
+        x = math.sin(self.max_pitch_ref) * k * k
+        g = math.asin(x if x < 1.0 else 1.0)
+        return g if g < self.dive_pitch else self.dive_pitch      # never steeper than a large depth change
+
+    def guard(self, d_set: float) -> float:
+        """The terrain guard of a depth set point (``terrain.depth_guard_m``, G; depth hold, a
+        mission's depth legs, the hold after a mission). The climb the remembered seabed ahead asks
+        for: the steepest line of sight from the vehicle to G over any point ahead within the
+        forward sounder's memory (a level path that would pass closer than G asks for a climb).
+        Where it asks for one, the guard takes the set point: the vehicle pitches up along that
+        line (at most its steepest climb at this speed, the authority model's), the depth set
+        point depth_to_pitch_m ahead on it, never closer than G to the seabed under the vehicle
+        either. Conservative: up a 15 deg incline at 1.5 m/s it flies 25-33 m over the seabed
+        (its line of sight to the farthest point remembered). A depth raised is a
+        declared decision (a note, counted); the set point goes back once the seabed allows it.
+        A depth hold over a rising seabed otherwise drove on to the min-altitude failsafe (0.28 m
+        of clearance over Section 6.3.1's incline)."""
+        g = self.depth_guard
+        if g <= 0.0:
+            return d_set
+        ap = self.ap
+        s = ap.sensors
+        ter = ap.terrain
+        depth = s.depth
+        want = 0.0                      # the climb asked for (rad)
+        for i in range(ter.n_ahead):
+            x = ter.ahead_s[i]
+            if x > 1.0:
+                a = math.atan((depth - (ter.ahead_d[i] - g)) / x)
+                if a > want:
+                    want = a
+        lim = d_set
+        if s.altitude_valid:
+            under = depth + s.altitude - g
+            if under < lim:
+                lim = under
+        u = ap.ctl.speed_filt if ap.ctl.speed_filt > 0.1 else (s.u if s.u > 0.1 else 0.1)
+        gmax = self.max_climb(u)
+        climb = gmax if want > gmax else want
+        if climb > 0.0:
+            c = depth - self.lookahead * math.tan(climb)
+            if c < lim:
+                lim = c
+        guarding = lim < d_set if self.guarding else lim < d_set - 0.5
+        self.guard_pitch = climb if guarding else 0.0
+        if guarding != self.guarding:
+            self.guarding = guarding
+            if guarding:
+                ap.decide("depth_raised", f"terrain ahead: depth {d_set:.1f} m raised ({g:.0f} m over the seabed"
+                                          f" ahead: climbing {math.degrees(climb):.0f} deg)")
+            else:
+                ap.note(f"terrain clear: back to depth {d_set:.1f} m")
+        return lim if guarding else d_set
 
     def _speed_assist(self, err: float, closing: float, dt: float) -> None:
         """The planes' force goes with u^2: where they cannot move the vehicle at its set speed,
@@ -318,7 +428,7 @@ class DepthHoldMode(Mode):
         return True
 
     def pitch_target(self) -> float:
-        return self.pitch
+        return self.pitch + self.guard_pitch if self.guarding else self.pitch
 
     def speed_target(self) -> float:
         if self.speeding_up > 0 and self.speed < self.descend_speed:
@@ -363,6 +473,12 @@ class AltitudeHoldMode(DepthHoldMode):
     def __init__(self, ap: ModeHost) -> None:
         super().__init__(ap)
         self.altitude = 10.0
+        self.alt_eff = 10.0            # the altitude flown: the commanded one, or raised over rough ground
+        self.alt_raised = False
+        self.roughness = 0.0           # the seabed ahead's bumps it cannot follow, peak to peak (m)
+        self._bin_sum = [0.0] * 64     # holdable_altitude's bins
+        self._bin_n = [0] * 64
+        self._smooth_since_us = 0
         self.depth_set = 0.0
         self.have_set = False
         self.last_valid_us = 0
@@ -386,13 +502,9 @@ class AltitudeHoldMode(DepthHoldMode):
         super().configure(cfg)
         g = cfg["terrain"]
         self.guidance = g["guidance"]
-        self.plan_frac = g["climb_fraction"]
         self.brake_decel = g["brake_decel_mps2"]
         self.stop_range = g["stop_range_m"]
         self.clear_frac = g["clear_fraction"]
-        self.max_pitch_ref = g["max_pitch_deg"] * DEG
-        self.pitch_lag_s = g["pitch_lag_s"]
-        self.pitch_rate = g["pitch_rate_deg_s"] * DEG
         self.max_dive = g["max_dive_deg"] * DEG
         self.dive_frac = g["dive_fraction"]
         self.dive_floor = g["dive_floor_deg"] * DEG
@@ -403,9 +515,9 @@ class AltitudeHoldMode(DepthHoldMode):
         self.fast_speed = g["fast_speed_mps"]
         self.avoid_margin = g["avoid_clearance_m"]
         self.resume_us = int(g["resume_after_s"] * 1e6)
-        self.ref_speed = cfg["gain_schedule"]["reference_speed_mps"]
+        self.rough_margin = g["rough_margin"]
+        self.rough_follow_s = g["rough_follow_s"]
         a = cfg["altitude"]
-        self.floor = a["floor_m"]
         self.floor_pitch = a["floor_pitch_deg"] * DEG
         self.dropout_us = int(a["dropout_timeout_s"] * 1e6)
         self.dropout_action = a["dropout_action"]
@@ -433,6 +545,8 @@ class AltitudeHoldMode(DepthHoldMode):
         self.in_dropout = False
         self.terrain_state = 0
         self.guide_pitch = 0.0
+        self.alt_raised = False
+        self.alt_eff = self.altitude
 
     def guiding(self) -> bool:
         return self.guidance and self.have_set and not self.in_dropout
@@ -480,51 +594,6 @@ class AltitudeHoldMode(DepthHoldMode):
             return True
         return self.guiding() and abs(self.pitch + self.guide_pitch - self.ap.sensors.pitch) > self.gate_pitch
 
-    def _turn(self, u: float, pitch: float, target: float) -> tuple[float, float, float]:
-        """A flight path turning from ``pitch`` to ``target`` (rad): (distance the turn takes, rise
-        over it, and the quadratic coefficient of the rise within it). The pitch loop answers after
-        pitch_lag_s and turns at pitch_rate_deg_s (the thesis' Fig. 3.14: 10 deg in about 15 s)."""
-        lead = u * (self.pitch_lag_s + abs(target - pitch) / self.pitch_rate)
-        t0, t1 = math.tan(pitch), math.tan(target)
-        if lead <= 0.0:
-            return 0.0, 0.0, 0.0
-        return lead, 0.5 * lead * (t0 + t1), (t1 - t0) / (2.0 * lead)
-
-    def _envelope(self, want: float, depth: float, u: float, gmax: float) -> tuple[float, float]:
-        """(depth set point, predicted worst clearance) over the remembered points ahead at speed u:
-        the set point from which a climb at climb_fraction of gmax arrives at the wanted altitude
-        over each point, and the clearance left over the worst point if the vehicle climbs as
-        steeply as it can. Each path turns from the present pitch at the pitch loop's rate, then
-        holds its climb."""
-        ter = self.ap.terrain
-        pitch = self.ap.sensors.pitch
-        t0 = math.tan(pitch)
-        gp = self.plan_frac * gmax
-        if gp < pitch:
-            gp = pitch
-        tp, t1 = math.tan(gp), math.tan(gmax)
-        lp, rp, kp = self._turn(u, pitch, gp)
-        # the planned path keeps clear_fraction of the wanted altitude over every point ahead (the
-        # altimeter keeps the whole of it under the vehicle): over a rough seabed the vehicle is
-        # not held at the full altitude above its highest bumps
-        keep = self.altitude * self.clear_frac
-        if keep < self.floor + 1.0:
-            keep = self.floor + 1.0 if self.floor + 1.0 < self.altitude else self.altitude
-        lm, rm, km = self._turn(u, pitch, gmax)
-        best = want
-        worst = math.inf
-        for i in range(ter.n_ahead):
-            x = ter.ahead_s[i]
-            d = ter.ahead_d[i]
-            need = d - keep + (x * t0 + kp * x * x if x < lp else rp + (x - lp) * tp)
-            if need < best:
-                best = need
-            rise = x * t0 + km * x * x if x < lm else rm + (x - lm) * t1
-            clear = ter.ahead_raw[i] - (depth - rise)      # what was seen, not a wall's margin
-            if clear < worst:
-                worst = clear
-        return best, worst
-
     def stop_distance(self, u: float) -> float:
         """Distance to stop from speed u braking at brake_decel_mps2, plus stop_range_m."""
         return u * u / (2.0 * self.brake_decel) + self.stop_range
@@ -552,13 +621,83 @@ class AltitudeHoldMode(DepthHoldMode):
             d = self.max_dive
         return d if d < gmax else gmax
 
-    def max_climb(self, u: float) -> float:
-        """The steepest pitch (rad) the vehicle can hold at speed u: the stern planes' moment goes
-        with u^2 against the righting moment, which goes with sin(pitch)."""
-        k = u / self.ref_speed if self.ref_speed > 0.0 else 1.0
-        x = math.sin(self.max_pitch_ref) * k * k
-        g = math.asin(x if x < 1.0 else 1.0)
-        return g if g < self.dive_pitch else self.dive_pitch      # never steeper than a large depth change
+    def holdable_altitude(self) -> float:
+        """The lowest altitude the vehicle holds over the seabed ahead: its floor, plus half the
+        peak to peak (4 sigma) of the bumps it cannot follow, plus ``terrain.rough_margin`` of it
+        (its own tracking and its hull's length). The bumps it cannot follow: the points remembered
+        ahead less the seabed smoothed over ``rough_follow_s`` of flight at its speed (bins of a
+        third of that, each the mean of its neighbours': no sort, no allocation). Section 6.3.1's
+        75 m sinusoid at 1.5 m/s is followed (8 m held); 23 m and 9 m bumps at 1.0 m/s are not.
+        Also sets ``roughness``. 0 with fewer than 8 points."""
+        ap = self.ap
+        ter = ap.terrain
+        n = ter.n_ahead
+        if n < 8:
+            self.roughness = 0.0
+            return 0.0
+        u = ap.ctl.speed_filt if ap.ctl.speed_filt > 0.1 else 0.1
+        w = u * self.rough_follow_s / 3.0
+        if w < 1.0:
+            w = 1.0
+        nb = len(self._bin_sum)
+        for k in range(nb):
+            self._bin_sum[k] = 0.0
+            self._bin_n[k] = 0
+        for i in range(n):
+            k = int(ter.ahead_s[i] / w)
+            k = k if k < nb else nb - 1
+            self._bin_sum[k] += ter.ahead_raw[i]
+            self._bin_n[k] += 1
+        ss = 0.0
+        m = 0
+        for i in range(n):
+            k = int(ter.ahead_s[i] / w)
+            k = k if k < nb else nb - 1
+            tot = self._bin_sum[k]
+            cnt = self._bin_n[k]
+            if k > 0:
+                tot += self._bin_sum[k - 1]
+                cnt += self._bin_n[k - 1]
+            if k + 1 < nb:
+                tot += self._bin_sum[k + 1]
+                cnt += self._bin_n[k + 1]
+            r = ter.ahead_raw[i] - tot / cnt
+            ss += r * r
+            m += 1
+        # four standard deviations (a sinusoid's peak to peak is 2.8; max - min read 5.4-6.1 m over
+        # 4.2 m of bumps, the sounder's noise growing with its range)
+        self.roughness = 4.0 * math.sqrt(ss / m)
+        return self.floor + (0.5 + self.rough_margin) * self.roughness
+
+    def _raise(self, now_us: int) -> None:
+        """Under guidance: a commanded altitude lower than the vehicle can hold over the seabed ahead
+        is raised to what it can (a declared decision, never abandoned: 3.5 m over 4.2 m of rough
+        ground at 1.0 m/s stopped and climbed to the surface, the summary saying no failsafe), and
+        goes back once the commanded one can be held for resume_after_s."""
+        if not self.guidance:
+            self.alt_eff = self.altitude
+            return
+        h = self.holdable_altitude()
+        if not self.alt_raised:
+            if h > self.altitude + 0.25:
+                self.alt_raised = True
+                self.alt_eff = math.ceil(h * 2.0) * 0.5
+                self.ap.decide("altitude_raised", f"altitude {self.altitude:.1f} m cannot be held over this seabed"
+                                                  f" ({self.roughness:.1f} m peak to peak ahead): raised to"
+                                                  f" {self.alt_eff:.1f} m")
+            else:
+                self.alt_eff = self.altitude
+            self._smooth_since_us = now_us
+            return
+        if h > self.alt_eff:                    # rougher still: higher
+            self.alt_eff = math.ceil(h * 2.0) * 0.5
+            self.ap.note(f"altitude raised to {self.alt_eff:.1f} m ({self.roughness:.1f} m peak to peak ahead)")
+        if h > self.altitude:
+            self._smooth_since_us = now_us
+        elif now_us - self._smooth_since_us >= self.resume_us:
+            self.alt_raised = False
+            self.alt_eff = self.altitude
+            self.ap.note(f"the seabed allows the commanded altitude again: {self.altitude:.1f} m")
 
     def terrain_guidance(self, now_us: int, want: float) -> float:
         """Altitude keeping over the terrain ahead (docs/guidance.md): the depth set point that
@@ -570,11 +709,18 @@ class AltitudeHoldMode(DepthHoldMode):
         u = ap.ctl.speed_filt if ap.ctl.speed_filt > 0.1 else (s.u if s.u > 0.1 else 0.1)
         depth = s.depth
         gmax = self.max_climb(u)
-        best, worst = self._envelope(want, depth, u, gmax)
+        # the planned path keeps clear_fraction of the wanted altitude over every point ahead (the
+        # altimeter keeps the whole of it under the vehicle): over a rough seabed the vehicle is
+        # not held at the full altitude above its highest bumps
+        alt = self.alt_eff
+        keep = alt * self.clear_frac
+        if keep < self.floor + 1.0:
+            keep = self.floor + 1.0 if self.floor + 1.0 < alt else alt
+        best, worst = self._envelope(want, depth, u, gmax, keep)
         # would the slow speed do better? Its climb starts sooner (less flight while pitching) but
         # the planes hold less pitch (their moment goes with u^2): slow only where it helps
         if self.speed > self.slow_speed and u > self.slow_speed:
-            _, worst_slow = self._envelope(want, depth, self.slow_speed, self.max_climb(self.slow_speed))
+            _, worst_slow = self._envelope(want, depth, self.slow_speed, self.max_climb(self.slow_speed), keep)
             # only where slowing down would clear the floor: a slower vehicle has less authority
             self.slow_helps = worst_slow > worst + 0.5 and worst_slow > self.floor
         else:
@@ -613,7 +759,7 @@ class AltitudeHoldMode(DepthHoldMode):
         # at its vertical speed (a -30 deg slope at 0.8 m/s: 27 m high at its foot and still
         # carried down 0.4 m/s, the vehicle hit the flat beyond)
         if seen > 0.0:
-            c = super().carry_limit(seen_d - self.altitude - depth)
+            c = super().carry_limit(seen_d - self.alt_eff - depth)
             if c < self.carry_cap:
                 self.carry_cap = c
         if ter.seabed_valid and far > 5.0:
@@ -640,30 +786,30 @@ class AltitudeHoldMode(DepthHoldMode):
         # +20 deg slope's 0.29, at 1.5 m/s 1.0 against 0.55): speed up rather than stop and climb.
         # Judged at the set speed (the one it goes back to), never toward a wall whose top is not
         # seen (the stopping distance grows with u^2), and not where slowing down helps
-        trouble = self.floor + 0.5 * (self.altitude - self.floor if self.altitude > self.floor else 0.0)
+        trouble = self.floor + 0.5 * (alt - self.floor if alt > self.floor else 0.0)
         fast = False
         if self.fast_speed > self.speed and (worst < trouble or st == 3) and st != 1 and not self.slow_helps \
                 and wall >= self.stop_distance(self.fast_speed):
-            ws = self._envelope(want, depth, self.speed, self.max_climb(self.speed))[1] if st == 3 else worst
-            wf = self._envelope(want, depth, self.fast_speed, self.max_climb(self.fast_speed))[1]
+            ws = self._envelope(want, depth, self.speed, self.max_climb(self.speed), keep)[1] if st == 3 else worst
+            wf = self._envelope(want, depth, self.fast_speed, self.max_climb(self.fast_speed), keep)[1]
             fast = ws < trouble and wf > self.floor and wf > ws + 0.5
         if worst < self.avoid_margin and not fast:
             if st != 2:
                 self.terrain_state = 2
-                ap.note(f"terrain ahead cannot be cleared ({why}): stop and climb")
+                ap.decide("stop_and_climb", f"terrain ahead cannot be cleared ({why}): stop and climb")
                 ap.surface_mode.stop_for_obstacle = True
                 ap.failsafes.emergency_surface("terrain ahead")
         elif fast:
             if st != 3:
                 self.terrain_state = 3
-                ap.note(f"terrain ahead steeper than the vehicle can follow at {self.speed:.1f} m/s ({why}):"
-                        f" speeding up to {self.fast_speed:.1f} m/s to climb it")
+                ap.decide("sped_up", f"terrain ahead steeper than the vehicle can follow at {self.speed:.1f} m/s"
+                                     f" ({why}): speeding up to {self.fast_speed:.1f} m/s to climb it")
             self._clear_since_us = now_us
         elif worst < trouble and (self.slow_helps or st == 1):
             if st == 0:
                 self.terrain_state = 1
-                ap.note(f"terrain ahead steeper than the vehicle can follow ({why}):"
-                        f" slowing to {self.slow_speed:.1f} m/s and climbing early")
+                ap.decide("slowed", f"terrain ahead steeper than the vehicle can follow ({why}):"
+                                    f" slowing to {self.slow_speed:.1f} m/s and climbing early")
             self._clear_since_us = now_us
         elif st == 3 and (ap.vbs.unloading or ap.vbs.load > ap.vbs.holds_kg(self.speed)):
             # not back to the set speed while heavier than its planes hold (a payload taken on
@@ -708,7 +854,8 @@ class AltitudeHoldMode(DepthHoldMode):
             # not vertical (pitched parallel to a 15 deg slope it reads 7 % short)
             h = ter.seabed_depth - s.depth if self.guidance and ter.seabed_valid else s.altitude
             seabed = s.depth + h
-            want = seabed - self.altitude
+            self._raise(now_us)
+            want = seabed - self.alt_eff
             if not self.have_set:
                 self.depth_set = want
                 self.have_set = True
@@ -792,7 +939,7 @@ class MissionMode(AltitudeHoldMode):
             self.altitude = wp.value
             return super().depth_target(now_us, dt)
         self.have_set = False
-        return self.clamp_depth(wp.value)
+        return self.clamp_depth(self.guard(wp.value))
 
     def loiter_heading(self, north: float, east: float) -> float:
         """Clockwise round the last item at loiter_radius: the course along the tangent, turned

@@ -103,6 +103,8 @@ terrain:
   # vehicle can follow and, as the last resort, stop and climb (VBS blowing). Off: the thesis'
   # altitude keeping (pitch set point as commanded, the altimeter alone).
   guidance: true
+  depth_guard_m: 5.0            # with guidance, depth holds and a mission's depth legs keep this over the seabed under
+                                #   and ahead (a depth raised is a declared decision); 0: off
   dvl_beam_angle_deg: 30.0      # the DVL's Janus beams from the hull's z axis (sensors.yaml dvl)
   slope_tau_s: 1.0              # low-pass on the fitted seabed slope
   memory_m: 150.0               # forward-sonar points remembered this far ahead
@@ -133,6 +135,9 @@ terrain:
                                 #   (u^2 / 2 brake_decel + this) at this speed, stop within the slow speed's
   brake_decel_mps2: 0.05        # braking: -150 N on ~2500 kg (with added mass) and the drag, conservative
   resume_after_s: 20.0          # the terrain followable again this long: back to the set speed
+  rough_margin: 0.5             # an altitude lower than the floor + (0.5 + this) x the peak to peak (4 sigma) of
+                                #   the bumps ahead cannot be held: it is raised to that (a declared decision) ...
+  rough_follow_s: 30.0          # ... the bumps: the seabed less itself smoothed over this much flight (followed)
 authority:
   # what the planes and the VBS can do at this speed (autopilot/authority.py): shared by the terrain
   # guidance (how steep a path can be flown) and the VBS (how much of it to carry)

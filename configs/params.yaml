@@ -58,6 +58,9 @@ parameters:
   ALT_MAX_STEP: altitude.max_step_m
   ALT_SEABED_TAU: altitude.seabed_rate_tau_s
   TERR_GUIDE: terrain.guidance
+  TERR_DEPTH_GRD: terrain.depth_guard_m
+  TERR_ROUGH: terrain.rough_margin
+  TERR_ROUGH_S: terrain.rough_follow_s
   TERR_BEAM_DEG: terrain.dvl_beam_angle_deg
   TERR_SLOPE_TAU: terrain.slope_tau_s
   TERR_MEMORY_M: terrain.memory_m

@@ -50,7 +50,8 @@ VEHICLE = (
     "speed_mean_err_mps", "speed_rms_err_whole_mps", "thrust_zero_s", "energy_total_kj", "energy_vbs_kj",
     "rt_factor", "rx_bad_frames", "overruns", "slips", "skips", "late_ticks", "plant_stalls", "stale_syncs",
     "time_backward",
-    "mode_changes", "final_mode", "final_mode_depth", "items_reached", "items_acquired", "items_missed", "items_total",
+    "mode_changes", "final_mode", "final_mode_depth", "decisions", "decision_first", "items_reached",
+    "items_acquired", "items_missed", "items_total",
     "failsafes", "failsafe_bits", "failsafe_first", "failsafe_first_s", "failsafe_delay_s", "surfaced_t_s",
     "surface_after_failsafe_s", "refused", "refused_frames", "seabed_clearance_min_m", "seabed_contact_s",
     "seabed_first_contact_s", "seabed_force_max_kn", "drop_weight_released_s", "tick_lateness_p99_us",
@@ -64,6 +65,8 @@ FAMILIES = (
     (re.compile(r"energy_(" + "|".join(CONSUMERS) + r")_kj"), "energy_thrust_kj"),
     (re.compile(r"task_[a-z_]+_p99_us"), "task_attitude_p99_us"),
     (re.compile(r"failsafe_[a-z_]+_t_s"), "failsafe_min_altitude_t_s"),
+    (re.compile(r"decision_(stop_and_climb|depth_raised|altitude_raised|slowed|sped_up|item_missed)"),
+     "decision_stop_and_climb"),
     (re.compile(r"item_\d+_(reached|acquired_s|missed_s|err_m|leg_rms_m|closest_m)"), "item_0_reached"),
     (re.compile(r"bridge_[a-z_]+_(frames|dropped|latency_p99_us)"), "bridge_sim_to_target_frames"),
 )
@@ -263,6 +266,14 @@ def metrics(data: np.ndarray, scenario: dict, plant_summary: dict, ap_status: di
         out["mode_changes"] = len(ap_status.get("mode_log", []))
         out["final_mode"] = ap_status.get("mode")
         out["final_mode_depth"] = 1.0 if ap_status.get("mode") == "depth" else 0.0
+        # the decisions the autopilot took on its own (a stop and climb, a raised depth or altitude,
+        # a slow-down or speed-up for terrain, a missed waypoint): counted apart from the failsafes
+        dec = ap_status.get("decisions") or {}
+        out["decisions"] = int(sum(dec.values()))
+        for k, v in dec.items():
+            out[f"decision_{k}"] = int(v)
+        first = ap_status.get("decision_first")
+        out["decision_first"] = first[1] if first else "none"
         _mission(out, scenario, reached, t, kind, target, col["depth"], alt, missed)
         out["failsafes"] = len(fs)
         out["failsafe_bits"] = int(ap_status.get("failsafe_bits") or 0)

@@ -11,6 +11,9 @@ plant:
       position_ned: [0.0, 0.0, 10.0]
       body_velocity: [2.0, 0.0, 0.0]
       thrust: 125.6
+# the ground's mission ends holding its depth (not the default surfacing): the depth check judges
+# the run against its command's 10 m, and sil's metrics do not know a mission sent from the ground
+autopilot: {mission_end: {action: depth_hold}}
 command: {mode: depth, depth: 10.0, speed: 2.0, heading_deg: 0.0}
 events: []
 checks:

@@ -92,6 +92,7 @@ altitude:
   seabed_rate_tau_s: {type: float, unit: s, min: 0.01, max: 100.0, doc: "Time constant of the low-pass on the seabed's rate under the vehicle, fed forward to the depth D term"}
 terrain:
   guidance: {type: bool, doc: "Altitude keeping follows the seabed's slope and the terrain ahead (off: the thesis' altitude keeping)"}
+  depth_guard_m: {type: float, unit: m, min: 0.0, max: 1000.0, default: 5.0, doc: "With guidance: depth hold, a mission's depth legs and the hold after a mission never closer to the seabed under or ahead than this (a climb along the steepest line of sight over the seabed ahead, at most the steepest at the speed; a raised depth is a declared decision). 0: off"}
   dvl_beam_angle_deg: {type: float, unit: deg, min: 5.0, max: 60.0, doc: "Angle of the DVL's Janus beams from the hull's z axis"}
   slope_tau_s: {type: float, unit: s, min: 0.01, max: 100.0, doc: "Time constant of the low-pass on the fitted seabed slope"}
   memory_m: {type: float, unit: m, min: 1.0, max: 2000.0, doc: "Forward-sounder points are remembered this far ahead"}
@@ -114,6 +115,8 @@ terrain:
   stop_range_m: {type: float, unit: m, min: 0.0, max: 600.0, doc: "Avoiding terrain: stopped (braking, climbing on the VBS) while the forward sonar sees it this close"}
   brake_decel_mps2: {type: float, unit: m/s^2, min: 0.001, max: 5.0, doc: "Deceleration the vehicle can brake at: stopping distances before a wall"}
   resume_after_s: {type: float, unit: s, min: 0.0, max: 600.0, doc: "The terrain followable again this long: back to the set speed"}
+  rough_margin: {type: float, unit: "-", min: 0.0, max: 10.0, default: 0.5, doc: "With guidance, a commanded altitude below the floor + (0.5 + this) x the peak to peak (4 sigma) of the bumps ahead it cannot follow is raised to that, a declared decision; back once the commanded one can be held for resume_after_s"}
+  rough_follow_s: {type: float, unit: s, min: 1.0, max: 600.0, default: 30.0, doc: "The bumps the vehicle cannot follow (rough_margin): the seabed ahead less itself smoothed over this much flight at the speed"}
 authority:
   plane_share: {type: float, unit: "-", min: 0.1, max: 1.0, default: 0.8, doc: "The planes are planned to give at most this of the vertical speed their steepest pitch gives at this speed (the rest is margin); beyond it the VBS carries"}
   tank_rate_kg_s: {type: float, unit: kg/s, min: 0.001, max: 10.0, default: 0.15, doc: "Both tanks' water rate together, for planning how long ballast takes to arrive"}

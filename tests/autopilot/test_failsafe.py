@@ -7,12 +7,13 @@ from sil.bench import _NullPort
 
 
 def _descend(lead_s: float, start_m: float = 10.0, rate_m_s: float = 0.6, floor_m: float = 0.0,
-             look_ahead: bool = True) -> float | None:
+             look_ahead: bool = True, u: float = 0.0) -> float | None:
     """Altimeter pings at 10 Hz over a seabed closing at ``rate_m_s`` (levelling off at ``floor_m``):
     the altitude at which the check first says too close, or None."""
     ap = Autopilot(load_config(overrides={"failsafe": {"min_altitude_lead_s": lead_s}}), _NullPort(), lockstep=True)
     s, fs = ap.sensors, ap.failsafes
     s.roll = s.pitch = 0.0
+    s.u = u
     s.mark_valid()
     alt = start_m
     for k in range(400):
@@ -29,6 +30,18 @@ def test_closing_seabed_trips_ahead_of_the_threshold():
     # 1.5 m + 0.6 m/s x 5 s = 4.5 m once the 2 s filter has the rate; just under while it still lags
     trip = _descend(lead_s=5.0)
     assert trip is not None and 4.0 <= trip <= 4.5, trip
+
+
+def test_the_lead_is_at_least_the_time_to_pitch_to_the_climb_that_stops_the_closing():
+    """issue 37: a 15 deg rise at 1.5 m/s closes 0.40 m/s; the pitch loop (3 s lag, 1 deg/s) needs
+    3 + 15.5 = 18.5 s to match it, more than the configured 12 s: it trips at ~1.5 + 0.4 x 18.5 =
+    8.9 m (less the rate filter's lag), not at 1.5 + 0.4 x 12 = 6.3 m."""
+    rate = 1.5 * math.tan(math.radians(15.0))
+    trip = _descend(lead_s=12.0, start_m=20.0, rate_m_s=rate, u=1.5)
+    assert trip is not None and 8.0 <= trip <= 9.0, trip
+    # below 0.3 m/s the planes give no climb: the configured lead alone (1.5 + 0.4 x 12 = 6.3 m)
+    trip = _descend(lead_s=12.0, start_m=20.0, rate_m_s=rate, u=0.2)
+    assert trip is not None and 5.6 <= trip <= 6.3, trip
 
 
 def test_bare_threshold_when_lead_is_zero():
