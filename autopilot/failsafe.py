@@ -336,9 +336,9 @@ class Failsafes:
             # 1.5 m/s needs 18.5 s; a mission ending there tripped with 12 s and still touched).
             # Below 0.3 m/s the planes have no climb to give: the configured lead
             x = -closing / s.u
-            t = self.pitch_lag_s + math.asin(x if x < 1.0 else 1.0) / self.pitch_rate
-            if t > lead:
-                lead = t
+            t_climb = self.pitch_lag_s + math.asin(x if x < 1.0 else 1.0) / self.pitch_rate
+            if t_climb > lead:
+                lead = t_climb
         return s.altitude + closing * lead < self.min_alt
 
     def _vbs(self, now: int) -> None:
