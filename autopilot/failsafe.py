@@ -283,7 +283,11 @@ class Failsafes:
             # keeping altitude, or a depth the terrain guard holds off the seabed: the mode climbs
             # first, the failsafe is the last line at the bare threshold
             keeping = uses_alt or ap.mode.guarding
-            if self._held(MIN_ALTITUDE, self._too_close(look_ahead=not keeping), now, self.debounce_us):
+            # surfacing already, the pitch loop has nothing more to give: the configured lead only
+            # (with the climb's, a heavy vehicle sinking at 0.55 m/s tripped again from 21 m)
+            climbing = ap.mode.number != M.SURFACE
+            if self._held(MIN_ALTITUDE, self._too_close(look_ahead=not keeping, climb_lead=climbing), now,
+                          self.debounce_us):
                 if s.altitude < self.min_alt:
                     why = f"altitude {s.altitude:.1f} m below {self.min_alt:g} m"
                 else:
@@ -306,7 +310,7 @@ class Failsafes:
         self._overruns(now)
         self._escalate(now)
 
-    def _too_close(self, look_ahead: bool = True) -> bool:
+    def _too_close(self, look_ahead: bool = True, climb_lead: bool = True) -> bool:
         """Below the minimum altitude now, or (``look_ahead``) within ``min_altitude_lead_s`` at the rate
         the seabed is closing (the vehicle's descent and the slope ahead together, from the altimeter
         itself): a vehicle whose planes slew at 1 deg/s needs seconds to stop a descent, so a bare
@@ -330,7 +334,7 @@ class Failsafes:
             self._alt_prev_us = t
         closing = self.alt_rate if look_ahead and self.alt_rate < 0.0 else 0.0
         lead = self.min_alt_lead_us * 1e-6
-        if closing < 0.0 and s.u > 0.3:
+        if closing < 0.0 and climb_lead and s.u > 0.3:
             # at least the time the vehicle takes to pitch to the climb that stops the closing (the
             # pitch loop's lag and rate, terrain.pitch_lag_s and pitch_rate_deg_s: 15 deg of rise at
             # 1.5 m/s needs 18.5 s; a mission ending there tripped with 12 s and still touched).

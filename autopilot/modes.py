@@ -16,6 +16,7 @@ if TYPE_CHECKING:
 DEG = math.pi / 180.0
 
 IDLE, DEPTH_HOLD, ALTITUDE_HOLD, MISSION, SURFACE, MANUAL = range(6)
+SURFACE_FIX_DEPTH_M = 1.0      # shallower than this a mission's launch is at the surface (a GPS antenna up)
 NAMES = {IDLE: "idle", DEPTH_HOLD: "depth", ALTITUDE_HOLD: "altitude", MISSION: "mission", SURFACE: "surface",
          MANUAL: "manual"}
 BY_NAME = {v: k for k, v in NAMES.items()}
@@ -475,9 +476,12 @@ class AltitudeHoldMode(DepthHoldMode):
         self.altitude = 10.0
         self.alt_eff = 10.0            # the altitude flown: the commanded one, or raised over rough ground
         self.alt_raised = False
-        self.roughness = 0.0           # the seabed ahead's bumps it cannot follow, peak to peak (m)
-        self._bin_sum = [0.0] * 64     # holdable_altitude's bins
-        self._bin_n = [0] * 64
+        self._raised_us = 0
+        self.roughness = 0.0           # _roughness: the seabed's 4-sigma roughness under the vehicle (m)
+        self._rough_d = [0.0] * 600    # ... from 60 s of samples at the mode's 10 Hz, a ring
+        self._rough_head = 0
+        self._rough_n = 0
+        self._rough_us = 0
         self._smooth_since_us = 0
         self.depth_set = 0.0
         self.have_set = False
@@ -515,8 +519,9 @@ class AltitudeHoldMode(DepthHoldMode):
         self.fast_speed = g["fast_speed_mps"]
         self.avoid_margin = g["avoid_clearance_m"]
         self.resume_us = int(g["resume_after_s"] * 1e6)
+        self.raise_step = g["raise_step_m"]
         self.rough_margin = g["rough_margin"]
-        self.rough_follow_s = g["rough_follow_s"]
+        self.raise_max = g["raise_max_m"]
         a = cfg["altitude"]
         self.floor_pitch = a["floor_pitch_deg"] * DEG
         self.dropout_us = int(a["dropout_timeout_s"] * 1e6)
@@ -547,6 +552,9 @@ class AltitudeHoldMode(DepthHoldMode):
         self.guide_pitch = 0.0
         self.alt_raised = False
         self.alt_eff = self.altitude
+        self._rough_n = self._rough_head = 0
+        self._rough_us = 0
+        self.roughness = 0.0
 
     def guiding(self) -> bool:
         return self.guidance and self.have_set and not self.in_dropout
@@ -621,83 +629,78 @@ class AltitudeHoldMode(DepthHoldMode):
             d = self.max_dive
         return d if d < gmax else gmax
 
-    def holdable_altitude(self) -> float:
-        """The lowest altitude the vehicle holds over the seabed ahead: its floor, plus half the
-        peak to peak (4 sigma) of the bumps it cannot follow, plus ``terrain.rough_margin`` of it
-        (its own tracking and its hull's length). The bumps it cannot follow: the points remembered
-        ahead less the seabed smoothed over ``rough_follow_s`` of flight at its speed (bins of a
-        third of that, each the mean of its neighbours': no sort, no allocation). Section 6.3.1's
-        75 m sinusoid at 1.5 m/s is followed (8 m held); 23 m and 9 m bumps at 1.0 m/s are not.
-        Also sets ``roughness``. 0 with fewer than 8 points."""
-        ap = self.ap
-        ter = ap.terrain
-        n = ter.n_ahead
-        if n < 8:
-            self.roughness = 0.0
-            return 0.0
-        u = ap.ctl.speed_filt if ap.ctl.speed_filt > 0.1 else 0.1
-        w = u * self.rough_follow_s / 3.0
-        if w < 1.0:
-            w = 1.0
-        nb = len(self._bin_sum)
-        for k in range(nb):
-            self._bin_sum[k] = 0.0
-            self._bin_n[k] = 0
-        for i in range(n):
-            k = int(ter.ahead_s[i] / w)
-            k = k if k < nb else nb - 1
-            self._bin_sum[k] += ter.ahead_raw[i]
-            self._bin_n[k] += 1
+    def _roughness(self, seabed: float, now_us: int) -> None:
+        """The seabed's roughness under the vehicle (``roughness``, m): four standard deviations of
+        the seabed depths the altimeter measured over the last 60 s (from 15 s on) about their
+        straight line (a slope is followed, not rough), where they repeat (two bumps at least: a
+        kink or a step is not rough), recomputed each second from a ring of the mode's samples (no
+        allocation). Section 6.3.1's 75 m sinusoid at 1.5 m/s is not counted (followed at 8-10 m);
+        4.2 m of 9-23 m bumps at 1.0 m/s read 2.3-4.3 m (not held at 3.5 m)."""
+        r = self._rough_d
+        n = len(r)
+        i = self._rough_head
+        r[i] = seabed
+        self._rough_head = i + 1 if i + 1 < n else 0
+        if self._rough_n < n:
+            self._rough_n += 1
+        if now_us - self._rough_us < 1_000_000 or self._rough_n < n // 4:
+            return
+        self._rough_us = now_us
+        m = self._rough_n
+        h0 = self._rough_head if m == n else 0      # the oldest sample: x counts from it
+        sx = sy = sxx = sxy = 0.0
+        for k in range(m):
+            y = r[k]
+            x = float((k - h0) % n)
+            sx += x
+            sy += y
+            sxx += x * x
+            sxy += x * y
+        den = m * sxx - sx * sx
+        g = (m * sxy - sx * sy) / den if den > 1e-9 else 0.0
+        c0 = (sy - g * sx) / m
         ss = 0.0
-        m = 0
-        for i in range(n):
-            k = int(ter.ahead_s[i] / w)
-            k = k if k < nb else nb - 1
-            tot = self._bin_sum[k]
-            cnt = self._bin_n[k]
-            if k > 0:
-                tot += self._bin_sum[k - 1]
-                cnt += self._bin_n[k - 1]
-            if k + 1 < nb:
-                tot += self._bin_sum[k + 1]
-                cnt += self._bin_n[k + 1]
-            r = ter.ahead_raw[i] - tot / cnt
-            ss += r * r
-            m += 1
-        # four standard deviations (a sinusoid's peak to peak is 2.8; max - min read 5.4-6.1 m over
-        # 4.2 m of bumps, the sounder's noise growing with its range)
-        self.roughness = 4.0 * math.sqrt(ss / m)
-        return self.floor + (0.5 + self.rough_margin) * self.roughness
+        for k in range(m):
+            e = r[k] - (c0 + g * float((k - h0) % n))
+            ss += e * e
+        sd = math.sqrt(ss / m)
+        # bumps repeat: at least two whole ones (four crossings of +-sd/2, in time order) in the
+        # window; a slope's kink or a cliff's step is one deviation (a 25 deg slope's foot read
+        # 5.5-6.8 m, a cliff 8-11 m) and is climbed, not flown higher over
+        side = 0
+        cross = 0
+        for j in range(m):
+            k = (h0 + j) % n if m == n else j
+            e = r[k] - (c0 + g * float(j))
+            if e > 0.5 * sd and side <= 0:
+                cross += 1 if side < 0 else 0
+                side = 1
+            elif e < -0.5 * sd and side >= 0:
+                cross += 1 if side > 0 else 0
+                side = -1
+        self.roughness = 4.0 * sd if cross >= 4 else 0.0
 
-    def _raise(self, now_us: int) -> None:
-        """Under guidance: a commanded altitude lower than the vehicle can hold over the seabed ahead
-        is raised to what it can (a declared decision, never abandoned: 3.5 m over 4.2 m of rough
-        ground at 1.0 m/s stopped and climbed to the surface, the summary saying no failsafe), and
-        goes back once the commanded one can be held for resume_after_s."""
-        if not self.guidance:
-            self.alt_eff = self.altitude
-            return
-        h = self.holdable_altitude()
+    def raise_altitude(self, now_us: int, why: str) -> bool:
+        """Under guidance, an altitude the vehicle cannot hold over this seabed is raised by
+        ``terrain.raise_step_m`` (at most ``raise_max_m`` over the commanded one, one step each
+        pitch_lag_s), not abandoned: 3.5 m over 4.2 m of bumps at 1.0 m/s stopped and climbed to
+        the surface, the summary saying no failsafe. The first raise is a declared decision; the
+        commanded altitude comes back once the terrain has been followable for resume_after_s.
+        False where it is raised as far as it may be (the caller stops and climbs)."""
+        if self.alt_eff + self.raise_step > self.altitude + self.raise_max + 1e-6:
+            return False
+        if self.alt_raised and now_us - self._raised_us < int(self.pitch_lag_s * 1e6):
+            return True                      # the last step still turning into a climb
+        self.alt_eff += self.raise_step
+        self._raised_us = now_us
+        self._smooth_since_us = now_us
         if not self.alt_raised:
-            if h > self.altitude + 0.25:
-                self.alt_raised = True
-                self.alt_eff = math.ceil(h * 2.0) * 0.5
-                self.ap.decide("altitude_raised", f"altitude {self.altitude:.1f} m cannot be held over this seabed"
-                                                  f" ({self.roughness:.1f} m peak to peak ahead): raised to"
-                                                  f" {self.alt_eff:.1f} m")
-            else:
-                self.alt_eff = self.altitude
-            self._smooth_since_us = now_us
-            return
-        if h > self.alt_eff:                    # rougher still: higher
-            self.alt_eff = math.ceil(h * 2.0) * 0.5
-            self.ap.note(f"altitude raised to {self.alt_eff:.1f} m ({self.roughness:.1f} m peak to peak ahead)")
-        if h > self.altitude:
-            self._smooth_since_us = now_us
-        elif now_us - self._smooth_since_us >= self.resume_us:
-            self.alt_raised = False
-            self.alt_eff = self.altitude
-            self.ap.note(f"the seabed allows the commanded altitude again: {self.altitude:.1f} m")
+            self.alt_raised = True
+            self.ap.decide("altitude_raised", f"altitude {self.altitude:.1f} m cannot be held over this seabed"
+                                              f" ({why}): raised to {self.alt_eff:.1f} m")
+        else:
+            self.ap.note(f"altitude raised to {self.alt_eff:.1f} m ({why})")
+        return True
 
     def terrain_guidance(self, now_us: int, want: float) -> float:
         """Altitude keeping over the terrain ahead (docs/guidance.md): the depth set point that
@@ -793,7 +796,12 @@ class AltitudeHoldMode(DepthHoldMode):
             ws = self._envelope(want, depth, self.speed, self.max_climb(self.speed), keep)[1] if st == 3 else worst
             wf = self._envelope(want, depth, self.fast_speed, self.max_climb(self.fast_speed), keep)[1]
             fast = ws < trouble and wf > self.floor and wf > ws + 0.5
-        if worst < self.avoid_margin and not fast:
+        if worst < trouble:
+            self._smooth_since_us = now_us     # a raised altitude is not given back yet
+        if worst < self.avoid_margin and not fast and wall == math.inf and worst > 0.0 and st != 2 \
+                and self.raise_altitude(now_us, why):
+            pass                               # bumps it cannot clear at this altitude, no wall: higher, not stopped
+        elif worst < self.avoid_margin and not fast:
             if st != 2:
                 self.terrain_state = 2
                 ap.decide("stop_and_climb", f"terrain ahead cannot be cleared ({why}): stop and climb")
@@ -854,7 +862,28 @@ class AltitudeHoldMode(DepthHoldMode):
             # not vertical (pitched parallel to a 15 deg slope it reads 7 % short)
             h = ter.seabed_depth - s.depth if self.guidance and ter.seabed_valid else s.altitude
             seabed = s.depth + h
-            self._raise(now_us)
+            if self.guidance:
+                # the altimeter's own seabed (a narrow beam; the DVL's fit spans its beams' footprint)
+                self._roughness(s.depth + s.altitude if s.altitude_valid else seabed, now_us)
+                need = self.floor + (0.5 + self.rough_margin) * self.roughness
+                if need > self.altitude and self.alt_raised:
+                    self._smooth_since_us = now_us      # still too rough for the commanded one
+                if need > self.alt_eff + 0.25 and self.alt_eff < self.altitude + self.raise_max:
+                    # the bumps measured under it: the altitude it can hold, at once, declared
+                    new = math.ceil(need * 2.0) * 0.5
+                    top = self.altitude + self.raise_max
+                    self.alt_eff = self.alt_eff if self.alt_eff > self.altitude else self.altitude
+                    step = (new if new < top else top) - self.alt_eff
+                    if step > 0.0:
+                        self.alt_eff -= self.raise_step - step     # raise_altitude adds one step
+                        self._raised_us = 0
+                        self.raise_altitude(now_us, f"the seabed {self.roughness:.1f} m rough under it")
+            if not self.alt_raised:
+                self.alt_eff = self.altitude
+            elif now_us - self._smooth_since_us >= self.resume_us:
+                self.alt_raised = False
+                self.alt_eff = self.altitude
+                ap.note(f"the seabed allows the commanded altitude again: {self.altitude:.1f} m")
             want = seabed - self.alt_eff
             if not self.have_set:
                 self.depth_set = want
@@ -881,6 +910,8 @@ class AltitudeHoldMode(DepthHoldMode):
             if below and not self.below_floor:
                 self.floor_events += 1
                 ap.note("below altitude floor")
+                if self.guidance:
+                    self.raise_altitude(now_us, f"{h:.1f} m, under the {self.floor:.0f} m floor")
             self.below_floor = below
             if below:   # climb now: a set point above us by what is missing, unlimited by the rate
                 self.depth_set = min(self.depth_set, s.depth - (self.floor - h) - 1.0)
@@ -911,10 +942,12 @@ class MissionMode(AltitudeHoldMode):
         super().__init__(ap)
         self.loitering = False
         self._seen = 0
+        self.fix_wait_until_us = -1    # waiting at the surface for a first fix until then (-1: not)
 
     def configure(self, cfg: dict) -> None:
         super().configure(cfg)
         me = cfg["mission_end"]
+        self.fix_wait_us = int(cfg["navigation"]["launch_fix_wait_s"] * 1e6)
         self.end_action = me["action"]
         self.loiter_radius = me["loiter_radius_lengths"] * cfg["vehicle_length"]
         self.loiter_lookahead = cfg["waypoints"]["turn_radius_lengths"] * cfg["vehicle_length"]
@@ -926,6 +959,12 @@ class MissionMode(AltitudeHoldMode):
         super().enter(now_us)
         self._seen = self.ap.waypoints.index
         self.loitering = False
+        # a launch at the surface with no fix yet waits there for one (navigation.launch_fix_wait_s)
+        ap = self.ap
+        self.fix_wait_until_us = -1
+        if self.fix_wait_us > 0 and ap.nav.fixes_taken == 0 and ap.sensors.depth < SURFACE_FIX_DEPTH_M:
+            self.fix_wait_until_us = now_us + self.fix_wait_us
+            ap.note(f"at the surface: waiting up to {self.fix_wait_us / 1e6:.0f} s for a GPS fix before diving")
 
     def _end_item(self) -> MissionItem | None:
         wpf = self.ap.waypoints
@@ -964,6 +1003,17 @@ class MissionMode(AltitudeHoldMode):
         ap = self.ap
         s = ap.sensors
         wpf = ap.waypoints
+        if self.fix_wait_until_us >= 0:
+            if ap.nav.fixes_taken > 0:
+                self.fix_wait_until_us = -1
+                ap.note(f"GPS fix (sigma {ap.nav.sigma_h:.1f} m): diving")
+            elif now_us >= self.fix_wait_until_us:
+                self.fix_wait_until_us = -1
+                ap.decide("launched_without_fix", f"no GPS fix in {self.fix_wait_us / 1e6:.0f} s at the surface:"
+                                                  f" diving on the launch point (sigma {ap.nav.sigma_h:.1f} m)")
+            else:
+                Mode.run(self, now_us, dt)       # at the surface, thrust off, planes neutral: waiting
+                return
         hdg = wpf.update(ap.nav.north, ap.nav.east, dt)      # on the autopilot's own estimate
         if wpf.index < self._seen:                   # set back (MAVLink set current)
             self._seen = wpf.index

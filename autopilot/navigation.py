@@ -18,15 +18,20 @@ of Marine Craft Hydrodynamics and Motion Control, 2nd ed., ch. 13; Kinsey, Eusti
 * water track only (``v_w`` through the water): ``p += (v_w + c) dt``;  F = [[I, dt I], [0, I]];
   Q_p = (s_water dt)^2 I: the current estimate carries the position, and its error grows it
 * neither (within 2 m of the surface the DVL has no water layer to track; both tracks dropped):
-  the vehicle's own velocity is unknown, so it is taken to drift with the current estimate,
-  ``p += c dt`` (F as on water track), and each axis' sigma grows by ``no_lock_sigma_mps`` a
-  second, linearly (the error of a velocity that is not known, not a noise that averages out)
+  the speed through the water is the one the measured thrust holds against the hull's drag,
+  ``u = sqrt(T / thrust_drag_n_per_mps2)`` along the heading (dead reckoning at the surface,
+  issue 37: the estimate used to stand still while the vehicle moved ~15 m), ``p += (u + c) dt``,
+  each axis' sigma growing by ``surface_speed_sigma_mps`` a second, linearly; with no thrust
+  (or the model off) the vehicle is taken to drift with the current estimate, ``p += c dt``, its
+  sigma growing by ``no_lock_sigma_mps`` a second (a velocity that is not known)
 * always: the current is a random walk, Q_c = q_c^2 dt I
 * always: the sensors' systematic errors (the AHRS heading bias and the DVL's scale factor and
   misalignment), which no state models, grow the error in proportion to the distance run, not as
   the square root of time: each axis' sigma grows by ``drift_fraction`` of the distance of the step,
   ``P_ii += 2 sqrt(P_ii) k ds + (k ds)^2`` (the linear growth of a bias's error; the "percent of
-  distance travelled" that DVL-aided navigation is specified by, Kinsey et al. 2006 Sec. 3)
+  distance travelled" that DVL-aided navigation is specified by, Kinsey et al. 2006 Sec. 3), and
+  a heading bias beyond the sensors' (``heading_bias_deg``: an uncalibrated compass) adds
+  ``sin(bias) / sqrt(2)`` per axis in quadrature (a 2.5 deg bias: 3.1 % of the distance per axis)
 
 Measurements, ``z = H x + r``, ``K = P H' (H P H' + R)^-1``, ``x += K (z - H x)``, ``P -= K H P``:
 
@@ -90,8 +95,11 @@ class Navigator:
         self.q_c = c["current_walk"]
         self.s_cur0 = c["current_sigma_mps"]
         self.gate = c["fix_gate"]
-        self.k_drift = c["drift_fraction"]
+        b = math.sin(math.radians(c["heading_bias_deg"]))
+        self.k_drift = math.sqrt(c["drift_fraction"] ** 2 + 0.5 * b * b)
         self.s_lost = c["no_lock_sigma_mps"]
+        self.k_thrust = c["thrust_drag_n_per_mps2"]
+        self.s_surface = c["surface_speed_sigma_mps"]
 
     def reset(self, north: float, east: float, sigma: float) -> None:
         """Start over at a known point (the launch point) with a 1-sigma of ``sigma`` per axis."""
@@ -154,8 +162,9 @@ class Navigator:
         elif lock == WATER:
             vn, ve = wn + x[2], we + x[3]
             q = self.s_water * dt
-        else:                                            # no lock of any kind: drifting with the current
-            vn, ve = x[2], x[3]
+        else:                                            # no lock of any kind: the thrust's speed, the current
+            uw = math.sqrt(s.thrust / self.k_thrust) if self.k_thrust > 0.0 and s.thrust > 0.0 else 0.0
+            vn, ve = x[2] + uw * cp * cy, x[3] + uw * cp * sy
             q = 0.0
         # the trapezoid over the step, as the plant integrates
         x[0] += 0.5 * (self.vn + vn) * dt if self._started else vn * dt
@@ -176,7 +185,7 @@ class Navigator:
         P[2] += q * q
         ks = self.k_drift * math.sqrt(vn * vn + ve * ve) * dt
         if lock != BOTTOM and lock != WATER:
-            ks += self.s_lost * dt
+            ks += (self.s_surface if self.k_thrust > 0.0 and s.thrust > 0.0 else self.s_lost) * dt
         if ks > 0.0:
             P[0] += ks * (2.0 * math.sqrt(P[0]) + ks)
             P[2] += ks * (2.0 * math.sqrt(P[2]) + ks)

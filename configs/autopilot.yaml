@@ -89,6 +89,12 @@ navigation:                         # the position estimate (autopilot/navigatio
                                     #   misalignment 0.05 deg across, scale 0.2 % along) make 0.33 % DRMS
   no_lock_sigma_mps: 0.5            # no DVL lock of any kind (near the surface): the vehicle is taken to drift
                                     #   with the current, each axis' sigma growing this much a second
+  thrust_drag_n_per_mps2: 31.4      # no lock: the speed through the water from the measured thrust, T = k u^2
+                                    #   (this hull: 70.6 N at 1.5 m/s); 0: drift with the current only ...
+  surface_speed_sigma_mps: 0.3      # ... each axis' sigma growing this much a second on it (a fifth of 1.5 m/s)
+  heading_bias_deg: 0.0             # a heading bias beyond drift_fraction's sensors (an uncalibrated compass):
+                                    #   in the filter's drift, sin(bias)/sqrt(2) per axis in quadrature
+  launch_fix_wait_s: 120.0          # a mission begun at the surface waits up to this for a GPS fix (0: no wait)
 altitude:
   floor_m: 3.0
   floor_pitch_deg: 15.0
@@ -135,9 +141,11 @@ terrain:
                                 #   (u^2 / 2 brake_decel + this) at this speed, stop within the slow speed's
   brake_decel_mps2: 0.05        # braking: -150 N on ~2500 kg (with added mass) and the drag, conservative
   resume_after_s: 20.0          # the terrain followable again this long: back to the set speed
-  rough_margin: 0.5             # an altitude lower than the floor + (0.5 + this) x the peak to peak (4 sigma) of
-                                #   the bumps ahead cannot be held: it is raised to that (a declared decision) ...
-  rough_follow_s: 30.0          # ... the bumps: the seabed less itself smoothed over this much flight (followed)
+  raise_step_m: 1.0             # an altitude it cannot hold over this seabed (a stop and climb with no wall
+  raise_max_m: 10.0             #   ahead, or under its floor) is raised a step at a time, at most this much
+                                #   over the commanded one (a declared decision), instead of stopping
+  rough_margin: 0.5             # ... and at once to the floor + (0.5 + this) x the seabed's roughness under it
+                                #   (4 sigma about its line over the last 30 s, from the altimeter)
 authority:
   # what the planes and the VBS can do at this speed (autopilot/authority.py): shared by the terrain
   # guidance (how steep a path can be flown) and the VBS (how much of it to carry)

@@ -51,6 +51,10 @@ parameters:
   LOG_FILE_MB: log.max_file_mb
   LOG_MAX_FILES: log.max_files
   NAV_NOLOCK_SIG: navigation.no_lock_sigma_mps
+  NAV_THR_DRAG: navigation.thrust_drag_n_per_mps2
+  NAV_SURF_SIG: navigation.surface_speed_sigma_mps
+  NAV_HDG_BIAS: navigation.heading_bias_deg
+  NAV_LAUNCH_FIX: navigation.launch_fix_wait_s
   ALT_FLOOR_M: altitude.floor_m
   ALT_FLOOR_PITCH: altitude.floor_pitch_deg
   ALT_DROP_S: altitude.dropout_timeout_s
@@ -59,8 +63,9 @@ parameters:
   ALT_SEABED_TAU: altitude.seabed_rate_tau_s
   TERR_GUIDE: terrain.guidance
   TERR_DEPTH_GRD: terrain.depth_guard_m
+  TERR_RAISE_STP: terrain.raise_step_m
+  TERR_RAISE_MAX: terrain.raise_max_m
   TERR_ROUGH: terrain.rough_margin
-  TERR_ROUGH_S: terrain.rough_follow_s
   TERR_BEAM_DEG: terrain.dvl_beam_angle_deg
   TERR_SLOPE_TAU: terrain.slope_tau_s
   TERR_MEMORY_M: terrain.memory_m

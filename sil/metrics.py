@@ -58,14 +58,16 @@ VEHICLE = (
     "tick_lateness_max_us", "nav_error_rms_m", "nav_error_max_m", "nav_error_final_m", "nav_sigma_final_m",
     "nav_distance_m", "nav_drift_pct", "cross_track_rms_m", "cross_track_max_m", "nav_drift_bound_pct",
     "nav_drift_margin_pct", "nav_water_track_s", "nav_error_water_track_growth_m", "nav_error_at_fix_m",
-    "nav_fix_settle_s", "line_rms_m", "line_max_m", "leg_overrun_max_m", "nav_error_rms_late_m", "nav_recoveries",
+    "nav_fix_settle_s", "nav_error_over_sigma_max", "nav_within_2sigma_pct", "line_rms_m", "line_max_m",
+    "leg_overrun_max_m", "nav_error_rms_late_m", "nav_recoveries",
     "host_steal_pct", "host_cpu_clock_step_us")
 CONSUMERS = ("thrust", "planes_fore", "planes_aft", "hotel", "pump_fore", "valves_fore", "pump_aft", "valves_aft")
 FAMILIES = (
     (re.compile(r"energy_(" + "|".join(CONSUMERS) + r")_kj"), "energy_thrust_kj"),
     (re.compile(r"task_[a-z_]+_p99_us"), "task_attitude_p99_us"),
     (re.compile(r"failsafe_[a-z_]+_t_s"), "failsafe_min_altitude_t_s"),
-    (re.compile(r"decision_(stop_and_climb|depth_raised|altitude_raised|slowed|sped_up|item_missed)"),
+    (re.compile(r"decision_(stop_and_climb|depth_raised|altitude_raised|slowed|sped_up|item_missed"
+                r"|launched_without_fix)"),
      "decision_stop_and_climb"),
     (re.compile(r"item_\d+_(reached|acquired_s|missed_s|err_m|leg_rms_m|closest_m)"), "item_0_reached"),
     (re.compile(r"bridge_[a-z_]+_(frames|dropped|latency_p99_us)"), "bridge_sim_to_target_frames"),
@@ -365,6 +367,14 @@ def _navigation(out: dict, col: dict, scenario: dict, ended: list[tuple[float, i
             bound = 100.0 * drift_bound(sens, ap_cfg, dist, float(t[-1])) / dist
             out["nav_drift_bound_pct"] = bound
             out["nav_drift_margin_pct"] = bound - out["nav_drift_pct"]
+        # consistency: the error against the filter's own DRMS (sigma_h) after the first minute; a
+        # consistent filter keeps it within 2 sigma_h (~98 % for a circular error)
+        sig = col["nav_sigma"]
+        sel = ok & (t >= 60.0) & (sig > 0.0)
+        if sel.any():
+            ratio = err_all[sel] / sig[sel]
+            out["nav_error_over_sigma_max"] = float(np.max(ratio))
+            out["nav_within_2sigma_pct"] = 100.0 * float(np.mean(ratio <= 2.0))
         _water_track(out, t, col["dvl_lock"], err_all)
         _first_fix(out, t, col["gps_fixes"], err_all, sens["gps"]["noise_m"])
     items = scenario.get("mission") or []

@@ -11,6 +11,9 @@ plant:
       thrust: 70.0
 autopilot:
   vbs: {strategy: coupled}
+  # commanded into the seabed on purpose: the terrain guard of depth holds off (it would keep the
+  # vehicle 5 m over it, and this scenario is the last line's: the failsafe, the contact model)
+  terrain: {depth_guard_m: 0.0}
   failsafe: {min_altitude_lead_s: 0.0}
 command: {mode: depth, depth: 30.0, speed: 1.5, heading_deg: 0.0}
 events:

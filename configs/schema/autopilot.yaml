@@ -82,6 +82,10 @@ navigation:
   current_sigma_mps: {type: float, unit: m/s, min: 0.0, max: 5.0, doc: "1-sigma of the current before anything is known of it"}
   fix_gate: {type: float, unit: "-", min: 0.0, max: 1000.0, doc: "Normalised innovation (chi-square, 2 dof) beyond which a GPS or USBL fix is refused; 0: none refused"}
   no_lock_sigma_mps: {type: float, unit: m/s, min: 0.0, max: 10.0, doc: "With no DVL lock of any kind (near the surface) the vehicle is taken to drift with the current; each axis' sigma grows this much a second"}
+  thrust_drag_n_per_mps2: {type: float, unit: N s^2/m^2, min: 0.0, max: 100000.0, default: 31.4, doc: "With no DVL lock (near the surface): the speed through the water from the measured thrust, T = k u^2, along the heading (0: the vehicle drifts with the current estimate)"}
+  surface_speed_sigma_mps: {type: float, unit: m/s, min: 0.0, max: 10.0, default: 0.3, doc: "... each axis' sigma growing this much a second while on it"}
+  heading_bias_deg: {type: float, unit: deg, min: 0.0, max: 45.0, default: 0.0, doc: "A heading bias beyond drift_fraction's sensors (an uncalibrated compass): sin(bias)/sqrt(2) of the distance per axis in the filter's drift, in quadrature"}
+  launch_fix_wait_s: {type: float, unit: s, min: 0.0, max: 3600.0, default: 120.0, doc: "A mission begun at the surface with no fix yet waits there up to this long for a GPS fix before it dives (0: no wait; the wait's end without one is a declared decision)"}
   drift_fraction: {type: float, unit: "-", min: 0.0, max: 0.2, doc: "The sensors' systematic error (heading bias, DVL scale and misalignment) per axis as a fraction of the distance run: each axis' sigma grows by this much a metre"}
 altitude:
   floor_m: {type: float, unit: m, min: 0.0, max: 1000.0, doc: "Never go closer to the seabed than this: below it the vehicle climbs"}
@@ -115,8 +119,9 @@ terrain:
   stop_range_m: {type: float, unit: m, min: 0.0, max: 600.0, doc: "Avoiding terrain: stopped (braking, climbing on the VBS) while the forward sonar sees it this close"}
   brake_decel_mps2: {type: float, unit: m/s^2, min: 0.001, max: 5.0, doc: "Deceleration the vehicle can brake at: stopping distances before a wall"}
   resume_after_s: {type: float, unit: s, min: 0.0, max: 600.0, doc: "The terrain followable again this long: back to the set speed"}
-  rough_margin: {type: float, unit: "-", min: 0.0, max: 10.0, default: 0.5, doc: "With guidance, a commanded altitude below the floor + (0.5 + this) x the peak to peak (4 sigma) of the bumps ahead it cannot follow is raised to that, a declared decision; back once the commanded one can be held for resume_after_s"}
-  rough_follow_s: {type: float, unit: s, min: 1.0, max: 600.0, default: 30.0, doc: "The bumps the vehicle cannot follow (rough_margin): the seabed ahead less itself smoothed over this much flight at the speed"}
+  raise_step_m: {type: float, unit: m, min: 0.1, max: 100.0, default: 1.0, doc: "With guidance, an altitude the vehicle cannot hold over this seabed (terrain ahead it would stop and climb for with no wall seen, or a dip under the floor) is raised by this, one step each pitch_lag_s (a declared decision); back once the terrain has been followable for resume_after_s"}
+  raise_max_m: {type: float, unit: m, min: 0.0, max: 1000.0, default: 10.0, doc: "... at most this much over the commanded altitude (0: never raised: it stops and climbs)"}
+  rough_margin: {type: float, unit: "-", min: 0.0, max: 10.0, default: 0.5, doc: "With guidance, a commanded altitude below the floor + (0.5 + this) x the seabed's roughness under the vehicle (4 sigma about its straight line over the last 30 s of altimeter samples) is raised to that at once (a declared decision), at most raise_max_m over it"}
 authority:
   plane_share: {type: float, unit: "-", min: 0.1, max: 1.0, default: 0.8, doc: "The planes are planned to give at most this of the vertical speed their steepest pitch gives at this speed (the rest is margin); beyond it the VBS carries"}
   tank_rate_kg_s: {type: float, unit: kg/s, min: 0.001, max: 10.0, default: 0.15, doc: "Both tanks' water rate together, for planning how long ballast takes to arrive"}

@@ -159,3 +159,42 @@ def test_losing_bottom_lock_is_told_once_it_has_held():
         ap.tick(now)
     told = [(t, n) for t, n in ap.notes if n.startswith("navigation:")]
     assert len(told) == 1 and told[0][1].startswith("navigation: bottom lock lost: water track")
+
+
+def test_a_heading_bias_it_is_told_of_grows_its_sigma_with_the_distance():
+    """issue 37: a 2.5 deg compass bias put 122 m of error on a 15 m sigma. Told of it
+    (heading_bias_deg), each axis' sigma grows by sin(2.5 deg)/sqrt(2) = 3.1 % of the distance."""
+    nav, s = _nav(drift_fraction=0.0, heading_bias_deg=2.5), Sensors()
+    _moving(s, 0.0, 1.5, (0.0, 0.0), BOTTOM)
+    for i in range(5000):                       # 100 s, 150 m
+        nav.update(s, i * 20_000)
+    k = math.sin(math.radians(2.5)) / math.sqrt(2.0)
+    assert nav.sigma_h == pytest.approx(math.sqrt(2.0) * (1.0 + k * 150.0), rel=3e-3)
+
+
+def test_without_lock_it_dead_reckons_on_the_speed_its_thrust_holds():
+    """issue 37: within 2 m of the surface the estimate stood still while the vehicle moved ~15 m;
+    now it runs on sqrt(T / k) along the heading, plus the current, sigma growing at
+    surface_speed_sigma_mps."""
+    nav, s = _nav(drift_fraction=0.0, thrust_drag_n_per_mps2=31.4, surface_speed_sigma_mps=0.3), Sensors()
+    _moving(s, math.radians(90.0), 1.5, (0.0, 0.0), BOTTOM)
+    t = 0
+    for _ in range(3000):                       # the current (none) learnt in bottom lock
+        nav.update(s, t)
+        t += 20_000
+    n0, e0, sig0 = nav.north, nav.east, nav.sigma_h
+    _moving(s, math.radians(90.0), 1.5, (0.0, 0.0), 0)     # heading east, no lock of any kind
+    s.thrust = 31.4 * 1.5 * 1.5
+    for _ in range(500):                        # 10 s
+        nav.update(s, t)
+        t += 20_000
+    assert (nav.north - n0, nav.east - e0) == pytest.approx((0.0, 15.0), abs=0.05)
+    # each axis' sigma grew by 0.3 m/s x 10 s (and the current's, a little)
+    assert nav.sigma_h / math.sqrt(2.0) == pytest.approx(sig0 / math.sqrt(2.0) + 3.0, abs=0.2)
+    # with the model off (k 0) it drifts with the current estimate only (here none)
+    nav, s = _nav(drift_fraction=0.0, thrust_drag_n_per_mps2=0.0), Sensors()
+    _moving(s, math.radians(90.0), 1.5, (0.0, 0.0), 0)
+    s.thrust = 70.0
+    for i in range(500):
+        nav.update(s, i * 20_000)
+    assert (nav.north, nav.east) == pytest.approx((0.0, 0.0), abs=1e-9)
