@@ -36,7 +36,7 @@ if TYPE_CHECKING:
     from autopilot.gcs.link import GroundLink
 
 NAV_MODE_HOLD_US = 2_000_000   # the navigation's mode is reported once it has held this long
-NAV_MODE_TEXT = {0: "no DVL lock of any kind: drifting with the current estimate", 1: "bottom lock",
+NAV_MODE_TEXT = {0: "no DVL lock of any kind: on the thrust's speed and the current estimate", 1: "bottom lock",
                  2: "bottom lock lost: water track and the current estimate"}
 COAST_THRUST_N = 0.5    # a thrust command at or below this is nothing left for speed control to take away
 # when a command comes from outside the tasks (the flight log's CMD phase; autopilot/flightlog.py):

@@ -334,7 +334,7 @@ class Failsafes:
             self._alt_prev_us = t
         closing = self.alt_rate if look_ahead and self.alt_rate < 0.0 else 0.0
         lead = self.min_alt_lead_us * 1e-6
-        if closing < 0.0 and climb_lead and s.u > 0.3:
+        if closing < 0.0 and climb_lead and lead > 0.0 and s.u > 0.3:     # (a lead of 0: the threshold only)
             # at least the time the vehicle takes to pitch to the climb that stops the closing (the
             # pitch loop's lag and rate, terrain.pitch_lag_s and pitch_rate_deg_s: 15 deg of rise at
             # 1.5 m/s needs 18.5 s; a mission ending there tripped with 12 s and still touched).

@@ -387,11 +387,52 @@ def plots(results: list[dict], out: Path) -> list[str]:
     nav = [r for r in results if r["metrics"].get("nav_distance_m", 0.0) >= 100.0]
     if nav:
         files.append(navigation_plot(nav, out / "navigation.png", col))
+    missions = [r for r in results if r["scenario_dict"]["command"]["mode"] == "mission"
+                and r["scenario_dict"].get("mission")]
+    if missions:
+        files.append(mission_plot(missions, out / "mission.png", col))
     deep = [r for r in results if np.ptp(col(r, "depth")) >= 100.0
             and max(np.ptp(col(r, "north")), np.ptp(col(r, "east"))) >= 100.0]
     if deep:
         files.append(track_3d_plot(deep, out / "track3d.png", col))
     return files
+
+
+def mission_plot(results: list[dict], path: Path, col: Callable[[dict, str], np.ndarray]) -> str:
+    """Plan view of each mission run: the legs as planned (the start, then each item, dashed), the
+    items numbered, the true track, and where each leg ended (o reached, x missed), so a fly-by
+    turn, a missed waypoint or a loiter reads at a glance (issue 37)."""
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(10, 9))
+    for i, r in enumerate(results):
+        c = f"C{i}"
+        sc = r["scenario_dict"]
+        t, n, e = col(r, "t"), col(r, "north"), col(r, "east")
+        items = sc["mission"]
+        pn = [float(n[0])] + [w["north"] for w in items]
+        pe = [float(e[0])] + [w["east"] for w in items]
+        ax.plot(pe, pn, "--", color=c, lw=0.9, alpha=0.6, label=f"{r['name']} legs")
+        for k, w in enumerate(items):
+            ax.annotate(str(k), (w["east"], w["north"]), fontsize=8, color=c, xytext=(3, 3),
+                        textcoords="offset points")
+        ax.plot(e, n, color=c, lw=1.2, label=f"{r['name']} track")
+        ended = r.get("reached", [])
+        missed = {j for _, j in (r.get("missed") or [])}
+        for ts, j in ended:
+            k = min(int(np.searchsorted(t, ts)), len(t) - 1)
+            ax.plot(e[k], n[k], "x" if j in missed else "o", color=c, ms=6, mfc="none")
+    ax.set_xlabel("east (m)")
+    ax.set_ylabel("north (m)")
+    ax.set_aspect("equal", adjustable="datalim")
+    _min_span(ax, TRACK_MIN_SPAN_M)
+    ax.grid(True, lw=0.3)
+    ax.legend(fontsize=8)
+    ax.set_title("plan view: the mission's legs (dashed), the track, where each leg ended (o; x missed)")
+    fig.tight_layout()
+    fig.savefig(path, dpi=80)
+    plt.close(fig)
+    return path.name
 
 
 TRACK_MIN_SPAN_M = 10.0     # the least span of a track plot's axis (m)

@@ -236,7 +236,8 @@ def run_one(scenario_path: str, out: Path, bus: str | None, group: ProcessGroup,
            "data": data, "command": sc["command"], "scenario_dict": sc,
            # where each item's leg ended, acquired or missed (the report's set points, as the metrics')
            "reached": sorted([(e[0] * 1e-6, e[1]) for e in (st or {}).get("items_reached", [])]
-                             + [(e[0] * 1e-6, e[1]) for e in (st or {}).get("items_missed", [])])}
+                             + [(e[0] * 1e-6, e[1]) for e in (st or {}).get("items_missed", [])]),
+           "missed": [(e[0] * 1e-6, e[1]) for e in (st or {}).get("items_missed", [])]}
     if why is not None:
         sim = psum.get("sim_s", psum.get("sim_s_progress"))
         res["cut_short"] = {"reason": why, "sim_s": None if sim is None else float(sim), "duration_s": sc["duration_s"],
@@ -292,7 +293,7 @@ def _write_stopped(out: Path, results: list[dict], why: str, under_way: bool = F
     """summary.json and report.md of a ``sil run`` that did not fly every scenario: ``passed``
     false, the reason, and the runs that did finish. ``under_way``: written as the run starts
     (not yet passed, and not failed either, which the report's first line says)."""
-    runs = [{k: v for k, v in r.items() if k not in ("data", "scenario_dict", "reached")} for r in results]
+    runs = [{k: v for k, v in r.items() if k not in ("data", "scenario_dict", "reached", "missed")} for r in results]
     summary = {"passed": False, "stopped": why, "runs": runs}
     try:
         (out / "summary.json").write_text(json.dumps(summary, indent=1, default=str), encoding="utf-8")
@@ -395,7 +396,7 @@ def main(argv: list[str] | None = None) -> int:
     report(results, out, figs, thesis)
     summary = {"passed": all(r["passed"] for r in results),
                "cut_short": {r["name"]: r["cut_short"] for r in results if "cut_short" in r},
-               "runs": [{k: v for k, v in r.items() if k not in ("data", "scenario_dict", "reached")}
+               "runs": [{k: v for k, v in r.items() if k not in ("data", "scenario_dict", "reached", "missed")}
                         for r in results]}
     if len(results) == 1:
         summary.update({"metrics": results[0]["metrics"], "checks": results[0]["checks"]})

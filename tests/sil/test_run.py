@@ -181,7 +181,8 @@ BRIEF_CONTACT = {
     "duration_s": 60.0,
     "plant": {"plant": {"initial": {"position_ned": [0.0, 0.0, 98.0], "body_velocity": [1.5, 0.0, 0.0],
                                     "thrust": 70.0}}},
-    "autopilot": {"failsafe": {"min_altitude_m": 0.0, "min_altitude_lead_s": 0.0}},   # no failsafe lifts it
+    # no failsafe lifts it, nor the terrain guard of depth holds (it would keep 5 m off the bottom)
+    "autopilot": {"failsafe": {"min_altitude_m": 0.0, "min_altitude_lead_s": 0.0}, "terrain": {"depth_guard_m": 0.0}},
     "command": {"mode": "depth", "depth": 99.8, "speed": 1.5},
     "events": [{"type": "command", "t": 20.0, "mode": "depth", "depth": 95.0, "speed": 1.5}],
     "checks": [{"metric": "final_mode", "kind": "equals", "value": "depth"},
