@@ -680,18 +680,26 @@ class AltitudeHoldMode(DepthHoldMode):
                 side = -1
         self.roughness = 4.0 * sd if cross >= 4 else 0.0
 
-    def raise_altitude(self, now_us: int, why: str) -> bool:
-        """Under guidance, an altitude the vehicle cannot hold over this seabed is raised by
-        ``terrain.raise_step_m`` (at most ``raise_max_m`` over the commanded one, one step each
-        pitch_lag_s), not abandoned: 3.5 m over 4.2 m of bumps at 1.0 m/s stopped and climbed to
-        the surface, the summary saying no failsafe. The first raise is a declared decision; the
-        commanded altitude comes back once the terrain has been followable for resume_after_s.
-        False where it is raised as far as it may be (the caller stops and climbs)."""
-        if self.alt_eff + self.raise_step > self.altitude + self.raise_max + 1e-6:
-            return False
-        if self.alt_raised and now_us - self._raised_us < int(self.pitch_lag_s * 1e6):
-            return True                      # the last step still turning into a climb
-        self.alt_eff += self.raise_step
+    def raise_altitude(self, now_us: int, why: str, to: float = -1.0) -> bool:
+        """Under guidance, an altitude the vehicle cannot hold over this seabed is raised, not
+        abandoned (3.5 m over 4.2 m of bumps at 1.0 m/s stopped and climbed to the surface, the
+        summary saying no failsafe): to ``to`` at once where it is given (the roughness measured),
+        else by ``terrain.raise_step_m``, one step each pitch_lag_s; at most ``raise_max_m`` over the
+        commanded one. The first raise is a declared decision; the commanded altitude comes back
+        once the terrain has been followable for resume_after_s. False where it is raised as far as
+        it may be (the caller stops and climbs)."""
+        top = self.altitude + self.raise_max
+        if to >= 0.0:
+            new = to if to < top else top
+        else:
+            if self.alt_eff + self.raise_step > top + 1e-6:
+                return False
+            if self.alt_raised and now_us - self._raised_us < int(self.pitch_lag_s * 1e6):
+                return True                      # the last step still turning into a climb
+            new = self.alt_eff + self.raise_step
+        if new <= self.alt_eff or new <= self.altitude:
+            return True
+        self.alt_eff = new
         self._raised_us = now_us
         self._smooth_since_us = now_us
         if not self.alt_raised:
@@ -868,16 +876,10 @@ class AltitudeHoldMode(DepthHoldMode):
                 need = self.floor + (0.5 + self.rough_margin) * self.roughness
                 if need > self.altitude and self.alt_raised:
                     self._smooth_since_us = now_us      # still too rough for the commanded one
-                if need > self.alt_eff + 0.25 and self.alt_eff < self.altitude + self.raise_max:
+                if need > self.alt_eff + 0.25:
                     # the bumps measured under it: the altitude it can hold, at once, declared
-                    new = math.ceil(need * 2.0) * 0.5
-                    top = self.altitude + self.raise_max
-                    self.alt_eff = self.alt_eff if self.alt_eff > self.altitude else self.altitude
-                    step = (new if new < top else top) - self.alt_eff
-                    if step > 0.0:
-                        self.alt_eff -= self.raise_step - step     # raise_altitude adds one step
-                        self._raised_us = 0
-                        self.raise_altitude(now_us, f"the seabed {self.roughness:.1f} m rough under it")
+                    self.raise_altitude(now_us, f"the seabed {self.roughness:.1f} m rough under it",
+                                        math.ceil(need * 2.0) * 0.5)
             if not self.alt_raised:
                 self.alt_eff = self.altitude
             elif now_us - self._smooth_since_us >= self.resume_us:
