@@ -133,8 +133,8 @@ class WaypointFollower:
             return
         dchi = abs(math.atan2(a_n * b_e - a_e * b_n, a_n * b_n + a_e * b_e))     # 0 .. pi
         r = self.turn_radius
-        d = r * math.tan(0.5 * dchi) if dchi < 2.214 else 2.0 * r               # tan(63.4 deg) = 2
-        if d > 2.0 * r:
+        d = r * math.tan(0.5 * dchi)
+        if d > 2.0 * r:                 # from 127 deg on (tan 63.4 deg = 2)
             d = 2.0 * r
         # at most half the leg: a leg shorter than its turn would end where it begins (a restart
         # from an item behind the vehicle ended the mission in one tick)

@@ -278,6 +278,14 @@ class DepthHoldMode(Mode):
         g = math.asin(x if x < 1.0 else 1.0)
         return g if g < self.dive_pitch else self.dive_pitch      # never steeper than a large depth change
 
+    def flight_speed(self) -> float:
+        """The speed the terrain planning flies at (m/s): the speed loop's filtered one, else the
+        measured, at least 0.1."""
+        ap = self.ap
+        if ap.ctl.speed_filt > 0.1:
+            return ap.ctl.speed_filt
+        return ap.sensors.u if ap.sensors.u > 0.1 else 0.1
+
     def guard(self, d_set: float) -> float:
         """The terrain guard of a depth set point (``terrain.depth_guard_m``, G; depth hold, a
         mission's depth legs, the hold after a mission). The climb the remembered seabed ahead asks
@@ -310,7 +318,7 @@ class DepthHoldMode(Mode):
             under = depth + s.altitude - g
             if under < lim:
                 lim = under
-        u = ap.ctl.speed_filt if ap.ctl.speed_filt > 0.1 else (s.u if s.u > 0.1 else 0.1)
+        u = self.flight_speed()
         gmax = self.max_climb(u)
         climb = gmax if want > gmax else want
         if climb > 0.0:
@@ -717,7 +725,7 @@ class AltitudeHoldMode(DepthHoldMode):
         ap = self.ap
         s = ap.sensors
         ter = ap.terrain
-        u = ap.ctl.speed_filt if ap.ctl.speed_filt > 0.1 else (s.u if s.u > 0.1 else 0.1)
+        u = self.flight_speed()
         depth = s.depth
         gmax = self.max_climb(u)
         # the planned path keeps clear_fraction of the wanted altitude over every point ahead (the

@@ -151,6 +151,9 @@ class Navigator:
         r00, r01, r02 = cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr
         r10, r11, r12 = sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr
         lock = s.dvl_lock if s.t_dvl >= 0 else BOTTOM        # no NAV_DVL at all: NAV_VELOCITY alone
+        uw = 0.0                                             # no lock: the speed the thrust holds (m/s)
+        if lock != BOTTOM and lock != WATER and self.k_thrust > 0.0 and s.thrust > 0.0:
+            uw = math.sqrt(s.thrust / self.k_thrust)
         qc = self.q_c * self.q_c * dt
         # the water track in NED (the whole rotation: its w counts where the hull is pitched)
         wn = r00 * s.u_water + r01 * s.v_water + r02 * s.w_water
@@ -163,7 +166,6 @@ class Navigator:
             vn, ve = wn + x[2], we + x[3]
             q = self.s_water * dt
         else:                                            # no lock of any kind: the thrust's speed, the current
-            uw = math.sqrt(s.thrust / self.k_thrust) if self.k_thrust > 0.0 and s.thrust > 0.0 else 0.0
             vn, ve = x[2] + uw * cp * cy, x[3] + uw * cp * sy
             q = 0.0
         # the trapezoid over the step, as the plant integrates
@@ -185,7 +187,7 @@ class Navigator:
         P[2] += q * q
         ks = self.k_drift * math.sqrt(vn * vn + ve * ve) * dt
         if lock != BOTTOM and lock != WATER:
-            ks += (self.s_surface if self.k_thrust > 0.0 and s.thrust > 0.0 else self.s_lost) * dt
+            ks += (self.s_surface if uw > 0.0 else self.s_lost) * dt
         if ks > 0.0:
             P[0] += ks * (2.0 * math.sqrt(P[0]) + ks)
             P[2] += ks * (2.0 * math.sqrt(P[2]) + ks)
